@@ -1,0 +1,26 @@
+# libdfg: the generic framework. It knows nothing about drones; the message headers in
+# include/dfg/msg/ are plain value types that the framework core never includes.
+add_library(dfg_framework SHARED
+  src/value.cpp
+  src/contract.cpp
+  src/catalog.cpp
+  src/input_set.cpp
+  src/params_resolve.cpp
+  src/testing.cpp
+)
+add_library(dfg::framework ALIAS dfg_framework)
+set_target_properties(dfg_framework PROPERTIES OUTPUT_NAME dfg VERSION ${PROJECT_VERSION} SOVERSION 0)
+target_include_directories(dfg_framework PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(dfg_framework
+  PUBLIC spdlog::spdlog Threads::Threads
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+target_compile_definitions(dfg_framework PRIVATE
+  DFG_BUILD_PLUGIN_DIR="${DFG_PLUGIN_BUILD_DIR}"
+  DFG_SCHEMA_DIR="${PROJECT_SOURCE_DIR}/schemas")
+dfg_set_warnings(dfg_framework)
+install(TARGETS dfg_framework EXPORT dfgTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/dfg DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -1,0 +1,109 @@
+#pragma once
+// Plugins: one shared library per node folder, exporting two C symbols:
+//
+//   dfg_plugin_abi       the DFG_ABI_VERSION it was built against (read before anything else)
+//   dfg_plugin_manifest  the node types it provides (name, declare, create)
+//
+// A node file ends with DFG_NODE(Class, "type_name"); a library with several node types uses
+// DFG_PLUGIN(DFG_TYPE(A, "a"), DFG_TYPE(B, "b")) once instead.
+//
+// Catalog loads every libdfg_*.so on the search path and knows each node type's contract
+// without constructing a node. The search path is, in order: the folders in DFG_PLUGIN_PATH
+// (colon-separated), the build tree's plugin folder, the installed plugin folder.
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "dfg/contract.hpp"
+#include "dfg/value.hpp"
+#include "dfg/version.hpp"
+
+namespace dfg {
+
+class Node;
+
+struct NodeTypeEntry {
+  const char* name;
+  void (*declare)(Contract&);
+  std::unique_ptr<Node> (*create)(const Params&);
+};
+
+struct PluginManifest {
+  std::uint32_t abi_version;
+  const char* framework_version;
+  std::size_t count;
+  const NodeTypeEntry* types;
+};
+
+/// A node type as the catalog knows it.
+struct NodeType {
+  std::string name;
+  std::string plugin;  ///< path of the library it came from ("" when registered in-process)
+  Contract contract;
+  std::unique_ptr<Node> (*create)(const Params&) = nullptr;
+};
+
+/// A plugin that could not be used, and why.
+struct PluginFailure {
+  std::string path;
+  std::string reason;
+};
+
+class Catalog {
+ public:
+  Catalog();
+  ~Catalog();
+  Catalog(const Catalog&) = delete;
+  Catalog& operator=(const Catalog&) = delete;
+  Catalog(Catalog&&) noexcept;
+  Catalog& operator=(Catalog&&) noexcept;
+
+  /// Loads every plugin on the default search path (see above).
+  static Catalog from_search_path();
+  /// The default search path, in order.
+  static std::vector<std::string> default_search_path();
+
+  /// Loads every libdfg_*.so in `dir` (not recursive). Missing folders are ignored.
+  void load_folder(const std::string& dir);
+  /// Loads one plugin file; a failure is recorded (and returned false), never thrown.
+  bool load_plugin(const std::string& path);
+  /// Registers a node type compiled into this program (tests, tools).
+  void add(const NodeTypeEntry& entry, const std::string& origin = "");
+
+  const NodeType* find(const std::string& type) const;
+  const std::map<std::string, NodeType>& types() const { return types_; }
+  const std::vector<PluginFailure>& failures() const { return failures_; }
+  /// Known type names closest to `type` (edit distance), best first, at most `n`.
+  std::vector<std::string> nearest(const std::string& type, std::size_t n = 3) const;
+
+ private:
+  struct Library;
+  std::vector<std::unique_ptr<Library>> libraries_;  // destroyed after types_ (declared first)
+  std::map<std::string, NodeType> types_;
+  std::vector<PluginFailure> failures_;
+};
+
+}  // namespace dfg
+
+#define DFG_TYPE(CLASS, NAME)                                                        \
+  ::dfg::NodeTypeEntry {                                                             \
+    NAME, &CLASS::declare,                                                           \
+        [](const ::dfg::Params& p) -> std::unique_ptr<::dfg::Node> {                 \
+          return std::make_unique<CLASS>(p);                                         \
+        }                                                                            \
+  }
+
+#define DFG_PLUGIN(...)                                                                      \
+  extern "C" __attribute__((visibility("default"))) const std::uint32_t dfg_plugin_abi =    \
+      DFG_ABI_VERSION;                                                                       \
+  extern "C" __attribute__((visibility("default"))) const ::dfg::PluginManifest*            \
+  dfg_plugin_manifest() {                                                                    \
+    static const ::dfg::NodeTypeEntry kTypes[] = {__VA_ARGS__};                              \
+    static const ::dfg::PluginManifest kManifest{                                            \
+        DFG_ABI_VERSION, DFG_VERSION_STRING, sizeof(kTypes) / sizeof(kTypes[0]), kTypes};    \
+    return &kManifest;                                                                       \
+  }
+
+#define DFG_NODE(CLASS, NAME) DFG_PLUGIN(DFG_TYPE(CLASS, NAME))

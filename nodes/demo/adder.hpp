@@ -1,0 +1,15 @@
+#pragma once
+#include "dfg/msg/scalar.hpp"
+#include "dfg/node.hpp"
+
+namespace dfg::demo {
+
+/// Adds the values of `a` and `b` that carry the same stamp (exact-stamp synchronization).
+class Adder final : public Node {
+ public:
+  static void declare(Contract& c);
+  explicit Adder(const Params&) {}
+  void process(Context& ctx) override;
+};
+
+}  // namespace dfg::demo

@@ -1,0 +1,3 @@
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dfg/CMakeLists.txt)
+  add_subdirectory(dfg)
+endif()
