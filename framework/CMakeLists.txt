@@ -1,18 +1,27 @@
 # libdfg: the generic framework. It knows nothing about drones; the message headers in
 # include/dfg/msg/ are plain value types that the framework core never includes.
+file(READ ${PROJECT_SOURCE_DIR}/schemas/graph.schema.json DFG_GRAPH_SCHEMA)
+configure_file(src/graph_schema.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/graph_schema.hpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/schemas/graph.schema.json)
+
 add_library(dfg_framework SHARED
+  src/yaml_value.cpp
+  src/graph_loader.cpp
+  src/graph_render.cpp
   src/value.cpp
   src/contract.cpp
   src/catalog.cpp
   src/input_set.cpp
   src/params_resolve.cpp
   src/testing.cpp
+  src/executor.cpp
 )
 add_library(dfg::framework ALIAS dfg_framework)
 set_target_properties(dfg_framework PROPERTIES OUTPUT_NAME dfg VERSION ${PROJECT_VERSION} SOVERSION 0)
 target_include_directories(dfg_framework PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_include_directories(dfg_framework PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(dfg_framework
   PUBLIC spdlog::spdlog Threads::Threads
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})

@@ -1,0 +1,98 @@
+#pragma once
+// Executor: runs a validated graph.
+//
+// Live (wall clock): a thread pool sized to the machine; each node is a strand (its callbacks
+// never overlap), different nodes run in parallel; timers follow the system clock.
+//
+// Deterministic: a discrete-event scheduler in simulated time. The clock moves to the next
+// event only when nothing is runnable at the current time; callbacks run one at a time in a
+// fixed order; a node's outputs are delayed by its latency model (graph file: `latency:`).
+// Two runs of one graph on the same inputs produce identical outputs.
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dfg/graph.hpp"
+#include "dfg/message.hpp"
+#include "dfg/plugin.hpp"
+
+namespace spdlog::sinks {
+class sink;
+}
+
+namespace dfg {
+
+struct RunOptions {
+  std::optional<ClockKind> clock;      ///< overrides the graph file's clock
+  std::optional<double> duration;      ///< seconds (wall or simulated); overrides the file's
+  std::string trace_path;              ///< write Chrome trace-event JSON here when not empty
+  int workers = 0;                     ///< live worker threads; 0: one per core
+  double drain_timeout = 5.0;          ///< seconds to finish in-flight work after a stop request
+  std::shared_ptr<spdlog::sinks::sink> log_sink;  ///< default: stderr
+};
+
+struct PortMetrics {
+  std::string port;
+  std::int64_t received = 0;   ///< inputs: messages offered to the queue
+  std::int64_t dropped = 0;    ///< inputs: lost to the queue policy
+  std::int64_t unmatched = 0;  ///< inputs: dropped by exact-stamp sync (no partner)
+  std::int64_t published = 0;  ///< outputs
+};
+
+struct NodeMetrics {
+  std::string id, type;
+  std::vector<PortMetrics> inputs, outputs;
+  std::int64_t callbacks = 0, errors = 0;
+  Nanos p50 = 0, p90 = 0, p99 = 0, max = 0, total = 0;  ///< callback durations (wall time)
+  std::map<std::string, std::int64_t> counters;       ///< Context::count
+};
+
+struct RunResult {
+  bool ok = true;
+  std::string error;        ///< the failure that stopped the graph, if any
+  std::string stop_reason;  ///< "sources finished", "duration", "stop requested", ...
+  double wall_seconds = 0;
+  Nanos end_time = 0;       ///< clock value at the end (simulated time in deterministic runs)
+  std::vector<NodeMetrics> metrics;
+};
+
+/// A per-node metrics table for humans (messages in/out, drops, callback time percentiles).
+std::string format_metrics(const std::vector<NodeMetrics>& metrics);
+
+/// Keeps glibc malloc from returning large blocks to the kernel after every message
+/// (MEASURED.md trap 3: ~25 ms per key-image cycle). Called by `dfg run`; call it in your own
+/// program's main() when you embed the executor.
+void tune_process_allocator();
+
+class Executor {
+ public:
+  Executor(const GraphSpec& graph, const Catalog& catalog, RunOptions options = {});
+  ~Executor();
+  Executor(const Executor&) = delete;
+  Executor& operator=(const Executor&) = delete;
+
+  /// Instantiates the nodes (throws std::runtime_error naming the node if a constructor
+  /// throws), runs start(), then runs until the sources finish, the duration passes, a node
+  /// fails under `on_error: stop`, or request_stop(). Then drains, calls stop(), returns.
+  RunResult run();
+
+  /// Asks a running graph to stop: sources stop, in-flight messages drain. Thread-safe.
+  void request_stop(const std::string& reason = "stop requested");
+
+  /// Calls `fn` with every message published on node/output (from the publishing thread;
+  /// keep it short). Register before run(). For recorders, transports and tests.
+  void tap(const std::string& node, const std::string& output, std::function<void(const MessagePtr&)> fn);
+
+  /// Offers a message to node/input from outside the graph (transports, tests). Thread-safe.
+  /// In deterministic runs it is delivered at the current simulated time.
+  void inject(const std::string& node, const std::string& input, MessagePtr msg);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace dfg

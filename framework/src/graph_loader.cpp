@@ -1,0 +1,765 @@
+// Graph file loading: YAML parse -> JSON Schema (valijson) -> flatten includes -> --set
+// overrides -> checks against node contracts. Every check collects diagnostics instead of
+// stopping at the first, so a user sees all problems of a file at once.
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <valijson/adapters/nlohmann_json_adapter.hpp>
+#include <valijson/schema.hpp>
+#include <valijson/schema_parser.hpp>
+#include <valijson/validator.hpp>
+
+#include "dfg/graph.hpp"
+#include "graph_schema.hpp"
+#include "params_resolve.hpp"
+#include "yaml_value.hpp"
+
+namespace dfg {
+
+std::string Diagnostic::str() const {
+  std::ostringstream os;
+  os << where.file;
+  if (where.line > 0) os << ':' << where.line << ':' << where.column;
+  os << ": " << message;
+  return os.str();
+}
+
+static std::string join_diagnostics(const std::vector<Diagnostic>& d) {
+  std::string s;
+  for (const auto& x : d) s += (s.empty() ? "" : "\n") + x.str();
+  return s;
+}
+
+GraphError::GraphError(std::vector<Diagnostic> diagnostics)
+    : std::runtime_error(join_diagnostics(diagnostics)), diagnostics_(std::move(diagnostics)) {}
+
+const NodeSpec* GraphSpec::find(const std::string& id) const {
+  for (const auto& n : nodes)
+    if (n.id == id) return &n;
+  return nullptr;
+}
+
+namespace {
+
+std::string dirname_of(const std::string& path) {
+  auto slash = path.rfind('/');
+  return slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
+}
+
+std::string join_names(const std::vector<std::string>& names) {
+  std::string s;
+  for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
+  return s.empty() ? "(none)" : s;
+}
+
+template <class Specs>
+std::string port_names(const Specs& specs) {
+  std::vector<std::string> names;
+  for (const auto& s : specs) names.push_back(s.name);
+  return join_names(names);
+}
+
+struct PortRef {
+  std::string node, port;
+};
+
+PortRef split_ref(const std::string& ref) {
+  auto slash = ref.find('/');
+  if (slash == std::string::npos) return {ref, ""};
+  return {ref.substr(0, slash), ref.substr(slash + 1)};
+}
+
+// A flattened node before contract checks.
+struct RawNode {
+  std::string id, type, host;
+  Value::Map params;
+  std::map<std::string, SourceLocation> param_where;
+  LatencyModel latency;
+  std::optional<ErrorPolicy> on_error;
+  SourceLocation where, type_where;
+};
+
+struct RawEdge {
+  PortRef from, to;  // flat ids
+  std::optional<int> queue;
+  std::optional<QueuePolicy> policy;
+  std::optional<Nanos> deadline;
+  SourceLocation where;
+};
+
+struct RawClient {
+  PortRef client, server;
+  SourceLocation where;
+};
+
+// What a (sub)graph file exposes to the file that includes it.
+struct Scope {
+  std::map<std::string, std::vector<PortRef>> exported_inputs;
+  std::map<std::string, PortRef> exported_outputs;
+  std::map<std::string, SourceLocation> output_where;
+};
+
+nlohmann::json to_json(const Value& v) {
+  switch (v.kind()) {
+    case Value::Kind::kNull: return nullptr;
+    case Value::Kind::kBool: return v.as_bool();
+    case Value::Kind::kInt: return v.as_int();
+    case Value::Kind::kDouble: return v.as_double();
+    case Value::Kind::kString: return v.as_string();
+    case Value::Kind::kList: {
+      nlohmann::json a = nlohmann::json::array();
+      for (const auto& e : v.as_list()) a.push_back(to_json(e));
+      return a;
+    }
+    case Value::Kind::kMap: {
+      nlohmann::json o = nlohmann::json::object();
+      for (const auto& [k, e] : v.as_map()) o[k] = to_json(e);
+      return o;
+    }
+  }
+  return nullptr;
+}
+
+class Loader {
+ public:
+  Loader(const Catalog& catalog, const LoadOptions& options) : catalog_(catalog), options_(options) {}
+
+  GraphSpec load(const std::string& text, const std::string& file) {
+    YAML::Node root;
+    if (!parse(text, file, root)) throw GraphError(diags_);
+    if (!check_schema(root, file)) throw GraphError(diags_);
+    GraphSpec g;
+    g.file = file;
+    read_top(root, file, g);
+    std::vector<std::string> stack{file};
+    flatten(root, file, "", {}, "", stack);
+    apply_overrides();
+    check_contracts(g);
+    if (!diags_.empty()) throw GraphError(diags_);
+    return g;
+  }
+
+ private:
+  SourceLocation at(const std::string& file, const YAML::Mark& m) const {
+    if (m.is_null()) return {file, 0, 0};
+    return {file, m.line + 1, m.column + 1};
+  }
+  void error(SourceLocation where, std::string msg) { diags_.push_back({std::move(where), std::move(msg)}); }
+
+  bool parse(const std::string& text, const std::string& file, YAML::Node& out) {
+    try {
+      out = YAML::Load(text);
+    } catch (const YAML::ParserException& e) {
+      error(at(file, e.mark), "YAML syntax error: " + e.msg);
+      return false;
+    }
+    if (!out.IsMap()) {
+      error(at(file, out.Mark()), "a graph file is a YAML map with at least 'nodes:'");
+      return false;
+    }
+    return true;
+  }
+
+  // --- JSON Schema stage ---------------------------------------------------------------
+  bool check_schema(const YAML::Node& root, const std::string& file) {
+    if (!schema_) {
+      schema_ = std::make_shared<valijson::Schema>();
+      nlohmann::json doc = nlohmann::json::parse(detail::kGraphSchemaJson);
+      valijson::SchemaParser parser;
+      valijson::adapters::NlohmannJsonAdapter adapter(doc);
+      parser.populateSchema(adapter, *schema_);
+    }
+    // Validated as JSON converted with YAML's own scalar typing, so that the schema's types
+    // are checked strictly (valijson's yaml-cpp adapter sees every scalar as a string).
+    nlohmann::json doc = to_json(detail::yaml_to_value(root));
+    valijson::Validator validator(valijson::Validator::kStrongTypes);
+    valijson::ValidationResults results;
+    valijson::adapters::NlohmannJsonAdapter target(doc);
+    if (validator.validate(*schema_, target, &results)) return true;
+    // valijson reports a problem and then every enclosing constraint that failed because of
+    // it; keep the deepest message of each path and word it for a graph-file author.
+    std::map<std::vector<std::string>, std::string> deepest;
+    valijson::ValidationResults::Error e;
+    std::vector<valijson::ValidationResults::Error> all;
+    while (results.popError(e)) all.push_back(e);
+    std::size_t before = diags_.size();
+    std::set<std::string> seen;
+    for (const auto& err : all) {
+      if (err.description.find("Failed to validate against schema associated with property") != std::string::npos ||
+          err.description.find("Failed to validate item #") != std::string::npos ||
+          err.description.find("Failed to validate against child schema") != std::string::npos ||
+          err.description.find("Failed to match against any child schemas") != std::string::npos)
+        continue;
+      std::string msg;
+      SourceLocation where = locate(root, err.context, file, msg, err.description);
+      std::string key = where.file + std::to_string(where.line) + ":" + std::to_string(where.column) + msg;
+      if (seen.insert(key).second) error(where, msg);
+    }
+    if (diags_.size() == before) {  // only wrappers: report the outermost one
+      std::string msg;
+      SourceLocation where = locate(root, all.front().context, file, msg, all.front().description);
+      error(where, msg);
+    }
+    return false;
+  }
+
+  // Walks a valijson context ("<root>", "[nodes]", "[gate]", ...) to the YAML node it names,
+  // and turns the description into a message that names the path.
+  SourceLocation locate(const YAML::Node& root, const std::vector<std::string>& context,
+                        const std::string& file, std::string& msg, const std::string& description) {
+    YAML::Node cur = root;
+    std::string path;
+    for (std::size_t i = 1; i < context.size(); ++i) {
+      std::string key = context[i];
+      if (key.size() >= 2 && key.front() == '[' && key.back() == ']') key = key.substr(1, key.size() - 2);
+      if (cur.IsMap()) {
+        YAML::Node next;
+        for (const auto& kv : cur)
+          if (kv.first.Scalar() == key) next = kv.second;
+        if (!next.IsDefined()) break;
+        cur = next;
+      } else if (cur.IsSequence()) {
+        std::size_t idx = std::strtoul(key.c_str(), nullptr, 10);
+        if (idx >= cur.size()) break;
+        cur = cur[idx];
+      } else {
+        break;
+      }
+      path += (path.empty() ? "" : ".") + key;
+    }
+    SourceLocation where = at(file, cur.Mark());
+    const std::string prefix = "'" + (path.empty() ? std::string("(top level)") : path) + "': ";
+    // Unknown keys: point at the key itself and list what is allowed.
+    const std::string marker = "could not be validated using 'properties' or 'additionalProperties' constraints: '";
+    auto p = description.find(marker);
+    if (p != std::string::npos && cur.IsMap()) {
+      std::string name = description.substr(p + marker.size());
+      name = name.substr(0, name.find('\''));
+      for (const auto& kv : cur)
+        if (kv.first.Scalar() == name) where = at(file, kv.first.Mark());
+      bool is_node = context.size() == 3 && context[1] == "[nodes]";
+      std::string allowed = is_node ? "type, include, host, params, inputs, clients, latency, on_error"
+                                    : (context.size() == 1 ? "graph, description, clock, duration, on_error, hosts, params, inputs, outputs, nodes"
+                                                           : "");
+      msg = "unknown key '" + name + "'" + (path.empty() ? " at the top level" : " in '" + path + "'") +
+            (allowed.empty() ? "" : " (expected one of: " + allowed + ")");
+      return where;
+    }
+    if (description.find("Failed to validate against exactly one schema") != std::string::npos ||
+        description.find("Failed to validate against any schemas allowed by oneOf") != std::string::npos) {
+      msg = prefix + "a node has exactly one of 'type' (a node type) or 'include' (a subgraph file)";
+      return where;
+    }
+    if (description.find("Failed to match regex") != std::string::npos ||
+        description.find("Failed to validate against any schemas allowed by anyOf") != std::string::npos) {
+      msg = prefix + "expected a port reference 'node/port' or {from: node/port, queue: N, policy: P, deadline: S}, got '" +
+            (cur.IsScalar() ? cur.Scalar() : std::string("a ") + (cur.IsMap() ? "map" : "list")) + "'";
+      return where;
+    }
+    if (description.find("Failed to match against any enum values") != std::string::npos) {
+      msg = prefix + "'" + (cur.IsScalar() ? cur.Scalar() : std::string("?")) + "' is not an allowed value";
+      if (path.find("policy") != std::string::npos) msg += " (drop_oldest, drop_newest, block)";
+      else if (path.find("on_error") != std::string::npos) msg += " (stop, drop)";
+      else if (path == "clock") msg += " (wall, deterministic)";
+      return where;
+    }
+    if (description.find("Missing required property 'nodes'") != std::string::npos) {
+      msg = "a graph file needs a 'nodes:' map";
+      return where;
+    }
+    msg = prefix + description;
+    return where;
+  }
+
+  // --- top level and flattening -----------------------------------------------------------
+  void read_top(const YAML::Node& root, const std::string& file, GraphSpec& g) {
+    g.name = root["graph"] ? root["graph"].Scalar() : file;
+    if (root["description"]) g.description = root["description"].Scalar();
+    if (root["clock"]) g.clock = root["clock"].Scalar() == "deterministic" ? ClockKind::kDeterministic : ClockKind::kWall;
+    if (root["on_error"]) g.on_error = root["on_error"].Scalar() == "drop" ? ErrorPolicy::kDrop : ErrorPolicy::kStop;
+    if (root["duration"]) g.duration = root["duration"].as<double>();
+    if (root["hosts"]) {
+      for (const auto& kv : root["hosts"]) g.hosts[kv.first.Scalar()] = detail::yaml_to_value(kv.second);
+    }
+    hosts_ = g.hosts;
+    default_policy_ = g.on_error;
+    top_file_ = file;
+  }
+
+  // Substitutes ${name} in strings of a subgraph's parameters.
+  Value substitute(const Value& v, const Value::Map& args) {
+    if (v.kind() == Value::Kind::kString) {
+      const std::string& s = v.as_string();
+      if (s.size() > 3 && s.rfind("${", 0) == 0 && s.back() == '}' && s.find("${", 2) == std::string::npos) {
+        auto it = args.find(s.substr(2, s.size() - 3));
+        if (it != args.end()) return it->second;  // whole value: keeps its type
+      }
+      std::string out;
+      std::size_t pos = 0;
+      while (pos < s.size()) {
+        auto open = s.find("${", pos);
+        if (open == std::string::npos) break;
+        auto close = s.find('}', open);
+        if (close == std::string::npos) break;
+        out += s.substr(pos, open - pos);
+        auto it = args.find(s.substr(open + 2, close - open - 2));
+        out += it != args.end() ? (it->second.kind() == Value::Kind::kString ? it->second.as_string() : it->second.to_string())
+                                : s.substr(open, close - open + 1);
+        pos = close + 1;
+      }
+      out += s.substr(std::min(pos, s.size()));
+      return Value(out);
+    }
+    if (v.kind() == Value::Kind::kList) {
+      Value::List l;
+      for (const auto& e : v.as_list()) l.push_back(substitute(e, args));
+      return Value(l);
+    }
+    if (v.kind() == Value::Kind::kMap) {
+      Value::Map m;
+      for (const auto& [k, e] : v.as_map()) m[k] = substitute(e, args);
+      return Value(m);
+    }
+    return v;
+  }
+
+  // Loads one file's nodes (recursing into includes); returns what it exports.
+  Scope flatten(const YAML::Node& root, const std::string& file, const std::string& prefix,
+                const Value::Map& args, const std::string& host_default, std::vector<std::string>& stack) {
+    Scope scope;
+    std::map<std::string, Scope> children;  // include id -> its scope
+    std::set<std::string> local_ids;
+    const YAML::Node nodes = root["nodes"];
+    // Pass 1: nodes and includes.
+    for (const auto& kv : nodes) {
+      const std::string id = kv.first.Scalar();
+      const YAML::Node n = kv.second;
+      SourceLocation where = at(file, kv.first.Mark());
+      if (!local_ids.insert(id).second) {
+        error(where, "duplicate node id '" + id + "'");
+        continue;
+      }
+      std::string host = n["host"] ? n["host"].Scalar() : host_default;
+      if (n["host"] && !hosts_.empty() && hosts_.find(host) == hosts_.end()) {
+        std::vector<std::string> known;
+        for (const auto& [h, _] : hosts_) known.push_back(h);
+        error(at(file, n["host"].Mark()), "node '" + prefix + id + "' names host '" + host +
+                                              "', which the graph does not declare (hosts: " + join_names(known) + ")");
+      }
+      if (n["include"]) {
+        children[id] = include(n, id, file, prefix, host, stack);
+        continue;
+      }
+      RawNode raw;
+      raw.id = prefix + id;
+      raw.type = n["type"].Scalar();
+      raw.host = host;
+      raw.where = where;
+      raw.type_where = at(file, n["type"].Mark());
+      if (n["params"] && n["params"].IsMap()) {
+        std::set<std::string> seen;
+        for (const auto& p : n["params"]) {
+          const std::string name = p.first.Scalar();
+          SourceLocation pw = at(file, p.first.Mark());
+          if (!seen.insert(name).second) {
+            error(pw, "parameter '" + name + "' of node '" + raw.id + "' is given twice");
+            continue;
+          }
+          raw.params[name] = substitute(detail::yaml_to_value(p.second), args);
+          raw.param_where[name] = at(file, p.second.Mark());
+        }
+      }
+      if (n["latency"]) {
+        const YAML::Node l = n["latency"];
+        if (l.Scalar() == "measured") raw.latency.kind = LatencyModel::Kind::kMeasured;
+        else if (l.Scalar() != "none") raw.latency = {LatencyModel::Kind::kFixed, from_seconds(l.as<double>())};
+      }
+      if (n["on_error"]) raw.on_error = n["on_error"].Scalar() == "drop" ? ErrorPolicy::kDrop : ErrorPolicy::kStop;
+      if (!hosts_.empty() && raw.host.empty()) {
+        std::vector<std::string> known;
+        for (const auto& [h, _] : hosts_) known.push_back(h);
+        error(where, "node '" + raw.id + "' has no 'host:' but the graph declares hosts (" + join_names(known) + ")");
+      }
+      if (flat_ids_.count(raw.id)) error(where, "duplicate node id '" + raw.id + "' (after including subgraphs)");
+      flat_ids_.insert(raw.id);
+      nodes_.push_back(std::move(raw));
+    }
+    // Resolves a reference in this file's scope to a flat node/port.
+    auto resolve = [&](const std::string& ref, const SourceLocation& where, bool& ok) -> PortRef {
+      PortRef r = split_ref(ref);
+      ok = true;
+      auto child = children.find(r.node);
+      if (child != children.end()) {
+        auto out = child->second.exported_outputs.find(r.port);
+        if (out == child->second.exported_outputs.end()) {
+          std::vector<std::string> names;
+          for (const auto& [k, _] : child->second.exported_outputs) names.push_back(k);
+          error(where, "subgraph '" + prefix + r.node + "' exports no output '" + r.port + "' (it exports: " + join_names(names) + ")");
+          ok = false;
+          return {};
+        }
+        return out->second;
+      }
+      if (!local_ids.count(r.node)) {
+        error(where, "'" + ref + "' names node '" + r.node + "', which is not in " +
+                         (prefix.empty() ? std::string("the graph") : "subgraph '" + prefix.substr(0, prefix.size() - 1) + "'") +
+                         nearest_node(r.node, local_ids));
+        ok = false;
+        return {};
+      }
+      return {prefix + r.node, r.port};
+    };
+    // Pass 2: edges and clients.
+    for (const auto& kv : nodes) {
+      const std::string id = kv.first.Scalar();
+      const YAML::Node n = kv.second;
+      bool is_include = static_cast<bool>(n["include"]);
+      if (n["inputs"] && n["inputs"].IsMap()) {
+        std::set<std::string> ports;
+        for (const auto& in : n["inputs"]) {
+          const std::string port = in.first.Scalar();
+          SourceLocation pw = at(file, in.first.Mark());
+          if (!ports.insert(port).second) {
+            error(pw, "input '" + port + "' of node '" + prefix + id + "' is wired twice (one producer per input)");
+            continue;
+          }
+          RawEdge e;
+          const YAML::Node v = in.second;
+          std::string from;
+          e.where = at(file, v.Mark());
+          if (v.IsScalar()) {
+            from = v.Scalar();
+          } else {
+            from = v["from"].Scalar();
+            e.where = at(file, v["from"].Mark());
+            if (v["queue"]) e.queue = v["queue"].as<int>();
+            if (v["policy"]) e.policy = parse_queue_policy(v["policy"].Scalar());
+            if (v["deadline"]) e.deadline = from_seconds(v["deadline"].as<double>());
+          }
+          bool ok = false;
+          e.from = resolve(from, e.where, ok);
+          if (!ok) continue;
+          if (is_include) {
+            auto& child = children[id];
+            auto target = child.exported_inputs.find(port);
+            if (target == child.exported_inputs.end()) {
+              std::vector<std::string> names;
+              for (const auto& [k, _] : child.exported_inputs) names.push_back(k);
+              error(pw, "subgraph '" + prefix + id + "' has no input '" + port + "' (its inputs: " + join_names(names) + ")");
+              continue;
+            }
+            for (const auto& t : target->second) {
+              RawEdge copy = e;
+              copy.to = t;
+              edges_.push_back(copy);
+            }
+          } else {
+            e.to = {prefix + id, port};
+            edges_.push_back(e);
+          }
+        }
+      }
+      if (n["clients"] && n["clients"].IsMap()) {
+        if (is_include) {
+          error(at(file, n["clients"].Mark()), "an include node takes params and inputs; wire clients inside the subgraph");
+          continue;
+        }
+        for (const auto& c : n["clients"]) {
+          RawClient rc;
+          rc.where = at(file, c.second.Mark());
+          rc.client = {prefix + id, c.first.Scalar()};
+          bool ok = false;
+          rc.server = resolve(c.second.Scalar(), rc.where, ok);
+          if (ok) clients_.push_back(rc);
+        }
+      }
+    }
+    // Exports (subgraph files).
+    if (root["inputs"]) {
+      for (const auto& kv : root["inputs"]) {
+        std::vector<std::string> refs;
+        if (kv.second.IsSequence()) {
+          for (const auto& r : kv.second) refs.push_back(r.Scalar());
+        } else {
+          refs.push_back(kv.second.Scalar());
+        }
+        for (const auto& ref : refs) {
+          PortRef r = split_ref(ref);
+          if (!local_ids.count(r.node) || children.count(r.node)) {
+            error(at(file, kv.second.Mark()), "exported input '" + kv.first.Scalar() + "' names '" + ref +
+                                                  "', which is not an input of a node in this file");
+            continue;
+          }
+          scope.exported_inputs[kv.first.Scalar()].push_back({prefix + r.node, r.port});
+        }
+      }
+    }
+    if (root["outputs"]) {
+      for (const auto& kv : root["outputs"]) {
+        bool ok = false;
+        SourceLocation w = at(file, kv.second.Mark());
+        PortRef r = resolve(kv.second.Scalar(), w, ok);
+        if (ok) {
+          scope.exported_outputs[kv.first.Scalar()] = r;
+          scope.output_where[kv.first.Scalar()] = w;
+        }
+      }
+    }
+    return scope;
+  }
+
+  std::string nearest_node(const std::string& name, const std::set<std::string>& ids) {
+    std::string best;
+    std::size_t best_d = 1000;
+    for (const auto& id : ids) {
+      std::size_t d = 0;
+      std::size_t n = std::min(id.size(), name.size());
+      for (std::size_t i = 0; i < n; ++i) d += id[i] != name[i];
+      d += std::max(id.size(), name.size()) - n;
+      if (d < best_d) {
+        best_d = d;
+        best = id;
+      }
+    }
+    if (!best.empty() && best_d <= std::max<std::size_t>(2, name.size() / 3)) return " (did you mean '" + best + "'?)";
+    return "";
+  }
+
+  Scope include(const YAML::Node& n, const std::string& id, const std::string& file, const std::string& prefix,
+                const std::string& host, std::vector<std::string>& stack) {
+    const YAML::Node inc = n["include"];
+    SourceLocation where = at(file, inc.Mark());
+    std::string path = inc.Scalar();
+    if (path.empty() || path[0] != '/') path = dirname_of(file) + path;
+    if (std::find(stack.begin(), stack.end(), path) != stack.end()) {
+      error(where, "include cycle: '" + path + "' includes itself (through " + join_names(stack) + ")");
+      return {};
+    }
+    std::ifstream in(path);
+    if (!in) {
+      error(where, "cannot read included graph '" + inc.Scalar() + "' (looked for " + path + ")");
+      return {};
+    }
+    std::stringstream ss;
+    ss << in.rdbuf();
+    YAML::Node child;
+    if (!parse(ss.str(), path, child)) return {};
+    if (!check_schema(child, path)) return {};
+    // The subgraph's own parameters: defaults from its file, values from the include node.
+    Value::Map args;
+    if (child["params"]) {
+      for (const auto& p : child["params"]) args[p.first.Scalar()] = detail::yaml_to_value(p.second);
+    }
+    if (n["params"] && n["params"].IsMap()) {
+      for (const auto& p : n["params"]) {
+        const std::string name = p.first.Scalar();
+        if (!args.count(name)) {
+          std::vector<std::string> known;
+          for (const auto& [k, _] : args) known.push_back(k);
+          error(at(file, p.first.Mark()), "subgraph '" + prefix + id + "' (" + inc.Scalar() + ") has no parameter '" +
+                                              name + "' (its parameters: " + join_names(known) + ")");
+          continue;
+        }
+        args[name] = detail::yaml_to_value(p.second);
+      }
+    }
+    if (n["latency"] || n["on_error"] || n["type"])
+      error(where, "an include node takes include, host, params and inputs only");
+    stack.push_back(path);
+    Scope s = flatten(child, path, prefix + id + ".", args, host, stack);
+    stack.pop_back();
+    return s;
+  }
+
+  void apply_overrides() {
+    for (const auto& o : options_.overrides) {
+      SourceLocation where{"<command line>", 0, 0};
+      auto eq = o.find('=');
+      auto dot = eq == std::string::npos ? std::string::npos : o.rfind('.', eq);
+      if (eq == std::string::npos || dot == std::string::npos || dot == 0) {
+        error(where, "--set " + o + ": expected node.param=value");
+        continue;
+      }
+      std::string node = o.substr(0, dot), param = o.substr(dot + 1, eq - dot - 1), text = o.substr(eq + 1);
+      auto it = std::find_if(nodes_.begin(), nodes_.end(), [&](const RawNode& r) { return r.id == node; });
+      if (it == nodes_.end()) {
+        error(where, "--set " + o + ": no node '" + node + "' in the graph" + nearest_node(node, flat_ids_));
+        continue;
+      }
+      Value v;
+      try {
+        v = detail::yaml_to_value(YAML::Load(text));
+      } catch (const YAML::Exception& e) {
+        error(where, "--set " + o + ": value is not valid YAML: " + e.msg);
+        continue;
+      }
+      it->params[param] = v;
+      it->param_where[param] = where;
+    }
+  }
+
+  // --- contract checks --------------------------------------------------------------------
+  void check_contracts(GraphSpec& g) {
+    std::map<std::string, const NodeType*> types;
+    for (auto& raw : nodes_) {
+      const NodeType* t = catalog_.find(raw.type);
+      if (!t) {
+        std::string msg = "node '" + raw.id + "': unknown node type '" + raw.type + "'";
+        auto near = catalog_.nearest(raw.type);
+        if (!near.empty()) msg += " (nearest known: " + join_names(near) + ")";
+        if (catalog_.types().empty()) msg += "; no node types were found on the plugin search path (DFG_PLUGIN_PATH)";
+        for (const auto& f : catalog_.failures()) msg += "; plugin " + f.path + " was not loaded: " + f.reason;
+        error(raw.type_where, msg);
+        continue;
+      }
+      types[raw.id] = t;
+      std::vector<detail::ParamProblem> problems;
+      NodeSpec spec;
+      spec.params = detail::resolve_params(t->contract, raw.params, raw.id, raw.type, problems);
+      for (const auto& p : problems) {
+        auto w = raw.param_where.find(p.name);
+        error(w != raw.param_where.end() ? w->second : raw.where, p.message);
+      }
+      spec.id = raw.id;
+      spec.type = raw.type;
+      spec.host = raw.host;
+      spec.latency = raw.latency;
+      spec.on_error = raw.on_error.value_or(default_policy_);
+      spec.where = raw.where;
+      g.nodes.push_back(std::move(spec));
+    }
+    std::map<std::pair<std::string, std::string>, int> producers;
+    for (const auto& e : edges_) {
+      auto from_t = types.find(e.from.node);
+      auto to_t = types.find(e.to.node);
+      const std::string ref = e.from.node + "/" + e.from.port;
+      if (from_t == types.end() && !flat_ids_.count(e.from.node)) {
+        error(e.where, "'" + ref + "': no node '" + e.from.node + "'");
+        continue;
+      }
+      if (from_t == types.end() || to_t == types.end()) continue;  // unknown type reported already
+      const Contract& fc = from_t->second->contract;
+      const Contract& tc = to_t->second->contract;
+      const PortSpec* out = fc.find_output(e.from.port);
+      const PortSpec* in = tc.find_input(e.to.port);
+      bool bad = false;
+      if (!in) {
+        error(e.where, "node '" + e.to.node + "' (" + to_t->second->name + ") has no input '" + e.to.port +
+                           "'; its inputs are: " + port_names(tc.inputs()));
+        bad = true;
+      }
+      if (!out) {
+        std::string extra = fc.find_service(e.from.port) ? " ('" + e.from.port + "' is a service: wire it under clients:)" : "";
+        error(e.where, "node '" + e.from.node + "' (" + from_t->second->name + ") has no output '" + e.from.port +
+                           "'; its outputs are: " + port_names(fc.outputs()) + extra);
+        bad = true;
+      }
+      if (bad) continue;
+      if (in->type != out->type) {
+        error(e.where, "input '" + e.to.port + "' of node '" + e.to.node + "' (" + to_t->second->name + ") takes " +
+                           in->type + ", but '" + ref + "' emits " + out->type);
+        continue;
+      }
+      if (++producers[{e.to.node, e.to.port}] > 1) {
+        error(e.where, "input '" + e.to.port + "' of node '" + e.to.node + "' has more than one producer ('" + ref +
+                           "' is the second); merge them in a node instead");
+        continue;
+      }
+      EdgeSpec spec;
+      spec.from_node = e.from.node;
+      spec.from_port = e.from.port;
+      spec.to_node = e.to.node;
+      spec.to_port = e.to.port;
+      spec.type = out->type;
+      spec.queue = in->queue;
+      if (e.queue) spec.queue.depth = *e.queue;
+      if (e.policy) spec.queue.policy = *e.policy;
+      spec.deadline = e.deadline;
+      spec.where = e.where;
+      g.edges.push_back(spec);
+    }
+    // Required inputs left unconnected.
+    for (const auto& raw : nodes_) {
+      auto t = types.find(raw.id);
+      if (t == types.end()) continue;
+      for (const auto& in : t->second->contract.inputs()) {
+        if (in.optional || producers.count({raw.id, in.name})) continue;
+        error(raw.where, "input '" + in.name + "' (" + in.type + ") of node '" + raw.id + "' (" + raw.type +
+                             ") is not connected; wire it under inputs: or use a node that does not need it");
+      }
+    }
+    // Clients.
+    std::set<std::pair<std::string, std::string>> wired;
+    for (const auto& c : clients_) {
+      auto ct = types.find(c.client.node);
+      auto st = types.find(c.server.node);
+      if (ct == types.end() || st == types.end()) continue;
+      const ServiceSpec* client = ct->second->contract.find_client(c.client.port);
+      const std::string ref = c.server.node + "/" + c.server.port;
+      if (!client) {
+        error(c.where, "node '" + c.client.node + "' (" + ct->second->name + ") has no client port '" + c.client.port +
+                           "'; its clients are: " + port_names(ct->second->contract.clients()));
+        continue;
+      }
+      if (!wired.insert({c.client.node, c.client.port}).second) {
+        error(c.where, "client '" + c.client.port + "' of node '" + c.client.node + "' is wired twice");
+        continue;
+      }
+      if (c.client.node == c.server.node) {
+        error(c.where, "node '" + c.client.node + "' cannot call its own service (it would wait for itself)");
+        continue;
+      }
+      const ServiceSpec* service = st->second->contract.find_service(c.server.port);
+      if (!service) {
+        std::string what = st->second->contract.find_output(c.server.port) ? " ('" + c.server.port + "' is an output, not a service)" : "";
+        error(c.where, "client '" + c.client.port + "' of node '" + c.client.node + "' is wired to '" + ref +
+                           "', which is not a service" + what + "; services of '" + c.server.node + "' (" +
+                           st->second->name + "): " + port_names(st->second->contract.services()));
+        continue;
+      }
+      if (service->request_type != client->request_type || service->reply_type != client->reply_type) {
+        error(c.where, "client '" + c.client.port + "' of node '" + c.client.node + "' calls " + client->request_type +
+                           " -> " + client->reply_type + ", but service '" + ref + "' serves " + service->request_type +
+                           " -> " + service->reply_type);
+        continue;
+      }
+      g.clients.push_back({c.client.node, c.client.port, c.server.node, c.server.port, c.where});
+    }
+  }
+
+  const Catalog& catalog_;
+  const LoadOptions& options_;
+  std::vector<Diagnostic> diags_;
+  std::shared_ptr<valijson::Schema> schema_;
+  Value::Map hosts_;
+  ErrorPolicy default_policy_ = ErrorPolicy::kStop;
+  std::string top_file_;
+  std::vector<RawNode> nodes_;
+  std::vector<RawEdge> edges_;
+  std::vector<RawClient> clients_;
+  std::set<std::string> flat_ids_;
+};
+
+}  // namespace
+
+GraphSpec load_graph_text(const std::string& text, const std::string& name, const Catalog& catalog,
+                          const LoadOptions& options) {
+  Loader loader(catalog, options);
+  return loader.load(text, name);
+}
+
+GraphSpec load_graph(const std::string& path, const Catalog& catalog, const LoadOptions& options) {
+  std::ifstream in(path);
+  if (!in) throw GraphError({Diagnostic{{path, 0, 0}, "cannot read graph file"}});
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return load_graph_text(ss.str(), path, catalog, options);
+}
+
+}  // namespace dfg
