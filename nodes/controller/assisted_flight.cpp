@@ -1,0 +1,97 @@
+#include "assisted_flight.hpp"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+namespace dfg::controller {
+
+namespace {
+using Level = msg::ControllerState::Level;
+}
+
+double AssistedFlight::alpha_of(const msg::VelocityCommand& c) { return std::atan2(c.vy, c.vx); }
+double AssistedFlight::beta_of(const msg::VelocityCommand& c) { return std::atan2(c.vz, std::hypot(c.vx, c.vy)); }
+
+void AssistedFlight::command(const msg::VelocityCommand& c, Nanos now) {
+  latest_ = Received{c, now};
+  bad_ = false;
+}
+
+void AssistedFlight::bad_command() {
+  latest_.reset();
+  bad_ = true;
+}
+
+void AssistedFlight::reset() {
+  hold_.reset();
+  latest_.reset();
+}
+
+ControlOutput AssistedFlight::tick(Context& ctx, MapCheck& map) {
+  ControlOutput out;
+  if (hold_) {
+    out.cmd = hover_command();
+    out.state = *hold_;
+    return out;
+  }
+  if (bad_) {
+    out.cmd = hover_command();
+    out.state = {"hover_bad_input", Level::kWarning, "bad_input", "invalid operator command: hovering until a valid one", 0};
+    return out;
+  }
+  const Nanos now = ctx.now();
+  const bool fresh = latest_ && (s_.operator_timeout <= 0 || now - latest_->at <= s_.operator_timeout);
+  if (fresh && latest_->cmd.hover) {
+    out.cmd = hover_command();
+    out.state = {"hover", Level::kInfo, "operator", "operator commands hover", 0};
+    return out;
+  }
+  const msg::VelocityCommand* c = fresh ? &latest_->cmd : nullptr;
+  const double speed = c ? std::sqrt(c->vx * c->vx + c->vy * c->vy + c->vz * c->vz) : 0.0;
+
+  if (!c || speed < s_.min_speed) {
+    // nothing to check: hold position, keep the baseline motion going
+    out.cmd.yaw_rate = c ? c->yaw_rate : 0.0;
+    out.cmd.vz = baseline_.next();
+    out.cmd.hover = out.cmd.vz == 0.0 && out.cmd.yaw_rate == 0.0;
+    if (!latest_)
+      out.state = {"idle", Level::kInfo, "no_command", "no operator command", 0};
+    else if (!fresh)
+      out.state = {"idle", Level::kWarning, "operator_timeout",
+                   fmt::format("operator command older than {:.2f} s: holding position", to_seconds(s_.operator_timeout)), 0};
+    else
+      out.state = {"idle", Level::kInfo, "zero_command", "operator commands no motion", 0};
+    return out;
+  }
+
+  const CheckResult r = map.check(ctx, alpha_of(*c), beta_of(*c));
+  if (r.verdict == Verdict::kFailsafe) {
+    out.cmd = hover_command();
+    out.state = {"hover_failsafe", Level::kWarning, r.cause, r.reason, r.hit_rate};
+    return out;
+  }
+  if (!r.safe() && r.cause == "unknown") {
+    // unexplored is not an obstacle: hover while it lasts, no latched alert (a reset would
+    // only clear the map and make it more unknown)
+    out.cmd = hover_command();
+    out.state = {"hover_unknown", Level::kWarning, r.cause, r.reason, r.hit_rate};
+    return out;
+  }
+  if (!r.safe()) {
+    ctx.count("alerts");
+    hold_ = StateReport{"hold_obstacle", Level::kAlert, r.cause, r.reason + ": hovering until reset", r.hit_rate};
+    out.cmd = hover_command();
+    out.state = *hold_;
+    return out;
+  }
+  out.cmd = *c;
+  out.cmd.stamp = 0;
+  out.cmd.seq = 0;
+  out.cmd.action = msg::VelocityCommand::Action::kNone;
+  out.cmd.vz += baseline_.next();
+  out.state = {"pass", Level::kInfo, "", r.reason, r.hit_rate};
+  return out;
+}
+
+}  // namespace dfg::controller

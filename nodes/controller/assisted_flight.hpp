@@ -1,0 +1,59 @@
+#pragma once
+// AssistedFlight: the reactive controller for assisted flights (thesis 5.2.2). It sits between
+// the operator and the drone: every control tick it takes the operator's latest velocity
+// command, checks it with a map query in its direction of motion (alpha = atan2(vy, vx),
+// beta = atan2(vz, |(vx, vy)|)) and
+//   safe   -> forwards it, with the automatic baseline motion added to vz when enabled;
+//   unsafe (obstacle) -> hover, alert, and keep hovering (the hold) until reset();
+//   unsafe (only unexplored, unknown_is_unsafe) -> hover for this tick, warning, not latched;
+//   no usable answer (fail-safe) -> hover for this tick and say why; not latched.
+// No fresh operator command (none yet, older than operator_timeout, or slower than
+// min_speed) needs no query: the drone holds position (with the baseline motion when enabled,
+// so key images keep coming and the map stays fresh).
+#include <optional>
+
+#include "baseline_motion.hpp"
+#include "control_output.hpp"
+#include "map_check.hpp"
+
+namespace dfg::controller {
+
+struct AssistedSettings {
+  double min_speed = 0.05;                    ///< m/s, slower commands are "no motion"
+  Nanos operator_timeout = from_seconds(0.5);  ///< 0: an operator command never expires
+};
+
+class AssistedFlight {
+ public:
+  AssistedFlight(AssistedSettings s, BaselineMotion baseline) : s_(s), baseline_(baseline) {}
+
+  /// A valid operator command arrived at time `now`.
+  void command(const msg::VelocityCommand& c, Nanos now);
+  /// An invalid operator command arrived: hover until the next valid one.
+  void bad_command();
+  /// The operator landed or stopped the drone: forget the last command.
+  void forget_command() { latest_.reset(); }
+  /// Releases the hold (the operator's reset); the last command is forgotten so that a
+  /// command from before the alert is not executed again.
+  void reset();
+
+  ControlOutput tick(Context& ctx, MapCheck& map);
+  bool holding() const { return hold_.has_value(); }
+
+  /// Direction of motion of a command (rad): yaw offset alpha and pitch offset beta.
+  static double alpha_of(const msg::VelocityCommand& c);
+  static double beta_of(const msg::VelocityCommand& c);
+
+ private:
+  AssistedSettings s_;
+  BaselineMotion baseline_;
+  struct Received {
+    msg::VelocityCommand cmd;
+    Nanos at = 0;
+  };
+  std::optional<Received> latest_;
+  std::optional<StateReport> hold_;  ///< the alert that started the hold
+  bool bad_ = false;
+};
+
+}  // namespace dfg::controller

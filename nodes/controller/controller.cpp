@@ -1,0 +1,235 @@
+#include "controller.hpp"
+
+#include <cmath>
+
+#include <fmt/format.h>
+#include <spdlog/logger.h>
+
+namespace dfg::controller {
+
+namespace {
+constexpr double kDegToRad = M_PI / 180.0;
+using Level = msg::ControllerState::Level;
+
+bool finite(const msg::VelocityCommand& c) {
+  return std::isfinite(c.vx) && std::isfinite(c.vy) && std::isfinite(c.vz) && std::isfinite(c.yaw_rate);
+}
+bool finite(const msg::Pose& p) {
+  for (double v : p.T.R)
+    if (!std::isfinite(v)) return false;
+  return std::isfinite(p.T.t.x) && std::isfinite(p.T.t.y) && std::isfinite(p.T.t.z);
+}
+
+QuerySettings query_settings(const Params& p) {
+  QuerySettings s;
+  s.hr_max = p.get<double>("hr_max");
+  s.d_crit = p.get<double>("d_crit");
+  s.width = p.get<double>("rect_width");
+  s.height = p.get<double>("rect_height");
+  s.unknown_is_unsafe = p.get<bool>("unknown_is_unsafe");
+  s.unknown_rate_max = p.get<double>("unknown_rate_max");
+  s.timeout = from_seconds(p.get<double>("query_timeout_s"));
+  s.max_map_age = from_seconds(p.get<double>("max_map_age_s"));
+  s.max_empty = from_seconds(p.get<double>("max_empty_s"));
+  return s;
+}
+}  // namespace
+
+void Controller::declare(Contract& c) {
+  c.doc("Reactive controller (thesis 5.2): autonomous forward flight with evasion, or assisted flight "
+        "gating operator commands by map queries; hovers when the map cannot vouch for a motion");
+  c.client<msg::MapQuery, msg::MapQueryResult>("map", "collision-check service (query_server)");
+  c.input<msg::Pose>("pose", "camera pose in W; gives the forward progress for goal_distance").make_optional();
+  c.input<msg::VelocityCommand>("operator_cmd", "operator velocity commands in Q (assisted mode)").make_optional();
+  c.input<msg::Trigger>("reset", "operator reset: releases the hold, clears the map").make_optional();
+  c.output<msg::VelocityCommand>("cmd", "velocity command for the drone, in Q (x front, y left, z up)");
+  c.output<msg::ControllerState>("state", "what the controller does and why (alerts), on every change");
+  c.output<msg::Trigger>("map_reset", "forwarded reset for the map node");
+
+  c.param<std::string>("mode", "autonomous", "autonomous (thesis 5.2.1) or assisted (5.2.2)")
+      .one_of({"autonomous", "assisted"});
+  c.param<double>("control_period_s", 0.1, "control tick period").range(0.001, 10.0);
+  // map query (thesis 5.1, table 6.2)
+  c.param<double>("hr_max", 0.1, "a direction is safe when its hit rate is below this").range(0.0, 1.0);
+  c.param<double>("d_crit", 2.0, "critical distance of the query (m)").range(0.05, 100.0);
+  c.param<double>("rect_width", 1.0, "collision-check rectangle width (m)").range(0.01, 100.0);
+  c.param<double>("rect_height", 0.5, "collision-check rectangle height (m)").range(0.01, 100.0);
+  c.param<bool>("unknown_is_unsafe", false, "ask for unexplored rays and treat them as unsafe");
+  c.param<double>("unknown_rate_max", 0.1, "with unknown_is_unsafe: unsafe when unknown_rate >= this").range(0.0, 1.0);
+  // fail-safe (beyond the thesis)
+  c.param<double>("query_timeout_s", 0.05, "map query deadline; no reply in time: hover").range(0.0001, 10.0);
+  c.param<double>("max_map_age_s", 3.0, "hover when the map's newest cloud is older than this (s)").range(0.0, 1e6);
+  c.param<double>("max_empty_s", 5.0, "hover when the map stayed empty longer than this (s)").range(0.0, 1e6);
+  c.param<double>("hold_s", 1.0, "autonomous: hover this long after a fail-safe or when trapped (s)").range(0.0, 600.0);
+  // baseline motion (thesis 5.2.1, 5.2.2, 6.3: +-0.2 m at about 0.5 m/s)
+  c.param<double>("baseline_amplitude", 0.2, "altitude deviation of the baseline motion, +- (m); 0: off").range(0.0, 10.0);
+  c.param<double>("baseline_speed", 0.5, "vertical speed of the baseline motion (m/s)").range(0.01, 10.0);
+  c.param<bool>("assisted_baseline", true, "assisted: add the baseline motion to the operator's commands");
+  // autonomous motion steps (open loop: fixed speed for distance/speed seconds)
+  c.param<double>("forward_distance", 0.5, "forward step (m)").range(0.01, 100.0);
+  c.param<double>("forward_speed", 0.5, "forward speed (m/s)").range(0.01, 10.0);
+  c.param<double>("evade_angle_deg", 45.0, "evasion direction off forward (deg)").range(1.0, 89.0);
+  c.param<double>("evade_distance", 0.5, "evasion step along the diagonal (m)").range(0.01, 100.0);
+  c.param<double>("evade_speed", 0.5, "evasion speed (m/s)").range(0.01, 10.0);
+  c.param<double>("sidestep_distance", 0.25, "sideways step when forward and both diagonals are blocked (m)")
+      .range(0.01, 100.0);
+  c.param<double>("sidestep_speed", 0.5, "sideways speed (m/s)").range(0.01, 10.0);
+  c.param<bool>("check_sidestep", true, "query +-90 deg before a sideways step; none free: hover (trapped)");
+  c.param<bool>("check_during_motion", true, "re-query the direction of a horizontal motion every tick; abort when unsafe");
+  c.param<std::string>("first_side", "left", "side tried first while both were evaded equally often")
+      .one_of({"left", "right"});
+  c.param<double>("settle_s", 0.0, "autonomous: hover between baseline motion and decision (s)").range(0.0, 10.0);
+  c.param<double>("goal_distance", 0.0, "autonomous: hover once this far forward (m); 0: never").range(0.0, 1e6);
+  // assisted
+  c.param<double>("operator_timeout_s", 0.5, "assisted: an operator command older than this is void (s); 0: never")
+      .range(0.0, 600.0);
+  c.param<double>("min_speed", 0.05, "assisted: commands slower than this are no motion (m/s)").range(0.0, 10.0);
+}
+
+Controller::Controller(const Params& p)
+    : autonomous_(p.get<std::string>("mode") == "autonomous"),
+      period_(from_seconds(p.get<double>("control_period_s"))),
+      map_(query_settings(p)) {
+  const double amplitude = p.get<double>("baseline_amplitude");
+  const double vb = p.get<double>("baseline_speed");
+  if (autonomous_) {
+    AutonomousSettings s;
+    s.period = period_;
+    s.forward_distance = p.get<double>("forward_distance");
+    s.forward_speed = p.get<double>("forward_speed");
+    s.evade_angle = p.get<double>("evade_angle_deg") * kDegToRad;
+    s.evade_distance = p.get<double>("evade_distance");
+    s.evade_speed = p.get<double>("evade_speed");
+    s.sidestep_distance = p.get<double>("sidestep_distance");
+    s.sidestep_speed = p.get<double>("sidestep_speed");
+    s.check_sidestep = p.get<bool>("check_sidestep");
+    s.check_during_motion = p.get<bool>("check_during_motion");
+    s.first_side = p.get<std::string>("first_side") == "left" ? Side::kLeft : Side::kRight;
+    s.hold = from_seconds(p.get<double>("hold_s"));
+    s.settle = from_seconds(p.get<double>("settle_s"));
+    s.goal_distance = p.get<double>("goal_distance");
+    auto_.emplace(s, BaselineMotion(amplitude, vb, period_));
+  } else {
+    AssistedSettings s;
+    s.min_speed = p.get<double>("min_speed");
+    s.operator_timeout = from_seconds(p.get<double>("operator_timeout_s"));
+    const bool with_baseline = p.get<bool>("assisted_baseline");
+    assisted_.emplace(s, BaselineMotion(with_baseline ? amplitude : 0.0, vb, period_));
+  }
+}
+
+void Controller::start(Context& ctx) {
+  map_.map_emptied(ctx.now());
+  ctx.every("control", period_);
+}
+
+void Controller::process(Context& ctx) {
+  const std::string_view trig = ctx.trigger();
+  if (trig == "control") on_tick(ctx);
+  else if (trig == "operator_cmd") on_operator(ctx);
+  else if (trig == "pose") on_pose(ctx);
+  else if (trig == "reset") on_reset(ctx);
+}
+
+void Controller::on_tick(Context& ctx) {
+  emit(ctx, autonomous_ ? auto_->tick(ctx, map_) : assisted_->tick(ctx, map_));
+}
+
+void Controller::emit(Context& ctx, ControlOutput out) {
+  out.cmd.stamp = ctx.now();
+  ctx.publish("cmd", out.cmd);
+  report(ctx, out.state);
+}
+
+void Controller::report(Context& ctx, const StateReport& s) {
+  if (last_state_ && same_state(*last_state_, s)) return;
+  last_state_ = s;
+  msg::ControllerState m;
+  m.stamp = ctx.now();
+  m.level = s.level;
+  m.state = s.state;
+  m.reason = s.reason;
+  m.hit_rate = s.hit_rate;
+  if (s.level == Level::kInfo) ctx.log().debug("{}: {}", s.state, s.reason);
+  else ctx.log().warn("{}: {}", s.state, s.reason);
+  ctx.publish("state", std::move(m));
+}
+
+void Controller::on_operator(Context& ctx) {
+  auto in = ctx.input<msg::VelocityCommand>("operator_cmd");
+  if (!in) return;
+  if (last_operator_stamp_ && in->stamp < *last_operator_stamp_) {
+    ctx.count("dropped_out_of_order");
+    ctx.log().warn("operator command stamped {} ns is older than the previous one ({} ns): dropped", in->stamp,
+                   *last_operator_stamp_);
+    return;
+  }
+  last_operator_stamp_ = in->stamp;
+  if (!finite(*in)) {
+    ctx.count("dropped_nan");
+    ctx.log().warn("operator command with a non-finite velocity dropped: hovering");
+    if (assisted_) {
+      assisted_->bad_command();
+      emit(ctx, assisted_->tick(ctx, map_));  // hover at once, not a tick later
+    }
+    return;
+  }
+  using Action = msg::VelocityCommand::Action;
+  if (in->action != Action::kNone) {
+    // take-off, land, emergency: always forwarded at once, never gated (stopping is safe)
+    msg::VelocityCommand fwd = *in;
+    fwd.stamp = ctx.now();
+    ctx.publish("cmd", fwd);
+    ctx.count("forwarded_actions");
+    const bool stop = in->action == Action::kLand || in->action == Action::kEmergency;
+    if (auto_) {
+      if (stop) auto_->halt(in->action == Action::kLand ? "operator landed the drone" : "operator emergency stop");
+      else auto_->restart();
+    }
+    if (assisted_ && stop) assisted_->forget_command();
+    return;
+  }
+  if (assisted_) assisted_->command(*in, ctx.now());
+  else ctx.count("ignored_operator_cmd");
+}
+
+void Controller::on_pose(Context& ctx) {
+  auto in = ctx.input<msg::Pose>("pose");
+  if (!in) return;
+  if (!finite(*in)) {
+    ctx.count("dropped_nan_pose");
+    ctx.log().warn("pose with non-finite values dropped");
+    return;
+  }
+  if (last_pose_stamp_ && in->stamp < *last_pose_stamp_) {
+    ctx.count("dropped_out_of_order");
+    ctx.log().warn("pose stamped {} ns is older than the previous one ({} ns): dropped", in->stamp, *last_pose_stamp_);
+    return;
+  }
+  last_pose_stamp_ = in->stamp;
+  const auto& R = in->T.R;
+  if (!origin_) {
+    origin_ = in->T.t;
+    forward_axis_ = msg::Vec3{R[2], R[5], R[8]};  // the camera's z (viewing) axis in W
+  }
+  const msg::Vec3 d{in->T.t.x - origin_->x, in->T.t.y - origin_->y, in->T.t.z - origin_->z};
+  if (auto_) auto_->set_measured_progress(d.x * forward_axis_->x + d.y * forward_axis_->y + d.z * forward_axis_->z);
+}
+
+void Controller::on_reset(Context& ctx) {
+  auto in = ctx.input<msg::Trigger>("reset");
+  if (!in) return;
+  msg::Trigger t;
+  t.stamp = in->stamp;
+  t.reason = in->reason.empty() ? "operator reset" : in->reason;
+  ctx.publish("map_reset", t);
+  map_.map_emptied(ctx.now());
+  if (assisted_) assisted_->reset();
+  if (auto_) auto_->restart();
+  ctx.count("resets");
+  ctx.log().info("reset: hold released, map reset requested");
+}
+
+}  // namespace dfg::controller
+
+DFG_NODE(dfg::controller::Controller, "controller")

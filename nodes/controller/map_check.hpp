@@ -1,0 +1,59 @@
+#pragma once
+// MapCheck: one collision-check query (thesis 5.1) and its verdict for a reactive controller:
+// safe, unsafe (obstacle), or fail-safe (no usable answer: timeout, error, stale or long-empty
+// map, malformed reply). A collision-avoidance system fails towards stopping, so everything
+// that is not a positive "safe" answer from a fresh map is not safe.
+#include <optional>
+#include <string>
+
+#include "dfg/context.hpp"
+#include "dfg/msg/control.hpp"
+#include "dfg/time.hpp"
+
+namespace dfg::controller {
+
+struct QuerySettings {
+  double hr_max = 0.1;            ///< safe iff hit_rate < hr_max (thesis table 6.2)
+  double d_crit = 2.0;            ///< m
+  double width = 1.0, height = 0.5;  ///< m, collision-check rectangle
+  bool unknown_is_unsafe = false;    ///< ask the server to count unexplored rays...
+  double unknown_rate_max = 0.1;     ///< ...and call it unsafe when unknown_rate >= this
+  Nanos timeout = from_millis(50);   ///< call deadline
+  Nanos max_map_age = from_seconds(3.0);  ///< older (non-empty) map: fail-safe
+  Nanos max_empty = from_seconds(5.0);    ///< map empty longer than this: fail-safe
+};
+
+enum class Verdict { kSafe, kUnsafe, kFailsafe };
+
+struct CheckResult {
+  Verdict verdict = Verdict::kFailsafe;
+  double alpha = 0, beta = 0;  ///< rad, the direction that was checked
+  double hit_rate = 0, unknown_rate = 0, median_distance = 0;
+  std::string cause;   ///< short code: "" when safe, "obstacle", "unknown", "timeout", "map_age", ...
+  std::string reason;  ///< human-readable, names the numbers
+
+  bool safe() const { return verdict == Verdict::kSafe; }
+};
+
+class MapCheck {
+ public:
+  explicit MapCheck(QuerySettings s) : s_(s) {}
+
+  /// The map is known to be empty from time t on (start-up, or the map was reset).
+  void map_emptied(Nanos t) { empty_since_ = t; }
+
+  /// Queries the map in direction (alpha, beta) [rad] and judges the reply. Counts "queries"
+  /// and, on a fail-safe, "failsafe_<cause>".
+  CheckResult check(Context& ctx, double alpha, double beta);
+
+  /// The request check() sends (exposed for the README and tests).
+  msg::MapQuery request(Nanos stamp, double alpha, double beta) const;
+
+  const QuerySettings& settings() const { return s_; }
+
+ private:
+  QuerySettings s_;
+  std::optional<Nanos> empty_since_;  ///< set while the map has only been seen empty
+};
+
+}  // namespace dfg::controller

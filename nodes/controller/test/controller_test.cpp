@@ -1,0 +1,862 @@
+// The controller node through the harness: scripted map-query replies drive every branch of
+// the autonomous controller (thesis figure 5.10) and of the assisted controller (5.2.2), and
+// the fail-safes. Expected commands follow from the parameters (speeds, distances, control
+// period), expected queries from the geometry of the motion (alpha, beta).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "controller.hpp"
+#include "dfg/msg/control.hpp"
+#include "dfg/msg/pose.hpp"
+#include "dfg/testing.hpp"
+
+using dfg::Nanos;
+using dfg::from_seconds;
+using dfg::msg::ControllerState;
+using dfg::msg::MapQuery;
+using dfg::msg::MapQueryResult;
+using dfg::msg::Pose;
+using dfg::msg::Trigger;
+using dfg::msg::VelocityCommand;
+using dfg::testing::NodeRunner;
+using Level = ControllerState::Level;
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+constexpr double kEps = 1e-12;
+// control period 0.1 s: tick k runs at k * 0.1 s
+Nanos tick(int k) { return k * from_seconds(0.1); }
+
+/// One scripted reply of the map-query service.
+struct Reply {
+  double hit_rate = 0;
+  bool answer = true;          ///< false: no reply (the controller sees a timeout)
+  double map_age_s = 0.2;
+  bool empty = false;
+  double unknown_rate = 0;
+  bool wrong_stamp = false;
+};
+Reply free_() { return Reply{}; }
+Reply blocked(double hr = 0.5) {
+  Reply r;
+  r.hit_rate = hr;
+  return r;
+}
+Reply no_reply() {
+  Reply r;
+  r.answer = false;
+  return r;
+}
+
+/// The map-query service, answering from a script (in call order) and recording the requests.
+/// When the script runs out it answers `fallback`.
+struct ScriptedMap {
+  std::deque<Reply> script;
+  Reply fallback;
+  std::vector<MapQuery> queries;
+
+  void attach(NodeRunner& r) {
+    r.answer<MapQuery, MapQueryResult>("map", [this](const MapQuery& q) -> std::optional<MapQueryResult> {
+      queries.push_back(q);
+      Reply s = fallback;
+      if (!script.empty()) {
+        s = script.front();
+        script.pop_front();
+      }
+      if (!s.answer) return std::nullopt;
+      MapQueryResult m;
+      m.stamp = q.stamp;
+      m.query_stamp = s.wrong_stamp ? q.stamp - 1 : q.stamp;
+      m.hit_rate = s.hit_rate;
+      m.unknown_rate = s.unknown_rate;
+      m.rays = 50;
+      m.hits = static_cast<int>(std::lround(50 * s.hit_rate));
+      m.median_distance = s.hit_rate > 0 ? 1.5 : 0.0;
+      m.map_empty = s.empty;
+      m.map_stamp = s.empty ? 0 : q.stamp - from_seconds(s.map_age_s);
+      m.map_age = s.empty ? q.stamp : from_seconds(s.map_age_s);
+      return m;
+    });
+  }
+  std::vector<double> alphas_deg() const {
+    std::vector<double> a;
+    for (const auto& q : queries) a.push_back(std::round(q.alpha / kDeg * 1e6) / 1e6);
+    return a;
+  }
+};
+
+VelocityCommand velocity(Nanos stamp, double vx, double vy, double vz) {
+  VelocityCommand c;
+  c.stamp = stamp;
+  c.vx = vx;
+  c.vy = vy;
+  c.vz = vz;
+  return c;
+}
+
+Pose pose_at(Nanos stamp, double x, double y, double z) {
+  Pose p;
+  p.stamp = stamp;
+  p.T.t = {x, y, z};
+  return p;
+}
+
+/// Autonomous runner without per-tick monitoring (the thesis' controller), unless overridden.
+NodeRunner autonomous(dfg::Value::Map extra = {}) {
+  dfg::Value::Map p{{"mode", "autonomous"}, {"check_during_motion", false}};
+  for (auto& [k, v] : extra) p[k] = v;
+  return NodeRunner::of<dfg::controller::Controller>(p);
+}
+NodeRunner assisted(dfg::Value::Map extra = {}) {
+  dfg::Value::Map p{{"mode", "assisted"}};
+  for (auto& [k, v] : extra) p[k] = v;
+  return NodeRunner::of<dfg::controller::Controller>(p);
+}
+
+// With the defaults (amplitude 0.2 m, 0.5 m/s, 0.1 s ticks) the baseline motion is 16 ticks:
+// 4 up, 8 down, 4 up. The first decision is at tick 17.
+constexpr int kBaselineTicks = 16;
+constexpr int kFirstDecision = kBaselineTicks + 1;
+// forward and evade steps: 0.5 m at 0.5 m/s = 10 ticks; sidestep 0.25 m at 0.5 m/s = 5 ticks
+constexpr int kStepTicks = 10;
+constexpr int kSidestepTicks = 5;
+
+const VelocityCommand& cmd_at(const std::vector<std::shared_ptr<const VelocityCommand>>& cmds, int k) {
+  return *cmds.at(static_cast<std::size_t>(k - 1));  // tick k is the k-th command
+}
+
+std::vector<std::string> state_names(const NodeRunner& r) {
+  std::vector<std::string> s;
+  for (const auto& m : r.outputs<ControllerState>("state")) s.push_back(m->state);
+  return s;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- autonomous (figure 5.10)
+
+TEST(Autonomous, BaselineMotionGoesUpAndDownByTheAmplitudeAndComesBack) {
+  auto r = autonomous();
+  ScriptedMap map;
+  map.attach(r);
+  r.advance_to(tick(kBaselineTicks));
+  auto cmds = r.outputs<VelocityCommand>("cmd");
+  ASSERT_EQ(cmds.size(), 16u);
+  EXPECT_EQ(map.queries.size(), 0u) << "no query during the baseline motion";
+  double z = 0, z_max = 0, z_min = 0;
+  for (int k = 1; k <= 16; ++k) {
+    const auto& c = cmd_at(cmds, k);
+    EXPECT_EQ(c.stamp, tick(k));
+    EXPECT_EQ(c.vx, 0.0);
+    EXPECT_EQ(c.vy, 0.0);
+    EXPECT_FALSE(c.hover);
+    EXPECT_EQ(std::abs(c.vz), 0.5);
+    z += c.vz * 0.1;
+    z_max = std::max(z_max, z);
+    z_min = std::min(z_min, z);
+  }
+  EXPECT_NEAR(z_max, 0.2, kEps);   // +-0.2 m (thesis 6.3)
+  EXPECT_NEAR(z_min, -0.2, kEps);  // peak to peak 0.4 m > B_min 0.2 m: key images
+  EXPECT_NEAR(z, 0.0, kEps);       // back at the starting altitude
+  EXPECT_EQ(cmd_at(cmds, 1).vz, 0.5);
+  EXPECT_EQ(cmd_at(cmds, 5).vz, -0.5);
+  EXPECT_EQ(cmd_at(cmds, 13).vz, 0.5);
+}
+
+TEST(Autonomous, FreeForwardGivesAForwardStepThenTheCycleRepeats) {
+  auto r = autonomous();
+  ScriptedMap map;
+  map.attach(r);
+  r.advance_to(tick(kFirstDecision));
+  ASSERT_EQ(map.queries.size(), 1u);
+  const MapQuery& q = map.queries[0];
+  EXPECT_EQ(q.stamp, tick(kFirstDecision));
+  EXPECT_EQ(q.alpha, 0.0);
+  EXPECT_EQ(q.beta, 0.0);
+  EXPECT_EQ(q.d_crit, 2.0);  // table 6.2
+  EXPECT_EQ(q.width, 1.0);
+  EXPECT_EQ(q.height, 0.5);
+  EXPECT_FALSE(q.unknown_is_unsafe);
+
+  r.advance_to(tick(kFirstDecision + kStepTicks));  // one tick into the next baseline
+  auto cmds = r.outputs<VelocityCommand>("cmd");
+  double x = 0;
+  for (int k = kFirstDecision; k < kFirstDecision + kStepTicks; ++k) {
+    EXPECT_EQ(cmd_at(cmds, k).vx, 0.5) << k;
+    EXPECT_EQ(cmd_at(cmds, k).vy, 0.0);
+    EXPECT_EQ(cmd_at(cmds, k).vz, 0.0);
+    x += cmd_at(cmds, k).vx * 0.1;
+  }
+  EXPECT_NEAR(x, 0.5, kEps);  // forward_distance
+  EXPECT_EQ(cmd_at(cmds, kFirstDecision + kStepTicks).vz, 0.5) << "baseline again after the motion";
+  EXPECT_EQ(map.queries.size(), 1u);
+  EXPECT_EQ(state_names(r), (std::vector<std::string>{"baseline", "forward", "baseline"}));
+  auto st = r.outputs<ControllerState>("state");
+  EXPECT_EQ(st[1]->stamp, tick(kFirstDecision));
+  EXPECT_EQ(st[1]->level, Level::kInfo);
+}
+
+TEST(Autonomous, HitRateAtTheThresholdIsNotSafe) {
+  // HR < HR_max is safe; HR == HR_max (0.1) is an obstacle
+  auto r = autonomous();
+  ScriptedMap map;
+  map.script = {blocked(0.1), free_()};
+  map.attach(r);
+  r.advance_to(tick(kFirstDecision));
+  EXPECT_EQ(map.alphas_deg(), (std::vector<double>{0, 45}));
+  auto r2 = autonomous();
+  ScriptedMap map2;
+  map2.script = {blocked(0.0999)};
+  map2.attach(r2);
+  r2.advance_to(tick(kFirstDecision));
+  EXPECT_EQ(map2.alphas_deg(), (std::vector<double>{0}));
+  EXPECT_EQ(r2.last<VelocityCommand>("cmd")->vx, 0.5);
+}
+
+TEST(Autonomous, BlockedForwardEvadesHalfLeftFirstOnATie) {
+  auto r = autonomous();
+  ScriptedMap map;
+  map.script = {blocked(), free_()};
+  map.attach(r);
+  r.advance_to(tick(kFirstDecision + kStepTicks - 1));
+  EXPECT_EQ(map.alphas_deg(), (std::vector<double>{0, 45}));
+  auto cmds = r.outputs<VelocityCommand>("cmd");
+  double x = 0, y = 0;
+  for (int k = kFirstDecision; k < kFirstDecision + kStepTicks; ++k) {
+    x += cmd_at(cmds, k).vx * 0.1;
+    y += cmd_at(cmds, k).vy * 0.1;
+  }
+  // 0.5 m along the diagonal 45 degrees to the left (Q: y left)
+  EXPECT_NEAR(x, 0.5 * std::cos(45 * kDeg), kEps);
+  EXPECT_NEAR(y, 0.5 * std::sin(45 * kDeg), kEps);
+  EXPECT_GT(cmd_at(cmds, kFirstDecision).vy, 0.0);
+  auto st = r.last<ControllerState>("state");
+  EXPECT_EQ(st->state, "evade_left");
+  EXPECT_EQ(st->hit_rate, 0.5);
+}
+
+TEST(Autonomous, FirstSideParameterDecidesTheTie) {
+  auto r = autonomous({{"first_side", "right"}});
+  ScriptedMap map;
+  map.script = {blocked(), free_()};
+  map.attach(r);
+  r.advance_to(tick(kFirstDecision));
+  EXPECT_EQ(map.alphas_deg(), (std::vector<double>{0, -45}));
+  EXPECT_NEAR(r.last<VelocityCommand>("cmd")->vy, -0.5 * std::sin(45 * kDeg), kEps);
+  EXPECT_EQ(r.last<ControllerState>("state")->state, "evade_right");
+}
+
+TEST(Autonomous, BlockedHalfLeftFallsBackToHalfRight) {
+  auto r = autonomous();
+  ScriptedMap map;
+  map.script = {blocked(), blocked(0.3), free_()};
+  map.attach(r);
+  r.advance_to(tick(kFirstDecision));
+  EXPECT_EQ(map.alphas_deg(), (std::vector<double>{0, 45, -45}));
+  auto c = r.last<VelocityCommand>("cmd");
+  EXPECT_NEAR(c->vx, 0.5 * std::cos(45 * kDeg), kEps);
+  EXPECT_NEAR(c->vy, -0.5 * std::sin(45 * kDeg), kEps);
+  EXPECT_EQ(r.last<ControllerState>("state")->state, "evade_right");
+}
+
+TEST(Autonomous, EvasionSidesAreBalanced) {
+  // cycle = 16 baseline ticks + 10 evasion ticks: decisions at ticks 17, 43, 69
+  auto r = autonomous();
+  ScriptedMap map;
+  map.script = {blocked(), free_(),              // tie -> left first: free (left 1, right 0)
+                blocked(), blocked(), free_(),   // right first (less evaded): blocked, left free (2:0)
+                blocked(), free_()};             // right first again: free (2:1)
+  map.attach(r);
+  const int cycle = kBaselineTicks + kStepTicks;
+  r.advance_to(tick(kFirstDecision + 2 * cycle));
+  EXPECT_EQ(map.alphas_deg(), (std::vector<double>{0, 45, 0, -45, 45, 0, -45}));
+  auto cmds = r.outputs<VelocityCommand>("cmd");
+  EXPECT_GT(cmd_at(cmds, kFirstDecision).vy, 0.0);
+  EXPECT_GT(cmd_at(cmds, kFirstDecision + cycle).vy, 0.0);
+  EXPECT_LT(cmd_at(cmds, kFirstDecision + 2 * cycle).vy, 0.0);
+  for (int d = 0; d < 3; ++d) EXPECT_EQ(map.queries[d == 0 ? 0 : d == 1 ? 2 : 5].stamp, tick(kFirstDecision + d * cycle));
+  // after 2 left and 1 right, both counts differ by one: next time right is first again
+  r.clear_outputs();
+  map.script = {blocked(), free_()};
+  r.advance_to(tick(kFirstDecision + 3 * cycle));
+  EXPECT_EQ(map.alphas_deg().back(), -45);
+  EXPECT_EQ(r.last<ControllerState>("state")->state, "evade_right");
+}
+
+TEST(Autonomous, BothDiagonalsBlockedStepsSidewaysToTheLessEvadedSide) {
+  // first an evasion to the left, so that right is the less evaded side afterwards
+  auto r = autonomous();
+  ScriptedMap map;
+  map.script = {blocked(), free_(),                                  // evade left
+                blocked(), blocked(), blocked(), free_()};            // -45, +45 blocked, -90 free
+  map.attach(r);
+  const int cycle = kBaselineTicks + kStepTicks;
+  const int second = kFirstDecision + cycle;
+  r.advance_to(tick(second + kSidestepTicks));
+  EXPECT_EQ(map.alphas_deg(), (std::vector<double>{0, 45, 0, -45, 45, -90}));
+  auto cmds = r.outputs<VelocityCommand>("cmd");
+  double y = 0;
+  for (int k = second; k < second + kSidestepTicks; ++k) {
+    EXPECT_EQ(cmd_at(cmds, k).vx, 0.0);
+    EXPECT_EQ(cmd_at(cmds, k).vy, -0.5);
+    y += cmd_at(cmds, k).vy * 0.1;
+  }
+  EXPECT_NEAR(y, -0.25, kEps);  // sidestep_distance to the right
+  EXPECT_EQ(cmd_at(cmds, second + kSidestepTicks).vz, 0.5) << "then the cycle repeats";
+  auto st = r.outputs<ControllerState>("state");
+  auto it = std::find_if(st.begin(), st.end(), [](const auto& s) { return s->state == "sidestep_right"; });
+  ASSERT_NE(it, st.end());
+  EXPECT_EQ((*it)->level, Level::kWarning);
+}
+
+TEST(Autonomous, SidestepWithoutCheckIsTheThesisBehaviour) {
+  auto r = autonomous({{"check_sidestep", false}});
+  ScriptedMap map;
+  map.script = {blocked(), blocked(), blocked()};
+  map.attach(r);
+  r.advance_to(tick(kFirstDecision));
+  EXPECT_EQ(map.alphas_deg(), (std::vector<double>{0, 45, -45}));  // no +-90 query
+  EXPECT_EQ(r.last<VelocityCommand>("cmd")->vy, 0.5);               // the tie side: left
+  EXPECT_EQ(r.last<ControllerState>("state")->state, "sidestep_left");
+}
+
+TEST(Autonomous, SidestepsDoNotCountAsEvasions) {
+  // a sidestep does not change the balance: a wide wall is passed on one side
+  auto r = autonomous({{"check_sidestep", false}});
+  ScriptedMap map;
+  map.script = {blocked(), blocked(), blocked(),   // sidestep left (tie)
+                blocked(), blocked(), blocked()};  // still tie: left first, sidestep left again
+  map.attach(r);
+  const int cycle = kBaselineTicks + kSidestepTicks;
+  r.advance_to(tick(kFirstDecision + cycle));
+  EXPECT_EQ(map.alphas_deg(), (std::vector<double>{0, 45, -45, 0, 45, -45}));
+  EXPECT_EQ(r.last<VelocityCommand>("cmd")->vy, 0.5);
+}
+
+TEST(Autonomous, EverythingBlockedHoversTrappedThenRetries) {
+  auto r = autonomous();
+  ScriptedMap map;
+  map.fallback = blocked();
+  map.attach(r);
+  r.advance_to(tick(kFirstDecision + 10));  // hold_s 1.0 = 10 ticks of hover, then baseline
+  EXPECT_EQ(map.alphas_deg(), (std::vector<double>{0, 45, -45, 90, -90}));
+  auto cmds = r.outputs<VelocityCommand>("cmd");
+  for (int k = kFirstDecision; k < kFirstDecision + 10; ++k) {
+    EXPECT_TRUE(cmd_at(cmds, k).hover) << k;
+    EXPECT_EQ(cmd_at(cmds, k).vx, 0.0);
+    EXPECT_EQ(cmd_at(cmds, k).vy, 0.0);
+    EXPECT_EQ(cmd_at(cmds, k).vz, 0.0);
+  }
+  EXPECT_FALSE(cmd_at(cmds, kFirstDecision + 10).hover);
+  EXPECT_EQ(cmd_at(cmds, kFirstDecision + 10).vz, 0.5);
+  auto st = r.outputs<ControllerState>("state");
+  ASSERT_GE(st.size(), 2u);
+  EXPECT_EQ(st[1]->state, "trapped");
+  EXPECT_EQ(st[1]->level, Level::kAlert);
+}
+
+TEST(Autonomous, MissingReplyHoversWithTheReason) {
+  auto r = autonomous();
+  ScriptedMap map;
+  map.script = {no_reply()};
+  map.attach(r);
+  r.advance_to(tick(kFirstDecision + 10));
+  auto cmds = r.outputs<VelocityCommand>("cmd");
+  for (int k = kFirstDecision; k < kFirstDecision + 10; ++k) EXPECT_TRUE(cmd_at(cmds, k).hover) << k;
+  EXPECT_EQ(cmd_at(cmds, kFirstDecision + 10).vz, 0.5) << "baseline motion again after hold_s";
+  EXPECT_EQ(map.queries.size(), 1u);
+  EXPECT_EQ(r.counter("failsafe_timeout"), 1);
+  auto st = r.outputs<ControllerState>("state");
+  ASSERT_GE(st.size(), 2u);
+  EXPECT_EQ(st[1]->state, "hover_failsafe");
+  EXPECT_EQ(st[1]->level, Level::kWarning);
+  EXPECT_NE(st[1]->reason.find("no reply within 50 ms"), std::string::npos) << st[1]->reason;
+}
+
+TEST(Autonomous, MissingReplyOnASideQueryStopsTheDecision) {
+  auto r = autonomous();
+  ScriptedMap map;
+  map.script = {blocked(), no_reply(), free_()};
+  map.attach(r);
+  r.advance_to(tick(kFirstDecision));
+  EXPECT_EQ(map.alphas_deg(), (std::vector<double>{0, 45}));  // -45 is never asked
+  EXPECT_TRUE(r.last<VelocityCommand>("cmd")->hover);
+  EXPECT_EQ(r.last<ControllerState>("state")->state, "hover_failsafe");
+}
+
+TEST(Autonomous, NoServerWiredHovers) {
+  auto r = autonomous();  // no answer(): the harness reports kUnavailable
+  r.advance_to(tick(kFirstDecision));
+  EXPECT_TRUE(r.last<VelocityCommand>("cmd")->hover);
+  EXPECT_EQ(r.counter("failsafe_unavailable"), 1);
+}
+
+TEST(Autonomous, OldMapHoversFreshEnoughMapFlies) {
+  auto r = autonomous();
+  ScriptedMap map;
+  Reply old = free_();
+  old.map_age_s = 3.5;  // > max_map_age_s 3.0
+  map.script = {old};
+  map.attach(r);
+  r.advance_to(tick(kFirstDecision));
+  EXPECT_TRUE(r.last<VelocityCommand>("cmd")->hover);
+  EXPECT_EQ(r.counter("failsafe_map_age"), 1);
+  auto st = r.last<ControllerState>("state");
+  EXPECT_EQ(st->state, "hover_failsafe");
+  EXPECT_NE(st->reason.find("3.50 s old"), std::string::npos) << st->reason;
+
+  auto r2 = autonomous();
+  ScriptedMap map2;
+  Reply ok = free_();
+  ok.map_age_s = 2.9;
+  map2.script = {ok};
+  map2.attach(r2);
+  r2.advance_to(tick(kFirstDecision));
+  EXPECT_EQ(r2.last<VelocityCommand>("cmd")->vx, 0.5);
+}
+
+TEST(Autonomous, EmptyMapIsToleratedForMaxEmptyThenHovers) {
+  Reply empty = free_();
+  empty.empty = true;  // map_age is huge for an empty map; it must not count
+  auto r = autonomous();
+  ScriptedMap map;
+  map.fallback = empty;
+  map.attach(r);
+  r.advance_to(tick(kFirstDecision));
+  EXPECT_EQ(r.last<VelocityCommand>("cmd")->vx, 0.5) << "1.7 s empty < max_empty_s 5";
+
+  auto r2 = autonomous({{"max_empty_s", 1.0}});
+  ScriptedMap map2;
+  map2.fallback = empty;
+  map2.attach(r2);
+  r2.advance_to(tick(kFirstDecision));
+  EXPECT_TRUE(r2.last<VelocityCommand>("cmd")->hover);
+  EXPECT_EQ(r2.counter("failsafe_map_empty"), 1);
+}
+
+TEST(Autonomous, MalformedRepliesAreFailSafes) {
+  Reply stale = free_();
+  stale.wrong_stamp = true;  // the reply of another query
+  Reply nan = free_();
+  nan.hit_rate = std::numeric_limits<double>::quiet_NaN();
+  for (const Reply& bad : {stale, nan}) {
+    auto r = autonomous();
+    ScriptedMap map;
+    map.script = {bad};
+    map.attach(r);
+    r.advance_to(tick(kFirstDecision));
+    EXPECT_TRUE(r.last<VelocityCommand>("cmd")->hover);
+    EXPECT_EQ(r.counter("failsafe_bad_reply"), 1);
+  }
+}
+
+TEST(Autonomous, UnknownSpaceIsAnObstacleWhenAsked) {
+  Reply unexplored = free_();
+  unexplored.unknown_rate = 0.6;
+  auto r = autonomous({{"unknown_is_unsafe", true}});
+  ScriptedMap map;
+  map.script = {unexplored, free_()};
+  map.attach(r);
+  r.advance_to(tick(kFirstDecision));
+  ASSERT_EQ(map.queries.size(), 2u);
+  EXPECT_TRUE(map.queries[0].unknown_is_unsafe);
+  EXPECT_EQ(map.alphas_deg(), (std::vector<double>{0, 45}));
+  EXPECT_EQ(r.last<ControllerState>("state")->state, "evade_left");
+
+  auto r2 = autonomous();  // default: unknown space is not looked at
+  ScriptedMap map2;
+  map2.script = {unexplored};
+  map2.attach(r2);
+  r2.advance_to(tick(kFirstDecision));
+  EXPECT_FALSE(map2.queries[0].unknown_is_unsafe);
+  EXPECT_EQ(r2.last<VelocityCommand>("cmd")->vx, 0.5);
+}
+
+TEST(Autonomous, MonitoringAbortsAMotionThatBecameUnsafe) {
+  auto r = autonomous({{"check_during_motion", true}});
+  ScriptedMap map;
+  map.script = {free_(), free_(), blocked()};  // decision, tick 18 ok, tick 19 blocked
+  map.attach(r);
+  r.advance_to(tick(kFirstDecision + 3));
+  EXPECT_EQ(map.alphas_deg(), (std::vector<double>{0, 0, 0}));
+  EXPECT_EQ(map.queries[1].stamp, tick(kFirstDecision + 1));
+  auto cmds = r.outputs<VelocityCommand>("cmd");
+  EXPECT_EQ(cmd_at(cmds, kFirstDecision).vx, 0.5);
+  EXPECT_EQ(cmd_at(cmds, kFirstDecision + 1).vx, 0.5);
+  EXPECT_TRUE(cmd_at(cmds, kFirstDecision + 2).hover);      // aborted at once
+  EXPECT_EQ(cmd_at(cmds, kFirstDecision + 3).vz, 0.5);      // then a new cycle
+  auto st = state_names(r);
+  EXPECT_EQ(st, (std::vector<std::string>{"baseline", "forward", "abort", "baseline"}));
+}
+
+TEST(Autonomous, MonitoringChecksTheEvasionDirection) {
+  auto r = autonomous({{"check_during_motion", true}});
+  ScriptedMap map;
+  map.script = {blocked(), blocked(), free_(), free_()};  // evade right, then monitor at -45
+  map.attach(r);
+  r.advance_to(tick(kFirstDecision + 1));
+  EXPECT_EQ(map.alphas_deg(), (std::vector<double>{0, 45, -45, -45}));
+}
+
+TEST(Autonomous, GoalDistanceFromCommandsThenFromPose) {
+  // 2 forward steps of 0.5 m reach 1 m; then hover
+  auto r = autonomous({{"goal_distance", 1.0}});
+  ScriptedMap map;
+  map.attach(r);
+  const int cycle = kBaselineTicks + kStepTicks;
+  r.advance_to(tick(2 * cycle + 5));
+  EXPECT_EQ(map.queries.size(), 2u);
+  auto cmds = r.outputs<VelocityCommand>("cmd");
+  EXPECT_EQ(cmd_at(cmds, 2 * cycle).vx, 0.5);
+  for (int k = 2 * cycle + 1; k <= 2 * cycle + 5; ++k) EXPECT_TRUE(cmd_at(cmds, k).hover) << k;
+  EXPECT_EQ(r.last<ControllerState>("state")->state, "goal_reached");
+
+  // measured: the camera's z axis is forward at start (W = camera frame at start-up)
+  auto r2 = autonomous({{"goal_distance", 1.0}});
+  ScriptedMap map2;
+  map2.attach(r2);
+  r2.push("pose", pose_at(tick(1), 0.0, 0.0, 0.0));
+  r2.push("pose", pose_at(tick(2), 0.3, -0.1, 0.9));  // 0.9 m forward: not yet
+  r2.advance_to(tick(3));
+  EXPECT_FALSE(r2.last<VelocityCommand>("cmd")->hover);
+  r2.push("pose", pose_at(tick(4), 2.0, 0.0, 1.05));  // sideways drift does not count
+  r2.advance_to(tick(4));
+  EXPECT_TRUE(r2.last<VelocityCommand>("cmd")->hover);
+  EXPECT_EQ(r2.last<ControllerState>("state")->state, "goal_reached");
+}
+
+TEST(Autonomous, OperatorLandHaltsAndTakeOffResumes) {
+  auto r = autonomous();
+  ScriptedMap map;
+  map.attach(r);
+  r.advance_to(tick(3));
+  VelocityCommand land;
+  land.stamp = tick(3) + 1;
+  land.action = VelocityCommand::Action::kLand;
+  r.push("operator_cmd", land);
+  r.step();
+  auto forwarded = r.last<VelocityCommand>("cmd");
+  EXPECT_EQ(forwarded->action, VelocityCommand::Action::kLand);
+  r.advance_to(tick(5));
+  EXPECT_TRUE(r.last<VelocityCommand>("cmd")->hover);
+  EXPECT_EQ(r.last<ControllerState>("state")->state, "halted");
+  VelocityCommand takeoff = land;
+  takeoff.stamp = tick(5) + 1;
+  takeoff.action = VelocityCommand::Action::kTakeOff;
+  r.push("operator_cmd", takeoff);
+  r.advance_to(tick(6));
+  EXPECT_EQ(r.last<VelocityCommand>("cmd")->vz, 0.5);  // a new cycle
+  EXPECT_EQ(r.counter("forwarded_actions"), 2);
+}
+
+TEST(Autonomous, WorksWithoutBaselineMotion) {
+  auto r = autonomous({{"baseline_amplitude", 0.0}});
+  ScriptedMap map;
+  map.attach(r);
+  r.advance_to(tick(1));
+  EXPECT_EQ(map.queries.size(), 1u);
+  EXPECT_EQ(r.last<VelocityCommand>("cmd")->vx, 0.5);
+  r.advance_to(tick(11));  // after 10 forward ticks: decide again at once
+  EXPECT_EQ(map.queries.size(), 2u);
+}
+
+TEST(Autonomous, SettleHoversBeforeTheDecision) {
+  auto r = autonomous({{"settle_s", 0.3}});
+  ScriptedMap map;
+  map.attach(r);
+  r.advance_to(tick(kFirstDecision + 2));
+  EXPECT_TRUE(r.last<VelocityCommand>("cmd")->hover);
+  EXPECT_EQ(map.queries.size(), 0u);
+  r.advance_to(tick(kFirstDecision + 3));
+  ASSERT_EQ(map.queries.size(), 1u);
+  EXPECT_EQ(map.queries[0].stamp, tick(kFirstDecision + 3));
+}
+
+// ---------------------------------------------------------------- assisted (5.2.2)
+
+TEST(Assisted, QueryDirectionFollowsTheCommand) {
+  struct Case {
+    double vx, vy, vz, alpha_deg, beta_deg;
+  };
+  const Case cases[] = {
+      {0.5, 0.0, 0.0, 0, 0},     {0.0, 0.5, 0.0, 90, 0},  {0.5, 0.5, 0.0, 45, 0},
+      {0.5, -0.5, 0.0, -45, 0},  {-0.5, 0.0, 0.0, 180, 0}, {0.5, 0.0, 0.5, 0, 45},
+      {0.0, 0.0, -0.4, 0, -90},  {0.3, 0.4, 0.5, std::atan2(0.4, 0.3) / kDeg, 45},
+  };
+  auto r = assisted({{"assisted_baseline", false}});
+  ScriptedMap map;
+  map.attach(r);
+  int k = 0;
+  for (const Case& c : cases) {
+    ++k;
+    r.push("operator_cmd", velocity(tick(k - 1) + 1, c.vx, c.vy, c.vz));
+    r.advance_to(tick(k));
+    ASSERT_EQ(map.queries.size(), static_cast<std::size_t>(k));
+    EXPECT_NEAR(map.queries.back().alpha, c.alpha_deg * kDeg, 1e-12) << k;
+    EXPECT_NEAR(map.queries.back().beta, c.beta_deg * kDeg, 1e-12) << k;
+    auto out = r.last<VelocityCommand>("cmd");
+    EXPECT_EQ(out->vx, c.vx);
+    EXPECT_EQ(out->vy, c.vy);
+    EXPECT_EQ(out->vz, c.vz);
+    EXPECT_FALSE(out->hover);
+    EXPECT_EQ(out->stamp, tick(k));
+  }
+}
+
+TEST(Assisted, SafeCommandPassesWithTheBaselineMotionAdded) {
+  auto r = assisted();
+  ScriptedMap map;
+  map.attach(r);
+  double z = 0;
+  for (int k = 1; k <= 16; ++k) {
+    auto c = velocity(tick(k - 1) + 2, 0.4, 0.1, 0.0);  // the gamepad repeats it
+    c.yaw_rate = 0.2;
+    r.push("operator_cmd", c);
+    r.advance_to(tick(k));
+    auto out = r.last<VelocityCommand>("cmd");
+    EXPECT_EQ(out->vx, 0.4);
+    EXPECT_EQ(out->vy, 0.1);
+    EXPECT_EQ(out->yaw_rate, 0.2);
+    EXPECT_EQ(std::abs(out->vz), 0.5) << k;
+    z += out->vz * 0.1;
+  }
+  EXPECT_NEAR(z, 0.0, kEps);  // one full baseline cycle
+  EXPECT_EQ(map.queries.size(), 16u);
+  for (const auto& q : map.queries) EXPECT_EQ(q.beta, 0.0) << "the baseline is not part of the direction";
+  EXPECT_EQ(r.last<ControllerState>("state")->state, "pass");
+}
+
+TEST(Assisted, UnsafeCommandHoversAlertsAndHoldsUntilReset) {
+  auto r = assisted();
+  ScriptedMap map;
+  map.script = {free_(), blocked(0.3)};
+  map.attach(r);
+  r.push("operator_cmd", velocity(1, 0.5, 0, 0));
+  r.advance_to(tick(1));
+  EXPECT_EQ(r.last<VelocityCommand>("cmd")->vx, 0.5);
+  r.advance_to(tick(2));
+  auto held = r.last<VelocityCommand>("cmd");
+  EXPECT_TRUE(held->hover);
+  EXPECT_EQ(held->vx, 0.0);
+  EXPECT_EQ(held->vz, 0.0);
+  auto alert = r.last<ControllerState>("state");
+  EXPECT_EQ(alert->state, "hold_obstacle");
+  EXPECT_EQ(alert->level, Level::kAlert);
+  EXPECT_EQ(alert->hit_rate, 0.3);
+  EXPECT_EQ(alert->stamp, tick(2));
+  EXPECT_EQ(r.counter("alerts"), 1);
+
+  // the hold stays, new commands are not even checked, the alert is published once
+  const auto states_before = r.outputs<ControllerState>("state").size();
+  for (int k = 3; k <= 8; ++k) {
+    r.push("operator_cmd", velocity(tick(k - 1) + 1, 0.0, 0.5, 0));
+    r.advance_to(tick(k));
+    EXPECT_TRUE(r.last<VelocityCommand>("cmd")->hover) << k;
+  }
+  EXPECT_EQ(map.queries.size(), 2u);
+  EXPECT_EQ(r.outputs<ControllerState>("state").size(), states_before);
+  EXPECT_TRUE(r.outputs<Trigger>("map_reset").empty());
+
+  // reset: releases the hold, asks the map to clear itself
+  Trigger reset;
+  reset.stamp = tick(8) + 5;
+  r.push("reset", reset);
+  r.step();
+  auto mr = r.outputs<Trigger>("map_reset");
+  ASSERT_EQ(mr.size(), 1u);
+  EXPECT_EQ(mr[0]->stamp, reset.stamp);
+  r.advance_to(tick(9));
+  auto after = r.last<VelocityCommand>("cmd");
+  EXPECT_EQ(map.queries.size(), 2u) << "the command from before the reset is not replayed";
+  EXPECT_NE(after->vz, 0.0);  // baseline motion only
+  EXPECT_EQ(after->vx, 0.0);
+  r.push("operator_cmd", velocity(tick(9) + 1, 0.0, 0.5, 0));
+  r.advance_to(tick(10));
+  EXPECT_EQ(map.queries.size(), 3u);
+  EXPECT_NEAR(map.queries.back().alpha, 90 * kDeg, kEps);
+  EXPECT_EQ(r.last<VelocityCommand>("cmd")->vy, 0.5);
+}
+
+TEST(Assisted, MissingReplyHoversForThatTickOnly) {
+  auto r = assisted({{"assisted_baseline", false}});
+  ScriptedMap map;
+  map.script = {no_reply(), free_()};
+  map.attach(r);
+  r.push("operator_cmd", velocity(1, 0.5, 0, 0));
+  r.advance_to(tick(1));
+  EXPECT_TRUE(r.last<VelocityCommand>("cmd")->hover);
+  auto st = r.last<ControllerState>("state");
+  EXPECT_EQ(st->state, "hover_failsafe");
+  EXPECT_EQ(st->level, Level::kWarning);
+  EXPECT_EQ(r.counter("failsafe_timeout"), 1);
+  r.advance_to(tick(2));  // not latched: the next answer lets it pass
+  EXPECT_EQ(r.last<VelocityCommand>("cmd")->vx, 0.5);
+  EXPECT_EQ(r.counter("alerts"), 0);
+}
+
+TEST(Assisted, OldMapHovers) {
+  auto r = assisted();
+  ScriptedMap map;
+  Reply old = free_();
+  old.map_age_s = 10.0;
+  map.fallback = old;
+  map.attach(r);
+  r.push("operator_cmd", velocity(1, 0.5, 0, 0));
+  r.advance_to(tick(1));
+  EXPECT_TRUE(r.last<VelocityCommand>("cmd")->hover);
+  EXPECT_EQ(r.counter("failsafe_map_age"), 1);
+}
+
+TEST(Assisted, UnexploredDirectionHoversWithoutLatching) {
+  auto r = assisted({{"unknown_is_unsafe", true}, {"unknown_rate_max", 0.5}});
+  ScriptedMap map;
+  Reply unexplored = free_();
+  unexplored.unknown_rate = 0.5;
+  Reply explored = free_();
+  explored.unknown_rate = 0.4;
+  map.script = {unexplored, explored};
+  map.attach(r);
+  r.push("operator_cmd", velocity(1, 0.5, 0, 0));
+  r.advance_to(tick(1));
+  EXPECT_TRUE(r.last<VelocityCommand>("cmd")->hover);
+  EXPECT_EQ(r.last<ControllerState>("state")->state, "hover_unknown");
+  r.advance_to(tick(2));
+  EXPECT_EQ(r.last<VelocityCommand>("cmd")->vx, 0.5);
+}
+
+TEST(Assisted, NoCommandMeansNoQueryAndBaselineOnly) {
+  auto r = assisted();
+  ScriptedMap map;
+  map.attach(r);
+  r.advance_to(tick(4));
+  EXPECT_EQ(map.queries.size(), 0u);
+  auto out = r.last<VelocityCommand>("cmd");
+  EXPECT_EQ(out->vx, 0.0);
+  EXPECT_EQ(out->vz, 0.5);
+  EXPECT_FALSE(out->hover);
+  EXPECT_EQ(r.last<ControllerState>("state")->state, "idle");
+
+  auto r2 = assisted({{"assisted_baseline", false}});
+  r2.advance_to(tick(1));
+  EXPECT_TRUE(r2.last<VelocityCommand>("cmd")->hover);
+}
+
+TEST(Assisted, StaleOperatorCommandExpires) {
+  auto r = assisted({{"assisted_baseline", false}});
+  ScriptedMap map;
+  map.attach(r);
+  r.push("operator_cmd", velocity(1, 0.5, 0, 0));
+  r.advance_to(tick(5));  // 0.5 s after it arrived: still valid
+  EXPECT_EQ(r.last<VelocityCommand>("cmd")->vx, 0.5);
+  r.advance_to(tick(6));
+  EXPECT_TRUE(r.last<VelocityCommand>("cmd")->hover);
+  EXPECT_EQ(map.queries.size(), 5u);
+  auto st = r.last<ControllerState>("state");
+  EXPECT_EQ(st->state, "idle");
+  EXPECT_EQ(st->level, Level::kWarning);
+}
+
+TEST(Assisted, OperatorHoverAndActionsPassUnchecked) {
+  auto r = assisted();
+  ScriptedMap map;
+  map.attach(r);
+  VelocityCommand hover;
+  hover.stamp = 1;
+  hover.hover = true;
+  r.push("operator_cmd", hover);
+  r.advance_to(tick(1));
+  EXPECT_TRUE(r.last<VelocityCommand>("cmd")->hover);
+  VelocityCommand emergency;
+  emergency.stamp = tick(1) + 1;
+  emergency.action = VelocityCommand::Action::kEmergency;
+  r.push("operator_cmd", emergency);
+  r.step();
+  EXPECT_EQ(r.last<VelocityCommand>("cmd")->action, VelocityCommand::Action::kEmergency);
+  EXPECT_EQ(map.queries.size(), 0u);
+}
+
+// ---------------------------------------------------------------- bad input
+
+TEST(BadInput, NanOperatorCommandIsDroppedAndHovers) {
+  auto r = assisted();
+  ScriptedMap map;
+  map.attach(r);
+  r.push("operator_cmd", velocity(1, 0.5, 0, 0));
+  r.advance_to(tick(1));
+  EXPECT_EQ(r.last<VelocityCommand>("cmd")->vx, 0.5);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  r.push("operator_cmd", velocity(tick(1) + 1, nan, 0, 0));
+  r.step();
+  EXPECT_EQ(r.counter("dropped_nan"), 1);
+  auto now = r.last<VelocityCommand>("cmd");
+  EXPECT_TRUE(now->hover) << "hover at once";
+  EXPECT_EQ(now->stamp, tick(1));
+  r.advance_to(tick(3));
+  EXPECT_TRUE(r.last<VelocityCommand>("cmd")->hover);
+  EXPECT_EQ(r.last<ControllerState>("state")->state, "hover_bad_input");
+  EXPECT_EQ(map.queries.size(), 1u);
+  r.push("operator_cmd", velocity(tick(3) + 1, 0.0, 0.0, std::numeric_limits<double>::infinity()));
+  r.step();
+  EXPECT_EQ(r.counter("dropped_nan"), 2);
+  r.push("operator_cmd", velocity(tick(3) + 2, 0.5, 0, 0));
+  r.advance_to(tick(4));
+  EXPECT_EQ(r.last<VelocityCommand>("cmd")->vx, 0.5);
+}
+
+TEST(BadInput, OutOfOrderOperatorCommandIsDropped) {
+  auto r = assisted({{"assisted_baseline", false}});
+  ScriptedMap map;
+  map.attach(r);
+  r.push("operator_cmd", velocity(100, 0.5, 0, 0));
+  r.push("operator_cmd", velocity(50, 0.0, 0.5, 0));
+  r.advance_to(tick(1));
+  EXPECT_EQ(r.counter("dropped_out_of_order"), 1);
+  EXPECT_EQ(r.last<VelocityCommand>("cmd")->vx, 0.5);
+}
+
+TEST(BadInput, NanAndOutOfOrderPosesAreDropped) {
+  auto r = autonomous({{"goal_distance", 1.0}});
+  ScriptedMap map;
+  map.attach(r);
+  r.push("pose", pose_at(10, 0, 0, 0));
+  r.push("pose", pose_at(20, 0, 0, std::numeric_limits<double>::quiet_NaN()));
+  r.push("pose", pose_at(5, 0, 0, 5.0));  // older than the last good one
+  r.advance_to(tick(1));
+  EXPECT_EQ(r.counter("dropped_nan_pose"), 1);
+  EXPECT_EQ(r.counter("dropped_out_of_order"), 1);
+  EXPECT_FALSE(r.last<VelocityCommand>("cmd")->hover) << "goal not reached by a dropped pose";
+}
+
+TEST(BadInput, AutonomousIgnoresOperatorVelocities) {
+  auto r = autonomous();
+  ScriptedMap map;
+  map.attach(r);
+  r.push("operator_cmd", velocity(1, 2.0, 0, 0));
+  r.advance_to(tick(1));
+  EXPECT_EQ(r.counter("ignored_operator_cmd"), 1);
+  EXPECT_EQ(r.last<VelocityCommand>("cmd")->vx, 0.0);
+}
+
+TEST(Contract, ParametersAreChecked) {
+  EXPECT_THROW(NodeRunner::of<dfg::controller::Controller>({{"mode", "manual"}}), dfg::ValueError);
+  EXPECT_THROW(NodeRunner::of<dfg::controller::Controller>({{"hr_max", 1.5}}), dfg::ValueError);
+  EXPECT_THROW(NodeRunner::of<dfg::controller::Controller>({{"evade_angle_deg", 90.0}}), dfg::ValueError);
+  auto r = NodeRunner::of<dfg::controller::Controller>();
+  const auto& c = r.contract();
+  ASSERT_NE(c.find_client("map"), nullptr);
+  EXPECT_EQ(c.find_client("map")->request_type, "dfg.msg.MapQuery");
+  EXPECT_EQ(c.find_client("map")->reply_type, "dfg.msg.MapQueryResult");
+  EXPECT_TRUE(c.find_input("pose")->optional);
+  EXPECT_TRUE(c.find_input("operator_cmd")->optional);
+  EXPECT_TRUE(c.find_input("reset")->optional);
+  EXPECT_EQ(c.find_output("cmd")->type, "dfg.msg.VelocityCommand");
+  EXPECT_EQ(c.find_output("state")->type, "dfg.msg.ControllerState");
+  EXPECT_EQ(c.find_output("map_reset")->type, "dfg.msg.Trigger");
+}
