@@ -1,0 +1,170 @@
+#include "pose_integrator.hpp"
+
+#include <cmath>
+
+#include <spdlog/logger.h>
+
+namespace dfg::pose_integrator {
+
+namespace {
+bool finite(const msg::Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+bool rotation_valid(const Eigen::Matrix3d& R) {
+  return (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-4 &&
+         R.determinant() > 0;
+}
+}  // namespace
+
+bool imu_finite(const msg::Imu& m) {
+  if (m.kind == msg::Imu::Kind::kNavdata)
+    return std::isfinite(m.rot_x) && std::isfinite(m.rot_y) && std::isfinite(m.rot_z) &&
+           std::isfinite(m.v_x) && std::isfinite(m.v_y) && std::isfinite(m.v_z);
+  for (double r : m.imu_to_camera.R)
+    if (!std::isfinite(r)) return false;
+  return finite(m.gyro) && finite(m.accel) && finite(m.imu_to_camera.t);
+}
+
+void PoseIntegrator::declare(Contract& c) {
+  c.doc("Integrates IMU messages (navdata angles+velocities, or raw gyro+accel) to the camera "
+        "pose in the world frame W = camera frame at start-up (thesis 3.2)");
+  c.input<msg::Imu>("imu", "navdata (thesis kind) or raw IMU messages, stamps strictly increasing")
+      .default_queue(1024);
+  c.output<msg::Pose>("pose", "camera pose in W at every accepted IMU message, stamp = IMU stamp");
+  c.param("initial_offset", "angles",
+          "navdata: how the start-up attitude is removed: 'angles' subtracts the initial angles "
+          "(the thesis), 'rotation' uses R0^T*R (exact for a tilted start)")
+      .one_of({"angles", "rotation"});
+  c.param<double>("static_duration_s", 2.0,
+                  "raw: the first seconds the IMU is assumed still (gyro bias, gravity direction)")
+      .range(0.01, 600.0);
+  c.param<double>("gravity_norm", 9.81,
+                  "raw: local gravity in m/s^2; 0 takes the measured norm of the static specific force")
+      .range(0.0, 20.0);
+  c.param<bool>("estimate_bias", true,
+                "raw: take the gyro bias (and the accelerometer bias along gravity) from the static "
+                "window; false when the IMU data is already bias-compensated");
+  c.param<double>("max_dt_s", 1.0, "a gap between messages above this is counted and logged (still integrated)")
+      .range(1e-6, 3600.0);
+  c.param<double>("static_gyro_std_max", 0.1,
+                  "raw: gyro standard deviation (rad/s) above which the static start is reported as moving")
+      .range(0.0, 100.0);
+  c.param<double>("static_accel_std_max", 1.0,
+                  "raw: accel standard deviation (m/s^2) above which the static start is reported as moving")
+      .range(0.0, 1000.0);
+}
+
+PoseIntegrator::PoseIntegrator(const Params& p)
+    : offset_(p.get<std::string>("initial_offset") == "rotation" ? InitialOffset::kRotation
+                                                                  : InitialOffset::kAngles),
+      static_duration_(p.get<double>("static_duration_s")),
+      gravity_norm_(p.get<double>("gravity_norm")),
+      estimate_bias_(p.get<bool>("estimate_bias")),
+      max_dt_(p.get<double>("max_dt_s")),
+      static_gyro_std_max_(p.get<double>("static_gyro_std_max")),
+      static_accel_std_max_(p.get<double>("static_accel_std_max")),
+      navdata_(offset_) {}
+
+bool PoseIntegrator::accept(Context& ctx, const msg::Imu& imu) {
+  if (imu.kind != msg::Imu::Kind::kNavdata && imu.kind != msg::Imu::Kind::kRaw) {
+    ctx.count("dropped_unknown_kind");
+    ctx.log().warn("IMU message at {} has unknown kind {}: dropped", imu.stamp, static_cast<int>(imu.kind));
+    return false;
+  }
+  if (!imu_finite(imu)) {
+    ctx.count("dropped_nan");
+    ctx.log().warn("IMU message at {} holds NaN/Inf: dropped", imu.stamp);
+    return false;
+  }
+  if (have_last_ && imu.stamp == last_stamp_) {
+    ctx.count("dropped_duplicate_stamp");
+    ctx.log().warn("IMU message at {} repeats the previous stamp: dropped", imu.stamp);
+    return false;
+  }
+  if (have_last_ && imu.stamp < last_stamp_) {
+    ctx.count("dropped_out_of_order");
+    ctx.log().warn("IMU message at {} is older than the last one ({}): dropped", imu.stamp, last_stamp_);
+    return false;
+  }
+  if (kind_ && imu.kind != *kind_) {
+    ctx.count("dropped_kind_mismatch");
+    ctx.log().warn("IMU message at {} is of another kind than the first one: dropped", imu.stamp);
+    return false;
+  }
+  if (imu.kind == msg::Imu::Kind::kRaw) {
+    const Eigen::Matrix3d R = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(imu.imu_to_camera.R.data());
+    if (!rotation_valid(R)) {
+      ctx.count("dropped_bad_extrinsic");
+      ctx.log().warn("IMU message at {}: imu_to_camera.R is not a rotation: dropped", imu.stamp);
+      return false;
+    }
+    if (strapdown_ && !(imu.imu_to_camera == extrinsic_)) {
+      ctx.count("extrinsic_changed");
+      ctx.log().warn("IMU message at {}: imu_to_camera differs from the first message's; the first is kept",
+                     imu.stamp);
+    }
+  }
+  return true;
+}
+
+void PoseIntegrator::process(Context& ctx) {
+  auto in = ctx.input<msg::Imu>("imu");
+  if (!in) return;
+  const msg::Imu& imu = *in;
+  if (!accept(ctx, imu)) return;
+
+  if (have_last_ && to_seconds(imu.stamp - last_stamp_) > max_dt_) {
+    ctx.count("large_gap");
+    ctx.log().warn("IMU gap of {:.3f} s before {} (max_dt_s {})", to_seconds(imu.stamp - last_stamp_),
+                   imu.stamp, max_dt_);
+  }
+  have_last_ = true;
+  last_stamp_ = imu.stamp;
+  kind_ = imu.kind;
+
+  if (imu.kind == msg::Imu::Kind::kNavdata) {
+    navdata_.add({imu.stamp, imu.rot_x, imu.rot_y, imu.rot_z, imu.v_x, imu.v_y, imu.v_z});
+    publish(ctx, imu.stamp, navdata_.R(), navdata_.t());
+    return;
+  }
+
+  if (!strapdown_) {
+    extrinsic_ = imu.imu_to_camera;
+    const Eigen::Matrix3d R_ci =
+        Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(imu.imu_to_camera.R.data());
+    const Eigen::Vector3d t_ci(imu.imu_to_camera.t.x, imu.imu_to_camera.t.y, imu.imu_to_camera.t.z);
+    strapdown_ = std::make_unique<StrapdownIntegrator>(static_duration_, gravity_norm_, R_ci, t_ci, estimate_bias_);
+  }
+  RawSample s;
+  s.stamp = imu.stamp;
+  s.gyro = {imu.gyro.x, imu.gyro.y, imu.gyro.z};
+  s.accel = {imu.accel.x, imu.accel.y, imu.accel.z};
+  if (!strapdown_->initialized()) ctx.count("static_init_samples");
+  if (strapdown_->add(s)) {
+    const StaticStartStats& st = strapdown_->static_stats();
+    ctx.log().info(
+        "static start: {} samples over {:.2f} s, gyro bias ({:.5f} {:.5f} {:.5f}) rad/s, accel bias "
+        "along gravity {:.4f} m/s^2, gravity in W ({:.3f} {:.3f} {:.3f})",
+        st.samples, st.duration, st.gyro_bias.x(), st.gyro_bias.y(), st.gyro_bias.z(), st.accel_bias.norm(),
+        st.gravity_w.x(), st.gravity_w.y(), st.gravity_w.z());
+    if (st.gyro_std > static_gyro_std_max_ || st.accel_std > static_accel_std_max_) {
+      ctx.count("static_start_moving");
+      ctx.log().warn("the static start was not still (gyro std {:.4f} rad/s, accel std {:.4f} m/s^2): "
+                     "bias and gravity are unreliable",
+                     st.gyro_std, st.accel_std);
+    }
+  }
+  // While the static window is collected the camera is by assumption at the origin of W.
+  publish(ctx, imu.stamp, strapdown_->R_wc(), strapdown_->t_wc());
+}
+
+void PoseIntegrator::publish(Context& ctx, Nanos stamp, const Eigen::Matrix3d& R, const Eigen::Vector3d& t) {
+  msg::Pose out;
+  out.stamp = stamp;
+  Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(out.T.R.data()) = R;
+  out.T.t = {t.x(), t.y(), t.z()};
+  ctx.publish("pose", std::move(out));
+}
+
+}  // namespace dfg::pose_integrator
+
+DFG_NODE(dfg::pose_integrator::PoseIntegrator, "pose_integrator")

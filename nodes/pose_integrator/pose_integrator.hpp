@@ -1,0 +1,42 @@
+#pragma once
+// pose_integrator: IMU messages to the camera pose in the world frame W (thesis 3.2).
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "dfg/msg/imu.hpp"
+#include "dfg/msg/pose.hpp"
+#include "dfg/node.hpp"
+#include "navdata_integrator.hpp"
+#include "strapdown_integrator.hpp"
+
+namespace dfg::pose_integrator {
+
+class PoseIntegrator final : public Node {
+ public:
+  static void declare(Contract& c);
+  explicit PoseIntegrator(const Params& p);
+  void process(Context& ctx) override;
+
+ private:
+  bool accept(Context& ctx, const msg::Imu& imu);
+  void publish(Context& ctx, Nanos stamp, const Eigen::Matrix3d& R, const Eigen::Vector3d& t);
+
+  InitialOffset offset_;
+  double static_duration_, gravity_norm_;
+  bool estimate_bias_;
+  double max_dt_;
+  double static_gyro_std_max_, static_accel_std_max_;
+
+  bool have_last_ = false;
+  Nanos last_stamp_ = 0;
+  std::optional<msg::Imu::Kind> kind_;
+  NavdataIntegrator navdata_;
+  std::unique_ptr<StrapdownIntegrator> strapdown_;
+  msg::Transform extrinsic_;
+};
+
+/// Checks that every number of the message's kind is finite.
+bool imu_finite(const msg::Imu& imu);
+
+}  // namespace dfg::pose_integrator
