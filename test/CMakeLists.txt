@@ -1,1 +1,47 @@
+# Framework tests (unit + whole-graph), CLI tests, and the messaging benchmark.
 
+# Plugins that must fail to load, in a folder of their own (never on the default path).
+set(DFG_TEST_PLUGIN_DIR ${CMAKE_BINARY_DIR}/test_plugins)
+add_library(dfg_bad_abi MODULE plugins/bad_abi.cpp)
+add_library(dfg_not_a_plugin MODULE plugins/not_a_plugin.cpp)
+set_target_properties(dfg_bad_abi dfg_not_a_plugin PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${DFG_TEST_PLUGIN_DIR})
+file(WRITE ${DFG_TEST_PLUGIN_DIR}/libdfg_garbage.so "this is not an ELF file\n")
+
+add_executable(test_framework
+  framework/value_test.cpp
+  framework/graph_validation_test.cpp
+  framework/executor_test.cpp
+  framework/plugin_test.cpp)
+target_link_libraries(test_framework PRIVATE dfg::framework GTest::gtest GTest::gtest_main)
+target_compile_definitions(test_framework PRIVATE
+  DFG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  DFG_TEST_PLUGIN_DIR="${DFG_TEST_PLUGIN_DIR}"
+  DFG_TEST_GRAPHS="${CMAKE_CURRENT_SOURCE_DIR}/graphs")
+add_dependencies(test_framework dfg_bad_abi dfg_not_a_plugin dfg_demo)
+dfg_set_warnings(test_framework)
+add_test(NAME test_framework COMMAND test_framework)
+set_tests_properties(test_framework PROPERTIES LABELS "unit;framework" TIMEOUT 300)
+
+# The command line, as a user runs it.
+set(DFG_BIN $<TARGET_FILE:dfg_cli>)
+add_test(NAME cli_nodes_lists_demo COMMAND ${DFG_BIN} nodes counter)
+set_tests_properties(cli_nodes_lists_demo PROPERTIES LABELS "cli" PASS_REGULAR_EXPRESSION "outputs:.*out.*dfg.msg.Scalar.*rate_hz")
+add_test(NAME cli_validate_ok COMMAND ${DFG_BIN} validate ${PROJECT_SOURCE_DIR}/graphs/examples/demo.yaml)
+set_tests_properties(cli_validate_ok PROPERTIES LABELS "cli" PASS_REGULAR_EXPRESSION "ok \\(7 nodes")
+add_test(NAME cli_validate_reports_errors COMMAND ${DFG_BIN} validate ${CMAKE_CURRENT_SOURCE_DIR}/graphs/bad_port.yaml)
+set_tests_properties(cli_validate_reports_errors PROPERTIES LABELS "cli" WILL_FAIL TRUE)
+add_test(NAME cli_validate_error_text COMMAND ${DFG_BIN} validate ${CMAKE_CURRENT_SOURCE_DIR}/graphs/bad_port.yaml)
+set_tests_properties(cli_validate_error_text PROPERTIES LABELS "cli"
+  PASS_REGULAR_EXPRESSION "bad_port.yaml:9:11: node .counter. \\(counter\\) has no output .missing.; its outputs are: out")
+add_test(NAME cli_run_demo COMMAND ${DFG_BIN} run ${PROJECT_SOURCE_DIR}/graphs/examples/demo.yaml --set counter.count=20)
+set_tests_properties(cli_run_demo PROPERTIES LABELS "cli" PASS_REGULAR_EXPRESSION "sources finished.*counter +counter +0 +20")
+add_test(NAME cli_graph_dot COMMAND ${DFG_BIN} graph ${PROJECT_SOURCE_DIR}/graphs/examples/demo.yaml --format dot)
+set_tests_properties(cli_graph_dot PROPERTIES LABELS "cli" PASS_REGULAR_EXPRESSION "\"counter\" -> \"double\" \\[label=\"out -> in.ndfg.msg.Scalar\"\\]")
+add_test(NAME cli_sigint_drains COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/sigint_test.sh ${DFG_BIN} ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_sigint_drains PROPERTIES LABELS "cli" TIMEOUT 60)
+
+if(DFG_BUILD_BENCHMARKS)
+  add_executable(bench_messaging bench/messaging_bench.cpp)
+  target_link_libraries(bench_messaging PRIVATE dfg::framework benchmark::benchmark)
+  set_target_properties(bench_messaging PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
+endif()

@@ -274,11 +274,16 @@ class NodeContext final : public Context {
   void at(std::string_view name, Nanos t) override { set_timer(name, std::max(t, now()), 0); }
   void cancel(std::string_view name) override {
     std::lock_guard<std::mutex> lock(n_.mu);
-    for (auto& t : n_.timers)
-      if (t.name == name) {
-        t.active = false;
-        ++t.generation;
+    for (std::size_t i = 0; i < n_.timers.size(); ++i) {
+      auto& t = n_.timers[i];
+      if (t.name != name) continue;
+      t.active = false;
+      ++t.generation;
+      if (t.pending) {  // fired but not run yet: it must not run after cancel()
+        t.pending = false;
+        n_.due.erase(std::remove(n_.due.begin(), n_.due.end(), static_cast<int>(i)), n_.due.end());
       }
+    }
   }
   void finish() override {
     {
@@ -903,25 +908,30 @@ RunResult ExecutorCore::run() {
   auto wall0 = SteadyClock::now();
   run_start_steady = steady_now();
   build();
-  // start() in graph order; a node that cannot start stops the graph before anything flows.
+  // start() in graph order; a node that cannot start stops the graph before anything flows,
+  // and the nodes started before it are stopped again.
+  std::size_t started = 0;
   for (auto& n : nodes) {
     NodeContext ctx(*n);
     try {
       std::lock_guard<std::timed_mutex> exec(n->exec);
       n->node->start(ctx);
+      ++started;
     } catch (const std::exception& e) {
-      result.ok = false;
-      result.error = "node '" + n->spec->id + "' (" + n->spec->type + ") failed to start: " + e.what();
-      result.stop_reason = "start failed";
-      log->error("{}", result.error);
+      fail("node '" + n->spec->id + "' (" + n->spec->type + ") failed to start: " + e.what());
+      log->error("{}", failure);
+      stop_reason = "start failed";
       stop_all_timers();
-      return result;
+      break;
     }
   }
-  if (deterministic()) run_deterministic(result);
-  else run_live(result);
+  if (started == nodes.size()) {
+    if (deterministic()) run_deterministic(result);
+    else run_live(result);
+  }
   // stop() in graph order.
-  for (auto& n : nodes) {
+  for (std::size_t i = 0; i < started; ++i) {
+    auto& n = nodes[i];
     NodeContext ctx(*n);
     try {
       std::lock_guard<std::timed_mutex> exec(n->exec);

@@ -126,6 +126,14 @@ nlohmann::json to_json(const Value& v) {
   return nullptr;
 }
 
+std::vector<Diagnostic> sorted(std::vector<Diagnostic> d) {
+  std::stable_sort(d.begin(), d.end(), [](const Diagnostic& a, const Diagnostic& b) {
+    if (a.where.file != b.where.file) return false;  // keep files in the order found
+    return std::tie(a.where.line, a.where.column) < std::tie(b.where.line, b.where.column);
+  });
+  return d;
+}
+
 class Loader {
  public:
   Loader(const Catalog& catalog, const LoadOptions& options) : catalog_(catalog), options_(options) {}
@@ -133,7 +141,7 @@ class Loader {
   GraphSpec load(const std::string& text, const std::string& file) {
     YAML::Node root;
     if (!parse(text, file, root)) throw GraphError(diags_);
-    if (!check_schema(root, file)) throw GraphError(diags_);
+    if (!check_schema(root, file)) throw GraphError(sorted(diags_));
     GraphSpec g;
     g.file = file;
     read_top(root, file, g);
@@ -141,7 +149,7 @@ class Loader {
     flatten(root, file, "", {}, "", stack);
     apply_overrides();
     check_contracts(g);
-    if (!diags_.empty()) throw GraphError(diags_);
+    if (!diags_.empty()) throw GraphError(sorted(diags_));
     return g;
   }
 
@@ -190,16 +198,45 @@ class Loader {
     while (results.popError(e)) all.push_back(e);
     std::size_t before = diags_.size();
     std::set<std::string> seen;
+    // An error whose path is a strict prefix of another's is the enclosing constraint failing
+    // because of the deeper one (anyOf branches, nested objects): report the deeper one only.
+    auto has_deeper = [&](const std::vector<std::string>& ctx) {
+      for (const auto& other : all)
+        if (other.context.size() > ctx.size() && std::equal(ctx.begin(), ctx.end(), other.context.begin())) return true;
+      return false;
+    };
+    // One message per path: unknown keys each; otherwise the most telling description.
+    std::map<std::vector<std::string>, std::vector<std::string>> by_path;
+    std::vector<std::vector<std::string>> order;
     for (const auto& err : all) {
-      if (err.description.find("Failed to validate against schema associated with property") != std::string::npos ||
-          err.description.find("Failed to validate item #") != std::string::npos ||
-          err.description.find("Failed to validate against child schema") != std::string::npos ||
-          err.description.find("Failed to match against any child schemas") != std::string::npos)
-        continue;
-      std::string msg;
-      SourceLocation where = locate(root, err.context, file, msg, err.description);
-      std::string key = where.file + std::to_string(where.line) + ":" + std::to_string(where.column) + msg;
-      if (seen.insert(key).second) error(where, msg);
+      bool specific = err.description.find("could not be validated using 'properties'") != std::string::npos ||
+                      err.description.find("Missing required property") != std::string::npos;
+      if (!specific && has_deeper(err.context)) continue;
+      if (!by_path.count(err.context)) order.push_back(err.context);
+      by_path[err.context].push_back(err.description);
+    }
+    auto rank = [](const std::string& d) {
+      if (d.find("oneOf") != std::string::npos || d.find("exactly one") != std::string::npos) return 0;
+      if (d.find("enum") != std::string::npos) return 1;
+      if (d.find("anyOf") != std::string::npos || d.find("regex") != std::string::npos) return 2;
+      if (d.find("Missing required") != std::string::npos) return 3;
+      return 4;
+    };
+    for (const auto& ctx : order) {
+      const auto& descs = by_path[ctx];
+      std::vector<std::string> chosen;
+      for (const auto& d : descs)
+        if (d.find("could not be validated using 'properties'") != std::string::npos) chosen.push_back(d);
+      if (chosen.empty()) {
+        chosen.push_back(*std::min_element(descs.begin(), descs.end(),
+                                           [&](const std::string& x, const std::string& y) { return rank(x) < rank(y); }));
+      }
+      for (const auto& d : chosen) {
+        std::string msg;
+        SourceLocation where = locate(root, ctx, file, msg, d);
+        std::string key = where.file + std::to_string(where.line) + ":" + std::to_string(where.column) + msg;
+        if (seen.insert(key).second) error(where, msg);
+      }
     }
     if (diags_.size() == before) {  // only wrappers: report the outermost one
       std::string msg;
@@ -213,21 +250,28 @@ class Loader {
   // and turns the description into a message that names the path.
   SourceLocation locate(const YAML::Node& root, const std::vector<std::string>& context,
                         const std::string& file, std::string& msg, const std::string& description) {
-    YAML::Node cur = root;
+    // Note: YAML::Node::operator= writes through to the referenced node; walk with reset().
+    YAML::Node cur;
+    cur.reset(root);
     std::string path;
     for (std::size_t i = 1; i < context.size(); ++i) {
       std::string key = context[i];
       if (key.size() >= 2 && key.front() == '[' && key.back() == ']') key = key.substr(1, key.size() - 2);
       if (cur.IsMap()) {
         YAML::Node next;
+        bool found = false;
         for (const auto& kv : cur)
-          if (kv.first.Scalar() == key) next = kv.second;
-        if (!next.IsDefined()) break;
-        cur = next;
+          if (kv.first.Scalar() == key) {
+            next.reset(kv.second);
+            found = true;
+          }
+        if (!found) break;
+        cur.reset(next);
       } else if (cur.IsSequence()) {
         std::size_t idx = std::strtoul(key.c_str(), nullptr, 10);
         if (idx >= cur.size()) break;
-        cur = cur[idx];
+        YAML::Node item = cur[idx];
+        cur.reset(item);
       } else {
         break;
       }
@@ -251,13 +295,11 @@ class Loader {
             (allowed.empty() ? "" : " (expected one of: " + allowed + ")");
       return where;
     }
-    if (description.find("Failed to validate against exactly one schema") != std::string::npos ||
-        description.find("Failed to validate against any schemas allowed by oneOf") != std::string::npos) {
+    if (description.find("oneOf") != std::string::npos || description.find("exactly one") != std::string::npos) {
       msg = prefix + "a node has exactly one of 'type' (a node type) or 'include' (a subgraph file)";
       return where;
     }
-    if (description.find("Failed to match regex") != std::string::npos ||
-        description.find("Failed to validate against any schemas allowed by anyOf") != std::string::npos) {
+    if (description.find("regex") != std::string::npos || description.find("anyOf") != std::string::npos) {
       msg = prefix + "expected a port reference 'node/port' or {from: node/port, queue: N, policy: P, deadline: S}, got '" +
             (cur.IsScalar() ? cur.Scalar() : std::string("a ") + (cur.IsMap() ? "map" : "list")) + "'";
       return where;
@@ -643,11 +685,20 @@ class Loader {
         error(e.where, "'" + ref + "': no node '" + e.from.node + "'");
         continue;
       }
-      if (from_t == types.end() || to_t == types.end()) continue;  // unknown type reported already
+      if (from_t == types.end() || to_t == types.end()) {  // unknown type reported already
+        if (to_t != types.end() && to_t->second->contract.find_input(e.to.port)) ++producers[{e.to.node, e.to.port}];
+        continue;
+      }
       const Contract& fc = from_t->second->contract;
       const Contract& tc = to_t->second->contract;
       const PortSpec* out = fc.find_output(e.from.port);
       const PortSpec* in = tc.find_input(e.to.port);
+      // The input is wired, even if the edge has another problem: no second "not connected".
+      if (in && ++producers[{e.to.node, e.to.port}] > 1) {
+        error(e.where, "input '" + e.to.port + "' of node '" + e.to.node + "' has more than one producer ('" + ref +
+                           "' is the second); merge them in a node instead");
+        continue;
+      }
       bool bad = false;
       if (!in) {
         error(e.where, "node '" + e.to.node + "' (" + to_t->second->name + ") has no input '" + e.to.port +
@@ -664,11 +715,6 @@ class Loader {
       if (in->type != out->type) {
         error(e.where, "input '" + e.to.port + "' of node '" + e.to.node + "' (" + to_t->second->name + ") takes " +
                            in->type + ", but '" + ref + "' emits " + out->type);
-        continue;
-      }
-      if (++producers[{e.to.node, e.to.port}] > 1) {
-        error(e.where, "input '" + e.to.port + "' of node '" + e.to.node + "' has more than one producer ('" + ref +
-                           "' is the second); merge them in a node instead");
         continue;
       }
       EdgeSpec spec;

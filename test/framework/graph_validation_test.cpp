@@ -1,0 +1,196 @@
+// Every validation error a graph file can have: the message, the file, line and column.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "dfg/graph.hpp"
+#include "test_nodes.hpp"
+
+using dfg::Diagnostic;
+using dfg::GraphError;
+
+namespace {
+
+const dfg::Catalog& catalog() {
+  static const dfg::Catalog c = dfg::test::test_catalog();
+  return c;
+}
+
+std::vector<Diagnostic> errors_of(const std::string& text, const std::vector<std::string>& set = {}) {
+  try {
+    dfg::LoadOptions o;
+    o.overrides = set;
+    dfg::load_graph_text(text, "g.yaml", catalog(), o);
+  } catch (const GraphError& e) {
+    return e.diagnostics();
+  }
+  return {};
+}
+
+// Asserts that one diagnostic has this position and contains `text`.
+void expect_error(const std::vector<Diagnostic>& d, int line, int col, const std::string& text) {
+  for (const auto& x : d)
+    if (x.where.line == line && x.where.column == col && x.message.find(text) != std::string::npos) return;
+  std::string all;
+  for (const auto& x : d) all += "\n  " + x.str();
+  ADD_FAILURE() << "no error at " << line << ":" << col << " containing \"" << text << "\"; got:" << all;
+}
+
+}  // namespace
+
+TEST(GraphValidation, ValidGraphLoads) {
+  auto g = dfg::load_graph(std::string(DFG_SOURCE_DIR) + "/graphs/examples/demo.yaml", catalog());
+  EXPECT_EQ(g.nodes.size(), 7u);
+  EXPECT_EQ(g.edges.size(), 6u);
+  ASSERT_EQ(g.clients.size(), 1u);
+  EXPECT_EQ(g.clients[0].server_node, "total");
+  const auto* slow = g.find("slow");
+  ASSERT_TRUE(slow);
+  EXPECT_EQ(slow->params.get<double>("cost_ms"), 2.0);
+  for (const auto& e : g.edges)
+    if (e.to_node == "slow") {
+      EXPECT_EQ(e.queue.depth, 8);
+      EXPECT_EQ(e.queue.policy, dfg::QueuePolicy::kDropOldest);
+    }
+}
+
+TEST(GraphValidation, YamlSyntaxError) {
+  auto d = errors_of("graph: t\nnodes:\n  a: {type: counter\n  b: 1\n");
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_EQ(d[0].where.file, "g.yaml");
+  EXPECT_EQ(d[0].where.line, 4);
+  EXPECT_NE(d[0].message.find("YAML syntax error"), std::string::npos) << d[0].str();
+}
+
+TEST(GraphValidation, UnknownTopLevelAndNodeKeys) {
+  auto d = errors_of("graph: t\nclok: wall\nnodes:\n  c:\n    type: counter\n    parms: {count: 1}\n");
+  expect_error(d, 2, 1, "unknown key 'clok' at the top level (expected one of: graph,");
+  expect_error(d, 6, 5, "unknown key 'parms' in 'nodes.c' (expected one of: type, include, host, params");
+}
+
+TEST(GraphValidation, UnknownNodeTypeSuggestsNearest) {
+  auto d = errors_of("graph: t\nnodes:\n  c:\n    type: countr\n");
+  ASSERT_EQ(d.size(), 1u);
+  expect_error(d, 4, 11, "node 'c': unknown node type 'countr' (nearest known: counter");
+}
+
+TEST(GraphValidation, UnknownPorts) {
+  auto d = errors_of(
+      "graph: t\nnodes:\n  c: {type: counter}\n  s:\n    type: scale\n    inputs: {inn: c/out}\n"
+      "  p:\n    type: printer\n    inputs: {in: c/outt}\n");
+  expect_error(d, 6, 19, "node 's' (scale) has no input 'inn'; its inputs are: in");
+  expect_error(d, 9, 18, "node 'c' (counter) has no output 'outt'; its outputs are: out");
+}
+
+TEST(GraphValidation, TypeMismatchNamesBothEndsAndTypes) {
+  auto d = errors_of("graph: t\nnodes:\n  blobs: {type: blob_source}\n  p:\n    type: printer\n    inputs:\n      in: blobs/out\n");
+  ASSERT_EQ(d.size(), 1u);
+  expect_error(d, 7, 11, "input 'in' of node 'p' (printer) takes dfg.msg.Scalar, but 'blobs/out' emits dfg.test.Blob");
+}
+
+TEST(GraphValidation, RequiredInputUnconnected) {
+  auto d = errors_of("graph: t\nnodes:\n  p:\n    type: printer\n");
+  expect_error(d, 3, 3, "input 'in' (dfg.msg.Scalar) of node 'p' (printer) is not connected");
+}
+
+TEST(GraphValidation, OptionalInputMayStayUnconnected) {
+  EXPECT_TRUE(errors_of("graph: t\nnodes:\n  o: {type: order_probe}\n").empty());
+}
+
+TEST(GraphValidation, TwoProducersOnOneInput) {
+  // a YAML map cannot hold one key twice without yaml-cpp keeping both: the loader catches it
+  auto d = errors_of("graph: t\nnodes:\n  a: {type: counter}\n  b: {type: counter}\n  p:\n    type: printer\n"
+                     "    inputs:\n      in: a/out\n      in: b/out\n");
+  expect_error(d, 9, 7, "input 'in' of node 'p' is wired twice (one producer per input)");
+}
+
+TEST(GraphValidation, ParameterErrors) {
+  auto d = errors_of(
+      "graph: t\nnodes:\n  c:\n    type: counter\n    params: {count: 2.5, rate_hz: -1, colour: red}\n");
+  expect_error(d, 5, 21, "parameter 'count' of node 'c' (counter, int) expects an int, got 2.5");
+  expect_error(d, 5, 35, "parameter 'rate_hz' of node 'c' (counter, double) value -1 is out of range [0.001, 10000000]");
+  expect_error(d, 5, 47, "unknown parameter 'colour' for node 'c' (counter); its parameters are: count, rate_hz, start, step");
+  auto s = errors_of("graph: t\nnodes:\n  s:\n    type: slow\n    inputs: {in: c/out}\n    params: {mode: nap}\n  c: {type: counter}\n");
+  expect_error(s, 6, 20, "parameter 'mode' of node 's' (slow, string) value 'nap' is not one of: sleep, spin");
+}
+
+TEST(GraphValidation, DuplicateNodeId) {
+  auto d = errors_of("graph: t\nnodes:\n  c: {type: counter}\n  c: {type: counter}\n");
+  expect_error(d, 4, 3, "duplicate node id 'c'");
+}
+
+TEST(GraphValidation, ClientMustBeWiredToAServiceOfTheRightTypes) {
+  auto d = errors_of("graph: t\nnodes:\n  c: {type: counter}\n  m:\n    type: monitor\n    clients: {total: c/out}\n");
+  expect_error(d, 6, 22, "client 'total' of node 'm' is wired to 'c/out', which is not a service ('out' is an output, not a service)");
+  auto e = errors_of("graph: t\nnodes:\n  c: {type: counter}\n  m:\n    type: monitor\n    clients: {totl: c/x}\n");
+  expect_error(e, 6, 21, "node 'm' (monitor) has no client port 'totl'; its clients are: total");
+  auto f = errors_of("graph: t\nnodes:\n  a:\n    type: accumulator\n    inputs: {in: a/total}\n");
+  expect_error(f, 5, 18, "node 'a' (accumulator) has no output 'total'; its outputs are: (none) ('total' is a service: wire it under clients:)");
+}
+
+TEST(GraphValidation, UnknownNodeInReference) {
+  auto d = errors_of("graph: t\nnodes:\n  counter: {type: counter}\n  p:\n    type: printer\n    inputs: {in: countr/out}\n");
+  expect_error(d, 6, 18, "'countr/out' names node 'countr', which is not in the graph (did you mean 'counter'?)");
+}
+
+TEST(GraphValidation, QueuePolicyAndNodeShape) {
+  auto d = errors_of("graph: t\nnodes:\n  c: {type: counter}\n  p:\n    type: printer\n    inputs:\n      in: {from: c/out, policy: sometimes}\n");
+  expect_error(d, 7, 33, "'nodes.p.inputs.in.policy': 'sometimes' is not an allowed value (drop_oldest, drop_newest, block)");
+  auto e = errors_of("graph: t\nnodes:\n  c: {params: {}}\n");
+  expect_error(e, 3, 6, "a node has exactly one of 'type' (a node type) or 'include' (a subgraph file)");
+  auto f = errors_of("graph: t\nnodes:\n  c: {type: counter}\n  p: {type: printer, inputs: {in: c-out}}\n");
+  expect_error(f, 4, 35, "expected a port reference 'node/port'");
+}
+
+TEST(GraphValidation, MissingInclude) {
+  auto d = errors_of("graph: t\nnodes:\n  sub:\n    include: does_not_exist.yaml\n");
+  expect_error(d, 4, 14, "cannot read included graph 'does_not_exist.yaml'");
+}
+
+TEST(GraphValidation, SubgraphsWithTheirOwnParameters) {
+  auto g = dfg::load_graph(std::string(DFG_TEST_GRAPHS) + "/with_subgraph.yaml", catalog());
+  const auto* inner = g.find("twice.scale");
+  ASSERT_TRUE(inner) << "subgraph nodes are named <include id>.<node id>";
+  EXPECT_EQ(inner->params.get<double>("factor"), 3.0);  // ${factor}, given by the include
+  bool wired_in = false, wired_out = false;
+  for (const auto& e : g.edges) {
+    if (e.from_node == "counter" && e.to_node == "twice.scale") wired_in = true;
+    if (e.from_node == "twice.scale" && e.to_node == "print") wired_out = true;
+  }
+  EXPECT_TRUE(wired_in && wired_out);
+  try {
+    dfg::load_graph(std::string(DFG_TEST_GRAPHS) + "/with_bad_subgraph.yaml", catalog());
+    FAIL();
+  } catch (const GraphError& e) {
+    ASSERT_FALSE(e.diagnostics().empty());
+    const auto& d = e.diagnostics()[0];
+    EXPECT_NE(d.where.file.find("bad_scale_stage.yaml"), std::string::npos) << d.str();  // the included file's line
+    EXPECT_NE(d.message.find("unknown node type 'scal'"), std::string::npos) << d.str();
+  }
+}
+
+TEST(GraphValidation, CommandLineOverrides) {
+  const std::string text = "graph: t\nnodes:\n  c: {type: counter, params: {count: 5}}\n";
+  auto g = dfg::load_graph_text(text, "g.yaml", catalog(), {{"c.count=7", "c.rate_hz=2.5"}});
+  EXPECT_EQ(g.find("c")->params.get<int>("count"), 7);
+  EXPECT_EQ(g.find("c")->params.get<double>("rate_hz"), 2.5);
+  auto d = errors_of(text, {"c.count=many"});
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_EQ(d[0].where.file, "<command line>");
+  EXPECT_NE(d[0].message.find("expects an int, got string many"), std::string::npos) << d[0].str();
+  auto e = errors_of(text, {"x.count=1"});
+  EXPECT_NE(e.at(0).message.find("no node 'x'"), std::string::npos);
+}
+
+TEST(GraphValidation, HostsMustBeDeclared) {
+  auto d = errors_of("graph: t\nhosts: {drone: {}, ground: {}}\nnodes:\n  c: {type: counter, host: air}\n  p: {type: printer, inputs: {in: c/out}}\n");
+  expect_error(d, 4, 28, "node 'c' names host 'air', which the graph does not declare (hosts: drone, ground)");
+  expect_error(d, 5, 3, "node 'p' has no 'host:' but the graph declares hosts (drone, ground)");
+}
+
+TEST(GraphValidation, ReportsEveryErrorSortedByLine) {
+  auto d = errors_of("graph: t\nnodes:\n  c: {type: counter, params: {count: x}}\n  p: {type: printr}\n  s: {type: scale, inputs: {in: c/nope}}\n");
+  ASSERT_EQ(d.size(), 3u);
+  EXPECT_LT(d[0].where.line, d[1].where.line);
+  EXPECT_LT(d[1].where.line, d[2].where.line);
+}
