@@ -1,0 +1,23 @@
+#pragma once
+#include <string>
+
+#include "dfg/msg/vision.hpp"
+#include "dfg/node.hpp"
+
+namespace dfg::bpa {
+
+/// Node "bpa": ball-pivoting densification of a sparse point cloud (thesis 4.2.3).
+class BallPivotingDensifier final : public Node {
+ public:
+  static void declare(Contract& c);
+  explicit BallPivotingDensifier(const Params& p);
+  void process(Context& ctx) override;
+
+ private:
+  double rho_, spacing_;
+  std::int64_t max_samples_;
+  bool use_viewpoints_;
+  std::string ply_dir_;
+};
+
+}  // namespace dfg::bpa
