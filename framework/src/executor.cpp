@@ -171,6 +171,7 @@ struct ExecutorCore {
   RunResult run();
   void fail(const std::string& what);
   void request_stop(const std::string& reason);
+  CallResult<Message> call_local(NodeRt& server, const ServiceSpec& service, MessagePtr request, Nanos timeout);
 
   // scheduling
   void maybe_schedule(NodeRt* n);
@@ -222,12 +223,14 @@ struct NodeRt {
   struct Binding {
     NodeRt* server = nullptr;
     const ServiceSpec* service = nullptr;
+    std::function<CallResult<Message>(MessagePtr, Nanos)> remote;  // a transport's proxy
   };
   std::vector<std::string> client_names;
   std::vector<Binding> bindings;
 
   // strand-owned state of the running callback
-  detail::WorkItem item;
+  detail::WorkItem item;  // the running callback's
+  detail::WorkItem next;  // being taken from the queues (run_one only)
   std::string trigger;
   std::vector<Outgoing> outbox;  // deterministic + latency
   Nanos busy_until = 0;          // deterministic
@@ -366,6 +369,7 @@ void ExecutorCore::build() {
   built = true;
   int index = 0;
   for (const auto& spec : graph.nodes) {
+    if (!options.host.empty() && spec.host != options.host) continue;  // another host's node
     const NodeType* t = catalog.find(spec.type);
     if (!t) throw std::runtime_error("node '" + spec.id + "': unknown node type '" + spec.type + "'");
     auto n = std::make_unique<NodeRt>();
@@ -394,6 +398,7 @@ void ExecutorCore::build() {
     nodes.push_back(std::move(n));
   }
   for (const auto& e : graph.edges) {
+    if (!by_id.count(e.from_node) || !by_id.count(e.to_node)) continue;  // crosses hosts: a transport's job
     NodeRt* from = by_id.at(e.from_node);
     NodeRt* to = by_id.at(e.to_node);
     int o = from->output_index(e.from_port);
@@ -403,6 +408,7 @@ void ExecutorCore::build() {
     if (e.queue.policy == QueuePolicy::kBlock) from->block_routes.emplace_back(to, i);
   }
   for (const auto& c : graph.clients) {
+    if (!by_id.count(c.client_node) || !by_id.count(c.server_node)) continue;  // remote: bind_remote_client
     NodeRt* client = by_id.at(c.client_node);
     NodeRt* server = by_id.at(c.server_node);
     for (std::size_t k = 0; k < client->client_names.size(); ++k)
@@ -497,7 +503,9 @@ void ExecutorCore::arm_timer(NodeRt* n, int timer) {
 // Runs one callback of n (a due timer first, else the next input work item). Returns false
 // when n has nothing it may run now.
 bool ExecutorCore::run_one(NodeRt* n, int tid) {
-  detail::WorkItem item;
+  // Only one thread runs run_one() for a node at a time (the `scheduled` hand-off), so the
+  // node's `next` item can be filled under mu and swapped in under exec, reusing its buffers.
+  detail::WorkItem& item = n->next;
   std::string trig;
   std::vector<int> freed;  // block inputs that dropped below capacity
   {
@@ -525,7 +533,7 @@ bool ExecutorCore::run_one(NodeRt* n, int tid) {
 
   // Everything below touches strand-owned state: under exec, like a service call would.
   std::lock_guard<std::timed_mutex> exec(n->exec);
-  n->item = std::move(item);
+  std::swap(n->item, item);
   n->trigger = std::move(trig);
   NodeContext ctx(*n);
   Nanos t0 = steady_now();
@@ -546,7 +554,7 @@ bool ExecutorCore::run_one(NodeRt* n, int tid) {
     std::lock_guard<std::mutex> lock(trace_mu);
     trace.push_back({n->index, n->trigger, t0 - run_start_steady, dur, now(), tid});
   }
-  n->item = {};
+  std::fill(n->item.msgs.begin(), n->item.msgs.end(), nullptr);  // release, keep capacity
   if (threw) {
     ++n->errors;
     std::string msg = "node '" + n->spec->id + "' (" + n->spec->type + ") threw in process(" + n->trigger + "): " + what;
@@ -581,15 +589,21 @@ CallResult<Message> NodeContext::call_erased(std::string_view client, std::strin
                            " -> " + std::string(rep_type) + ", declared " + declared->request_type + " -> " +
                            declared->reply_type);
   auto& b = n_.bindings[k];
+  if (!b.server && b.remote) return b.remote(std::move(request), timeout);
   if (!b.server) {
     r.status = CallStatus::kUnavailable;
     r.error = "client '" + std::string(client) + "' of node '" + n_.spec->id + "' is not wired to a service";
     return r;
   }
-  NodeRt& s = *b.server;
+  return n_.ex->call_local(*b.server, *b.service, std::move(request), timeout);
+}
+
+CallResult<Message> ExecutorCore::call_local(NodeRt& s, const ServiceSpec& service, MessagePtr request, Nanos timeout) {
+  CallResult<Message> r;
+  const ServiceSpec* svc = &service;
   auto start = SteadyClock::now();
   std::unique_lock<std::timed_mutex> exec(s.exec, std::defer_lock);
-  if (n_.ex->deterministic()) {
+  if (deterministic()) {
     exec.lock();  // one thread: never contended
   } else if (!exec.try_lock_for(std::chrono::nanoseconds(std::max<Nanos>(timeout, 0)))) {
     r.status = CallStatus::kTimeout;
@@ -597,27 +611,27 @@ CallResult<Message> NodeContext::call_erased(std::string_view client, std::strin
     return r;
   }
   std::string saved = s.trigger;
-  s.trigger = b.service->name;
+  s.trigger = svc->name;
   NodeContext server_ctx(s);
   Nanos t0 = steady_now();
   try {
-    r.reply = b.service->handler(*s.node, server_ctx, *request);
+    r.reply = svc->handler(*s.node, server_ctx, *request);
     r.status = CallStatus::kOk;
   } catch (const std::exception& e) {
     ++s.errors;
     r.status = CallStatus::kServerError;
-    r.error = "service '" + s.spec->id + "/" + b.service->name + "' threw: " + e.what();
+    r.error = "service '" + s.spec->id + "/" + svc->name + "' threw: " + e.what();
     s.logger->warn("{}", r.error);
   }
   Nanos dur = steady_now() - t0;
   s.hist.add(dur);
-  if (n_.ex->tracing) {
-    std::lock_guard<std::mutex> lock(n_.ex->trace_mu);
-    n_.ex->trace.push_back({s.index, b.service->name, t0 - n_.ex->run_start_steady, dur, n_.ex->now(), -1});
+  if (tracing) {
+    std::lock_guard<std::mutex> lock(trace_mu);
+    trace.push_back({s.index, svc->name, t0 - run_start_steady, dur, now(), -1});
   }
   s.trigger = saved;
   exec.unlock();
-  if (!n_.ex->deterministic() && r.ok() && SteadyClock::now() - start > std::chrono::nanoseconds(timeout)) {
+  if (!deterministic() && r.ok() && SteadyClock::now() - start > std::chrono::nanoseconds(timeout)) {
     r.status = CallStatus::kTimeout;
     r.reply.reset();
     r.error = "reply from '" + s.spec->id + "' came after the " + std::to_string(to_seconds(timeout)) + " s timeout";
@@ -1081,7 +1095,44 @@ void Executor::request_stop(const std::string& reason) { impl_->request_stop(rea
 
 void Executor::tap(const std::string& node, const std::string& output, std::function<void(const MessagePtr&)> fn) {
   if (impl_->running) throw std::logic_error("Executor::tap() after run()");
+  if (impl_->built) {
+    auto it = impl_->by_id.find(node);
+    if (it == impl_->by_id.end()) throw std::invalid_argument("tap: no node '" + node + "'");
+    int o = it->second->output_index(output);
+    if (o < 0) throw std::invalid_argument("tap: node '" + node + "' has no output '" + output + "'");
+    it->second->taps[o].push_back(std::move(fn));
+    return;
+  }
   impl_->pending_taps.emplace_back(node, output, std::move(fn));
+}
+
+void Executor::bind_remote_client(const std::string& node, const std::string& client,
+                                  std::function<CallResult<Message>(MessagePtr, Nanos)> call) {
+  impl_->build();
+  auto it = impl_->by_id.find(node);
+  if (it == impl_->by_id.end()) throw std::invalid_argument("bind_remote_client: no local node '" + node + "'");
+  auto& n = *it->second;
+  for (std::size_t k = 0; k < n.client_names.size(); ++k)
+    if (n.client_names[k] == client) {
+      n.bindings[k].remote = std::move(call);
+      return;
+    }
+  throw std::invalid_argument("bind_remote_client: node '" + node + "' has no client '" + client + "'");
+}
+
+CallResult<Message> Executor::call_service(const std::string& node, const std::string& service, MessagePtr request,
+                                           Nanos timeout) {
+  impl_->build();
+  auto it = impl_->by_id.find(node);
+  if (it == impl_->by_id.end()) throw std::invalid_argument("call_service: no local node '" + node + "'");
+  const ServiceSpec* svc = it->second->type->contract.find_service(service);
+  if (!svc) throw std::invalid_argument("call_service: node '" + node + "' serves no '" + service + "'");
+  return impl_->call_local(*it->second, *svc, std::move(request), timeout);
+}
+
+bool Executor::has_node(const std::string& node) const {
+  const_cast<Impl&>(*impl_).build();
+  return impl_->by_id.count(node) > 0;
 }
 
 void Executor::inject(const std::string& node, const std::string& input, MessagePtr msg) {

@@ -139,7 +139,8 @@ bool InputSet::next(WorkItem& out) {
     }
   }
   if (!found) return false;
-  out.msgs.assign(inputs_.size(), nullptr);
+  out.msgs.resize(inputs_.size());
+  std::fill(out.msgs.begin(), out.msgs.end(), nullptr);
   if (best >= 0) {
     out.trigger = best;
     out.msgs[best] = std::move(inputs_[best].queue.front().msg);

@@ -3,7 +3,8 @@
 //
 //   latency:    one message every 200 us (so every hop includes a thread wake-up), median of
 //               (consumer start - producer publish) over 2000 messages
-//   throughput: bursts of 1000 messages as fast as the consumer takes them
+//   throughput: bursts of 5000 messages every 1 ms, rate measured at the sink from the first to
+//               the last message
 // Both for one hop (Arg 1) and for a chain of 10 nodes (Arg 9: 9 hops); latency is per hop.
 #include <benchmark/benchmark.h>
 
@@ -36,6 +37,16 @@ struct Ping : dfg::Message {
 struct SinkLog {
   std::vector<std::int64_t> latencies;
   std::atomic<std::int64_t> received{0};
+  std::int64_t first_ns = 0, last_ns = 0;  // receive times, for the streaming rate
+  void got(std::int64_t sent_ns) {
+    std::int64_t t = now_ns();
+    if (latencies.size() < latencies.capacity()) latencies.push_back(t - sent_ns);
+    if (received.fetch_add(1, std::memory_order_relaxed) == 0) first_ns = t;
+    last_ns = t;
+  }
+  double rate() const {
+    return last_ns > first_ns ? static_cast<double>(received.load() - 1) / (static_cast<double>(last_ns - first_ns) * 1e-9) : 0;
+  }
 };
 SinkLog* g_log = nullptr;
 
@@ -80,9 +91,7 @@ class PingSink final : public dfg::Node {
   static void declare(dfg::Contract& c) { c.input<Ping>("in").default_queue(100000); }
   explicit PingSink(const dfg::Params&) {}
   void process(dfg::Context& ctx) override {
-    auto p = ctx.input<Ping>("in");
-    if (g_log->latencies.size() < g_log->latencies.capacity()) g_log->latencies.push_back(now_ns() - p->sent_ns);
-    g_log->received.fetch_add(1, std::memory_order_relaxed);
+    g_log->got(ctx.input<Ping>("in")->sent_ns);
   }
 };
 
@@ -146,9 +155,7 @@ void run_bare(int hops, int count, int burst, std::int64_t period_ns, SinkLog& l
     });
   std::thread sink([&] {
     for (int k = 0; k < count; ++k) {
-      auto p = queues[hops - 1].pop();
-      if (log.latencies.size() < log.latencies.capacity()) log.latencies.push_back(now_ns() - p->sent_ns);
-      log.received.fetch_add(1, std::memory_order_relaxed);
+      log.got(queues[hops - 1].pop()->sent_ns);
     }
   });
   auto next = Clock::now();
@@ -201,15 +208,16 @@ void throughput_case(benchmark::State& state, bool dfg_executor) {
     g_log = &log;
     auto t0 = Clock::now();
     if (dfg_executor) {
-      auto g = dfg::load_graph_text(chain_graph(hops, count, 1000, 1000.0), "bench", catalog());
+      auto g = dfg::load_graph_text(chain_graph(hops, count, 5000, 1000.0), "bench", catalog());
       dfg::RunOptions o;
       o.workers = 2;
       dfg::Executor(g, catalog(), o).run();
     } else {
-      run_bare(hops, count, 1000, 1'000'000, log);
+      run_bare(hops, count, 5000, 1'000'000, log);
     }
-    double s = std::chrono::duration<double>(Clock::now() - t0).count();
-    state.counters["msgs_per_s"] = static_cast<double>(log.received.load()) / s;
+    (void)t0;
+    // streaming rate at the sink, first to last message (excludes graph start-up and shutdown)
+    state.counters["msgs_per_s"] = log.rate();
   }
 }
 

@@ -17,6 +17,7 @@
 
 #include "dfg/graph.hpp"
 #include "dfg/message.hpp"
+#include "dfg/service.hpp"
 #include "dfg/plugin.hpp"
 
 namespace spdlog::sinks {
@@ -31,6 +32,9 @@ struct RunOptions {
   std::string trace_path;              ///< write Chrome trace-event JSON here when not empty
   int workers = 0;                     ///< live worker threads; 0: one per core
   double drain_timeout = 5.0;          ///< seconds to finish in-flight work after a stop request
+  /// Run only the nodes of this host (graph `host:`); "" runs every node. Edges and service
+  /// clients that cross to other hosts are left to a transport (tap, inject, bind_remote_client).
+  std::string host;
   std::shared_ptr<spdlog::sinks::sink> log_sink;  ///< default: stderr
 };
 
@@ -89,6 +93,18 @@ class Executor {
   /// Offers a message to node/input from outside the graph (transports, tests). Thread-safe.
   /// In deterministic runs it is delivered at the current simulated time.
   void inject(const std::string& node, const std::string& input, MessagePtr msg);
+
+  /// Routes calls on node/client to `call` (a transport's proxy for a server on another host).
+  void bind_remote_client(const std::string& node, const std::string& client,
+                          std::function<CallResult<Message>(MessagePtr, Nanos)> call);
+
+  /// Calls a service of a local node on its serialized context (a transport serving remote
+  /// clients). Thread-safe; valid while run() is running.
+  CallResult<Message> call_service(const std::string& node, const std::string& service, MessagePtr request,
+                                   Nanos timeout);
+
+  /// Whether `node` runs in this executor (false for other hosts' nodes).
+  bool has_node(const std::string& node) const;
 
  private:
   struct Impl;
