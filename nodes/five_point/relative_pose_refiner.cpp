@@ -1,0 +1,231 @@
+#include "relative_pose_refiner.hpp"
+
+#include <spdlog/logger.h>
+
+#include <opencv2/calib3d.hpp>
+
+namespace dfg::five_point {
+namespace {
+
+int parse_method(const std::string& m) {
+  if (m == "ransac") return cv::RANSAC;
+  if (m == "lmeds") return cv::LMEDS;
+  if (m == "usac_default") return cv::USAC_DEFAULT;
+  if (m == "usac_fast") return cv::USAC_FAST;
+  if (m == "usac_accurate") return cv::USAC_ACCURATE;
+  if (m == "usac_parallel") return cv::USAC_PARALLEL;
+  return cv::USAC_MAGSAC;
+}
+
+// Keypoints of `f` at the match indices, in normalized image coordinates of its camera.
+bool normalized(const msg::Features& f, const std::vector<msg::Match>& m, bool first,
+                std::vector<cv::Point2d>& out) {
+  const msg::CameraModel& c = f.key_image->image.camera;
+  out.resize(m.size());
+  const auto n = static_cast<std::int64_t>(f.keypoints.size());
+  for (std::size_t k = 0; k < m.size(); ++k) {
+    const std::int64_t i = first ? m[k].first : m[k].second;
+    if (i < 0 || i >= n) return false;
+    const auto& p = f.keypoints[static_cast<std::size_t>(i)];
+    out[k] = {(p.x - c.cx) / c.fx, (p.y - c.cy) / c.fy};
+  }
+  if (c.distorted()) {  // key images are undistorted, but be exact if one is not
+    const cv::Matx33d K(c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1);
+    std::vector<cv::Point2d> px(out.size());
+    for (std::size_t k = 0; k < out.size(); ++k)
+      px[k] = {out[k].x * c.fx + c.cx, out[k].y * c.fy + c.cy};
+    cv::undistortPoints(px, out, K, std::vector<double>{c.k1, c.k2, c.p1, c.p2, c.k3});
+  }
+  return true;
+}
+
+}  // namespace
+
+void RelativePoseRefiner::declare(Contract& c) {
+  c.doc(
+      "Refines the later key image's pose from the matches: five-point essential matrix + robust "
+      "estimator, "
+      "scale from the prior baseline (thesis 4.2.2)");
+  c.input<msg::Matches>("matches",
+                        "matches between consecutive key images (with their poses and cameras)");
+  c.output<msg::RelativePose>(
+      "relative_pose",
+      "the refined second camera P2' in the world frame, or the prior (refined = false)");
+  c.param("method", "usac_magsac", "robust estimator of cv::findEssentialMat")
+      .one_of({"ransac", "lmeds", "usac_default", "usac_fast", "usac_accurate", "usac_parallel",
+               "usac_magsac"});
+  c.param<double>("threshold_px", 1.0, "inlier threshold (px; normalized by the mean focal length)")
+      .range(0.01, 100.0);
+  c.param<double>("confidence", 0.999, "RANSAC confidence").range(0.5, 0.999999);
+  c.param<int>("max_iters", 1000, "maximum robust-estimator iterations").range(1, 1000000);
+  c.param<int>("min_inliers", 15,
+               "fewer inliers (after the cheirality check) leave the prior unrefined")
+      .range(5, 100000);
+  c.param<double>("min_baseline", 1e-3,
+                  "prior camera centres closer than this (m) carry no scale: unrefined")
+      .range(0.0, 100.0);
+}
+
+RelativePoseRefiner::RelativePoseRefiner(const Params& p)
+    : method_(parse_method(p.get<std::string>("method"))),
+      threshold_px_(p.get<double>("threshold_px")),
+      confidence_(p.get<double>("confidence")),
+      max_iters_(p.get<int>("max_iters")),
+      min_inliers_(p.get<int>("min_inliers")),
+      min_baseline_(p.get<double>("min_baseline")) {}
+
+double RelativePoseRefiner::threshold(const msg::Matches& m) const {
+  const auto& c1 = m.first->key_image->image.camera;
+  const auto& c2 = m.second->key_image->image.camera;
+  return threshold_px_ / ((c1.fx + c1.fy + c2.fx + c2.fy) / 4.0);
+}
+
+int RelativePoseRefiner::sampson_mask(const Eigen::Matrix3d& E, double thr,
+                                      std::vector<std::uint8_t>& mask) const {
+  mask.assign(x1_.size(), 0);
+  int n = 0;
+  for (std::size_t k = 0; k < x1_.size(); ++k) {
+    const Eigen::Vector3d a(x1_[k].x, x1_[k].y, 1), b(x2_[k].x, x2_[k].y, 1);
+    const Eigen::Vector3d Ea = E * a, Eb = E.transpose() * b;
+    const double num = b.dot(Ea);
+    const double den = Ea.x() * Ea.x() + Ea.y() * Ea.y() + Eb.x() * Eb.x() + Eb.y() * Eb.y();
+    if (den > 0 && num * num < thr * thr * den) {
+      mask[k] = 1;
+      ++n;
+    }
+  }
+  return n;
+}
+
+void RelativePoseRefiner::prior_mask(const RigidPose& p1, const RigidPose& p2,
+                                     msg::RelativePose& out) const {
+  // matches consistent with the prior's epipolar geometry (Sampson distance), so the
+  // triangulator gets the geometry it is handed and the matches that fit it
+  out.inlier_mask.assign(x1_.size(), 0);
+  out.inliers = 0;
+  if (!valid(p1, 1e-3) || !valid(p2, 1e-3) || (p2.t - p1.t).norm() < std::max(min_baseline_, 1e-12))
+    return;
+  Eigen::Matrix3d R;
+  Eigen::Vector3d t;
+  relative(p1, p2, R, t);
+  out.inliers =
+      sampson_mask(cross_matrix(t.normalized()) * R, threshold(*out.matches), out.inlier_mask);
+}
+
+std::string RelativePoseRefiner::refine(const std::shared_ptr<const msg::Matches>& m,
+                                        msg::RelativePose& out, std::string& detail) {
+  auto fail = [&](const char* counter, std::string why) {
+    detail = std::move(why);
+    return std::string(counter);
+  };
+  if (!m || !m->first || !m->second || !m->first->key_image || !m->second->key_image)
+    return fail("dropped_bad_input", "matches without both features and key images");
+  out.stamp = m->stamp;
+  out.matches = m;
+  out.first = m->first->key_image->pose;
+  out.second_prior = m->second->key_image->pose;
+  out.second = out.second_prior;
+  out.refined = false;
+  out.inliers = 0;
+  out.inlier_mask.assign(m->matches.size(), 0);
+
+  const msg::CameraModel& c1 = m->first->key_image->image.camera;
+  const msg::CameraModel& c2 = m->second->key_image->image.camera;
+  if (!camera_ok(c1) || !camera_ok(c2))
+    return fail("unrefined_bad_camera", "camera model without focal length");
+  if (!normalized(*m->first, m->matches, true, x1_) ||
+      !normalized(*m->second, m->matches, false, x2_))
+    return fail("dropped_bad_input", "match index outside the keypoints");
+
+  const RigidPose p1 = from_msg(out.first), p2 = from_msg(out.second_prior);
+  // the prior passes on, with the matches that fit its own epipolar geometry
+  auto unrefined = [&](const char* counter, std::string why) {
+    prior_mask(p1, p2, out);
+    return fail(counter, std::move(why));
+  };
+  if (!valid(p1, 1e-3) || !valid(p2, 1e-3))
+    return unrefined("unrefined_bad_pose", "prior pose not finite or not a rotation");
+  const double baseline = (p2.t - p1.t).norm();
+  if (baseline < min_baseline_ || baseline <= 0)
+    return unrefined("unrefined_no_baseline", "prior baseline " + std::to_string(baseline) + " m");
+  const std::size_t n = m->matches.size();
+  if (n < static_cast<std::size_t>(std::max(5, min_inliers_)))
+    return unrefined("unrefined_too_few_matches", std::to_string(n) + " matches");
+
+  const double thr = threshold(*m);
+  cv::Mat E, mask, R, t;
+  int good = 0;
+  try {
+    E = cv::findEssentialMat(x1_, x2_, cv::Mat::eye(3, 3, CV_64F), method_, confidence_, thr,
+                             max_iters_, mask);
+    if (E.rows < 3 || E.cols != 3 || !cv::checkRange(E))
+      return unrefined("unrefined_degenerate", "no essential matrix");
+    E = E.rowRange(0, 3).clone();  // a minimal sample may give several stacked solutions
+    // The inliers of the estimate: Sampson distance to E below the threshold, the same test
+    // for every method (MAGSAC's own mask is much stricter, LMedS has none of its own).
+    Eigen::Matrix3d Ee;
+    for (int i = 0; i < 9; ++i) Ee(i / 3, i % 3) = E.at<double>(i / 3, i % 3);
+    sampson_mask(Ee, thr, sampson_);
+    in1_.clear();
+    in2_.clear();
+    in_index_.clear();
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!sampson_[k]) continue;
+      in1_.push_back(x1_[k]);
+      in2_.push_back(x2_[k]);
+      in_index_.push_back(static_cast<int>(k));
+    }
+    if (static_cast<int>(in1_.size()) < min_inliers_)
+      return unrefined("unrefined_too_few_inliers",
+                       std::to_string(in1_.size()) + " inliers of " + std::to_string(n));
+    cv::Mat cheiral;
+    good = cv::recoverPose(E, in1_, in2_, cv::Mat::eye(3, 3, CV_64F), R, t, cheiral);
+    if (good >= min_inliers_) {
+      for (std::size_t k = 0; k < in_index_.size(); ++k)
+        if (cheiral.at<std::uint8_t>(static_cast<int>(k)))
+          out.inlier_mask[static_cast<std::size_t>(in_index_[k])] = 1;
+    }
+  } catch (const cv::Exception& e) {
+    return unrefined("unrefined_opencv_error", e.what());
+  }
+  if (good < min_inliers_)
+    return unrefined("unrefined_too_few_inliers",
+                     std::to_string(good) + " inliers in front of both cameras");
+  Eigen::Matrix3d Rr;
+  Eigen::Vector3d tr;
+  for (int i = 0; i < 9; ++i) Rr(i / 3, i % 3) = R.at<double>(i / 3, i % 3);
+  for (int i = 0; i < 3; ++i) tr(i) = t.at<double>(i);
+  if (!Rr.allFinite() || !tr.allFinite() || tr.norm() < 0.5)
+    return unrefined("unrefined_degenerate", "non-finite relative pose");
+  // X_2 = Rr X_1 + tr with |tr| = 1: camera 2's centre in camera 1 is -Rr^T tr; scale it to the
+  // prior baseline and carry it into the world frame by the first (prior) camera.
+  RigidPose p2r;
+  p2r.R = p1.R * Rr.transpose();
+  p2r.t = p1.t - baseline * (p1.R * Rr.transpose() * tr.normalized());
+  to_msg(p2r, out.second);
+  out.second.has_covariance = false;
+  out.refined = true;
+  out.inliers = good;
+  return "refined";
+}
+
+void RelativePoseRefiner::process(Context& ctx) {
+  auto m = ctx.input<msg::Matches>("matches");
+  if (!m) return;
+  msg::RelativePose out;
+  std::string detail;
+  const std::string what = refine(m, out, detail);
+  ctx.count(what);
+  if (what.rfind("dropped_", 0) == 0) {
+    ctx.log().warn("matches at stamp {}: {} ({}); dropped", m->stamp, what.substr(8), detail);
+    return;
+  }
+  if (!out.refined)
+    ctx.log().warn("matches at stamp {}: {} ({}); passing the prior on, unrefined", m->stamp,
+                   what.substr(10), detail);
+  ctx.publish("relative_pose", std::move(out));
+}
+
+}  // namespace dfg::five_point
+
+DFG_NODE(dfg::five_point::RelativePoseRefiner, "five_point")
