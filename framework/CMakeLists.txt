@@ -17,7 +17,8 @@ add_library(dfg_framework SHARED
   src/executor.cpp
 )
 add_library(dfg::framework ALIAS dfg_framework)
-set_target_properties(dfg_framework PROPERTIES OUTPUT_NAME dfg VERSION ${PROJECT_VERSION} SOVERSION 0)
+set_target_properties(dfg_framework PROPERTIES OUTPUT_NAME dfg VERSION ${PROJECT_VERSION} SOVERSION 0
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 target_include_directories(dfg_framework PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
@@ -27,6 +28,7 @@ target_link_libraries(dfg_framework
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 target_compile_definitions(dfg_framework PRIVATE
   DFG_BUILD_PLUGIN_DIR="${DFG_PLUGIN_BUILD_DIR}"
+  DFG_BUILD_DIR="${CMAKE_BINARY_DIR}"
   DFG_SCHEMA_DIR="${PROJECT_SOURCE_DIR}/schemas")
 dfg_set_warnings(dfg_framework)
 install(TARGETS dfg_framework EXPORT dfgTargets

@@ -45,3 +45,7 @@ if(DFG_BUILD_BENCHMARKS)
   target_link_libraries(bench_messaging PRIVATE dfg::framework benchmark::benchmark)
   set_target_properties(bench_messaging PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
 endif()
+
+# The installed package: a node built out of tree with find_package(dfg), run by the installed dfg.
+add_test(NAME install_out_of_tree_node COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree/run_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(install_out_of_tree_node PROPERTIES LABELS "install" TIMEOUT 300)

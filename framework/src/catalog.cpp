@@ -13,8 +13,8 @@
 #ifndef DFG_BUILD_PLUGIN_DIR
 #define DFG_BUILD_PLUGIN_DIR ""
 #endif
-#ifndef DFG_INSTALL_PLUGIN_DIR
-#define DFG_INSTALL_PLUGIN_DIR ""
+#ifndef DFG_BUILD_DIR
+#define DFG_BUILD_DIR ""
 #endif
 
 namespace dfg {
@@ -46,12 +46,14 @@ std::vector<std::string> Catalog::default_search_path() {
       start = end + 1;
     }
   }
-  if (std::string(DFG_BUILD_PLUGIN_DIR).size()) path.emplace_back(DFG_BUILD_PLUGIN_DIR);
-  // The installed plugin folder, relative to the installed libdfg.so (found via dladdr), so
-  // that a relocated install prefix keeps working.
+  // Where this libdfg.so lives decides the rest: in the build tree, the build tree's plugin
+  // folder; installed, <libdir>/dfg/plugins next to it (so a relocated prefix keeps working).
   Dl_info info{};
   if (dladdr(reinterpret_cast<void*>(&Catalog::default_search_path), &info) && info.dli_fname) {
-    std::string lib(info.dli_fname);
+    char real[PATH_MAX];
+    std::string lib = realpath(info.dli_fname, real) ? std::string(real) : std::string(info.dli_fname);
+    std::string build_dir = DFG_BUILD_DIR;
+    if (!build_dir.empty() && lib.rfind(build_dir + "/", 0) == 0) path.emplace_back(DFG_BUILD_PLUGIN_DIR);
     auto slash = lib.rfind('/');
     if (slash != std::string::npos) path.push_back(lib.substr(0, slash) + "/dfg/plugins");
   }

@@ -12,6 +12,7 @@
 
 #include "dfg/executor.hpp"
 #include "dfg/graph.hpp"
+#include "dfg/testing.hpp"
 #include "test_nodes.hpp"
 
 namespace {
@@ -407,4 +408,38 @@ TEST(Executor, TraceIsChromeTraceEventJson) {
   EXPECT_EQ(spans, 10);
   EXPECT_EQ(scale_spans, 5);
   std::remove(path.c_str());
+}
+
+TEST(Executor, FeedbackLoopsAreAllowed) {
+  // counter -> probe -> scale -> back into probe (the controller -> drone source loop's shape)
+  auto g = graph(R"(graph: loop
+clock: deterministic
+nodes:
+  c: {type: counter, params: {count: 10}}
+  probe: {type: order_probe, inputs: {x: c/out, y: back/out}}
+  back: {type: scale, inputs: {in: probe/seen}, latency: 0.001}
+)");
+  auto r = dfg::Executor(g, catalog()).run();
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(metrics_of(r, "probe").counters.at("fed_back"), 10);
+}
+
+TEST(Harness, LatestSyncGivesTheNewestOfTheOtherInput) {
+  dfg::Catalog c = dfg::test::test_catalog();
+  auto r = dfg::testing::NodeRunner::create(c, "latest_join");
+  dfg::msg::Scalar s;
+  s.stamp = 1;
+  s.value = 0;
+  r.push("trigger", s);  // nothing on 'latest' yet
+  r.step();
+  s.value = 5;
+  r.push("latest", s);
+  s.value = 7;
+  r.push("latest", s);  // only the newest counts
+  r.push("trigger", s);
+  r.step();
+  auto out = r.outputs<dfg::msg::Scalar>("out");
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_EQ(out[0]->value, -1.0);
+  EXPECT_EQ(out[1]->value, 7.0);
 }

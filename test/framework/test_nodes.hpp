@@ -50,7 +50,8 @@ class BlobForward final : public Node {
   void process(Context& ctx) override { ctx.publish("out", ctx.input<Blob>("in")); }
 };
 
-/// Records the order in which its two inputs arrive, as values: trigger input index * 1e6 + value.
+/// Records the order in which its inputs arrive: publishes each `x` value; counts `y` (the end
+/// of a feedback loop) without publishing, so a cycle through it ends.
 class OrderProbe final : public Node {
  public:
   static void declare(Contract& c) {
@@ -60,16 +61,39 @@ class OrderProbe final : public Node {
   }
   explicit OrderProbe(const Params&) {}
   void process(Context& ctx) override {
-    bool is_x = ctx.trigger() == "x";
-    auto in = ctx.input<msg::Scalar>(is_x ? "x" : "y");
+    if (ctx.trigger() == "y") {
+      ctx.count("fed_back");
+      return;
+    }
+    auto in = ctx.input<msg::Scalar>("x");
     msg::Scalar s;
     s.stamp = in->stamp;
-    s.value = (is_x ? 0 : 1e6) + in->value;
+    s.value = in->value;
     ctx.publish("seen", s);
   }
 };
 
+/// Sync::kLatest: `trigger` messages fire; `latest` gives the newest value seen (or -1).
+class LatestJoin final : public Node {
+ public:
+  static void declare(Contract& c) {
+    c.input<msg::Scalar>("trigger");
+    c.input<msg::Scalar>("latest");
+    c.output<msg::Scalar>("out");
+    c.sync(Sync::kLatest, {"trigger", "latest"});
+  }
+  explicit LatestJoin(const Params&) {}
+  void process(Context& ctx) override {
+    auto l = ctx.input<msg::Scalar>("latest");
+    msg::Scalar s;
+    s.stamp = ctx.input<msg::Scalar>("trigger")->stamp;
+    s.value = l ? l->value : -1;
+    ctx.publish("out", s);
+  }
+};
+
 inline void add_test_nodes(Catalog& c) {
+  c.add(DFG_TYPE(LatestJoin, "latest_join"), "test");
   c.add(DFG_TYPE(BlobSource, "blob_source"), "test");
   c.add(DFG_TYPE(BlobForward, "blob_forward"), "test");
   c.add(DFG_TYPE(OrderProbe, "order_probe"), "test");

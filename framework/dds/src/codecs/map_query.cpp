@@ -1,0 +1,45 @@
+// dfg.msg.MapQuery <-> dfg::msg::MapQuery (schemas/dfg_control.idl)
+#include <cstdio>
+
+#include "codec_util.hpp"
+#include "dfg/msg/control.hpp"
+#include "dfg_control.h"
+
+namespace dfg::dds::codec {
+namespace {
+
+class MapQueryCodec final : public TypedCodec<msg::MapQuery, dfg_msg_MapQuery> {
+ public:
+  using TypedCodec::TypedCodec;
+  void to_c(const msg::MapQuery& m, dfg_msg_MapQuery& c, Arena&) const override {
+    put_header(m, c.header);
+    c.alpha = m.alpha;
+    c.beta = m.beta;
+    c.d_crit = m.d_crit;
+    c.width = m.width;
+    c.height = m.height;
+    c.unknown_is_unsafe = m.unknown_is_unsafe;
+  }
+  void from_c(const dfg_msg_MapQuery& c, msg::MapQuery& m) const override {
+    get_header(c.header, m);
+    for (double v : {c.alpha, c.beta, c.d_crit, c.width, c.height}) finite(v, "map query");
+    m.alpha = c.alpha;
+    m.beta = c.beta;
+    m.d_crit = c.d_crit;
+    m.width = c.width;
+    m.height = c.height;
+    m.unknown_is_unsafe = c.unknown_is_unsafe;
+  }
+  std::string text(const msg::MapQuery& m) const override {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "  alpha %.3f beta %.3f rad, d_crit %.2f m, %.2fx%.2f m%s", m.alpha, m.beta, m.d_crit,
+                  m.width, m.height, m.unknown_is_unsafe ? ", unknown unsafe" : "");
+    return stamp_text(m) + buf;
+  }
+};
+
+}  // namespace
+
+DFG_DDS_CODEC(MapQueryCodec, dfg_msg_MapQuery_desc, &dfg_msg_MapQueryCall_desc, offsetof(dfg_msg_MapQueryCall, body));
+
+}  // namespace dfg::dds::codec

@@ -1,0 +1,57 @@
+// dfg.msg.MapQueryResult <-> dfg::msg::MapQueryResult (schemas/dfg_control.idl)
+#include <cstdio>
+
+#include "codec_util.hpp"
+#include "dfg/msg/control.hpp"
+#include "dfg_control.h"
+
+namespace dfg::dds::codec {
+namespace {
+
+class MapQueryResultCodec final : public TypedCodec<msg::MapQueryResult, dfg_msg_MapQueryResult> {
+ public:
+  using TypedCodec::TypedCodec;
+  void to_c(const msg::MapQueryResult& m, dfg_msg_MapQueryResult& c, Arena&) const override {
+    put_header(m, c.header);
+    c.hit_rate = m.hit_rate;
+    c.median_distance = m.median_distance;
+    c.unknown_rate = m.unknown_rate;
+    c.rays = m.rays;
+    c.hits = m.hits;
+    c.unknown = m.unknown;
+    c.query_stamp = m.query_stamp;
+    c.map_stamp = m.map_stamp;
+    c.map_age = m.map_age;
+    c.map_empty = m.map_empty;
+  }
+  void from_c(const dfg_msg_MapQueryResult& c, msg::MapQueryResult& m) const override {
+    get_header(c.header, m);
+    for (double v : {c.hit_rate, c.median_distance, c.unknown_rate}) finite(v, "map query result");
+    if (c.rays < 0 || c.hits < 0 || c.unknown < 0 || c.hits > c.rays)
+      throw DecodeError("inconsistent", std::to_string(c.hits) + " hits of " + std::to_string(c.rays) + " rays");
+    m.hit_rate = c.hit_rate;
+    m.median_distance = c.median_distance;
+    m.unknown_rate = c.unknown_rate;
+    m.rays = c.rays;
+    m.hits = c.hits;
+    m.unknown = c.unknown;
+    m.query_stamp = c.query_stamp;
+    m.map_stamp = c.map_stamp;
+    m.map_age = c.map_age;
+    m.map_empty = c.map_empty;
+  }
+  std::string text(const msg::MapQueryResult& m) const override {
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "  hit rate %.3f (%d of %d rays), median %.2f m, unknown %.3f, map age %.3f s%s",
+                  m.hit_rate, m.hits, m.rays, m.median_distance, m.unknown_rate, to_seconds(m.map_age),
+                  m.map_empty ? ", map empty" : "");
+    return stamp_text(m) + buf;
+  }
+};
+
+}  // namespace
+
+DFG_DDS_CODEC(MapQueryResultCodec, dfg_msg_MapQueryResult_desc, &dfg_msg_MapQueryResultCall_desc,
+              offsetof(dfg_msg_MapQueryResultCall, body));
+
+}  // namespace dfg::dds::codec

@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# Set up a fresh Debian 12 machine, build dfg, and run it.
+#
+#   tools/bootstrap.sh demo      install packages, build, run the main graph (a simulated flight)
+#   tools/bootstrap.sh test      install packages, build, run every test (what CI runs)
+#   tools/bootstrap.sh sanitize  build under AddressSanitizer + UBSan and run the unit tests
+#   tools/bootstrap.sh build     install packages and build only
+#
+# Environment: BUILD_DIR (default build), JOBS (default: number of cores), DFG_DATA (real data,
+# default ../shared/data; tests that need it skip when it is absent).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+mode=${1:-demo}
+BUILD_DIR=${BUILD_DIR:-build}
+JOBS=${JOBS:-$(nproc)}
+
+PACKAGES=(
+  build-essential cmake ninja-build pkg-config git
+  libopencv-dev libeigen3-dev liboctomap-dev libcgal-dev libgmp-dev libmpfr-dev
+  cyclonedds-dev cyclonedds-tools
+  libyaml-cpp-dev libvalijson-dev libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  python3 iproute2
+)
+
+install_packages() {
+  local missing=()
+  for p in "${PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  local sudo=""
+  [ "$(id -u)" -ne 0 ] && sudo=sudo
+  echo "== installing ${#missing[@]} Debian packages: ${missing[*]}"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+}
+
+build() {  # build <dir> [cmake args...]
+  local dir=$1; shift
+  cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "$@"
+  cmake --build "$dir" -j "$JOBS"
+}
+
+case "$mode" in
+  build)
+    install_packages
+    build "$BUILD_DIR"
+    ;;
+  demo)
+    install_packages
+    build "$BUILD_DIR"
+    main_graph=graphs/collision_avoidance.yaml
+    [ -f "$main_graph" ] || main_graph=graphs/examples/demo.yaml
+    echo "== running $main_graph"
+    "$BUILD_DIR/bin/dfg" run "$main_graph"
+    ;;
+  test)
+    install_packages
+    build "$BUILD_DIR"
+    echo "== running the tests (ctest; slow evaluations are in the 'slow' label and benchmarks)"
+    (cd "$BUILD_DIR" && ctest --output-on-failure -j "$JOBS" -LE "slow|netns")
+    ;;
+  sanitize)
+    install_packages
+    # Benchmarks are not needed under the sanitizers; plugins and tests are built with them.
+    build "${BUILD_DIR}-asan" -DDFG_SANITIZE=ON -DDFG_BUILD_BENCHMARKS=OFF -DCMAKE_BUILD_TYPE=Debug
+    echo "== running the unit and framework tests under AddressSanitizer + UBSan"
+    (cd "${BUILD_DIR}-asan" && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+       ctest --output-on-failure -j "$JOBS" -LE "slow|netns|install" --timeout 900)
+    ;;
+  *)
+    echo "usage: $0 demo|test|sanitize|build" >&2
+    exit 2
+    ;;
+esac
