@@ -2,7 +2,7 @@
 // BaselineMotion: the up-and-down motion that gives the key-image gate its vertical baseline
 // (thesis 5.2.1 "baseline motion", 5.2.2 "automatic baseline motion"). One cycle is a
 // triangle wave of the altitude: up by the amplitude, down by twice it, up by it again, at a
-// fixed vertical speed, so the altitude deviates by +-amplitude (thesis 6: +-0.2 m at about
+// fixed vertical speed, so the altitude deviates by +-amplitude (thesis 6.6: +-0.2 m at about
 // 0.5 m/s) and a cycle ends where it began. Quantized to whole control ticks.
 #include <cstdint>
 

@@ -61,7 +61,7 @@ void Controller::declare(Contract& c) {
   c.param<double>("max_map_age_s", 3.0, "hover when the map's newest cloud is older than this (s)").range(0.0, 1e6);
   c.param<double>("max_empty_s", 5.0, "hover when the map stayed empty longer than this (s)").range(0.0, 1e6);
   c.param<double>("hold_s", 1.0, "autonomous: hover this long after a fail-safe or when trapped (s)").range(0.0, 600.0);
-  // baseline motion (thesis 5.2.1, 5.2.2, 6.3: +-0.2 m at about 0.5 m/s)
+  // baseline motion (thesis 5.2.1, 5.2.2; 6.6: +-0.2 m at about 0.5 m/s)
   c.param<double>("baseline_amplitude", 0.2, "altitude deviation of the baseline motion, +- (m); 0: off").range(0.0, 10.0);
   c.param<double>("baseline_speed", 0.5, "vertical speed of the baseline motion (m/s)").range(0.01, 10.0);
   c.param<bool>("assisted_baseline", true, "assisted: add the baseline motion to the operator's commands");

@@ -4,7 +4,9 @@
 // period), expected queries from the geometry of the motion (alpha, beta).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <deque>
 #include <limits>
 #include <optional>
@@ -14,6 +16,7 @@
 #include "controller.hpp"
 #include "dfg/msg/control.hpp"
 #include "dfg/msg/pose.hpp"
+#include "dfg/plugin.hpp"
 #include "dfg/testing.hpp"
 
 using dfg::Nanos;
@@ -162,7 +165,7 @@ TEST(Autonomous, BaselineMotionGoesUpAndDownByTheAmplitudeAndComesBack) {
     z_max = std::max(z_max, z);
     z_min = std::min(z_min, z);
   }
-  EXPECT_NEAR(z_max, 0.2, kEps);   // +-0.2 m (thesis 6.3)
+  EXPECT_NEAR(z_max, 0.2, kEps);   // +-0.2 m (thesis 6.6)
   EXPECT_NEAR(z_min, -0.2, kEps);  // peak to peak 0.4 m > B_min 0.2 m: key images
   EXPECT_NEAR(z, 0.0, kEps);       // back at the starting altitude
   EXPECT_EQ(cmd_at(cmds, 1).vz, 0.5);
@@ -844,6 +847,21 @@ TEST(BadInput, AutonomousIgnoresOperatorVelocities) {
   EXPECT_EQ(r.last<VelocityCommand>("cmd")->vx, 0.0);
 }
 
+TEST(Contract, ThePluginProvidesTheNodeType) {
+  const char* dir = std::getenv("DFG_PLUGIN_PATH");  // set by ctest to the build's plugin folder
+  if (!dir) GTEST_SKIP() << "DFG_PLUGIN_PATH not set (run through ctest)";
+  dfg::Catalog catalog;
+  catalog.load_folder(dir);
+  ASSERT_NE(catalog.find("controller"), nullptr);
+  auto r = NodeRunner::create(catalog, "controller", {{"mode", "assisted"}});
+  ScriptedMap map;
+  map.attach(r);
+  r.push("operator_cmd", velocity(1, 0.5, 0, 0));
+  r.advance_to(tick(1));
+  ASSERT_EQ(map.queries.size(), 1u);
+  EXPECT_EQ(r.last<VelocityCommand>("cmd")->vx, 0.5);
+}
+
 TEST(Contract, ParametersAreChecked) {
   EXPECT_THROW(NodeRunner::of<dfg::controller::Controller>({{"mode", "manual"}}), dfg::ValueError);
   EXPECT_THROW(NodeRunner::of<dfg::controller::Controller>({{"hr_max", 1.5}}), dfg::ValueError);
@@ -859,4 +877,117 @@ TEST(Contract, ParametersAreChecked) {
   EXPECT_EQ(c.find_output("cmd")->type, "dfg.msg.VelocityCommand");
   EXPECT_EQ(c.find_output("state")->type, "dfg.msg.ControllerState");
   EXPECT_EQ(c.find_output("map_reset")->type, "dfg.msg.Trigger");
+}
+
+// ---------------------------------------------------------------- closed loop, known geometry
+
+namespace {
+/// A query server over a known world: vertical cylinders (pylons), rays cast horizontally
+/// from the collision-check rectangle (sampled every 0.1 m across its width) through the
+/// drone's position; hit when a pylon is closer than d_crit.
+struct PylonWorld {
+  struct Pylon {
+    double x, y, r;
+  };
+  std::vector<Pylon> pylons;
+  double px = 0, py = 0;  // drone position (Q at start = world here, x forward, y left)
+
+  MapQueryResult answer(const MapQuery& q) const {
+    MapQueryResult m;
+    m.stamp = m.query_stamp = q.stamp;
+    m.map_empty = false;
+    m.map_age = from_seconds(0.3);
+    m.map_stamp = q.stamp - m.map_age;
+    const double dx = std::cos(q.alpha), dy = std::sin(q.alpha);  // look direction
+    const double lx = -dy, ly = dx;                                // across the rectangle
+    const int n = static_cast<int>(std::lround(q.width / 0.1));
+    std::vector<double> hits;
+    for (int i = 0; i <= n; ++i) {
+      const double s = -q.width / 2 + q.width * i / n;
+      const double ox = px + lx * s, oy = py + ly * s;
+      double best = q.d_crit;
+      for (const Pylon& p : pylons) {
+        // |o + t d - c| = r, smallest t >= 0
+        const double cx = p.x - ox, cy = p.y - oy;
+        const double b = cx * dx + cy * dy, c = cx * cx + cy * cy - p.r * p.r;
+        const double disc = b * b - c;
+        if (disc < 0) continue;
+        const double t = b - std::sqrt(disc);
+        if (t >= 0 && t < best) best = t;
+      }
+      if (best < q.d_crit) hits.push_back(best);
+      ++m.rays;
+    }
+    m.hits = static_cast<int>(hits.size());
+    m.hit_rate = static_cast<double>(m.hits) / m.rays;
+    if (!hits.empty()) {
+      std::sort(hits.begin(), hits.end());
+      m.median_distance = hits[hits.size() / 2];
+    }
+    return m;
+  }
+  double clearance() const {  // drone centre to the nearest pylon surface
+    double d = 1e9;
+    for (const Pylon& p : pylons) d = std::min(d, std::hypot(px - p.x, py - p.y) - p.r);
+    return d;
+  }
+};
+
+struct Flight {
+  double min_clearance = 1e9, max_abs_y = 0;
+  double final_x = 0, final_y = 0;
+  std::vector<std::string> states;
+};
+
+Flight fly(PylonWorld world, dfg::Value::Map params, double seconds) {
+  auto r = NodeRunner::of<dfg::controller::Controller>(params);
+  r.answer<MapQuery, MapQueryResult>("map", [&world](const MapQuery& q) -> std::optional<MapQueryResult> {
+    return world.answer(q);
+  });
+  Flight f;
+  const int n = static_cast<int>(std::lround(seconds / 0.1));
+  for (int k = 1; k <= n; ++k) {
+    r.advance_to(tick(k));
+    auto c = r.last<VelocityCommand>("cmd");
+    world.px += c->vx * 0.1;  // the open-loop command is flown exactly here
+    world.py += c->vy * 0.1;
+    f.min_clearance = std::min(f.min_clearance, world.clearance());
+    f.max_abs_y = std::max(f.max_abs_y, std::abs(world.py));
+  }
+  f.final_x = world.px;
+  f.final_y = world.py;
+  f.states = state_names(r);
+  return f;
+}
+}  // namespace
+
+TEST(ClosedLoop, PassesAPylonTwoMetresAhead) {
+  // thesis 6.5: pylons 2 m in front of the start point; here one pylon of radius 0.3 m
+  PylonWorld w;
+  w.pylons = {{2.0, 0.0, 0.3}};
+  Flight f = fly(w, {{"mode", "autonomous"}}, 60.0);
+  EXPECT_GT(f.final_x, 4.0) << "it got past the pylon";
+  // the forward step is taken when HR < 0.1, i.e. at most 1 of the 11 rays across the 1 m
+  // rectangle hits: the pylon may reach past the outermost ray (0.5 m) but not the next one
+  // (0.4 m), so the drone passes with at least about 0.4 m between its centre and the surface
+  EXPECT_GT(f.min_clearance, 0.39);
+  EXPECT_LT(f.min_clearance, 0.5) << "the thesis' HR_max lets the edge ray hit (else this test is not what it says)";
+  EXPECT_LT(f.max_abs_y, 2.0) << "went around, not far away";
+  EXPECT_NE(std::find(f.states.begin(), f.states.end(), "evade_left"), f.states.end());
+}
+
+TEST(ClosedLoop, WideWallIsFollowedSidewaysNeverCrossed) {
+  // a 12 m wall of touching pylons 3 m ahead: forward and both diagonals are blocked once
+  // it is within d_crit, so the drone steps sideways, to the same side once the evasion
+  // counts are even (sidesteps do not change the balance), and never crosses or touches it
+  PylonWorld w;
+  for (double y = -6.0; y <= 6.0; y += 0.2) w.pylons.push_back({3.0, y, 0.1});
+  Flight f = fly(w, {{"mode", "autonomous"}}, 60.0);
+  EXPECT_LT(f.final_x, 2.9);
+  EXPECT_GT(f.min_clearance, 0.5);
+  EXPECT_GT(std::abs(f.final_y), 3.0) << "kept going one way along the wall";
+  const auto left = std::count(f.states.begin(), f.states.end(), "sidestep_left");
+  const auto right = std::count(f.states.begin(), f.states.end(), "sidestep_right");
+  EXPECT_GE(left, 10);  // once the evasion counts are even, the tie side (left) every time
+  EXPECT_LE(right, 1);
 }
