@@ -1,0 +1,118 @@
+// query_server cost: one collision check (1.0 x 0.5 m at 0.1 m = 50 rays) and the
+// deserialization of a typical 5x5x5 m map, which the server pays once per map message.
+#include <benchmark/benchmark.h>
+#include <octomap/OcTree.h>
+
+#include <cmath>
+#include <random>
+#include <sstream>
+
+#include "dfg/testing.hpp"
+#include "map_query_server.hpp"
+#include "octree_bytes.hpp"
+
+namespace {
+
+// A map as the map node keeps it: three clouds of 5000 points (a wall 5 m ahead, two pylons,
+// a floor) from two camera centres each, 5 m rays at 0.1 m, then cut to the 5x5x5 m box.
+const octomap::OcTree& typical_map() {
+  static const octomap::OcTree map = [] {
+    octomap::OcTree t(0.1);
+    t.setProbHit(1 / (1 + std::exp(-0.4)));
+    t.setProbMiss(1 / (1 + std::exp(0.4)));
+    t.setClampingThresMin(1 / (1 + std::exp(1.4)));
+    t.setClampingThresMax(1 / (1 + std::exp(-1.4)));
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(0, 1);
+    for (int cloud = 0; cloud < 3; ++cloud) {
+      const float dz = 0.2f * cloud;
+      octomap::Pointcloud pc;
+      for (int i = 0; i < 5000; ++i) {
+        double x, y, z;
+        if (i % 4 < 2) {
+          x = -2.5 + 5 * u(rng), y = -1.5 + 2.5 * u(rng), z = 5;
+        } else if (i % 4 == 2) {
+          const double th = 3.14159265 * (1 + u(rng));
+          const bool first = u(rng) < 0.5;
+          x = (first ? -1.0 : 1.2) + 0.3 * std::cos(th), y = -1.5 + 2.5 * u(rng);
+          z = (first ? 2.5 : 3.5) + 0.3 * std::sin(th);
+        } else {
+          x = -2 + 4 * u(rng), y = 1.0, z = 1 + 4 * u(rng);
+        }
+        pc.push_back(float(x), float(y), float(z) + dz);
+      }
+      for (float ox : {-0.15f, 0.15f}) t.insertPointCloud(pc, octomap::point3d(ox, 0, dz), 5.0);
+    }
+    octomap::OcTree cut(0.1);
+    const octomap::point3d lo(-2.5f, -2.5f, -2.1f), hi(2.5f, 2.5f, 2.9f);
+    for (auto it = t.begin_leafs_bbx(lo, hi), end = t.end_leafs_bbx(); it != end; ++it) {
+      // copy leaves at full resolution
+      const double s = it.getSize(), r = 0.1;
+      for (double x = it.getX() - s / 2 + r / 2; x < it.getX() + s / 2; x += r)
+        for (double y = it.getY() - s / 2 + r / 2; y < it.getY() + s / 2; y += r)
+          for (double z = it.getZ() - s / 2 + r / 2; z < it.getZ() + s / 2; z += r)
+            cut.setNodeValue(x, y, z, it->getLogOdds(), true);
+    }
+    cut.updateInnerOccupancy();
+    cut.prune();
+    return cut;
+  }();
+  return map;
+}
+
+dfg::msg::OccupancyMap map_message() {
+  dfg::msg::OccupancyMap m;
+  m.stamp = 1;
+  m.resolution = 0.1;
+  std::ostringstream s;
+  typical_map().writeBinaryConst(s);
+  const std::string b = s.str();
+  m.data.assign(b.begin(), b.end());
+  m.voi_size = {5, 5, 5};
+  m.voi_center = {0, 0, 0.4};
+  return m;
+}
+
+void BM_Deserialize(benchmark::State& state) {
+  const auto m = map_message();
+  octomap::OcTree t(0.1);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(dfg::query::check_bt_bytes(m.data).ok);
+    std::istringstream s(std::string(m.data.begin(), m.data.end()), std::ios::binary);
+    t.readBinary(s);
+  }
+  state.counters["bytes"] = static_cast<double>(m.data.size());
+  state.counters["nodes"] = static_cast<double>(t.size());
+}
+BENCHMARK(BM_Deserialize)->Unit(benchmark::kMillisecond);
+
+void BM_CheckBytesOnly(benchmark::State& state) {
+  const auto m = map_message();
+  for (auto _ : state) benchmark::DoNotOptimize(dfg::query::check_bt_bytes(m.data).ok);
+}
+BENCHMARK(BM_CheckBytesOnly)->Unit(benchmark::kMicrosecond);
+
+// The service call through the harness; arg: d_crit in m, unknown-aware mode on arg 1.
+void BM_CollisionCheck(benchmark::State& state) {
+  auto r = dfg::testing::NodeRunner::of<dfg::query::MapQueryServer>();
+  r.push("map", map_message());
+  dfg::msg::Pose p;
+  p.T.t = {0, 0, 0.4};
+  r.push("pose", p);
+  r.step();
+  dfg::msg::MapQuery q;
+  q.d_crit = static_cast<double>(state.range(0));
+  q.unknown_is_unsafe = state.range(1) != 0;
+  double hr = 0;
+  for (auto _ : state) {
+    auto res = r.call<dfg::msg::MapQueryResult>("collision_check", q);
+    hr = res->hit_rate;
+  }
+  state.counters["hit_rate"] = hr;
+}
+BENCHMARK(BM_CollisionCheck)->ArgNames({"d_crit", "unknown"})->Args({2, 0})->Args({5, 0})->Args({5, 1})
+    ->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

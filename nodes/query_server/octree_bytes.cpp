@@ -1,0 +1,110 @@
+#include "octree_bytes.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <string_view>
+
+namespace dfg::query {
+
+BtCheck check_bt_bytes(const std::vector<std::uint8_t>& bytes) {
+  BtCheck c;
+  const std::string_view all(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  std::size_t pos = 0;
+  auto next_line = [&](std::string_view& line) {
+    const std::size_t nl = all.find('\n', pos);
+    if (nl == std::string_view::npos) return false;
+    line = all.substr(pos, nl - pos);
+    pos = nl + 1;
+    return true;
+  };
+  std::string_view line;
+  if (!next_line(line) || line.substr(0, 28) != "# Octomap OcTree binary file") {
+    c.error = "not an OctoMap binary tree (first line)";
+    return c;
+  }
+  std::string id;
+  long long size = -1;
+  double res = 0;
+  for (;;) {
+    if (!next_line(line)) {
+      c.error = "header ends before 'data'";
+      return c;
+    }
+    if (line.empty() || line[0] == '#') continue;
+    if (line == "data") break;
+    const std::string text(line);
+    if (text.rfind("id ", 0) == 0) id = text.substr(3);
+    else if (text.rfind("size ", 0) == 0) size = std::strtoll(text.c_str() + 5, nullptr, 10);
+    else if (text.rfind("res ", 0) == 0) res = std::strtod(text.c_str() + 4, nullptr);
+    else {
+      c.error = "unknown header line '" + text + "'";
+      return c;
+    }
+  }
+  if (id != "OcTree") {
+    c.error = "tree type '" + id + "', expected OcTree";
+    return c;
+  }
+  if (!(std::isfinite(res) && res > 0) || size < 0) {
+    c.error = "bad resolution or size in the header";
+    return c;
+  }
+  c.resolution = res;
+  // Pre-order walk: a node is 2 bytes, 2 bits per child (00 unknown, 01 occupied leaf, 10 free
+  // leaf, 11 inner node whose own bytes follow, depth first).
+  constexpr unsigned kLeafDepth = 16;
+  std::uint64_t nodes = 0;
+  if (size > 0) {
+    nodes = 1;  // the root
+    struct Frame {
+      unsigned depth;
+      unsigned char inner_children;  // still to read
+    };
+    std::vector<Frame> stack{{0, 1}};  // a virtual parent of the root
+    while (!stack.empty()) {
+      if (stack.back().inner_children == 0) {
+        stack.pop_back();
+        continue;
+      }
+      --stack.back().inner_children;
+      const unsigned depth = stack.back().depth;  // of the node whose bytes come now
+      if (pos + 2 > all.size()) {
+        c.error = "data ends inside the tree";
+        return c;
+      }
+      const auto b0 = static_cast<unsigned char>(all[pos]), b1 = static_cast<unsigned char>(all[pos + 1]);
+      pos += 2;
+      unsigned char inner = 0;
+      for (int i = 0; i < 8; ++i) {
+        const unsigned code = ((i < 4 ? b0 : b1) >> (2 * (i % 4))) & 3u;
+        if (code == 0) continue;
+        ++nodes;
+        if (code == 3) {
+          if (depth + 1 >= kLeafDepth) {
+            c.error = "inner node at the leaf level";
+            return c;
+          }
+          ++inner;
+        }
+      }
+      if (nodes > static_cast<std::uint64_t>(size)) {
+        c.error = "more nodes than the header's size";
+        return c;
+      }
+      if (inner > 0) stack.push_back({depth + 1, inner});
+    }
+  }
+  if (pos != all.size()) {
+    c.error = "bytes left after the tree";
+    return c;
+  }
+  if (nodes != static_cast<std::uint64_t>(size)) {
+    c.error = "node count differs from the header's size";
+    return c;
+  }
+  c.nodes = nodes;
+  c.ok = true;
+  return c;
+}
+
+}  // namespace dfg::query
