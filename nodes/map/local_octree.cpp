@@ -1,6 +1,7 @@
 #include "local_octree.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 
 namespace dfg::map {
@@ -115,6 +116,11 @@ void LocalOcTree::insert_cloud(const octomap::Pointcloud& points,
     for (const auto& o : origins) insertPointCloud(points, o, max_range, /*lazy_eval=*/false);
     return;
   }
+  if (method == InsertMethod::kGrid) {
+    for (const auto& o : origins) insert_grid(points, o, max_range);
+    updateInnerOccupancy();
+    return;
+  }
   octomap::KeySet free_cells, occupied_cells;
   for (const auto& o : origins) {
     free_cells.clear();
@@ -124,6 +130,108 @@ void LocalOcTree::insert_cloud(const octomap::Pointcloud& points,
     for (const auto& k : occupied_cells) updateNode(k, true, /*lazy_eval=*/true);
   }
   updateInnerOccupancy();
+}
+
+// One descent from the root to the leaf of `key`, creating nodes on the way and splitting pruned
+// ones, as octomap's updateNodeRecurs does with lazy_eval (inner nodes are left for
+// updateInnerOccupancy); octomap's updateNode also searches the leaf first, to skip updates that
+// clamping makes no-ops, which costs a second descent.
+void LocalOcTree::update_leaf_lazy(const octomap::OcTreeKey& key, float log_odds_update) {
+  bool just_created = false;
+  if (!root) {
+    root = new octomap::OcTreeNode();
+    ++tree_size;
+    just_created = true;
+  }
+  octomap::OcTreeNode* node = root;
+  for (unsigned depth = 0; depth < tree_depth; ++depth) {
+    const unsigned pos = octomap::computeChildIdx(key, static_cast<int>(tree_depth - 1 - depth));
+    bool created = false;
+    if (!nodeChildExists(node, pos)) {
+      if (!nodeHasChildren(node) && !just_created) {
+        expandNode(node);  // a pruned node: its children take its value
+      } else {
+        createNodeChild(node, pos);
+        created = true;
+      }
+    }
+    node = getNodeChild(node, pos);
+    just_created = created;
+  }
+  updateNodeLogOdds(node, log_odds_update);
+}
+
+// computeUpdate for one origin with the same rays and keys (octomap's computeRayKeys, the same
+// max-range rule), deduplicated in a dense grid over the cube the rays can reach; then the
+// updates: free cells once, end points once, an end point wins over a free pass.
+void LocalOcTree::insert_grid(const octomap::Pointcloud& points, const octomap::point3d& origin,
+                              double max_range) {
+  octomap::OcTreeKey ko;
+  if (!coordToKeyChecked(origin, ko)) return;
+  const int reach = static_cast<int>(std::ceil(max_range / resolution)) + 2;
+  int lo[3], dim[3];
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = static_cast<int>(ko[a]) - reach;
+    dim[a] = 2 * reach + 1;
+  }
+  const std::size_t cells = static_cast<std::size_t>(dim[0]) * dim[1] * dim[2];
+  if (cells > (std::size_t{1} << 27)) {  // an absurd max_range: fall back to hash sets
+    octomap::KeySet free_cells, occupied_cells;
+    computeUpdate(points, origin, free_cells, occupied_cells, max_range);
+    for (const auto& k : free_cells) update_leaf_lazy(k, prob_miss_log);
+    for (const auto& k : occupied_cells) update_leaf_lazy(k, prob_hit_log);
+    return;
+  }
+  if (marks_.size() < cells) marks_.assign(cells, 0);
+  auto index = [&](const octomap::OcTreeKey& k) {
+    return (static_cast<std::size_t>(static_cast<int>(k[2]) - lo[2]) * dim[1] +
+            static_cast<std::size_t>(static_cast<int>(k[1]) - lo[1])) * dim[0] +
+           static_cast<std::size_t>(static_cast<int>(k[0]) - lo[0]);
+  };
+  constexpr std::uint8_t kFree = 1, kOccupied = 2;
+  free_keys_.clear();
+  occupied_keys_.clear();
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const octomap::point3d& p = points[i];
+    if (max_range < 0.0 || (p - origin).norm() <= max_range) {
+      if (computeRayKeys(origin, p, ray_)) {
+        for (const auto& k : ray_) {
+          std::uint8_t& m = marks_[index(k)];
+          if (m == 0) {
+            m = kFree;
+            free_keys_.push_back(k);
+          }
+        }
+      }
+      octomap::OcTreeKey k;
+      if (coordToKeyChecked(p, k)) {
+        std::uint8_t& m = marks_[index(k)];
+        if (m != kOccupied) {
+          if (m == 0) free_keys_.push_back(k);  // listed once, so that its mark is cleared
+          m = kOccupied;
+          occupied_keys_.push_back(k);
+        }
+      }
+    } else {
+      const octomap::point3d direction = (p - origin).normalized();
+      const octomap::point3d end = origin + direction * static_cast<float>(max_range);
+      if (computeRayKeys(origin, end, ray_)) {
+        for (const auto& k : ray_) {
+          std::uint8_t& m = marks_[index(k)];
+          if (m == 0) {
+            m = kFree;
+            free_keys_.push_back(k);
+          }
+        }
+      }
+    }
+  }
+  for (const auto& k : free_keys_) {
+    std::uint8_t& m = marks_[index(k)];
+    if (m == kFree) update_leaf_lazy(k, prob_miss_log);
+    m = 0;
+  }
+  for (const auto& k : occupied_keys_) update_leaf_lazy(k, prob_hit_log);
 }
 
 void LocalOcTree::count_node(const octomap::OcTreeNode* node, unsigned depth, CellCounts& c) const {

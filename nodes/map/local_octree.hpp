@@ -14,6 +14,8 @@ enum class InsertMethod {
   kInsertPointCloud,  ///< octomap's insertPointCloud once per camera centre (updates inner nodes
                       ///< and prunes on every cell update)
   kBatch,             ///< computeUpdate per centre, lazy leaf updates, one updateInnerOccupancy
+  kGrid,              ///< as kBatch, but the cells of a centre's rays are collected in a dense
+                      ///< grid instead of hash sets, and each leaf is updated in one descent
 };
 
 struct CellCounts {
@@ -47,6 +49,13 @@ class LocalOcTree : public octomap::OcTree {
   std::size_t crop_node(octomap::OcTreeNode* node, unsigned depth, const unsigned lo[3],
                         const unsigned kmin[3], const unsigned kmax[3], bool& now_empty);
   std::size_t destroy(octomap::OcTreeNode* node);
+  void insert_grid(const octomap::Pointcloud& points, const octomap::point3d& origin, double max_range);
+  void update_leaf_lazy(const octomap::OcTreeKey& key, float log_odds_update);
+
+  // kGrid scratch, kept between clouds: one mark per cell of the box the rays can reach
+  std::vector<std::uint8_t> marks_;
+  std::vector<octomap::OcTreeKey> free_keys_, occupied_keys_;
+  octomap::KeyRay ray_;
   void count_node(const octomap::OcTreeNode* node, unsigned depth, CellCounts& c) const;
 };
 

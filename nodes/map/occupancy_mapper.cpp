@@ -39,10 +39,11 @@ void OccupancyMapper::declare(Contract& c) {
   c.param<double>("occupancy_threshold", 0.5,
                   "probability from which a cell counts as occupied (thesis: below 0.5 is free)")
       .range(0.01, 0.99);
-  c.param<std::string>("insert_method", "batch",
-                       "batch: computeUpdate + lazy updates + one inner update; insert_point_cloud: "
-                       "octomap's insertPointCloud per camera centre (same map, slower)")
-      .one_of({"batch", "insert_point_cloud"});
+  c.param<std::string>("insert_method", "grid",
+                       "same map three ways: grid (cells deduplicated in a dense grid, one-descent "
+                       "updates; fastest), batch (octomap computeUpdate + lazy updates + one inner "
+                       "update), insert_point_cloud (octomap's insertPointCloud per camera centre)")
+      .one_of({"grid", "batch", "insert_point_cloud"});
   c.param<bool>("publish_map", true, "publish the map after each insert");
   c.param<std::string>("save_path", "",
                        "file (.bt: max-likelihood, .ot: with probabilities) written on 'save' and at "
@@ -57,8 +58,9 @@ OccupancyMapper::OccupancyMapper(const Params& p)
       l_min_(p.get<double>("l_min")),
       l_max_(p.get<double>("l_max")),
       occupancy_threshold_(p.get<double>("occupancy_threshold")),
-      method_(p.get<std::string>("insert_method") == "batch" ? InsertMethod::kBatch
-                                                              : InsertMethod::kInsertPointCloud),
+      method_(p.get<std::string>("insert_method") == "grid"    ? InsertMethod::kGrid
+              : p.get<std::string>("insert_method") == "batch" ? InsertMethod::kBatch
+                                                               : InsertMethod::kInsertPointCloud),
       publish_map_(p.get<bool>("publish_map")),
       save_path_(p.get<std::string>("save_path")) {
   const auto voi = p.get<std::vector<double>>("voi_size");

@@ -1,6 +1,8 @@
 // bpa node: meshes of sampled surfaces of known size (plane, cylinder), outliers, bad input.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -338,4 +340,17 @@ TEST(Bpa, WritesPlyFilesMeshLabCanRead) {
   auto bad = run_bpa(cloud, {{"ply_dir", "/nonexistent/dir"}});
   EXPECT_EQ(bad.counter("ply_write_failed"), 2);
   EXPECT_EQ(bad.outputs<PointCloud>("dense_cloud").size(), 1u);  // still published
+}
+
+TEST(Bpa, PluginRegistersTheNodeType) {
+  const char* dir = std::getenv("DFG_PLUGIN_PATH");  // set by ctest
+  if (!dir) GTEST_SKIP() << "DFG_PLUGIN_PATH not set (run through ctest)";
+  dfg::Catalog catalog;
+  ASSERT_TRUE(catalog.load_plugin(std::string(dir) + "/libdfg_bpa.so"));
+  const auto* t = catalog.find("bpa");
+  ASSERT_NE(t, nullptr);
+  EXPECT_NE(t->contract.find_input("cloud"), nullptr);
+  EXPECT_NE(t->contract.find_output("dense_cloud"), nullptr);
+  EXPECT_NE(t->contract.find_output("mesh"), nullptr);
+  EXPECT_TRUE(t->contract.self_check().empty());
 }

@@ -62,9 +62,15 @@ dfg::map::LocalOcTree make_tree() {
   return t;
 }
 
-// crop + insert, as the node does per cloud; arg 0: insertPointCloud, 1: batch
+dfg::map::InsertMethod method_of(std::int64_t arg) {
+  return arg == 0 ? dfg::map::InsertMethod::kInsertPointCloud
+                  : arg == 1 ? dfg::map::InsertMethod::kBatch : dfg::map::InsertMethod::kGrid;
+}
+const char* method_name(std::int64_t arg) { return arg == 0 ? "insert_point_cloud" : arg == 1 ? "batch" : "grid"; }
+
+// crop + insert, as the node does per cloud; method 0: insertPointCloud, 1: batch, 2: grid
 void BM_CropAndInsert(benchmark::State& state) {
-  const auto method = state.range(0) == 0 ? dfg::map::InsertMethod::kInsertPointCloud : dfg::map::InsertMethod::kBatch;
+  const auto method = method_of(state.range(0));
   const auto c0 = scene(static_cast<int>(state.range(1)), 0.0), c1 = scene(static_cast<int>(state.range(1)), 0.2);
   const auto p0 = to_octomap(c0), p1 = to_octomap(c1);
   const auto o0 = origins(c0), o1 = origins(c1);
@@ -80,8 +86,8 @@ void BM_CropAndInsert(benchmark::State& state) {
   for (auto _ : state) once();
   state.counters["nodes"] = static_cast<double>(t.size());
 }
-BENCHMARK(BM_CropAndInsert)->ArgNames({"batch", "points"})
-    ->Args({0, 5000})->Args({1, 5000})->Args({0, 2500})->Args({1, 2500})
+BENCHMARK(BM_CropAndInsert)->ArgNames({"method", "points"})
+    ->Args({0, 5000})->Args({1, 5000})->Args({2, 5000})->Args({0, 2500})->Args({1, 2500})->Args({2, 2500})
     ->Unit(benchmark::kMillisecond);
 
 void BM_Crop(benchmark::State& state) {
@@ -89,7 +95,7 @@ void BM_Crop(benchmark::State& state) {
   auto t = make_tree();
   for (int i = 0; i < 6; ++i) {
     const auto& c = (i & 1) ? c1 : c0;
-    t.insert_cloud(to_octomap(c), origins(c), 5.0, dfg::map::InsertMethod::kBatch);
+    t.insert_cloud(to_octomap(c), origins(c), 5.0, dfg::map::InsertMethod::kGrid);
   }
   for (auto _ : state) {
     state.PauseTiming();
@@ -110,7 +116,7 @@ void BM_SerializeAndCount(benchmark::State& state) {
   for (int i = 0; i < 6; ++i) {
     const auto& c = (i & 1) ? c1 : c0;
     t.crop(octomap::point3d(-2.5f, -2.5f, -2.5f), octomap::point3d(2.5f, 2.5f, 2.7f));
-    t.insert_cloud(to_octomap(c), origins(c), 5.0, dfg::map::InsertMethod::kBatch);
+    t.insert_cloud(to_octomap(c), origins(c), 5.0, dfg::map::InsertMethod::kGrid);
   }
   std::size_t bytes = 0;
   for (auto _ : state) {
@@ -126,7 +132,7 @@ BENCHMARK(BM_SerializeAndCount)->Unit(benchmark::kMillisecond);
 // The whole node callback: crop, insert, serialize, count, publish (through the harness).
 void BM_MapNode(benchmark::State& state) {
   auto r = dfg::testing::NodeRunner::of<dfg::map::OccupancyMapper>(
-      {{"insert_method", state.range(0) == 0 ? "insert_point_cloud" : "batch"}});
+      {{"insert_method", method_name(state.range(0))}});
   auto c0 = scene(5000, 0.0), c1 = scene(5000, 0.2);
   auto m0 = std::make_shared<const dfg::msg::PointCloud>(c0), m1 = std::make_shared<const dfg::msg::PointCloud>(c1);
   int k = 0;
@@ -142,7 +148,7 @@ void BM_MapNode(benchmark::State& state) {
   for (int i = 0; i < 6; ++i) once();
   for (auto _ : state) once();
 }
-BENCHMARK(BM_MapNode)->ArgName("batch")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MapNode)->ArgName("method")->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -1,5 +1,7 @@
 // map node: walls of known position, clamping, cropping, insert order, bad input.
 #include <gtest/gtest.h>
+
+#include <cstdlib>
 #include <octomap/OcTree.h>
 #include <unistd.h>
 
@@ -276,9 +278,9 @@ TEST(Map, InsertOrderOfTwoCloudsGivesTheSameMap) {
   EXPECT_EQ(ab.last<OccupancyMap>("map")->occupied_cells, ba.last<OccupancyMap>("map")->occupied_cells);
 }
 
-TEST(Map, BatchUpdateAndInsertPointCloudGiveTheSameMap) {
-  dfg::map::LocalOcTree a(0.1), b(0.1);
-  for (auto* t : {&a, &b}) {
+TEST(Map, TheThreeInsertMethodsGiveTheSameMap) {
+  dfg::map::LocalOcTree a(0.1), b(0.1), g(0.1);
+  for (auto* t : {&a, &b, &g}) {
     t->setProbHit(1 / (1 + std::exp(-0.4)));
     t->setProbMiss(1 / (1 + std::exp(0.4)));
     t->setClampingThresMin(1 / (1 + std::exp(1.4)));
@@ -296,14 +298,19 @@ TEST(Map, BatchUpdateAndInsertPointCloudGiveTheSameMap) {
     }
     const std::vector<octomap::point3d> origins{{-0.15f, 0, cz}, {0.15f, 0, cz}};
     const octomap::point3d lo(-2.5f, -2.5f, cz - 2.5f), hi(2.5f, 2.5f, cz + 2.5f);
-    a.crop(lo, hi);
-    b.crop(lo, hi);
+    for (auto* t : {&a, &b, &g}) t->crop(lo, hi);
     a.insert_cloud(pts, origins, 5.0, dfg::map::InsertMethod::kInsertPointCloud);
     b.insert_cloud(pts, origins, 5.0, dfg::map::InsertMethod::kBatch);
+    g.insert_cloud(pts, origins, 5.0, dfg::map::InsertMethod::kGrid);
   }
   EXPECT_TRUE(same_cells(a, b, {-3, -3, -2}, {3, 3, 7}, 0.0f));
+  EXPECT_TRUE(same_cells(a, g, {-3, -3, -2}, {3, 3, 7}, 0.0f));
   EXPECT_EQ(a.count_cells().occupied, b.count_cells().occupied);
   EXPECT_EQ(a.count_cells().free, b.count_cells().free);
+  EXPECT_EQ(a.count_cells().occupied, g.count_cells().occupied);
+  EXPECT_EQ(a.count_cells().free, g.count_cells().free);
+  // inner nodes agree too (updateInnerOccupancy after the lazy updates)
+  EXPECT_EQ(a.getRoot()->getLogOdds(), g.getRoot()->getLogOdds());
 }
 
 TEST(Map, ResetClearsAndPublishesAnEmptyMap) {
@@ -430,4 +437,19 @@ TEST(Map, RejectsABadVolumeOfInterest) {
                dfg::ValueError);
   EXPECT_THROW(NodeRunner::of<dfg::map::OccupancyMapper>({{"voi_size", std::vector<double>{5, 0, 5}}}),
                dfg::ValueError);
+}
+
+TEST(Map, PluginRegistersTheNodeType) {
+  const char* dir = std::getenv("DFG_PLUGIN_PATH");  // set by ctest
+  if (!dir) GTEST_SKIP() << "DFG_PLUGIN_PATH not set (run through ctest)";
+  dfg::Catalog catalog;
+  ASSERT_TRUE(catalog.load_plugin(std::string(dir) + "/libdfg_map.so"));
+  const auto* t = catalog.find("map");
+  ASSERT_NE(t, nullptr);
+  EXPECT_NE(t->contract.find_input("cloud"), nullptr);
+  EXPECT_NE(t->contract.find_input("pose"), nullptr);
+  EXPECT_NE(t->contract.find_input("reset"), nullptr);
+  EXPECT_NE(t->contract.find_input("save"), nullptr);
+  EXPECT_NE(t->contract.find_output("map"), nullptr);
+  EXPECT_TRUE(t->contract.self_check().empty());
 }

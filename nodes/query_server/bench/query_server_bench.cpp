@@ -13,8 +13,9 @@
 
 namespace {
 
-// A map as the map node keeps it: three clouds of 5000 points (a wall 5 m ahead, two pylons,
-// a floor) from two camera centres each, 5 m rays at 0.1 m, then cut to the 5x5x5 m box.
+// A map as the map node publishes it: three clouds of 5000 points (a wall 5 m ahead, two
+// pylons at 2.5 and 3.5 m, a floor) from two camera centres each, 5 m rays at 0.1 m, not pruned
+// (the map node's lazy updates never prune).
 const octomap::OcTree& typical_map() {
   static const octomap::OcTree map = [] {
     octomap::OcTree t(0.1);
@@ -41,21 +42,10 @@ const octomap::OcTree& typical_map() {
         }
         pc.push_back(float(x), float(y), float(z) + dz);
       }
-      for (float ox : {-0.15f, 0.15f}) t.insertPointCloud(pc, octomap::point3d(ox, 0, dz), 5.0);
+      for (float ox : {-0.15f, 0.15f}) t.insertPointCloud(pc, octomap::point3d(ox, 0, dz), 5.0, true);
+      t.updateInnerOccupancy();
     }
-    octomap::OcTree cut(0.1);
-    const octomap::point3d lo(-2.5f, -2.5f, -2.1f), hi(2.5f, 2.5f, 2.9f);
-    for (auto it = t.begin_leafs_bbx(lo, hi), end = t.end_leafs_bbx(); it != end; ++it) {
-      // copy leaves at full resolution
-      const double s = it.getSize(), r = 0.1;
-      for (double x = it.getX() - s / 2 + r / 2; x < it.getX() + s / 2; x += r)
-        for (double y = it.getY() - s / 2 + r / 2; y < it.getY() + s / 2; y += r)
-          for (double z = it.getZ() - s / 2 + r / 2; z < it.getZ() + s / 2; z += r)
-            cut.setNodeValue(x, y, z, it->getLogOdds(), true);
-    }
-    cut.updateInnerOccupancy();
-    cut.prune();
-    return cut;
+    return t;
   }();
   return map;
 }
@@ -92,12 +82,13 @@ void BM_CheckBytesOnly(benchmark::State& state) {
 }
 BENCHMARK(BM_CheckBytesOnly)->Unit(benchmark::kMicrosecond);
 
-// The service call through the harness; arg: d_crit in m, unknown-aware mode on arg 1.
+// The service call through the harness; d_crit in m, unknown-aware mode, and the drone in front
+// of the wall (x 0: the wall 4.6 m ahead, nothing closer) or of a pylon (x -1: 1.8 m ahead).
 void BM_CollisionCheck(benchmark::State& state) {
   auto r = dfg::testing::NodeRunner::of<dfg::query::MapQueryServer>();
   r.push("map", map_message());
   dfg::msg::Pose p;
-  p.T.t = {0, 0, 0.4};
+  p.T.t = {state.range(2) == 0 ? 0.0 : -1.0, 0, 0.4};
   r.push("pose", p);
   r.step();
   dfg::msg::MapQuery q;
@@ -110,7 +101,8 @@ void BM_CollisionCheck(benchmark::State& state) {
   }
   state.counters["hit_rate"] = hr;
 }
-BENCHMARK(BM_CollisionCheck)->ArgNames({"d_crit", "unknown"})->Args({2, 0})->Args({5, 0})->Args({5, 1})
+BENCHMARK(BM_CollisionCheck)->ArgNames({"d_crit", "unknown", "pylon"})
+    ->Args({2, 0, 0})->Args({5, 0, 0})->Args({5, 1, 0})->Args({2, 0, 1})->Args({2, 1, 1})
     ->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -2,6 +2,8 @@
 // The maps are built here directly with OctoMap and serialized as the map message defines
 // (the bytes of a .bt file), so these tests do not depend on the map node.
 #include <gtest/gtest.h>
+
+#include <cstdlib>
 #include <octomap/OcTree.h>
 
 #include <cmath>
@@ -342,4 +344,17 @@ TEST(QueryServer, BtCheckAcceptsRealTreesAndRefusesBrokenOnes) {
   for (std::size_t i = start; i < deep.size(); ++i) deep[i] = 0xFF;
   const auto d = dfg::query::check_bt_bytes(deep);
   EXPECT_FALSE(d.ok);
+}
+
+TEST(QueryServer, PluginRegistersTheNodeType) {
+  const char* dir = std::getenv("DFG_PLUGIN_PATH");  // set by ctest
+  if (!dir) GTEST_SKIP() << "DFG_PLUGIN_PATH not set (run through ctest)";
+  dfg::Catalog catalog;
+  ASSERT_TRUE(catalog.load_plugin(std::string(dir) + "/libdfg_query_server.so"));
+  const auto* t = catalog.find("query_server");
+  ASSERT_NE(t, nullptr);
+  EXPECT_NE(t->contract.find_input("map"), nullptr);
+  EXPECT_NE(t->contract.find_input("pose"), nullptr);
+  EXPECT_NE(t->contract.find_service("collision_check"), nullptr);
+  EXPECT_TRUE(t->contract.self_check().empty());
 }
