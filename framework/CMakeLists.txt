@@ -35,3 +35,6 @@ install(TARGETS dfg_framework EXPORT dfgTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/dfg DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+# The Cyclone DDS transport, its own library (libdfg_dds; skipped when Cyclone DDS is absent).
+add_subdirectory(dds)

@@ -7,7 +7,7 @@ if(NOT CycloneDDS_FOUND)
 endif()
 
 set(DFG_IDL_DIR ${PROJECT_SOURCE_DIR}/schemas)
-file(GLOB DFG_IDL_FILES ${DFG_IDL_DIR}/dfg_*.idl ${DFG_IDL_DIR}/ros2_*.idl)
+file(GLOB DFG_IDL_FILES CONFIGURE_DEPENDS ${DFG_IDL_DIR}/dfg_*.idl ${DFG_IDL_DIR}/ros2_*.idl)
 idlc_generate(TARGET dfg_dds_types FILES ${DFG_IDL_FILES} INCLUDES ${DFG_IDL_DIR}
               FEATURES case-sensitive DEFAULT_EXTENSIBILITY final)
 

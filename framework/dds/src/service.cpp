@@ -190,6 +190,7 @@ ServiceServer::ServiceServer(Participant& p, const std::string& server_node, con
   writer_ = dds_create_writer(p.handle(), p.topic(reply_topic_, reply.call_descriptor()), q, nullptr);
   dds_listener_t* rl = dds_create_listener(this);
   dds_lset_data_available(rl, &ServiceServer::on_request);
+  dds_lset_subscription_matched(rl, &ServiceServer::on_matched);
   reader_ = dds_create_reader(p.handle(), p.topic(request_topic_, request.call_descriptor()), q, rl);
   dds_delete_listener(rl);
   dds_delete_qos(q);
@@ -216,6 +217,12 @@ ServiceServer::~ServiceServer() {
     dds_wait_for_acks(writer_, from_millis(500));
     dds_delete(writer_);
   }
+}
+
+void ServiceServer::on_matched(dds_entity_t, const dds_subscription_matched_status_t s, void* arg) {
+  auto* self = static_cast<ServiceServer*>(arg);
+  self->matched_.store(static_cast<int>(s.current_count));
+  self->ever_matched_.store(static_cast<std::int64_t>(s.total_count));
 }
 
 void ServiceServer::on_request(dds_entity_t reader, void* arg) {

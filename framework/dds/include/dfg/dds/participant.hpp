@@ -24,8 +24,9 @@ class Participant {
   /// A topic of this participant (created once per name).
   dds_entity_t topic(const std::string& name, const dds_topic_descriptor_t* type);
 
+  struct Domain;  ///< a process-wide domain (participant.cpp)
+
  private:
-  struct Domain;
   HostSettings settings_;
   std::shared_ptr<Domain> domain_;
   dds_entity_t participant_ = 0;

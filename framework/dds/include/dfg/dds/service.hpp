@@ -70,6 +70,9 @@ class ServiceServer {
   void resume() { paused_.store(false); }
   void pause() { paused_.store(true); }
   std::int64_t served() const { return served_.load(); }
+  /// Matched remote clients (request writers) now, and ever.
+  int matched() const { return matched_.load(); }
+  std::int64_t ever_matched() const { return ever_matched_.load(); }
 
  private:
   struct Request {
@@ -80,6 +83,7 @@ class ServiceServer {
     std::string error;  // decode failure
   };
   static void on_request(dds_entity_t, void*);
+  static void on_matched(dds_entity_t, const dds_subscription_matched_status_t, void*);
   void loop();
   void reply(const Request& r, const CallResult<Message>& result);
   std::string request_topic_, reply_topic_;
@@ -89,7 +93,8 @@ class ServiceServer {
   Stats* stats_;
   dds_entity_t writer_ = 0, reader_ = 0;
   std::atomic<bool> paused_;
-  std::atomic<std::int64_t> served_{0};
+  std::atomic<std::int64_t> served_{0}, ever_matched_{0};
+  std::atomic<int> matched_{0};
   std::mutex mu_;
   std::condition_variable cv_;
   std::deque<Request> queue_;

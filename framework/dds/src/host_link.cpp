@@ -1,0 +1,418 @@
+#include "dfg/dds/host_link.hpp"
+
+#include <spdlog/logger.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <set>
+#include <stdexcept>
+
+#include "dfg/dds/codec.hpp"
+#include "dfg/dds/endpoint.hpp"
+#include "dfg/dds/participant.hpp"
+#include "dfg/dds/service.hpp"
+#include "dfg/node.hpp"
+
+namespace dfg::dds {
+
+namespace {
+
+std::string where(const SourceLocation& w) {
+  return w.file.empty() ? std::string() : w.file + ":" + std::to_string(w.line) + ":" + std::to_string(w.column) + ": ";
+}
+
+bool best_effort_ok(const EdgeSpec& e) {
+  // A camera image on an edge that only wants the newest frame may be lost on the way.
+  return e.type == "dfg.msg.Image" && e.queue.depth == 1 && e.queue.policy != QueuePolicy::kBlock;
+}
+
+/// QoS for a set of edges sharing one topic.
+TopicQos qos_of(const std::vector<const EdgeSpec*>& edges, const HostSettings& s) {
+  TopicQos q;
+  q.reliable = false;
+  q.depth = 1;
+  for (const EdgeSpec* e : edges) {
+    if (!best_effort_ok(*e)) q.reliable = true;
+    q.depth = std::max(q.depth, e->queue.depth);
+    if (e->queue.policy == QueuePolicy::kBlock) q.keep_all = true;
+    if (e->deadline) q.deadline = q.deadline ? std::min(*q.deadline, *e->deadline) : *e->deadline;
+  }
+  if (!q.reliable) q.depth = 1;
+  q.max_blocking = from_seconds(s.max_blocking_time);
+  return q;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+
+struct HostLink::Impl {
+  GraphSpec* graph = nullptr;
+  Catalog* catalog = nullptr;
+  std::string host;
+  HostSettings settings;
+  std::shared_ptr<spdlog::logger> log;
+  std::unique_ptr<Stats> stats;
+  std::unique_ptr<Participant> participant;
+  std::vector<std::unique_ptr<Publisher>> writers;
+  std::vector<std::unique_ptr<Subscriber>> readers;
+  std::vector<std::unique_ptr<ServiceClient>> clients;
+  std::vector<std::unique_ptr<ServiceServer>> servers;
+  std::vector<LinkEndpoint> endpoints;
+  std::atomic<bool> running{false};
+  bool local_sources = false, remote_inputs = false, crosses = false;
+  bool attached = false, closed = false;
+  std::int64_t token = 0;
+  std::mutex mu;
+
+  bool local(const std::string& node) const {
+    const NodeSpec* n = graph->find(node);
+    return n && n->host == host;
+  }
+
+  void on_start() {
+    running.store(true);
+    for (auto& r : readers) r->resume();
+    for (auto& s : servers) s->resume();
+  }
+  void on_stop() {
+    running.store(false);
+    for (auto& r : readers) r->pause();
+    for (auto& s : servers) s->pause();
+  }
+  /// Every remote producer (and remote client) this host had matched has gone.
+  bool remote_done() const {
+    bool any = false;
+    for (const auto& r : readers) {
+      if (r->ever_matched() == 0 || r->matched() > 0) return false;
+      any = true;
+    }
+    for (const auto& s : servers) {
+      if (s->ever_matched() == 0 || s->matched() > 0) return false;
+      any = true;
+    }
+    return any;
+  }
+  void close();
+};
+
+namespace {
+
+std::mutex g_links_mu;
+std::map<std::int64_t, std::weak_ptr<HostLink::Impl>>& links() {
+  static std::map<std::int64_t, std::weak_ptr<HostLink::Impl>> m;
+  return m;
+}
+std::int64_t g_next_token = 0;
+
+/// The bookkeeping node "[dds]" (see host_link.hpp).
+class LinkNode final : public Node {
+ public:
+  static void declare_common(Contract& c) {
+    c.param<std::int64_t>("token", 0, "internal: which HostLink this node belongs to");
+    c.param<bool>("poll", true, "internal: poll the link (counters, remote producers)");
+  }
+  static void declare_source(Contract& c) {
+    c.doc("DDS host link: ends once the remote producers have gone; reports transport counters").source();
+    declare_common(c);
+  }
+  static void declare_passive(Contract& c) {
+    c.doc("DDS host link: reports transport counters");
+    declare_common(c);
+  }
+  explicit LinkNode(const Params& p) : token_(p.get<std::int64_t>("token")), poll_(p.get<bool>("poll")) {}
+
+  void start(Context& ctx) override {
+    {
+      std::lock_guard<std::mutex> lock(g_links_mu);
+      auto it = links().find(token_);
+      if (it != links().end()) impl_ = it->second.lock();
+    }
+    if (!impl_) throw std::runtime_error("no DDS host link for this node (it is added by HostLink only)");
+    impl_->on_start();
+    if (poll_) ctx.every("poll", from_millis(100));
+  }
+  void process(Context& ctx) override {
+    report(ctx);
+    if (!ctx.finished() && impl_->remote_done()) {
+      // Let the last samples through before ending.
+      if (++done_polls_ >= 3) {
+        ctx.log().info("the remote producers have gone: this host is done");
+        ctx.finish();
+      }
+    } else {
+      done_polls_ = 0;
+    }
+  }
+  void stop(Context& ctx) override {
+    if (!impl_) return;
+    impl_->on_stop();
+    report(ctx);
+  }
+
+ private:
+  void report(Context& ctx) {
+    for (const auto& [k, v] : impl_->stats->snapshot()) {
+      auto& last = last_[k];
+      if (v != last) ctx.count(k, v - last);
+      last = v;
+    }
+  }
+  std::int64_t token_;
+  bool poll_;
+  std::shared_ptr<HostLink::Impl> impl_;
+  std::map<std::string, std::int64_t> last_;
+  int done_polls_ = 0;
+};
+
+const char* kSourceType = "dds_link";
+const char* kPassiveType = "dds_link_passive";
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+
+std::map<std::string, HostSettings> graph_host_settings(const GraphSpec& graph) {
+  std::map<std::string, HostSettings> out;
+  for (const auto& [name, v] : graph.hosts) out.emplace(name, parse_host_settings(name, v));
+  return out;
+}
+
+HostLink::HostLink(GraphSpec& graph, Catalog& catalog, const std::string& host, LinkOptions options)
+    : impl_(std::make_shared<Impl>()) {
+  Impl& I = *impl_;
+  I.graph = &graph;
+  I.catalog = &catalog;
+  I.host = host;
+  if (graph.hosts.empty())
+    throw std::invalid_argument(graph.file + ": the graph declares no hosts (add `hosts:` and `host:` to its nodes)");
+  auto hosts = graph_host_settings(graph);
+  if (!hosts.count(host)) {
+    std::string known;
+    for (const auto& [h, _] : hosts) known += (known.empty() ? "" : ", ") + h;
+    throw std::invalid_argument(graph.file + ": no host '" + host + "' (the graph declares: " + known + ")");
+  }
+  I.settings = hosts.at(host);
+  auto sink = options.log_sink;
+  if (!sink) {
+    auto s = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
+    s->set_pattern("[%H:%M:%S.%e] [%^%l%$] [%n] %v");
+    sink = s;
+  }
+  I.log = std::make_shared<spdlog::logger>("dds", sink);
+  I.log->set_level(spdlog::level::info);
+  I.stats = std::make_unique<Stats>(I.log);
+
+  // Check what crosses: a codec for every type, one domain on both ends.
+  auto peer_domain = [&](const std::string& other, const SourceLocation& w) {
+    const HostSettings& o = hosts.at(other);
+    if (o.domain != I.settings.domain)
+      throw std::invalid_argument(where(w) + "hosts '" + host + "' (domain " + std::to_string(I.settings.domain) +
+                                  ") and '" + other + "' (domain " + std::to_string(o.domain) +
+                                  ") exchange messages but are in different DDS domains");
+  };
+  for (const auto& e : graph.edges) {
+    const NodeSpec* from = graph.find(e.from_node);
+    const NodeSpec* to = graph.find(e.to_node);
+    if (!from || !to || from->host == to->host || (from->host != host && to->host != host)) continue;
+    I.crosses = true;
+    if (to->host == host) I.remote_inputs = true;
+    peer_domain(from->host == host ? to->host : from->host, e.where);
+    if (!find_codec(e.type))
+      throw std::invalid_argument(where(e.where) + "edge " + e.from_node + "/" + e.from_port + " -> " + e.to_node + "/" +
+                                  e.to_port + " crosses hosts but " + e.type + " has no DDS codec (framework/dds/src/codecs)");
+  }
+  for (const auto& c : graph.clients) {
+    const NodeSpec* cl = graph.find(c.client_node);
+    const NodeSpec* sv = graph.find(c.server_node);
+    if (!cl || !sv || cl->host == sv->host || (cl->host != host && sv->host != host)) continue;
+    I.crosses = true;
+    if (sv->host == host) I.remote_inputs = true;
+    peer_domain(cl->host == host ? sv->host : cl->host, c.where);
+    const NodeType* t = catalog.find(cl->type);
+    const ServiceSpec* s = t ? t->contract.find_client(c.client_port) : nullptr;
+    if (!s) continue;  // the loader checked it
+    for (const auto& ty : {s->request_type, s->reply_type})
+      if (!find_codec(ty))
+        throw std::invalid_argument(where(c.where) + "service " + c.server_node + "/" + c.service +
+                                    " crosses hosts but " + ty + " has no DDS codec");
+  }
+  for (const auto& n : graph.nodes) {
+    if (n.host != host) continue;
+    const NodeType* t = catalog.find(n.type);
+    if (t && t->contract.is_source()) I.local_sources = true;
+  }
+
+  // The bookkeeping node.
+  if (!catalog.find(kSourceType)) catalog.add(NodeTypeEntry{kSourceType, &LinkNode::declare_source, [](const Params& p) -> std::unique_ptr<Node> { return std::make_unique<LinkNode>(p); }}, "dfg_dds");
+  if (!catalog.find(kPassiveType)) catalog.add(NodeTypeEntry{kPassiveType, &LinkNode::declare_passive, [](const Params& p) -> std::unique_ptr<Node> { return std::make_unique<LinkNode>(p); }}, "dfg_dds");
+  {
+    std::lock_guard<std::mutex> lock(g_links_mu);
+    I.token = ++g_next_token;
+    links()[I.token] = impl_;
+  }
+  NodeSpec spec;
+  spec.id = kNodeId;
+  spec.host = host;
+  bool source = !I.local_sources && I.remote_inputs;
+  spec.type = source ? kSourceType : kPassiveType;
+  // A host without sources or remote producers ends when its own timers stop: no polling timer.
+  bool poll = source || I.local_sources;
+  spec.params = Params{{"token", Value(I.token)}, {"poll", Value(poll)}};
+  spec.where = SourceLocation{"<dds>", 0, 0};
+  graph.nodes.push_back(std::move(spec));
+}
+
+HostLink::~HostLink() {
+  close();
+  std::lock_guard<std::mutex> lock(g_links_mu);
+  links().erase(impl_->token);
+}
+
+void HostLink::attach(Executor& ex) {
+  Impl& I = *impl_;
+  if (I.attached) throw std::logic_error("HostLink::attach() twice");
+  I.attached = true;
+  const GraphSpec& g = *I.graph;
+  I.participant = std::make_unique<Participant>(I.settings, "dfg:" + g.name + ":" + I.host);
+  Stats* stats = I.stats.get();
+
+  // Writers: one per local output port that feeds another host.
+  std::map<std::pair<std::string, std::string>, std::vector<const EdgeSpec*>> out_edges, in_edges;
+  for (const auto& e : g.edges) {
+    bool from_here = I.local(e.from_node), to_here = I.local(e.to_node);
+    if (from_here && !to_here) out_edges[{e.from_node, e.from_port}].push_back(&e);
+    if (to_here && !from_here) in_edges[{e.from_node, e.from_port}].push_back(&e);
+  }
+  for (const auto& [port, edges] : out_edges) {
+    const Codec& codec = *find_codec(edges.front()->type);
+    std::string topic = topic_name(port.first, port.second);
+    TopicQos q = qos_of(edges, I.settings);
+    auto pub = std::make_unique<Publisher>(*I.participant, topic, codec, q, stats);
+    Publisher* p = pub.get();
+    ex.tap(port.first, port.second, [p](const MessagePtr& m) { p->publish(*m); });
+    std::string peers;
+    for (const EdgeSpec* e : edges) peers += (peers.empty() ? "" : ", ") + e->to_node + "/" + e->to_port;
+    I.endpoints.push_back({LinkEndpoint::Kind::kWriter, topic, edges.front()->type, peers, q.reliable});
+    I.writers.push_back(std::move(pub));
+  }
+  // Readers: one per remote output port feeding nodes here; each sample goes to all of them.
+  for (const auto& [port, edges] : in_edges) {
+    const Codec& codec = *find_codec(edges.front()->type);
+    std::string topic = topic_name(port.first, port.second);
+    TopicQos q = qos_of(edges, I.settings);
+    std::vector<std::pair<std::string, std::string>> targets;
+    for (const EdgeSpec* e : edges) targets.emplace_back(e->to_node, e->to_port);
+    Impl* ip = &I;
+    Executor* exp = &ex;
+    auto sub = std::make_unique<Subscriber>(
+        *I.participant, topic, codec, q,
+        [ip, exp, targets](MessagePtr m) {
+          if (!ip->running.load()) return;
+          for (const auto& [node, input] : targets) exp->inject(node, input, m);
+        },
+        stats, /*paused=*/true);
+    I.endpoints.push_back({LinkEndpoint::Kind::kReader, topic, edges.front()->type, port.first + "/" + port.second, q.reliable});
+    I.readers.push_back(std::move(sub));
+  }
+  // ROS 2 mirrors of the local outputs whose types have a ROS 2 message.
+  if (I.settings.ros2_compatible) {
+    for (const auto& n : g.nodes) {
+      if (n.host != I.host) continue;
+      const NodeType* t = I.catalog->find(n.type);
+      if (!t) continue;
+      for (const auto& o : t->contract.outputs()) {
+        const Codec* rc = find_ros2_codec(o.type);
+        if (!rc) continue;
+        TopicQos q;
+        q.reliable = true;
+        q.depth = (o.type == "dfg.msg.Image" || o.type == "dfg.msg.PointCloud") ? 1 : 10;
+        q.max_blocking = from_seconds(I.settings.max_blocking_time);
+        std::string topic = topic_name(n.id, o.name, /*ros2=*/true);
+        auto pub = std::make_unique<Publisher>(*I.participant, topic, *rc, q, stats);
+        Publisher* p = pub.get();
+        ex.tap(n.id, o.name, [p](const MessagePtr& m) {
+          if (p->matched() > 0) p->publish(*m);  // no serialization while nobody listens
+        });
+        I.endpoints.push_back({LinkEndpoint::Kind::kRos2Mirror, topic, rc->descriptor()->m_typename, "ROS 2", true});
+        I.writers.push_back(std::move(pub));
+      }
+    }
+  }
+  // Services.
+  std::set<std::pair<std::string, std::string>> served;
+  for (const auto& c : g.clients) {
+    bool client_here = I.local(c.client_node), server_here = I.local(c.server_node);
+    if (client_here == server_here) continue;
+    const NodeSpec* cl = g.find(c.client_node);
+    const NodeType* t = I.catalog->find(cl->type);
+    const ServiceSpec* s = t ? t->contract.find_client(c.client_port) : nullptr;
+    if (!s) continue;
+    const Codec& req = *find_codec(s->request_type);
+    const Codec& rep = *find_codec(s->reply_type);
+    std::string topic = service_topic(c.server_node, c.service, "request");
+    if (client_here) {
+      auto client = std::make_unique<ServiceClient>(*I.participant, c.server_node, c.service, req, rep, stats);
+      ServiceClient* cp = client.get();
+      ex.bind_remote_client(c.client_node, c.client_port,
+                            [cp](MessagePtr request, Nanos timeout) { return cp->call(request, timeout); });
+      I.endpoints.push_back({LinkEndpoint::Kind::kClient, topic, s->request_type + " -> " + s->reply_type,
+                             c.server_node + "/" + c.service, true});
+      I.clients.push_back(std::move(client));
+    } else if (served.insert({c.server_node, c.service}).second) {
+      Executor* exp = &ex;
+      std::string node = c.server_node, service = c.service;
+      auto server = std::make_unique<ServiceServer>(
+          *I.participant, c.server_node, c.service, req, rep,
+          [exp, node, service](MessagePtr request, Nanos timeout) { return exp->call_service(node, service, request, timeout); },
+          stats, /*paused=*/true);
+      I.endpoints.push_back({LinkEndpoint::Kind::kServer, topic, s->request_type + " -> " + s->reply_type,
+                             c.client_node + "/" + c.client_port, true});
+      I.servers.push_back(std::move(server));
+    }
+  }
+  static const char* kKind[] = {"writes", "reads", "mirrors", "calls", "serves"};
+  for (const auto& e : I.endpoints)
+    I.log->info("{} {} ({}{}) {} {}", kKind[static_cast<int>(e.kind)], e.topic, e.type, e.reliable ? "" : ", best effort",
+                e.kind == LinkEndpoint::Kind::kReader ? "from" : "for", e.peer);
+  I.log->info("host '{}' on DDS domain {} (interface {}, peers {})", I.host, I.settings.domain,
+              I.settings.interface.empty() ? "auto" : I.settings.interface, [&] {
+                std::string p;
+                for (const auto& x : I.settings.peers) p += (p.empty() ? "" : " ") + x;
+                return p.empty() ? std::string("none") : p;
+              }());
+}
+
+void HostLink::Impl::close() {
+  std::lock_guard<std::mutex> lock(mu);
+  if (closed) return;
+  closed = true;
+  running.store(false);
+  for (auto& r : readers) r->pause();
+  // Let the remote readers acknowledge what was written (reliable topics), within ack_timeout.
+  auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(settings.ack_timeout);
+  for (auto& w : writers) {
+    if (w->matched() == 0) continue;
+    auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(end - std::chrono::steady_clock::now()).count();
+    if (left <= 0 || !w->wait_for_acks(left)) {
+      log->warn("{}: not every reader acknowledged within {} s", w->topic(), settings.ack_timeout);
+      break;
+    }
+  }
+  clients.clear();
+  servers.clear();
+  readers.clear();
+  writers.clear();
+  participant.reset();  // deletes the participant (and the domain with the last one)
+}
+
+void HostLink::close() { impl_->close(); }
+const HostSettings& HostLink::settings() const { return impl_->settings; }
+const std::vector<LinkEndpoint>& HostLink::endpoints() const { return impl_->endpoints; }
+std::map<std::string, std::int64_t> HostLink::counters() const { return impl_->stats->snapshot(); }
+bool HostLink::crosses() const { return impl_->crosses; }
+
+}  // namespace dfg::dds
