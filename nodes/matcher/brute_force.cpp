@@ -161,26 +161,35 @@ std::vector<msg::Match> L2Matcher::match(const float* a, int na, const float* b,
   float unused = 0;
   for (int i = 0; i < na; ++i) {
     const auto iu = static_cast<std::size_t>(i);
-    fwd[iu] = decide(ri1_[iu], ri2_[iu], s.ratio,
-                     [&](int j) { return l2(a + iu * static_cast<std::size_t>(dim), b + static_cast<std::size_t>(j) * static_cast<std::size_t>(dim), dim); },
-                     fwd_d[iu]);
+    fwd[iu] = decide(
+        ri1_[iu], ri2_[iu], s.ratio,
+        [&](int j) {
+          return l2(a + iu * static_cast<std::size_t>(dim),
+                    b + static_cast<std::size_t>(j) * static_cast<std::size_t>(dim), dim);
+        },
+        fwd_d[iu]);
   }
   if (s.mutual) {
     for (int j = 0; j < nb; ++j) {
       const auto ju = static_cast<std::size_t>(j);
-      bwd[ju] = decide(ci1_[ju], ci2_[ju], s.ratio,
-                       [&](int i) { return l2(b + ju * static_cast<std::size_t>(dim), a + static_cast<std::size_t>(i) * static_cast<std::size_t>(dim), dim); },
-                       unused);
+      bwd[ju] = decide(
+          ci1_[ju], ci2_[ju], s.ratio,
+          [&](int i) {
+            return l2(b + ju * static_cast<std::size_t>(dim),
+                      a + static_cast<std::size_t>(i) * static_cast<std::size_t>(dim), dim);
+          },
+          unused);
     }
   }
   return combine(fwd, fwd_d, bwd, s.mutual);
 }
 
-std::vector<msg::Match> HammingMatcher::match(const std::uint8_t* a, int na, const std::uint8_t* b, int nb,
-                                              int bytes, const MatchSettings& s) {
+std::vector<msg::Match> HammingMatcher::match(const std::uint8_t* a, int na, const std::uint8_t* b,
+                                              int nb, int bytes, const MatchSettings& s) {
   if (na <= 0 || nb <= 0 || bytes <= 0) return {};
   constexpr std::int32_t kMax = std::numeric_limits<std::int32_t>::max();
-  const auto nau = static_cast<std::size_t>(na), nbu = static_cast<std::size_t>(nb), bu = static_cast<std::size_t>(bytes);
+  const auto nau = static_cast<std::size_t>(na), nbu = static_cast<std::size_t>(nb),
+             bu = static_cast<std::size_t>(bytes);
   reset(r1_, nau, kMax);
   reset(r2_, nau, kMax);
   reset(ri1_, nau, -1);
@@ -201,15 +210,27 @@ std::vector<msg::Match> HammingMatcher::match(const std::uint8_t* a, int na, con
   std::vector<float> fwd_d(nau, 0.f);
   float unused = 0;
   for (std::size_t i = 0; i < nau; ++i)
-    fwd[i] = decide(ri1_[i], ri2_[i], s.ratio, [&](int j) { return static_cast<double>(hamming(a + i * bu, b + static_cast<std::size_t>(j) * bu, bytes)); }, fwd_d[i]);
+    fwd[i] = decide(
+        ri1_[i], ri2_[i], s.ratio,
+        [&](int j) {
+          return static_cast<double>(
+              hamming(a + i * bu, b + static_cast<std::size_t>(j) * bu, bytes));
+        },
+        fwd_d[i]);
   if (s.mutual)
     for (std::size_t j = 0; j < nbu; ++j)
-      bwd[j] = decide(ci1_[j], ci2_[j], s.ratio, [&](int i) { return static_cast<double>(hamming(b + j * bu, a + static_cast<std::size_t>(i) * bu, bytes)); }, unused);
+      bwd[j] = decide(
+          ci1_[j], ci2_[j], s.ratio,
+          [&](int i) {
+            return static_cast<double>(
+                hamming(b + j * bu, a + static_cast<std::size_t>(i) * bu, bytes));
+          },
+          unused);
   return combine(fwd, fwd_d, bwd, s.mutual);
 }
 
-std::vector<msg::Match> match_opencv(const void* a, int na, const void* b, int nb, int dim, bool binary,
-                                     const MatchSettings& s) {
+std::vector<msg::Match> match_opencv(const void* a, int na, const void* b, int nb, int dim,
+                                     bool binary, const MatchSettings& s) {
   if (na <= 0 || nb <= 0 || dim <= 0) return {};
   const int type = binary ? CV_8U : CV_32F;
   const cv::Mat A(na, dim, type, const_cast<void*>(a)), B(nb, dim, type, const_cast<void*>(b));
@@ -227,16 +248,19 @@ std::vector<msg::Match> match_opencv(const void* a, int na, const void* b, int n
   };
   std::vector<float> fwd_d(static_cast<std::size_t>(na), 0.f);
   const auto fwd = one_way(A, B, &fwd_d);
-  const auto bwd = s.mutual ? one_way(B, A, nullptr) : std::vector<int>(static_cast<std::size_t>(nb), -1);
+  const auto bwd =
+      s.mutual ? one_way(B, A, nullptr) : std::vector<int>(static_cast<std::size_t>(nb), -1);
   return combine(fwd, fwd_d, bwd, s.mutual);
 }
 
 void keep_best(std::vector<msg::Match>& m, int max_matches) {
   if (max_matches <= 0 || static_cast<int>(m.size()) <= max_matches) return;
-  std::nth_element(m.begin(), m.begin() + max_matches, m.end(),
-                   [](const msg::Match& x, const msg::Match& y) { return x.distance < y.distance; });
+  std::nth_element(
+      m.begin(), m.begin() + max_matches, m.end(),
+      [](const msg::Match& x, const msg::Match& y) { return x.distance < y.distance; });
   m.resize(static_cast<std::size_t>(max_matches));
-  std::sort(m.begin(), m.end(), [](const msg::Match& x, const msg::Match& y) { return x.first < y.first; });
+  std::sort(m.begin(), m.end(),
+            [](const msg::Match& x, const msg::Match& y) { return x.first < y.first; });
 }
 
 }  // namespace dfg::matching

@@ -38,8 +38,8 @@ class L2Matcher {
 /// Hamming matching of binary descriptors (`bytes` per row), same rules.
 class HammingMatcher {
  public:
-  std::vector<msg::Match> match(const std::uint8_t* a, int na, const std::uint8_t* b, int nb, int bytes,
-                                const MatchSettings& s);
+  std::vector<msg::Match> match(const std::uint8_t* a, int na, const std::uint8_t* b, int nb,
+                                int bytes, const MatchSettings& s);
 
  private:
   std::vector<std::int32_t> d_;  // na x nb distances (column-major)
@@ -49,8 +49,8 @@ class HammingMatcher {
 
 /// The same rules with cv::BFMatcher knnMatch (k = 2) in both directions: the reference and
 /// the `backend: opencv` option. `binary` selects NORM_HAMMING, else NORM_L2.
-std::vector<msg::Match> match_opencv(const void* a, int na, const void* b, int nb, int dim, bool binary,
-                                     const MatchSettings& s);
+std::vector<msg::Match> match_opencv(const void* a, int na, const void* b, int nb, int dim,
+                                     bool binary, const MatchSettings& s);
 
 /// Keeps the `max_matches` matches of smallest distance (all when max_matches <= 0 or fewer),
 /// ordered by `first`.

@@ -10,23 +10,29 @@
 namespace dfg::features {
 
 void FeatureExtractor::declare(Contract& c) {
-  c.doc("Interest points + descriptors of each key image: SIFT (default), AKAZE or ORB (thesis 4.2.1)");
+  c.doc(
+      "Interest points + descriptors of each key image: SIFT (default), AKAZE or ORB (thesis "
+      "4.2.1)");
   c.input<msg::KeyImage>("key_image", "undistorted key image (gray or BGR, 8 bit)");
-  c.output<msg::Features>("features",
-                          "keypoints and descriptors; key_image points at the input, stamp = its stamp");
+  c.output<msg::Features>(
+      "features", "keypoints and descriptors; key_image points at the input, stamp = its stamp");
   c.param("descriptor", "sift", "sift (128 floats), akaze (61-byte MLDB) or orb (32 bytes)")
       .one_of({"sift", "akaze", "orb"});
   c.param<int>("max_features", 1000,
                "keep at most this many keypoints, strongest first (SIFT detection cost barely "
                "depends on it; matching grows as its square)")
       .range(1, 100000);
-  c.param<double>("contrast_threshold", 0.04, "sift: DoG contrast threshold (Lowe/OpenCV)").range(0.0, 1.0);
-  c.param<double>("edge_threshold", 10.0, "sift: principal-curvature ratio limit").range(1.0, 1000.0);
+  c.param<double>("contrast_threshold", 0.04, "sift: DoG contrast threshold (Lowe/OpenCV)")
+      .range(0.0, 1.0);
+  c.param<double>("edge_threshold", 10.0, "sift: principal-curvature ratio limit")
+      .range(1.0, 1000.0);
   c.param<double>("sigma", 1.6, "sift: Gaussian sigma of the first octave (px)").range(0.5, 10.0);
   c.param<int>("n_octave_layers", 3, "sift: layers per octave").range(1, 10);
-  c.param<bool>("mask_black_border", true,
-                "ignore keypoints on or near pixels that are exactly 0 (the border undistortion leaves)");
-  c.param<int>("black_border_margin_px", 6, "how far from a 0 pixel a keypoint must lie").range(0, 100);
+  c.param<bool>(
+      "mask_black_border", true,
+      "ignore keypoints on or near pixels that are exactly 0 (the border undistortion leaves)");
+  c.param<int>("black_border_margin_px", 6, "how far from a 0 pixel a keypoint must lie")
+      .range(0, 100);
 }
 
 FeatureExtractor::FeatureExtractor(const Params& p)
@@ -40,8 +46,8 @@ FeatureExtractor::FeatureExtractor(const Params& p)
     detector_ = cv::AKAZE::create();
   } else {
     detector_ = cv::SIFT::create(max_features_, p.get<int>("n_octave_layers"),
-                                 p.get<double>("contrast_threshold"), p.get<double>("edge_threshold"),
-                                 p.get<double>("sigma"));
+                                 p.get<double>("contrast_threshold"),
+                                 p.get<double>("edge_threshold"), p.get<double>("sigma"));
   }
 }
 
@@ -59,8 +65,8 @@ const cv::Mat& FeatureExtractor::black_border_mask(const cv::Mat& gray) {
   return mask_;
 }
 
-bool FeatureExtractor::extract(const std::shared_ptr<const msg::KeyImage>& key_image, msg::Features& out,
-                               std::string& why) {
+bool FeatureExtractor::extract(const std::shared_ptr<const msg::KeyImage>& key_image,
+                               msg::Features& out, std::string& why) {
   const msg::Image& im = key_image->image;
   if (!im.consistent()) {
     why = "bad_image";
@@ -71,8 +77,9 @@ bool FeatureExtractor::extract(const std::shared_ptr<const msg::KeyImage>& key_i
     return false;
   }
   // A header over the message's buffer: no copy. OpenCV never writes through it.
-  const cv::Mat wrapped(im.height, im.width, im.encoding == msg::Image::Encoding::kBgr8 ? CV_8UC3 : CV_8UC1,
-                        const_cast<std::uint8_t*>(im.data.data()), static_cast<std::size_t>(im.step));
+  const cv::Mat wrapped(
+      im.height, im.width, im.encoding == msg::Image::Encoding::kBgr8 ? CV_8UC3 : CV_8UC1,
+      const_cast<std::uint8_t*>(im.data.data()), static_cast<std::size_t>(im.step));
   const cv::Mat* gray = &wrapped;
   if (im.encoding == msg::Image::Encoding::kBgr8) {
     cv::cvtColor(wrapped, gray_, cv::COLOR_BGR2GRAY);
@@ -85,7 +92,8 @@ bool FeatureExtractor::extract(const std::shared_ptr<const msg::KeyImage>& key_i
     if (descriptor_ == "akaze") {
       // AKAZE has no keypoint cap: detect, keep the strongest, then describe only those.
       detector_->detect(*gray, keypoints_, mask);
-      if (static_cast<int>(keypoints_.size()) > max_features_) cv::KeyPointsFilter::retainBest(keypoints_, max_features_);
+      if (static_cast<int>(keypoints_.size()) > max_features_)
+        cv::KeyPointsFilter::retainBest(keypoints_, max_features_);
       detector_->compute(*gray, keypoints_, descriptors_);
     } else {
       detector_->detectAndCompute(*gray, mask, keypoints_, descriptors_);
@@ -105,7 +113,8 @@ bool FeatureExtractor::extract(const std::shared_ptr<const msg::KeyImage>& key_i
   std::iota(order.begin(), order.end(), 0);
   if (n > max_features_) {
     std::nth_element(order.begin(), order.begin() + max_features_, order.end(), [&](int a, int b) {
-      return keypoints_[static_cast<std::size_t>(a)].response > keypoints_[static_cast<std::size_t>(b)].response;
+      return keypoints_[static_cast<std::size_t>(a)].response >
+             keypoints_[static_cast<std::size_t>(b)].response;
     });
     order.resize(static_cast<std::size_t>(max_features_));
     std::sort(order.begin(), order.end());
@@ -114,19 +123,23 @@ bool FeatureExtractor::extract(const std::shared_ptr<const msg::KeyImage>& key_i
   out.stamp = key_image->stamp;
   out.key_image = key_image;
   const bool binary = descriptors_.type() == CV_8U;
-  out.descriptor_type = binary ? msg::Features::DescriptorType::kBinary : msg::Features::DescriptorType::kFloat32;
+  out.descriptor_type =
+      binary ? msg::Features::DescriptorType::kBinary : msg::Features::DescriptorType::kFloat32;
   out.descriptor_size = descriptors_.cols;
   out.keypoints.resize(order.size());
-  const std::size_t row_bytes = static_cast<std::size_t>(descriptors_.cols) * descriptors_.elemSize();
+  const std::size_t row_bytes =
+      static_cast<std::size_t>(descriptors_.cols) * descriptors_.elemSize();
   if (binary)
     out.descriptors_u8.resize(order.size() * row_bytes);
   else
     out.descriptors_f32.resize(order.size() * static_cast<std::size_t>(descriptors_.cols));
-  auto* dst = binary ? static_cast<void*>(out.descriptors_u8.data()) : static_cast<void*>(out.descriptors_f32.data());
+  auto* dst = binary ? static_cast<void*>(out.descriptors_u8.data())
+                     : static_cast<void*>(out.descriptors_f32.data());
   for (std::size_t k = 0; k < order.size(); ++k) {
     const cv::KeyPoint& kp = keypoints_[static_cast<std::size_t>(order[k])];
     out.keypoints[k] = msg::Keypoint{kp.pt.x, kp.pt.y, kp.size, kp.angle, kp.response, kp.octave};
-    std::memcpy(static_cast<std::uint8_t*>(dst) + k * row_bytes, descriptors_.ptr(order[k]), row_bytes);
+    std::memcpy(static_cast<std::uint8_t*>(dst) + k * row_bytes, descriptors_.ptr(order[k]),
+                row_bytes);
   }
   return true;
 }
@@ -139,8 +152,9 @@ void FeatureExtractor::process(Context& ctx) {
   if (!extract(key_image, out, why)) {
     const std::string counter = why.rfind("opencv_error", 0) == 0 ? "opencv_error" : why;
     ctx.count("dropped_" + counter);
-    ctx.log().warn("key image {} (stamp {}): dropped, {} ({}x{}, {} bytes)", key_image->index, key_image->stamp,
-                   why, key_image->image.width, key_image->image.height, key_image->image.data.size());
+    ctx.log().warn("key image {} (stamp {}): dropped, {} ({}x{}, {} bytes)", key_image->index,
+                   key_image->stamp, why, key_image->image.width, key_image->image.height,
+                   key_image->image.data.size());
     return;
   }
   ctx.publish("features", std::move(out));

@@ -14,7 +14,8 @@ namespace {
 
 std::string data() {
   const char* env = std::getenv("DFG_DATA");
-  return (env ? std::string(env) : std::string(DFG_SOURCE_DIR) + "/../shared/data") + "/euroc_v1_01_easy_micro/";
+  return (env ? std::string(env) : std::string(DFG_SOURCE_DIR) + "/../shared/data") +
+         "/euroc_v1_01_easy_micro/";
 }
 
 // Descriptors of several real EuRoC images, concatenated up to n rows (one image has < 2000).
@@ -70,10 +71,13 @@ std::size_t bare_bf(const cv::Mat& a, const cv::Mat& b, int norm) {
   bf.knnMatch(b, a, ba, 2);
   std::vector<int> back(static_cast<std::size_t>(b.rows), -1);
   for (const auto& m : ba)
-    if (m.size() == 2 && m[0].distance < 0.7f * m[1].distance) back[static_cast<std::size_t>(m[0].queryIdx)] = m[0].trainIdx;
+    if (m.size() == 2 && m[0].distance < 0.7f * m[1].distance)
+      back[static_cast<std::size_t>(m[0].queryIdx)] = m[0].trainIdx;
   std::size_t n = 0;
   for (const auto& m : ab)
-    if (m.size() == 2 && m[0].distance < 0.7f * m[1].distance && back[static_cast<std::size_t>(m[0].trainIdx)] == m[0].queryIdx) ++n;
+    if (m.size() == 2 && m[0].distance < 0.7f * m[1].distance &&
+        back[static_cast<std::size_t>(m[0].trainIdx)] == m[0].queryIdx)
+      ++n;
   return n;
 }
 
@@ -121,10 +125,21 @@ void BM_MatcherNode(benchmark::State& state, const char* backend, bool orb) {
 
 }  // namespace
 
-BENCHMARK_CAPTURE(BM_BareBFMatcherKnn, sift, false)->Arg(1000)->Arg(2000)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_MatcherNode, sift_eigen, "eigen", false)->Arg(1000)->Arg(1500)->Arg(2000)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_MatcherNode, sift_opencv, "opencv", false)->Arg(1000)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_BareBFMatcherKnn, sift, false)
+    ->Arg(1000)
+    ->Arg(2000)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_MatcherNode, sift_eigen, "eigen", false)
+    ->Arg(1000)
+    ->Arg(1500)
+    ->Arg(2000)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_MatcherNode, sift_opencv, "opencv", false)
+    ->Arg(1000)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EigenL2Core)->Arg(1000)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_BareBFMatcherKnn, orb, true)->Arg(1000)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_MatcherNode, orb_eigen, "eigen", true)->Arg(1000)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_MatcherNode, orb_eigen, "eigen", true)
+    ->Arg(1000)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

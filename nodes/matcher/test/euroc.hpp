@@ -30,7 +30,8 @@ struct Camera {
 };
 
 inline Camera load_camera(int index) {
-  cv::FileStorage fs(root() + "/mav0/cam" + std::to_string(index) + "/sensor.yaml", cv::FileStorage::READ);
+  cv::FileStorage fs(root() + "/mav0/cam" + std::to_string(index) + "/sensor.yaml",
+                     cv::FileStorage::READ);
   Camera c;
   std::vector<double> t, in, d;
   std::vector<int> res;
@@ -61,8 +62,8 @@ inline dfg::msg::Pose pose(const cv::Matx44d& T_w_c, dfg::Nanos stamp) {
 }
 
 inline std::shared_ptr<const dfg::msg::KeyImage> key_image(const cv::Mat& und, const Camera& c,
-                                                           const cv::Matx44d& T_w_c, dfg::Nanos stamp,
-                                                           std::uint64_t index) {
+                                                           const cv::Matx44d& T_w_c,
+                                                           dfg::Nanos stamp, std::uint64_t index) {
   auto k = std::make_shared<dfg::msg::KeyImage>();
   k->stamp = stamp;
   k->index = index;
@@ -86,7 +87,8 @@ inline std::shared_ptr<const dfg::msg::KeyImage> key_image(const cv::Mat& und, c
 /// SIFT features computed here with OpenCV (not by the sift node: tests of one node use no other).
 inline dfg::msg::Features features(const std::shared_ptr<const dfg::msg::KeyImage>& k, int n,
                                    const char* kind = "sift") {
-  const cv::Mat img(k->image.height, k->image.width, CV_8U, const_cast<std::uint8_t*>(k->image.data.data()));
+  const cv::Mat img(k->image.height, k->image.width, CV_8U,
+                    const_cast<std::uint8_t*>(k->image.data.data()));
   cv::Ptr<cv::Feature2D> det;
   if (std::string(kind) == "orb")
     det = cv::ORB::create(n);
@@ -101,7 +103,8 @@ inline dfg::msg::Features features(const std::shared_ptr<const dfg::msg::KeyImag
   f.descriptor_size = desc.cols;
   f.descriptor_type = desc.type() == CV_8U ? dfg::msg::Features::DescriptorType::kBinary
                                            : dfg::msg::Features::DescriptorType::kFloat32;
-  for (const auto& p : kp) f.keypoints.push_back({p.pt.x, p.pt.y, p.size, p.angle, p.response, p.octave});
+  for (const auto& p : kp)
+    f.keypoints.push_back({p.pt.x, p.pt.y, p.size, p.angle, p.response, p.octave});
   if (desc.type() == CV_8U)
     f.descriptors_u8.assign(desc.data, desc.data + desc.total());
   else

@@ -94,7 +94,8 @@ TEST(Matcher, StereoMatchesAgreeWithTheCalibratedEpipolarGeometry) {
   const StereoPair s = stereo_pair();
   // fundamental matrix of the undistorted pair from the calibration: x1 = R x0 + t
   const cv::Matx44d T10 = euroc::T_c0_c1(s.c0, s.c1).inv();
-  const cv::Matx33d R(T10(0, 0), T10(0, 1), T10(0, 2), T10(1, 0), T10(1, 1), T10(1, 2), T10(2, 0), T10(2, 1), T10(2, 2));
+  const cv::Matx33d R(T10(0, 0), T10(0, 1), T10(0, 2), T10(1, 0), T10(1, 1), T10(1, 2), T10(2, 0),
+                      T10(2, 1), T10(2, 2));
   const cv::Vec3d t(T10(0, 3), T10(1, 3), T10(2, 3));
   const cv::Matx33d tx(0, -t[2], t[1], t[2], 0, -t[0], -t[1], t[0], 0);
   const cv::Matx33d F = s.c1.K.inv().t() * tx * R * s.c0.K.inv();
@@ -119,8 +120,8 @@ TEST(Matcher, StereoMatchesAgreeWithTheCalibratedEpipolarGeometry) {
         good += d1 < 2.0 && d0 < 2.0;
       }
       const double frac = static_cast<double>(good) / static_cast<double>(m->matches.size());
-      std::printf("%s, %d features: %zu matches, %.1f%% within 2 px of their epipolar lines\n", backend, n,
-                  m->matches.size(), 100 * frac);
+      std::printf("%s, %d features: %zu matches, %.1f%% within 2 px of their epipolar lines\n",
+                  backend, n, m->matches.size(), 100 * frac);
       EXPECT_GT(m->matches.size(), 150u);
       EXPECT_GE(frac, 0.95);
     }
@@ -131,12 +132,13 @@ TEST(Matcher, EigenGivesTheSameMatchesAsBFMatcherOnRealSift) {
   if (!euroc::available()) GTEST_SKIP() << "EuRoC data not found under " << euroc::root();
   const StereoPair s = stereo_pair();
   auto lcd = [](int i, dfg::Nanos stamp) {
-    const cv::Mat raw = cv::imread(euroc::root() + "/lcd_frames/left_img_" + std::to_string(i) + ".png",
-                                   cv::IMREAD_GRAYSCALE);
+    const cv::Mat raw = cv::imread(
+        euroc::root() + "/lcd_frames/left_img_" + std::to_string(i) + ".png", cv::IMREAD_GRAYSCALE);
     const auto c = euroc::load_camera(0);
     return euroc::key_image(euroc::undistort(raw, c), c, cv::Matx44d::eye(), stamp, 0);
   };
-  const std::vector<std::pair<std::shared_ptr<const dfg::msg::KeyImage>, std::shared_ptr<const dfg::msg::KeyImage>>>
+  const std::vector<std::pair<std::shared_ptr<const dfg::msg::KeyImage>,
+                              std::shared_ptr<const dfg::msg::KeyImage>>>
       pairs{{s.k0, s.k1}, {lcd(1, 1000), lcd(0, 1001)}, {lcd(3, 1000), lcd(2, 1001)}};
   std::size_t total = 0;
   for (const auto& [ka, kb] : pairs) {

@@ -14,7 +14,8 @@ cv::Mat image_640x360() {
   const char* env = std::getenv("DFG_DATA");
   const std::string dir = env ? env : std::string(DFG_SOURCE_DIR) + "/../shared/data";
   // a textured EuRoC frame (1527 DoG keypoints in this crop, so the caps below matter)
-  cv::Mat img = cv::imread(dir + "/euroc_v1_01_easy_micro/lcd_frames/left_img_1.png", cv::IMREAD_GRAYSCALE);
+  cv::Mat img =
+      cv::imread(dir + "/euroc_v1_01_easy_micro/lcd_frames/left_img_1.png", cv::IMREAD_GRAYSCALE);
   if (img.empty()) return {};
   return img(cv::Rect((img.cols - 640) / 2, (img.rows - 360) / 2, 640, 360)).clone();
 }
@@ -76,7 +77,11 @@ void BM_OpenCvOrb(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_BareOpenCvSift)->Arg(1000)->Arg(1500)->Arg(2000)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_SiftNode, sift, "sift")->Arg(1000)->Arg(1500)->Arg(2000)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SiftNode, sift, "sift")
+    ->Arg(1000)
+    ->Arg(1500)
+    ->Arg(2000)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_SiftNode, akaze, "akaze")->Arg(1000)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_SiftNode, orb, "orb")->Arg(1000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OpenCvOrb)->Arg(1000)->Unit(benchmark::kMillisecond);

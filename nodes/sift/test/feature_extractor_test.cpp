@@ -43,8 +43,9 @@ KeyImage key_image(const cv::Mat& m, dfg::Nanos stamp, std::uint64_t index = 0) 
   k.image.step = static_cast<std::int32_t>(m.cols * m.elemSize());
   k.image.data.resize(static_cast<std::size_t>(k.image.step) * static_cast<std::size_t>(m.rows));
   for (int r = 0; r < m.rows; ++r)
-    std::memcpy(k.image.data.data() + static_cast<std::size_t>(r) * static_cast<std::size_t>(k.image.step), m.ptr(r),
-                static_cast<std::size_t>(k.image.step));
+    std::memcpy(
+        k.image.data.data() + static_cast<std::size_t>(r) * static_cast<std::size_t>(k.image.step),
+        m.ptr(r), static_cast<std::size_t>(k.image.step));
   k.image.camera.width = m.cols;
   k.image.camera.height = m.rows;
   k.image.camera.fx = k.image.camera.fy = 458.0;
@@ -70,8 +71,10 @@ cv::Mat descriptor_mat(const Features& f) {
 
 /// Fraction of ratio-test matches between a and b whose keypoints differ by (dx, dy) within
 /// 1 px (ORB: 1 px times its pyramid level's scale 1.2^level, its positions are quantized there).
-double shift_agreement(const Features& a, const Features& b, float dx, float dy, bool orb, int* n_matches) {
-  const int norm = a.descriptor_type == Features::DescriptorType::kBinary ? cv::NORM_HAMMING : cv::NORM_L2;
+double shift_agreement(const Features& a, const Features& b, float dx, float dy, bool orb,
+                       int* n_matches) {
+  const int norm =
+      a.descriptor_type == Features::DescriptorType::kBinary ? cv::NORM_HAMMING : cv::NORM_L2;
   cv::BFMatcher bf(norm);
   std::vector<std::vector<cv::DMatch>> knn;
   bf.knnMatch(descriptor_mat(a), descriptor_mat(b), knn, 2);
@@ -122,7 +125,8 @@ TEST(Sift, KeypointsFollowAKnownShiftOfTheImage) {
   const cv::Mat b = img(cv::Rect(57, 39, 640, 360)).clone();
   // measured: sift 0.986 of 568, akaze 0.987 of 373, orb 0.913 of 506 (ORB's ratio-test
   // matches are less distinctive; its positions are checked with the level's quantization)
-  const std::vector<std::pair<const char*, double>> cases{{"sift", 0.97}, {"akaze", 0.97}, {"orb", 0.85}};
+  const std::vector<std::pair<const char*, double>> cases{
+      {"sift", 0.97}, {"akaze", 0.97}, {"orb", 0.85}};
   for (const auto& [d, min_agree] : cases) {
     SCOPED_TRACE(d);
     auto r = NodeRunner::of<FeatureExtractor>({{"descriptor", d}});
@@ -166,9 +170,11 @@ TEST(Sift, ColourAndPaddedRowsGiveTheSameKeypointsAsGray) {
   // rows padded to a larger step than width: the node must honour Image::step
   KeyImage padded = key_image(img, 3);
   padded.image.step = img.cols + 13;
-  padded.image.data.assign(static_cast<std::size_t>(padded.image.step) * static_cast<std::size_t>(img.rows), 7);
+  padded.image.data.assign(
+      static_cast<std::size_t>(padded.image.step) * static_cast<std::size_t>(img.rows), 7);
   for (int y = 0; y < img.rows; ++y)
-    std::memcpy(padded.image.data.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(padded.image.step),
+    std::memcpy(padded.image.data.data() +
+                    static_cast<std::size_t>(y) * static_cast<std::size_t>(padded.image.step),
                 img.ptr(y), static_cast<std::size_t>(img.cols));
   r.clear_outputs();
   r.push("key_image", padded);
@@ -197,7 +203,8 @@ TEST(Sift, BlackBorderOfUndistortionIsMasked) {
   cv::dilate(zero, near_zero, cv::getStructuringElement(cv::MORPH_RECT, {13, 13}));
   auto near_border = [&](const Features& f) {
     int n = 0;
-    for (const auto& k : f.keypoints) n += near_zero.at<std::uint8_t>(cvRound(k.y), cvRound(k.x)) != 0;
+    for (const auto& k : f.keypoints)
+      n += near_zero.at<std::uint8_t>(cvRound(k.y), cvRound(k.x)) != 0;
     return n;
   };
   auto masked = NodeRunner::of<FeatureExtractor>({{"black_border_margin_px", 6}});
@@ -208,7 +215,8 @@ TEST(Sift, BlackBorderOfUndistortionIsMasked) {
   EXPECT_GT(near_border(*fu), 10) << "the border edge attracts DoG extrema";
   EXPECT_EQ(near_border(*fm), 0);
   // only the keypoints near the border are lost (no cap is reached on this image)
-  EXPECT_GE(fm->keypoints.size() + static_cast<std::size_t>(near_border(*fu)), fu->keypoints.size());
+  EXPECT_GE(fm->keypoints.size() + static_cast<std::size_t>(near_border(*fu)),
+            fu->keypoints.size());
 }
 
 TEST(Sift, BadInputIsCountedAndNeverPublished) {
