@@ -4,8 +4,8 @@
 // The argument is OpenCV's thread count (cv::setNumThreads).
 #include <benchmark/benchmark.h>
 
-#include <cstdlib>
 #include <sys/stat.h>
+#include <cstdlib>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
@@ -44,7 +44,8 @@ cv::Mat photo() {
     d = e;
   else
     d = std::string(DFG_SOURCE_DIR) + "/../shared/data";
-  cv::Mat m = cv::imread(d + "/euroc_v1_01_easy_micro/mav0/cam0/data/1403715273262142976.png", cv::IMREAD_GRAYSCALE);
+  cv::Mat m = cv::imread(d + "/euroc_v1_01_easy_micro/mav0/cam0/data/1403715273262142976.png",
+                         cv::IMREAD_GRAYSCALE);
   if (m.empty()) {
     m = cv::Mat(360, 640, CV_8UC1);
     cv::randu(m, 0, 255);
@@ -84,7 +85,8 @@ void gate(benchmark::State& st, bool key) {
   for (auto _ : st) {
     t += from_millis(100);
     st.PauseTiming();
-    auto img = std::make_shared<msg::Image>(*base);  // a new frame (its copy is not the gate's cost)
+    auto img =
+        std::make_shared<msg::Image>(*base);  // a new frame (its copy is not the gate's cost)
     img->stamp = t;
     std::shared_ptr<const msg::Image> frame = std::move(img);
     st.ResumeTiming();
@@ -149,7 +151,9 @@ void BM_BareUndistortPerCall640x360(benchmark::State& st) {
 
 }  // namespace
 
-#define DFG_BENCH(fn) BENCHMARK(fn)->Arg(1)->Arg(2)->Repetitions(7)->ReportAggregatesOnly(true)->Unit(benchmark::kMicrosecond)
+#define DFG_BENCH(fn)                                                              \
+  BENCHMARK(fn)->Arg(1)->Arg(2)->Repetitions(7)->ReportAggregatesOnly(true)->Unit( \
+      benchmark::kMicrosecond)
 DFG_BENCH(BM_GateKeyImage640x360);
 DFG_BENCH(BM_BareRemap640x360);
 DFG_BENCH(BM_BareRemapIntoNewBuffer640x360);

@@ -525,3 +525,24 @@ TEST(BadInput, BadPosesAndOutOfOrderStampsAreCountedDrops) {
   ASSERT_EQ(keys.size(), 1u);
   EXPECT_EQ(keys[0]->pose.T.t.x, 0.0);
 }
+
+// ---------------------------------------------------------------------------------------------
+// the plugin (libdfg_key_image_gate.so) as the executor loads it
+
+TEST(Plugin, LoadsThroughTheCatalogAndRuns) {
+  const char* dir = std::getenv("DFG_PLUGIN_PATH");
+  if (!dir || !*dir) GTEST_SKIP() << "DFG_PLUGIN_PATH not set (ctest sets it)";
+  const std::string path = std::string(dir) + "/libdfg_key_image_gate.so";
+  struct stat st {};
+  if (stat(path.c_str(), &st) != 0) GTEST_SKIP() << path << " not built";
+  dfg::Catalog catalog;
+  ASSERT_TRUE(catalog.load_plugin(path)) << (catalog.failures().empty() ? "" : catalog.failures()[0].reason);
+  const dfg::NodeType* t = catalog.find("key_image_gate");
+  ASSERT_NE(t, nullptr);
+  EXPECT_TRUE(t->contract.self_check().empty());
+  auto r = dfg::testing::NodeRunner::create(catalog, "key_image_gate", {{"min_baseline", 0.5}});
+  r.push("pose", pose_at(7, {0, 0, 0}));
+  r.push("image", gray_image(7));
+  r.step();
+  ASSERT_EQ(r.outputs<KeyImage>("key_image").size(), 1u);
+}

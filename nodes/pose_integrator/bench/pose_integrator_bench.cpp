@@ -59,7 +59,8 @@ void BM_BareNavdataStep(benchmark::State& st) {
 }
 
 void BM_BareStrapdownStep(benchmark::State& st) {
-  pose_integrator::StrapdownIntegrator n(0.05, 9.81, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero());
+  pose_integrator::StrapdownIntegrator n(0.05, 9.81, Eigen::Matrix3d::Identity(),
+                                         Eigen::Vector3d::Zero());
   std::int64_t i = 0;
   for (auto _ : st) {
     const msg::Imu m = make(msg::Imu::Kind::kRaw, i++);

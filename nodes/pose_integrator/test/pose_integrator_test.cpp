@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <functional>
 #include <limits>
+#include <sys/stat.h>
 
 #include <Eigen/Geometry>
 
@@ -518,4 +520,25 @@ TEST(EuRoC, FirstSecondsOfFlightAgainstGroundTruth) {
   EXPECT_GT(rel.pairs, 5);
   EXPECT_LT(rel.rms_trans, 0.11);
   EXPECT_LT(rel.rms_rot, 0.005);
+}
+
+// ---------------------------------------------------------------------------------------------
+// the plugin (libdfg_pose_integrator.so) as the executor loads it
+
+TEST(Plugin, LoadsThroughTheCatalogAndRuns) {
+  const char* dir = std::getenv("DFG_PLUGIN_PATH");
+  if (!dir || !*dir) GTEST_SKIP() << "DFG_PLUGIN_PATH not set (ctest sets it)";
+  const std::string path = std::string(dir) + "/libdfg_pose_integrator.so";
+  struct stat st {};
+  if (stat(path.c_str(), &st) != 0) GTEST_SKIP() << path << " not built";
+  dfg::Catalog catalog;
+  ASSERT_TRUE(catalog.load_plugin(path)) << (catalog.failures().empty() ? "" : catalog.failures()[0].reason);
+  const dfg::NodeType* t = catalog.find("pose_integrator");
+  ASSERT_NE(t, nullptr);
+  EXPECT_TRUE(t->contract.self_check().empty());
+  auto r = dfg::testing::NodeRunner::create(catalog, "pose_integrator");
+  r.push("imu", navdata(7, 0, 0, 0));
+  r.step();
+  ASSERT_EQ(r.outputs<Pose>("pose").size(), 1u);
+  EXPECT_EQ(r.outputs<Pose>("pose")[0]->stamp, 7);
 }
