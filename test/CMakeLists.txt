@@ -40,6 +40,8 @@ set_tests_properties(cli_graph_dot PROPERTIES LABELS "cli" PASS_REGULAR_EXPRESSI
 add_test(NAME cli_sigint_drains COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/sigint_test.sh ${DFG_BIN} ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_sigint_drains PROPERTIES LABELS "cli" TIMEOUT 60)
 
+add_subdirectory(dds)  # the DDS transport's tests and benchmark (skipped without Cyclone DDS)
+
 if(DFG_BUILD_BENCHMARKS)
   add_executable(bench_messaging bench/messaging_bench.cpp)
   target_link_libraries(bench_messaging PRIVATE dfg::framework benchmark::benchmark)

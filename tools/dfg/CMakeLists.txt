@@ -1,9 +1,14 @@
-add_executable(dfg_cli main.cpp commands.cpp)
+add_executable(dfg_cli main.cpp commands.cpp launch.cpp topic.cpp)
 set_target_properties(dfg_cli PROPERTIES OUTPUT_NAME dfg RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin
   INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 target_link_libraries(dfg_cli PRIVATE dfg::framework)
 if(TARGET CLI11::CLI11)
   target_link_libraries(dfg_cli PRIVATE CLI11::CLI11)
+endif()
+# The DDS transport (`dfg run --host`, `dfg topic`), when Cyclone DDS was found.
+if(TARGET dfg::dds)
+  target_link_libraries(dfg_cli PRIVATE dfg::dds)
+  target_compile_definitions(dfg_cli PRIVATE DFG_HAVE_DDS=1)
 endif()
 dfg_set_warnings(dfg_cli)
 install(TARGETS dfg_cli EXPORT dfgTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -7,9 +7,14 @@
 #include <iostream>
 #include <thread>
 
+#include <spdlog/sinks/stdout_color_sinks.h>
+
 #include "dfg/executor.hpp"
 #include "dfg/graph.hpp"
 #include "dfg/plugin.hpp"
+#ifdef DFG_HAVE_DDS
+#include "dfg/dds/host_link.hpp"
+#endif
 
 namespace dfg::cli {
 
@@ -205,9 +210,36 @@ int cmd_run(const RunArgs& args) {
   if (!args.clock.empty()) o.clock = args.clock == "deterministic" ? ClockKind::kDeterministic : ClockKind::kWall;
   o.trace_path = args.trace;
   o.workers = args.workers;
+  o.host = args.host;
+  // One sink for the executor's and the transport's loggers, so that their lines interleave.
+  auto sink = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
+  sink->set_pattern("[%H:%M:%S.%e] [%^%l%$] [%n] %v");
+  o.log_sink = sink;
   int status = 0;
   try {
+#ifdef DFG_HAVE_DDS
+    std::unique_ptr<dds::HostLink> link;
+    if (!args.host.empty()) {
+      dds::LinkOptions lo;
+      lo.log_sink = sink;
+      link = std::make_unique<dds::HostLink>(g, catalog, args.host, lo);
+      if (link->crosses() && o.clock.value_or(g.clock) == ClockKind::kDeterministic) {
+        std::fprintf(stderr, "warning: host '%s' exchanges messages with other hosts: running on the wall clock "
+                             "(the deterministic clock is for one process)\n", args.host.c_str());
+        o.clock = ClockKind::kWall;
+      }
+    }
+#else
+    if (!args.host.empty()) {
+      std::fprintf(stderr, "error: --host needs the DDS transport, which this dfg was built without (install "
+                           "cyclonedds-dev and cyclonedds-tools, then rebuild)\n");
+      return 1;
+    }
+#endif
     Executor ex(g, catalog, o);
+#ifdef DFG_HAVE_DDS
+    if (link) link->attach(ex);
+#endif
     std::thread watcher([&ex, signals] {
       int sig = 0;
       int count = 0;
@@ -225,8 +257,12 @@ int cmd_run(const RunArgs& args) {
     RunResult r = ex.run();
     pthread_kill(watcher.native_handle(), SIGUSR1);
     watcher.join();
+#ifdef DFG_HAVE_DDS
+    if (link) link->close();  // acknowledgements awaited, every DDS entity deleted
+#endif
     if (!args.quiet) {
-      std::fprintf(stderr, "\n%s: %s after %.2f s (%s clock)\n", g.name.c_str(), r.stop_reason.c_str(), r.wall_seconds,
+      std::fprintf(stderr, "\n%s%s%s: %s after %.2f s (%s clock)\n", g.name.c_str(), args.host.empty() ? "" : " host ",
+                   args.host.c_str(), r.stop_reason.c_str(), r.wall_seconds,
                    (o.clock.value_or(g.clock) == ClockKind::kDeterministic ? "deterministic" : "wall"));
       std::fputs(format_metrics(r.metrics).c_str(), stderr);
     }

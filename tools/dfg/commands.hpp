@@ -13,11 +13,36 @@ struct RunArgs {
   std::string clock;    // "", "wall", "deterministic"
   int workers = 0;
   bool quiet = false;
+  std::string host;     // "": every node in this process; else only this host's, DDS to the others
+};
+
+struct LaunchArgs {
+  std::string graph;
+  std::vector<std::string> set;
+  double duration = 0;
+  std::vector<std::string> hosts;    // default: every host the graph declares
+  std::vector<std::string> restart;  // hosts whose process is restarted when it fails
+  int max_restarts = 3;
+  bool quiet = false;
+};
+
+struct TopicArgs {
+  std::string action;  // list, echo, hz
+  std::string topic;
+  std::string graph;   // join with this graph's host settings (optional)
+  std::string host;    // which host's settings (default: the first declared)
+  int domain = -1;     // overrides
+  double wait = 1.5;   // list: discovery time
+  int count = 0;       // echo
+  double duration = 0;
+  double window = 1.0;  // hz
 };
 
 int cmd_nodes(const std::string& type, bool json);
 int cmd_validate(const std::string& graph, const std::vector<std::string>& set);
 int cmd_graph(const std::string& graph, const std::string& format, const std::vector<std::string>& set);
 int cmd_run(const RunArgs& args);
+int cmd_launch(const LaunchArgs& args, const std::string& self_exe);
+int cmd_topic(const TopicArgs& args);
 
 }  // namespace dfg::cli

@@ -35,11 +35,44 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"wall", "deterministic"}));
   runc->add_option("--workers", run.workers, "worker threads (default: one per core)");
   runc->add_flag("--quiet", run.quiet, "no metrics table at exit");
+  runc->add_option("--host", run.host, "run only this host's nodes; edges to other hosts travel over DDS");
+
+  dfg::cli::LaunchArgs launch;
+  auto* launchc = app.add_subcommand("launch", "run every host of a split graph as its own process on this machine");
+  launchc->add_option("graph", launch.graph, "graph file")->required();
+  launchc->add_option("--set", launch.set, "override a parameter: node.param=value (repeatable)");
+  launchc->add_option("--duration", launch.duration, "seconds to run");
+  launchc->add_option("--hosts", launch.hosts, "only these hosts (default: every declared host)");
+  launchc->add_option("--restart", launch.restart, "restart this host's process when it fails (repeatable)");
+  launchc->add_option("--max-restarts", launch.max_restarts, "restarts per host before giving up (default 3)");
+  launchc->add_flag("--quiet", launch.quiet, "pass --quiet to every host");
+
+  dfg::cli::TopicArgs topic;
+  auto* topicc = app.add_subcommand("topic", "look at the DDS topics of a running split graph");
+  topicc->require_subcommand(1);
+  auto* tlist = topicc->add_subcommand("list", "topics with their types, writers and readers");
+  auto* techo = topicc->add_subcommand("echo", "print the samples of one topic");
+  auto* thz = topicc->add_subcommand("hz", "measure the rate of one topic");
+  for (auto* c : {tlist, techo, thz}) {
+    if (c != tlist) c->add_option("topic", topic.topic, "topic name, e.g. dfg/source/image")->required();
+    c->add_option("--graph", topic.graph, "join with the DDS settings of this graph file's host");
+    c->add_option("--host", topic.host, "which host's settings (default: the graph's first)");
+    c->add_option("--domain", topic.domain, "DDS domain id (default: the graph's, else 0)");
+  }
+  tlist->add_option("--wait", topic.wait, "seconds to wait for discovery (default 1.5)");
+  techo->add_option("--count", topic.count, "stop after this many samples");
+  for (auto* c : {techo, thz}) c->add_option("--duration", topic.duration, "stop after this many seconds");
+  thz->add_option("--window", topic.window, "seconds per report (default 1)");
 
   CLI11_PARSE(app, argc, argv);
   if (*nodes) return dfg::cli::cmd_nodes(type, json);
   if (*validate) return dfg::cli::cmd_validate(graph, set);
   if (*draw) return dfg::cli::cmd_graph(graph, format, set);
   if (*runc) return dfg::cli::cmd_run(run);
+  if (*launchc) return dfg::cli::cmd_launch(launch, argv[0]);
+  if (*topicc) {
+    topic.action = *tlist ? "list" : *techo ? "echo" : "hz";
+    return dfg::cli::cmd_topic(topic);
+  }
   return 2;
 }

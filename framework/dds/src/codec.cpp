@@ -9,7 +9,10 @@ namespace dfg::dds {
 
 void* Arena::alloc(std::size_t bytes) {
   std::size_t n = (bytes + sizeof(std::max_align_t) - 1) / sizeof(std::max_align_t);
-  blocks_.push_back(std::make_unique<std::max_align_t[]>(n ? n : 1));  // value-initialized: zeroed
+  if (n == 0) n = 1;
+  blocks_.push_back(std::unique_ptr<std::max_align_t[]>(new std::max_align_t[n]));
+  // memset, not value-initialization: that leaves the padding of max_align_t's long double unset
+  std::memset(blocks_.back().get(), 0, n * sizeof(std::max_align_t));
   return blocks_.back().get();
 }
 

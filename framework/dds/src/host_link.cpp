@@ -9,6 +9,7 @@
 #include <mutex>
 #include <set>
 #include <stdexcept>
+#include <thread>
 
 #include "dfg/dds/codec.hpp"
 #include "dfg/dds/endpoint.hpp"
@@ -108,7 +109,7 @@ std::map<std::int64_t, std::weak_ptr<HostLink::Impl>>& links() {
 }
 std::int64_t g_next_token = 0;
 
-/// The bookkeeping node "[dds]" (see host_link.hpp).
+/// The bookkeeping node "dds.link" (see host_link.hpp).
 class LinkNode final : public Node {
  public:
   static void declare_common(Contract& c) {
@@ -373,6 +374,24 @@ void HostLink::attach(Executor& ex) {
                              c.client_node + "/" + c.client_port, true});
       I.servers.push_back(std::move(server));
     }
+  }
+  // Before anything runs: give the other hosts' readers and servers time to appear, so that the
+  // first messages are not written to nobody (a volatile topic keeps nothing for late joiners).
+  if (I.settings.wait_for_peers > 0 && (!I.writers.empty() || !I.clients.empty())) {
+    auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(I.settings.wait_for_peers);
+    auto all_there = [&] {
+      for (const auto& w : I.writers)
+        if (w->matched() == 0 && !w->codec().ros2()) return false;
+      for (const auto& c : I.clients)
+        if (c->servers() == 0) return false;
+      return true;
+    };
+    while (!all_there() && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    if (!all_there())
+      I.log->warn("not every remote reader or server appeared within {} s (wait_for_peers): starting anyway",
+                  I.settings.wait_for_peers);
+    else
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));  // the readers' side of the match settles
   }
   static const char* kKind[] = {"writes", "reads", "mirrors", "calls", "serves"};
   for (const auto& e : I.endpoints)

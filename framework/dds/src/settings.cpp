@@ -56,13 +56,14 @@ HostSettings parse_host_settings(const std::string& host, const Value& value) {
         else if (key == "max_participant_index") s.max_participant_index = static_cast<int>(v.as_int());
         else if (key == "max_blocking_time") s.max_blocking_time = v.as_double();
         else if (key == "ack_timeout") s.ack_timeout = v.as_double();
+        else if (key == "wait_for_peers") s.wait_for_peers = v.as_double();
         else if (key == "config") s.config = v.as_string();
         else if (key == "config_file") s.config_file = v.as_string();
         else
           throw std::invalid_argument("unknown setting (known: domain, interface, peers, multicast, ros2_compatible, "
                                       "max_message_size, fragment_size, whc_high, socket_receive_buffer, "
                                       "socket_send_buffer, lease_duration, participant_index, max_participant_index, "
-                                      "max_blocking_time, ack_timeout, config, config_file)");
+                                      "max_blocking_time, ack_timeout, wait_for_peers, config, config_file)");
       } catch (const ValueError& e) {
         throw std::invalid_argument("hosts." + host + "." + key + ": " + e.what());
       } catch (const std::invalid_argument& e) {
@@ -72,7 +73,7 @@ HostSettings parse_host_settings(const std::string& host, const Value& value) {
   }
   if (const char* d = std::getenv("DFG_DDS_DOMAIN"); d && *d) s.domain = std::atoi(d);
   if (s.domain < 0 || s.domain > 230) throw std::invalid_argument("hosts." + host + ".domain: " + std::to_string(s.domain) + " is outside 0..230");
-  if (s.lease_duration <= 0 || s.max_blocking_time < 0 || s.ack_timeout < 0)
+  if (s.lease_duration <= 0 || s.max_blocking_time < 0 || s.ack_timeout < 0 || s.wait_for_peers < 0)
     throw std::invalid_argument("hosts." + host + ": durations must be positive");
   return s;
 }

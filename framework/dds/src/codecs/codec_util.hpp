@@ -97,14 +97,16 @@ inline void put(const msg::Vec3& v, dfg_msg_Vec3& c) {
 inline msg::Vec3 get(const dfg_msg_Vec3& c) { return {c.x, c.y, c.z}; }
 inline void put(const msg::Transform& t, dfg_msg_Transform& c) {
   for (int i = 0; i < 9; ++i) c.R[i] = t.R[i];
-  put(t.t, c.t);
+  c.t[0] = t.t.x;
+  c.t[1] = t.t.y;
+  c.t[2] = t.t.z;
 }
 inline msg::Transform get(const dfg_msg_Transform& c, const char* what) {
   finite(c.R, what);
   finite(c.t, what);
   msg::Transform t;
   for (int i = 0; i < 9; ++i) t.R[i] = c.R[i];
-  t.t = get(c.t);
+  t.t = {c.t[0], c.t[1], c.t[2]};
   return t;
 }
 

@@ -2,7 +2,7 @@
 // HostLink: runs one host of a split graph. `dfg run GRAPH --host H` does, in this order:
 //
 //   GraphSpec g = load_graph(...);
-//   dfg::dds::HostLink link(g, catalog, "H");     // adds its bookkeeping node "[dds]" to g
+//   dfg::dds::HostLink link(g, catalog, "H");     // adds its bookkeeping node "dds.link" to g
 //   RunOptions o; o.host = "H";
 //   Executor ex(g, catalog, o);
 //   link.attach(ex);                               // DDS entities, taps, injects, clients
@@ -20,7 +20,7 @@
 // except an Image edge with queue 1 (not block), which is best effort depth 1; a deadline where
 // the edge gives one (its misses are counted "dds_deadline_missed/<topic>" and logged).
 //
-// The "[dds]" node: samples are injected only between its start() and stop(), so no node sees
+// The "dds.link" node: samples are injected only between its start() and stop(), so no node sees
 // a message before its own start(). On a host without sources of its own, it is a source that
 // finishes once every remote producer it had matched has gone (the producing host ended), so
 // the consumer host ends after its producers; otherwise the host's sources decide. It adds the
@@ -79,7 +79,7 @@ class HostLink {
   bool crosses() const;
 
   /// The id of the bookkeeping node added to the graph.
-  static constexpr const char* kNodeId = "[dds]";
+  static constexpr const char* kNodeId = "dds.link";
 
   struct Impl;  ///< host_link.cpp
 

@@ -34,6 +34,8 @@ struct HostSettings {
   int max_participant_index = 32;                   ///< Discovery/MaxAutoParticipantIndex (> processes per machine)
   double max_blocking_time = 0.05;                  ///< s, a reliable writer waits at most this for room, then drops
   double ack_timeout = 2.0;                         ///< s, at exit: wait this long for readers to acknowledge
+  double wait_for_peers = 3.0;                      ///< s, at start: wait this long for the remote readers and
+                                                    ///< servers of this host's writers and clients to appear
   std::string config;                               ///< raw XML inside <Domain> appended after the generated one
   std::string config_file;                          ///< a whole Cyclone config file instead of the generated one
 };

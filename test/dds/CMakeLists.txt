@@ -1,0 +1,47 @@
+# DDS transport tests (label "dds"); the network-namespace test is labelled "netns" as well.
+if(NOT TARGET dfg::dds)
+  message(STATUS "dfg: no DDS transport, test/dds skipped")
+  return()
+endif()
+
+# Test nodes (every message type), in a folder of their own: tests add it with DFG_PLUGIN_PATH.
+set(DFG_DDS_TEST_PLUGIN_DIR ${CMAKE_BINARY_DIR}/test_dds_plugins)
+add_library(dfg_ddstest MODULE plugin/all_types.cpp)
+target_link_libraries(dfg_ddstest PRIVATE dfg::framework)
+set_target_properties(dfg_ddstest PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${DFG_DDS_TEST_PLUGIN_DIR})
+dfg_set_warnings(dfg_ddstest)
+
+set(DFG_DDS_TEST_ENV "DFG_PLUGIN_PATH=${DFG_DDS_TEST_PLUGIN_DIR}:${DFG_PLUGIN_BUILD_DIR}")
+
+add_executable(test_dds_codec codec_test.cpp)
+target_link_libraries(test_dds_codec PRIVATE dfg::dds GTest::gtest GTest::gtest_main)
+dfg_set_warnings(test_dds_codec)
+add_test(NAME test_dds_codec COMMAND test_dds_codec)
+set_tests_properties(test_dds_codec PROPERTIES LABELS "dds;unit" TIMEOUT 120)
+
+add_executable(test_dds_transport transport_test.cpp)
+target_link_libraries(test_dds_transport PRIVATE dfg::dds GTest::gtest GTest::gtest_main)
+target_compile_definitions(test_dds_transport PRIVATE
+  DFG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  DFG_BIN="$<TARGET_FILE:dfg_cli>"
+  DFG_DDS_TEST_PLUGIN_DIR="${DFG_DDS_TEST_PLUGIN_DIR}")
+add_dependencies(test_dds_transport dfg_cli dfg_ddstest dfg_demo)
+dfg_set_warnings(test_dds_transport)
+add_test(NAME test_dds_transport COMMAND test_dds_transport)
+set_tests_properties(test_dds_transport PROPERTIES LABELS "dds" TIMEOUT 240 ENVIRONMENT "${DFG_DDS_TEST_ENV}")
+
+# Two hosts in two network namespaces joined by a veth pair (root and CAP_NET_ADMIN needed;
+# skipped with a message otherwise).
+add_test(NAME dds_netns COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/netns_test.sh $<TARGET_FILE:dfg_cli> ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(dds_netns PROPERTIES LABELS "dds;netns" TIMEOUT 120 SKIP_RETURN_CODE 77 ENVIRONMENT "${DFG_DDS_TEST_ENV}")
+
+# The command line: launch, topic list/echo/hz.
+add_test(NAME dds_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:dfg_cli> ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(dds_cli PROPERTIES LABELS "dds;cli" TIMEOUT 120 ENVIRONMENT "${DFG_DDS_TEST_ENV}")
+
+if(DFG_BUILD_BENCHMARKS)
+  add_executable(bench_dds bench/dds_bench.cpp)
+  target_link_libraries(bench_dds PRIVATE dfg::dds benchmark::benchmark)
+  set_target_properties(bench_dds PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
+  dfg_set_warnings(bench_dds)
+endif()
