@@ -31,7 +31,8 @@ std::optional<std::pair<double, double>> CameraModel::undistort(double xd, doubl
     if (std::abs(det) < 1e-12) return std::nullopt;
     x -= (j11 * ex - j01 * ey) / det;
     y -= (-j10 * ex + j00 * ey) / det;
-    if (!std::isfinite(x) || !std::isfinite(y) || std::abs(x) > 10 || std::abs(y) > 10) return std::nullopt;
+    if (!std::isfinite(x) || !std::isfinite(y) || std::abs(x) > 10 || std::abs(y) > 10)
+      return std::nullopt;
   }
   double fx, fy;
   distort(x, y, fx, fy);

@@ -26,9 +26,12 @@ const char* const kTimer[3] = {"image", "imu", "truth"};
 constexpr Nanos kVelocityHalfWindow = 10'000'000;  // 10 ms either side for the derived velocity
 }  // namespace
 
-DatasetBackend::DatasetBackend(Recording rec, const NavdataNoise& nav, const RawNoise& raw, const ReplaySettings& s,
-                               std::vector<std::string> notes)
-    : rec_(std::move(rec)), s_(s), imu_model_(nav, raw, s.seed * 0x9E3779B97F4A7C15ull + 7), notes_(std::move(notes)) {
+DatasetBackend::DatasetBackend(Recording rec, const NavdataNoise& nav, const RawNoise& raw,
+                               const ReplaySettings& s, std::vector<std::string> notes)
+    : rec_(std::move(rec)),
+      s_(s),
+      imu_model_(nav, raw, s.seed * 0x9E3779B97F4A7C15ull + 7),
+      notes_(std::move(notes)) {
   have_truth_ = !rec_.truth.empty();
   // W = the first camera frame
   if (have_truth_) {
@@ -36,15 +39,20 @@ DatasetBackend::DatasetBackend(Recording rec, const NavdataNoise& nav, const Raw
     if (!rec_.images.empty()) T_RW = rec_.truth.at(rec_.images.front().stamp);
     if (!T_RW) {
       T_RW = rec_.truth.at(rec_.truth.begin());
-      notes_.push_back("the ground truth does not cover the first image; W = the camera at the first ground-truth row");
+      notes_.push_back(
+          "the ground truth does not cover the first image; W = the camera at the first "
+          "ground-truth row");
     }
     T_WR_ = T_RW->inverse();
   }
   // streams
-  for (std::size_t i = 0; i < rec_.images.size(); ++i) stamps_[kImages].push_back(rec_.images[i].stamp), index_[kImages].push_back(i);
+  for (std::size_t i = 0; i < rec_.images.size(); ++i)
+    stamps_[kImages].push_back(rec_.images[i].stamp), index_[kImages].push_back(i);
   if (s_.raw_imu) {
-    for (std::size_t i = 0; i < rec_.imu.size(); ++i) stamps_[kImu].push_back(rec_.imu[i].stamp), index_[kImu].push_back(i);
-    if (rec_.imu.empty()) notes_.push_back("imu_kind raw: the recording has no IMU file, no imu output");
+    for (std::size_t i = 0; i < rec_.imu.size(); ++i)
+      stamps_[kImu].push_back(rec_.imu[i].stamp), index_[kImu].push_back(i);
+    if (rec_.imu.empty())
+      notes_.push_back("imu_kind raw: the recording has no IMU file, no imu output");
   } else if (have_truth_) {
     // navdata derived from the ground truth: at the IMU's stamps where there are any (EuRoC),
     // else at the ground truth's
@@ -57,7 +65,9 @@ DatasetBackend::DatasetBackend(Recording rec, const NavdataNoise& nav, const Raw
         stamps_[kImu].push_back(rec_.truth.poses[i].stamp), index_[kImu].push_back(i);
     }
   } else {
-    notes_.push_back("imu_kind navdata is derived from the ground truth, which this recording lacks: no imu output");
+    notes_.push_back(
+        "imu_kind navdata is derived from the ground truth, which this recording lacks: no imu "
+        "output");
   }
   for (std::size_t i = 0; i < rec_.truth.poses.size(); ++i)
     stamps_[kTruth].push_back(rec_.truth.poses[i].stamp), index_[kTruth].push_back(i);
@@ -68,7 +78,8 @@ DatasetBackend::DatasetBackend(Recording rec, const NavdataNoise& nav, const Raw
       std::vector<Nanos> st;
       std::vector<std::size_t> ix;
       for (std::size_t i = 0; i < stamps_[k].size(); ++i)
-        if (stamps_[k][i] >= a && stamps_[k][i] <= b) st.push_back(stamps_[k][i]), ix.push_back(index_[k][i]);
+        if (stamps_[k][i] >= a && stamps_[k][i] <= b)
+          st.push_back(stamps_[k][i]), ix.push_back(index_[k][i]);
       stamps_[k] = std::move(st);
       index_[k] = std::move(ix);
     }
@@ -86,16 +97,19 @@ void DatasetBackend::start(Context& ctx) {
   if (!rec_.missing.empty()) {
     ctx.count("missing_images", static_cast<std::int64_t>(rec_.missing.size()));
     std::string list;
-    for (std::size_t i = 0; i < rec_.missing.size() && i < 8; ++i) list += (i ? ", " : "") + fs::path(rec_.missing[i].path).filename().string();
+    for (std::size_t i = 0; i < rec_.missing.size() && i < 8; ++i)
+      list += (i ? ", " : "") + fs::path(rec_.missing[i].path).filename().string();
     if (rec_.missing.size() > 8) list += ", ...";
     ctx.log().warn("{} of {} listed images are missing and are skipped: {}", rec_.missing.size(),
                    rec_.missing.size() + rec_.images.size(), list);
   }
-  ctx.log().info("replaying {} dataset {}: {} images, {} imu ({}), {} ground-truth poses{}", rec_.format, rec_.folder,
-                 stamps_[kImages].size(), stamps_[kImu].size(), s_.raw_imu ? "raw" : "navdata derived from the ground truth",
+  ctx.log().info("replaying {} dataset {}: {} images, {} imu ({}), {} ground-truth poses{}",
+                 rec_.format, rec_.folder, stamps_[kImages].size(), stamps_[kImu].size(),
+                 s_.raw_imu ? "raw" : "navdata derived from the ground truth",
                  stamps_[kTruth].size(), rec_.truth_file.empty() ? "" : " from " + rec_.truth_file);
   const Nanos now = ctx.now();
-  relative_ = s_.clock == ReplaySettings::Clock::kNow || (s_.clock == ReplaySettings::Clock::kAuto && now >= first_);
+  relative_ = s_.clock == ReplaySettings::Clock::kNow ||
+              (s_.clock == ReplaySettings::Clock::kAuto && now >= first_);
   speed_ = s_.speed;
   offset_ = now;
   tty_ = s_.progress == ReplaySettings::Progress::kOn ||
@@ -111,7 +125,8 @@ void DatasetBackend::start(Context& ctx) {
 void DatasetBackend::schedule(Context& ctx, int k) {
   if (next_[k] >= stamps_[k].size()) return;
   Nanos stamp = stamps_[k][next_[k]];
-  Nanos t = relative_ ? offset_ + static_cast<Nanos>(static_cast<double>(stamp - first_) / speed_) : stamp;
+  Nanos t = relative_ ? offset_ + static_cast<Nanos>(static_cast<double>(stamp - first_) / speed_)
+                      : stamp;
   ctx.at(kTimer[k], t);
 }
 
@@ -153,16 +168,23 @@ void DatasetBackend::process(Context& ctx) {
       ctx.log().warn("image {} cannot be read (or is not 8-bit), skipped", r.path);
     } else {
       bool want_gray = s_.encoding == ReplaySettings::Encoding::kGray ||
-                       (s_.encoding == ReplaySettings::Encoding::kNative && rec_.encoding == msg::Image::Encoding::kGray8);
+                       (s_.encoding == ReplaySettings::Encoding::kNative &&
+                        rec_.encoding == msg::Image::Encoding::kGray8);
       cv::Mat conv;
       if (want_gray) {
-        if (m.channels() == 3) cv::cvtColor(m, conv, cv::COLOR_BGR2GRAY);
-        else if (m.channels() == 4) cv::cvtColor(m, conv, cv::COLOR_BGRA2GRAY);
-        else conv = m;
+        if (m.channels() == 3)
+          cv::cvtColor(m, conv, cv::COLOR_BGR2GRAY);
+        else if (m.channels() == 4)
+          cv::cvtColor(m, conv, cv::COLOR_BGRA2GRAY);
+        else
+          conv = m;
       } else {
-        if (m.channels() == 1) cv::cvtColor(m, conv, cv::COLOR_GRAY2BGR);
-        else if (m.channels() == 4) cv::cvtColor(m, conv, cv::COLOR_BGRA2BGR);
-        else conv = m;
+        if (m.channels() == 1)
+          cv::cvtColor(m, conv, cv::COLOR_GRAY2BGR);
+        else if (m.channels() == 4)
+          cv::cvtColor(m, conv, cv::COLOR_BGRA2BGR);
+        else
+          conv = m;
       }
       msg::Image img;
       img.stamp = stamp;
@@ -173,7 +195,8 @@ void DatasetBackend::process(Context& ctx) {
       img.step = conv.cols * conv.channels();
       img.data.resize(static_cast<std::size_t>(img.step) * img.height);
       for (int y = 0; y < conv.rows; ++y)
-        std::copy(conv.ptr<std::uint8_t>(y), conv.ptr<std::uint8_t>(y) + img.step, img.data.data() + static_cast<std::size_t>(y) * img.step);
+        std::copy(conv.ptr<std::uint8_t>(y), conv.ptr<std::uint8_t>(y) + img.step,
+                  img.data.data() + static_cast<std::size_t>(y) * img.step);
       img.camera = rec_.camera;
       if (img.camera.width != img.width || img.camera.height != img.height) {
         ctx.count("image_size_differs_from_calibration");
@@ -217,8 +240,8 @@ void DatasetBackend::progress(Context&) {
   if (pct == last_pct_) return;
   last_pct_ = pct;
   int bars = pct / 4;
-  std::fprintf(stderr, "\r[drone_source] replay [%.*s%*s] %3d%% (%zu/%zu)", bars, "#########################", 25 - bars,
-               "", pct, done_, total_);
+  std::fprintf(stderr, "\r[drone_source] replay [%.*s%*s] %3d%% (%zu/%zu)", bars,
+               "#########################", 25 - bars, "", pct, done_, total_);
   if (done_ == total_) std::fprintf(stderr, "\n");
   std::fflush(stderr);
 }
@@ -232,7 +255,9 @@ void DatasetBackend::finish_if_done(Context& ctx) {
 
 std::unique_ptr<DatasetBackend> DatasetBackend::from_params(const Params& p) {
   const std::string path = p.get<std::string>("dataset");
-  if (path.empty()) throw std::runtime_error("drone_source: backend 'dataset' needs the parameter 'dataset' (a folder)");
+  if (path.empty())
+    throw std::runtime_error(
+        "drone_source: backend 'dataset' needs the parameter 'dataset' (a folder)");
   std::vector<std::string> bases;
   if (!p.get<std::string>("base_dir").empty()) bases.push_back(p.get<std::string>("base_dir"));
   bases.push_back(".");
@@ -243,27 +268,35 @@ std::unique_ptr<DatasetBackend> DatasetBackend::from_params(const Params& p) {
   if (!found || !fs::is_directory(*found)) {
     std::string list;
     for (const auto& t : tried) list += "\n  " + t;
-    throw std::runtime_error("drone_source: dataset folder '" + path + "' does not exist; looked at:" + list);
+    throw std::runtime_error("drone_source: dataset folder '" + path +
+                             "' does not exist; looked at:" + list);
   }
   std::string format = p.get<std::string>("dataset_format");
   if (format == "auto") {
-    if (fs::is_directory(fs::path(*found) / "mav0")) format = "euroc";
-    else if (fs::exists(fs::path(*found) / "rgb.txt") || fs::is_directory(fs::path(*found) / "rgb")) format = "tum";
+    if (fs::is_directory(fs::path(*found) / "mav0"))
+      format = "euroc";
+    else if (fs::exists(fs::path(*found) / "rgb.txt") || fs::is_directory(fs::path(*found) / "rgb"))
+      format = "tum";
     else
-      throw std::runtime_error("drone_source: '" + *found +
-                               "' is neither a EuRoC folder (mav0/) nor a TUM RGB-D folder (rgb.txt or rgb/); "
-                               "set dataset_format");
+      throw std::runtime_error(
+          "drone_source: '" + *found +
+          "' is neither a EuRoC folder (mav0/) nor a TUM RGB-D folder (rgb.txt or rgb/); "
+          "set dataset_format");
   }
   std::vector<std::string> notes;
   Recording rec;
   if (format == "euroc") {
-    rec = load_euroc(*found, p.get<std::string>("euroc_camera"), p.get<std::string>("ground_truth_file"), notes);
+    rec = load_euroc(*found, p.get<std::string>("euroc_camera"),
+                     p.get<std::string>("ground_truth_file"), notes);
   } else {
     auto K = p.get<std::vector<double>>("tum_intrinsics");
     auto D = p.get<std::vector<double>>("tum_distortion");
-    if (K.size() != 4) throw std::runtime_error("drone_source: tum_intrinsics must be [fx, fy, cx, cy]");
-    if (D.size() != 5) throw std::runtime_error("drone_source: tum_distortion must be [k1, k2, p1, p2, k3]");
-    rec = load_tum(*found, {K[0], K[1], K[2], K[3]}, {D[0], D[1], D[2], D[3], D[4]}, p.get<std::string>("ground_truth_file"), notes);
+    if (K.size() != 4)
+      throw std::runtime_error("drone_source: tum_intrinsics must be [fx, fy, cx, cy]");
+    if (D.size() != 5)
+      throw std::runtime_error("drone_source: tum_distortion must be [k1, k2, p1, p2, k3]");
+    rec = load_tum(*found, {K[0], K[1], K[2], K[3]}, {D[0], D[1], D[2], D[3], D[4]},
+                   p.get<std::string>("ground_truth_file"), notes);
   }
 
   NavdataNoise nav;
@@ -282,12 +315,18 @@ std::unique_ptr<DatasetBackend> DatasetBackend::from_params(const Params& p) {
   s.raw_imu = p.get<std::string>("imu_kind") == "raw";
   s.images_span_only = p.get<std::string>("replay_span") == "images";
   const std::string clock = p.get<std::string>("replay_clock");
-  s.clock = clock == "stamps" ? ReplaySettings::Clock::kStamps : clock == "now" ? ReplaySettings::Clock::kNow : ReplaySettings::Clock::kAuto;
+  s.clock = clock == "stamps" ? ReplaySettings::Clock::kStamps
+            : clock == "now"  ? ReplaySettings::Clock::kNow
+                              : ReplaySettings::Clock::kAuto;
   s.speed = p.get<double>("replay_speed");
   const std::string prog = p.get<std::string>("progress");
-  s.progress = prog == "on" ? ReplaySettings::Progress::kOn : prog == "off" ? ReplaySettings::Progress::kOff : ReplaySettings::Progress::kAuto;
+  s.progress = prog == "on"    ? ReplaySettings::Progress::kOn
+               : prog == "off" ? ReplaySettings::Progress::kOff
+                               : ReplaySettings::Progress::kAuto;
   const std::string enc = p.get<std::string>("encoding");
-  s.encoding = enc == "gray" ? ReplaySettings::Encoding::kGray : enc == "bgr" ? ReplaySettings::Encoding::kBgr : ReplaySettings::Encoding::kNative;
+  s.encoding = enc == "gray"  ? ReplaySettings::Encoding::kGray
+               : enc == "bgr" ? ReplaySettings::Encoding::kBgr
+                              : ReplaySettings::Encoding::kNative;
   s.seed = static_cast<std::uint64_t>(p.get<std::int64_t>("seed"));
   return std::make_unique<DatasetBackend>(std::move(rec), nav, raw, s, std::move(notes));
 }

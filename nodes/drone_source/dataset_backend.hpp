@@ -27,8 +27,8 @@ struct ReplaySettings {
 
 class DatasetBackend final : public Backend {
  public:
-  DatasetBackend(Recording rec, const NavdataNoise& nav, const RawNoise& raw, const ReplaySettings& s,
-                 std::vector<std::string> notes);
+  DatasetBackend(Recording rec, const NavdataNoise& nav, const RawNoise& raw,
+                 const ReplaySettings& s, std::vector<std::string> notes);
   /// From the node's parameters; throws std::runtime_error (naming the path) on a missing folder.
   static std::unique_ptr<DatasetBackend> from_params(const Params& p);
 

@@ -28,9 +28,11 @@ YAML::Node read_yaml(const fs::path& p) {
   }
 }
 
-std::vector<double> numbers(const YAML::Node& n, std::size_t count, const fs::path& file, const char* what) {
+std::vector<double> numbers(const YAML::Node& n, std::size_t count, const fs::path& file,
+                            const char* what) {
   if (!n || !n.IsSequence() || n.size() != count)
-    throw std::runtime_error(file.string() + ": '" + what + "' must be a list of " + std::to_string(count) + " numbers");
+    throw std::runtime_error(file.string() + ": '" + what + "' must be a list of " +
+                             std::to_string(count) + " numbers");
   std::vector<double> v;
   for (std::size_t i = 0; i < count; ++i) v.push_back(n[i].as<double>());
   return v;
@@ -38,13 +40,16 @@ std::vector<double> numbers(const YAML::Node& n, std::size_t count, const fs::pa
 
 }  // namespace
 
-Recording load_euroc(const std::string& folder, const std::string& camera, const std::string& truth_file,
-                     std::vector<std::string>& notes) {
+Recording load_euroc(const std::string& folder, const std::string& camera,
+                     const std::string& truth_file, std::vector<std::string>& notes) {
   const fs::path root(folder);
-  if (!fs::is_directory(root)) throw std::runtime_error("EuRoC dataset folder '" + folder + "' does not exist");
+  if (!fs::is_directory(root))
+    throw std::runtime_error("EuRoC dataset folder '" + folder + "' does not exist");
   const fs::path mav = root / "mav0";
   const fs::path cam = mav / camera;
-  if (!fs::is_directory(cam)) throw std::runtime_error("EuRoC dataset '" + folder + "': no camera folder '" + cam.string() + "'");
+  if (!fs::is_directory(cam))
+    throw std::runtime_error("EuRoC dataset '" + folder + "': no camera folder '" + cam.string() +
+                             "'");
   Recording rec;
   rec.format = "euroc";
   rec.folder = folder;
@@ -57,13 +62,15 @@ Recording load_euroc(const std::string& folder, const std::string& camera, const
   auto in = numbers(y["intrinsics"], 4, sensor, "intrinsics");
   auto dist = numbers(y["distortion_coefficients"], 4, sensor, "distortion_coefficients");
   if (y["distortion_model"] && y["distortion_model"].as<std::string>() != "radial-tangential")
-    throw std::runtime_error(sensor.string() + ": distortion_model '" + y["distortion_model"].as<std::string>() +
+    throw std::runtime_error(sensor.string() + ": distortion_model '" +
+                             y["distortion_model"].as<std::string>() +
                              "' is not supported (radial-tangential only)");
   auto T = numbers(y["T_BS"]["data"], 16, sensor, "T_BS.data");
   rec.camera.width = static_cast<int>(res[0]);
   rec.camera.height = static_cast<int>(res[1]);
   rec.camera.fx = in[0], rec.camera.fy = in[1], rec.camera.cx = in[2], rec.camera.cy = in[3];
-  rec.camera.k1 = dist[0], rec.camera.k2 = dist[1], rec.camera.p1 = dist[2], rec.camera.p2 = dist[3];
+  rec.camera.k1 = dist[0], rec.camera.k2 = dist[1], rec.camera.p1 = dist[2],
+  rec.camera.p2 = dist[3];
   Rigid T_BS;
   for (int r = 0; r < 3; ++r) {
     for (int c = 0; c < 3; ++c) T_BS.R(r, c) = T[static_cast<std::size_t>(r * 4 + c)];
@@ -79,22 +86,29 @@ Recording load_euroc(const std::string& folder, const std::string& camera, const
   int ln = 0;
   while (std::getline(ic, line)) {
     ++ln;
-    if (line.empty() || line[0] == '#' || line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    if (line.empty() || line[0] == '#' || line.find_first_not_of(" \t\r") == std::string::npos)
+      continue;
     auto f = split_fields(line, ',');
-    if (f.size() < 2) throw std::runtime_error(csv.string() + ":" + std::to_string(ln) + ": expected 'timestamp,filename'");
+    if (f.size() < 2)
+      throw std::runtime_error(csv.string() + ":" + std::to_string(ln) +
+                               ": expected 'timestamp,filename'");
     ImageRecord r;
     try {
       r.stamp = std::stoll(f[0]);
     } catch (const std::exception&) {
-      throw std::runtime_error(csv.string() + ":" + std::to_string(ln) + ": bad timestamp '" + f[0] + "'");
+      throw std::runtime_error(csv.string() + ":" + std::to_string(ln) + ": bad timestamp '" +
+                               f[0] + "'");
     }
     r.path = (cam / "data" / f[1]).string();
     if (!rec.images.empty() && r.stamp <= rec.images.back().stamp) {
-      notes.push_back(csv.string() + ":" + std::to_string(ln) + ": stamp not after the previous one, row skipped");
+      notes.push_back(csv.string() + ":" + std::to_string(ln) +
+                      ": stamp not after the previous one, row skipped");
       continue;
     }
-    if (fs::exists(r.path)) rec.images.push_back(r);
-    else rec.missing.push_back(r);
+    if (fs::exists(r.path))
+      rec.images.push_back(r);
+    else
+      rec.missing.push_back(r);
   }
 
   // IMU
@@ -103,9 +117,11 @@ Recording load_euroc(const std::string& folder, const std::string& camera, const
     ln = 0;
     while (std::getline(ii, line)) {
       ++ln;
-      if (line.empty() || line[0] == '#' || line.find_first_not_of(" \t\r") == std::string::npos) continue;
+      if (line.empty() || line[0] == '#' || line.find_first_not_of(" \t\r") == std::string::npos)
+        continue;
       auto f = split_fields(line, ',');
-      if (f.size() < 7) throw std::runtime_error(imu.string() + ":" + std::to_string(ln) + ": expected 7 columns");
+      if (f.size() < 7)
+        throw std::runtime_error(imu.string() + ":" + std::to_string(ln) + ": expected 7 columns");
       ImuRecord r;
       try {
         r.stamp = std::stoll(f[0]);
@@ -125,7 +141,8 @@ Recording load_euroc(const std::string& folder, const std::string& camera, const
   fs::path gt;
   if (!truth_file.empty()) {
     gt = fs::path(truth_file).is_absolute() ? fs::path(truth_file) : root / truth_file;
-    if (!fs::exists(gt)) throw std::runtime_error("ground-truth file '" + gt.string() + "' does not exist");
+    if (!fs::exists(gt))
+      throw std::runtime_error("ground-truth file '" + gt.string() + "' does not exist");
   } else if (fs::exists(mav / "state_groundtruth_estimate0" / "data.csv")) {
     gt = mav / "state_groundtruth_estimate0" / "data.csv";
   } else if (fs::is_directory(root / "groundtruth")) {
@@ -136,11 +153,14 @@ Recording load_euroc(const std::string& folder, const std::string& camera, const
     }
     std::sort(csvs.begin(), csvs.end());
     std::sort(txts.begin(), txts.end());
-    if (!csvs.empty()) gt = csvs.front();
-    else if (!txts.empty()) gt = txts.front();
+    if (!csvs.empty())
+      gt = csvs.front();
+    else if (!txts.empty())
+      gt = txts.front();
   }
   if (!gt.empty()) {
-    Trajectory body = gt.extension() == ".txt" ? read_tum_trajectory(gt.string()) : read_euroc_groundtruth(gt.string());
+    Trajectory body = gt.extension() == ".txt" ? read_tum_trajectory(gt.string())
+                                               : read_euroc_groundtruth(gt.string());
     for (auto& p : body.poses) {  // world_T_body -> world_T_camera
       Rigid T_RB{to_matrix(p.q), p.p};
       Rigid T_RC = T_RB * T_BS;

@@ -14,7 +14,7 @@ namespace dfg::drone_source {
 /// ("" = look for one) is absolute or relative to the folder. Listed images whose files are
 /// absent go to Recording::missing. Throws std::runtime_error naming the path on a missing folder
 /// or a malformed file.
-Recording load_euroc(const std::string& folder, const std::string& camera, const std::string& truth_file,
-                     std::vector<std::string>& notes);
+Recording load_euroc(const std::string& folder, const std::string& camera,
+                     const std::string& truth_file, std::vector<std::string>& notes);
 
 }  // namespace dfg::drone_source

@@ -10,35 +10,61 @@
 namespace dfg::drone_source {
 
 void DroneSource::declare(Contract& c) {
-  c.doc("Camera frames, IMU navdata and ground truth from a closed-loop flight simulator (default) or a "
-        "EuRoC / TUM RGB-D dataset replay (thesis 3.2, 6.1)")
+  c.doc(
+       "Camera frames, IMU navdata and ground truth from a closed-loop flight simulator (default) "
+       "or a "
+       "EuRoC / TUM RGB-D dataset replay (thesis 3.2, 6.1)")
       .source();
-  c.input<msg::VelocityCommand>("cmd", "velocity command in Q (the controller's output; sim only), "
-                                       "held until cmd_timeout, then the drone hovers")
+  c.input<msg::VelocityCommand>("cmd",
+                                "velocity command in Q (the controller's output; sim only), "
+                                "held until cmd_timeout, then the drone hovers")
       .make_optional()
       .default_queue(4);
-  c.output<msg::Image>("image", "camera frame (sim: rendered, BGR8 or GRAY8; dataset: the recorded file)");
-  c.output<msg::Image>("depth", "sim only, when publish_depth: z-depth in m (kDepth32F, 0 where nothing is hit)");
-  c.output<msg::Imu>("imu", "navdata (rot_x/y/z, v_x/y/z in Q; for EuRoC derived from the ground truth) or raw gyro/accel");
+  c.output<msg::Image>("image",
+                       "camera frame (sim: rendered, BGR8 or GRAY8; dataset: the recorded file)");
+  c.output<msg::Image>(
+      "depth", "sim only, when publish_depth: z-depth in m (kDepth32F, 0 where nothing is hit)");
+  c.output<msg::Imu>("imu",
+                     "navdata (rot_x/y/z, v_x/y/z in Q; for EuRoC derived from the ground truth) "
+                     "or raw gyro/accel");
   c.output<msg::Pose>("ground_truth", "true camera pose in W (the camera frame at start-up)");
-  c.output<msg::GroundTruthState>("truth_state", "sim only: collision flag + obstacle name, clearance to the nearest obstacle");
-  c.output<msg::VelocityCommand>("operator_cmd", "sim only: the scene's scripted operator commands (assisted flights)");
+  c.output<msg::GroundTruthState>(
+      "truth_state", "sim only: collision flag + obstacle name, clearance to the nearest obstacle");
+  c.output<msg::VelocityCommand>(
+      "operator_cmd", "sim only: the scene's scripted operator commands (assisted flights)");
 
-  c.param("backend", "sim", "sim: the flight simulator; dataset: replay a recorded folder").one_of({"sim", "dataset"});
-  c.param<std::int64_t>("seed", 1, "seed of every random process (turbulence, IMU noise, image noise)").range(0, 1e15);
-  c.param("base_dir", "", "folder relative scene/dataset paths resolve against first (e.g. the graph file's folder)");
-  c.param("imu_kind", "navdata", "navdata: AR.Drone-like angles + velocity; raw: gyro + accelerometer").one_of({"navdata", "raw"});
-  c.param("encoding", "auto", "image encoding: auto (sim: bgr; dataset: as recorded), gray or bgr").one_of({"auto", "gray", "bgr"});
+  c.param("backend", "sim", "sim: the flight simulator; dataset: replay a recorded folder")
+      .one_of({"sim", "dataset"});
+  c.param<std::int64_t>("seed", 1,
+                        "seed of every random process (turbulence, IMU noise, image noise)")
+      .range(0, 1e15);
+  c.param(
+      "base_dir", "",
+      "folder relative scene/dataset paths resolve against first (e.g. the graph file's folder)");
+  c.param("imu_kind", "navdata",
+          "navdata: AR.Drone-like angles + velocity; raw: gyro + accelerometer")
+      .one_of({"navdata", "raw"});
+  c.param("encoding", "auto", "image encoding: auto (sim: bgr; dataset: as recorded), gray or bgr")
+      .one_of({"auto", "gray", "bgr"});
   // navdata noise
   c.param<double>("navdata_velocity_noise", 0.02, "m/s, white noise on v_x/y/z").range(0, 10);
-  c.param<double>("navdata_velocity_bias", 0.008, "m/s, std of the initial velocity bias (per axis)").range(0, 10);
-  c.param<double>("navdata_velocity_bias_walk", 0.0025, "m/s/sqrt(s), random walk of the velocity bias").range(0, 10);
+  c.param<double>("navdata_velocity_bias", 0.008,
+                  "m/s, std of the initial velocity bias (per axis)")
+      .range(0, 10);
+  c.param<double>("navdata_velocity_bias_walk", 0.0025,
+                  "m/s/sqrt(s), random walk of the velocity bias")
+      .range(0, 10);
   c.param<double>("navdata_angle_noise", 0.002, "rad, white noise on rot_x/y/z").range(0, 1);
-  c.param<double>("navdata_yaw_bias_walk", 0.002, "rad/sqrt(s), random-walk drift of rot_z").range(0, 1);
+  c.param<double>("navdata_yaw_bias_walk", 0.002, "rad/sqrt(s), random-walk drift of rot_z")
+      .range(0, 1);
   c.param<double>("raw_gyro_noise", 0.003, "rad/s, white noise on the raw gyro (sim)").range(0, 10);
-  c.param<double>("raw_gyro_bias", 0.002, "rad/s, std of the raw gyro's constant bias (sim)").range(0, 10);
-  c.param<double>("raw_accel_noise", 0.05, "m/s^2, white noise on the raw accelerometer (sim)").range(0, 100);
-  c.param<double>("raw_accel_bias", 0.03, "m/s^2, std of the raw accelerometer's constant bias (sim)").range(0, 100);
+  c.param<double>("raw_gyro_bias", 0.002, "rad/s, std of the raw gyro's constant bias (sim)")
+      .range(0, 10);
+  c.param<double>("raw_accel_noise", 0.05, "m/s^2, white noise on the raw accelerometer (sim)")
+      .range(0, 100);
+  c.param<double>("raw_accel_bias", 0.03,
+                  "m/s^2, std of the raw accelerometer's constant bias (sim)")
+      .range(0, 100);
 
   // sim
   c.param("scene", "", "sim: scene file (YAML; '' = built-in graphs/scenes/pylons.yaml)");
@@ -57,44 +83,69 @@ void DroneSource::declare(Contract& c) {
   c.param<double>("noise_std", 2.0, "sim: image sensor noise (grey levels, std)").range(0, 100);
   c.param<bool>("publish_depth", false, "sim: also publish the depth image");
   c.param<double>("imu_rate_hz", 170.0, "sim: IMU message rate").range(1, 10000);
-  c.param<double>("velocity_tau", 0.4, "sim: time constant of the velocity response to commands (s)").range(0, 10);
-  c.param<double>("yaw_rate_tau", 0.25, "sim: time constant of the yaw-rate response (s)").range(0, 10);
+  c.param<double>("velocity_tau", 0.4,
+                  "sim: time constant of the velocity response to commands (s)")
+      .range(0, 10);
+  c.param<double>("yaw_rate_tau", 0.25, "sim: time constant of the yaw-rate response (s)")
+      .range(0, 10);
   c.param<double>("tilt_tau", 0.15, "sim: time constant of roll/pitch (s)").range(0, 10);
   c.param<double>("max_tilt_deg", 20.0, "sim: largest roll/pitch").range(0, 60);
-  c.param<double>("turbulence_velocity", 0.03, "sim: gusts, std of the velocity disturbance per axis (m/s)").range(0, 10);
-  c.param<double>("turbulence_yaw_rate", 0.01, "sim: std of the yaw-rate disturbance (rad/s)").range(0, 10);
-  c.param<double>("turbulence_time", 1.0, "sim: correlation time of the disturbances (s)").range(0.001, 1000);
+  c.param<double>("turbulence_velocity", 0.03,
+                  "sim: gusts, std of the velocity disturbance per axis (m/s)")
+      .range(0, 10);
+  c.param<double>("turbulence_yaw_rate", 0.01, "sim: std of the yaw-rate disturbance (rad/s)")
+      .range(0, 10);
+  c.param<double>("turbulence_time", 1.0, "sim: correlation time of the disturbances (s)")
+      .range(0.001, 1000);
   c.param<double>("physics_step", 0.001, "sim: integration step (s)").range(1e-5, 0.1);
-  c.param<double>("cmd_timeout", 0.5, "sim: hover when no command came for this long (s)").range(0.001, 1e6);
-  c.param<double>("body_radius", 0.25, "sim: radius of the drone's body sphere for collisions (m)").range(0.01, 5);
-  c.param<double>("duration", 0.0, "sim: simulated seconds before the source finishes (0: the scene's; 0 there: never)").range(0, 1e9);
+  c.param<double>("cmd_timeout", 0.5, "sim: hover when no command came for this long (s)")
+      .range(0.001, 1e6);
+  c.param<double>("body_radius", 0.25, "sim: radius of the drone's body sphere for collisions (m)")
+      .range(0.01, 5);
+  c.param<double>(
+       "duration", 0.0,
+       "sim: simulated seconds before the source finishes (0: the scene's; 0 there: never)")
+      .range(0, 1e9);
   c.param("operator_mode", "scene",
-          "sim: scripted operator: scene (as the scene file says), assisted (publish on operator_cmd only), "
+          "sim: scripted operator: scene (as the scene file says), assisted (publish on "
+          "operator_cmd only), "
           "direct (the simulator flies it, cmd ignored), off")
       .one_of({"scene", "assisted", "direct", "off"});
-  c.param("on_collision", "continue", "sim: continue (fly on, flagged) or stop (the drone stays where it hit)")
+  c.param("on_collision", "continue",
+          "sim: continue (fly on, flagged) or stop (the drone stays where it hit)")
       .one_of({"continue", "stop"});
 
   // dataset
-  c.param("dataset", "", "dataset: folder (EuRoC: contains mav0/; TUM: rgb.txt or rgb/); relative to base_dir, "
-                         "the working directory, $DFG_DATA or ../shared/data");
+  c.param("dataset", "",
+          "dataset: folder (EuRoC: contains mav0/; TUM: rgb.txt or rgb/); relative to base_dir, "
+          "the working directory, $DFG_DATA or ../shared/data");
   c.param("dataset_format", "auto", "dataset: auto, euroc or tum").one_of({"auto", "euroc", "tum"});
   c.param("euroc_camera", "cam0", "dataset: EuRoC camera folder").one_of({"cam0", "cam1"});
-  c.param("ground_truth_file", "", "dataset: ground-truth file relative to the folder ('' = look for one)");
-  c.param<std::vector<double>>("tum_intrinsics", {535.4, 539.2, 320.1, 247.6}, "dataset: TUM fx, fy, cx, cy (freiburg3)");
-  c.param<std::vector<double>>("tum_distortion", {0, 0, 0, 0, 0}, "dataset: TUM k1, k2, p1, p2, k3");
-  c.param("replay_span", "all", "dataset: all streams in full, or only [first image, last image]").one_of({"all", "images"});
+  c.param("ground_truth_file", "",
+          "dataset: ground-truth file relative to the folder ('' = look for one)");
+  c.param<std::vector<double>>("tum_intrinsics", {535.4, 539.2, 320.1, 247.6},
+                               "dataset: TUM fx, fy, cx, cy (freiburg3)");
+  c.param<std::vector<double>>("tum_distortion", {0, 0, 0, 0, 0},
+                               "dataset: TUM k1, k2, p1, p2, k3");
+  c.param("replay_span", "all", "dataset: all streams in full, or only [first image, last image]")
+      .one_of({"all", "images"});
   c.param("replay_clock", "auto",
-          "dataset: stamps (timers at the recorded stamps: as fast as possible under the deterministic clock), "
-          "now (start now, at replay_speed), auto (stamps when the clock is before the recording, else now)")
+          "dataset: stamps (timers at the recorded stamps: as fast as possible under the "
+          "deterministic clock), "
+          "now (start now, at replay_speed), auto (stamps when the clock is before the recording, "
+          "else now)")
       .one_of({"auto", "stamps", "now"});
-  c.param<double>("replay_speed", 1.0, "dataset: speed factor of a replay on the wall clock").range(0.001, 1000);
-  c.param("progress", "auto", "dataset: progress bar on stderr (auto: when it is a terminal)").one_of({"auto", "on", "off"});
+  c.param<double>("replay_speed", 1.0, "dataset: speed factor of a replay on the wall clock")
+      .range(0.001, 1000);
+  c.param("progress", "auto", "dataset: progress bar on stderr (auto: when it is a terminal)")
+      .one_of({"auto", "on", "off"});
 }
 
 DroneSource::DroneSource(const Params& p) {
-  if (p.get<std::string>("backend") == "dataset") backend_ = DatasetBackend::from_params(p);
-  else backend_ = SimBackend::from_params(p);
+  if (p.get<std::string>("backend") == "dataset")
+    backend_ = DatasetBackend::from_params(p);
+  else
+    backend_ = SimBackend::from_params(p);
 }
 
 void DroneSource::start(Context& ctx) { backend_->start(ctx); }

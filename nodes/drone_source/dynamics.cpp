@@ -27,7 +27,8 @@ Dynamics::Dynamics(const DynamicsParams& p, const Vec3& start, double start_yaw,
   s_.yaw = start_yaw;
 }
 
-DroneState Dynamics::propagate(const DynamicsParams& p, const DroneCommand& c, const DroneState& s, double h, Rng* rng) {
+DroneState Dynamics::propagate(const DynamicsParams& p, const DroneCommand& c, const DroneState& s,
+                               double h, Rng* rng) {
   DroneState n = s;
   n.t = s.t + h;
   // velocity lag, in S, towards the command turned by the current heading

@@ -19,14 +19,14 @@
 namespace dfg::drone_source {
 
 struct DynamicsParams {
-  double velocity_tau = 0.4;     ///< s
-  double yaw_rate_tau = 0.25;    ///< s
-  double tilt_tau = 0.15;        ///< s
-  double max_tilt = 0.35;        ///< rad
-  double turbulence_velocity = 0.03;   ///< m/s, standard deviation of the gusts (each axis)
-  double turbulence_yaw_rate = 0.01;   ///< rad/s, standard deviation
-  double turbulence_time = 1.0;        ///< s, correlation time of the gusts
-  double step = 0.001;                 ///< s, integration step
+  double velocity_tau = 0.4;          ///< s
+  double yaw_rate_tau = 0.25;         ///< s
+  double tilt_tau = 0.15;             ///< s
+  double max_tilt = 0.35;             ///< rad
+  double turbulence_velocity = 0.03;  ///< m/s, standard deviation of the gusts (each axis)
+  double turbulence_yaw_rate = 0.01;  ///< rad/s, standard deviation
+  double turbulence_time = 1.0;       ///< s, correlation time of the gusts
+  double step = 0.001;                ///< s, integration step
 };
 
 struct DroneCommand {
@@ -34,9 +34,9 @@ struct DroneCommand {
 };
 
 struct DroneState {
-  double t = 0;            ///< s of simulated time
-  Vec3 p;                  ///< centre of gravity in S
-  Vec3 v;                  ///< velocity in S (lag + turbulence)
+  double t = 0;  ///< s of simulated time
+  Vec3 p;        ///< centre of gravity in S
+  Vec3 v;        ///< velocity in S (lag + turbulence)
   Vec3 v_lag, v_turb;
   double yaw = 0, yaw_rate = 0, yaw_rate_lag = 0, yaw_rate_turb = 0;
   double roll = 0, pitch = 0;
@@ -61,7 +61,8 @@ class Dynamics {
 
  private:
   /// One step of length h; draws the turbulence's next values when rng is given.
-  static DroneState propagate(const DynamicsParams& p, const DroneCommand& c, const DroneState& s, double h, Rng* rng);
+  static DroneState propagate(const DynamicsParams& p, const DroneCommand& c, const DroneState& s,
+                              double h, Rng* rng);
 
   DynamicsParams p_;
   DroneCommand cmd_;

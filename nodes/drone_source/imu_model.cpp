@@ -5,10 +5,14 @@
 
 namespace dfg::drone_source {
 
-ImuModel::ImuModel(const NavdataNoise& nav, const RawNoise& raw, std::uint64_t seed) : nav_(nav), raw_(raw), rng_(seed) {
-  vbias_ = {nav_.velocity_bias * rng_.normal(), nav_.velocity_bias * rng_.normal(), nav_.velocity_bias * rng_.normal()};
-  gbias_ = {raw_.gyro_bias * rng_.normal(), raw_.gyro_bias * rng_.normal(), raw_.gyro_bias * rng_.normal()};
-  abias_ = {raw_.accel_bias * rng_.normal(), raw_.accel_bias * rng_.normal(), raw_.accel_bias * rng_.normal()};
+ImuModel::ImuModel(const NavdataNoise& nav, const RawNoise& raw, std::uint64_t seed)
+    : nav_(nav), raw_(raw), rng_(seed) {
+  vbias_ = {nav_.velocity_bias * rng_.normal(), nav_.velocity_bias * rng_.normal(),
+            nav_.velocity_bias * rng_.normal()};
+  gbias_ = {raw_.gyro_bias * rng_.normal(), raw_.gyro_bias * rng_.normal(),
+            raw_.gyro_bias * rng_.normal()};
+  abias_ = {raw_.accel_bias * rng_.normal(), raw_.accel_bias * rng_.normal(),
+            raw_.accel_bias * rng_.normal()};
 }
 
 msg::Imu ImuModel::navdata(double t, double rot_x, double rot_y, double rot_z, const Vec3& v_Q) {
@@ -17,7 +21,8 @@ msg::Imu ImuModel::navdata(double t, double rot_x, double rot_y, double rot_z, c
   last_t_ = t;
   if (dt > 0) {
     double sq = std::sqrt(dt);
-    vbias_ += Vec3{nav_.velocity_bias_walk * sq * rng_.normal(), nav_.velocity_bias_walk * sq * rng_.normal(),
+    vbias_ += Vec3{nav_.velocity_bias_walk * sq * rng_.normal(),
+                   nav_.velocity_bias_walk * sq * rng_.normal(),
                    nav_.velocity_bias_walk * sq * rng_.normal()};
     yaw_bias_ += nav_.yaw_bias_walk * sq * rng_.normal();
   }
@@ -35,9 +40,11 @@ msg::Imu ImuModel::navdata(double t, double rot_x, double rot_y, double rot_z, c
 msg::Imu ImuModel::raw(const Vec3& gyro, const Vec3& accel) {
   msg::Imu m;
   m.kind = msg::Imu::Kind::kRaw;
-  m.gyro = {gyro.x + gbias_.x + raw_.gyro_noise * rng_.normal(), gyro.y + gbias_.y + raw_.gyro_noise * rng_.normal(),
+  m.gyro = {gyro.x + gbias_.x + raw_.gyro_noise * rng_.normal(),
+            gyro.y + gbias_.y + raw_.gyro_noise * rng_.normal(),
             gyro.z + gbias_.z + raw_.gyro_noise * rng_.normal()};
-  m.accel = {accel.x + abias_.x + raw_.accel_noise * rng_.normal(), accel.y + abias_.y + raw_.accel_noise * rng_.normal(),
+  m.accel = {accel.x + abias_.x + raw_.accel_noise * rng_.normal(),
+             accel.y + abias_.y + raw_.accel_noise * rng_.normal(),
              accel.z + abias_.z + raw_.accel_noise * rng_.normal()};
   return m;
 }

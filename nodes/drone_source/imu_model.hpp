@@ -29,10 +29,10 @@ struct NavdataNoise {
 };
 
 struct RawNoise {
-  double gyro_noise = 0.003;   ///< rad/s, white
-  double gyro_bias = 0.002;    ///< rad/s, standard deviation of the constant bias
-  double accel_noise = 0.05;   ///< m/s^2, white
-  double accel_bias = 0.03;    ///< m/s^2, standard deviation of the constant bias
+  double gyro_noise = 0.003;  ///< rad/s, white
+  double gyro_bias = 0.002;   ///< rad/s, standard deviation of the constant bias
+  double accel_noise = 0.05;  ///< m/s^2, white
+  double accel_bias = 0.03;   ///< m/s^2, standard deviation of the constant bias
 };
 
 class ImuModel {

@@ -18,7 +18,8 @@ std::string data_root() {
   return repo_root() + "/../shared/data";
 }
 
-std::optional<std::string> resolve_path(const std::string& path, const std::vector<std::string>& bases,
+std::optional<std::string> resolve_path(const std::string& path,
+                                        const std::vector<std::string>& bases,
                                         std::vector<std::string>& tried) {
   tried.clear();
   if (path.empty()) return std::nullopt;

@@ -13,7 +13,8 @@ std::string data_root();
 
 /// The first of `bases`/`path` that exists (or `path` itself when absolute and existing);
 /// `tried` receives every candidate, for the error message.
-std::optional<std::string> resolve_path(const std::string& path, const std::vector<std::string>& bases,
+std::optional<std::string> resolve_path(const std::string& path,
+                                        const std::vector<std::string>& bases,
                                         std::vector<std::string>& tried);
 
 }  // namespace dfg::drone_source

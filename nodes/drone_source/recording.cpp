@@ -60,7 +60,8 @@ Quat slerp(Quat a, Quat b, double s) {
 
 std::optional<Rigid> Trajectory::at(Nanos t) const {
   if (poses.empty() || t < poses.front().stamp || t > poses.back().stamp) return std::nullopt;
-  auto it = std::lower_bound(poses.begin(), poses.end(), t, [](const StampedPose& p, Nanos v) { return p.stamp < v; });
+  auto it = std::lower_bound(poses.begin(), poses.end(), t,
+                             [](const StampedPose& p, Nanos v) { return p.stamp < v; });
   if (it->stamp == t) return Rigid{to_matrix(it->q), it->p};
   const StampedPose& b = *it;
   const StampedPose& a = *(it - 1);
@@ -88,8 +89,10 @@ std::vector<std::string> split_fields(const std::string& line, char sep) {
     return out;
   }
   for (char c : line) {
-    if (c == sep) flush();
-    else cur += c;
+    if (c == sep)
+      flush();
+    else
+      cur += c;
   }
   flush();
   return out;
@@ -127,9 +130,12 @@ Trajectory read_euroc_groundtruth(const std::string& path) {
   int ln = 0;
   while (std::getline(in, line)) {
     ++ln;
-    if (line.empty() || line[0] == '#' || line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    if (line.empty() || line[0] == '#' || line.find_first_not_of(" \t\r") == std::string::npos)
+      continue;
     auto f = split_fields(line, ',');
-    if (f.size() < 8) throw std::runtime_error(path + ":" + std::to_string(ln) + ": expected at least 8 columns (t, p xyz, q wxyz)");
+    if (f.size() < 8)
+      throw std::runtime_error(path + ":" + std::to_string(ln) +
+                               ": expected at least 8 columns (t, p xyz, q wxyz)");
     StampedPose p;
     try {
       p.stamp = std::stoll(f[0]);
@@ -152,11 +158,15 @@ Trajectory read_tum_trajectory(const std::string& path) {
   int ln = 0;
   while (std::getline(in, line)) {
     ++ln;
-    if (line.empty() || line[0] == '#' || line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    if (line.empty() || line[0] == '#' || line.find_first_not_of(" \t\r") == std::string::npos)
+      continue;
     auto f = split_fields(line, ' ');
-    if (f.size() < 8) throw std::runtime_error(path + ":" + std::to_string(ln) + ": expected 8 columns (t tx ty tz qx qy qz qw)");
+    if (f.size() < 8)
+      throw std::runtime_error(path + ":" + std::to_string(ln) +
+                               ": expected 8 columns (t tx ty tz qx qy qz qw)");
     auto t = parse_seconds(f[0]);
-    if (!t) throw std::runtime_error(path + ":" + std::to_string(ln) + ": bad timestamp '" + f[0] + "'");
+    if (!t)
+      throw std::runtime_error(path + ":" + std::to_string(ln) + ": bad timestamp '" + f[0] + "'");
     StampedPose p;
     p.stamp = *t;
     p.p = {num(f[1], path, ln), num(f[2], path, ln), num(f[3], path, ln)};

@@ -60,11 +60,11 @@ struct Recording {
   std::string folder;
   msg::CameraModel camera;
   msg::Image::Encoding encoding = msg::Image::Encoding::kGray8;
-  std::vector<ImageRecord> images;    ///< only those whose files exist
-  std::vector<ImageRecord> missing;   ///< listed but absent
+  std::vector<ImageRecord> images;   ///< only those whose files exist
+  std::vector<ImageRecord> missing;  ///< listed but absent
   std::vector<ImuRecord> imu;
-  Rigid T_CI;                         ///< IMU -> camera: X_C = R X_I + t
-  Trajectory truth;                   ///< camera poses in the recording's world (T_RC)
+  Rigid T_CI;        ///< IMU -> camera: X_C = R X_I + t
+  Trajectory truth;  ///< camera poses in the recording's world (T_RC)
   std::string truth_file;
 };
 

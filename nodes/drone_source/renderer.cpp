@@ -67,7 +67,8 @@ inline float hit_box(const Vec3f& o, const Vec3f& d, float a, float b, float c) 
 }
 
 // Truncated cone: radius a at z = 0, b at z = c; k = (b - a) / c.
-inline float hit_cone(const Vec3f& o, const Vec3f& d, float a, float b, float c, float k, int& part) {
+inline float hit_cone(const Vec3f& o, const Vec3f& d, float a, float b, float c, float k,
+                      int& part) {
   float best = kInf;
   // side: x^2 + y^2 = (a + k z)^2
   float rz0 = a + k * o.z;
@@ -158,8 +159,13 @@ inline float hit_capsule(const Vec3f& o, const Vec3f& d, float a, float c, int& 
 
 }  // namespace
 
-Renderer::Renderer(std::shared_ptr<const Scene> scene, const msg::CameraModel& camera, RenderSettings settings)
-    : scene_(std::move(scene)), cam_(camera), settings_(settings), w_(camera.width), h_(camera.height) {
+Renderer::Renderer(std::shared_ptr<const Scene> scene, const msg::CameraModel& camera,
+                   RenderSettings settings)
+    : scene_(std::move(scene)),
+      cam_(camera),
+      settings_(settings),
+      w_(camera.width),
+      h_(camera.height) {
   const std::size_t n = static_cast<std::size_t>(w_) * h_;
   rx_.resize(n);
   ry_.resize(n);
@@ -205,7 +211,8 @@ Renderer::Renderer(std::shared_ptr<const Scene> scene, const msg::CameraModel& c
   pixel_angle_ = static_cast<float>(1.0 / std::max(camera.fx, camera.fy));
 }
 
-void Renderer::render(const Rigid& T_SC, double t, std::uint64_t noise_seed, msg::Image& image, msg::Image* depth) {
+void Renderer::render(const Rigid& T_SC, double t, std::uint64_t noise_seed, msg::Image& image,
+                      msg::Image* depth) {
   const Scene& sc = *scene_;
   const bool gray = settings_.encoding == msg::Image::Encoding::kGray8;
   const int ch = gray ? 1 : 3;
@@ -244,13 +251,15 @@ void Renderer::render(const Rigid& T_SC, double t, std::uint64_t noise_seed, msg
       f.c = static_cast<float>(s.c);
       f.k = s.kind == ShapeKind::kCone ? static_cast<float>((s.b - s.a) / s.c) : 0.0f;
       f.tex = s.texture >= 0 ? sc.textures[static_cast<std::size_t>(s.texture)].get() : nullptr;
-      f.tex_r = s.kind == ShapeKind::kCone ? static_cast<float>((s.a + s.b) / 2) : static_cast<float>(s.a);
+      f.tex_r = s.kind == ShapeKind::kCone ? static_cast<float>((s.a + s.b) / 2)
+                                           : static_cast<float>(s.a);
       f.plane_above = f.o.z > 0;
       f.infinite = !std::isfinite(s.bound_radius);
       f.bound_c = f.infinite ? Vec3f{} : Vec3f(R_CS * (s.bound_center - T_SC.t));
       f.bound_r = f.infinite ? 0.0f : static_cast<float>(s.bound_radius);
       double dn = Scene::distance(s, T_SC.t);
-      f.near = static_cast<float>(s.kind == ShapeKind::kPlane ? std::abs(dn) : std::max(0.0, dn)) * 0.999f;
+      f.near = static_cast<float>(s.kind == ShapeKind::kPlane ? std::abs(dn) : std::max(0.0, dn)) *
+               0.999f;
       fs_.push_back(f);
     }
   }
@@ -287,7 +296,8 @@ void Renderer::render(const Rigid& T_SC, double t, std::uint64_t noise_seed, msg
       if (keep) {
         // kept sorted by `near`, so a pixel can stop once the next shape is farther than its hit
         cand_.push_back(static_cast<std::uint16_t>(k));
-        for (std::size_t j = cand_.size() - 1; j > static_cast<std::size_t>(cand_begin_[ti]) && fs_[cand_[j - 1]].near > f.near; --j)
+        for (std::size_t j = cand_.size() - 1;
+             j > static_cast<std::size_t>(cand_begin_[ti]) && fs_[cand_[j - 1]].near > f.near; --j)
           std::swap(cand_[j], cand_[j - 1]);
       }
     }
@@ -295,7 +305,8 @@ void Renderer::render(const Rigid& T_SC, double t, std::uint64_t noise_seed, msg
   cand_begin_[tiles_.size()] = static_cast<int>(cand_.size());
 
   // --- per pixel
-  const Vec3f sky_row{static_cast<float>(T_SC.R(2, 0)), static_cast<float>(T_SC.R(2, 1)), static_cast<float>(T_SC.R(2, 2))};
+  const Vec3f sky_row{static_cast<float>(T_SC.R(2, 0)), static_cast<float>(T_SC.R(2, 1)),
+                      static_cast<float>(T_SC.R(2, 2))};
   const Rgb zen = sc.sky_zenith, hor = sc.sky_horizon;
   const float ambient = static_cast<float>(sc.ambient), diffuse = 1.0f - ambient;
   // noise: the sum of the 4 bytes of a 32-bit xorshift draw (Irwin-Hall, std 147.8 per unit)
@@ -306,8 +317,8 @@ void Renderer::render(const Rigid& T_SC, double t, std::uint64_t noise_seed, msg
     rs ^= rs << 13;
     rs ^= rs >> 17;
     rs ^= rs << 5;
-    int s = static_cast<int>(rs & 0xff) + static_cast<int>((rs >> 8) & 0xff) + static_cast<int>((rs >> 16) & 0xff) +
-            static_cast<int>(rs >> 24) - 510;
+    int s = static_cast<int>(rs & 0xff) + static_cast<int>((rs >> 8) & 0xff) +
+            static_cast<int>((rs >> 16) & 0xff) + static_cast<int>(rs >> 24) - 510;
     return static_cast<float>(s) * noise_k;
   };
   auto q8 = [](float v) {
@@ -336,11 +347,21 @@ void Renderer::render(const Rigid& T_SC, double t, std::uint64_t noise_seed, msg
           int part = 0;
           float th;
           switch (f.kind) {
-            case ShapeKind::kPlane: th = hit_plane(f.o, dl); break;
-            case ShapeKind::kRect: th = hit_rect(f.o, dl, f.a, f.b); break;
-            case ShapeKind::kBox: th = hit_box(f.o, dl, f.a, f.b, f.c); break;
-            case ShapeKind::kCone: th = hit_cone(f.o, dl, f.a, f.b, f.c, f.k, part); break;
-            default: th = hit_capsule(f.o, dl, f.a, f.c, part); break;
+            case ShapeKind::kPlane:
+              th = hit_plane(f.o, dl);
+              break;
+            case ShapeKind::kRect:
+              th = hit_rect(f.o, dl, f.a, f.b);
+              break;
+            case ShapeKind::kBox:
+              th = hit_box(f.o, dl, f.a, f.b, f.c);
+              break;
+            case ShapeKind::kCone:
+              th = hit_cone(f.o, dl, f.a, f.b, f.c, f.k, part);
+              break;
+            default:
+              th = hit_capsule(f.o, dl, f.a, f.c, part);
+              break;
           }
           if (th < best) {
             best = th;
@@ -370,9 +391,17 @@ void Renderer::render(const Rigid& T_SC, double t, std::uint64_t noise_seed, msg
               break;
             case ShapeKind::kBox: {
               float qx = std::abs(p.x) / f.a, qy = std::abs(p.y) / f.b, qz = std::abs(p.z) / f.c;
-              if (qx >= qy && qx >= qz) n = {p.x > 0 ? 1.0f : -1.0f, 0, 0}, u = p.y + f.b, v = p.z + f.c;
-              else if (qy >= qz) n = {0, p.y > 0 ? 1.0f : -1.0f, 0}, u = p.x + f.a, v = p.z + f.c;
-              else n = {0, 0, p.z > 0 ? 1.0f : -1.0f}, u = p.x + f.a, v = p.y + f.b;
+              // u runs to the right as seen from outside each side face, v upward
+              if (qx >= qy && qx >= qz) {
+                n = {p.x > 0 ? 1.0f : -1.0f, 0, 0};
+                u = p.x > 0 ? p.y + f.b : f.b - p.y, v = p.z + f.c;
+              } else if (qy >= qz) {
+                n = {0, p.y > 0 ? 1.0f : -1.0f, 0};
+                u = p.y > 0 ? f.a - p.x : p.x + f.a, v = p.z + f.c;
+              } else {
+                n = {0, 0, p.z > 0 ? 1.0f : -1.0f};
+                u = p.x + f.a, v = p.y + f.b;
+              }
               break;
             }
             case ShapeKind::kCone:
@@ -385,8 +414,10 @@ void Renderer::render(const Rigid& T_SC, double t, std::uint64_t noise_seed, msg
               }
               break;
             default:  // capsule
-              if (bpart == 0) n = fast_normalized(Vec3f{p.x, p.y, 0});
-              else n = fast_normalized(Vec3f{p.x, p.y, bpart == 1 ? p.z : p.z - f.c});
+              if (bpart == 0)
+                n = fast_normalized(Vec3f{p.x, p.y, 0});
+              else
+                n = fast_normalized(Vec3f{p.x, p.y, bpart == 1 ? p.z : p.z - f.c});
               u = fast_atan2(p.y, p.x) * f.tex_r, v = p.z + f.a;
               break;
           }

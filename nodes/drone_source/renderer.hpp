@@ -24,12 +24,14 @@ struct RenderSettings {
 
 class Renderer {
  public:
-  Renderer(std::shared_ptr<const Scene> scene, const msg::CameraModel& camera, RenderSettings settings = {});
+  Renderer(std::shared_ptr<const Scene> scene, const msg::CameraModel& camera,
+           RenderSettings settings = {});
 
   /// Renders the view of a camera at pose T_SC (camera in S) at scene time t (s). `depth` (may be
   /// null) receives the z-depth (m along the optical axis, 0 where nothing is hit) as kDepth32F.
   /// Fills data, width, height, step, encoding and camera; stamps are the caller's.
-  void render(const Rigid& T_SC, double t, std::uint64_t noise_seed, msg::Image& image, msg::Image* depth);
+  void render(const Rigid& T_SC, double t, std::uint64_t noise_seed, msg::Image& image,
+              msg::Image* depth);
 
   const CameraModel& camera() const { return cam_; }
 
@@ -51,7 +53,7 @@ class Renderer {
     bool plane_above;
     Vec3f bound_c;  // bounding sphere centre in C (rel. to the camera centre)
     float bound_r;
-    float near;     // lower bound of the distance to any point of the shape
+    float near;  // lower bound of the distance to any point of the shape
     bool infinite;
   };
 

@@ -24,8 +24,10 @@ const OperatorCommand* OperatorScript::active(double t) const {
   if (repeat_period > 0) local = std::fmod(local, repeat_period);
   const OperatorCommand* cur = nullptr;
   for (const auto& c : commands) {
-    if (c.t <= local + 1e-12) cur = &c;
-    else break;
+    if (c.t <= local + 1e-12)
+      cur = &c;
+    else
+      break;
   }
   if (!cur && repeat_period > 0) cur = &commands.back();  // wraps around: the last one holds
   return cur;
@@ -69,7 +71,9 @@ Scene::Proximity Scene::nearest(const Vec3& p, double t, bool obstacles_only) co
     for (int si : o.shapes) {
       const Shape& s = shapes[static_cast<std::size_t>(si)];
       // bounding-sphere shortcut: the shape is no nearer than its bound
-      if (std::isfinite(s.bound_radius) && norm(p - s.bound_center) - s.bound_radius > best.distance) continue;
+      if (std::isfinite(s.bound_radius) &&
+          norm(p - s.bound_center) - s.bound_radius > best.distance)
+        continue;
       double d = distance(s, p);
       if (d < best.distance) {
         best.distance = d;

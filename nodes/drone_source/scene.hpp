@@ -23,20 +23,20 @@ enum class ShapeKind : std::uint8_t {
 
 struct Shape {
   ShapeKind kind = ShapeKind::kPlane;
-  Rigid pose;        ///< X_S = pose.R * X_local + pose.t
+  Rigid pose;  ///< X_S = pose.R * X_local + pose.t
   double a = 0, b = 0, c = 0;
-  int texture = -1;  ///< index into Scene::textures
-  int object = -1;   ///< index into Scene::objects
-  Vec3 bound_center; ///< bounding sphere in S (infinite for planes)
+  int texture = -1;   ///< index into Scene::textures
+  int object = -1;    ///< index into Scene::objects
+  Vec3 bound_center;  ///< bounding sphere in S (infinite for planes)
   double bound_radius = std::numeric_limits<double>::infinity();
 };
 
 struct SceneObject {
   std::string name;
-  std::string type;   ///< ground wall box cylinder person frame
+  std::string type;      ///< ground wall box cylinder person frame
   bool obstacle = true;  ///< counted by nearest-obstacle queries (the ground is not, by default)
-  double appear_at = -std::numeric_limits<double>::infinity();     ///< s of simulated time
-  double disappear_at = std::numeric_limits<double>::infinity();   ///< s
+  double appear_at = -std::numeric_limits<double>::infinity();    ///< s of simulated time
+  double disappear_at = std::numeric_limits<double>::infinity();  ///< s
   std::vector<int> shapes;
   bool active(double t) const { return t >= appear_at && t < disappear_at; }
 };
@@ -68,8 +68,8 @@ struct Scene {
   std::vector<Shape> shapes;
   std::vector<std::shared_ptr<const Texture>> textures;
   Vec3 start_position{0, 0, 1.0};
-  double start_yaw = 0;        ///< rad, about S's z
-  double duration = 0;         ///< s of simulated time; 0: until stopped
+  double start_yaw = 0;                                  ///< rad, about S's z
+  double duration = 0;                                   ///< s of simulated time; 0: until stopped
   Vec3 sun_direction = normalized(Vec3{0.4, 0.3, 1.0});  ///< towards the light, in S
   double ambient = 0.45;
   Rgb sky_zenith{110, 150, 215}, sky_horizon{205, 215, 228};

@@ -36,7 +36,8 @@ class Reader {
     throw SceneError(os.str());
   }
 
-  void keys(const YAML::Node& map, const std::string& what, const std::vector<std::string>& allowed) const {
+  void keys(const YAML::Node& map, const std::string& what,
+            const std::vector<std::string>& allowed) const {
     if (!map.IsMap()) fail(map, what + " must be a map");
     for (auto it = map.begin(); it != map.end(); ++it) {
       std::string k = it->first.Scalar();
@@ -59,8 +60,8 @@ class Reader {
     if (!std::isfinite(v)) fail(n, what + " must be finite");
     return v;
   }
-  double number(const YAML::Node& map, const char* key, double def, const std::string& what, double lo = -1e300,
-                double hi = 1e300) const {
+  double number(const YAML::Node& map, const char* key, double def, const std::string& what,
+                double lo = -1e300, double hi = 1e300) const {
     YAML::Node n = map[key];
     if (!n) return def;
     double v = number(n, what + "." + key);
@@ -71,7 +72,8 @@ class Reader {
     }
     return v;
   }
-  double positive(const YAML::Node& map, const char* key, double def, const std::string& what) const {
+  double positive(const YAML::Node& map, const char* key, double def,
+                  const std::string& what) const {
     YAML::Node n = map[key];
     if (!n) {
       if (def > 0) return def;
@@ -90,18 +92,21 @@ class Reader {
       fail(n, what + "." + key + " must be true or false");
     }
   }
-  std::string string(const YAML::Node& map, const char* key, const std::string& def, const std::string& what) const {
+  std::string string(const YAML::Node& map, const char* key, const std::string& def,
+                     const std::string& what) const {
     YAML::Node n = map[key];
     if (!n) return def;
     if (!n.IsScalar()) fail(n, what + "." + key + " must be a string");
     return n.Scalar();
   }
-  std::vector<double> numbers(const YAML::Node& n, std::size_t count, const std::string& what) const {
+  std::vector<double> numbers(const YAML::Node& n, std::size_t count,
+                              const std::string& what) const {
     if (!n.IsSequence() || n.size() != count) {
       fail(n, what + " must be a list of " + std::to_string(count) + " numbers");
     }
     std::vector<double> out;
-    for (std::size_t i = 0; i < count; ++i) out.push_back(number(n[i], what + "[" + std::to_string(i) + "]"));
+    for (std::size_t i = 0; i < count; ++i)
+      out.push_back(number(n[i], what + "[" + std::to_string(i) + "]"));
     return out;
   }
   Vec3 vec3(const YAML::Node& n, const std::string& what) const {
@@ -121,8 +126,9 @@ class Reader {
   std::string origin_;
 };
 
-const std::vector<std::string> kTextureKinds = {"flat",  "checker", "marker", "rich",  "weak", "bare",
-                                                "noise", "photo",   "shirt",  "trousers", "skin"};
+const std::vector<std::string> kTextureKinds = {"flat",  "checker",  "marker", "rich",
+                                                "weak",  "bare",     "noise",  "photo",
+                                                "shirt", "trousers", "skin"};
 
 struct Builder {
   const Reader& rd;
@@ -139,7 +145,9 @@ struct Builder {
       def.scale = 0;  // the shape's default
       return def;
     }
-    rd.keys(n, what, {"kind", "color", "color2", "scale", "scale_v", "text", "file", "contrast", "cells", "radius", "seed"});
+    rd.keys(n, what,
+            {"kind", "color", "color2", "scale", "scale_v", "text", "file", "contrast", "cells",
+             "radius", "seed"});
     TextureSpec s = def;
     if (n["kind"]) {
       s.kind = rd.string(n, "kind", s.kind, what);
@@ -210,15 +218,23 @@ void parse_operator(const Reader& rd, const YAML::Node& n, OperatorScript& op) {
   rd.keys(n, "operator", {"mode", "rate_hz", "repeat_period", "start", "end", "commands"});
   op.present = true;
   std::string mode = rd.string(n, "mode", "assisted", "operator");
-  if (mode == "assisted") op.mode = OperatorScript::Mode::kAssisted;
-  else if (mode == "direct") op.mode = OperatorScript::Mode::kDirect;
-  else rd.fail(n["mode"], "operator.mode must be 'assisted' (published on operator_cmd for a controller) or 'direct' (flown by the simulator), not '" + mode + "'");
+  if (mode == "assisted")
+    op.mode = OperatorScript::Mode::kAssisted;
+  else if (mode == "direct")
+    op.mode = OperatorScript::Mode::kDirect;
+  else
+    rd.fail(n["mode"],
+            "operator.mode must be 'assisted' (published on operator_cmd for a controller) or "
+            "'direct' (flown by the simulator), not '" +
+                mode + "'");
   op.rate_hz = rd.number(n, "rate_hz", 10, "operator", 0.1, 1000);
   op.repeat_period = rd.number(n, "repeat_period", 0, "operator", 0, 1e6);
   op.start = rd.number(n, "start", 0, "operator", 0, 1e9);
   op.end = rd.number(n, "end", std::numeric_limits<double>::infinity(), "operator", 0, 1e300);
   YAML::Node cmds = n["commands"];
-  if (!cmds || !cmds.IsSequence() || cmds.size() == 0) rd.fail(cmds ? cmds : n, "operator.commands must be a non-empty list of {t, vx, vy, vz, yaw_rate_deg, hover}");
+  if (!cmds || !cmds.IsSequence() || cmds.size() == 0)
+    rd.fail(cmds ? cmds : n,
+            "operator.commands must be a non-empty list of {t, vx, vy, vz, yaw_rate_deg, hover}");
   double last = -1;
   for (std::size_t i = 0; i < cmds.size(); ++i) {
     const YAML::Node c = cmds[i];
@@ -228,7 +244,8 @@ void parse_operator(const Reader& rd, const YAML::Node& n, OperatorScript& op) {
     OperatorCommand oc;
     oc.t = rd.number(c, "t", 0, what, 0, 1e9);
     if (oc.t <= last) rd.fail(c["t"], what + ".t must be later than the previous command's");
-    if (op.repeat_period > 0 && oc.t >= op.repeat_period) rd.fail(c["t"], what + ".t must be below repeat_period");
+    if (op.repeat_period > 0 && oc.t >= op.repeat_period)
+      rd.fail(c["t"], what + ".t must be below repeat_period");
     last = oc.t;
     oc.vx = rd.number(c, "vx", 0, what, -10, 10);
     oc.vy = rd.number(c, "vy", 0, what, -10, 10);
@@ -239,29 +256,40 @@ void parse_operator(const Reader& rd, const YAML::Node& n, OperatorScript& op) {
   }
 }
 
-void parse_object(const Reader& rd, Builder& b, const YAML::Node& n, std::size_t index, std::set<std::string>& names) {
+void parse_object(const Reader& rd, Builder& b, const YAML::Node& n, std::size_t index,
+                  std::set<std::string>& names) {
   std::string what = "objects[" + std::to_string(index) + "]";
   if (!n.IsMap()) rd.fail(n, what + " must be a map with name and type");
   if (!n["type"]) rd.fail(n, what + " needs 'type' (ground, wall, box, cylinder, person or frame)");
   std::string type = rd.string(n, "type", "", what);
   std::string name = rd.string(n, "name", type + "_" + std::to_string(index), what);
-  if (!names.insert(name).second) rd.fail(n["name"] ? n["name"] : n, "duplicate object name '" + name + "'");
+  if (!names.insert(name).second)
+    rd.fail(n["name"] ? n["name"] : n, "duplicate object name '" + name + "'");
   what += " '" + name + "'";
 
-  const std::vector<std::string> common = {"name", "type", "position", "yaw_deg", "rpy_deg", "texture",
+  const std::vector<std::string> common = {"name",      "type",         "position",
+                                           "yaw_deg",   "rpy_deg",      "texture",
                                            "appear_at", "disappear_at", "obstacle"};
   auto with = [&](std::vector<std::string> extra) {
     extra.insert(extra.end(), common.begin(), common.end());
     return extra;
   };
   std::vector<std::string> allowed;
-  if (type == "ground") allowed = with({"height"});
-  else if (type == "wall") allowed = with({"size"});
-  else if (type == "box") allowed = with({"size"});
-  else if (type == "cylinder") allowed = with({"radius", "radius_top", "height"});
-  else if (type == "person") allowed = with({"height", "trousers", "skin"});
-  else if (type == "frame") allowed = with({"size", "levels", "beam_radius", "diagonals", "beams"});
-  else rd.fail(n["type"], "unknown object type '" + type + "'; expected one of: ground, wall, box, cylinder, person, frame");
+  if (type == "ground")
+    allowed = with({"height"});
+  else if (type == "wall")
+    allowed = with({"size"});
+  else if (type == "box")
+    allowed = with({"size"});
+  else if (type == "cylinder")
+    allowed = with({"radius", "radius_top", "height"});
+  else if (type == "person")
+    allowed = with({"height", "trousers", "skin"});
+  else if (type == "frame")
+    allowed = with({"size", "levels", "beam_radius", "diagonals", "beams"});
+  else
+    rd.fail(n["type"], "unknown object type '" + type +
+                           "'; expected one of: ground, wall, box, cylinder, person, frame");
   rd.keys(n, what, allowed);
 
   SceneObject obj;
@@ -270,13 +298,16 @@ void parse_object(const Reader& rd, Builder& b, const YAML::Node& n, std::size_t
   obj.obstacle = rd.boolean(n, "obstacle", type != "ground", what);
   if (n["appear_at"]) obj.appear_at = rd.number(n, "appear_at", 0, what, 0, 1e9);
   if (n["disappear_at"]) obj.disappear_at = rd.number(n, "disappear_at", 0, what, 0, 1e9);
-  if (obj.disappear_at <= obj.appear_at) rd.fail(n["disappear_at"], what + ".disappear_at must be later than appear_at");
+  if (obj.disappear_at <= obj.appear_at)
+    rd.fail(n["disappear_at"], what + ".disappear_at must be later than appear_at");
   b.scene.objects.push_back(obj);
   const int oi = static_cast<int>(b.scene.objects.size()) - 1;
 
   Vec3 pos = n["position"] ? rd.vec3(n["position"], what + ".position") : Vec3{0, 0, 0};
-  if (n["position"] && type == "ground") rd.fail(n["position"], what + ": a ground plane takes 'height', not 'position'");
-  if (n["yaw_deg"] && n["rpy_deg"]) rd.fail(n["rpy_deg"], what + ": give yaw_deg or rpy_deg, not both");
+  if (n["position"] && type == "ground")
+    rd.fail(n["position"], what + ": a ground plane takes 'height', not 'position'");
+  if (n["yaw_deg"] && n["rpy_deg"])
+    rd.fail(n["rpy_deg"], what + ": give yaw_deg or rpy_deg, not both");
   Mat3 R;
   if (n["yaw_deg"]) R = rot_z(deg2rad(rd.number(n["yaw_deg"], what + ".yaw_deg")));
   if (n["rpy_deg"]) {
@@ -303,8 +334,9 @@ void parse_object(const Reader& rd, Builder& b, const YAML::Node& n, std::size_t
     tdef.color = {196, 192, 184};
     tdef.contrast = 0.15f;
     int tex = b.texture(b.texture_spec(n["texture"], what + ".texture", tdef), 2.0f);
-    // rectangle frame: x = wall width, y = wall up, z = x cross y (the wall's -y)
-    Rigid local{Mat3::from_cols({1, 0, 0}, {0, 0, 1}, {0, -1, 0}), Vec3{0, 0, sz[1] / 2}};
+    // rectangle frame: z = the wall's +y (its front, where textures read left to right), y = up,
+    // x = y cross z = the wall's -x (to the right as seen from the front)
+    Rigid local{Mat3::from_cols({-1, 0, 0}, {0, 0, 1}, {0, 1, 0}), Vec3{0, 0, sz[1] / 2}};
     b.shape(oi, ShapeKind::kRect, T * local, sz[0] / 2, sz[1] / 2, 0, tex);
   } else if (type == "box") {
     if (!n["size"]) rd.fail(n, what + " needs 'size' ([x, y, z] in m)");
@@ -313,7 +345,8 @@ void parse_object(const Reader& rd, Builder& b, const YAML::Node& n, std::size_t
     tdef.kind = "noise";
     tdef.color = {150, 120, 90};
     int tex = b.texture(b.texture_spec(n["texture"], what + ".texture", tdef), 1.0f);
-    b.shape(oi, ShapeKind::kBox, T * Rigid{Mat3{}, Vec3{0, 0, sz.z / 2}}, sz.x / 2, sz.y / 2, sz.z / 2, tex);
+    b.shape(oi, ShapeKind::kBox, T * Rigid{Mat3{}, Vec3{0, 0, sz.z / 2}}, sz.x / 2, sz.y / 2,
+            sz.z / 2, tex);
   } else if (type == "cylinder") {
     double r0 = rd.positive(n, "radius", 0, what);
     double r1 = rd.number(n, "radius_top", r0, what, 0, 1e3);
@@ -336,30 +369,40 @@ void parse_object(const Reader& rd, Builder& b, const YAML::Node& n, std::size_t
     TextureSpec skin = tdef;
     skin.kind = "skin";
     skin.color = {224, 180, 150};
-    int t_shirt = b.texture(b.texture_spec(n["texture"], what + ".texture", shirt), static_cast<float>(0.9 * s));
-    int t_trousers = b.texture(b.texture_spec(n["trousers"], what + ".trousers", trousers), static_cast<float>(0.5 * s));
+    int t_shirt = b.texture(b.texture_spec(n["texture"], what + ".texture", shirt),
+                            static_cast<float>(0.9 * s));
+    int t_trousers = b.texture(b.texture_spec(n["trousers"], what + ".trousers", trousers),
+                               static_cast<float>(0.5 * s));
     double head_r = 0.11 * s;
-    int t_skin = b.texture(b.texture_spec(n["skin"], what + ".skin", skin), static_cast<float>(2 * kPi * head_r),
-                           static_cast<float>(2 * head_r));
+    int t_skin = b.texture(b.texture_spec(n["skin"], what + ".skin", skin),
+                           static_cast<float>(2 * kPi * head_r), static_cast<float>(2 * head_r));
     TextureSpec neck = skin;
     neck.kind = "flat";
     int t_neck = b.texture(neck, 1.0f);
     for (double side : {-1.0, 1.0}) {  // legs, arms
-      b.beam(oi, T, {0, side * 0.1 * s, 0.08 * s}, {0, side * 0.1 * s, 0.86 * s}, 0.075 * s, t_trousers);
-      b.beam(oi, T, {0, side * 0.26 * s, 1.40 * s}, {0.06 * s, side * 0.28 * s, 0.86 * s}, 0.055 * s, t_shirt);
+      b.beam(oi, T, {0, side * 0.1 * s, 0.08 * s}, {0, side * 0.1 * s, 0.86 * s}, 0.075 * s,
+             t_trousers);
+      b.beam(oi, T, {0, side * 0.26 * s, 1.40 * s}, {0.06 * s, side * 0.28 * s, 0.86 * s},
+             0.055 * s, t_shirt);
     }
-    b.shape(oi, ShapeKind::kBox, T * Rigid{Mat3{}, Vec3{0, 0, 1.16 * s}}, 0.11 * s, 0.2 * s, 0.3 * s, t_shirt);
+    b.shape(oi, ShapeKind::kBox, T * Rigid{Mat3{}, Vec3{0, 0, 1.16 * s}}, 0.11 * s, 0.2 * s,
+            0.3 * s, t_shirt);
     TextureSpec dark = trousers;
     dark.kind = "noise";
     dark.color = {30, 26, 24};
     dark.contrast = 0.3f;
     int t_dark = b.texture(dark, 0.3f);
-    b.shape(oi, ShapeKind::kBox, T * Rigid{Mat3{}, Vec3{0, 0, 0.86 * s}}, 0.115 * s, 0.205 * s, 0.025 * s, t_dark);  // belt
+    b.shape(oi, ShapeKind::kBox, T * Rigid{Mat3{}, Vec3{0, 0, 0.86 * s}}, 0.115 * s, 0.205 * s,
+            0.025 * s, t_dark);  // belt
     for (double side : {-1.0, 1.0}) {
-      b.shape(oi, ShapeKind::kBox, T * Rigid{Mat3{}, Vec3{0.05 * s, side * 0.1 * s, 0.04 * s}}, 0.13 * s, 0.055 * s, 0.04 * s, t_dark);  // shoes
-      b.shape(oi, ShapeKind::kCapsule, T * Rigid{Mat3{}, Vec3{0.07 * s, side * 0.285 * s, 0.78 * s}}, 0.045 * s, 0, 0.04 * s, t_neck);  // hands
+      b.shape(oi, ShapeKind::kBox, T * Rigid{Mat3{}, Vec3{0.05 * s, side * 0.1 * s, 0.04 * s}},
+              0.13 * s, 0.055 * s, 0.04 * s, t_dark);  // shoes
+      b.shape(oi, ShapeKind::kCapsule,
+              T * Rigid{Mat3{}, Vec3{0.07 * s, side * 0.285 * s, 0.78 * s}}, 0.045 * s, 0, 0.04 * s,
+              t_neck);  // hands
     }
-    b.shape(oi, ShapeKind::kCapsule, T * Rigid{Mat3{}, Vec3{0, 0, 1.44 * s}}, 0.05 * s, 0, 0.08 * s, t_neck);
+    b.shape(oi, ShapeKind::kCapsule, T * Rigid{Mat3{}, Vec3{0, 0, 1.44 * s}}, 0.05 * s, 0, 0.08 * s,
+            t_neck);
     b.shape(oi, ShapeKind::kCapsule, T * Rigid{Mat3{}, Vec3{0, 0, 1.64 * s}}, head_r, 0, 0, t_skin);
   } else if (type == "frame") {
     Vec3 sz = n["size"] ? rd.vec3(n["size"], what + ".size") : Vec3{1.0, 1.0, 1.8};
@@ -372,7 +415,8 @@ void parse_object(const Reader& rd, Builder& b, const YAML::Node& n, std::size_t
     int tex = b.texture(b.texture_spec(n["texture"], what + ".texture", tdef), 0.5f);
     if (n["beams"]) {
       const YAML::Node bl = n["beams"];
-      if (!bl.IsSequence() || bl.size() == 0) rd.fail(bl, what + ".beams must be a list of [x0, y0, z0, x1, y1, z1]");
+      if (!bl.IsSequence() || bl.size() == 0)
+        rd.fail(bl, what + ".beams must be a list of [x0, y0, z0, x1, y1, z1]");
       for (std::size_t i = 0; i < bl.size(); ++i) {
         auto v = rd.numbers(bl[i], 6, what + ".beams[" + std::to_string(i) + "]");
         b.beam(oi, T, {v[0], v[1], v[2]}, {v[3], v[4], v[5]}, r, tex);
@@ -388,8 +432,10 @@ void parse_object(const Reader& rd, Builder& b, const YAML::Node& n, std::size_t
           b.beam(oi, T, a, e, r, tex);
           if (diagonals && k < levels) {
             double z1 = sz.z * (k + 1) / levels;
-            if ((k + i) % 2) b.beam(oi, T, a, corner[(i + 1) % 4] + Vec3{0, 0, z1}, r, tex);
-            else b.beam(oi, T, e, corner[i] + Vec3{0, 0, z1}, r, tex);
+            if ((k + i) % 2)
+              b.beam(oi, T, a, corner[(i + 1) % 4] + Vec3{0, 0, z1}, r, tex);
+            else
+              b.beam(oi, T, e, corner[i] + Vec3{0, 0, z1}, r, tex);
           }
         }
       }
@@ -399,7 +445,8 @@ void parse_object(const Reader& rd, Builder& b, const YAML::Node& n, std::size_t
 
 }  // namespace
 
-Scene load_scene_text(const std::string& text, const std::string& origin, const std::string& folder) {
+Scene load_scene_text(const std::string& text, const std::string& origin,
+                      const std::string& folder) {
   Reader rd(origin);
   YAML::Node root;
   try {
@@ -407,8 +454,12 @@ Scene load_scene_text(const std::string& text, const std::string& origin, const 
   } catch (const YAML::ParserException& e) {
     rd.fail_mark(e.mark, "YAML syntax error: " + e.msg);
   }
-  if (!root.IsMap()) rd.fail(root, "a scene file is a map with 'objects' (and optionally scene, duration, drone, light, sky, operator)");
-  rd.keys(root, "the scene", {"scene", "description", "duration", "drone", "light", "sky", "objects", "operator"});
+  if (!root.IsMap())
+    rd.fail(root,
+            "a scene file is a map with 'objects' (and optionally scene, duration, drone, light, "
+            "sky, operator)");
+  rd.keys(root, "the scene",
+          {"scene", "description", "duration", "drone", "light", "sky", "objects", "operator"});
 
   Scene scene;
   scene.file = origin;

@@ -30,7 +30,8 @@ class SceneError : public std::runtime_error {
 /// Reads and validates a scene file; throws SceneError.
 Scene load_scene_file(const std::string& path);
 /// Parses scene text; `origin` names it in error messages, `folder` resolves photo paths.
-Scene load_scene_text(const std::string& text, const std::string& origin, const std::string& folder);
+Scene load_scene_text(const std::string& text, const std::string& origin,
+                      const std::string& folder);
 
 /// The built-in default scene (graphs/scenes/pylons.yaml, embedded at build time).
 const char* default_scene_text();

@@ -33,8 +33,9 @@ Vec3 log_so3(const Mat3& R) {
 }
 }  // namespace
 
-SimBackend::SimBackend(std::shared_ptr<const Scene> scene, const msg::CameraModel& camera, const RenderSettings& render,
-                       const DynamicsParams& dyn, const NavdataNoise& nav, const RawNoise& raw, const SimSettings& s)
+SimBackend::SimBackend(std::shared_ptr<const Scene> scene, const msg::CameraModel& camera,
+                       const RenderSettings& render, const DynamicsParams& dyn,
+                       const NavdataNoise& nav, const RawNoise& raw, const SimSettings& s)
     : scene_(std::move(scene)),
       s_(s),
       dyn_(dyn, scene_->start_position, scene_->start_yaw, mix_seed(s.seed, 1)),
@@ -65,11 +66,14 @@ void SimBackend::start(Context& ctx) {
   t0_ = ctx.now();
   for (const auto& n : notes_) ctx.log().warn("{}", n);
   ctx.log().info("simulating scene '{}' ({} objects){}", scene_->name, scene_->objects.size(),
-                 operator_on_ ? (direct_ ? ", operator script flown directly" : ", operator script on operator_cmd") : "");
+                 operator_on_ ? (direct_ ? ", operator script flown directly"
+                                         : ", operator script on operator_cmd")
+                              : "");
   ctx.at("first", t0_);
   ctx.every("imu", std::max<Nanos>(1, from_seconds(1.0 / s_.imu_rate_hz)));
   if (renderer_) ctx.every("camera", std::max<Nanos>(1, from_seconds(1.0 / s_.fps)));
-  if (operator_on_) ctx.every("operator", std::max<Nanos>(1, from_seconds(1.0 / scene_->op.rate_hz)));
+  if (operator_on_)
+    ctx.every("operator", std::max<Nanos>(1, from_seconds(1.0 / scene_->op.rate_hz)));
   double duration = s_.duration > 0 ? s_.duration : scene_->duration;
   if (duration > 0) ctx.at("end", t0_ + from_seconds(duration));
 }
@@ -118,12 +122,15 @@ void SimBackend::on_cmd(Context& ctx) {
   if (direct_) {
     ctx.count("cmd_ignored_direct_operator");
     if (!warned_cmd_ignored_) {
-      ctx.log().warn("cmd input ignored: the scene's operator script flies the drone directly (operator_mode)");
+      ctx.log().warn(
+          "cmd input ignored: the scene's operator script flies the drone directly "
+          "(operator_mode)");
       warned_cmd_ignored_ = true;
     }
     return;
   }
-  if (!std::isfinite(c->vx) || !std::isfinite(c->vy) || !std::isfinite(c->vz) || !std::isfinite(c->yaw_rate)) {
+  if (!std::isfinite(c->vx) || !std::isfinite(c->vy) || !std::isfinite(c->vz) ||
+      !std::isfinite(c->yaw_rate)) {
     ctx.count("dropped_nan_command");
     ctx.log().warn("velocity command with NaN/inf dropped (stamp {})", c->stamp);
     return;
@@ -133,7 +140,9 @@ void SimBackend::on_cmd(Context& ctx) {
   if (c->action != msg::VelocityCommand::Action::kNone) {
     ctx.count("unsupported_action");
     if (!warned_action_) {
-      ctx.log().warn("take-off/land/emergency actions are not simulated (the drone starts airborne); it hovers");
+      ctx.log().warn(
+          "take-off/land/emergency actions are not simulated (the drone starts airborne); it "
+          "hovers");
       warned_action_ = true;
     }
     d = {};
@@ -194,7 +203,8 @@ void SimBackend::publish_truth(Context& ctx, const DroneState& st) {
   bool contact = any.object >= 0 && any.distance - s_.body_radius <= 0;
   if (contact && !in_contact_) {
     ctx.count("collisions");
-    ctx.log().warn("collision with '{}' at t = {:.3f} s", scene_->objects[static_cast<std::size_t>(any.object)].name, st.t);
+    ctx.log().warn("collision with '{}' at t = {:.3f} s",
+                   scene_->objects[static_cast<std::size_t>(any.object)].name, st.t);
   }
   in_contact_ = contact;
   if (stamp == last_truth_stamp_) return;
@@ -214,7 +224,8 @@ void SimBackend::publish_truth(Context& ctx, const DroneState& st) {
   g.obstacle = contact ? scene_->objects[static_cast<std::size_t>(any.object)].name : "";
   g.nearest_distance = obs.object >= 0 ? std::max(0.0, obs.distance - s_.body_radius)
                                        : std::numeric_limits<double>::infinity();
-  g.nearest_obstacle = obs.object >= 0 ? scene_->objects[static_cast<std::size_t>(obs.object)].name : "";
+  g.nearest_obstacle =
+      obs.object >= 0 ? scene_->objects[static_cast<std::size_t>(obs.object)].name : "";
   g.position_world = to_msg(T_WC.t);
   ctx.publish("truth_state", g);
 }
@@ -222,7 +233,8 @@ void SimBackend::publish_truth(Context& ctx, const DroneState& st) {
 void SimBackend::publish_image(Context& ctx, const DroneState& st) {
   msg::Image img;
   msg::Image depth;
-  renderer_->render(camera_in_S(st), st.t, mix_seed(s_.seed, 1000 + frame_++), img, s_.publish_depth ? &depth : nullptr);
+  renderer_->render(camera_in_S(st), st.t, mix_seed(s_.seed, 1000 + frame_++), img,
+                    s_.publish_depth ? &depth : nullptr);
   img.stamp = ctx.now();
   img.frame_id = "camera";
   if (s_.publish_depth) {
@@ -237,8 +249,9 @@ std::unique_ptr<SimBackend> SimBackend::from_params(const Params& p) {
   std::shared_ptr<Scene> scene;
   const std::string file = p.get<std::string>("scene");
   if (file.empty()) {
-    scene = std::make_shared<Scene>(load_scene_text(default_scene_text(), "(built-in default scene: graphs/scenes/pylons.yaml)",
-                                                    repo_root() + "/graphs/scenes"));
+    scene = std::make_shared<Scene>(
+        load_scene_text(default_scene_text(), "(built-in default scene: graphs/scenes/pylons.yaml)",
+                        repo_root() + "/graphs/scenes"));
   } else {
     std::vector<std::string> bases;
     if (!p.get<std::string>("base_dir").empty()) bases.push_back(p.get<std::string>("base_dir"));
@@ -251,7 +264,8 @@ std::unique_ptr<SimBackend> SimBackend::from_params(const Params& p) {
     if (!found) {
       std::string list;
       for (const auto& t : tried) list += "\n  " + t;
-      throw std::runtime_error("drone_source: scene file '" + file + "' not found; looked at:" + list);
+      throw std::runtime_error("drone_source: scene file '" + file +
+                               "' not found; looked at:" + list);
     }
     scene = std::make_shared<Scene>(load_scene_file(*found));
   }
@@ -270,7 +284,8 @@ std::unique_ptr<SimBackend> SimBackend::from_params(const Params& p) {
   cam.k3 = p.get<double>("k3");
 
   RenderSettings rs;
-  rs.encoding = p.get<std::string>("encoding") == "gray" ? msg::Image::Encoding::kGray8 : msg::Image::Encoding::kBgr8;
+  rs.encoding = p.get<std::string>("encoding") == "gray" ? msg::Image::Encoding::kGray8
+                                                         : msg::Image::Encoding::kBgr8;
   rs.noise_std = p.get<double>("noise_std");
 
   DynamicsParams dp;

@@ -30,8 +30,9 @@ struct SimSettings {
 
 class SimBackend final : public Backend {
  public:
-  SimBackend(std::shared_ptr<const Scene> scene, const msg::CameraModel& camera, const RenderSettings& render,
-             const DynamicsParams& dyn, const NavdataNoise& nav, const RawNoise& raw, const SimSettings& s);
+  SimBackend(std::shared_ptr<const Scene> scene, const msg::CameraModel& camera,
+             const RenderSettings& render, const DynamicsParams& dyn, const NavdataNoise& nav,
+             const RawNoise& raw, const SimSettings& s);
   /// From the node's parameters (resolves and loads the scene file; throws on errors).
   static std::unique_ptr<SimBackend> from_params(const Params& p);
 

@@ -4,9 +4,9 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <stdexcept>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <stdexcept>
 
 #include "rng.hpp"
 
@@ -54,11 +54,22 @@ std::uint32_t pack(float r, float g, float b) {
   return q(r) | (q(g) << 8) | (q(b) << 16);
 }
 
-Rgb mix(Rgb a, Rgb b, float t) { return {a.r + (b.r - a.r) * t, a.g + (b.g - a.g) * t, a.b + (b.b - a.b) * t}; }
+Rgb mix(Rgb a, Rgb b, float t) {
+  return {a.r + (b.r - a.r) * t, a.g + (b.g - a.g) * t, a.b + (b.b - a.b) * t};
+}
 Rgb scaled(Rgb a, float s) { return {a.r * s, a.g * s, a.b * s}; }
 
+// Near-Gaussian noise of standard deviation `amplitude`: the sum of four 16-bit uniforms per draw
+// (Irwin-Hall), much cheaper than Box-Muller for a million texels.
 void add_noise(Canvas& c, Rng& rng, float amplitude) {
-  for (auto& v : c.px) v = std::clamp(v + static_cast<float>(rng.normal()) * amplitude, 0.0f, 255.0f);
+  const float k = amplitude / (65536.0f * std::sqrt(4.0f / 12.0f));
+  for (auto& v : c.px) {
+    std::uint64_t r = rng.next();
+    float s =
+        static_cast<float>((r & 0xffff) + ((r >> 16) & 0xffff) + ((r >> 32) & 0xffff) + (r >> 48)) -
+        2.0f * 65535.0f;
+    v = std::clamp(v + s * k, 0.0f, 255.0f);
+  }
 }
 
 // Tileable value noise in [0, 1): `octaves` octaves, the first with `cells` cells per side.
@@ -83,8 +94,10 @@ std::vector<float> value_noise(int w, int h, int cells, int octaves, Rng& rng) {
         fx = fx * fx * (3 - 2 * fx);
         int x1 = (x0 + 1) % n;
         x0 %= n;
-        float a = grid[static_cast<std::size_t>(y0) * n + x0], b = grid[static_cast<std::size_t>(y0) * n + x1];
-        float c = grid[static_cast<std::size_t>(y1) * n + x0], d = grid[static_cast<std::size_t>(y1) * n + x1];
+        float a = grid[static_cast<std::size_t>(y0) * n + x0],
+              b = grid[static_cast<std::size_t>(y0) * n + x1];
+        float c = grid[static_cast<std::size_t>(y1) * n + x0],
+              d = grid[static_cast<std::size_t>(y1) * n + x1];
         float v = (a + (b - a) * fx) * (1 - fy) + (c + (d - c) * fx) * fy;
         out[static_cast<std::size_t>(y) * w + x] += amp * v;
       }
@@ -103,7 +116,8 @@ void photo_block(Canvas& c, Rng& rng, int x0, int y0, int x1, int y1) {
         static_cast<float>(rng.uniform(40, 200))};
   Rgb b{static_cast<float>(rng.uniform(20, 230)), static_cast<float>(rng.uniform(20, 230)),
         static_cast<float>(rng.uniform(20, 230))};
-  for (int y = y0; y < y1; ++y) c.rect(x0, y, x1, y + 1, mix(a, b, static_cast<float>(y - y0) / std::max(1, y1 - y0)));
+  for (int y = y0; y < y1; ++y)
+    c.rect(x0, y, x1, y + 1, mix(a, b, static_cast<float>(y - y0) / std::max(1, y1 - y0)));
   int shapes = 6 + static_cast<int>((x1 - x0) * (y1 - y0) / 2500);
   for (int i = 0; i < shapes; ++i) {
     float rx = static_cast<float>(rng.uniform(3, std::max(4.0, (x1 - x0) * 0.25)));
@@ -113,8 +127,11 @@ void photo_block(Canvas& c, Rng& rng, int x0, int y0, int x1, int y1) {
     float g = static_cast<float>(rng.uniform(0, 255));
     Rgb col{g, static_cast<float>(std::clamp(g + rng.uniform(-60, 60), 0.0, 255.0)),
             static_cast<float>(std::clamp(g + rng.uniform(-60, 60), 0.0, 255.0))};
-    if (rng.uniform() < 0.5) c.ellipse(cx, cy, rx, ry, col, 0.85f);
-    else c.rect(static_cast<int>(cx - rx), static_cast<int>(cy - ry), static_cast<int>(cx + rx), static_cast<int>(cy + ry), col, 0.85f);
+    if (rng.uniform() < 0.5)
+      c.ellipse(cx, cy, rx, ry, col, 0.85f);
+    else
+      c.rect(static_cast<int>(cx - rx), static_cast<int>(cy - ry), static_cast<int>(cx + rx),
+             static_cast<int>(cy + ry), col, 0.85f);
   }
 }
 
@@ -141,7 +158,8 @@ Canvas rich_page(int n, Rng& rng) {
           int x = x0;
           while (x + 6 * scale <= x1) {
             int word = rng.uniform_int(3, 8);
-            for (int k = 0; k < word && x + 6 * scale <= x1; ++k, x += 6 * scale) c.glyph(random_letter(rng), x, y, scale, ink);
+            for (int k = 0; k < word && x + 6 * scale <= x1; ++k, x += 6 * scale)
+              c.glyph(random_letter(rng), x, y, scale, ink);
             x += 4 * scale;
           }
           y += 9 * scale;
@@ -160,7 +178,8 @@ Canvas rich_page(int n, Rng& rng) {
           int end = (l == lines - 1) ? x0 + rng.uniform_int(col_w / 4, col_w) : x1;
           while (x + 6 * scale <= end) {
             int word = rng.uniform_int(1, 9);
-            for (int k = 0; k < word && x + 6 * scale <= end; ++k, x += 6 * scale) c.glyph(random_letter(rng), x, y, scale, ink);
+            for (int k = 0; k < word && x + 6 * scale <= end; ++k, x += 6 * scale)
+              c.glyph(random_letter(rng), x, y, scale, ink);
             x += 3 * scale;
           }
           y += 9 * scale;
@@ -169,7 +188,8 @@ Canvas rich_page(int n, Rng& rng) {
       }
     }
     // column rule
-    if (col + 1 < columns) c.rect(x1 + gutter / 2, gutter, x1 + gutter / 2 + 1, n - gutter, {90, 90, 90});
+    if (col + 1 < columns)
+      c.rect(x1 + gutter / 2, gutter, x1 + gutter / 2 + 1, n - gutter, {90, 90, 90});
   }
   add_noise(c, rng, 3.0f);
   return c;
@@ -221,8 +241,10 @@ Canvas bare_page(int n, const TextureSpec& s, Rng& rng) {
   auto v = value_noise(n, n, 2, 3, rng);
   for (int y = 0; y < n; ++y)
     for (int x = 0; x < n; ++x) {
-      float grain = 0.03f * std::sin(static_cast<float>(x) * 0.35f + 6.0f * v[static_cast<std::size_t>(y) * n + x]);
-      for (int k = 0; k < 3; ++k) c.px[(static_cast<std::size_t>(y) * n + x) * 3 + k] *= 1.0f + grain;
+      float grain = 0.03f * std::sin(static_cast<float>(x) * 0.35f +
+                                     6.0f * v[static_cast<std::size_t>(y) * n + x]);
+      for (int k = 0; k < 3; ++k)
+        c.px[(static_cast<std::size_t>(y) * n + x) * 3 + k] *= 1.0f + grain;
     }
   add_noise(c, rng, 1.0f);
   return c;
@@ -236,15 +258,19 @@ Canvas shirt_page(int n, const TextureSpec& s, Rng& rng) {
   for (int y = 0; y < n; ++y)
     for (int x = 0; x < n; ++x) {
       bool bx = (x % period) < band, by = (y % period) < band;
-      if (bx && by) c.put(x, y, scaled(dark, 0.7f));
-      else if (bx || by) c.put(x, y, dark, 0.7f);
+      if (bx && by)
+        c.put(x, y, scaled(dark, 0.7f));
+      else if (bx || by)
+        c.put(x, y, dark, 0.7f);
       if ((x % period) == period / 2 || (y % period) == period / 2) c.put(x, y, light, 0.8f);
     }
   auto folds = value_noise(n, n, 3, 3, rng);
   for (int i = 0; i < n * n; ++i)
-    for (int k = 0; k < 3; ++k) c.px[static_cast<std::size_t>(i) * 3 + k] *= 0.7f + 0.6f * folds[static_cast<std::size_t>(i)];
+    for (int k = 0; k < 3; ++k)
+      c.px[static_cast<std::size_t>(i) * 3 + k] *= 0.7f + 0.6f * folds[static_cast<std::size_t>(i)];
   // u = 0 is the front: buttons down the middle, a pocket, a print
-  for (int b = 0; b < 6; ++b) c.ellipse(0, n * (0.12f + 0.14f * b), n / 70.0f, n / 70.0f, {235, 235, 225});
+  for (int b = 0; b < 6; ++b)
+    c.ellipse(0, n * (0.12f + 0.14f * b), n / 70.0f, n / 70.0f, {235, 235, 225});
   c.rect(n / 12, n * 6 / 10, n / 12 + n / 10, n * 6 / 10 + n / 9, dark, 0.8f);
   c.rect(-n / 5, n / 4, -n / 20, n / 4 + n / 7, {240, 236, 220});
   c.text("RUN", -n / 5 + n / 60, n / 4 + n / 40, std::max(1, n / 120), {20, 20, 30});
@@ -276,8 +302,8 @@ Canvas skin_page(int n, const TextureSpec& s, Rng& rng) {
   auto eye = [&](float u) {
     c.ellipse(u * n, n * 0.55f, n / 40.0f, n / 60.0f, {245, 245, 245});
     c.ellipse(u * n, n * 0.55f, n / 90.0f, n / 90.0f, {40, 30, 25});
-    c.rect(static_cast<int>(u * n - n / 30), static_cast<int>(n * 0.59f), static_cast<int>(u * n + n / 30),
-           static_cast<int>(n * 0.60f), hair);
+    c.rect(static_cast<int>(u * n - n / 30), static_cast<int>(n * 0.59f),
+           static_cast<int>(u * n + n / 30), static_cast<int>(n * 0.60f), hair);
   };
   eye(0.06f);
   eye(0.94f);
@@ -292,7 +318,8 @@ Canvas skin_page(int n, const TextureSpec& s, Rng& rng) {
 // --- Canvas ------------------------------------------------------------------------------------
 
 Canvas::Canvas(int w_, int h_, Rgb fill) : w(w_), h(h_), px(static_cast<std::size_t>(w_) * h_ * 3) {
-  for (std::size_t i = 0; i < px.size(); i += 3) px[i] = fill.r, px[i + 1] = fill.g, px[i + 2] = fill.b;
+  for (std::size_t i = 0; i < px.size(); i += 3)
+    px[i] = fill.r, px[i + 1] = fill.g, px[i + 2] = fill.b;
 }
 
 void Canvas::put(int x, int y, Rgb c, float alpha) {
@@ -311,9 +338,12 @@ void Canvas::rect(int x0, int y0, int x1, int y1, Rgb c, float alpha) {
 
 void Canvas::ellipse(float cx, float cy, float rx, float ry, Rgb c, float alpha) {
   if (rx <= 0 || ry <= 0) return;
-  for (int y = static_cast<int>(std::floor(cy - ry)); y <= static_cast<int>(std::ceil(cy + ry)); ++y)
-    for (int x = static_cast<int>(std::floor(cx - rx)); x <= static_cast<int>(std::ceil(cx + rx)); ++x) {
-      float dx = (static_cast<float>(x) + 0.5f - cx) / rx, dy = (static_cast<float>(y) + 0.5f - cy) / ry;
+  for (int y = static_cast<int>(std::floor(cy - ry)); y <= static_cast<int>(std::ceil(cy + ry));
+       ++y)
+    for (int x = static_cast<int>(std::floor(cx - rx)); x <= static_cast<int>(std::ceil(cx + rx));
+         ++x) {
+      float dx = (static_cast<float>(x) + 0.5f - cx) / rx,
+            dy = (static_cast<float>(y) + 0.5f - cy) / ry;
       if (dx * dx + dy * dy <= 1.0f) put(x, y, c, alpha);
     }
 }
@@ -325,7 +355,8 @@ void Canvas::glyph(char ch, int x, int y, int scale, Rgb c) {
   // row 0 is the bottom of the surface: draw mirrored vertically to read upright.
   for (int r = 0; r < 7; ++r)
     for (int k = 0; k < 5; ++k)
-      if (g->rows[r] & (1 << (4 - k))) rect(x + k * scale, y + (6 - r) * scale, x + (k + 1) * scale, y + (7 - r) * scale, c);
+      if (g->rows[r] & (1 << (4 - k)))
+        rect(x + k * scale, y + (6 - r) * scale, x + (k + 1) * scale, y + (7 - r) * scale, c);
 }
 
 void Canvas::text(const std::string& s, int x, int y, int scale, Rgb c) {
@@ -338,12 +369,14 @@ void Canvas::text(const std::string& s, int x, int y, int scale, Rgb c) {
 // --- Texture -----------------------------------------------------------------------------------
 
 Texture::Texture(const Canvas& c, float size_u, float size_v) : size_u_(size_u), size_v_(size_v) {
-  if (!is_pow2(c.w) || !is_pow2(c.h)) throw std::invalid_argument("texture sides must be powers of two");
+  if (!is_pow2(c.w) || !is_pow2(c.h))
+    throw std::invalid_argument("texture sides must be powers of two");
   Level l0;
   l0.w = c.w;
   l0.h = c.h;
   l0.rgba.resize(static_cast<std::size_t>(c.w) * c.h);
-  for (std::size_t i = 0; i < l0.rgba.size(); ++i) l0.rgba[i] = pack(c.px[i * 3], c.px[i * 3 + 1], c.px[i * 3 + 2]);
+  for (std::size_t i = 0; i < l0.rgba.size(); ++i)
+    l0.rgba[i] = pack(c.px[i * 3], c.px[i * 3 + 1], c.px[i * 3 + 2]);
   levels_.push_back(std::move(l0));
   while (levels_.back().w > 1 && levels_.back().h > 1) {
     const Level& p = levels_.back();
@@ -391,7 +424,8 @@ std::shared_ptr<const Texture> make_texture(const TextureSpec& s, std::string& w
   const std::string& k = s.kind;
   if (k == "photo") {
     cv::Mat img;
-    if (!s.file.empty() && std::filesystem::exists(s.file)) img = cv::imread(s.file, cv::IMREAD_COLOR);
+    if (!s.file.empty() && std::filesystem::exists(s.file))
+      img = cv::imread(s.file, cv::IMREAD_COLOR);
     if (!img.empty()) {
       // nearest powers of two, at most 1024 per side; the aspect stays in size_v
       auto p2 = [](int v) {
@@ -410,10 +444,12 @@ std::shared_ptr<const Texture> make_texture(const TextureSpec& s, std::string& w
           float* p = &c.px[(static_cast<std::size_t>(y) * c.w + x) * 3];
           p[0] = bgr[2], p[1] = bgr[1], p[2] = bgr[0];
         }
-      return std::make_shared<Texture>(c, s.scale, s.scale * static_cast<float>(img.rows) / static_cast<float>(img.cols));
+      return std::make_shared<Texture>(
+          c, s.scale, s.scale * static_cast<float>(img.rows) / static_cast<float>(img.cols));
     }
     warning = "photo texture '" + s.file + "' could not be read; using the procedural rich texture";
-    return std::make_shared<Texture>(rich_page(1024, rng), s.scale, s.scale_v > 0 ? s.scale_v : s.scale);
+    return std::make_shared<Texture>(rich_page(1024, rng), s.scale,
+                                     s.scale_v > 0 ? s.scale_v : s.scale);
   }
   const float sv = s.scale_v > 0 ? s.scale_v : s.scale;
   if (k == "rich") return std::make_shared<Texture>(rich_page(1024, rng), s.scale, sv);

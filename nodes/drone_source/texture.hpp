@@ -32,7 +32,9 @@ struct Canvas {
   /// A 5x7 glyph of A-Z / 0-9 with its top-left corner at (x, y), each dot `scale` pixels.
   void glyph(char ch, int x, int y, int scale, Rgb c);
   /// Width in pixels of `text` at `scale` (6 dots per character).
-  static int text_width(const std::string& text, int scale) { return static_cast<int>(text.size()) * 6 * scale; }
+  static int text_width(const std::string& text, int scale) {
+    return static_cast<int>(text.size()) * 6 * scale;
+  }
   void text(const std::string& s, int x, int y, int scale, Rgb c);
 };
 
@@ -65,16 +67,17 @@ class Texture {
 
 /// What a scene file's `texture:` asks for.
 struct TextureSpec {
-  std::string kind = "flat";  ///< flat checker marker rich weak bare noise photo shirt trousers skin
+  std::string kind =
+      "flat";  ///< flat checker marker rich weak bare noise photo shirt trousers skin
   Rgb color{200, 200, 200};
   Rgb color2{20, 20, 20};
-  float scale = 1.0f;         ///< metres covered by one repetition along u
-  float scale_v = 0.0f;       ///< metres along v (0: as scale; photos: from their aspect)
-  std::string text;           ///< weak: the large letters
-  std::string file;           ///< photo: image file (resolved by the loader)
-  float contrast = 0.35f;     ///< noise: relative amplitude
-  int cells = 8;              ///< checker: cells per repetition
-  float radius = 0.1f;        ///< marker: disc radius as a fraction of the repetition
+  float scale = 1.0f;      ///< metres covered by one repetition along u
+  float scale_v = 0.0f;    ///< metres along v (0: as scale; photos: from their aspect)
+  std::string text;        ///< weak: the large letters
+  std::string file;        ///< photo: image file (resolved by the loader)
+  float contrast = 0.35f;  ///< noise: relative amplitude
+  int cells = 8;           ///< checker: cells per repetition
+  float radius = 0.1f;     ///< marker: disc radius as a fraction of the repetition
   std::uint64_t seed = 1;
 };
 
@@ -111,7 +114,9 @@ inline __attribute__((always_inline)) Rgb Texture::sample(float u, float v, floa
   const std::uint32_t a = row0[x0], b = row0[x1], c = row1[x0], d = row1[x1];
   const float w00 = (1 - ax) * (1 - ay), w01 = ax * (1 - ay), w10 = (1 - ax) * ay, w11 = ax * ay;
 #if defined(__SSE4_1__)
-  auto texel = [](std::uint32_t p) { return _mm_cvtepi32_ps(_mm_cvtepu8_epi32(_mm_cvtsi32_si128(static_cast<int>(p)))); };
+  auto texel = [](std::uint32_t p) {
+    return _mm_cvtepi32_ps(_mm_cvtepu8_epi32(_mm_cvtsi32_si128(static_cast<int>(p))));
+  };
   __m128 acc = _mm_mul_ps(texel(a), _mm_set1_ps(w00));
   acc = _mm_add_ps(acc, _mm_mul_ps(texel(b), _mm_set1_ps(w01)));
   acc = _mm_add_ps(acc, _mm_mul_ps(texel(c), _mm_set1_ps(w10)));

@@ -11,7 +11,8 @@ struct V3 {
   constexpr V3() = default;
   constexpr V3(T x_, T y_, T z_) : x(x_), y(y_), z(z_) {}
   template <class U>
-  constexpr explicit V3(const V3<U>& o) : x(static_cast<T>(o.x)), y(static_cast<T>(o.y)), z(static_cast<T>(o.z)) {}
+  constexpr explicit V3(const V3<U>& o)
+      : x(static_cast<T>(o.x)), y(static_cast<T>(o.y)), z(static_cast<T>(o.z)) {}
   constexpr V3 operator+(const V3& o) const { return {x + o.x, y + o.y, z + o.z}; }
   constexpr V3 operator-(const V3& o) const { return {x - o.x, y - o.y, z - o.z}; }
   constexpr V3 operator-() const { return {-x, -y, -z}; }
@@ -122,7 +123,9 @@ inline Mat3 rot_z(double a) {
 }
 
 /// Rotation from roll/pitch/yaw as the scene file gives them: R = Rz(yaw) * Ry(pitch) * Rx(roll).
-inline Mat3 rot_zyx(double yaw, double pitch, double roll) { return rot_z(yaw) * rot_y(pitch) * rot_x(roll); }
+inline Mat3 rot_zyx(double yaw, double pitch, double roll) {
+  return rot_z(yaw) * rot_y(pitch) * rot_x(roll);
+}
 
 /// A rigid transform X_parent = R * X_child + t.
 struct Rigid {

@@ -4,6 +4,8 @@
 
 #include <opencv2/calib3d.hpp>
 
+#include "pose_refinement.hpp"
+
 namespace dfg::five_point {
 namespace {
 
@@ -14,7 +16,7 @@ int parse_method(const std::string& m) {
   if (m == "usac_fast") return cv::USAC_FAST;
   if (m == "usac_accurate") return cv::USAC_ACCURATE;
   if (m == "usac_parallel") return cv::USAC_PARALLEL;
-  return cv::USAC_MAGSAC;
+  return cv::USAC_MAGSAC;  // "usac_magsac" (the contract admits no other value)
 }
 
 // Keypoints of `f` at the match indices, in normalized image coordinates of its camera.
@@ -51,7 +53,7 @@ void RelativePoseRefiner::declare(Contract& c) {
   c.output<msg::RelativePose>(
       "relative_pose",
       "the refined second camera P2' in the world frame, or the prior (refined = false)");
-  c.param("method", "usac_magsac", "robust estimator of cv::findEssentialMat")
+  c.param("method", "usac_default", "robust estimator of cv::findEssentialMat")
       .one_of({"ransac", "lmeds", "usac_default", "usac_fast", "usac_accurate", "usac_parallel",
                "usac_magsac"});
   c.param<double>("threshold_px", 1.0, "inlier threshold (px; normalized by the mean focal length)")
@@ -61,6 +63,10 @@ void RelativePoseRefiner::declare(Contract& c) {
   c.param<int>("min_inliers", 15,
                "fewer inliers (after the cheirality check) leave the prior unrefined")
       .range(5, 100000);
+  c.param<int>("refine_iterations", 10,
+               "Levenberg-Marquardt iterations on the truncated Sampson distances after the "
+               "robust estimate (0: off)")
+      .range(0, 1000);
   c.param<double>("min_baseline", 1e-3,
                   "prior camera centres closer than this (m) carry no scale: unrefined")
       .range(0.0, 100.0);
@@ -72,6 +78,7 @@ RelativePoseRefiner::RelativePoseRefiner(const Params& p)
       confidence_(p.get<double>("confidence")),
       max_iters_(p.get<int>("max_iters")),
       min_inliers_(p.get<int>("min_inliers")),
+      refine_iterations_(p.get<int>("refine_iterations")),
       min_baseline_(p.get<double>("min_baseline")) {}
 
 double RelativePoseRefiner::threshold(const msg::Matches& m) const {
@@ -85,14 +92,9 @@ int RelativePoseRefiner::sampson_mask(const Eigen::Matrix3d& E, double thr,
   mask.assign(x1_.size(), 0);
   int n = 0;
   for (std::size_t k = 0; k < x1_.size(); ++k) {
-    const Eigen::Vector3d a(x1_[k].x, x1_[k].y, 1), b(x2_[k].x, x2_[k].y, 1);
-    const Eigen::Vector3d Ea = E * a, Eb = E.transpose() * b;
-    const double num = b.dot(Ea);
-    const double den = Ea.x() * Ea.x() + Ea.y() * Ea.y() + Eb.x() * Eb.x() + Eb.y() * Eb.y();
-    if (den > 0 && num * num < thr * thr * den) {
-      mask[k] = 1;
-      ++n;
-    }
+    const bool in = std::abs(sampson(E, {x1_[k].x, x1_[k].y, 1}, {x2_[k].x, x2_[k].y, 1})) < thr;
+    mask[k] = in ? 1 : 0;
+    n += in;
   }
   return n;
 }
@@ -168,23 +170,16 @@ std::string RelativePoseRefiner::refine(const std::shared_ptr<const msg::Matches
     sampson_mask(Ee, thr, sampson_);
     in1_.clear();
     in2_.clear();
-    in_index_.clear();
     for (std::size_t k = 0; k < n; ++k) {
       if (!sampson_[k]) continue;
       in1_.push_back(x1_[k]);
       in2_.push_back(x2_[k]);
-      in_index_.push_back(static_cast<int>(k));
     }
     if (static_cast<int>(in1_.size()) < min_inliers_)
       return unrefined("unrefined_too_few_inliers",
                        std::to_string(in1_.size()) + " inliers of " + std::to_string(n));
-    cv::Mat cheiral;
-    good = cv::recoverPose(E, in1_, in2_, cv::Mat::eye(3, 3, CV_64F), R, t, cheiral);
-    if (good >= min_inliers_) {
-      for (std::size_t k = 0; k < in_index_.size(); ++k)
-        if (cheiral.at<std::uint8_t>(static_cast<int>(k)))
-          out.inlier_mask[static_cast<std::size_t>(in_index_[k])] = 1;
-    }
+    // the one of E's four decompositions that puts the most inliers in front of both cameras
+    good = cv::recoverPose(E, in1_, in2_, cv::Mat::eye(3, 3, CV_64F), R, t);
   } catch (const cv::Exception& e) {
     return unrefined("unrefined_opencv_error", e.what());
   }
@@ -197,6 +192,28 @@ std::string RelativePoseRefiner::refine(const std::shared_ptr<const msg::Matches
   for (int i = 0; i < 3; ++i) tr(i) = t.at<double>(i);
   if (!Rr.allFinite() || !tr.allFinite() || tr.norm() < 0.5)
     return unrefined("unrefined_degenerate", "non-finite relative pose");
+
+  // Levenberg-Marquardt on the (truncated) Sampson distances of all matches, then the final
+  // inliers: close to the refined epipolar geometry and in front of both cameras.
+  a_.resize(n);
+  b_.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    a_[k] = {x1_[k].x, x1_[k].y, 1.0};
+    b_[k] = {x2_[k].x, x2_[k].y, 1.0};
+  }
+  if (refine_iterations_ > 0) refine_relative_pose(Rr, tr, a_, b_, thr, refine_iterations_);
+  const Eigen::Matrix3d Er = cross_matrix(tr) * Rr;
+  int inliers = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    double z1 = 0, z2 = 0;
+    const bool in = std::abs(sampson(Er, a_[k], b_[k])) < thr &&
+                    depths(Rr, tr, a_[k], b_[k], z1, z2) && z1 > 0 && z2 > 0;
+    out.inlier_mask[k] = in ? 1 : 0;
+    inliers += in;
+  }
+  if (inliers < min_inliers_)
+    return unrefined("unrefined_too_few_inliers",
+                     std::to_string(inliers) + " inliers after refinement");
   // X_2 = Rr X_1 + tr with |tr| = 1: camera 2's centre in camera 1 is -Rr^T tr; scale it to the
   // prior baseline and carry it into the world frame by the first (prior) camera.
   RigidPose p2r;
@@ -205,7 +222,7 @@ std::string RelativePoseRefiner::refine(const std::shared_ptr<const msg::Matches
   to_msg(p2r, out.second);
   out.second.has_covariance = false;
   out.refined = true;
-  out.inliers = good;
+  out.inliers = inliers;
   return "refined";
 }
 

@@ -34,12 +34,12 @@ class RelativePoseRefiner final : public Node {
 
   int method_;
   double threshold_px_, confidence_;
-  int max_iters_, min_inliers_;
+  int max_iters_, min_inliers_, refine_iterations_;
   double min_baseline_;
   // buffers reused between calls
   std::vector<cv::Point2d> x1_, x2_, in1_, in2_;
-  std::vector<int> in_index_;
   std::vector<std::uint8_t> sampson_;
+  std::vector<Eigen::Vector3d> a_, b_;
 };
 
 }  // namespace dfg::five_point

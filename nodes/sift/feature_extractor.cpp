@@ -18,9 +18,9 @@ void FeatureExtractor::declare(Contract& c) {
       "features", "keypoints and descriptors; key_image points at the input, stamp = its stamp");
   c.param("descriptor", "sift", "sift (128 floats), akaze (61-byte MLDB) or orb (32 bytes)")
       .one_of({"sift", "akaze", "orb"});
-  c.param<int>("max_features", 1000,
-               "keep at most this many keypoints, strongest first (SIFT detection cost barely "
-               "depends on it; matching grows as its square)")
+  c.param<int>("max_features", 1500,
+               "keep at most this many keypoints, strongest first (detection cost barely depends "
+               "on it, matching grows with its square; 500 lost an EuRoC pair, see README)")
       .range(1, 100000);
   c.param<double>("contrast_threshold", 0.04, "sift: DoG contrast threshold (Lowe/OpenCV)")
       .range(0.0, 1.0);

@@ -24,7 +24,8 @@ dfg::msg::PointCloud scene(int n) {
                           static_cast<float>(4 + nz(rng))});
     } else {  // pylon, axis along y through (1, *, 3)
       const double th = 2 * 3.14159265358979 * u(rng), r = 0.5 + nz(rng);
-      c.points.push_back({static_cast<float>(1 + r * std::cos(th)), static_cast<float>(-0.5 + u(rng)),
+      c.points.push_back({static_cast<float>(1 + r * std::cos(th)),
+                          static_cast<float>(-0.5 + u(rng)),
                           static_cast<float>(3 + r * std::sin(th))});
     }
   }
@@ -49,7 +50,8 @@ void BM_SampleFaces(benchmark::State& state) {
   std::vector<dfg::msg::Point3f> out;
   for (auto _ : state) {
     out.clear();
-    benchmark::DoNotOptimize(dfg::bpa::sample_triangles(c.points, r.triangles, 0.05, 1, 1u << 20, out));
+    benchmark::DoNotOptimize(
+        dfg::bpa::sample_triangles(c.points, r.triangles, 0.05, 1, 1u << 20, out));
   }
   state.counters["samples"] = static_cast<double>(out.size());
 }
@@ -57,7 +59,8 @@ BENCHMARK(BM_SampleFaces)->Unit(benchmark::kMillisecond);
 
 // The whole node callback (filtering, mesh, compaction, sampling, publishing) through the harness.
 void BM_BpaNode(benchmark::State& state) {
-  auto cloud = std::make_shared<const dfg::msg::PointCloud>(scene(static_cast<int>(state.range(0))));
+  auto cloud =
+      std::make_shared<const dfg::msg::PointCloud>(scene(static_cast<int>(state.range(0))));
   auto r = dfg::testing::NodeRunner::of<dfg::bpa::BallPivotingDensifier>();
   std::size_t points = 0;
   for (auto _ : state) {

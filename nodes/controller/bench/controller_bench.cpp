@@ -15,21 +15,23 @@ using dfg::testing::NodeRunner;
 
 namespace {
 void answer(NodeRunner& r, double hit_rate) {
-  r.answer<MapQuery, MapQueryResult>("map", [hit_rate](const MapQuery& q) -> std::optional<MapQueryResult> {
-    MapQueryResult m;
-    m.stamp = m.query_stamp = q.stamp;
-    m.hit_rate = q.alpha == 0.0 ? hit_rate : 0.0;  // forward blocked by `hit_rate`, sides free
-    m.map_empty = false;
-    m.map_stamp = q.stamp - dfg::from_millis(100);
-    m.map_age = dfg::from_millis(100);
-    return m;
-  });
+  r.answer<MapQuery, MapQueryResult>(
+      "map", [hit_rate](const MapQuery& q) -> std::optional<MapQueryResult> {
+        MapQueryResult m;
+        m.stamp = m.query_stamp = q.stamp;
+        m.hit_rate = q.alpha == 0.0 ? hit_rate : 0.0;  // forward blocked by `hit_rate`, sides free
+        m.map_empty = false;
+        m.map_stamp = q.stamp - dfg::from_millis(100);
+        m.map_age = dfg::from_millis(100);
+        return m;
+      });
 }
 
 // Autonomous controller, all directions free: the average tick over whole cycles (baseline,
 // decision query, forward step) with per-tick monitoring of the forward motion.
 void BM_AutonomousTick(benchmark::State& state) {
-  auto r = NodeRunner::of<dfg::controller::Controller>({{"mode", "autonomous"}, {"check_during_motion", state.range(0) != 0}});
+  auto r = NodeRunner::of<dfg::controller::Controller>(
+      {{"mode", "autonomous"}, {"check_during_motion", state.range(0) != 0}});
   answer(r, 0.0);
   const dfg::Nanos period = dfg::from_millis(100);
   std::int64_t n = 0;
@@ -43,8 +45,10 @@ BENCHMARK(BM_AutonomousTick)->Arg(0)->Arg(1)->ArgName("monitor");
 
 // Autonomous decision with forward blocked: forward + one side query in one tick.
 void BM_AutonomousEvasionDecision(benchmark::State& state) {
-  auto r = NodeRunner::of<dfg::controller::Controller>(
-      {{"mode", "autonomous"}, {"baseline_amplitude", 0.0}, {"evade_distance", 0.05}, {"check_during_motion", false}});
+  auto r = NodeRunner::of<dfg::controller::Controller>({{"mode", "autonomous"},
+                                                        {"baseline_amplitude", 0.0},
+                                                        {"evade_distance", 0.05},
+                                                        {"check_during_motion", false}});
   answer(r, 0.5);
   const dfg::Nanos period = dfg::from_millis(100);
   std::int64_t n = 0;

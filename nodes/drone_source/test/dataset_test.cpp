@@ -35,26 +35,32 @@ std::vector<std::int64_t> csv_stamps(const std::string& path) {
   return out;
 }
 
-#define REQUIRE_DATA(dir)                                                  \
+#define REQUIRE_DATA(dir) \
   if (!fs::is_directory(dir)) GTEST_SKIP() << "data folder absent: " << dir
 
 }  // namespace
 
 TEST(Dataset, EurocReplaysWithTheStampsOfItsCsvFiles) {
   REQUIRE_DATA(euroc());
-  auto r = NodeRunner::of<dfg::drone_source::DroneSource>(
-      {{"backend", "dataset"}, {"dataset", euroc()}, {"navdata_velocity_noise", 0.0}, {"navdata_velocity_bias", 0.0},
-       {"navdata_velocity_bias_walk", 0.0}, {"navdata_angle_noise", 0.0}, {"navdata_yaw_bias_walk", 0.0}});
+  auto r = NodeRunner::of<dfg::drone_source::DroneSource>({{"backend", "dataset"},
+                                                           {"dataset", euroc()},
+                                                           {"navdata_velocity_noise", 0.0},
+                                                           {"navdata_velocity_bias", 0.0},
+                                                           {"navdata_velocity_bias_walk", 0.0},
+                                                           {"navdata_angle_noise", 0.0},
+                                                           {"navdata_yaw_bias_walk", 0.0}});
   r.advance_to(std::numeric_limits<dfg::Nanos>::max() / 2);
   EXPECT_TRUE(r.finished());
   EXPECT_EQ(r.counter("missing_images"), 0);
 
-  // images: every row of cam0/data.csv, in order, with its stamp, the file's pixels, sensor.yaml's calibration
+  // images: every row of cam0/data.csv, in order, with its stamp, the file's pixels, sensor.yaml's
+  // calibration
   auto cam = csv_stamps(euroc() + "/mav0/cam0/data.csv");
   auto images = r.outputs<Image>("image");
   ASSERT_EQ(images.size(), cam.size());
   for (std::size_t i = 0; i < cam.size(); ++i) ASSERT_EQ(images[i]->stamp, cam[i]);
-  cv::Mat f = cv::imread(euroc() + "/mav0/cam0/data/" + std::to_string(cam[3]) + ".png", cv::IMREAD_GRAYSCALE);
+  cv::Mat f = cv::imread(euroc() + "/mav0/cam0/data/" + std::to_string(cam[3]) + ".png",
+                         cv::IMREAD_GRAYSCALE);
   ASSERT_EQ(images[3]->width, 752);
   ASSERT_EQ(images[3]->height, 480);
   ASSERT_EQ(images[3]->encoding, Image::Encoding::kGray8);
@@ -69,7 +75,8 @@ TEST(Dataset, EurocReplaysWithTheStampsOfItsCsvFiles) {
   ASSERT_EQ(gt.size(), gt_rows.size());
   for (std::size_t i = 0; i < gt.size(); i += 97) ASSERT_EQ(gt[i]->stamp, gt_rows[i]);
   ASSERT_EQ(gt[0]->stamp, cam[0]);  // this ground truth has a row per camera stamp
-  for (int i = 0; i < 9; ++i) EXPECT_NEAR(gt[0]->T.R[static_cast<std::size_t>(i)], (i % 4 == 0) ? 1.0 : 0.0, 1e-9);
+  for (int i = 0; i < 9; ++i)
+    EXPECT_NEAR(gt[0]->T.R[static_cast<std::size_t>(i)], (i % 4 == 0) ? 1.0 : 0.0, 1e-9);
   EXPECT_NEAR(std::abs(gt[0]->T.t.x) + std::abs(gt[0]->T.t.y) + std::abs(gt[0]->T.t.z), 0, 1e-9);
   // the excerpt's 95 images are static (README: displacement below 2 mm)
   const Pose* at_last_image = nullptr;
@@ -107,8 +114,10 @@ TEST(Dataset, EurocReplaysWithTheStampsOfItsCsvFiles) {
     path += std::hypot(t.x - prev[0], t.y - prev[1], t.z - prev[2]);
     prev[0] = t.x, prev[1] = t.y, prev[2] = t.z;
   }
-  std::printf("EuRoC V1_01: %.1f m path over %.1f s; derived navdata integrated: RMS %.3f m, max %.3f m (%d samples)\n",
-              path, dfg::to_seconds(imu.back()->stamp - imu.front()->stamp), std::sqrt(err2 / n), maxe, n);
+  std::printf(
+      "EuRoC V1_01: %.1f m path over %.1f s; derived navdata integrated: RMS %.3f m, max %.3f m "
+      "(%d samples)\n",
+      path, dfg::to_seconds(imu.back()->stamp - imu.front()->stamp), std::sqrt(err2 / n), maxe, n);
   EXPECT_GT(path, 40.0);
   EXPECT_LT(std::sqrt(err2 / n), 0.05);
   EXPECT_LT(maxe, 0.10);
@@ -117,8 +126,10 @@ TEST(Dataset, EurocReplaysWithTheStampsOfItsCsvFiles) {
 TEST(Dataset, MissingImageFilesAreReportedAndSkipped) {
   REQUIRE_DATA(euroc());
   // cam1's list has 99 rows; the last 4 files are absent from the excerpt
-  auto r = NodeRunner::of<dfg::drone_source::DroneSource>(
-      {{"backend", "dataset"}, {"dataset", euroc()}, {"euroc_camera", "cam1"}, {"replay_span", "images"}});
+  auto r = NodeRunner::of<dfg::drone_source::DroneSource>({{"backend", "dataset"},
+                                                           {"dataset", euroc()},
+                                                           {"euroc_camera", "cam1"},
+                                                           {"replay_span", "images"}});
   r.advance_to(std::numeric_limits<dfg::Nanos>::max() / 2);
   EXPECT_TRUE(r.finished());
   EXPECT_EQ(r.counter("missing_images"), 4);
@@ -140,13 +151,15 @@ TEST(Dataset, UnreadableImageIsDroppedAndCounted) {
   // a two-image EuRoC folder with one good and one corrupt PNG
   fs::path d = fs::temp_directory_path() / ("dfg_euroc_corrupt_" + std::to_string(::getpid()));
   fs::create_directories(d / "mav0/cam0/data");
-  fs::copy_file(euroc() + "/mav0/cam0/sensor.yaml", d / "mav0/cam0/sensor.yaml", fs::copy_options::overwrite_existing);
-  auto cam = csv_stamps(euroc() + "/mav0/cam0/data.csv");
-  fs::copy_file(euroc() + "/mav0/cam0/data/" + std::to_string(cam[0]) + ".png", d / "mav0/cam0/data/a.png",
+  fs::copy_file(euroc() + "/mav0/cam0/sensor.yaml", d / "mav0/cam0/sensor.yaml",
                 fs::copy_options::overwrite_existing);
+  auto cam = csv_stamps(euroc() + "/mav0/cam0/data.csv");
+  fs::copy_file(euroc() + "/mav0/cam0/data/" + std::to_string(cam[0]) + ".png",
+                d / "mav0/cam0/data/a.png", fs::copy_options::overwrite_existing);
   std::ofstream(d / "mav0/cam0/data/b.png") << "not a png";
   std::ofstream(d / "mav0/cam0/data.csv") << "#timestamp [ns],filename\n100,a.png\n200,b.png\n";
-  auto r = NodeRunner::of<dfg::drone_source::DroneSource>({{"backend", "dataset"}, {"dataset", d.string()}});
+  auto r = NodeRunner::of<dfg::drone_source::DroneSource>(
+      {{"backend", "dataset"}, {"dataset", d.string()}});
   r.advance_to(1000);
   EXPECT_TRUE(r.finished());
   EXPECT_EQ(r.counter("dropped_unreadable_image"), 1);
@@ -158,8 +171,10 @@ TEST(Dataset, UnreadableImageIsDroppedAndCounted) {
 
 TEST(Dataset, EurocRawImuIsAsRecordedWithTheCalibratedExtrinsic) {
   REQUIRE_DATA(euroc());
-  auto r = NodeRunner::of<dfg::drone_source::DroneSource>(
-      {{"backend", "dataset"}, {"dataset", euroc()}, {"imu_kind", "raw"}, {"replay_span", "images"}});
+  auto r = NodeRunner::of<dfg::drone_source::DroneSource>({{"backend", "dataset"},
+                                                           {"dataset", euroc()},
+                                                           {"imu_kind", "raw"},
+                                                           {"replay_span", "images"}});
   r.advance_to(std::numeric_limits<dfg::Nanos>::max() / 2);
   auto imu = r.outputs<Imu>("imu");
   ASSERT_GT(imu.size(), 900u);
@@ -171,7 +186,8 @@ TEST(Dataset, EurocRawImuIsAsRecordedWithTheCalibratedExtrinsic) {
   // X_C = R_BS^T (X_B - t_BS): R row 0 = column 0 of T_BS's rotation
   EXPECT_NEAR(imu[0]->imu_to_camera.R[0], 0.0148655429818, 1e-12);
   EXPECT_NEAR(imu[0]->imu_to_camera.R[1], 0.999557249008, 1e-12);
-  // gravity in the camera frame: the camera looks roughly level, so it is mostly along -y_C... as recorded
+  // gravity in the camera frame: the camera looks roughly level, so it is mostly along -y_C... as
+  // recorded
   const auto& R = imu[0]->imu_to_camera.R;
   double ay = R[3] * imu[0]->accel.x + R[4] * imu[0]->accel.y + R[5] * imu[0]->accel.z;
   EXPECT_LT(ay, -8.0);  // specific force points up, i.e. along the camera's -y (y is down)
@@ -179,7 +195,8 @@ TEST(Dataset, EurocRawImuIsAsRecordedWithTheCalibratedExtrinsic) {
 
 TEST(Dataset, TumFolderWithoutRgbTxtIsStampedByFileNames) {
   REQUIRE_DATA(tum());
-  auto r = NodeRunner::of<dfg::drone_source::DroneSource>({{"backend", "dataset"}, {"dataset", tum()}});
+  auto r =
+      NodeRunner::of<dfg::drone_source::DroneSource>({{"backend", "dataset"}, {"dataset", tum()}});
   r.advance_to(std::numeric_limits<dfg::Nanos>::max() / 2);
   EXPECT_TRUE(r.finished());
   auto images = r.outputs<Image>("image");
@@ -205,16 +222,20 @@ TEST(Dataset, TumFolderWithoutRgbTxtIsStampedByFileNames) {
 
 TEST(Dataset, MissingFolderIsAClearErrorNamingThePath) {
   try {
-    NodeRunner::of<dfg::drone_source::DroneSource>({{"backend", "dataset"}, {"dataset", "/nonexistent/euroc_folder"}});
+    NodeRunner::of<dfg::drone_source::DroneSource>(
+        {{"backend", "dataset"}, {"dataset", "/nonexistent/euroc_folder"}});
     FAIL() << "expected an error";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/euroc_folder"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/euroc_folder"), std::string::npos)
+        << e.what();
     EXPECT_NE(std::string(e.what()).find("does not exist"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(NodeRunner::of<dfg::drone_source::DroneSource>({{"backend", "dataset"}}), std::runtime_error);
+  EXPECT_THROW(NodeRunner::of<dfg::drone_source::DroneSource>({{"backend", "dataset"}}),
+               std::runtime_error);
   // a folder that is neither format
   try {
-    NodeRunner::of<dfg::drone_source::DroneSource>({{"backend", "dataset"}, {"dataset", fs::temp_directory_path().string()}});
+    NodeRunner::of<dfg::drone_source::DroneSource>(
+        {{"backend", "dataset"}, {"dataset", fs::temp_directory_path().string()}});
     FAIL();
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("neither a EuRoC"), std::string::npos) << e.what();

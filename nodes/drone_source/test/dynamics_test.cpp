@@ -6,7 +6,6 @@
 #include <cmath>
 
 #include "dfg/msg/control.hpp"
-#include "dfg/msg/control.hpp"
 #include "dfg/msg/image.hpp"
 #include "dfg/testing.hpp"
 #include "drone_source.hpp"
@@ -21,7 +20,8 @@ using namespace dfg::drone_source::test;
 namespace {
 
 dfg::Value::Map calm(const std::string& scene, dfg::Value::Map extra = {}) {
-  dfg::Value::Map p{{"fps", 0.0}, {"turbulence_velocity", 0.0}, {"turbulence_yaw_rate", 0.0}, {"scene", scene}};
+  dfg::Value::Map p{
+      {"fps", 0.0}, {"turbulence_velocity", 0.0}, {"turbulence_yaw_rate", 0.0}, {"scene", scene}};
   for (auto& [k, v] : extra) p[k] = v;
   return p;
 }
@@ -47,13 +47,15 @@ const Pose* at(const std::vector<std::shared_ptr<const Pose>>& v, double t) {
 TEST(Dynamics, StepCommandFollowsTheFirstOrderLag) {
   const double tau = 0.4, v = 1.0;
   auto r = NodeRunner::of<dfg::drone_source::DroneSource>(
-      calm(write_temp("open.yaml", "objects: [{name: ground, type: ground}]\n"), {{"velocity_tau", tau}}));
+      calm(write_temp("open.yaml", "objects: [{name: ground, type: ground}]\n"),
+           {{"velocity_tau", tau}}));
   r.advance_to(0);
   VelocityCommand c;
   c.vx = v;  // forward = W's z (the camera looks forward)
   hold(r, c, 3.0);
   auto gt = r.outputs<Pose>("ground_truth");
-  // closed form of the lag from rest: z(t) = v (t - tau (1 - exp(-t/tau))), speed v (1 - exp(-t/tau))
+  // closed form of the lag from rest: z(t) = v (t - tau (1 - exp(-t/tau))), speed v (1 -
+  // exp(-t/tau))
   int checked = 0;
   for (std::size_t i = 1; i + 1 < gt.size(); ++i) {
     double t = dfg::to_seconds(gt[i]->stamp);
@@ -81,14 +83,16 @@ TEST(Dynamics, StepCommandFollowsTheFirstOrderLag) {
   EXPECT_NEAR(z_end, z_before, 1e-4);  // stopped
   // distance covered after the last command: 0.5 s at speed v, then the lag's tail v tau
   double t_last = 3.0 - 0.1;  // the last command was sent 0.1 s before the end of hold()
-  double z_stop = v * (t_last + 0.5 - tau * (1 - std::exp(-(t_last + 0.5) / tau))) + v * (1 - std::exp(-(t_last + 0.5) / tau)) * tau;
+  double z_stop = v * (t_last + 0.5 - tau * (1 - std::exp(-(t_last + 0.5) / tau))) +
+                  v * (1 - std::exp(-(t_last + 0.5) / tau)) * tau;
   EXPECT_NEAR(z_end, z_stop, 5e-3);
 }
 
 TEST(Dynamics, YawRateFollowsItsLag) {
   const double tau = 0.25, w = 0.6;
   auto r = NodeRunner::of<dfg::drone_source::DroneSource>(
-      calm(write_temp("open2.yaml", "objects: [{name: ground, type: ground}]\n"), {{"yaw_rate_tau", tau}}));
+      calm(write_temp("open2.yaml", "objects: [{name: ground, type: ground}]\n"),
+           {{"yaw_rate_tau", tau}}));
   r.advance_to(0);
   VelocityCommand c;
   c.yaw_rate = w;

@@ -7,7 +7,6 @@
 #include <vector>
 
 #include "dfg/msg/control.hpp"
-#include "dfg/msg/control.hpp"
 #include "dfg/msg/image.hpp"
 #include "dfg/testing.hpp"
 #include "drone_source.hpp"
@@ -60,7 +59,9 @@ drone: {position: [3, -2, 1.2], yaw_deg: 130}
 objects: [{name: ground, type: ground}]
 )";
   auto r = NodeRunner::of<dfg::drone_source::DroneSource>(
-      quiet({{"scene", write_temp("imu_flight.yaml", scene)}, {"turbulence_velocity", 0.1}, {"turbulence_yaw_rate", 0.05}}));
+      quiet({{"scene", write_temp("imu_flight.yaml", scene)},
+             {"turbulence_velocity", 0.1},
+             {"turbulence_yaw_rate", 0.05}}));
   fly(r, {{2.0, cmd(0.8, 0, 0, 0)},
           {3.0, cmd(0.5, 0.3, 0.2, 0.4)},
           {2.0, cmd(0, -0.6, -0.2, -0.8)},
@@ -81,30 +82,37 @@ objects: [{name: ground, type: ground}]
     ASSERT_LT(j, gt.size());
     ASSERT_EQ(gt[j]->stamp, m->stamp);
     const auto& T = gt[j]->T;
-    double e = std::sqrt(std::pow(integ.x[0] - T.t.x, 2) + std::pow(integ.x[1] - T.t.y, 2) + std::pow(integ.x[2] - T.t.z, 2));
+    double e = std::sqrt(std::pow(integ.x[0] - T.t.x, 2) + std::pow(integ.x[1] - T.t.y, 2) +
+                         std::pow(integ.x[2] - T.t.z, 2));
     max_pos = std::max(max_pos, e);
     max_rot = std::max(max_rot, angle_between(T.R, integ.R.m));
-    path += std::sqrt(std::pow(T.t.x - prev[0], 2) + std::pow(T.t.y - prev[1], 2) + std::pow(T.t.z - prev[2], 2));
+    path += std::sqrt(std::pow(T.t.x - prev[0], 2) + std::pow(T.t.y - prev[1], 2) +
+                      std::pow(T.t.z - prev[2], 2));
     prev[0] = T.t.x, prev[1] = T.t.y, prev[2] = T.t.z;
   }
-  std::printf("flight: %.1f m path, %zu navdata; max error %.4f m, %.2e rad\n", path, imu.size(), max_pos, max_rot);
+  std::printf("flight: %.1f m path, %zu navdata; max error %.4f m, %.2e rad\n", path, imu.size(),
+              max_pos, max_rot);
   EXPECT_GT(path, 4.0);
-  EXPECT_LT(max_rot, 1e-7);   // the angles are exact (acos resolution): eq. 3.1 and the y-x-z order match the sim's frames
-  EXPECT_LT(max_pos, 0.01);   // only the rectangle rule of eq. 3.4 at 170 Hz is left
+  EXPECT_LT(max_rot, 1e-7);  // the angles are exact (acos resolution): eq. 3.1 and the y-x-z order
+                             // match the sim's frames
+  EXPECT_LT(max_pos, 0.01);  // only the rectangle rule of eq. 3.4 at 170 Hz is left
 }
 
 TEST(Imu, NavdataNoiseAndDriftHaveTheConfiguredStatistics) {
   // hovering without turbulence: the true velocity is zero, so navdata shows noise + bias alone
   const double sn = 0.02, s0 = 0.008, sw = 0.0025, syaw = 0.002, T = 60.0;
   const int seeds = 24;
-  double diff2 = 0, nd = 0;          // white noise from first differences
-  double b0_2 = 0, nb0 = 0;          // initial bias from the first 0.5 s
-  double walk2 = 0, nw = 0;          // bias walk: change of the 2-s mean between start and end
-  double yaw2 = 0, ny = 0;           // yaw drift at the end
-  double pos2 = 0, np = 0;           // thesis integration: 3-D position error over the flight
+  double diff2 = 0, nd = 0;  // white noise from first differences
+  double b0_2 = 0, nb0 = 0;  // initial bias from the first 0.5 s
+  double walk2 = 0, nw = 0;  // bias walk: change of the 2-s mean between start and end
+  double yaw2 = 0, ny = 0;   // yaw drift at the end
+  double pos2 = 0, np = 0;   // thesis integration: 3-D position error over the flight
   for (int seed = 1; seed <= seeds; ++seed) {
     auto r = NodeRunner::of<dfg::drone_source::DroneSource>(
-        {{"fps", 0.0}, {"seed", seed}, {"turbulence_velocity", 0.0}, {"turbulence_yaw_rate", 0.0},
+        {{"fps", 0.0},
+         {"seed", seed},
+         {"turbulence_velocity", 0.0},
+         {"turbulence_yaw_rate", 0.0},
          {"scene", write_temp("hover.yaml", "objects: [{name: ground, type: ground}]\n")}});
     r.advance_to(dfg::from_seconds(T));
     auto imu = r.outputs<Imu>("imu");
@@ -139,7 +147,8 @@ TEST(Imu, NavdataNoiseAndDriftHaveTheConfiguredStatistics) {
     double first2[3] = {0, 0, 0};
     int n2 = 0;
     for (const auto& m : imu)
-      if (dfg::to_seconds(m->stamp) < 2.0) first2[0] += m->v_x, first2[1] += m->v_y, first2[2] += m->v_z, ++n2;
+      if (dfg::to_seconds(m->stamp) < 2.0)
+        first2[0] += m->v_x, first2[1] += m->v_y, first2[2] += m->v_z, ++n2;
     for (int k = 0; k < 3; ++k) {
       double b0 = first[k] / nf;
       b0_2 += b0 * b0, nb0 += 1;
@@ -155,9 +164,10 @@ TEST(Imu, NavdataNoiseAndDriftHaveTheConfiguredStatistics) {
   const double yaw = std::sqrt(yaw2 / ny / T);
   const double rms = std::sqrt(pos2 / np);
   const double rms_expected = std::sqrt(s0 * s0 * T * T + sw * sw * T * T * T / 4);
-  std::printf("white %.4f (cfg %.4f), initial bias %.4f (%.4f), walk %.5f (%.5f), yaw walk %.5f (%.5f), "
-              "integrated RMS over %.0f s %.3f m (expected %.3f m)\n",
-              white, sn, bias0, s0, walk, sw, yaw, syaw, T, rms, rms_expected);
+  std::printf(
+      "white %.4f (cfg %.4f), initial bias %.4f (%.4f), walk %.5f (%.5f), yaw walk %.5f (%.5f), "
+      "integrated RMS over %.0f s %.3f m (expected %.3f m)\n",
+      white, sn, bias0, s0, walk, sw, yaw, syaw, T, rms, rms_expected);
   EXPECT_NEAR(white, sn, 0.02 * sn);
   EXPECT_NEAR(bias0, s0, 0.25 * s0);
   EXPECT_NEAR(walk, sw, 0.25 * sw);
@@ -170,8 +180,14 @@ TEST(Imu, NavdataNoiseAndDriftHaveTheConfiguredStatistics) {
 
 TEST(Imu, RawKindMeasuresGravityAndTurnRate) {
   auto r = NodeRunner::of<dfg::drone_source::DroneSource>(
-      {{"fps", 0.0}, {"imu_kind", "raw"}, {"turbulence_velocity", 0.0}, {"turbulence_yaw_rate", 0.0},
-       {"raw_gyro_noise", 0.0}, {"raw_gyro_bias", 0.0}, {"raw_accel_noise", 0.0}, {"raw_accel_bias", 0.0},
+      {{"fps", 0.0},
+       {"imu_kind", "raw"},
+       {"turbulence_velocity", 0.0},
+       {"turbulence_yaw_rate", 0.0},
+       {"raw_gyro_noise", 0.0},
+       {"raw_gyro_bias", 0.0},
+       {"raw_accel_noise", 0.0},
+       {"raw_accel_bias", 0.0},
        {"scene", write_temp("raw.yaml", "objects: [{name: ground, type: ground}]\n")}});
   r.advance_to(dfg::from_seconds(1.0));
   auto hover = r.last<Imu>("imu");

@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include "dfg/msg/control.hpp"
-#include "dfg/msg/control.hpp"
 #include "dfg/msg/image.hpp"
 #include "dfg/testing.hpp"
 #include "drone_source.hpp"
@@ -22,16 +21,19 @@ TEST(Node, ContractIsConsistentAndASource) {
   dfg::drone_source::DroneSource::declare(c);
   EXPECT_TRUE(c.self_check().empty());
   EXPECT_TRUE(c.is_source());
-  for (const char* out : {"image", "depth", "imu", "ground_truth", "truth_state", "operator_cmd"}) EXPECT_TRUE(c.find_output(out)) << out;
+  for (const char* out : {"image", "depth", "imu", "ground_truth", "truth_state", "operator_cmd"})
+    EXPECT_TRUE(c.find_output(out)) << out;
   ASSERT_TRUE(c.find_input("cmd"));
   EXPECT_TRUE(c.find_input("cmd")->optional);
-  EXPECT_THROW(NodeRunner::of<dfg::drone_source::DroneSource>({{"backend", "real_drone"}}), dfg::ValueError);
+  EXPECT_THROW(NodeRunner::of<dfg::drone_source::DroneSource>({{"backend", "real_drone"}}),
+               dfg::ValueError);
 }
 
 TEST(Node, DefaultSimulatorEmitsFramesAndNavdataAtTheirRates) {
-  auto r = NodeRunner::of<dfg::drone_source::DroneSource>();  // built-in scene, 640x360 @ 10 fps, 170 Hz
-  const dfg::Nanos imu_period = 5'882'353;  // 1/170 s
-  r.advance_to(170 * imu_period);  // just past 1 s
+  auto r =
+      NodeRunner::of<dfg::drone_source::DroneSource>();  // built-in scene, 640x360 @ 10 fps, 170 Hz
+  const dfg::Nanos imu_period = 5'882'353;               // 1/170 s
+  r.advance_to(170 * imu_period);                        // just past 1 s
   auto images = r.outputs<Image>("image");
   ASSERT_EQ(images.size(), 11u);  // t = 0 and every 100 ms
   for (std::size_t i = 0; i < images.size(); ++i) {
@@ -51,7 +53,8 @@ TEST(Node, DefaultSimulatorEmitsFramesAndNavdataAtTheirRates) {
   EXPECT_GE(gt.size(), 171u + 9u);
   for (std::size_t i = 1; i < gt.size(); ++i) EXPECT_LT(gt[i - 1]->stamp, gt[i]->stamp);
   EXPECT_FALSE(ts.back()->collided);
-  EXPECT_TRUE(ts.back()->nearest_obstacle == "pylon_left" || ts.back()->nearest_obstacle == "pylon_right");
+  EXPECT_TRUE(ts.back()->nearest_obstacle == "pylon_left" ||
+              ts.back()->nearest_obstacle == "pylon_right");
   EXPECT_TRUE(r.outputs<Image>("depth").empty());  // off by default
   EXPECT_FALSE(r.finished());
 }
@@ -100,8 +103,10 @@ TEST(Node, AssistedFlightWithoutAStopHitsThePylonAfterTheApproach) {
   // thesis 6.6 with a "controller" that forwards every operator command unchanged: the drone
   // flies 5 m at 0.5 m/s into the pylon; a real controller must stop it before this time
   auto r = NodeRunner::of<dfg::drone_source::DroneSource>(
-      {{"scene", repo_dir() + "/graphs/scenes/assisted_textured_pylon.yaml"}, {"fps", 0.0},
-       {"turbulence_velocity", 0.0}, {"turbulence_yaw_rate", 0.0}});
+      {{"scene", repo_dir() + "/graphs/scenes/assisted_textured_pylon.yaml"},
+       {"fps", 0.0},
+       {"turbulence_velocity", 0.0},
+       {"turbulence_yaw_rate", 0.0}});
   std::size_t forwarded = 0;
   double hit = -1;
   while (r.now() < dfg::from_seconds(15.0) && hit < 0) {
@@ -123,8 +128,10 @@ TEST(Node, AssistedFlightWithoutAStopHitsThePylonAfterTheApproach) {
   EXPECT_NEAR(hit, expected, 0.15);
   // without cmd the drone does not move by itself in assisted mode
   auto idle = NodeRunner::of<dfg::drone_source::DroneSource>(
-      {{"scene", repo_dir() + "/graphs/scenes/assisted_textured_pylon.yaml"}, {"fps", 0.0},
-       {"turbulence_velocity", 0.0}, {"turbulence_yaw_rate", 0.0}});
+      {{"scene", repo_dir() + "/graphs/scenes/assisted_textured_pylon.yaml"},
+       {"fps", 0.0},
+       {"turbulence_velocity", 0.0},
+       {"turbulence_yaw_rate", 0.0}});
   idle.advance_to(dfg::from_seconds(6.0));
   EXPECT_NEAR(idle.last<dfg::msg::Pose>("ground_truth")->T.t.z, 0.0, 1e-9);
   EXPECT_EQ(idle.outputs<VelocityCommand>("operator_cmd").size(), 60u);

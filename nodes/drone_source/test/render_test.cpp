@@ -19,15 +19,24 @@ using namespace dfg::drone_source::test;
 
 namespace {
 
-NodeRunner runner(const std::string& scene_text, const std::string& name, dfg::Value::Map extra = {}) {
-  dfg::Value::Map p{{"scene", write_temp(name, scene_text)}, {"noise_std", 0.0}, {"publish_depth", true},
-                    {"turbulence_velocity", 0.0}, {"turbulence_yaw_rate", 0.0}, {"encoding", "gray"}};
+NodeRunner runner(const std::string& scene_text, const std::string& name,
+                  dfg::Value::Map extra = {}) {
+  dfg::Value::Map p{{"scene", write_temp(name, scene_text)},
+                    {"noise_std", 0.0},
+                    {"publish_depth", true},
+                    {"turbulence_velocity", 0.0},
+                    {"turbulence_yaw_rate", 0.0},
+                    {"encoding", "gray"}};
   for (auto& [k, v] : extra) p[k] = v;
   return NodeRunner::of<dfg::drone_source::DroneSource>(p);
 }
 
-cv::Mat K_of(const dfg::msg::CameraModel& c) { return (cv::Mat_<double>(3, 3) << c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1); }
-cv::Mat D_of(const dfg::msg::CameraModel& c) { return (cv::Mat_<double>(1, 5) << c.k1, c.k2, c.p1, c.p2, c.k3); }
+cv::Mat K_of(const dfg::msg::CameraModel& c) {
+  return (cv::Mat_<double>(3, 3) << c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1);
+}
+cv::Mat D_of(const dfg::msg::CameraModel& c) {
+  return (cv::Mat_<double>(1, 5) << c.k1, c.k2, c.p1, c.p2, c.k3);
+}
 
 cv::Point2d project_cv(const dfg::msg::CameraModel& c, cv::Point3d Xc) {
   std::vector<cv::Point3d> in{Xc};
@@ -47,7 +56,9 @@ std::vector<cv::Point2d> undistort_all(const dfg::msg::CameraModel& c) {
 }
 
 cv::Mat gray_of(const Image& im) {
-  return cv::Mat(im.height, im.width, CV_8UC1, const_cast<std::uint8_t*>(im.data.data()), static_cast<std::size_t>(im.step)).clone();
+  return cv::Mat(im.height, im.width, CV_8UC1, const_cast<std::uint8_t*>(im.data.data()),
+                 static_cast<std::size_t>(im.step))
+      .clone();
 }
 const float* depth_of(const Image& d) { return reinterpret_cast<const float*>(d.data.data()); }
 
@@ -96,7 +107,8 @@ TEST(Render, MarkerOnAPlaneProjectsWhereOpenCvSays) {
   // the ground truth at start is the identity (W = the camera frame at start-up)
   auto gt = r.last<dfg::msg::Pose>("ground_truth");
   ASSERT_TRUE(gt);
-  for (int i = 0; i < 9; ++i) EXPECT_NEAR(gt->T.R[static_cast<std::size_t>(i)], (i % 4 == 0) ? 1.0 : 0.0, 1e-12);
+  for (int i = 0; i < 9; ++i)
+    EXPECT_NEAR(gt->T.R[static_cast<std::size_t>(i)], (i % 4 == 0) ? 1.0 : 0.0, 1e-12);
   EXPECT_NEAR(gt->T.t.x, 0, 1e-12);
   EXPECT_NEAR(gt->T.t.z, 0, 1e-12);
 }
@@ -119,7 +131,8 @@ objects:
     yaw_deg: 120
     size: [0.4, 0.4]
     texture: {kind: marker, color: [255, 255, 255], color2: [0, 0, 0], scale: 0.4, radius: 0.1}
-)", px, py, pz - 0.2);
+)",
+                px, py, pz - 0.2);
   auto r = runner(scene, "marker_yaw.yaml");
   r.advance_to(0);
   auto img = r.last<Image>("image");
@@ -223,16 +236,26 @@ TEST(Render, TextureDetailOrdersLikeTable64) {
     auto r = runner(scene, name, {{"noise_std", 2.0}});
     r.advance_to(0);
     cv::Mat g = gray_of(*r.last<Image>("image"));
-    if (const char* dump = std::getenv("DRONE_SOURCE_DUMP")) cv::imwrite(std::string(dump) + "/" + name + ".png", g);
+    if (const char* dump = std::getenv("DRONE_SOURCE_DUMP"))
+      cv::imwrite(std::string(dump) + "/" + name + ".png", g);
     std::vector<cv::KeyPoint> kp;
     cv::FAST(g, kp, 20, true);
     return kp.size();
   };
-  auto rich = corners("  - {name: p, type: cylinder, position: [2.3, 0, 0], radius: 0.3, radius_top: 0.15, height: 1.8, texture: {kind: rich}}\n", "t_rich.yaml");
-  auto weak = corners("  - {name: p, type: cylinder, position: [2.3, 0, 0], radius: 0.3, radius_top: 0.15, height: 1.8, texture: {kind: weak, color: [236, 110, 30], text: AIR}}\n", "t_weak.yaml");
-  auto person = corners("  - {name: p, type: person, position: [2.1, 0, -0.4], yaw_deg: 180}\n", "t_person.yaml");
-  auto frame = corners("  - {name: p, type: frame, position: [2.5, 0, 0], size: [1.2, 1.4, 2.0]}\n", "t_frame.yaml");
-  std::printf("FAST corners at 2 m: rich %zu, person %zu, weak %zu, wiry frame %zu\n", rich, person, weak, frame);
+  auto rich = corners(
+      "  - {name: p, type: cylinder, position: [2.3, 0, 0], radius: 0.3, radius_top: 0.15, height: "
+      "1.8, texture: {kind: rich}}\n",
+      "t_rich.yaml");
+  auto weak = corners(
+      "  - {name: p, type: cylinder, position: [2.3, 0, 0], radius: 0.3, radius_top: 0.15, height: "
+      "1.8, texture: {kind: weak, color: [236, 110, 30], text: AIR}}\n",
+      "t_weak.yaml");
+  auto person = corners("  - {name: p, type: person, position: [2.1, 0, -0.4], yaw_deg: 180}\n",
+                        "t_person.yaml");
+  auto frame = corners("  - {name: p, type: frame, position: [2.5, 0, 0], size: [1.2, 1.4, 2.0]}\n",
+                       "t_frame.yaml");
+  std::printf("FAST corners at 2 m: rich %zu, person %zu, weak %zu, wiry frame %zu\n", rich, person,
+              weak, frame);
   EXPECT_GT(rich, 5 * weak);
   EXPECT_GT(rich, person);
   EXPECT_GT(person, weak);
@@ -241,9 +264,10 @@ TEST(Render, TextureDetailOrdersLikeTable64) {
 
 TEST(Render, ShippedScenesRenderFromTheStart) {
   // every scene file renders; DRONE_SOURCE_DUMP=<folder> writes the first frames for a look
-  for (const char* name : {"pylons", "emerging_obstacle", "assisted_textured_pylon", "assisted_weak_pylon", "assisted_person",
-                           "assisted_wiry_frame"}) {
-    auto r = NodeRunner::of<dfg::drone_source::DroneSource>({{"scene", repo_dir() + "/graphs/scenes/" + name + ".yaml"}, {"fps", 1.0}});
+  for (const char* name : {"pylons", "emerging_obstacle", "assisted_textured_pylon",
+                           "assisted_weak_pylon", "assisted_person", "assisted_wiry_frame"}) {
+    auto r = NodeRunner::of<dfg::drone_source::DroneSource>(
+        {{"scene", repo_dir() + "/graphs/scenes/" + name + ".yaml"}, {"fps", 1.0}});
     r.advance_to(dfg::from_seconds(9.0));
     auto img = r.last<Image>("image");
     ASSERT_TRUE(img && img->consistent()) << name;
@@ -251,18 +275,24 @@ TEST(Render, ShippedScenesRenderFromTheStart) {
     cv::Scalar mean, sd;
     cv::meanStdDev(bgr, mean, sd);
     EXPECT_GT(sd[0] + sd[1] + sd[2], 15.0) << name << ": a view with something in it";
-    if (const char* dump = std::getenv("DRONE_SOURCE_DUMP")) cv::imwrite(std::string(dump) + "/" + name + ".png", bgr);
+    if (const char* dump = std::getenv("DRONE_SOURCE_DUMP"))
+      cv::imwrite(std::string(dump) + "/" + name + ".png", bgr);
   }
 }
 
 TEST(Render, EmergingObstacleAppearsAtItsTime) {
   auto r = NodeRunner::of<dfg::drone_source::DroneSource>(
-      {{"scene", repo_dir() + "/graphs/scenes/emerging_obstacle.yaml"}, {"publish_depth", true}, {"fps", 10.0},
-       {"turbulence_velocity", 0.0}, {"turbulence_yaw_rate", 0.0}});
+      {{"scene", repo_dir() + "/graphs/scenes/emerging_obstacle.yaml"},
+       {"publish_depth", true},
+       {"fps", 10.0},
+       {"turbulence_velocity", 0.0},
+       {"turbulence_yaw_rate", 0.0}});
   r.advance_to(dfg::from_seconds(9.0));
   auto depth = r.outputs<Image>("depth");
   ASSERT_GE(depth.size(), 90u);
-  auto centre = [](const Image& d) { return depth_of(d)[static_cast<std::size_t>(180) * d.width + 320]; };
+  auto centre = [](const Image& d) {
+    return depth_of(d)[static_cast<std::size_t>(180) * d.width + 320];
+  };
   for (const auto& d : depth) {
     double t = dfg::to_seconds(d->stamp);
     if (t < 7.95) {

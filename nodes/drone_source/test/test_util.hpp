@@ -26,7 +26,8 @@ inline std::string repo_dir() { return DFG_SOURCE_DIR; }
 
 /// Writes `text` to a fresh file under the test's temporary folder; returns its path.
 inline std::string write_temp(const std::string& name, const std::string& text) {
-  auto dir = std::filesystem::temp_directory_path() / ("dfg_drone_source_test_" + std::to_string(::getpid()));
+  auto dir = std::filesystem::temp_directory_path() /
+             ("dfg_drone_source_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   auto p = dir / name;
   std::ofstream(p) << text;
@@ -37,9 +38,15 @@ inline std::string write_temp(const std::string& name, const std::string& text) 
 struct R3 {
   double m[9];
   static R3 id() { return {{1, 0, 0, 0, 1, 0, 0, 0, 1}}; }
-  static R3 rx(double a) { return {{1, 0, 0, 0, std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a)}}; }
-  static R3 ry(double a) { return {{std::cos(a), 0, std::sin(a), 0, 1, 0, -std::sin(a), 0, std::cos(a)}}; }
-  static R3 rz(double a) { return {{std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a), 0, 0, 0, 1}}; }
+  static R3 rx(double a) {
+    return {{1, 0, 0, 0, std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a)}};
+  }
+  static R3 ry(double a) {
+    return {{std::cos(a), 0, std::sin(a), 0, 1, 0, -std::sin(a), 0, std::cos(a)}};
+  }
+  static R3 rz(double a) {
+    return {{std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a), 0, 0, 0, 1}};
+  }
   R3 operator*(const R3& o) const {
     R3 r{};
     for (int i = 0; i < 3; ++i)
@@ -50,7 +57,8 @@ struct R3 {
     return r;
   }
   void apply(const double v[3], double out[3]) const {
-    for (int i = 0; i < 3; ++i) out[i] = m[i * 3] * v[0] + m[i * 3 + 1] * v[1] + m[i * 3 + 2] * v[2];
+    for (int i = 0; i < 3; ++i)
+      out[i] = m[i * 3] * v[0] + m[i * 3 + 1] * v[1] + m[i * 3 + 2] * v[2];
   }
 };
 

@@ -1,6 +1,9 @@
 // five_point on 500 correspondences (20% outliers, 0.5 px noise): the node per method and the
 // bare OpenCV calls (findEssentialMat + recoverPose on pixels) side by side.
 #include <benchmark/benchmark.h>
+#include <malloc.h>
+
+#include <cstdlib>
 
 #include <Eigen/Geometry>
 #include <opencv2/calib3d.hpp>
@@ -81,9 +84,10 @@ void BM_BareFindEssentialRecoverPose(benchmark::State& state, int method) {
   state.counters["inliers"] = good;
 }
 
-void BM_FivePointNode(benchmark::State& state, const char* method) {
+void BM_FivePointNode(benchmark::State& state, const char* method, int lm_iterations) {
   const Scene s = scene(static_cast<int>(state.range(0)));
-  auto r = dfg::testing::NodeRunner::of<dfg::five_point::RelativePoseRefiner>({{"method", method}});
+  auto r = dfg::testing::NodeRunner::of<dfg::five_point::RelativePoseRefiner>(
+      {{"method", method}, {"refine_iterations", lm_iterations}});
   int inliers = 0;
   for (auto _ : state) {
     r.push("matches", std::shared_ptr<const dfg::msg::Matches>(s.matches));
@@ -102,18 +106,40 @@ void BM_FivePointNode(benchmark::State& state, const char* method) {
 BENCHMARK_CAPTURE(BM_BareFindEssentialRecoverPose, ransac, cv::RANSAC)
     ->Arg(500)
     ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_BareFindEssentialRecoverPose, usac_default, cv::USAC_DEFAULT)
+    ->Arg(500)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_BareFindEssentialRecoverPose, usac_magsac, cv::USAC_MAGSAC)
     ->Arg(500)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_FivePointNode, ransac, "ransac")->Arg(500)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_FivePointNode, lmeds, "lmeds")->Arg(500)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_FivePointNode, usac_default, "usac_default")
+BENCHMARK_CAPTURE(BM_FivePointNode, usac_default_lm10, "usac_default", 10)
     ->Arg(500)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_FivePointNode, usac_accurate, "usac_accurate")
+BENCHMARK_CAPTURE(BM_FivePointNode, usac_default_lm0, "usac_default", 0)
     ->Arg(500)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_FivePointNode, usac_magsac, "usac_magsac")
+BENCHMARK_CAPTURE(BM_FivePointNode, ransac_lm10, "ransac", 10)
     ->Arg(500)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_MAIN();
+BENCHMARK_CAPTURE(BM_FivePointNode, usac_magsac_lm10, "usac_magsac", 10)
+    ->Arg(500)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_FivePointNode, usac_accurate_lm10, "usac_accurate", 10)
+    ->Arg(500)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_FivePointNode, lmeds_lm10, "lmeds", 10)
+    ->Arg(500)
+    ->Unit(benchmark::kMillisecond);
+
+// DFG_BENCH_MALLOPT=1 applies MEASURED.md's malloc setting (trap 3) before running, to show
+// what a process that sets it at start-up gets.
+int main(int argc, char** argv) {
+  if (const char* m = std::getenv("DFG_BENCH_MALLOPT"); m && *m == '1') {
+    mallopt(M_MMAP_THRESHOLD, 256 << 20);
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  }
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -290,33 +290,44 @@ TEST(FivePoint, ExactSyntheticGeometryIsRecoveredFromAWrongPrior) {
 }
 
 TEST(FivePoint, NoisySyntheticGeometryPerMethod) {
-  // 500 correspondences, 20% outliers, 0.5 px noise (MEASURED.md's setting), 5 scenes each.
-  // Bounds: the largest error measured over the 5 scenes (README) with a margin.
-  const std::vector<std::tuple<const char*, double, double>> bounds{{"ransac", 1.0, 5.5},
-                                                                    {"lmeds", 0.5, 4.0},
-                                                                    {"usac_default", 0.2, 3.0},
-                                                                    {"usac_accurate", 0.4, 4.0},
-                                                                    {"usac_magsac", 0.2, 3.0}};
-  for (const auto& [method, rot_bound, dir_bound] : bounds) {
-    std::vector<double> rot, dir;
-    for (unsigned seed = 1; seed <= 5; ++seed) {
-      Synthetic s0 = synthetic(500, 0.2, 0.5, RigidPose{}, seed);
-      Synthetic s = synthetic(500, 0.2, 0.5, perturbed(s0.p1, s0.p2, 5, 20), seed);
-      auto r = NodeRunner::of<RelativePoseRefiner>({{"method", method}});
-      auto out = run(r, s.matches);
-      ASSERT_TRUE(out && out->refined) << method;
-      const Errors e = errors(s.p1, s.p2, dfg::five_point::from_msg(out->second));
-      rot.push_back(e.rot_deg);
-      dir.push_back(e.dir_deg);
+  // 500 correspondences, 0.5 px noise, 20% outliers (MEASURED.md's setting) and 50%, 5 scenes
+  // each, with and without the Levenberg-Marquardt step. Bounds (refined): the largest error
+  // measured over all methods (README) with a margin.
+  const char* methods[] = {"ransac", "lmeds", "usac_default", "usac_accurate", "usac_magsac"};
+  for (double outliers : {0.2, 0.5}) {
+    for (const char* method : methods) {
+      if (outliers > 0.45 && std::string(method) == "lmeds") continue;  // breaks down at 50%
+      double median_dir[2] = {0, 0};
+      for (int iterations : {0, 10}) {
+        std::vector<double> rot, dir;
+        for (unsigned seed = 1; seed <= 5; ++seed) {
+          Synthetic s0 = synthetic(500, outliers, 0.5, RigidPose{}, seed);
+          Synthetic s = synthetic(500, outliers, 0.5, perturbed(s0.p1, s0.p2, 5, 20), seed);
+          auto r = NodeRunner::of<RelativePoseRefiner>(
+              {{"method", method}, {"refine_iterations", iterations}});
+          auto out = run(r, s.matches);
+          ASSERT_TRUE(out && out->refined) << method;
+          const Errors e = errors(s.p1, s.p2, dfg::five_point::from_msg(out->second));
+          rot.push_back(e.rot_deg);
+          dir.push_back(e.dir_deg);
+        }
+        std::sort(rot.begin(), rot.end());
+        std::sort(dir.begin(), dir.end());
+        median_dir[iterations > 0] = dir[2];
+        std::printf(
+            "%-14s %2.0f%% outliers, LM %2d: rotation error median %.3f max %.3f deg, direction "
+            "median "
+            "%.3f max %.3f deg\n",
+            method, 100 * outliers, iterations, rot[2], rot[4], dir[2], dir[4]);
+        if (iterations >
+            0) {  // measured: 20%: <= 0.092 / 1.21 deg; 50%: <= 0.253 / 3.72 deg (ransac)
+          EXPECT_LT(rot[4], outliers < 0.3 ? 0.2 : 0.4) << method;
+          EXPECT_LT(dir[4], outliers < 0.3 ? 2.0 : 5.0) << method;
+        }
+      }
+      EXPECT_LT(median_dir[1], median_dir[0] + 0.05)
+          << method << ": the refinement must not make it worse";
     }
-    std::sort(rot.begin(), rot.end());
-    std::sort(dir.begin(), dir.end());
-    std::printf(
-        "%-14s synthetic 500 pts: rotation error median %.3f max %.3f deg, direction median %.3f "
-        "max %.3f deg\n",
-        method, rot[2], rot[4], dir[2], dir[4]);
-    EXPECT_LT(rot[4], rot_bound) << method;
-    EXPECT_LT(dir[4], dir_bound) << method;
   }
 }
 
@@ -332,10 +343,10 @@ TEST(FivePoint, EurocStereoPairGivesTheCalibratedExtrinsic) {
           method, p.name.c_str(), o.matches, o.inliers, o.est.rot_deg, o.prior.rot_deg,
           o.est.dir_deg, o.prior.dir_deg);
       EXPECT_TRUE(o.refined) << method << " " << p.name;
-      // measured over 5 frames x 5 methods: rotation <= 0.88 deg, direction <= 12.2 deg (the
+      // measured over 5 frames x 5 methods: rotation <= 0.23 deg, direction <= 6.0 deg (the
       // 0.11 m baseline fixes the direction weakly); the prior was 5 and 40 deg off
-      EXPECT_LT(o.est.rot_deg, 1.5) << method << " " << p.name;
-      EXPECT_LT(o.est.dir_deg, 20.0) << method << " " << p.name;
+      EXPECT_LT(o.est.rot_deg, 0.5) << method << " " << p.name;
+      EXPECT_LT(o.est.dir_deg, 9.0) << method << " " << p.name;
     }
   }
 }
@@ -359,10 +370,10 @@ TEST(FivePoint, EurocLcdPairsGiveTheGroundTruthMotion) {
           method, p.name.c_str(), o.matches, o.inliers, o.est.rot_deg, o.prior.rot_deg,
           o.est.dir_deg, o.prior.dir_deg);
       EXPECT_TRUE(o.refined) << method << " " << p.name;
-      // measured over 2 pairs x 5 methods: rotation <= 2.21 deg, direction <= 8.8 deg; the prior
+      // measured over 2 pairs x 5 methods: rotation <= 2.36 deg, direction <= 8.4 deg; the prior
       // was 5 and 30 deg off
       EXPECT_LT(o.est.rot_deg, 3.0) << method << " " << p.name;
-      EXPECT_LT(o.est.dir_deg, 12.0) << method << " " << p.name;
+      EXPECT_LT(o.est.dir_deg, 11.0) << method << " " << p.name;
     }
   }
 }

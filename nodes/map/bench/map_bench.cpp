@@ -63,15 +63,19 @@ dfg::map::LocalOcTree make_tree() {
 }
 
 dfg::map::InsertMethod method_of(std::int64_t arg) {
-  return arg == 0 ? dfg::map::InsertMethod::kInsertPointCloud
-                  : arg == 1 ? dfg::map::InsertMethod::kBatch : dfg::map::InsertMethod::kGrid;
+  return arg == 0   ? dfg::map::InsertMethod::kInsertPointCloud
+         : arg == 1 ? dfg::map::InsertMethod::kBatch
+                    : dfg::map::InsertMethod::kGrid;
 }
-const char* method_name(std::int64_t arg) { return arg == 0 ? "insert_point_cloud" : arg == 1 ? "batch" : "grid"; }
+const char* method_name(std::int64_t arg) {
+  return arg == 0 ? "insert_point_cloud" : arg == 1 ? "batch" : "grid";
+}
 
 // crop + insert, as the node does per cloud; method 0: insertPointCloud, 1: batch, 2: grid
 void BM_CropAndInsert(benchmark::State& state) {
   const auto method = method_of(state.range(0));
-  const auto c0 = scene(static_cast<int>(state.range(1)), 0.0), c1 = scene(static_cast<int>(state.range(1)), 0.2);
+  const auto c0 = scene(static_cast<int>(state.range(1)), 0.0),
+             c1 = scene(static_cast<int>(state.range(1)), 0.2);
   const auto p0 = to_octomap(c0), p1 = to_octomap(c1);
   const auto o0 = origins(c0), o1 = origins(c1);
   auto t = make_tree();
@@ -86,8 +90,14 @@ void BM_CropAndInsert(benchmark::State& state) {
   for (auto _ : state) once();
   state.counters["nodes"] = static_cast<double>(t.size());
 }
-BENCHMARK(BM_CropAndInsert)->ArgNames({"method", "points"})
-    ->Args({0, 5000})->Args({1, 5000})->Args({2, 5000})->Args({0, 2500})->Args({1, 2500})->Args({2, 2500})
+BENCHMARK(BM_CropAndInsert)
+    ->ArgNames({"method", "points"})
+    ->Args({0, 5000})
+    ->Args({1, 5000})
+    ->Args({2, 5000})
+    ->Args({0, 2500})
+    ->Args({1, 2500})
+    ->Args({2, 2500})
     ->Unit(benchmark::kMillisecond);
 
 void BM_Crop(benchmark::State& state) {
@@ -101,7 +111,8 @@ void BM_Crop(benchmark::State& state) {
     state.PauseTiming();
     dfg::map::LocalOcTree copy(t);
     state.ResumeTiming();
-    benchmark::DoNotOptimize(copy.crop(octomap::point3d(-2.5f, -2.5f, -2.3f), octomap::point3d(2.5f, 2.5f, 2.7f)));
+    benchmark::DoNotOptimize(
+        copy.crop(octomap::point3d(-2.5f, -2.5f, -2.3f), octomap::point3d(2.5f, 2.5f, 2.7f)));
     state.PauseTiming();
     { dfg::map::LocalOcTree gone(std::move(copy)); }
     state.ResumeTiming();
@@ -134,7 +145,8 @@ void BM_MapNode(benchmark::State& state) {
   auto r = dfg::testing::NodeRunner::of<dfg::map::OccupancyMapper>(
       {{"insert_method", method_name(state.range(0))}});
   auto c0 = scene(5000, 0.0), c1 = scene(5000, 0.2);
-  auto m0 = std::make_shared<const dfg::msg::PointCloud>(c0), m1 = std::make_shared<const dfg::msg::PointCloud>(c1);
+  auto m0 = std::make_shared<const dfg::msg::PointCloud>(c0),
+       m1 = std::make_shared<const dfg::msg::PointCloud>(c1);
   int k = 0;
   auto once = [&] {
     const bool odd = (k++ & 1) != 0;

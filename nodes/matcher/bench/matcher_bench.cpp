@@ -1,6 +1,9 @@
 // Matching N x N real SIFT descriptors both ways (ratio 0.7 + back-matching): the node's Eigen
 // path and its OpenCV option against a bare cv::BFMatcher knn written here, side by side.
 #include <benchmark/benchmark.h>
+#include <malloc.h>
+
+#include <cstdlib>
 
 #include <cstdlib>
 #include <map>
@@ -142,4 +145,15 @@ BENCHMARK_CAPTURE(BM_BareBFMatcherKnn, orb, true)->Arg(1000)->Unit(benchmark::kM
 BENCHMARK_CAPTURE(BM_MatcherNode, orb_eigen, "eigen", true)
     ->Arg(1000)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_MAIN();
+// DFG_BENCH_MALLOPT=1 applies MEASURED.md's malloc setting (trap 3) before running, to show
+// what a process that sets it at start-up gets.
+int main(int argc, char** argv) {
+  if (const char* m = std::getenv("DFG_BENCH_MALLOPT"); m && *m == '1') {
+    mallopt(M_MMAP_THRESHOLD, 256 << 20);
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  }
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -42,7 +42,8 @@ const octomap::OcTree& typical_map() {
         }
         pc.push_back(float(x), float(y), float(z) + dz);
       }
-      for (float ox : {-0.15f, 0.15f}) t.insertPointCloud(pc, octomap::point3d(ox, 0, dz), 5.0, true);
+      for (float ox : {-0.15f, 0.15f})
+        t.insertPointCloud(pc, octomap::point3d(ox, 0, dz), 5.0, true);
       t.updateInnerOccupancy();
     }
     return t;
@@ -101,8 +102,13 @@ void BM_CollisionCheck(benchmark::State& state) {
   }
   state.counters["hit_rate"] = hr;
 }
-BENCHMARK(BM_CollisionCheck)->ArgNames({"d_crit", "unknown", "pylon"})
-    ->Args({2, 0, 0})->Args({5, 0, 0})->Args({5, 1, 0})->Args({2, 0, 1})->Args({2, 1, 1})
+BENCHMARK(BM_CollisionCheck)
+    ->ArgNames({"d_crit", "unknown", "pylon"})
+    ->Args({2, 0, 0})
+    ->Args({5, 0, 0})
+    ->Args({5, 1, 0})
+    ->Args({2, 0, 1})
+    ->Args({2, 1, 1})
     ->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -1,5 +1,8 @@
 // sift node vs a bare cv::SIFT detect+compute on the same 640x360 real image, side by side.
 #include <benchmark/benchmark.h>
+#include <malloc.h>
+
+#include <cstdlib>
 
 #include <cstdlib>
 #include <opencv2/features2d.hpp>
@@ -85,4 +88,15 @@ BENCHMARK_CAPTURE(BM_SiftNode, sift, "sift")
 BENCHMARK_CAPTURE(BM_SiftNode, akaze, "akaze")->Arg(1000)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_SiftNode, orb, "orb")->Arg(1000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OpenCvOrb)->Arg(1000)->Unit(benchmark::kMillisecond);
-BENCHMARK_MAIN();
+// DFG_BENCH_MALLOPT=1 applies MEASURED.md's malloc setting (trap 3) before running, to show
+// what a process that sets it at start-up gets.
+int main(int argc, char** argv) {
+  if (const char* m = std::getenv("DFG_BENCH_MALLOPT"); m && *m == '1') {
+    mallopt(M_MMAP_THRESHOLD, 256 << 20);
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  }
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -1,5 +1,8 @@
 // The triangulator on 1000 noisy synthetic matches vs the bare cv::triangulatePoints it calls.
 #include <benchmark/benchmark.h>
+#include <malloc.h>
+
+#include <cstdlib>
 
 #include <Eigen/Core>
 #include <opencv2/calib3d.hpp>
@@ -90,4 +93,15 @@ void BM_TriangulatorNode(benchmark::State& state) {
 
 BENCHMARK(BM_BareTriangulatePoints)->Arg(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_TriangulatorNode)->Arg(1000)->Unit(benchmark::kMicrosecond);
-BENCHMARK_MAIN();
+// DFG_BENCH_MALLOPT=1 applies MEASURED.md's malloc setting (trap 3) before running, to show
+// what a process that sets it at start-up gets.
+int main(int argc, char** argv) {
+  if (const char* m = std::getenv("DFG_BENCH_MALLOPT"); m && *m == '1') {
+    mallopt(M_MMAP_THRESHOLD, 256 << 20);
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  }
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

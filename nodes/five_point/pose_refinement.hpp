@@ -1,0 +1,24 @@
+#pragma once
+// Non-linear refinement of a relative pose on its inlier correspondences.
+#include <Eigen/Core>
+#include <vector>
+
+namespace dfg::five_point {
+
+/// Signed Sampson distance of a correspondence (normalized coordinates, z = 1) to E.
+double sampson(const Eigen::Matrix3d& E, const Eigen::Vector3d& a, const Eigen::Vector3d& b);
+
+/// Levenberg-Marquardt on the Sampson distances of the correspondences a_i <-> b_i, truncated
+/// at `thr` (a correspondence farther than thr adds thr^2 and does not pull): refines R and
+/// the unit translation t of X_2 = R X_1 + t (5 degrees of freedom). Returns the number of
+/// accepted steps; R and t are only ever replaced by a pose of lower cost.
+int refine_relative_pose(Eigen::Matrix3d& R, Eigen::Vector3d& t,
+                         const std::vector<Eigen::Vector3d>& a,
+                         const std::vector<Eigen::Vector3d>& b, double thr, int iterations);
+
+/// Depths of the correspondence in both cameras (z_1 a and z_2 b, least squares); false when
+/// the rays are parallel.
+bool depths(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, const Eigen::Vector3d& a,
+            const Eigen::Vector3d& b, double& z1, double& z2);
+
+}  // namespace dfg::five_point
