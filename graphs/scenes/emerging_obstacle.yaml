@@ -27,10 +27,11 @@ objects:
     size: [10, 4]
     # a photograph (TUM RGB-D frame, CC BY 4.0) loaded at run time from ../shared/data when present;
     # the procedural print texture otherwise
-    texture: {kind: photo, file: tum_rgbd_fr3_long_office_household_keyframes/rgb/1341847980.722988.png, scale: 2.5}
+    texture: {kind: photo, file: tum_rgbd_fr3_long_office_household_keyframes/rgb/1341847980.722988.png, scale: 5}
   - name: left_wall
     type: wall
     position: [2, 4, 0]
+    yaw_deg: 180
     size: [12, 4]
   - name: right_wall
     type: wall

@@ -38,6 +38,7 @@ objects:
   - name: left_wall
     type: wall
     position: [3, 5, 0]
+    yaw_deg: 180
     size: [14, 4]
   - name: right_wall
     type: wall
