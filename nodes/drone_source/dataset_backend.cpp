@@ -94,6 +94,10 @@ DatasetBackend::DatasetBackend(Recording rec, const NavdataNoise& nav, const Raw
 
 void DatasetBackend::start(Context& ctx) {
   for (const auto& n : notes_) ctx.log().warn("{}", n);
+  if (std::size_t bad = rec_.skipped_rows + rec_.truth.skipped; bad > 0) {
+    ctx.count("dropped_out_of_order_rows", static_cast<std::int64_t>(bad));
+    ctx.log().warn("{} rows with stamps not after the previous row's were skipped", bad);
+  }
   if (!rec_.missing.empty()) {
     ctx.count("missing_images", static_cast<std::int64_t>(rec_.missing.size()));
     std::string list;

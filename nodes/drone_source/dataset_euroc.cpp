@@ -84,6 +84,8 @@ Recording load_euroc(const std::string& folder, const std::string& camera,
   if (!ic) throw std::runtime_error(csv.string() + ": cannot read the image list");
   std::string line;
   int ln = 0;
+  Nanos last = 0;
+  bool have_last = false;
   while (std::getline(ic, line)) {
     ++ln;
     if (line.empty() || line[0] == '#' || line.find_first_not_of(" \t\r") == std::string::npos)
@@ -100,11 +102,14 @@ Recording load_euroc(const std::string& folder, const std::string& camera,
                                f[0] + "'");
     }
     r.path = (cam / "data" / f[1]).string();
-    if (!rec.images.empty() && r.stamp <= rec.images.back().stamp) {
+    if (have_last && r.stamp <= last) {
       notes.push_back(csv.string() + ":" + std::to_string(ln) +
                       ": stamp not after the previous one, row skipped");
+      ++rec.skipped_rows;
       continue;
     }
+    last = r.stamp;
+    have_last = true;
     if (fs::exists(r.path))
       rec.images.push_back(r);
     else
@@ -130,7 +135,10 @@ Recording load_euroc(const std::string& folder, const std::string& camera,
       } catch (const std::exception&) {
         throw std::runtime_error(imu.string() + ":" + std::to_string(ln) + ": malformed row");
       }
-      if (!rec.imu.empty() && r.stamp <= rec.imu.back().stamp) continue;
+      if (!rec.imu.empty() && r.stamp <= rec.imu.back().stamp) {
+        ++rec.skipped_rows;
+        continue;
+      }
       rec.imu.push_back(r);
     }
   } else {
@@ -167,6 +175,7 @@ Recording load_euroc(const std::string& folder, const std::string& camera,
       rec.truth.poses.push_back({p.stamp, T_RC.t, to_quat(T_RC.R)});
     }
     rec.truth_file = gt.string();
+    rec.truth.skipped = body.skipped;
   } else {
     notes.push_back("no ground truth found in " + folder);
   }

@@ -57,8 +57,15 @@ Recording load_tum(const std::string& folder, const std::array<double, 4>& K,
   } else {
     throw std::runtime_error("TUM dataset folder '" + folder + "' has neither rgb.txt nor rgb/");
   }
+  bool have_last = false;
+  Nanos last = 0;
   for (const auto& r : listed) {
-    if (!rec.images.empty() && r.stamp <= rec.images.back().stamp) continue;
+    if (have_last && r.stamp <= last) {
+      ++rec.skipped_rows;
+      continue;
+    }
+    last = r.stamp;
+    have_last = true;
     if (fs::exists(r.path))
       rec.images.push_back(r);
     else

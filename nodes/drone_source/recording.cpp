@@ -144,7 +144,10 @@ Trajectory read_euroc_groundtruth(const std::string& path) {
     }
     p.p = {num(f[1], path, ln), num(f[2], path, ln), num(f[3], path, ln)};
     p.q = {num(f[4], path, ln), num(f[5], path, ln), num(f[6], path, ln), num(f[7], path, ln)};
-    if (!tr.poses.empty() && p.stamp <= tr.poses.back().stamp) continue;  // out of order: skipped
+    if (!tr.poses.empty() && p.stamp <= tr.poses.back().stamp) {  // out of order: skipped
+      ++tr.skipped;
+      continue;
+    }
     tr.poses.push_back(p);
   }
   return tr;
@@ -171,7 +174,10 @@ Trajectory read_tum_trajectory(const std::string& path) {
     p.stamp = *t;
     p.p = {num(f[1], path, ln), num(f[2], path, ln), num(f[3], path, ln)};
     p.q = {num(f[7], path, ln), num(f[4], path, ln), num(f[5], path, ln), num(f[6], path, ln)};
-    if (!tr.poses.empty() && p.stamp <= tr.poses.back().stamp) continue;
+    if (!tr.poses.empty() && p.stamp <= tr.poses.back().stamp) {
+      ++tr.skipped;
+      continue;
+    }
     tr.poses.push_back(p);
   }
   return tr;

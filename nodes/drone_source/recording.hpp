@@ -29,6 +29,7 @@ struct StampedPose {
 class Trajectory {
  public:
   std::vector<StampedPose> poses;
+  std::size_t skipped = 0;  ///< rows dropped because their stamp was not after the previous one
   bool empty() const { return poses.empty(); }
   Nanos begin() const { return poses.front().stamp; }
   Nanos end() const { return poses.back().stamp; }
@@ -63,8 +64,9 @@ struct Recording {
   std::vector<ImageRecord> images;   ///< only those whose files exist
   std::vector<ImageRecord> missing;  ///< listed but absent
   std::vector<ImuRecord> imu;
-  Rigid T_CI;        ///< IMU -> camera: X_C = R X_I + t
-  Trajectory truth;  ///< camera poses in the recording's world (T_RC)
+  Rigid T_CI;                    ///< IMU -> camera: X_C = R X_I + t
+  Trajectory truth;              ///< camera poses in the recording's world (T_RC)
+  std::size_t skipped_rows = 0;  ///< image/IMU rows dropped: stamp not after the previous one
   std::string truth_file;
 };
 

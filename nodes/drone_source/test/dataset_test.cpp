@@ -146,7 +146,7 @@ TEST(Dataset, MissingImageFilesAreReportedAndSkipped) {
   }
 }
 
-TEST(Dataset, UnreadableImageIsDroppedAndCounted) {
+TEST(Dataset, UnreadableImageAndOutOfOrderRowsAreDroppedAndCounted) {
   REQUIRE_DATA(euroc());
   // a two-image EuRoC folder with one good and one corrupt PNG
   fs::path d = fs::temp_directory_path() / ("dfg_euroc_corrupt_" + std::to_string(::getpid()));
@@ -157,12 +157,14 @@ TEST(Dataset, UnreadableImageIsDroppedAndCounted) {
   fs::copy_file(euroc() + "/mav0/cam0/data/" + std::to_string(cam[0]) + ".png",
                 d / "mav0/cam0/data/a.png", fs::copy_options::overwrite_existing);
   std::ofstream(d / "mav0/cam0/data/b.png") << "not a png";
-  std::ofstream(d / "mav0/cam0/data.csv") << "#timestamp [ns],filename\n100,a.png\n200,b.png\n";
+  std::ofstream(d / "mav0/cam0/data.csv")
+      << "#timestamp [ns],filename\n100,a.png\n200,b.png\n150,a.png\n";
   auto r = NodeRunner::of<dfg::drone_source::DroneSource>(
       {{"backend", "dataset"}, {"dataset", d.string()}});
   r.advance_to(1000);
   EXPECT_TRUE(r.finished());
   EXPECT_EQ(r.counter("dropped_unreadable_image"), 1);
+  EXPECT_EQ(r.counter("dropped_out_of_order_rows"), 1);  // the third row goes back in time
   auto images = r.outputs<Image>("image");
   ASSERT_EQ(images.size(), 1u);
   EXPECT_EQ(images[0]->stamp, 100);
