@@ -2,6 +2,7 @@
 
 #include <spdlog/logger.h>
 
+#include <algorithm>
 #include <opencv2/calib3d.hpp>
 
 #include "pose_refinement.hpp"
@@ -168,24 +169,28 @@ std::string RelativePoseRefiner::refine(const std::shared_ptr<const msg::Matches
     Eigen::Matrix3d Ee;
     for (int i = 0; i < 9; ++i) Ee(i / 3, i % 3) = E.at<double>(i / 3, i % 3);
     sampson_mask(Ee, thr, sampson_);
+    const int n_in = static_cast<int>(std::count(sampson_.begin(), sampson_.end(), 1));
+    if (n_in < min_inliers_)
+      return unrefined("unrefined_too_few_inliers",
+                       std::to_string(n_in) + " inliers of " + std::to_string(n));
+    // recoverPose picks the one of E's four decompositions that puts the most points in front
+    // of both cameras. A vote over at most kCheiralityVoters evenly spread inliers decides as
+    // well as all of them and costs a fraction (it triangulates each point four times); the
+    // final inliers are checked point by point below.
+    constexpr int kCheiralityVoters = 100;
+    const int every = std::max(1, n_in / kCheiralityVoters);
     in1_.clear();
     in2_.clear();
-    for (std::size_t k = 0; k < n; ++k) {
-      if (!sampson_[k]) continue;
+    for (std::size_t k = 0, seen = 0; k < n; ++k) {
+      if (!sampson_[k] || seen++ % static_cast<std::size_t>(every) != 0) continue;
       in1_.push_back(x1_[k]);
       in2_.push_back(x2_[k]);
     }
-    if (static_cast<int>(in1_.size()) < min_inliers_)
-      return unrefined("unrefined_too_few_inliers",
-                       std::to_string(in1_.size()) + " inliers of " + std::to_string(n));
-    // the one of E's four decompositions that puts the most inliers in front of both cameras
     good = cv::recoverPose(E, in1_, in2_, cv::Mat::eye(3, 3, CV_64F), R, t);
   } catch (const cv::Exception& e) {
     return unrefined("unrefined_opencv_error", e.what());
   }
-  if (good < min_inliers_)
-    return unrefined("unrefined_too_few_inliers",
-                     std::to_string(good) + " inliers in front of both cameras");
+  if (good <= 0) return unrefined("unrefined_degenerate", "no decomposition puts points in front");
   Eigen::Matrix3d Rr;
   Eigen::Vector3d tr;
   for (int i = 0; i < 9; ++i) Rr(i / 3, i % 3) = R.at<double>(i / 3, i % 3);
