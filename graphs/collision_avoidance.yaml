@@ -69,7 +69,17 @@ nodes:
       pose: {from: pose/pose, queue: 4, policy: drop_oldest}
   controller:
     type: controller
-    params: {mode: autonomous, hr_max: 0.1, d_crit: 2.0}
+    # baseline_amplitude: the commanded +-0.4 m becomes about +-0.2 m of motion through the
+    # simulated drone's velocity lag, enough to exceed B_min = 0.2 m once per half cycle.
+    params: {mode: autonomous, hr_max: 0.1, d_crit: 2.0, baseline_amplitude: 0.4}
     inputs:
       pose: {from: pose/pose, queue: 4, policy: drop_oldest}
     clients: {map: query/collision_check}
+  log:
+    type: flight_log
+    inputs:
+      truth: source/ground_truth
+      estimate: pose/pose
+      truth_state: source/truth_state
+      cmd: controller/cmd
+      state: controller/state

@@ -73,8 +73,14 @@ void MapQueryServer::load_map(Context& ctx, const msg::OccupancyMap& map) {
       ctx.log().warn("map at {:.3f} s refused: {}; the previous map stays", to_seconds(map.stamp), check.error);
       return;
     }
-    std::istringstream s(std::string(map.data.begin(), map.data.end()), std::ios::binary);
-    if (!tree_.readBinary(s)) {
+    // The header was validated above; read the tree bits with readBinaryData() because
+    // readBinary() prints "Reading binary octree type ..." to stdout for every map.
+    const std::string bytes(map.data.begin(), map.data.end());
+    const std::size_t data_at = bytes.find("\ndata\n");
+    std::istringstream s(data_at == std::string::npos ? std::string() : bytes.substr(data_at + 6), std::ios::binary);
+    tree_.clear();
+    tree_.setResolution(check.resolution);
+    if (data_at == std::string::npos || !tree_.readBinaryData(s)) {
       tree_.clear();
       have_map_ = false;
       ctx.count("dropped_bad_map");

@@ -1,0 +1,48 @@
+#pragma once
+// flight_log: the flight's record for evaluation. Writes one CSV row per message it receives
+// (true and estimated camera pose, clearance and collisions, commands, controller states) and
+// sums the flight up at stop(): collisions, smallest clearance, distance flown, position error.
+#include <cstdio>
+#include <optional>
+#include <string>
+
+#include "dfg/msg/control.hpp"
+#include "dfg/msg/pose.hpp"
+#include "dfg/node.hpp"
+
+namespace dfg::flight {
+
+class FlightLog final : public Node {
+ public:
+  static void declare(Contract& c);
+  explicit FlightLog(const Params& p);
+  ~FlightLog() override;
+  void start(Context& ctx) override;
+  void process(Context& ctx) override;
+  void stop(Context& ctx) override;
+
+  struct Summary {
+    double duration_s = 0;
+    int collisions = 0;              ///< contacts (a contact lasting several messages counts once)
+    std::string first_collision;     ///< obstacle name
+    double first_collision_s = -1;   ///< time of the first contact since the first message
+    double min_clearance = 1e9;      ///< m, body surface to the nearest obstacle
+    double path_length = 0;          ///< m, along the true camera centres
+    msg::Vec3 final_position;        ///< true camera centre in W at the end
+    double rms_position_error = 0;   ///< m, estimate vs truth at the estimate's stamps (nearest truth)
+    int estimates = 0;
+  };
+  const Summary& summary() const { return s_; }
+
+ private:
+  void row(Nanos stamp, const char* kind, const std::string& fields);
+  std::string path_;
+  std::FILE* file_ = nullptr;
+  Summary s_;
+  Nanos t0_ = -1, last_ = 0;
+  bool in_contact_ = false;
+  std::optional<msg::Vec3> last_truth_;
+  double sq_error_ = 0;
+};
+
+}  // namespace dfg::flight
