@@ -51,9 +51,11 @@ std::vector<std::string> Catalog::default_search_path() {
   Dl_info info{};
   if (dladdr(reinterpret_cast<void*>(&Catalog::default_search_path), &info) && info.dli_fname) {
     char real[PATH_MAX];
-    std::string lib = realpath(info.dli_fname, real) ? std::string(real) : std::string(info.dli_fname);
+    std::string lib =
+        realpath(info.dli_fname, real) ? std::string(real) : std::string(info.dli_fname);
     std::string build_dir = DFG_BUILD_DIR;
-    if (!build_dir.empty() && lib.rfind(build_dir + "/", 0) == 0) path.emplace_back(DFG_BUILD_PLUGIN_DIR);
+    if (!build_dir.empty() && lib.rfind(build_dir + "/", 0) == 0)
+      path.emplace_back(DFG_BUILD_PLUGIN_DIR);
     auto slash = lib.rfind('/');
     if (slash != std::string::npos) path.push_back(lib.substr(0, slash) + "/dfg/plugins");
   }
@@ -78,7 +80,8 @@ void Catalog::load_folder(const std::string& dir) {
   std::vector<std::string> files;
   while (dirent* e = readdir(d)) {
     std::string name = e->d_name;
-    if (name.rfind("libdfg_", 0) == 0 && name.size() > 3 && name.compare(name.size() - 3, 3, ".so") == 0)
+    if (name.rfind("libdfg_", 0) == 0 && name.size() > 3 &&
+        name.compare(name.size() - 3, 3, ".so") == 0)
       files.push_back(dir + "/" + name);
   }
   closedir(d);
@@ -93,7 +96,8 @@ bool Catalog::load_plugin(const std::string& path) {
   void* h = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (!h) {
     const char* err = dlerror();
-    failures_.push_back({path, std::string("cannot load: ") + (err ? err : "unknown dlopen error")});
+    failures_.push_back(
+        {path, std::string("cannot load: ") + (err ? err : "unknown dlopen error")});
     return false;
   }
   auto lib = std::make_unique<Library>();
@@ -101,14 +105,16 @@ bool Catalog::load_plugin(const std::string& path) {
   lib->path = path;
   auto* abi = static_cast<const std::uint32_t*>(dlsym(h, "dfg_plugin_abi"));
   if (!abi) {
-    failures_.push_back({path, "not a dfg plugin: it exports no 'dfg_plugin_abi' (use DFG_NODE or DFG_PLUGIN)"});
+    failures_.push_back(
+        {path, "not a dfg plugin: it exports no 'dfg_plugin_abi' (use DFG_NODE or DFG_PLUGIN)"});
     libraries_.push_back(std::move(lib));
     return false;
   }
   if (*abi != kAbiVersion) {
     failures_.push_back({path, "built for dfg plugin ABI version " + std::to_string(*abi) +
                                    ", but this framework (dfg " + kVersion + ") has ABI version " +
-                                   std::to_string(kAbiVersion) + "; rebuild the plugin against it"});
+                                   std::to_string(kAbiVersion) +
+                                   "; rebuild the plugin against it"});
     libraries_.push_back(std::move(lib));
     return false;
   }
@@ -138,7 +144,8 @@ void Catalog::add(const NodeTypeEntry& entry, const std::string& origin) {
   }
   auto problems = t.contract.self_check();
   if (!problems.empty()) {
-    failures_.push_back({origin, "node type '" + t.name + "' has an inconsistent contract: " + problems.front()});
+    failures_.push_back(
+        {origin, "node type '" + t.name + "' has an inconsistent contract: " + problems.front()});
     return;
   }
   auto existing = types_.find(t.name);
@@ -161,7 +168,8 @@ static std::size_t edit_distance(const std::string& a, const std::string& b) {
   for (std::size_t i = 1; i <= a.size(); ++i) {
     cur[0] = i;
     for (std::size_t j = 1; j <= b.size(); ++j)
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      cur[j] =
+          std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
     std::swap(prev, cur);
   }
   return prev[b.size()];
@@ -172,7 +180,8 @@ std::vector<std::string> Catalog::nearest(const std::string& type, std::size_t n
   for (const auto& [name, t] : types_) {
     std::size_t d = edit_distance(type, name);
     // a prefix or substring match is as good as a near miss
-    if (name.find(type) != std::string::npos || type.find(name) != std::string::npos) d = std::min<std::size_t>(d, 2);
+    if (name.find(type) != std::string::npos || type.find(name) != std::string::npos)
+      d = std::min<std::size_t>(d, 2);
     if (d <= std::max<std::size_t>(3, type.size() / 2)) scored.emplace_back(d, name);
   }
   std::sort(scored.begin(), scored.end());

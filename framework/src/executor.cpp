@@ -43,11 +43,13 @@ namespace {
 using SteadyClock = std::chrono::steady_clock;
 
 Nanos wall_now() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
       .count();
 }
 Nanos steady_now() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(SteadyClock::now().time_since_epoch()).count();
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(SteadyClock::now().time_since_epoch())
+      .count();
 }
 
 struct NodeRt;
@@ -155,7 +157,8 @@ struct ExecutorCore {
   std::vector<TraceEvent> trace;
 
   // taps registered before run
-  std::vector<std::tuple<std::string, std::string, std::function<void(const MessagePtr&)>>> pending_taps;
+  std::vector<std::tuple<std::string, std::string, std::function<void(const MessagePtr&)>>>
+      pending_taps;
 
   ExecutorCore(const GraphSpec& g, const Catalog& c, RunOptions o)
       : graph(g), catalog(c), options(std::move(o)), clock_kind(options.clock.value_or(g.clock)) {
@@ -171,7 +174,8 @@ struct ExecutorCore {
   RunResult run();
   void fail(const std::string& what);
   void request_stop(const std::string& reason);
-  CallResult<Message> call_local(NodeRt& server, const ServiceSpec& service, MessagePtr request, Nanos timeout);
+  CallResult<Message> call_local(NodeRt& server, const ServiceSpec& service, MessagePtr request,
+                                 Nanos timeout);
 
   // scheduling
   void maybe_schedule(NodeRt* n);
@@ -204,16 +208,16 @@ struct NodeRt {
   std::mutex mu;
   std::timed_mutex exec;
   std::unique_ptr<detail::InputSet> inputs;  // guarded by mu
-  bool scheduled = false;                   // guarded by mu
+  bool scheduled = false;                    // guarded by mu
   std::vector<TimerRt> timers;               // guarded by mu
   std::deque<int> due;                       // guarded by mu
   std::atomic<bool> finished{false};
 
   std::vector<std::string> output_names;
-  std::vector<std::vector<Route>> routes;  // per output
+  std::vector<std::vector<Route>> routes;                                 // per output
   std::vector<std::vector<std::function<void(const MessagePtr&)>>> taps;  // per output
-  std::vector<std::uint64_t> seq;          // per output, strand-owned
-  std::vector<std::int64_t> published;     // per output, strand-owned
+  std::vector<std::uint64_t> seq;       // per output, strand-owned
+  std::vector<std::int64_t> published;  // per output, strand-owned
   // block-policy backpressure: consumers' (input) fullness, read by producers without locks
   std::unique_ptr<std::atomic<bool>[]> input_full;
   std::vector<std::pair<NodeRt*, int>> block_routes;  // my outputs that go to block inputs
@@ -271,7 +275,8 @@ class NodeContext final : public Context {
   Nanos now() const override { return n_.ex->now(); }
 
   void every(std::string_view name, Nanos period) override {
-    if (period <= 0) throw std::invalid_argument("timer '" + std::string(name) + "': period must be > 0");
+    if (period <= 0)
+      throw std::invalid_argument("timer '" + std::string(name) + "': period must be > 0");
     set_timer(name, now() + period, period);
   }
   void at(std::string_view name, Nanos t) override { set_timer(name, std::max(t, now()), 0); }
@@ -304,27 +309,38 @@ class NodeContext final : public Context {
   bool finished() const override { return n_.finished; }
   void count(std::string_view counter, std::int64_t k) override {
     auto it = n_.counters.find(counter);
-    if (it == n_.counters.end()) n_.counters.emplace(std::string(counter), k);
-    else it->second += k;
+    if (it == n_.counters.end())
+      n_.counters.emplace(std::string(counter), k);
+    else
+      it->second += k;
   }
   spdlog::logger& log() override { return *n_.logger; }
 
  protected:
   MessagePtr input_erased(std::string_view port, std::string_view t) const override {
     int i = n_.input_index(port);
-    if (i < 0) throw std::logic_error("node '" + n_.spec->id + "' reads unknown input '" + std::string(port) + "'");
+    if (i < 0)
+      throw std::logic_error("node '" + n_.spec->id + "' reads unknown input '" +
+                             std::string(port) + "'");
     if (n_.type->contract.inputs()[i].type != t)
-      throw std::logic_error("node '" + n_.spec->id + "' reads input '" + std::string(port) + "' as " + std::string(t) +
-                             ", declared " + n_.type->contract.inputs()[i].type);
+      throw std::logic_error("node '" + n_.spec->id + "' reads input '" + std::string(port) +
+                             "' as " + std::string(t) + ", declared " +
+                             n_.type->contract.inputs()[i].type);
     return i < static_cast<int>(n_.item.msgs.size()) ? n_.item.msgs[i] : nullptr;
   }
-  void publish_erased(std::string_view port, std::string_view t, MessagePtr msg, Message* fresh) override {
+  void publish_erased(std::string_view port, std::string_view t, MessagePtr msg,
+                      Message* fresh) override {
     int o = n_.output_index(port);
-    if (o < 0) throw std::logic_error("node '" + n_.spec->id + "' publishes on unknown output '" + std::string(port) + "'");
+    if (o < 0)
+      throw std::logic_error("node '" + n_.spec->id + "' publishes on unknown output '" +
+                             std::string(port) + "'");
     if (n_.type->contract.outputs()[o].type != t)
-      throw std::logic_error("node '" + n_.spec->id + "' publishes " + std::string(t) + " on '" + std::string(port) +
-                             "', declared " + n_.type->contract.outputs()[o].type);
-    if (!msg) throw std::logic_error("node '" + n_.spec->id + "' publishes a null message on '" + std::string(port) + "'");
+      throw std::logic_error("node '" + n_.spec->id + "' publishes " + std::string(t) + " on '" +
+                             std::string(port) + "', declared " +
+                             n_.type->contract.outputs()[o].type);
+    if (!msg)
+      throw std::logic_error("node '" + n_.spec->id + "' publishes a null message on '" +
+                             std::string(port) + "'");
     if (fresh) fresh->seq = ++n_.seq[o];
     ++n_.published[o];
     if (n_.ex->deterministic() && n_.spec->latency.kind != LatencyModel::Kind::kNone) {
@@ -333,8 +349,9 @@ class NodeContext final : public Context {
     }
     n_.ex->emit(&n_, o, msg);
   }
-  CallResult<Message> call_erased(std::string_view client, std::string_view req_type, std::string_view rep_type,
-                                  MessagePtr request, Nanos timeout) override;
+  CallResult<Message> call_erased(std::string_view client, std::string_view req_type,
+                                  std::string_view rep_type, MessagePtr request,
+                                  Nanos timeout) override;
 
  private:
   void set_timer(std::string_view name, Nanos t, Nanos period) {
@@ -371,7 +388,8 @@ void ExecutorCore::build() {
   for (const auto& spec : graph.nodes) {
     if (!options.host.empty() && spec.host != options.host) continue;  // another host's node
     const NodeType* t = catalog.find(spec.type);
-    if (!t) throw std::runtime_error("node '" + spec.id + "': unknown node type '" + spec.type + "'");
+    if (!t)
+      throw std::runtime_error("node '" + spec.id + "': unknown node type '" + spec.type + "'");
     auto n = std::make_unique<NodeRt>();
     n->ex = this;
     n->spec = &spec;
@@ -398,7 +416,8 @@ void ExecutorCore::build() {
     nodes.push_back(std::move(n));
   }
   for (const auto& e : graph.edges) {
-    if (!by_id.count(e.from_node) || !by_id.count(e.to_node)) continue;  // crosses hosts: a transport's job
+    if (!by_id.count(e.from_node) || !by_id.count(e.to_node))
+      continue;  // crosses hosts: a transport's job
     NodeRt* from = by_id.at(e.from_node);
     NodeRt* to = by_id.at(e.to_node);
     int o = from->output_index(e.from_port);
@@ -408,7 +427,8 @@ void ExecutorCore::build() {
     if (e.queue.policy == QueuePolicy::kBlock) from->block_routes.emplace_back(to, i);
   }
   for (const auto& c : graph.clients) {
-    if (!by_id.count(c.client_node) || !by_id.count(c.server_node)) continue;  // remote: bind_remote_client
+    if (!by_id.count(c.client_node) || !by_id.count(c.server_node))
+      continue;  // remote: bind_remote_client
     NodeRt* client = by_id.at(c.client_node);
     NodeRt* server = by_id.at(c.server_node);
     for (std::size_t k = 0; k < client->client_names.size(); ++k)
@@ -419,7 +439,8 @@ void ExecutorCore::build() {
     auto it = by_id.find(node);
     if (it == by_id.end()) throw std::invalid_argument("tap: no node '" + node + "'");
     int o = it->second->output_index(output);
-    if (o < 0) throw std::invalid_argument("tap: node '" + node + "' has no output '" + output + "'");
+    if (o < 0)
+      throw std::invalid_argument("tap: node '" + node + "' has no output '" + output + "'");
     it->second->taps[o].push_back(std::move(fn));
   }
   pending_taps.clear();
@@ -428,7 +449,8 @@ void ExecutorCore::build() {
     try {
       n->node = n->type->create(n->spec->params);
     } catch (const std::exception& e) {
-      throw std::runtime_error("node '" + n->spec->id + "' (" + n->spec->type + ") failed to construct: " + e.what());
+      throw std::runtime_error("node '" + n->spec->id + "' (" + n->spec->type +
+                               ") failed to construct: " + e.what());
     }
   }
 }
@@ -446,7 +468,8 @@ void ExecutorCore::deliver(NodeRt* to, int input, MessagePtr msg) {
   {
     std::lock_guard<std::mutex> lock(to->mu);
     to->inputs->offer(input, std::move(msg));
-    if (to->inputs->has_block_inputs()) to->input_full[input].store(to->inputs->over_capacity(input), std::memory_order_release);
+    if (to->inputs->has_block_inputs())
+      to->input_full[input].store(to->inputs->over_capacity(input), std::memory_order_release);
     if (!deterministic() && !to->scheduled && to->has_work_locked()) {
       to->scheduled = true;
       wake = true;
@@ -557,7 +580,8 @@ bool ExecutorCore::run_one(NodeRt* n, int tid) {
   std::fill(n->item.msgs.begin(), n->item.msgs.end(), nullptr);  // release, keep capacity
   if (threw) {
     ++n->errors;
-    std::string msg = "node '" + n->spec->id + "' (" + n->spec->type + ") threw in process(" + n->trigger + "): " + what;
+    std::string msg = "node '" + n->spec->id + "' (" + n->spec->type + ") threw in process(" +
+                      n->trigger + "): " + what;
     if (n->spec->on_error == ErrorPolicy::kStop) {
       n->logger->error("{} (on_error: stop)", msg);
       fail(msg);
@@ -568,7 +592,8 @@ bool ExecutorCore::run_one(NodeRt* n, int tid) {
   if (deterministic() && n->spec->latency.kind != LatencyModel::Kind::kNone) {
     Nanos cost = n->spec->latency.kind == LatencyModel::Kind::kFixed ? n->spec->latency.fixed : dur;
     n->busy_until = sim_now + cost;
-    for (auto& out : n->outbox) push_event(Event{Event::kDeliver, sim_now + cost, 0, n, out.output, 0, std::move(out.msg)});
+    for (auto& out : n->outbox)
+      push_event(Event{Event::kDeliver, sim_now + cost, 0, n, out.output, 0, std::move(out.msg)});
     n->outbox.clear();
     if (cost > 0) push_event(Event{Event::kWake, sim_now + cost, 0, n, -1, 0, nullptr});
   }
@@ -577,28 +602,33 @@ bool ExecutorCore::run_one(NodeRt* n, int tid) {
 }
 
 CallResult<Message> NodeContext::call_erased(std::string_view client, std::string_view req_type,
-                                             std::string_view rep_type, MessagePtr request, Nanos timeout) {
+                                             std::string_view rep_type, MessagePtr request,
+                                             Nanos timeout) {
   CallResult<Message> r;
   int k = -1;
   for (std::size_t i = 0; i < n_.client_names.size(); ++i)
     if (n_.client_names[i] == client) k = static_cast<int>(i);
-  if (k < 0) throw std::logic_error("node '" + n_.spec->id + "' calls unknown client port '" + std::string(client) + "'");
+  if (k < 0)
+    throw std::logic_error("node '" + n_.spec->id + "' calls unknown client port '" +
+                           std::string(client) + "'");
   const ServiceSpec* declared = n_.type->contract.find_client(client);
   if (declared->request_type != req_type || declared->reply_type != rep_type)
-    throw std::logic_error("node '" + n_.spec->id + "' calls '" + std::string(client) + "' with " + std::string(req_type) +
-                           " -> " + std::string(rep_type) + ", declared " + declared->request_type + " -> " +
-                           declared->reply_type);
+    throw std::logic_error("node '" + n_.spec->id + "' calls '" + std::string(client) + "' with " +
+                           std::string(req_type) + " -> " + std::string(rep_type) + ", declared " +
+                           declared->request_type + " -> " + declared->reply_type);
   auto& b = n_.bindings[k];
   if (!b.server && b.remote) return b.remote(std::move(request), timeout);
   if (!b.server) {
     r.status = CallStatus::kUnavailable;
-    r.error = "client '" + std::string(client) + "' of node '" + n_.spec->id + "' is not wired to a service";
+    r.error = "client '" + std::string(client) + "' of node '" + n_.spec->id +
+              "' is not wired to a service";
     return r;
   }
   return n_.ex->call_local(*b.server, *b.service, std::move(request), timeout);
 }
 
-CallResult<Message> ExecutorCore::call_local(NodeRt& s, const ServiceSpec& service, MessagePtr request, Nanos timeout) {
+CallResult<Message> ExecutorCore::call_local(NodeRt& s, const ServiceSpec& service,
+                                             MessagePtr request, Nanos timeout) {
   CallResult<Message> r;
   const ServiceSpec* svc = &service;
   auto start = SteadyClock::now();
@@ -607,7 +637,8 @@ CallResult<Message> ExecutorCore::call_local(NodeRt& s, const ServiceSpec& servi
     exec.lock();  // one thread: never contended
   } else if (!exec.try_lock_for(std::chrono::nanoseconds(std::max<Nanos>(timeout, 0)))) {
     r.status = CallStatus::kTimeout;
-    r.error = "server '" + s.spec->id + "' stayed busy past the " + std::to_string(to_seconds(timeout)) + " s timeout";
+    r.error = "server '" + s.spec->id + "' stayed busy past the " +
+              std::to_string(to_seconds(timeout)) + " s timeout";
     return r;
   }
   std::string saved = s.trigger;
@@ -631,10 +662,12 @@ CallResult<Message> ExecutorCore::call_local(NodeRt& s, const ServiceSpec& servi
   }
   s.trigger = saved;
   exec.unlock();
-  if (!deterministic() && r.ok() && SteadyClock::now() - start > std::chrono::nanoseconds(timeout)) {
+  if (!deterministic() && r.ok() &&
+      SteadyClock::now() - start > std::chrono::nanoseconds(timeout)) {
     r.status = CallStatus::kTimeout;
     r.reply.reset();
-    r.error = "reply from '" + s.spec->id + "' came after the " + std::to_string(to_seconds(timeout)) + " s timeout";
+    r.error = "reply from '" + s.spec->id + "' came after the " +
+              std::to_string(to_seconds(timeout)) + " s timeout";
   }
   return r;
 }
@@ -775,14 +808,17 @@ void ExecutorCore::timer_loop() {
 }
 
 void ExecutorCore::run_live(RunResult& result) {
-  int nworkers = options.workers > 0 ? options.workers : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  int nworkers = options.workers > 0
+                     ? options.workers
+                     : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   timer_thread = std::thread([this] { timer_loop(); });
   for (int i = 0; i < nworkers; ++i) workers.emplace_back([this, i] { worker_loop(i); });
   for (auto& n : nodes) maybe_schedule(n.get());
   std::optional<double> duration = options.duration ? options.duration : graph.duration;
   std::optional<SteadyClock::time_point> t_end;
   if (duration)
-    t_end = SteadyClock::now() + std::chrono::duration_cast<SteadyClock::duration>(std::chrono::duration<double>(*duration));
+    t_end = SteadyClock::now() + std::chrono::duration_cast<SteadyClock::duration>(
+                                     std::chrono::duration<double>(*duration));
   {
     std::unique_lock<std::mutex> lock(state_mu);
     for (;;) {
@@ -804,12 +840,14 @@ void ExecutorCore::run_live(RunResult& result) {
   // Drain: no new timer events; let queued messages be processed, within the drain timeout.
   draining = true;
   stop_all_timers();
-  auto drain_end = SteadyClock::now() + std::chrono::duration_cast<SteadyClock::duration>(std::chrono::duration<double>(options.drain_timeout));
+  auto drain_end = SteadyClock::now() + std::chrono::duration_cast<SteadyClock::duration>(
+                                            std::chrono::duration<double>(options.drain_timeout));
   while (!idle() && SteadyClock::now() < drain_end) {
     std::unique_lock<std::mutex> lock(state_mu);
     state_cv.wait_for(lock, std::chrono::milliseconds(5));
   }
-  if (!idle()) log->warn("drain timeout ({} s): stopping with messages still queued", options.drain_timeout);
+  if (!idle())
+    log->warn("drain timeout ({} s): stopping with messages still queued", options.drain_timeout);
   {
     std::lock_guard<std::mutex> lock(ready_mu);
     workers_stop = true;
@@ -885,8 +923,11 @@ void ExecutorCore::run_deterministic(RunResult& result) {
       events.pop();
       if (e.kind != Event::kTimer) --pending_message_events;
       switch (e.kind) {
-        case Event::kDeliver: emit(e.node, e.index, e.msg); break;
-        case Event::kWake: break;
+        case Event::kDeliver:
+          emit(e.node, e.index, e.msg);
+          break;
+        case Event::kWake:
+          break;
         case Event::kTimer: {
           NodeRt* n = e.node;
           bool rearm = false;
@@ -940,8 +981,10 @@ RunResult ExecutorCore::run() {
     }
   }
   if (started == nodes.size()) {
-    if (deterministic()) run_deterministic(result);
-    else run_live(result);
+    if (deterministic())
+      run_deterministic(result);
+    else
+      run_live(result);
   }
   // stop() in graph order.
   for (std::size_t i = 0; i < started; ++i) {
@@ -1005,9 +1048,12 @@ std::vector<NodeMetrics> ExecutorCore::collect_metrics() {
 
 static void json_escape(std::ostream& os, const std::string& s) {
   for (char c : s) {
-    if (c == '"' || c == '\\') os << '\\' << c;
-    else if (static_cast<unsigned char>(c) < 0x20) os << ' ';
-    else os << c;
+    if (c == '"' || c == '\\')
+      os << '\\' << c;
+    else if (static_cast<unsigned char>(c) < 0x20)
+      os << ' ';
+    else
+      os << c;
   }
 }
 
@@ -1028,8 +1074,8 @@ void ExecutorCore::write_trace() {
     os << "\",\"cat\":\"";
     json_escape(os, n.spec->type);
     char buf[96];
-    std::snprintf(buf, sizeof buf, "\",\"ph\":\"X\",\"pid\":1,\"tid\":%d,\"ts\":%.3f,\"dur\":%.3f", e.tid + 1,
-                  static_cast<double>(e.start) / 1e3, static_cast<double>(e.dur) / 1e3);
+    std::snprintf(buf, sizeof buf, "\",\"ph\":\"X\",\"pid\":1,\"tid\":%d,\"ts\":%.3f,\"dur\":%.3f",
+                  e.tid + 1, static_cast<double>(e.start) / 1e3, static_cast<double>(e.dur) / 1e3);
     os << buf << ",\"args\":{\"node\":\"";
     json_escape(os, n.spec->id);
     os << "\",\"port\":\"";
@@ -1044,18 +1090,22 @@ void ExecutorCore::write_trace() {
 
 static std::string fmt_duration(Nanos ns) {
   char buf[32];
-  if (ns < 10'000) std::snprintf(buf, sizeof buf, "%lld ns", static_cast<long long>(ns));
-  else if (ns < 10'000'000) std::snprintf(buf, sizeof buf, "%.1f us", static_cast<double>(ns) / 1e3);
-  else if (ns < 10'000'000'000LL) std::snprintf(buf, sizeof buf, "%.1f ms", static_cast<double>(ns) / 1e6);
-  else std::snprintf(buf, sizeof buf, "%.2f s", static_cast<double>(ns) / 1e9);
+  if (ns < 10'000)
+    std::snprintf(buf, sizeof buf, "%lld ns", static_cast<long long>(ns));
+  else if (ns < 10'000'000)
+    std::snprintf(buf, sizeof buf, "%.1f us", static_cast<double>(ns) / 1e3);
+  else if (ns < 10'000'000'000LL)
+    std::snprintf(buf, sizeof buf, "%.1f ms", static_cast<double>(ns) / 1e6);
+  else
+    std::snprintf(buf, sizeof buf, "%.2f s", static_cast<double>(ns) / 1e9);
   return buf;
 }
 
 std::string format_metrics(const std::vector<NodeMetrics>& metrics) {
   std::ostringstream os;
   char line[512];
-  std::snprintf(line, sizeof line, "%-22s %-18s %10s %10s %8s %7s %10s %10s %10s\n", "node", "type", "in", "out",
-                "drops", "errors", "p50", "p99", "max");
+  std::snprintf(line, sizeof line, "%-22s %-18s %10s %10s %8s %7s %10s %10s %10s\n", "node", "type",
+                "in", "out", "drops", "errors", "p50", "p99", "max");
   os << line;
   for (const auto& m : metrics) {
     std::int64_t in = 0, out = 0, drops = 0;
@@ -1064,15 +1114,18 @@ std::string format_metrics(const std::vector<NodeMetrics>& metrics) {
       drops += p.dropped + p.unmatched;
     }
     for (const auto& p : m.outputs) out += p.published;
-    std::snprintf(line, sizeof line, "%-22s %-18s %10lld %10lld %8lld %7lld %10s %10s %10s\n", m.id.c_str(), m.type.c_str(),
-                  static_cast<long long>(in), static_cast<long long>(out), static_cast<long long>(drops),
-                  static_cast<long long>(m.errors), fmt_duration(m.p50).c_str(), fmt_duration(m.p99).c_str(),
-                  fmt_duration(m.max).c_str());
+    std::snprintf(line, sizeof line, "%-22s %-18s %10lld %10lld %8lld %7lld %10s %10s %10s\n",
+                  m.id.c_str(), m.type.c_str(), static_cast<long long>(in),
+                  static_cast<long long>(out), static_cast<long long>(drops),
+                  static_cast<long long>(m.errors), fmt_duration(m.p50).c_str(),
+                  fmt_duration(m.p99).c_str(), fmt_duration(m.max).c_str());
     os << line;
     for (const auto& p : m.inputs) {
       if (p.dropped == 0 && p.unmatched == 0) continue;
-      std::snprintf(line, sizeof line, "  input %-16s dropped %lld (queue) %lld (unmatched stamp) of %lld\n", p.port.c_str(),
-                    static_cast<long long>(p.dropped), static_cast<long long>(p.unmatched), static_cast<long long>(p.received));
+      std::snprintf(line, sizeof line,
+                    "  input %-16s dropped %lld (queue) %lld (unmatched stamp) of %lld\n",
+                    p.port.c_str(), static_cast<long long>(p.dropped),
+                    static_cast<long long>(p.unmatched), static_cast<long long>(p.received));
       os << line;
     }
     for (const auto& [k, v] : m.counters) {
@@ -1093,13 +1146,15 @@ Executor::~Executor() = default;
 RunResult Executor::run() { return impl_->run(); }
 void Executor::request_stop(const std::string& reason) { impl_->request_stop(reason); }
 
-void Executor::tap(const std::string& node, const std::string& output, std::function<void(const MessagePtr&)> fn) {
+void Executor::tap(const std::string& node, const std::string& output,
+                   std::function<void(const MessagePtr&)> fn) {
   if (impl_->running) throw std::logic_error("Executor::tap() after run()");
   if (impl_->built) {
     auto it = impl_->by_id.find(node);
     if (it == impl_->by_id.end()) throw std::invalid_argument("tap: no node '" + node + "'");
     int o = it->second->output_index(output);
-    if (o < 0) throw std::invalid_argument("tap: node '" + node + "' has no output '" + output + "'");
+    if (o < 0)
+      throw std::invalid_argument("tap: node '" + node + "' has no output '" + output + "'");
     it->second->taps[o].push_back(std::move(fn));
     return;
   }
@@ -1110,23 +1165,27 @@ void Executor::bind_remote_client(const std::string& node, const std::string& cl
                                   std::function<CallResult<Message>(MessagePtr, Nanos)> call) {
   impl_->build();
   auto it = impl_->by_id.find(node);
-  if (it == impl_->by_id.end()) throw std::invalid_argument("bind_remote_client: no local node '" + node + "'");
+  if (it == impl_->by_id.end())
+    throw std::invalid_argument("bind_remote_client: no local node '" + node + "'");
   auto& n = *it->second;
   for (std::size_t k = 0; k < n.client_names.size(); ++k)
     if (n.client_names[k] == client) {
       n.bindings[k].remote = std::move(call);
       return;
     }
-  throw std::invalid_argument("bind_remote_client: node '" + node + "' has no client '" + client + "'");
+  throw std::invalid_argument("bind_remote_client: node '" + node + "' has no client '" + client +
+                              "'");
 }
 
-CallResult<Message> Executor::call_service(const std::string& node, const std::string& service, MessagePtr request,
-                                           Nanos timeout) {
+CallResult<Message> Executor::call_service(const std::string& node, const std::string& service,
+                                           MessagePtr request, Nanos timeout) {
   impl_->build();
   auto it = impl_->by_id.find(node);
-  if (it == impl_->by_id.end()) throw std::invalid_argument("call_service: no local node '" + node + "'");
+  if (it == impl_->by_id.end())
+    throw std::invalid_argument("call_service: no local node '" + node + "'");
   const ServiceSpec* svc = it->second->type->contract.find_service(service);
-  if (!svc) throw std::invalid_argument("call_service: node '" + node + "' serves no '" + service + "'");
+  if (!svc)
+    throw std::invalid_argument("call_service: node '" + node + "' serves no '" + service + "'");
   return impl_->call_local(*it->second, *svc, std::move(request), timeout);
 }
 
@@ -1140,7 +1199,8 @@ void Executor::inject(const std::string& node, const std::string& input, Message
   auto it = impl_->by_id.find(node);
   if (it == impl_->by_id.end()) throw std::invalid_argument("inject: no node '" + node + "'");
   int i = it->second->input_index(input);
-  if (i < 0) throw std::invalid_argument("inject: node '" + node + "' has no input '" + input + "'");
+  if (i < 0)
+    throw std::invalid_argument("inject: node '" + node + "' has no input '" + input + "'");
   if (impl_->deterministic()) {
     std::lock_guard<std::mutex> lock(impl_->inject_mu);
     impl_->injected.emplace_back(it->second, i, std::move(msg));

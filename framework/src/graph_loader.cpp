@@ -107,11 +107,16 @@ struct Scope {
 
 nlohmann::json to_json(const Value& v) {
   switch (v.kind()) {
-    case Value::Kind::kNull: return nullptr;
-    case Value::Kind::kBool: return v.as_bool();
-    case Value::Kind::kInt: return v.as_int();
-    case Value::Kind::kDouble: return v.as_double();
-    case Value::Kind::kString: return v.as_string();
+    case Value::Kind::kNull:
+      return nullptr;
+    case Value::Kind::kBool:
+      return v.as_bool();
+    case Value::Kind::kInt:
+      return v.as_int();
+    case Value::Kind::kDouble:
+      return v.as_double();
+    case Value::Kind::kString:
+      return v.as_string();
     case Value::Kind::kList: {
       nlohmann::json a = nlohmann::json::array();
       for (const auto& e : v.as_list()) a.push_back(to_json(e));
@@ -136,7 +141,8 @@ std::vector<Diagnostic> sorted(std::vector<Diagnostic> d) {
 
 class Loader {
  public:
-  Loader(const Catalog& catalog, const LoadOptions& options) : catalog_(catalog), options_(options) {}
+  Loader(const Catalog& catalog, const LoadOptions& options)
+      : catalog_(catalog), options_(options) {}
 
   GraphSpec load(const std::string& text, const std::string& file) {
     YAML::Node root;
@@ -158,7 +164,9 @@ class Loader {
     if (m.is_null()) return {file, 0, 0};
     return {file, m.line + 1, m.column + 1};
   }
-  void error(SourceLocation where, std::string msg) { diags_.push_back({std::move(where), std::move(msg)}); }
+  void error(SourceLocation where, std::string msg) {
+    diags_.push_back({std::move(where), std::move(msg)});
+  }
 
   bool parse(const std::string& text, const std::string& file, YAML::Node& out) {
     try {
@@ -202,21 +210,25 @@ class Loader {
     // because of the deeper one (anyOf branches, nested objects): report the deeper one only.
     auto has_deeper = [&](const std::vector<std::string>& ctx) {
       for (const auto& other : all)
-        if (other.context.size() > ctx.size() && std::equal(ctx.begin(), ctx.end(), other.context.begin())) return true;
+        if (other.context.size() > ctx.size() &&
+            std::equal(ctx.begin(), ctx.end(), other.context.begin()))
+          return true;
       return false;
     };
     // One message per path: unknown keys each; otherwise the most telling description.
     std::map<std::vector<std::string>, std::vector<std::string>> by_path;
     std::vector<std::vector<std::string>> order;
     for (const auto& err : all) {
-      bool specific = err.description.find("could not be validated using 'properties'") != std::string::npos ||
-                      err.description.find("Missing required property") != std::string::npos;
+      bool specific =
+          err.description.find("could not be validated using 'properties'") != std::string::npos ||
+          err.description.find("Missing required property") != std::string::npos;
       if (!specific && has_deeper(err.context)) continue;
       if (!by_path.count(err.context)) order.push_back(err.context);
       by_path[err.context].push_back(err.description);
     }
     auto rank = [](const std::string& d) {
-      if (d.find("oneOf") != std::string::npos || d.find("exactly one") != std::string::npos) return 0;
+      if (d.find("oneOf") != std::string::npos || d.find("exactly one") != std::string::npos)
+        return 0;
       if (d.find("enum") != std::string::npos) return 1;
       if (d.find("anyOf") != std::string::npos || d.find("regex") != std::string::npos) return 2;
       if (d.find("Missing required") != std::string::npos) return 3;
@@ -226,15 +238,18 @@ class Loader {
       const auto& descs = by_path[ctx];
       std::vector<std::string> chosen;
       for (const auto& d : descs)
-        if (d.find("could not be validated using 'properties'") != std::string::npos) chosen.push_back(d);
+        if (d.find("could not be validated using 'properties'") != std::string::npos)
+          chosen.push_back(d);
       if (chosen.empty()) {
-        chosen.push_back(*std::min_element(descs.begin(), descs.end(),
-                                           [&](const std::string& x, const std::string& y) { return rank(x) < rank(y); }));
+        chosen.push_back(*std::min_element(
+            descs.begin(), descs.end(),
+            [&](const std::string& x, const std::string& y) { return rank(x) < rank(y); }));
       }
       for (const auto& d : chosen) {
         std::string msg;
         SourceLocation where = locate(root, ctx, file, msg, d);
-        std::string key = where.file + std::to_string(where.line) + ":" + std::to_string(where.column) + msg;
+        std::string key =
+            where.file + std::to_string(where.line) + ":" + std::to_string(where.column) + msg;
         if (seen.insert(key).second) error(where, msg);
       }
     }
@@ -256,7 +271,8 @@ class Loader {
     std::string path;
     for (std::size_t i = 1; i < context.size(); ++i) {
       std::string key = context[i];
-      if (key.size() >= 2 && key.front() == '[' && key.back() == ']') key = key.substr(1, key.size() - 2);
+      if (key.size() >= 2 && key.front() == '[' && key.back() == ']')
+        key = key.substr(1, key.size() - 2);
       if (cur.IsMap()) {
         YAML::Node next;
         bool found = false;
@@ -280,7 +296,8 @@ class Loader {
     SourceLocation where = at(file, cur.Mark());
     const std::string prefix = "'" + (path.empty() ? std::string("(top level)") : path) + "': ";
     // Unknown keys: point at the key itself and list what is allowed.
-    const std::string marker = "could not be validated using 'properties' or 'additionalProperties' constraints: '";
+    const std::string marker =
+        "could not be validated using 'properties' or 'additionalProperties' constraints: '";
     auto p = description.find(marker);
     if (p != std::string::npos && cur.IsMap()) {
       std::string name = description.substr(p + marker.size());
@@ -288,27 +305,40 @@ class Loader {
       for (const auto& kv : cur)
         if (kv.first.Scalar() == name) where = at(file, kv.first.Mark());
       bool is_node = context.size() == 3 && context[1] == "[nodes]";
-      std::string allowed = is_node ? "type, include, host, params, inputs, clients, latency, on_error"
-                                    : (context.size() == 1 ? "graph, description, clock, duration, on_error, hosts, params, inputs, outputs, nodes"
-                                                           : "");
-      msg = "unknown key '" + name + "'" + (path.empty() ? " at the top level" : " in '" + path + "'") +
+      std::string allowed =
+          is_node ? "type, include, host, params, inputs, clients, latency, on_error"
+                  : (context.size() == 1 ? "graph, description, clock, duration, on_error, hosts, "
+                                           "params, inputs, outputs, nodes"
+                                         : "");
+      msg = "unknown key '" + name + "'" +
+            (path.empty() ? " at the top level" : " in '" + path + "'") +
             (allowed.empty() ? "" : " (expected one of: " + allowed + ")");
       return where;
     }
-    if (description.find("oneOf") != std::string::npos || description.find("exactly one") != std::string::npos) {
-      msg = prefix + "a node has exactly one of 'type' (a node type) or 'include' (a subgraph file)";
+    if (description.find("oneOf") != std::string::npos ||
+        description.find("exactly one") != std::string::npos) {
+      msg =
+          prefix + "a node has exactly one of 'type' (a node type) or 'include' (a subgraph file)";
       return where;
     }
-    if (description.find("regex") != std::string::npos || description.find("anyOf") != std::string::npos) {
-      msg = prefix + "expected a port reference 'node/port' or {from: node/port, queue: N, policy: P, deadline: S}, got '" +
-            (cur.IsScalar() ? cur.Scalar() : std::string("a ") + (cur.IsMap() ? "map" : "list")) + "'";
+    if (description.find("regex") != std::string::npos ||
+        description.find("anyOf") != std::string::npos) {
+      msg = prefix +
+            "expected a port reference 'node/port' or {from: node/port, queue: N, policy: P, "
+            "deadline: S}, got '" +
+            (cur.IsScalar() ? cur.Scalar() : std::string("a ") + (cur.IsMap() ? "map" : "list")) +
+            "'";
       return where;
     }
     if (description.find("Failed to match against any enum values") != std::string::npos) {
-      msg = prefix + "'" + (cur.IsScalar() ? cur.Scalar() : std::string("?")) + "' is not an allowed value";
-      if (path.find("policy") != std::string::npos) msg += " (drop_oldest, drop_newest, block)";
-      else if (path.find("on_error") != std::string::npos) msg += " (stop, drop)";
-      else if (path == "clock") msg += " (wall, deterministic)";
+      msg = prefix + "'" + (cur.IsScalar() ? cur.Scalar() : std::string("?")) +
+            "' is not an allowed value";
+      if (path.find("policy") != std::string::npos)
+        msg += " (drop_oldest, drop_newest, block)";
+      else if (path.find("on_error") != std::string::npos)
+        msg += " (stop, drop)";
+      else if (path == "clock")
+        msg += " (wall, deterministic)";
       return where;
     }
     if (description.find("Missing required property 'nodes'") != std::string::npos) {
@@ -323,11 +353,15 @@ class Loader {
   void read_top(const YAML::Node& root, const std::string& file, GraphSpec& g) {
     g.name = root["graph"] ? root["graph"].Scalar() : file;
     if (root["description"]) g.description = root["description"].Scalar();
-    if (root["clock"]) g.clock = root["clock"].Scalar() == "deterministic" ? ClockKind::kDeterministic : ClockKind::kWall;
-    if (root["on_error"]) g.on_error = root["on_error"].Scalar() == "drop" ? ErrorPolicy::kDrop : ErrorPolicy::kStop;
+    if (root["clock"])
+      g.clock =
+          root["clock"].Scalar() == "deterministic" ? ClockKind::kDeterministic : ClockKind::kWall;
+    if (root["on_error"])
+      g.on_error = root["on_error"].Scalar() == "drop" ? ErrorPolicy::kDrop : ErrorPolicy::kStop;
     if (root["duration"]) g.duration = root["duration"].as<double>();
     if (root["hosts"]) {
-      for (const auto& kv : root["hosts"]) g.hosts[kv.first.Scalar()] = detail::yaml_to_value(kv.second);
+      for (const auto& kv : root["hosts"])
+        g.hosts[kv.first.Scalar()] = detail::yaml_to_value(kv.second);
     }
     hosts_ = g.hosts;
     default_policy_ = g.on_error;
@@ -338,7 +372,8 @@ class Loader {
   Value substitute(const Value& v, const Value::Map& args) {
     if (v.kind() == Value::Kind::kString) {
       const std::string& s = v.as_string();
-      if (s.size() > 3 && s.rfind("${", 0) == 0 && s.back() == '}' && s.find("${", 2) == std::string::npos) {
+      if (s.size() > 3 && s.rfind("${", 0) == 0 && s.back() == '}' &&
+          s.find("${", 2) == std::string::npos) {
         auto it = args.find(s.substr(2, s.size() - 3));
         if (it != args.end()) return it->second;  // whole value: keeps its type
       }
@@ -351,8 +386,10 @@ class Loader {
         if (close == std::string::npos) break;
         out += s.substr(pos, open - pos);
         auto it = args.find(s.substr(open + 2, close - open - 2));
-        out += it != args.end() ? (it->second.kind() == Value::Kind::kString ? it->second.as_string() : it->second.to_string())
-                                : s.substr(open, close - open + 1);
+        out += it != args.end()
+                   ? (it->second.kind() == Value::Kind::kString ? it->second.as_string()
+                                                                : it->second.to_string())
+                   : s.substr(open, close - open + 1);
         pos = close + 1;
       }
       out += s.substr(std::min(pos, s.size()));
@@ -373,7 +410,8 @@ class Loader {
 
   // Loads one file's nodes (recursing into includes); returns what it exports.
   Scope flatten(const YAML::Node& root, const std::string& file, const std::string& prefix,
-                const Value::Map& args, const std::string& host_default, std::vector<std::string>& stack) {
+                const Value::Map& args, const std::string& host_default,
+                std::vector<std::string>& stack) {
     Scope scope;
     std::map<std::string, Scope> children;  // include id -> its scope
     std::set<std::string> local_ids;
@@ -391,8 +429,9 @@ class Loader {
       if (n["host"] && !hosts_.empty() && hosts_.find(host) == hosts_.end()) {
         std::vector<std::string> known;
         for (const auto& [h, _] : hosts_) known.push_back(h);
-        error(at(file, n["host"].Mark()), "node '" + prefix + id + "' names host '" + host +
-                                              "', which the graph does not declare (hosts: " + join_names(known) + ")");
+        error(at(file, n["host"].Mark()),
+              "node '" + prefix + id + "' names host '" + host +
+                  "', which the graph does not declare (hosts: " + join_names(known) + ")");
       }
       if (n["include"]) {
         children[id] = include(n, id, file, prefix, host, stack);
@@ -419,16 +458,21 @@ class Loader {
       }
       if (n["latency"]) {
         const YAML::Node l = n["latency"];
-        if (l.Scalar() == "measured") raw.latency.kind = LatencyModel::Kind::kMeasured;
-        else if (l.Scalar() != "none") raw.latency = {LatencyModel::Kind::kFixed, from_seconds(l.as<double>())};
+        if (l.Scalar() == "measured")
+          raw.latency.kind = LatencyModel::Kind::kMeasured;
+        else if (l.Scalar() != "none")
+          raw.latency = {LatencyModel::Kind::kFixed, from_seconds(l.as<double>())};
       }
-      if (n["on_error"]) raw.on_error = n["on_error"].Scalar() == "drop" ? ErrorPolicy::kDrop : ErrorPolicy::kStop;
+      if (n["on_error"])
+        raw.on_error = n["on_error"].Scalar() == "drop" ? ErrorPolicy::kDrop : ErrorPolicy::kStop;
       if (!hosts_.empty() && raw.host.empty()) {
         std::vector<std::string> known;
         for (const auto& [h, _] : hosts_) known.push_back(h);
-        error(where, "node '" + raw.id + "' has no 'host:' but the graph declares hosts (" + join_names(known) + ")");
+        error(where, "node '" + raw.id + "' has no 'host:' but the graph declares hosts (" +
+                         join_names(known) + ")");
       }
-      if (flat_ids_.count(raw.id)) error(where, "duplicate node id '" + raw.id + "' (after including subgraphs)");
+      if (flat_ids_.count(raw.id))
+        error(where, "duplicate node id '" + raw.id + "' (after including subgraphs)");
       flat_ids_.insert(raw.id);
       nodes_.push_back(std::move(raw));
     }
@@ -442,16 +486,19 @@ class Loader {
         if (out == child->second.exported_outputs.end()) {
           std::vector<std::string> names;
           for (const auto& [k, _] : child->second.exported_outputs) names.push_back(k);
-          error(where, "subgraph '" + prefix + r.node + "' exports no output '" + r.port + "' (it exports: " + join_names(names) + ")");
+          error(where, "subgraph '" + prefix + r.node + "' exports no output '" + r.port +
+                           "' (it exports: " + join_names(names) + ")");
           ok = false;
           return {};
         }
         return out->second;
       }
       if (!local_ids.count(r.node)) {
-        error(where, "'" + ref + "' names node '" + r.node + "', which is not in " +
-                         (prefix.empty() ? std::string("the graph") : "subgraph '" + prefix.substr(0, prefix.size() - 1) + "'") +
-                         nearest_node(r.node, local_ids));
+        error(where,
+              "'" + ref + "' names node '" + r.node + "', which is not in " +
+                  (prefix.empty() ? std::string("the graph")
+                                  : "subgraph '" + prefix.substr(0, prefix.size() - 1) + "'") +
+                  nearest_node(r.node, local_ids));
         ok = false;
         return {};
       }
@@ -468,7 +515,8 @@ class Loader {
           const std::string port = in.first.Scalar();
           SourceLocation pw = at(file, in.first.Mark());
           if (!ports.insert(port).second) {
-            error(pw, "input '" + port + "' of node '" + prefix + id + "' is wired twice (one producer per input)");
+            error(pw, "input '" + port + "' of node '" + prefix + id +
+                          "' is wired twice (one producer per input)");
             continue;
           }
           RawEdge e;
@@ -493,7 +541,8 @@ class Loader {
             if (target == child.exported_inputs.end()) {
               std::vector<std::string> names;
               for (const auto& [k, _] : child.exported_inputs) names.push_back(k);
-              error(pw, "subgraph '" + prefix + id + "' has no input '" + port + "' (its inputs: " + join_names(names) + ")");
+              error(pw, "subgraph '" + prefix + id + "' has no input '" + port +
+                            "' (its inputs: " + join_names(names) + ")");
               continue;
             }
             for (const auto& t : target->second) {
@@ -509,7 +558,8 @@ class Loader {
       }
       if (n["clients"] && n["clients"].IsMap()) {
         if (is_include) {
-          error(at(file, n["clients"].Mark()), "an include node takes params and inputs; wire clients inside the subgraph");
+          error(at(file, n["clients"].Mark()),
+                "an include node takes params and inputs; wire clients inside the subgraph");
           continue;
         }
         for (const auto& c : n["clients"]) {
@@ -534,8 +584,9 @@ class Loader {
         for (const auto& ref : refs) {
           PortRef r = split_ref(ref);
           if (!local_ids.count(r.node) || children.count(r.node)) {
-            error(at(file, kv.second.Mark()), "exported input '" + kv.first.Scalar() + "' names '" + ref +
-                                                  "', which is not an input of a node in this file");
+            error(at(file, kv.second.Mark()),
+                  "exported input '" + kv.first.Scalar() + "' names '" + ref +
+                      "', which is not an input of a node in this file");
             continue;
           }
           scope.exported_inputs[kv.first.Scalar()].push_back({prefix + r.node, r.port});
@@ -569,18 +620,21 @@ class Loader {
         best = id;
       }
     }
-    if (!best.empty() && best_d <= std::max<std::size_t>(2, name.size() / 3)) return " (did you mean '" + best + "'?)";
+    if (!best.empty() && best_d <= std::max<std::size_t>(2, name.size() / 3))
+      return " (did you mean '" + best + "'?)";
     return "";
   }
 
-  Scope include(const YAML::Node& n, const std::string& id, const std::string& file, const std::string& prefix,
-                const std::string& host, std::vector<std::string>& stack) {
+  Scope include(const YAML::Node& n, const std::string& id, const std::string& file,
+                const std::string& prefix, const std::string& host,
+                std::vector<std::string>& stack) {
     const YAML::Node inc = n["include"];
     SourceLocation where = at(file, inc.Mark());
     std::string path = inc.Scalar();
     if (path.empty() || path[0] != '/') path = dirname_of(file) + path;
     if (std::find(stack.begin(), stack.end(), path) != stack.end()) {
-      error(where, "include cycle: '" + path + "' includes itself (through " + join_names(stack) + ")");
+      error(where,
+            "include cycle: '" + path + "' includes itself (through " + join_names(stack) + ")");
       return {};
     }
     std::ifstream in(path);
@@ -596,7 +650,8 @@ class Loader {
     // The subgraph's own parameters: defaults from its file, values from the include node.
     Value::Map args;
     if (child["params"]) {
-      for (const auto& p : child["params"]) args[p.first.Scalar()] = detail::yaml_to_value(p.second);
+      for (const auto& p : child["params"])
+        args[p.first.Scalar()] = detail::yaml_to_value(p.second);
     }
     if (n["params"] && n["params"].IsMap()) {
       for (const auto& p : n["params"]) {
@@ -604,8 +659,9 @@ class Loader {
         if (!args.count(name)) {
           std::vector<std::string> known;
           for (const auto& [k, _] : args) known.push_back(k);
-          error(at(file, p.first.Mark()), "subgraph '" + prefix + id + "' (" + inc.Scalar() + ") has no parameter '" +
-                                              name + "' (its parameters: " + join_names(known) + ")");
+          error(at(file, p.first.Mark()), "subgraph '" + prefix + id + "' (" + inc.Scalar() +
+                                              ") has no parameter '" + name +
+                                              "' (its parameters: " + join_names(known) + ")");
           continue;
         }
         args[name] = detail::yaml_to_value(p.second);
@@ -628,10 +684,13 @@ class Loader {
         error(where, "--set " + o + ": expected node.param=value");
         continue;
       }
-      std::string node = o.substr(0, dot), param = o.substr(dot + 1, eq - dot - 1), text = o.substr(eq + 1);
-      auto it = std::find_if(nodes_.begin(), nodes_.end(), [&](const RawNode& r) { return r.id == node; });
+      std::string node = o.substr(0, dot), param = o.substr(dot + 1, eq - dot - 1),
+                  text = o.substr(eq + 1);
+      auto it = std::find_if(nodes_.begin(), nodes_.end(),
+                             [&](const RawNode& r) { return r.id == node; });
       if (it == nodes_.end()) {
-        error(where, "--set " + o + ": no node '" + node + "' in the graph" + nearest_node(node, flat_ids_));
+        error(where, "--set " + o + ": no node '" + node + "' in the graph" +
+                         nearest_node(node, flat_ids_));
         continue;
       }
       Value v;
@@ -655,8 +714,10 @@ class Loader {
         std::string msg = "node '" + raw.id + "': unknown node type '" + raw.type + "'";
         auto near = catalog_.nearest(raw.type);
         if (!near.empty()) msg += " (nearest known: " + join_names(near) + ")";
-        if (catalog_.types().empty()) msg += "; no node types were found on the plugin search path (DFG_PLUGIN_PATH)";
-        for (const auto& f : catalog_.failures()) msg += "; plugin " + f.path + " was not loaded: " + f.reason;
+        if (catalog_.types().empty())
+          msg += "; no node types were found on the plugin search path (DFG_PLUGIN_PATH)";
+        for (const auto& f : catalog_.failures())
+          msg += "; plugin " + f.path + " was not loaded: " + f.reason;
         error(raw.type_where, msg);
         continue;
       }
@@ -686,7 +747,8 @@ class Loader {
         continue;
       }
       if (from_t == types.end() || to_t == types.end()) {  // unknown type reported already
-        if (to_t != types.end() && to_t->second->contract.find_input(e.to.port)) ++producers[{e.to.node, e.to.port}];
+        if (to_t != types.end() && to_t->second->contract.find_input(e.to.port))
+          ++producers[{e.to.node, e.to.port}];
         continue;
       }
       const Contract& fc = from_t->second->contract;
@@ -695,26 +757,30 @@ class Loader {
       const PortSpec* in = tc.find_input(e.to.port);
       // The input is wired, even if the edge has another problem: no second "not connected".
       if (in && ++producers[{e.to.node, e.to.port}] > 1) {
-        error(e.where, "input '" + e.to.port + "' of node '" + e.to.node + "' has more than one producer ('" + ref +
+        error(e.where, "input '" + e.to.port + "' of node '" + e.to.node +
+                           "' has more than one producer ('" + ref +
                            "' is the second); merge them in a node instead");
         continue;
       }
       bool bad = false;
       if (!in) {
-        error(e.where, "node '" + e.to.node + "' (" + to_t->second->name + ") has no input '" + e.to.port +
-                           "'; its inputs are: " + port_names(tc.inputs()));
+        error(e.where, "node '" + e.to.node + "' (" + to_t->second->name + ") has no input '" +
+                           e.to.port + "'; its inputs are: " + port_names(tc.inputs()));
         bad = true;
       }
       if (!out) {
-        std::string extra = fc.find_service(e.from.port) ? " ('" + e.from.port + "' is a service: wire it under clients:)" : "";
-        error(e.where, "node '" + e.from.node + "' (" + from_t->second->name + ") has no output '" + e.from.port +
-                           "'; its outputs are: " + port_names(fc.outputs()) + extra);
+        std::string extra = fc.find_service(e.from.port)
+                                ? " ('" + e.from.port + "' is a service: wire it under clients:)"
+                                : "";
+        error(e.where, "node '" + e.from.node + "' (" + from_t->second->name + ") has no output '" +
+                           e.from.port + "'; its outputs are: " + port_names(fc.outputs()) + extra);
         bad = true;
       }
       if (bad) continue;
       if (in->type != out->type) {
-        error(e.where, "input '" + e.to.port + "' of node '" + e.to.node + "' (" + to_t->second->name + ") takes " +
-                           in->type + ", but '" + ref + "' emits " + out->type);
+        error(e.where, "input '" + e.to.port + "' of node '" + e.to.node + "' (" +
+                           to_t->second->name + ") takes " + in->type + ", but '" + ref +
+                           "' emits " + out->type);
         continue;
       }
       EdgeSpec spec;
@@ -736,8 +802,9 @@ class Loader {
       if (t == types.end()) continue;
       for (const auto& in : t->second->contract.inputs()) {
         if (in.optional || producers.count({raw.id, in.name})) continue;
-        error(raw.where, "input '" + in.name + "' (" + in.type + ") of node '" + raw.id + "' (" + raw.type +
-                             ") is not connected; wire it under inputs: or use a node that does not need it");
+        error(raw.where,
+              "input '" + in.name + "' (" + in.type + ") of node '" + raw.id + "' (" + raw.type +
+                  ") is not connected; wire it under inputs: or use a node that does not need it");
       }
     }
     // Clients.
@@ -749,30 +816,38 @@ class Loader {
       const ServiceSpec* client = ct->second->contract.find_client(c.client.port);
       const std::string ref = c.server.node + "/" + c.server.port;
       if (!client) {
-        error(c.where, "node '" + c.client.node + "' (" + ct->second->name + ") has no client port '" + c.client.port +
+        error(c.where, "node '" + c.client.node + "' (" + ct->second->name +
+                           ") has no client port '" + c.client.port +
                            "'; its clients are: " + port_names(ct->second->contract.clients()));
         continue;
       }
       if (!wired.insert({c.client.node, c.client.port}).second) {
-        error(c.where, "client '" + c.client.port + "' of node '" + c.client.node + "' is wired twice");
+        error(c.where,
+              "client '" + c.client.port + "' of node '" + c.client.node + "' is wired twice");
         continue;
       }
       if (c.client.node == c.server.node) {
-        error(c.where, "node '" + c.client.node + "' cannot call its own service (it would wait for itself)");
+        error(c.where, "node '" + c.client.node +
+                           "' cannot call its own service (it would wait for itself)");
         continue;
       }
       const ServiceSpec* service = st->second->contract.find_service(c.server.port);
       if (!service) {
-        std::string what = st->second->contract.find_output(c.server.port) ? " ('" + c.server.port + "' is an output, not a service)" : "";
-        error(c.where, "client '" + c.client.port + "' of node '" + c.client.node + "' is wired to '" + ref +
-                           "', which is not a service" + what + "; services of '" + c.server.node + "' (" +
-                           st->second->name + "): " + port_names(st->second->contract.services()));
+        std::string what = st->second->contract.find_output(c.server.port)
+                               ? " ('" + c.server.port + "' is an output, not a service)"
+                               : "";
+        error(c.where, "client '" + c.client.port + "' of node '" + c.client.node +
+                           "' is wired to '" + ref + "', which is not a service" + what +
+                           "; services of '" + c.server.node + "' (" + st->second->name +
+                           "): " + port_names(st->second->contract.services()));
         continue;
       }
-      if (service->request_type != client->request_type || service->reply_type != client->reply_type) {
-        error(c.where, "client '" + c.client.port + "' of node '" + c.client.node + "' calls " + client->request_type +
-                           " -> " + client->reply_type + ", but service '" + ref + "' serves " + service->request_type +
-                           " -> " + service->reply_type);
+      if (service->request_type != client->request_type ||
+          service->reply_type != client->reply_type) {
+        error(c.where, "client '" + c.client.port + "' of node '" + c.client.node + "' calls " +
+                           client->request_type + " -> " + client->reply_type + ", but service '" +
+                           ref + "' serves " + service->request_type + " -> " +
+                           service->reply_type);
         continue;
       }
       g.clients.push_back({c.client.node, c.client.port, c.server.node, c.server.port, c.where});

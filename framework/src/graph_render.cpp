@@ -23,18 +23,20 @@ std::string to_dot(const GraphSpec& g) {
   std::map<std::string, std::vector<const NodeSpec*>> by_host;
   for (const auto& n : g.nodes) by_host[n.host].push_back(&n);
   for (const auto& [host, nodes] : by_host) {
-    if (!host.empty()) os << "  subgraph " << dot_id("cluster_" + host) << " {\n    label=" << dot_id(host) << ";\n";
+    if (!host.empty())
+      os << "  subgraph " << dot_id("cluster_" + host) << " {\n    label=" << dot_id(host) << ";\n";
     for (const auto* n : nodes)
-      os << (host.empty() ? "  " : "    ") << dot_id(n->id) << " [label=" << dot_id(n->id + "\\n(" + n->type + ")") << "];\n";
+      os << (host.empty() ? "  " : "    ") << dot_id(n->id)
+         << " [label=" << dot_id(n->id + "\\n(" + n->type + ")") << "];\n";
     if (!host.empty()) os << "  }\n";
   }
   for (const auto& e : g.edges) {
-    os << "  " << dot_id(e.from_node) << " -> " << dot_id(e.to_node) << " [label="
-       << dot_id(e.from_port + " -> " + e.to_port + "\\n" + e.type) << "];\n";
+    os << "  " << dot_id(e.from_node) << " -> " << dot_id(e.to_node)
+       << " [label=" << dot_id(e.from_port + " -> " + e.to_port + "\\n" + e.type) << "];\n";
   }
   for (const auto& c : g.clients) {
-    os << "  " << dot_id(c.client_node) << " -> " << dot_id(c.server_node) << " [style=dashed, label="
-       << dot_id(c.client_port + " calls " + c.service) << "];\n";
+    os << "  " << dot_id(c.client_node) << " -> " << dot_id(c.server_node)
+       << " [style=dashed, label=" << dot_id(c.client_port + " calls " + c.service) << "];\n";
   }
   os << "}\n";
   return os.str();
@@ -52,15 +54,16 @@ std::string to_mermaid(const GraphSpec& g) {
   for (const auto& n : g.nodes) by_host[n.host].push_back(&n);
   for (const auto& [host, nodes] : by_host) {
     if (!host.empty()) os << "  subgraph " << mid(host) << "[" << host << "]\n";
-    for (const auto* n : nodes) os << "    " << mid(n->id) << "[\"" << n->id << "<br/>(" << n->type << ")\"]\n";
+    for (const auto* n : nodes)
+      os << "    " << mid(n->id) << "[\"" << n->id << "<br/>(" << n->type << ")\"]\n";
     if (!host.empty()) os << "  end\n";
   }
   for (const auto& e : g.edges)
-    os << "  " << mid(e.from_node) << " -- \"" << e.from_port << " → " << e.to_port << "<br/>" << short_type(e.type)
-       << "\" --> " << mid(e.to_node) << "\n";
+    os << "  " << mid(e.from_node) << " -- \"" << e.from_port << " → " << e.to_port << "<br/>"
+       << short_type(e.type) << "\" --> " << mid(e.to_node) << "\n";
   for (const auto& c : g.clients)
-    os << "  " << mid(c.client_node) << " -. \"" << c.client_port << " calls " << c.service << "\" .-> "
-       << mid(c.server_node) << "\n";
+    os << "  " << mid(c.client_node) << " -. \"" << c.client_port << " calls " << c.service
+       << "\" .-> " << mid(c.server_node) << "\n";
   return os.str();
 }
 

@@ -61,7 +61,8 @@ InputSet::Offer InputSet::offer(int input, MessagePtr msg) {
     }
   }
   in.queue.push_back({std::move(msg), ++arrivals_});
-  if (in.group >= 0 && groups_[in.group].policy == Sync::kExactStamp) align_exact(groups_[in.group]);
+  if (in.group >= 0 && groups_[in.group].policy == Sync::kExactStamp)
+    align_exact(groups_[in.group]);
   return result;
 }
 
@@ -96,8 +97,10 @@ bool InputSet::unit_ready(int unit) const {
   for (int m : g.members) {
     const auto& q = inputs_[m].queue;
     if (q.empty()) return false;
-    if (first) stamp = q.front().msg->stamp;
-    else if (q.front().msg->stamp != stamp) return false;
+    if (first)
+      stamp = q.front().msg->stamp;
+    else if (q.front().msg->stamp != stamp)
+      return false;
     first = false;
   }
   return true;
@@ -153,7 +156,8 @@ bool InputSet::next(WorkItem& out) {
     auto& q = inputs_[out.trigger].queue;
     out.msgs[out.trigger] = std::move(q.front().msg);
     q.pop_front();
-    for (std::size_t k = 1; k < g.members.size(); ++k) out.msgs[g.members[k]] = inputs_[g.members[k]].latest;
+    for (std::size_t k = 1; k < g.members.size(); ++k)
+      out.msgs[g.members[k]] = inputs_[g.members[k]].latest;
   } else {
     for (int m : g.members) {
       out.msgs[m] = std::move(inputs_[m].queue.front().msg);

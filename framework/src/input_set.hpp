@@ -14,8 +14,8 @@
 namespace dfg::detail {
 
 struct WorkItem {
-  int trigger = -1;               ///< input index that triggers (group's first input for groups)
-  std::vector<MessagePtr> msgs;   ///< per input index; null where not part of this callback
+  int trigger = -1;              ///< input index that triggers (group's first input for groups)
+  std::vector<MessagePtr> msgs;  ///< per input index; null where not part of this callback
 };
 
 class InputSet {

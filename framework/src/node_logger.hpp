@@ -15,8 +15,8 @@ inline std::shared_ptr<spdlog::sinks::sink> make_stderr_sink() {
   return sink;
 }
 
-inline std::shared_ptr<spdlog::logger> make_logger(const std::string& name,
-                                                   const std::shared_ptr<spdlog::sinks::sink>& sink) {
+inline std::shared_ptr<spdlog::logger> make_logger(
+    const std::string& name, const std::shared_ptr<spdlog::sinks::sink>& sink) {
   auto logger = std::make_shared<spdlog::logger>(name, sink);
   logger->set_level(spdlog::level::info);
   return logger;

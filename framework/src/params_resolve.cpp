@@ -11,20 +11,24 @@ Params resolve_params(const Contract& contract, const Value::Map& given, const s
     if (!spec) {
       std::string known;
       for (const auto& p : contract.params()) known += (known.empty() ? "" : ", ") + p.name;
-      problems.push_back({name, "unknown parameter '" + name + "' for node '" + node_id + "' (" + type +
-                                    "); its parameters are: " + (known.empty() ? "(none)" : known)});
+      problems.push_back(
+          {name, "unknown parameter '" + name + "' for node '" + node_id + "' (" + type +
+                     "); its parameters are: " + (known.empty() ? "(none)" : known)});
       continue;
     }
     std::string err = spec->check(value);
     if (!err.empty()) {
-      problems.push_back({name, "parameter '" + name + "' of node '" + node_id + "' (" + type + ", " +
-                                    ParamSpec::type_name(spec->type) + ") " + err});
+      problems.push_back({name, "parameter '" + name + "' of node '" + node_id + "' (" + type +
+                                    ", " + ParamSpec::type_name(spec->type) + ") " + err});
       continue;
     }
     // Store numbers as the declared kind so nodes can rely on it.
-    if (spec->type == ParamSpec::Type::kDouble) out.set(name, Value(value.as_double()));
-    else if (spec->type == ParamSpec::Type::kInt) out.set(name, Value(value.as_int()));
-    else out.set(name, value);
+    if (spec->type == ParamSpec::Type::kDouble)
+      out.set(name, Value(value.as_double()));
+    else if (spec->type == ParamSpec::Type::kInt)
+      out.set(name, Value(value.as_int()));
+    else
+      out.set(name, value);
   }
   return out;
 }

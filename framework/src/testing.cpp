@@ -44,7 +44,8 @@ struct NodeRunner::Impl final : Context {
   std::string_view trigger() const override { return current_trigger; }
   Nanos now() const override { return clock; }
   void every(std::string_view name, Nanos period) override {
-    if (period <= 0) throw std::invalid_argument("timer '" + std::string(name) + "': period must be > 0");
+    if (period <= 0)
+      throw std::invalid_argument("timer '" + std::string(name) + "': period must be > 0");
     if (!is_finished) timers[std::string(name)] = {clock + period, period};
   }
   void at(std::string_view name, Nanos t) override {
@@ -59,35 +60,45 @@ struct NodeRunner::Impl final : Context {
     timers.clear();
   }
   bool finished() const override { return is_finished; }
-  void count(std::string_view counter, std::int64_t n) override { counters[std::string(counter)] += n; }
+  void count(std::string_view counter, std::int64_t n) override {
+    counters[std::string(counter)] += n;
+  }
   spdlog::logger& log() override { return *logger; }
 
   MessagePtr input_erased(std::string_view port, std::string_view t) const override {
     int i = index_of(contract.inputs(), port);
-    if (i < 0) throw std::logic_error("node '" + id + "' reads unknown input '" + std::string(port) + "'");
+    if (i < 0)
+      throw std::logic_error("node '" + id + "' reads unknown input '" + std::string(port) + "'");
     if (contract.inputs()[i].type != t)
       throw std::logic_error("node '" + id + "' reads input '" + std::string(port) + "' as " +
                              std::string(t) + ", but it is declared " + contract.inputs()[i].type);
     return i < static_cast<int>(item.msgs.size()) ? item.msgs[i] : nullptr;
   }
-  void publish_erased(std::string_view port, std::string_view t, MessagePtr msg, Message* fresh) override {
+  void publish_erased(std::string_view port, std::string_view t, MessagePtr msg,
+                      Message* fresh) override {
     const PortSpec* spec = contract.find_output(port);
-    if (!spec) throw std::logic_error("node '" + id + "' publishes on unknown output '" + std::string(port) + "'");
+    if (!spec)
+      throw std::logic_error("node '" + id + "' publishes on unknown output '" + std::string(port) +
+                             "'");
     if (spec->type != t)
       throw std::logic_error("node '" + id + "' publishes " + std::string(t) + " on output '" +
                              std::string(port) + "', declared " + spec->type);
-    if (!msg) throw std::logic_error("node '" + id + "' publishes a null message on '" + std::string(port) + "'");
+    if (!msg)
+      throw std::logic_error("node '" + id + "' publishes a null message on '" + std::string(port) +
+                             "'");
     if (fresh) fresh->seq = ++seqs[std::string(port)];
     published[std::string(port)].push_back(std::move(msg));
   }
   CallResult<Message> call_erased(std::string_view client, std::string_view req_type,
                                   std::string_view rep_type, MessagePtr request, Nanos) override {
     const ServiceSpec* spec = contract.find_client(client);
-    if (!spec) throw std::logic_error("node '" + id + "' calls unknown client port '" + std::string(client) + "'");
+    if (!spec)
+      throw std::logic_error("node '" + id + "' calls unknown client port '" + std::string(client) +
+                             "'");
     if (spec->request_type != req_type || spec->reply_type != rep_type)
       throw std::logic_error("node '" + id + "' calls '" + std::string(client) + "' with " +
-                             std::string(req_type) + " -> " + std::string(rep_type) + ", declared " +
-                             spec->request_type + " -> " + spec->reply_type);
+                             std::string(req_type) + " -> " + std::string(rep_type) +
+                             ", declared " + spec->request_type + " -> " + spec->reply_type);
     ++call_counts[std::string(client)];
     CallResult<Message> r;
     auto it = answers.find(client);
@@ -134,8 +145,10 @@ struct NodeRunner::Impl final : Context {
     }
     if (!due.empty()) {
       auto& t = timers[due];
-      if (t.period > 0) t.next += t.period;
-      else timers.erase(due);
+      if (t.period > 0)
+        t.next += t.period;
+      else
+        timers.erase(due);
       item = {};
       guarded(due, [&] { node->process(*this); });
       return true;
@@ -156,8 +169,9 @@ NodeRunner::NodeRunner(const NodeTypeEntry& entry, Value::Map params, std::strin
   init(entry.name, std::move(contract), entry.create, params, std::move(id));
 }
 
-void NodeRunner::init(std::string type, Contract contract, std::unique_ptr<Node> (*create)(const Params&),
-                      const Value::Map& params, std::string id) {
+void NodeRunner::init(std::string type, Contract contract,
+                      std::unique_ptr<Node> (*create)(const Params&), const Value::Map& params,
+                      std::string id) {
   impl_->id = std::move(id);
   impl_->type = std::move(type);
   impl_->contract = std::move(contract);
@@ -201,8 +215,8 @@ void NodeRunner::push_erased(std::string_view port, std::string_view type, Messa
   int i = index_of(impl_->contract.inputs(), port);
   if (i < 0) throw std::invalid_argument("node has no input '" + std::string(port) + "'");
   if (impl_->contract.inputs()[i].type != type)
-    throw std::invalid_argument("input '" + std::string(port) + "' takes " + impl_->contract.inputs()[i].type +
-                                ", not " + std::string(type));
+    throw std::invalid_argument("input '" + std::string(port) + "' takes " +
+                                impl_->contract.inputs()[i].type + ", not " + std::string(type));
   impl_->inputs->offer(i, std::move(msg));
 }
 
@@ -231,24 +245,27 @@ void NodeRunner::advance_to(Nanos t) {
 
 Nanos NodeRunner::now() const { return impl_->clock; }
 
-std::vector<MessagePtr> NodeRunner::outputs_erased(std::string_view port, std::string_view type) const {
+std::vector<MessagePtr> NodeRunner::outputs_erased(std::string_view port,
+                                                   std::string_view type) const {
   const PortSpec* spec = impl_->contract.find_output(port);
   if (!spec) throw std::invalid_argument("node has no output '" + std::string(port) + "'");
   if (spec->type != type)
-    throw std::invalid_argument("output '" + std::string(port) + "' emits " + spec->type + ", not " + std::string(type));
+    throw std::invalid_argument("output '" + std::string(port) + "' emits " + spec->type +
+                                ", not " + std::string(type));
   auto it = impl_->published.find(port);
   return it == impl_->published.end() ? std::vector<MessagePtr>{} : it->second;
 }
 
 void NodeRunner::clear_outputs() { impl_->published.clear(); }
 
-void NodeRunner::answer_erased(std::string_view client, std::string_view req_type, std::string_view rep_type,
+void NodeRunner::answer_erased(std::string_view client, std::string_view req_type,
+                               std::string_view rep_type,
                                std::function<MessagePtr(const Message&)> fn) {
   const ServiceSpec* spec = impl_->contract.find_client(client);
   if (!spec) throw std::invalid_argument("node has no client port '" + std::string(client) + "'");
   if (spec->request_type != req_type || spec->reply_type != rep_type)
-    throw std::invalid_argument("client '" + std::string(client) + "' is " + spec->request_type + " -> " +
-                                spec->reply_type);
+    throw std::invalid_argument("client '" + std::string(client) + "' is " + spec->request_type +
+                                " -> " + spec->reply_type);
   impl_->answers[std::string(client)] = std::move(fn);
 }
 
@@ -263,7 +280,8 @@ CallResult<Message> NodeRunner::call_erased(std::string_view service, std::strin
   const ServiceSpec* spec = impl_->contract.find_service(service);
   if (!spec) throw std::invalid_argument("node serves no '" + std::string(service) + "'");
   if (spec->request_type != req_type)
-    throw std::invalid_argument("service '" + std::string(service) + "' takes " + spec->request_type);
+    throw std::invalid_argument("service '" + std::string(service) + "' takes " +
+                                spec->request_type);
   CallResult<Message> r;
   impl_->current_trigger = std::string(service);
   try {

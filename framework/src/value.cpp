@@ -7,13 +7,20 @@ namespace dfg {
 
 const char* Value::kind_name(Kind k) {
   switch (k) {
-    case Kind::kNull: return "null";
-    case Kind::kBool: return "bool";
-    case Kind::kInt: return "int";
-    case Kind::kDouble: return "double";
-    case Kind::kString: return "string";
-    case Kind::kList: return "list";
-    case Kind::kMap: return "map";
+    case Kind::kNull:
+      return "null";
+    case Kind::kBool:
+      return "bool";
+    case Kind::kInt:
+      return "int";
+    case Kind::kDouble:
+      return "double";
+    case Kind::kString:
+      return "string";
+    case Kind::kList:
+      return "list";
+    case Kind::kMap:
+      return "map";
   }
   return "?";
 }
@@ -78,9 +85,15 @@ static bool needs_quotes(const std::string& s) {
 std::string Value::to_string() const {
   std::ostringstream os;
   switch (kind()) {
-    case Kind::kNull: os << "null"; break;
-    case Kind::kBool: os << (std::get<bool>(v_) ? "true" : "false"); break;
-    case Kind::kInt: os << std::get<std::int64_t>(v_); break;
+    case Kind::kNull:
+      os << "null";
+      break;
+    case Kind::kBool:
+      os << (std::get<bool>(v_) ? "true" : "false");
+      break;
+    case Kind::kInt:
+      os << std::get<std::int64_t>(v_);
+      break;
     case Kind::kDouble: {
       os.precision(15);
       double d = std::get<double>(v_);

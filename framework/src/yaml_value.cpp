@@ -16,7 +16,8 @@ static Value scalar_to_value(const YAML::Node& node) {
     char* end = nullptr;
     errno = 0;
     long long i = std::strtoll(s.c_str(), &end, 10);
-    if (end && *end == '\0' && errno == 0 && s.find_first_of(".eE") == std::string::npos) return Value(static_cast<std::int64_t>(i));
+    if (end && *end == '\0' && errno == 0 && s.find_first_of(".eE") == std::string::npos)
+      return Value(static_cast<std::int64_t>(i));
   }
   if (s == ".inf" || s == "+.inf") return Value(std::numeric_limits<double>::infinity());
   if (s == "-.inf") return Value(-std::numeric_limits<double>::infinity());
@@ -24,8 +25,8 @@ static Value scalar_to_value(const YAML::Node& node) {
   {
     char* end = nullptr;
     double d = std::strtod(s.c_str(), &end);
-    bool numeric_start = !s.empty() && (std::isdigit(static_cast<unsigned char>(s[0])) || s[0] == '-' ||
-                                        s[0] == '+' || s[0] == '.');
+    bool numeric_start = !s.empty() && (std::isdigit(static_cast<unsigned char>(s[0])) ||
+                                        s[0] == '-' || s[0] == '+' || s[0] == '.');
     if (numeric_start && end && *end == '\0') return Value(d);
   }
   return Value(s);
@@ -34,8 +35,10 @@ static Value scalar_to_value(const YAML::Node& node) {
 Value yaml_to_value(const YAML::Node& node) {
   switch (node.Type()) {
     case YAML::NodeType::Null:
-    case YAML::NodeType::Undefined: return Value();
-    case YAML::NodeType::Scalar: return scalar_to_value(node);
+    case YAML::NodeType::Undefined:
+      return Value();
+    case YAML::NodeType::Scalar:
+      return scalar_to_value(node);
     case YAML::NodeType::Sequence: {
       Value::List list;
       for (const auto& e : node) list.push_back(yaml_to_value(e));

@@ -8,8 +8,10 @@ namespace dfg::demo {
 void Accumulator::declare(Contract& c) {
   c.doc("Sums its input; serves 'total' (request x -> reply sum + x)");
   c.input<msg::Scalar>("in");
-  c.service<msg::Scalar, msg::Scalar>("total", &Accumulator::total, "running sum plus the request's value");
-  c.param<double>("service_cost_ms", 0.0, "real time each request takes (to exercise timeouts)").range(0, 60'000);
+  c.service<msg::Scalar, msg::Scalar>("total", &Accumulator::total,
+                                      "running sum plus the request's value");
+  c.param<double>("service_cost_ms", 0.0, "real time each request takes (to exercise timeouts)")
+      .range(0, 60'000);
 }
 
 void Accumulator::process(Context& ctx) {

@@ -14,7 +14,9 @@ void Monitor::declare(Contract& c) {
 }
 
 Monitor::Monitor(const Params& p)
-    : rate_hz_(p.get<double>("rate_hz")), timeout_ms_(p.get<double>("timeout_ms")), count_(p.get<std::int64_t>("count")) {}
+    : rate_hz_(p.get<double>("rate_hz")),
+      timeout_ms_(p.get<double>("timeout_ms")),
+      count_(p.get<std::int64_t>("count")) {}
 
 void Monitor::start(Context& ctx) { ctx.every("poll", from_seconds(1.0 / rate_hz_)); }
 

@@ -1,8 +1,8 @@
 #include "printer.hpp"
 
+#include <spdlog/logger.h>
 #include <cerrno>
 #include <cstring>
-#include <spdlog/logger.h>
 #include <stdexcept>
 
 namespace dfg::demo {
@@ -14,7 +14,8 @@ void Printer::declare(Contract& c) {
   c.param<std::string>("file", "", "file to write every value to ('' for none)");
 }
 
-Printer::Printer(const Params& p) : every_(p.get<std::int64_t>("every")), path_(p.get<std::string>("file")) {}
+Printer::Printer(const Params& p)
+    : every_(p.get<std::int64_t>("every")), path_(p.get<std::string>("file")) {}
 
 Printer::~Printer() {
   if (file_) std::fclose(file_);
@@ -31,8 +32,9 @@ void Printer::process(Context& ctx) {
   ++seen_;
   if (every_ > 0 && seen_ % every_ == 0)
     ctx.log().info("stamp {:.3f} s  seq {}  value {}", to_seconds(in->stamp), in->seq, in->value);
-  if (file_) std::fprintf(file_, "%lld %llu %.17g\n", static_cast<long long>(in->stamp),
-                          static_cast<unsigned long long>(in->seq), in->value);
+  if (file_)
+    std::fprintf(file_, "%lld %llu %.17g\n", static_cast<long long>(in->stamp),
+                 static_cast<unsigned long long>(in->seq), in->value);
 }
 
 void Printer::stop(Context& ctx) {

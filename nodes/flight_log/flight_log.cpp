@@ -11,11 +11,22 @@ namespace dfg::flight {
 
 void FlightLog::declare(Contract& c) {
   c.doc("Flight record: CSV of truth, estimate, clearance, commands and states; a summary at stop");
-  c.input<msg::Pose>("truth", "true camera pose in W (drone_source/ground_truth)").make_optional().default_queue(1024);
-  c.input<msg::Pose>("estimate", "estimated camera pose in W (pose_integrator/pose)").make_optional().default_queue(1024);
-  c.input<msg::GroundTruthState>("truth_state", "collisions and clearance (drone_source/truth_state)").make_optional().default_queue(1024);
-  c.input<msg::VelocityCommand>("cmd", "velocity commands sent to the drone").make_optional().default_queue(1024);
-  c.input<msg::ControllerState>("state", "controller states and alerts").make_optional().default_queue(1024);
+  c.input<msg::Pose>("truth", "true camera pose in W (drone_source/ground_truth)")
+      .make_optional()
+      .default_queue(1024);
+  c.input<msg::Pose>("estimate", "estimated camera pose in W (pose_integrator/pose)")
+      .make_optional()
+      .default_queue(1024);
+  c.input<msg::GroundTruthState>("truth_state",
+                                 "collisions and clearance (drone_source/truth_state)")
+      .make_optional()
+      .default_queue(1024);
+  c.input<msg::VelocityCommand>("cmd", "velocity commands sent to the drone")
+      .make_optional()
+      .default_queue(1024);
+  c.input<msg::ControllerState>("state", "controller states and alerts")
+      .make_optional()
+      .default_queue(1024);
   c.param<std::string>("file", "", "CSV file to write ('' for the summary only)");
 }
 
@@ -57,7 +68,8 @@ void FlightLog::process(Context& ctx) {
     auto p = ctx.input<msg::Pose>("truth");
     stamp = p->stamp;
     if (last_truth_) {
-      double dx = p->T.t.x - last_truth_->x, dy = p->T.t.y - last_truth_->y, dz = p->T.t.z - last_truth_->z;
+      double dx = p->T.t.x - last_truth_->x, dy = p->T.t.y - last_truth_->y,
+             dz = p->T.t.z - last_truth_->z;
       s_.path_length += std::sqrt(dx * dx + dy * dy + dz * dz);
     }
     last_truth_ = p->T.t;
@@ -67,7 +79,8 @@ void FlightLog::process(Context& ctx) {
     auto p = ctx.input<msg::Pose>("estimate");
     stamp = p->stamp;
     if (last_truth_) {  // truth arrives at the same rate or faster; the nearest earlier one
-      double dx = p->T.t.x - last_truth_->x, dy = p->T.t.y - last_truth_->y, dz = p->T.t.z - last_truth_->z;
+      double dx = p->T.t.x - last_truth_->x, dy = p->T.t.y - last_truth_->y,
+             dz = p->T.t.z - last_truth_->z;
       sq_error_ += dx * dx + dy * dy + dz * dz;
       ++s_.estimates;
     }
@@ -85,7 +98,8 @@ void FlightLog::process(Context& ctx) {
       ctx.log().warn("collision with '{}' at {:.2f} s", g->obstacle, to_seconds(stamp));
     }
     in_contact_ = g->collided;
-    row(stamp, "clearance", nums({g->nearest_distance, g->collided ? 1.0 : 0.0}, g->nearest_obstacle));
+    row(stamp, "clearance",
+        nums({g->nearest_distance, g->collided ? 1.0 : 0.0}, g->nearest_obstacle));
   } else if (t == "cmd") {
     auto c = ctx.input<msg::VelocityCommand>("cmd");
     stamp = c->stamp;
@@ -93,7 +107,8 @@ void FlightLog::process(Context& ctx) {
   } else if (t == "state") {
     auto s = ctx.input<msg::ControllerState>("state");
     stamp = s->stamp;
-    row(stamp, "state", nums({s->hit_rate, static_cast<double>(s->level)}, s->state + ": " + s->reason));
+    row(stamp, "state",
+        nums({s->hit_rate, static_cast<double>(s->level)}, s->state + ": " + s->reason));
   }
   if (t0_ < 0) t0_ = stamp;
   last_ = std::max(last_, stamp);
@@ -107,11 +122,13 @@ void FlightLog::stop(Context& ctx) {
     file_ = nullptr;
   }
   ctx.log().info(
-      "flight: {:.1f} s, {} collision(s){}, smallest clearance {:.2f} m, path {:.2f} m, final position "
+      "flight: {:.1f} s, {} collision(s){}, smallest clearance {:.2f} m, path {:.2f} m, final "
+      "position "
       "W ({:.2f}, {:.2f}, {:.2f}) (x right, y down, z forward), IMU position RMS error {:.2f} m",
-      s_.duration_s, s_.collisions, s_.first_collision.empty() ? "" : " (first: '" + s_.first_collision + "')",
-      s_.min_clearance > 1e8 ? 0.0 : s_.min_clearance, s_.path_length, s_.final_position.x, s_.final_position.y,
-      s_.final_position.z, s_.rms_position_error);
+      s_.duration_s, s_.collisions,
+      s_.first_collision.empty() ? "" : " (first: '" + s_.first_collision + "')",
+      s_.min_clearance > 1e8 ? 0.0 : s_.min_clearance, s_.path_length, s_.final_position.x,
+      s_.final_position.y, s_.final_position.z, s_.rms_position_error);
   ctx.count("collisions", s_.collisions);
 }
 

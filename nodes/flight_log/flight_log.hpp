@@ -23,13 +23,14 @@ class FlightLog final : public Node {
 
   struct Summary {
     double duration_s = 0;
-    int collisions = 0;              ///< contacts (a contact lasting several messages counts once)
-    std::string first_collision;     ///< obstacle name
-    double first_collision_s = -1;   ///< time of the first contact since the first message
-    double min_clearance = 1e9;      ///< m, body surface to the nearest obstacle
-    double path_length = 0;          ///< m, along the true camera centres
-    msg::Vec3 final_position;        ///< true camera centre in W at the end
-    double rms_position_error = 0;   ///< m, estimate vs truth at the estimate's stamps (nearest truth)
+    int collisions = 0;             ///< contacts (a contact lasting several messages counts once)
+    std::string first_collision;    ///< obstacle name
+    double first_collision_s = -1;  ///< time of the first contact since the first message
+    double min_clearance = 1e9;     ///< m, body surface to the nearest obstacle
+    double path_length = 0;         ///< m, along the true camera centres
+    msg::Vec3 final_position;       ///< true camera centre in W at the end
+    double rms_position_error =
+        0;  ///< m, estimate vs truth at the estimate's stamps (nearest truth)
     int estimates = 0;
   };
   const Summary& summary() const { return s_; }

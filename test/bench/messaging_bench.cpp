@@ -25,7 +25,8 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 std::int64_t now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count();
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
+      .count();
 }
 
 struct Ping : dfg::Message {
@@ -45,7 +46,9 @@ struct SinkLog {
     last_ns = t;
   }
   double rate() const {
-    return last_ns > first_ns ? static_cast<double>(received.load() - 1) / (static_cast<double>(last_ns - first_ns) * 1e-9) : 0;
+    return last_ns > first_ns ? static_cast<double>(received.load() - 1) /
+                                    (static_cast<double>(last_ns - first_ns) * 1e-9)
+                              : 0;
   }
 };
 SinkLog* g_log = nullptr;
@@ -60,7 +63,9 @@ class PingSource final : public dfg::Node {
     c.param<double>("period_us", 200.0, "timer period");
   }
   explicit PingSource(const dfg::Params& p)
-      : count_(p.get<int>("count")), burst_(p.get<int>("burst")), period_(dfg::from_seconds(p.get<double>("period_us") * 1e-6)) {}
+      : count_(p.get<int>("count")),
+        burst_(p.get<int>("burst")),
+        period_(dfg::from_seconds(p.get<double>("period_us") * 1e-6)) {}
   void start(dfg::Context& ctx) override { ctx.every("tick", period_); }
   void process(dfg::Context& ctx) override {
     for (int i = 0; i < burst_ && sent_ < count_; ++i, ++sent_) {
@@ -90,9 +95,7 @@ class PingSink final : public dfg::Node {
  public:
   static void declare(dfg::Contract& c) { c.input<Ping>("in").default_queue(100000); }
   explicit PingSink(const dfg::Params&) {}
-  void process(dfg::Context& ctx) override {
-    g_log->got(ctx.input<Ping>("in")->sent_ns);
-  }
+  void process(dfg::Context& ctx) override { g_log->got(ctx.input<Ping>("in")->sent_ns); }
 };
 
 const dfg::Catalog& catalog() {
@@ -107,8 +110,9 @@ const dfg::Catalog& catalog() {
 }
 
 std::string chain_graph(int hops, int count, int burst, double period_us) {
-  std::string g = "graph: chain\nnodes:\n  src: {type: ping_source, params: {count: " + std::to_string(count) +
-                  ", burst: " + std::to_string(burst) + ", period_us: " + std::to_string(period_us) + "}}\n";
+  std::string g =
+      "graph: chain\nnodes:\n  src: {type: ping_source, params: {count: " + std::to_string(count) +
+      ", burst: " + std::to_string(burst) + ", period_us: " + std::to_string(period_us) + "}}\n";
   std::string prev = "src";
   for (int i = 1; i < hops; ++i) {
     std::string id = "f" + std::to_string(i);
@@ -173,7 +177,8 @@ void run_bare(int hops, int count, int burst, std::int64_t period_ns, SinkLog& l
 }
 
 void report(benchmark::State& state, SinkLog& log, int hops, double seconds) {
-  state.counters["median_hop_us"] = static_cast<double>(median(log.latencies)) / 1e3 / std::max(1, hops);
+  state.counters["median_hop_us"] =
+      static_cast<double>(median(log.latencies)) / 1e3 / std::max(1, hops);
   state.counters["msgs_per_s"] = static_cast<double>(log.received.load()) / seconds;
 }
 
@@ -226,10 +231,30 @@ void BM_Latency_Dfg(benchmark::State& s) { latency_case(s, true); }
 void BM_Throughput_Bare(benchmark::State& s) { throughput_case(s, false); }
 void BM_Throughput_Dfg(benchmark::State& s) { throughput_case(s, true); }
 
-BENCHMARK(BM_Latency_Bare)->Arg(1)->Arg(9)->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_Latency_Dfg)->Arg(1)->Arg(9)->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_Throughput_Bare)->Arg(1)->Arg(9)->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_Throughput_Dfg)->Arg(1)->Arg(9)->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Latency_Bare)
+    ->Arg(1)
+    ->Arg(9)
+    ->Iterations(3)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_Latency_Dfg)
+    ->Arg(1)
+    ->Arg(9)
+    ->Iterations(3)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_Throughput_Bare)
+    ->Arg(1)
+    ->Arg(9)
+    ->Iterations(3)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_Throughput_Dfg)
+    ->Arg(1)
+    ->Arg(9)
+    ->Iterations(3)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 

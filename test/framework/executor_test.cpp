@@ -33,7 +33,8 @@ class Rendezvous final : public dfg::Node {
   void process(dfg::Context& ctx) override {
     g_rendezvous.fetch_add(1);
     auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
-    while (g_rendezvous.load() < 2 && std::chrono::steady_clock::now() < until) std::this_thread::yield();
+    while (g_rendezvous.load() < 2 && std::chrono::steady_clock::now() < until)
+      std::this_thread::yield();
     if (g_rendezvous.load() >= 2) g_met.fetch_add(1);
     ctx.finish();
   }
@@ -74,7 +75,8 @@ class Poker final : public dfg::Node {
   }
   explicit Poker(const dfg::Params&) {}
   void process(dfg::Context& ctx) override {
-    auto r = ctx.call<dfg::msg::Scalar>("poke", *ctx.input<dfg::msg::Scalar>("in"), dfg::from_seconds(5));
+    auto r = ctx.call<dfg::msg::Scalar>("poke", *ctx.input<dfg::msg::Scalar>("in"),
+                                        dfg::from_seconds(5));
     if (!r) ctx.count("failed");
   }
 };
@@ -123,9 +125,18 @@ nodes:
   dfg::Executor ex(g, catalog());
   std::vector<const dfg::Message*> sent, got_a, got_b;
   std::mutex mu;
-  ex.tap("src", "out", [&](const dfg::MessagePtr& m) { std::lock_guard<std::mutex> l(mu); sent.push_back(m.get()); });
-  ex.tap("a", "out", [&](const dfg::MessagePtr& m) { std::lock_guard<std::mutex> l(mu); got_a.push_back(m.get()); });
-  ex.tap("b", "out", [&](const dfg::MessagePtr& m) { std::lock_guard<std::mutex> l(mu); got_b.push_back(m.get()); });
+  ex.tap("src", "out", [&](const dfg::MessagePtr& m) {
+    std::lock_guard<std::mutex> l(mu);
+    sent.push_back(m.get());
+  });
+  ex.tap("a", "out", [&](const dfg::MessagePtr& m) {
+    std::lock_guard<std::mutex> l(mu);
+    got_a.push_back(m.get());
+  });
+  ex.tap("b", "out", [&](const dfg::MessagePtr& m) {
+    std::lock_guard<std::mutex> l(mu);
+    got_b.push_back(m.get());
+  });
   auto r = ex.run();
   ASSERT_TRUE(r.ok) << r.error;
   ASSERT_EQ(sent.size(), 3u);
@@ -141,7 +152,9 @@ nodes:
 )");
   dfg::Executor ex(g, catalog());
   std::vector<double> seen;
-  ex.tap("p", "seen", [&](const dfg::MessagePtr& m) { seen.push_back(static_cast<const dfg::msg::Scalar&>(*m).value); });
+  ex.tap("p", "seen", [&](const dfg::MessagePtr& m) {
+    seen.push_back(static_cast<const dfg::msg::Scalar&>(*m).value);
+  });
   auto r = ex.run();
   ASSERT_TRUE(r.ok) << r.error;
   ASSERT_EQ(seen.size(), 500u);
@@ -162,7 +175,8 @@ nodes:
   auto r = ex.run();
   ASSERT_TRUE(r.ok) << r.error;
   const auto& m = metrics_of(r, "probe");
-  EXPECT_EQ(m.counters.count("overlap"), 0u) << "callbacks overlapped " << m.counters.at("overlap") << " times";
+  EXPECT_EQ(m.counters.count("overlap"), 0u)
+      << "callbacks overlapped " << m.counters.at("overlap") << " times";
   EXPECT_EQ(m.counters.at("calls"), 900);  // 300 + 300 inputs + 300 service calls
   EXPECT_EQ(metrics_of(r, "poker").counters.count("failed"), 0u);
 }
@@ -268,8 +282,11 @@ nodes:
 
 TEST(Executor, DeterministicClockStampsAreExact) {
   const std::string out = temp_path("stamps");
-  auto g = graph("graph: t\nclock: deterministic\nnodes:\n  c: {type: counter, params: {count: 4, rate_hz: 10}}\n"
-                 "  p: {type: printer, inputs: {in: c/out}, params: {every: 0, file: " + out + "}}\n");
+  auto g = graph(
+      "graph: t\nclock: deterministic\nnodes:\n  c: {type: counter, params: {count: 4, rate_hz: "
+      "10}}\n"
+      "  p: {type: printer, inputs: {in: c/out}, params: {every: 0, file: " +
+      out + "}}\n");
   auto r = dfg::Executor(g, catalog()).run();
   ASSERT_TRUE(r.ok);
   EXPECT_EQ(read_file(out), "100000000 1 0\n200000000 2 1\n300000000 3 2\n400000000 4 3\n");
@@ -286,7 +303,9 @@ nodes:
 )");
   dfg::Executor ex(g, catalog());
   std::vector<double> sums;
-  ex.tap("add", "sum", [&](const dfg::MessagePtr& m) { sums.push_back(static_cast<const dfg::msg::Scalar&>(*m).value); });
+  ex.tap("add", "sum", [&](const dfg::MessagePtr& m) {
+    sums.push_back(static_cast<const dfg::msg::Scalar&>(*m).value);
+  });
   auto r = ex.run();
   ASSERT_TRUE(r.ok);
   ASSERT_EQ(sums.size(), 50u);
@@ -316,7 +335,10 @@ nodes:
 }
 
 TEST(Executor, UnwiredClientIsUnavailable) {
-  auto r = dfg::Executor(graph("graph: t\nclock: deterministic\nduration: 1\nnodes:\n  m: {type: monitor, params: {count: 2}}\n"), catalog()).run();
+  auto r = dfg::Executor(graph("graph: t\nclock: deterministic\nduration: 1\nnodes:\n  m: {type: "
+                               "monitor, params: {count: 2}}\n"),
+                         catalog())
+               .run();
   ASSERT_TRUE(r.ok);
   EXPECT_EQ(metrics_of(r, "m").counters.at("call_unavailable"), 2);
 }
@@ -349,17 +371,23 @@ nodes:
 }
 
 TEST(Executor, StartFailureIsReportedAndNothingRuns) {
-  auto g = graph("graph: t\nnodes:\n  c: {type: counter}\n  p: {type: printer, inputs: {in: c/out}, params: {file: /nonexistent/dir/x}}\n");
+  auto g = graph(
+      "graph: t\nnodes:\n  c: {type: counter}\n  p: {type: printer, inputs: {in: c/out}, params: "
+      "{file: /nonexistent/dir/x}}\n");
   auto r = dfg::Executor(g, catalog()).run();
   EXPECT_FALSE(r.ok);
-  EXPECT_NE(r.error.find("node 'p' (printer) failed to start: cannot write '/nonexistent/dir/x'"), std::string::npos) << r.error;
+  EXPECT_NE(r.error.find("node 'p' (printer) failed to start: cannot write '/nonexistent/dir/x'"),
+            std::string::npos)
+      << r.error;
   EXPECT_EQ(metrics_of(r, "c").outputs[0].published, 0);
 }
 
 TEST(Executor, StopRequestDrainsAndCallsStop) {
   const std::string out = temp_path("stop");
-  auto g = graph("graph: t\nnodes:\n  c: {type: counter, params: {count: 0, rate_hz: 1000}}\n"
-                 "  p: {type: printer, inputs: {in: c/out}, params: {every: 0, file: " + out + "}}\n");
+  auto g = graph(
+      "graph: t\nnodes:\n  c: {type: counter, params: {count: 0, rate_hz: 1000}}\n"
+      "  p: {type: printer, inputs: {in: c/out}, params: {every: 0, file: " +
+      out + "}}\n");
   dfg::Executor ex(g, catalog());
   std::thread stopper([&] {
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
@@ -378,17 +406,22 @@ TEST(Executor, StopRequestDrainsAndCallsStop) {
 }
 
 TEST(Executor, DurationEndsAnEndlessGraph) {
-  auto g = graph("graph: t\nclock: deterministic\nnodes:\n  c: {type: counter, params: {count: 0, rate_hz: 10}}\n");
+  auto g = graph(
+      "graph: t\nclock: deterministic\nnodes:\n  c: {type: counter, params: {count: 0, rate_hz: "
+      "10}}\n");
   dfg::RunOptions o;
   o.duration = 2.0;
   auto r = dfg::Executor(g, catalog(), o).run();
   EXPECT_EQ(r.stop_reason, "duration reached");
-  EXPECT_EQ(metrics_of(r, "c").outputs[0].published, 21);  // t = 0.1 .. 2.1 s (from the first event)
+  EXPECT_EQ(metrics_of(r, "c").outputs[0].published,
+            21);  // t = 0.1 .. 2.1 s (from the first event)
 }
 
 TEST(Executor, TraceIsChromeTraceEventJson) {
   const std::string path = temp_path("trace.json");
-  auto g = graph("graph: t\nnodes:\n  c: {type: counter, params: {count: 5, rate_hz: 1000}}\n  s: {type: scale, inputs: {in: c/out}}\n");
+  auto g = graph(
+      "graph: t\nnodes:\n  c: {type: counter, params: {count: 5, rate_hz: 1000}}\n  s: {type: "
+      "scale, inputs: {in: c/out}}\n");
   dfg::RunOptions o;
   o.trace_path = path;
   auto r = dfg::Executor(g, catalog(), o).run();

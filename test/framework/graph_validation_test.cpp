@@ -16,7 +16,8 @@ const dfg::Catalog& catalog() {
   return c;
 }
 
-std::vector<Diagnostic> errors_of(const std::string& text, const std::vector<std::string>& set = {}) {
+std::vector<Diagnostic> errors_of(const std::string& text,
+                                  const std::vector<std::string>& set = {}) {
   try {
     dfg::LoadOptions o;
     o.overrides = set;
@@ -30,10 +31,12 @@ std::vector<Diagnostic> errors_of(const std::string& text, const std::vector<std
 // Asserts that one diagnostic has this position and contains `text`.
 void expect_error(const std::vector<Diagnostic>& d, int line, int col, const std::string& text) {
   for (const auto& x : d)
-    if (x.where.line == line && x.where.column == col && x.message.find(text) != std::string::npos) return;
+    if (x.where.line == line && x.where.column == col && x.message.find(text) != std::string::npos)
+      return;
   std::string all;
   for (const auto& x : d) all += "\n  " + x.str();
-  ADD_FAILURE() << "no error at " << line << ":" << col << " containing \"" << text << "\"; got:" << all;
+  ADD_FAILURE() << "no error at " << line << ":" << col << " containing \"" << text
+                << "\"; got:" << all;
 }
 
 }  // namespace
@@ -63,9 +66,11 @@ TEST(GraphValidation, YamlSyntaxError) {
 }
 
 TEST(GraphValidation, UnknownTopLevelAndNodeKeys) {
-  auto d = errors_of("graph: t\nclok: wall\nnodes:\n  c:\n    type: counter\n    parms: {count: 1}\n");
+  auto d =
+      errors_of("graph: t\nclok: wall\nnodes:\n  c:\n    type: counter\n    parms: {count: 1}\n");
   expect_error(d, 2, 1, "unknown key 'clok' at the top level (expected one of: graph,");
-  expect_error(d, 6, 5, "unknown key 'parms' in 'nodes.c' (expected one of: type, include, host, params");
+  expect_error(d, 6, 5,
+               "unknown key 'parms' in 'nodes.c' (expected one of: type, include, host, params");
 }
 
 TEST(GraphValidation, UnknownNodeTypeSuggestsNearest) {
@@ -83,9 +88,13 @@ TEST(GraphValidation, UnknownPorts) {
 }
 
 TEST(GraphValidation, TypeMismatchNamesBothEndsAndTypes) {
-  auto d = errors_of("graph: t\nnodes:\n  blobs: {type: blob_source}\n  p:\n    type: printer\n    inputs:\n      in: blobs/out\n");
+  auto d = errors_of(
+      "graph: t\nnodes:\n  blobs: {type: blob_source}\n  p:\n    type: printer\n    inputs:\n      "
+      "in: blobs/out\n");
   ASSERT_EQ(d.size(), 1u);
-  expect_error(d, 7, 11, "input 'in' of node 'p' (printer) takes dfg.msg.Scalar, but 'blobs/out' emits dfg.test.Blob");
+  expect_error(
+      d, 7, 11,
+      "input 'in' of node 'p' (printer) takes dfg.msg.Scalar, but 'blobs/out' emits dfg.test.Blob");
 }
 
 TEST(GraphValidation, RequiredInputUnconnected) {
@@ -99,19 +108,29 @@ TEST(GraphValidation, OptionalInputMayStayUnconnected) {
 
 TEST(GraphValidation, TwoProducersOnOneInput) {
   // a YAML map cannot hold one key twice without yaml-cpp keeping both: the loader catches it
-  auto d = errors_of("graph: t\nnodes:\n  a: {type: counter}\n  b: {type: counter}\n  p:\n    type: printer\n"
-                     "    inputs:\n      in: a/out\n      in: b/out\n");
+  auto d = errors_of(
+      "graph: t\nnodes:\n  a: {type: counter}\n  b: {type: counter}\n  p:\n    type: printer\n"
+      "    inputs:\n      in: a/out\n      in: b/out\n");
   expect_error(d, 9, 7, "input 'in' of node 'p' is wired twice (one producer per input)");
 }
 
 TEST(GraphValidation, ParameterErrors) {
   auto d = errors_of(
-      "graph: t\nnodes:\n  c:\n    type: counter\n    params: {count: 2.5, rate_hz: -1, colour: red}\n");
+      "graph: t\nnodes:\n  c:\n    type: counter\n    params: {count: 2.5, rate_hz: -1, colour: "
+      "red}\n");
   expect_error(d, 5, 21, "parameter 'count' of node 'c' (counter, int) expects an int, got 2.5");
-  expect_error(d, 5, 35, "parameter 'rate_hz' of node 'c' (counter, double) value -1 is out of range [0.001, 10000000]");
-  expect_error(d, 5, 47, "unknown parameter 'colour' for node 'c' (counter); its parameters are: count, rate_hz, start, step");
-  auto s = errors_of("graph: t\nnodes:\n  s:\n    type: slow\n    inputs: {in: c/out}\n    params: {mode: nap}\n  c: {type: counter}\n");
-  expect_error(s, 6, 20, "parameter 'mode' of node 's' (slow, string) value 'nap' is not one of: sleep, spin");
+  expect_error(d, 5, 35,
+               "parameter 'rate_hz' of node 'c' (counter, double) value -1 is out of range [0.001, "
+               "10000000]");
+  expect_error(d, 5, 47,
+               "unknown parameter 'colour' for node 'c' (counter); its parameters are: count, "
+               "rate_hz, start, step");
+  auto s = errors_of(
+      "graph: t\nnodes:\n  s:\n    type: slow\n    inputs: {in: c/out}\n    params: {mode: nap}\n  "
+      "c: {type: counter}\n");
+  expect_error(
+      s, 6, 20,
+      "parameter 'mode' of node 's' (slow, string) value 'nap' is not one of: sleep, spin");
 }
 
 TEST(GraphValidation, DuplicateNodeId) {
@@ -120,25 +139,43 @@ TEST(GraphValidation, DuplicateNodeId) {
 }
 
 TEST(GraphValidation, ClientMustBeWiredToAServiceOfTheRightTypes) {
-  auto d = errors_of("graph: t\nnodes:\n  c: {type: counter}\n  m:\n    type: monitor\n    clients: {total: c/out}\n");
-  expect_error(d, 6, 22, "client 'total' of node 'm' is wired to 'c/out', which is not a service ('out' is an output, not a service)");
-  auto e = errors_of("graph: t\nnodes:\n  c: {type: counter}\n  m:\n    type: monitor\n    clients: {totl: c/x}\n");
+  auto d = errors_of(
+      "graph: t\nnodes:\n  c: {type: counter}\n  m:\n    type: monitor\n    clients: {total: "
+      "c/out}\n");
+  expect_error(d, 6, 22,
+               "client 'total' of node 'm' is wired to 'c/out', which is not a service ('out' is "
+               "an output, not a service)");
+  auto e = errors_of(
+      "graph: t\nnodes:\n  c: {type: counter}\n  m:\n    type: monitor\n    clients: {totl: "
+      "c/x}\n");
   expect_error(e, 6, 21, "node 'm' (monitor) has no client port 'totl'; its clients are: total");
   auto f = errors_of("graph: t\nnodes:\n  a:\n    type: accumulator\n    inputs: {in: a/total}\n");
-  expect_error(f, 5, 18, "node 'a' (accumulator) has no output 'total'; its outputs are: (none) ('total' is a service: wire it under clients:)");
+  expect_error(f, 5, 18,
+               "node 'a' (accumulator) has no output 'total'; its outputs are: (none) ('total' is "
+               "a service: wire it under clients:)");
 }
 
 TEST(GraphValidation, UnknownNodeInReference) {
-  auto d = errors_of("graph: t\nnodes:\n  counter: {type: counter}\n  p:\n    type: printer\n    inputs: {in: countr/out}\n");
-  expect_error(d, 6, 18, "'countr/out' names node 'countr', which is not in the graph (did you mean 'counter'?)");
+  auto d = errors_of(
+      "graph: t\nnodes:\n  counter: {type: counter}\n  p:\n    type: printer\n    inputs: {in: "
+      "countr/out}\n");
+  expect_error(
+      d, 6, 18,
+      "'countr/out' names node 'countr', which is not in the graph (did you mean 'counter'?)");
 }
 
 TEST(GraphValidation, QueuePolicyAndNodeShape) {
-  auto d = errors_of("graph: t\nnodes:\n  c: {type: counter}\n  p:\n    type: printer\n    inputs:\n      in: {from: c/out, policy: sometimes}\n");
-  expect_error(d, 7, 33, "'nodes.p.inputs.in.policy': 'sometimes' is not an allowed value (drop_oldest, drop_newest, block)");
+  auto d = errors_of(
+      "graph: t\nnodes:\n  c: {type: counter}\n  p:\n    type: printer\n    inputs:\n      in: "
+      "{from: c/out, policy: sometimes}\n");
+  expect_error(d, 7, 33,
+               "'nodes.p.inputs.in.policy': 'sometimes' is not an allowed value (drop_oldest, "
+               "drop_newest, block)");
   auto e = errors_of("graph: t\nnodes:\n  c: {params: {}}\n");
-  expect_error(e, 3, 6, "a node has exactly one of 'type' (a node type) or 'include' (a subgraph file)");
-  auto f = errors_of("graph: t\nnodes:\n  c: {type: counter}\n  p: {type: printer, inputs: {in: c-out}}\n");
+  expect_error(e, 3, 6,
+               "a node has exactly one of 'type' (a node type) or 'include' (a subgraph file)");
+  auto f = errors_of(
+      "graph: t\nnodes:\n  c: {type: counter}\n  p: {type: printer, inputs: {in: c-out}}\n");
   expect_error(f, 4, 35, "expected a port reference 'node/port'");
 }
 
@@ -164,7 +201,8 @@ TEST(GraphValidation, SubgraphsWithTheirOwnParameters) {
   } catch (const GraphError& e) {
     ASSERT_FALSE(e.diagnostics().empty());
     const auto& d = e.diagnostics()[0];
-    EXPECT_NE(d.where.file.find("bad_scale_stage.yaml"), std::string::npos) << d.str();  // the included file's line
+    EXPECT_NE(d.where.file.find("bad_scale_stage.yaml"), std::string::npos)
+        << d.str();  // the included file's line
     EXPECT_NE(d.message.find("unknown node type 'scal'"), std::string::npos) << d.str();
   }
 }
@@ -183,13 +221,19 @@ TEST(GraphValidation, CommandLineOverrides) {
 }
 
 TEST(GraphValidation, HostsMustBeDeclared) {
-  auto d = errors_of("graph: t\nhosts: {drone: {}, ground: {}}\nnodes:\n  c: {type: counter, host: air}\n  p: {type: printer, inputs: {in: c/out}}\n");
-  expect_error(d, 4, 28, "node 'c' names host 'air', which the graph does not declare (hosts: drone, ground)");
+  auto d = errors_of(
+      "graph: t\nhosts: {drone: {}, ground: {}}\nnodes:\n  c: {type: counter, host: air}\n  p: "
+      "{type: printer, inputs: {in: c/out}}\n");
+  expect_error(
+      d, 4, 28,
+      "node 'c' names host 'air', which the graph does not declare (hosts: drone, ground)");
   expect_error(d, 5, 3, "node 'p' has no 'host:' but the graph declares hosts (drone, ground)");
 }
 
 TEST(GraphValidation, ReportsEveryErrorSortedByLine) {
-  auto d = errors_of("graph: t\nnodes:\n  c: {type: counter, params: {count: x}}\n  p: {type: printr}\n  s: {type: scale, inputs: {in: c/nope}}\n");
+  auto d = errors_of(
+      "graph: t\nnodes:\n  c: {type: counter, params: {count: x}}\n  p: {type: printr}\n  s: "
+      "{type: scale, inputs: {in: c/nope}}\n");
   ASSERT_EQ(d.size(), 3u);
   EXPECT_LT(d[0].where.line, d[1].where.line);
   EXPECT_LT(d[1].where.line, d[2].where.line);

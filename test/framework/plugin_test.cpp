@@ -25,8 +25,10 @@ TEST(Plugins, BadPluginsAreRecordedWithTheReason) {
   EXPECT_TRUE(c.types().empty());
   const auto* abi = failure_for(c, "libdfg_bad_abi.so");
   ASSERT_TRUE(abi);
-  EXPECT_NE(abi->reason.find("built for dfg plugin ABI version 999, but this framework (dfg 0.1.0) has ABI version 1"),
-            std::string::npos)
+  EXPECT_NE(
+      abi->reason.find(
+          "built for dfg plugin ABI version 999, but this framework (dfg 0.1.0) has ABI version 1"),
+      std::string::npos)
       << abi->reason;
   const auto* notp = failure_for(c, "libdfg_not_a_plugin.so");
   ASSERT_TRUE(notp);
@@ -46,6 +48,8 @@ TEST(Plugins, ValidationOfAnUnknownTypeNamesThePluginsThatFailed) {
     ASSERT_EQ(e.diagnostics().size(), 1u);
     const auto& m = e.diagnostics()[0].message;
     EXPECT_NE(m.find("unknown node type 'bad_abi_node'"), std::string::npos) << m;
-    EXPECT_NE(m.find("libdfg_bad_abi.so was not loaded: built for dfg plugin ABI version 999"), std::string::npos) << m;
+    EXPECT_NE(m.find("libdfg_bad_abi.so was not loaded: built for dfg plugin ABI version 999"),
+              std::string::npos)
+        << m;
   }
 }

@@ -74,8 +74,8 @@ struct ParamSpec {
   Type type = Type::kAny;
   Value default_value;
   std::string doc;
-  std::optional<double> min, max;     ///< numbers and number lists: inclusive bounds
-  std::vector<std::string> choices;   ///< strings: the allowed values, when not empty
+  std::optional<double> min, max;    ///< numbers and number lists: inclusive bounds
+  std::vector<std::string> choices;  ///< strings: the allowed values, when not empty
 
   ParamSpec& range(double lo, double hi) {
     min = lo;
@@ -106,15 +106,42 @@ template <class T>
 struct ParamTypeOf {
   static constexpr ParamSpec::Type value = ParamSpec::Type::kAny;
 };
-template <> struct ParamTypeOf<bool> { static constexpr auto value = ParamSpec::Type::kBool; };
-template <> struct ParamTypeOf<int> { static constexpr auto value = ParamSpec::Type::kInt; };
-template <> struct ParamTypeOf<std::int64_t> { static constexpr auto value = ParamSpec::Type::kInt; };
-template <> struct ParamTypeOf<double> { static constexpr auto value = ParamSpec::Type::kDouble; };
-template <> struct ParamTypeOf<std::string> { static constexpr auto value = ParamSpec::Type::kString; };
-template <> struct ParamTypeOf<std::vector<int>> { static constexpr auto value = ParamSpec::Type::kIntList; };
-template <> struct ParamTypeOf<std::vector<std::int64_t>> { static constexpr auto value = ParamSpec::Type::kIntList; };
-template <> struct ParamTypeOf<std::vector<double>> { static constexpr auto value = ParamSpec::Type::kDoubleList; };
-template <> struct ParamTypeOf<std::vector<std::string>> { static constexpr auto value = ParamSpec::Type::kStringList; };
+template <>
+struct ParamTypeOf<bool> {
+  static constexpr auto value = ParamSpec::Type::kBool;
+};
+template <>
+struct ParamTypeOf<int> {
+  static constexpr auto value = ParamSpec::Type::kInt;
+};
+template <>
+struct ParamTypeOf<std::int64_t> {
+  static constexpr auto value = ParamSpec::Type::kInt;
+};
+template <>
+struct ParamTypeOf<double> {
+  static constexpr auto value = ParamSpec::Type::kDouble;
+};
+template <>
+struct ParamTypeOf<std::string> {
+  static constexpr auto value = ParamSpec::Type::kString;
+};
+template <>
+struct ParamTypeOf<std::vector<int>> {
+  static constexpr auto value = ParamSpec::Type::kIntList;
+};
+template <>
+struct ParamTypeOf<std::vector<std::int64_t>> {
+  static constexpr auto value = ParamSpec::Type::kIntList;
+};
+template <>
+struct ParamTypeOf<std::vector<double>> {
+  static constexpr auto value = ParamSpec::Type::kDoubleList;
+};
+template <>
+struct ParamTypeOf<std::vector<std::string>> {
+  static constexpr auto value = ParamSpec::Type::kStringList;
+};
 }  // namespace detail
 
 class Contract {
@@ -133,22 +160,26 @@ class Contract {
 
   template <class T>
   PortSpec& input(std::string name, std::string doc = {}) {
-    inputs_.push_back(PortSpec{std::move(name), std::string(type_name<T>()), std::move(doc), false, {}});
+    inputs_.push_back(
+        PortSpec{std::move(name), std::string(type_name<T>()), std::move(doc), false, {}});
     return inputs_.back();
   }
   template <class T>
   PortSpec& output(std::string name, std::string doc = {}) {
-    outputs_.push_back(PortSpec{std::move(name), std::string(type_name<T>()), std::move(doc), false, {}});
+    outputs_.push_back(
+        PortSpec{std::move(name), std::string(type_name<T>()), std::move(doc), false, {}});
     return outputs_.back();
   }
 
   /// A service this node serves: `Reply N::fn(Context&, const Request&)`.
   template <class Request, class Reply, class N>
-  ServiceSpec& service(std::string name, Reply (N::*fn)(Context&, const Request&), std::string doc = {}) {
-    ServiceSpec s{std::move(name), std::string(type_name<Request>()), std::string(type_name<Reply>()),
-                  std::move(doc), nullptr};
+  ServiceSpec& service(std::string name, Reply (N::*fn)(Context&, const Request&),
+                       std::string doc = {}) {
+    ServiceSpec s{std::move(name), std::string(type_name<Request>()),
+                  std::string(type_name<Reply>()), std::move(doc), nullptr};
     s.handler = [fn](Node& node, Context& ctx, const Message& req) -> MessagePtr {
-      return std::make_shared<Reply>((static_cast<N&>(node).*fn)(ctx, static_cast<const Request&>(req)));
+      return std::make_shared<Reply>(
+          (static_cast<N&>(node).*fn)(ctx, static_cast<const Request&>(req)));
     };
     services_.push_back(std::move(s));
     return services_.back();

@@ -17,8 +17,8 @@
 
 #include "dfg/graph.hpp"
 #include "dfg/message.hpp"
-#include "dfg/service.hpp"
 #include "dfg/plugin.hpp"
+#include "dfg/service.hpp"
 
 namespace spdlog::sinks {
 class sink;
@@ -27,11 +27,11 @@ class sink;
 namespace dfg {
 
 struct RunOptions {
-  std::optional<ClockKind> clock;      ///< overrides the graph file's clock
-  std::optional<double> duration;      ///< seconds (wall or simulated); overrides the file's
-  std::string trace_path;              ///< write Chrome trace-event JSON here when not empty
-  int workers = 0;                     ///< live worker threads; 0: one per core
-  double drain_timeout = 5.0;          ///< seconds to finish in-flight work after a stop request
+  std::optional<ClockKind> clock;  ///< overrides the graph file's clock
+  std::optional<double> duration;  ///< seconds (wall or simulated); overrides the file's
+  std::string trace_path;          ///< write Chrome trace-event JSON here when not empty
+  int workers = 0;                 ///< live worker threads; 0: one per core
+  double drain_timeout = 5.0;      ///< seconds to finish in-flight work after a stop request
   /// Run only the nodes of this host (graph `host:`); "" runs every node. Edges and service
   /// clients that cross to other hosts are left to a transport (tap, inject, bind_remote_client).
   std::string host;
@@ -51,7 +51,7 @@ struct NodeMetrics {
   std::vector<PortMetrics> inputs, outputs;
   std::int64_t callbacks = 0, errors = 0;
   Nanos p50 = 0, p90 = 0, p99 = 0, max = 0, total = 0;  ///< callback durations (wall time)
-  std::map<std::string, std::int64_t> counters;       ///< Context::count
+  std::map<std::string, std::int64_t> counters;         ///< Context::count
 };
 
 struct RunResult {
@@ -59,7 +59,7 @@ struct RunResult {
   std::string error;        ///< the failure that stopped the graph, if any
   std::string stop_reason;  ///< "sources finished", "duration", "stop requested", ...
   double wall_seconds = 0;
-  Nanos end_time = 0;       ///< clock value at the end (simulated time in deterministic runs)
+  Nanos end_time = 0;  ///< clock value at the end (simulated time in deterministic runs)
   std::vector<NodeMetrics> metrics;
 };
 
@@ -88,7 +88,8 @@ class Executor {
 
   /// Calls `fn` with every message published on node/output (from the publishing thread;
   /// keep it short). Register before run(). For recorders, transports and tests.
-  void tap(const std::string& node, const std::string& output, std::function<void(const MessagePtr&)> fn);
+  void tap(const std::string& node, const std::string& output,
+           std::function<void(const MessagePtr&)> fn);
 
   /// Offers a message to node/input from outside the graph (transports, tests). Thread-safe.
   /// In deterministic runs it is delivered at the current simulated time.
@@ -100,8 +101,8 @@ class Executor {
 
   /// Calls a service of a local node on its serialized context (a transport serving remote
   /// clients). Thread-safe; valid while run() is running.
-  CallResult<Message> call_service(const std::string& node, const std::string& service, MessagePtr request,
-                                   Nanos timeout);
+  CallResult<Message> call_service(const std::string& node, const std::string& service,
+                                   MessagePtr request, Nanos timeout);
 
   /// Whether `node` runs in this executor (false for other hosts' nodes).
   bool has_node(const std::string& node) const;

@@ -54,7 +54,7 @@ struct LatencyModel {
 };
 
 struct NodeSpec {
-  std::string id;    ///< unique; nodes of a subgraph get "<include id>.<id>"
+  std::string id;  ///< unique; nodes of a subgraph get "<include id>.<id>"
   std::string type;
   std::string host;  ///< "" when the graph declares no hosts
   Params params;     ///< resolved: defaults filled in, every value checked
@@ -99,7 +99,8 @@ struct LoadOptions {
 };
 
 /// Loads, flattens (includes), validates. Throws GraphError listing every problem.
-GraphSpec load_graph(const std::string& path, const Catalog& catalog, const LoadOptions& options = {});
+GraphSpec load_graph(const std::string& path, const Catalog& catalog,
+                     const LoadOptions& options = {});
 /// The same for a graph held in a string (`name` is used as the file name in diagnostics).
 GraphSpec load_graph_text(const std::string& text, const std::string& name, const Catalog& catalog,
                           const LoadOptions& options = {});

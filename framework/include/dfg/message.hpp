@@ -22,8 +22,8 @@
 namespace dfg {
 
 struct Message {
-  Nanos stamp = 0;         ///< time of the measurement (ns); processing never overwrites it
-  std::uint64_t seq = 0;   ///< per output port, assigned at publish (1, 2, ...)
+  Nanos stamp = 0;        ///< time of the measurement (ns); processing never overwrites it
+  std::uint64_t seq = 0;  ///< per output port, assigned at publish (1, 2, ...)
 };
 
 template <class T>

@@ -87,23 +87,22 @@ class Catalog {
 
 }  // namespace dfg
 
-#define DFG_TYPE(CLASS, NAME)                                                        \
-  ::dfg::NodeTypeEntry {                                                             \
-    NAME, &CLASS::declare,                                                           \
-        [](const ::dfg::Params& p) -> std::unique_ptr<::dfg::Node> {                 \
-          return std::make_unique<CLASS>(p);                                         \
-        }                                                                            \
+#define DFG_TYPE(CLASS, NAME)                                                           \
+  ::dfg::NodeTypeEntry {                                                                \
+    NAME, &CLASS::declare, [](const ::dfg::Params& p) -> std::unique_ptr<::dfg::Node> { \
+      return std::make_unique<CLASS>(p);                                                \
+    }                                                                                   \
   }
 
-#define DFG_PLUGIN(...)                                                                      \
-  extern "C" __attribute__((visibility("default"))) const std::uint32_t dfg_plugin_abi =    \
-      DFG_ABI_VERSION;                                                                       \
-  extern "C" __attribute__((visibility("default"))) const ::dfg::PluginManifest*            \
-  dfg_plugin_manifest() {                                                                    \
-    static const ::dfg::NodeTypeEntry kTypes[] = {__VA_ARGS__};                              \
-    static const ::dfg::PluginManifest kManifest{                                            \
-        DFG_ABI_VERSION, DFG_VERSION_STRING, sizeof(kTypes) / sizeof(kTypes[0]), kTypes};    \
-    return &kManifest;                                                                       \
+#define DFG_PLUGIN(...)                                                                       \
+  extern "C" __attribute__((visibility("default"))) const std::uint32_t dfg_plugin_abi =      \
+      DFG_ABI_VERSION;                                                                        \
+  extern "C" __attribute__((visibility("default"))) const ::dfg::PluginManifest*              \
+  dfg_plugin_manifest() {                                                                     \
+    static const ::dfg::NodeTypeEntry kTypes[] = {__VA_ARGS__};                               \
+    static const ::dfg::PluginManifest kManifest{DFG_ABI_VERSION, DFG_VERSION_STRING,         \
+                                                 sizeof(kTypes) / sizeof(kTypes[0]), kTypes}; \
+    return &kManifest;                                                                        \
   }
 
 #define DFG_NODE(CLASS, NAME) DFG_PLUGIN(DFG_TYPE(CLASS, NAME))

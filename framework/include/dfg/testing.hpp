@@ -36,8 +36,8 @@ class NodeRunner {
                       std::move(params), std::move(id));
   }
   /// Constructs a node type found in a catalog (i.e. through its plugin).
-  static NodeRunner create(const Catalog& catalog, const std::string& type,
-                           Value::Map params = {}, std::string id = "under_test");
+  static NodeRunner create(const Catalog& catalog, const std::string& type, Value::Map params = {},
+                           std::string id = "under_test");
 
   NodeRunner(NodeRunner&&) noexcept;
   NodeRunner& operator=(NodeRunner&&) noexcept;

@@ -18,14 +18,14 @@ class Value {
   using Map = std::map<std::string, Value, std::less<>>;
 
   Value() = default;
-  Value(bool b) : v_(b) {}                                  // NOLINT(google-explicit-constructor)
-  Value(int i) : v_(static_cast<std::int64_t>(i)) {}        // NOLINT
-  Value(std::int64_t i) : v_(i) {}                          // NOLINT
-  Value(double d) : v_(d) {}                                // NOLINT
-  Value(const char* s) : v_(std::string(s)) {}              // NOLINT
-  Value(std::string s) : v_(std::move(s)) {}                // NOLINT
-  Value(List l) : v_(std::move(l)) {}                       // NOLINT
-  Value(Map m) : v_(std::move(m)) {}                        // NOLINT
+  Value(bool b) : v_(b) {}                            // NOLINT(google-explicit-constructor)
+  Value(int i) : v_(static_cast<std::int64_t>(i)) {}  // NOLINT
+  Value(std::int64_t i) : v_(i) {}                    // NOLINT
+  Value(double d) : v_(d) {}                          // NOLINT
+  Value(const char* s) : v_(std::string(s)) {}        // NOLINT
+  Value(std::string s) : v_(std::move(s)) {}          // NOLINT
+  Value(List l) : v_(std::move(l)) {}                 // NOLINT
+  Value(Map m) : v_(std::move(m)) {}                  // NOLINT
   template <class T>
   Value(const std::vector<T>& v) : v_(List(v.begin(), v.end())) {}  // NOLINT
 
@@ -34,8 +34,8 @@ class Value {
   bool is_number() const { return kind() == Kind::kInt || kind() == Kind::kDouble; }
 
   bool as_bool() const;
-  std::int64_t as_int() const;    ///< an integer, or a double with no fractional part
-  double as_double() const;       ///< an integer or a double
+  std::int64_t as_int() const;  ///< an integer, or a double with no fractional part
+  double as_double() const;     ///< an integer or a double
   const std::string& as_string() const;
   const List& as_list() const;
   const Map& as_map() const;

@@ -4,10 +4,10 @@
 #include "accumulator.hpp"
 #include "adder.hpp"
 #include "counter.hpp"
+#include "dfg/testing.hpp"
 #include "monitor.hpp"
 #include "scale.hpp"
 #include "slow.hpp"
-#include "dfg/testing.hpp"
 
 using dfg::msg::Scalar;
 using dfg::testing::NodeRunner;

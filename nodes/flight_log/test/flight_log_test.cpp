@@ -39,7 +39,7 @@ TEST(FlightLog, SumsUpPathClearanceCollisionsAndError) {
   r.push("truth_state", clearance(dfg::from_seconds(2), 0.0, true));
   r.push("truth_state", clearance(dfg::from_seconds(2.1), 0.0, true));  // same contact
   r.push("truth_state", clearance(dfg::from_seconds(2.5), 0.2, false));
-  r.push("truth_state", clearance(dfg::from_seconds(3), 0.0, true));    // a second contact
+  r.push("truth_state", clearance(dfg::from_seconds(3), 0.0, true));  // a second contact
   r.step();
   r.stop();
   const auto& s = r.node_as<FlightLog>().summary();

@@ -13,23 +13,23 @@ namespace dfg::msg {
 /// offset) and beta (pitch offset) from the camera's viewing direction; rays normal to it.
 struct MapQuery : Message {
   static constexpr std::string_view kTypeName = "dfg.msg.MapQuery";
-  double alpha = 0;        ///< rad, positive turns the look direction to the left
-  double beta = 0;         ///< rad, positive turns the look direction up
-  double d_crit = 2.0;     ///< m
-  double width = 1.0;      ///< m
-  double height = 0.5;     ///< m
+  double alpha = 0;                ///< rad, positive turns the look direction to the left
+  double beta = 0;                 ///< rad, positive turns the look direction up
+  double d_crit = 2.0;             ///< m
+  double width = 1.0;              ///< m
+  double height = 0.5;             ///< m
   bool unknown_is_unsafe = false;  ///< also count rays entering unknown space before d_crit
 };
 
 struct MapQueryResult : Message {
   static constexpr std::string_view kTypeName = "dfg.msg.MapQueryResult";
-  double hit_rate = 0;          ///< share of rays hitting an occupied cell closer than d_crit
-  double median_distance = 0;   ///< m, of the hits (0 when none)
-  double unknown_rate = 0;      ///< share of rays entering unknown space before d_crit
+  double hit_rate = 0;         ///< share of rays hitting an occupied cell closer than d_crit
+  double median_distance = 0;  ///< m, of the hits (0 when none)
+  double unknown_rate = 0;     ///< share of rays entering unknown space before d_crit
   std::int32_t rays = 0, hits = 0, unknown = 0;
-  Nanos query_stamp = 0;        ///< stamp of the request
-  Nanos map_stamp = 0;          ///< stamp of the newest cloud in the map (0: empty map)
-  Nanos map_age = 0;            ///< query_stamp - map_stamp
+  Nanos query_stamp = 0;  ///< stamp of the request
+  Nanos map_stamp = 0;    ///< stamp of the newest cloud in the map (0: empty map)
+  Nanos map_age = 0;      ///< query_stamp - map_stamp
   bool map_empty = true;
 };
 
@@ -63,10 +63,10 @@ struct Trigger : Message {
 struct GroundTruthState : Message {
   static constexpr std::string_view kTypeName = "dfg.msg.GroundTruthState";
   bool collided = false;
-  std::string obstacle;           ///< name of what the drone touches ("" when none)
-  double nearest_distance = 0;    ///< m, from the drone body's surface to the nearest obstacle
+  std::string obstacle;         ///< name of what the drone touches ("" when none)
+  double nearest_distance = 0;  ///< m, from the drone body's surface to the nearest obstacle
   std::string nearest_obstacle;
-  Vec3 position_world;            ///< true camera centre in W
+  Vec3 position_world;  ///< true camera centre in W
 };
 
 }  // namespace dfg::msg

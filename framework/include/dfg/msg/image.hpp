@@ -26,7 +26,9 @@ struct Image : Message {
   std::vector<std::uint8_t> data;
   CameraModel camera;
 
-  static int channels(Encoding e) { return e == Encoding::kBgr8 ? 3 : e == Encoding::kDepth32F ? 4 : 1; }
+  static int channels(Encoding e) {
+    return e == Encoding::kBgr8 ? 3 : e == Encoding::kDepth32F ? 4 : 1;
+  }
   /// True when the buffer is as large as width, height, step and encoding say.
   bool consistent() const {
     return width > 0 && height > 0 && step >= width * channels(encoding) &&

@@ -29,7 +29,8 @@ struct Keypoint {
 };
 
 /// Keypoints and descriptors of one key image: row i of the descriptor matrix belongs to
-/// keypoint i. Float descriptors (SIFT) use `descriptors_f32`, binary ones (ORB, AKAZE) `descriptors_u8`.
+/// keypoint i. Float descriptors (SIFT) use `descriptors_f32`, binary ones (ORB, AKAZE)
+/// `descriptors_u8`.
 struct Features : Message {
   static constexpr std::string_view kTypeName = "dfg.msg.Features";
   enum class DescriptorType : std::uint8_t { kFloat32 = 0, kBinary = 1 };
@@ -59,9 +60,9 @@ struct Matches : Message {
 /// with refined = false.
 struct RelativePose : Message {
   static constexpr std::string_view kTypeName = "dfg.msg.RelativePose";
-  Pose first;          ///< camera pose of the earlier key image (the prior, unchanged)
-  Pose second;         ///< refined pose of the later key image (or the prior when !refined)
-  Pose second_prior;   ///< the IMU prior of the later key image
+  Pose first;         ///< camera pose of the earlier key image (the prior, unchanged)
+  Pose second;        ///< refined pose of the later key image (or the prior when !refined)
+  Pose second_prior;  ///< the IMU prior of the later key image
   bool refined = false;
   std::int32_t inliers = 0;
   std::vector<std::uint8_t> inlier_mask;  ///< per entry of matches->matches
