@@ -199,6 +199,74 @@ objects:
   EXPECT_GT(checked, 5000);
 }
 
+TEST(Render, DepthOfACylinderAndATurnedBoxMatchesTextbookIntersections) {
+  // a cylinder (axis z through (4, 0.7), r = 0.5, z in [-1, 2]) and a box turned by 30 deg
+  // (centre (6, -1.5, 1), half sizes 0.4 0.6 0.5); expected depths by the test's own ray casts
+  const char* scene = R"(
+drone: {position: [0, 0, 1.0]}
+objects:
+  - {name: c, type: cylinder, position: [4, 0.7, -1], radius: 0.5, height: 3}
+  - {name: b, type: box, position: [6, -1.5, 0.5], size: [0.8, 1.2, 1.0], yaw_deg: 30}
+)";
+  auto r = runner(scene, "solids.yaml");
+  r.advance_to(0);
+  auto d = r.last<Image>("depth");
+  ASSERT_TRUE(d);
+  const auto n = undistort_all(d->camera);
+  const float* z = depth_of(*d);
+  const double cy = std::cos(M_PI / 6), sy = std::sin(M_PI / 6);
+  int hits_c = 0, hits_b = 0, misses = 0;
+  for (int v = 0; v < d->height; v += 2)
+    for (int u = 0; u < d->width; u += 2) {
+      const auto& q = n[static_cast<std::size_t>(v) * d->width + u];
+      // ray in S from (0, 0, 1): forward = z_C, left = -x_C, up = -y_C; t = z-depth
+      const double dx = 1.0, dy = -q.x, dz = -q.y;
+      double best = 0;
+      // cylinder side: (t dx - 4)^2 + (t dy - 0.7)^2 = 0.25
+      double A = dx * dx + dy * dy, B = -2 * (4 * dx + 0.7 * dy), C = 16 + 0.49 - 0.25;
+      double disc = B * B - 4 * A * C;
+      // silhouettes (within 1 cm of the surface's outline) may go either way at pixel resolution
+      const double delta = std::abs(dx * 0.7 - dy * 4) / std::sqrt(A);  // ray-axis distance
+      bool near_edge = std::abs(delta - 0.5) < 0.01;
+      if (disc >= 0) {
+        double t = (-B - std::sqrt(disc)) / (2 * A);
+        double zz = 1 + t * dz;
+        if (zz >= -1 && zz <= 2) best = t;
+        near_edge = near_edge || std::abs(zz - 2) < 0.01;
+      }
+      // box: slabs in its frame (x' = R^T (p - c))
+      auto to_box = [&](double px, double py, double pz, double& bx, double& by, double& bz) {
+        bx = cy * (px - 6) + sy * (py + 1.5);
+        by = -sy * (px - 6) + cy * (py + 1.5);
+        bz = pz - 1.0;
+      };
+      double ox, oy, oz, ex, ey, ez;
+      to_box(0, 0, 1, ox, oy, oz);
+      to_box(dx, dy, 1 + dz, ex, ey, ez);
+      ex -= ox, ey -= oy, ez -= oz;
+      double h[3] = {0.4, 0.6, 0.5}, o[3] = {ox, oy, oz}, e[3] = {ex, ey, ez}, t0 = 0, t1 = 1e9;
+      for (int k = 0; k < 3; ++k) {
+        double a = (-h[k] - o[k]) / e[k], b = (h[k] - o[k]) / e[k];
+        t0 = std::max(t0, std::min(a, b));
+        t1 = std::min(t1, std::max(a, b));
+      }
+      bool box_edge = t1 > t0 - 0.01 && t1 < t0 + 0.01;
+      if (t1 >= t0 && (best == 0 || t0 < best)) best = t0;
+      if (near_edge || box_edge) continue;  // a pixel off the silhouette either way is fine
+      double got = z[static_cast<std::size_t>(v) * d->width + u];
+      if (best > 0) {
+        ASSERT_NEAR(got, best, 1e-3 * best) << u << "," << v;
+        (best < 5 ? hits_c : hits_b)++;
+      } else {
+        ASSERT_EQ(got, 0.0) << u << "," << v;
+        ++misses;
+      }
+    }
+  EXPECT_GT(hits_c, 1000);
+  EXPECT_GT(hits_b, 500);
+  EXPECT_GT(misses, 10000);
+}
+
 TEST(Render, ColourChannelsAreBgrAndSensorNoiseHasTheConfiguredSpread) {
   const char* scene = R"(
 drone: {position: [0, 0, 1.0]}
