@@ -238,9 +238,11 @@ int cmd_run(const RunArgs& args) {
 #endif
     Executor ex(g, catalog, o);
 #ifdef DFG_HAVE_DDS
-    if (link) link->attach(ex);
+    dds::HostLink* lp = link.get();
+#else
+    void* lp = nullptr;
 #endif
-    std::thread watcher([&ex, signals] {
+    std::thread watcher([&ex, lp, signals] {
       int sig = 0;
       int count = 0;
       for (;;) {
@@ -248,15 +250,28 @@ int cmd_run(const RunArgs& args) {
         if (++count == 1) {
           std::fprintf(stderr, "\n%s: stopping (draining in-flight messages; again to quit at once)\n",
                        sig == SIGINT ? "SIGINT" : "SIGTERM");
+#ifdef DFG_HAVE_DDS
+          if (lp) lp->interrupt();  // a wait for peers in attach() ends
+#else
+          (void)lp;
+#endif
           ex.request_stop(sig == SIGINT ? "SIGINT" : "SIGTERM");
         } else {
           std::_Exit(130);
         }
       }
     });
+    struct StopWatcher {
+      std::thread& t;
+      ~StopWatcher() {
+        pthread_kill(t.native_handle(), SIGUSR1);
+        t.join();
+      }
+    } stop_watcher{watcher};
+#ifdef DFG_HAVE_DDS
+    if (link) link->attach(ex);
+#endif
     RunResult r = ex.run();
-    pthread_kill(watcher.native_handle(), SIGUSR1);
-    watcher.join();
 #ifdef DFG_HAVE_DDS
     if (link) link->close();  // acknowledgements awaited, every DDS entity deleted
 #endif

@@ -104,7 +104,16 @@ bool spawn(Child& c, const std::string& exe, const LaunchArgs& a, const sigset_t
     close(po[1]);
     close(pe[0]);
     close(pe[1]);
-    sigprocmask(SIG_UNBLOCK, &blocked, nullptr);
+    // SIGINT and SIGTERM stay blocked through exec (with their default action, whatever the
+    // launcher inherited): one sent before `dfg run` is ready stays pending until its signal
+    // thread takes it, instead of being lost or killing the process half started.
+    (void)blocked;
+    signal(SIGINT, SIG_DFL);
+    signal(SIGTERM, SIG_DFL);
+    sigset_t chld;
+    sigemptyset(&chld);
+    sigaddset(&chld, SIGCHLD);
+    sigprocmask(SIG_UNBLOCK, &chld, nullptr);
     std::vector<char*> argv;
     for (auto& s : args) argv.push_back(s.data());
     argv.push_back(nullptr);

@@ -52,12 +52,12 @@ int cmd_topic(const TopicArgs& a) {
   try {
     if (a.action == "list") {
       auto topics = dds::list_topics(s, a.wait);
-      std::printf("%-40s %-36s %-22s %4s %4s  %s\n", "topic", "DDS type", "dfg type", "pub", "sub", "writers / readers");
+      std::printf("%-34s %-40s %-32s %4s %4s  %s\n", "topic", "DDS type", "dfg type", "pub", "sub", "writers / readers");
       for (const auto& t : topics) {
         std::string w, r;
         for (const auto& x : t.writers_from) w += (w.empty() ? "" : ", ") + x;
         for (const auto& x : t.readers_from) r += (r.empty() ? "" : ", ") + x;
-        std::printf("%-40s %-36s %-22s %4d %4d  %s / %s\n", t.name.c_str(), t.type.c_str(),
+        std::printf("%-34s %-40s %-32s %4d %4d  %s / %s\n", t.name.c_str(), t.type.c_str(),
                     t.dfg_type.empty() ? "?" : t.dfg_type.c_str(), t.publishers, t.subscribers, w.empty() ? "-" : w.c_str(),
                     r.empty() ? "-" : r.c_str());
       }

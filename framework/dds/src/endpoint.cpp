@@ -151,6 +151,13 @@ void Subscriber::drain_reader(dds_entity_t reader) {
         continue;
       }
       ++received_;
+      // One writer per topic (per producing port) numbers its messages 1, 2, ...: a jump is
+      // what the link lost (best effort, or a reliable writer's history overrun during an
+      // outage); a step back is a restarted producer.
+      if (m->seq > last_seq_ + 1 && last_seq_ > 0)
+        if (stats_) stats_->count("dds_lost/" + topic_, "messages missing before seq " + std::to_string(m->seq),
+                                  static_cast<std::int64_t>(m->seq - last_seq_ - 1));
+      last_seq_ = m->seq;
       try {
         cb_(std::move(m));
       } catch (const std::exception& e) {

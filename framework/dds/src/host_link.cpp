@@ -63,7 +63,7 @@ struct HostLink::Impl {
   std::vector<std::unique_ptr<ServiceClient>> clients;
   std::vector<std::unique_ptr<ServiceServer>> servers;
   std::vector<LinkEndpoint> endpoints;
-  std::atomic<bool> running{false};
+  std::atomic<bool> running{false}, interrupted{false};
   bool local_sources = false, remote_inputs = false, crosses = false;
   bool attached = false, closed = false;
   std::int64_t token = 0;
@@ -386,8 +386,11 @@ void HostLink::attach(Executor& ex) {
         if (c->servers() == 0) return false;
       return true;
     };
-    while (!all_there() && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    if (!all_there())
+    while (!all_there() && !I.interrupted.load() && std::chrono::steady_clock::now() < end)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    if (I.interrupted.load())
+      I.log->info("interrupted while waiting for peers");
+    else if (!all_there())
       I.log->warn("not every remote reader or server appeared within {} s (wait_for_peers): starting anyway",
                   I.settings.wait_for_peers);
     else
@@ -429,6 +432,7 @@ void HostLink::Impl::close() {
 }
 
 void HostLink::close() { impl_->close(); }
+void HostLink::interrupt() { impl_->interrupted.store(true); }
 const HostSettings& HostLink::settings() const { return impl_->settings; }
 const std::vector<LinkEndpoint>& HostLink::endpoints() const { return impl_->endpoints; }
 std::map<std::string, std::int64_t> HostLink::counters() const { return impl_->stats->snapshot(); }

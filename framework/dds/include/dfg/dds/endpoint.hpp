@@ -106,6 +106,7 @@ class Subscriber {
   Stats* stats_;
   dds_entity_t reader_ = 0;
   std::mutex take_mu_;  // one taker at a time keeps the order
+  std::uint64_t last_seq_ = 0;  // guarded by take_mu_
   std::atomic<bool> paused_;
   std::atomic<int> matched_{0};
   std::atomic<std::int64_t> ever_matched_{0}, received_{0};

@@ -70,6 +70,8 @@ class HostLink {
   void attach(Executor& ex);
   /// After ex.run(): waits (ack_timeout) for remote readers to acknowledge, deletes every entity.
   void close();
+  /// Ends a wait for peers in attach() early (from a signal-handling thread). Thread-safe.
+  void interrupt();
 
   const HostSettings& settings() const;
   const std::vector<LinkEndpoint>& endpoints() const;
