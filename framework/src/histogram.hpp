@@ -38,7 +38,7 @@ class Histogram {
     if (v < kSub) return v;
     int e = 63 - __builtin_clzll(v);  // >= 5
     std::uint64_t mant = (v >> (e - 5)) & (kSub - 1);
-    return static_cast<std::size_t>(kSub * (e - 4)) + mant;
+    return static_cast<std::size_t>(kSub) * static_cast<std::size_t>(e - 4) + mant;
   }
   static Nanos lower_edge(std::size_t i) {
     if (i < kSub) return static_cast<Nanos>(i);
