@@ -33,7 +33,7 @@ class Histogram {
   }
 
  private:
-  static constexpr int kSub = 32;
+  static constexpr std::size_t kSub = 32;
   static std::size_t index(std::uint64_t v) {
     if (v < kSub) return v;
     int e = 63 - __builtin_clzll(v);  // >= 5
@@ -46,7 +46,7 @@ class Histogram {
     std::uint64_t mant = i % kSub;
     return static_cast<Nanos>((kSub + mant) << (e - 5));
   }
-  std::array<std::int64_t, kSub * 60> buckets_{};
+  std::array<std::int64_t, kSub * 60> buckets_{};  // 60 powers of two: up to ~36 years
   std::int64_t count_ = 0;
   Nanos total_ = 0, max_ = 0;
 };
