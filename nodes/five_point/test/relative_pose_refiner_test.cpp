@@ -3,12 +3,16 @@
 // truth), always from a deliberately wrong prior; and on bad input.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <filesystem>
+
 #include <Eigen/Geometry>
 #include <cstring>
 #include <opencv2/imgcodecs.hpp>
 #include <random>
 
 #include "camera_geometry.hpp"
+#include "dfg/plugin.hpp"
 #include "dfg/testing.hpp"
 #include "euroc.hpp"
 #include "relative_pose_refiner.hpp"
@@ -458,4 +462,35 @@ TEST(FivePoint, BadInputPassesThePriorOrDropsNeverCrashes) {
   EXPECT_EQ(r.counter("refined"), 0);
   // identical poses: nothing to triangulate, so no match is marked
   EXPECT_EQ(same->inliers, 0);
+}
+
+namespace {
+std::string plugin_path(const char* name) {
+  const char* dir = std::getenv("DFG_PLUGIN_PATH");
+  if (!dir || !*dir) return {};
+  const std::string path = std::string(dir) + "/libdfg_" + name + ".so";
+  return std::filesystem::exists(path) ? path : std::string();
+}
+}  // namespace
+
+TEST(Plugin, LoadsThroughTheCatalogWithItsContract) {
+  const std::string path = plugin_path("five_point");
+  if (path.empty()) GTEST_SKIP() << "plugin not built or DFG_PLUGIN_PATH not set (ctest sets it)";
+  dfg::Catalog catalog;
+  ASSERT_TRUE(catalog.load_plugin(path))
+      << (catalog.failures().empty() ? "" : catalog.failures()[0].reason);
+  const dfg::NodeType* t = catalog.find("five_point");
+  ASSERT_NE(t, nullptr);
+  EXPECT_TRUE(t->contract.self_check().empty());
+  ASSERT_NE(t->contract.find_input("matches"), nullptr);
+  EXPECT_EQ(t->contract.find_input("matches")->type, "dfg.msg.Matches");
+  ASSERT_NE(t->contract.find_output("relative_pose"), nullptr);
+  EXPECT_EQ(t->contract.find_output("relative_pose")->type, "dfg.msg.RelativePose");
+  Synthetic s0 = synthetic(200, 0.1, 0.0, RigidPose{});
+  Synthetic s = synthetic(200, 0.1, 0.0, perturbed(s0.p1, s0.p2, 3, 10));
+  auto r = NodeRunner::create(catalog, "five_point");
+  auto out = run(r, s.matches);
+  ASSERT_TRUE(out);
+  EXPECT_TRUE(out->refined);
+  EXPECT_LT(errors(s.p1, s.p2, dfg::five_point::from_msg(out->second)).rot_deg, 0.01);
 }

@@ -2,10 +2,14 @@
 // and against cv::BFMatcher), on hand-made descriptors with known answers, and on bad input.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <filesystem>
+
 #include <algorithm>
 #include <opencv2/imgcodecs.hpp>
 #include <set>
 
+#include "dfg/plugin.hpp"
 #include "dfg/testing.hpp"
 #include "euroc.hpp"
 #include "ratio_matcher.hpp"
@@ -260,4 +264,32 @@ TEST(Matcher, BadInputIsCountedNeverACrash) {
   ASSERT_EQ(out.size(), 1u);
   EXPECT_TRUE(out[0]->matches.empty());
   EXPECT_EQ(out[0]->first->stamp, 13);
+}
+
+namespace {
+std::string plugin_path(const char* name) {
+  const char* dir = std::getenv("DFG_PLUGIN_PATH");
+  if (!dir || !*dir) return {};
+  const std::string path = std::string(dir) + "/libdfg_" + name + ".so";
+  return std::filesystem::exists(path) ? path : std::string();
+}
+}  // namespace
+
+TEST(Plugin, LoadsThroughTheCatalogWithItsContract) {
+  const std::string path = plugin_path("matcher");
+  if (path.empty()) GTEST_SKIP() << "plugin not built or DFG_PLUGIN_PATH not set (ctest sets it)";
+  dfg::Catalog catalog;
+  ASSERT_TRUE(catalog.load_plugin(path))
+      << (catalog.failures().empty() ? "" : catalog.failures()[0].reason);
+  const dfg::NodeType* t = catalog.find("matcher");
+  ASSERT_NE(t, nullptr);
+  EXPECT_TRUE(t->contract.self_check().empty());
+  ASSERT_NE(t->contract.find_input("features"), nullptr);
+  EXPECT_EQ(t->contract.find_input("features")->type, "dfg.msg.Features");
+  ASSERT_NE(t->contract.find_output("matches"), nullptr);
+  EXPECT_EQ(t->contract.find_output("matches")->type, "dfg.msg.Matches");
+  auto r = NodeRunner::create(catalog, "matcher");
+  auto m = run_pair(r, one_d({0, 10, 20}, 1), one_d({0.1f, 10.1f, 20.1f}, 2));
+  ASSERT_TRUE(m);
+  EXPECT_EQ(m->matches.size(), 3u);
 }

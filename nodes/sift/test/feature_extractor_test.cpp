@@ -9,6 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "dfg/plugin.hpp"
 #include "dfg/testing.hpp"
 #include "feature_extractor.hpp"
 
@@ -249,4 +250,35 @@ TEST(Sift, BadInputIsCountedAndNeverPublished) {
 TEST(Sift, ParametersAreCheckedLikeTheGraphLoader) {
   EXPECT_THROW(NodeRunner::of<FeatureExtractor>({{"descriptor", "surf"}}), dfg::ValueError);
   EXPECT_THROW(NodeRunner::of<FeatureExtractor>({{"max_features", 0}}), dfg::ValueError);
+}
+
+namespace {
+std::string plugin_path(const char* name) {
+  const char* dir = std::getenv("DFG_PLUGIN_PATH");
+  if (!dir || !*dir) return {};
+  const std::string path = std::string(dir) + "/libdfg_" + name + ".so";
+  return std::filesystem::exists(path) ? path : std::string();
+}
+}  // namespace
+
+TEST(Plugin, LoadsThroughTheCatalogWithItsContract) {
+  const std::string path = plugin_path("sift");
+  if (path.empty()) GTEST_SKIP() << "plugin not built or DFG_PLUGIN_PATH not set (ctest sets it)";
+  dfg::Catalog catalog;
+  ASSERT_TRUE(catalog.load_plugin(path))
+      << (catalog.failures().empty() ? "" : catalog.failures()[0].reason);
+  const dfg::NodeType* t = catalog.find("sift");
+  ASSERT_NE(t, nullptr);
+  EXPECT_TRUE(t->contract.self_check().empty());
+  ASSERT_NE(t->contract.find_input("key_image"), nullptr);
+  EXPECT_EQ(t->contract.find_input("key_image")->type, "dfg.msg.KeyImage");
+  ASSERT_NE(t->contract.find_output("features"), nullptr);
+  EXPECT_EQ(t->contract.find_output("features")->type, "dfg.msg.Features");
+  const cv::Mat img = load_gray();
+  if (img.empty()) return;
+  auto r = NodeRunner::create(catalog, "sift", {{"max_features", 100}});
+  auto f = run_one(r, img, 5);
+  ASSERT_TRUE(f);
+  EXPECT_EQ(f->keypoints.size(), 100u);
+  EXPECT_EQ(f->stamp, 5);
 }

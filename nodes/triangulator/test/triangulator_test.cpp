@@ -3,10 +3,14 @@
 // and bad input.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <filesystem>
+
 #include <Eigen/Geometry>
 #include <cstring>
 #include <random>
 
+#include "dfg/plugin.hpp"
 #include "dfg/testing.hpp"
 #include "triangulator.hpp"
 
@@ -195,8 +199,9 @@ TEST(Triangulator, ErrorStatisticsUnderPixelNoiseMatchFirstOrderTheory) {
   }
   const double n = static_cast<double>(X.size());
   const double rms_z = std::sqrt(sz / n), mean_z = bz / n, rms_y = std::sqrt(sx / n);
-  std::printf("normalized depth error: rms %.3f, mean %.3f; normalized vertical direction error rms %.3f\n",
-              rms_z, mean_z, rms_y);
+  std::printf(
+      "normalized depth error: rms %.3f, mean %.3f; normalized vertical direction error rms %.3f\n",
+      rms_z, mean_z, rms_y);
   EXPECT_NEAR(rms_z, 1.0, 0.1);
   EXPECT_NEAR(mean_z, 0.0, 0.1);
   EXPECT_NEAR(rms_y, 1.0, 0.1);
@@ -356,4 +361,34 @@ TEST(Triangulator, BadInputIsDroppedAndCountedNeverACrash) {
   EXPECT_EQ(r.counter("dropped_no_points"), 2);
   EXPECT_EQ(r.counter("dropped_bad_input"), 4);
   EXPECT_EQ(r.counter("errors"), 0);
+}
+
+namespace {
+std::string plugin_path(const char* name) {
+  const char* dir = std::getenv("DFG_PLUGIN_PATH");
+  if (!dir || !*dir) return {};
+  const std::string path = std::string(dir) + "/libdfg_" + name + ".so";
+  return std::filesystem::exists(path) ? path : std::string();
+}
+}  // namespace
+
+TEST(Plugin, LoadsThroughTheCatalogWithItsContract) {
+  const std::string path = plugin_path("triangulator");
+  if (path.empty()) GTEST_SKIP() << "plugin not built or DFG_PLUGIN_PATH not set (ctest sets it)";
+  dfg::Catalog catalog;
+  ASSERT_TRUE(catalog.load_plugin(path))
+      << (catalog.failures().empty() ? "" : catalog.failures()[0].reason);
+  const dfg::NodeType* t = catalog.find("triangulator");
+  ASSERT_NE(t, nullptr);
+  EXPECT_TRUE(t->contract.self_check().empty());
+  ASSERT_NE(t->contract.find_input("relative_pose"), nullptr);
+  EXPECT_EQ(t->contract.find_input("relative_pose")->type, "dfg.msg.RelativePose");
+  ASSERT_NE(t->contract.find_output("cloud"), nullptr);
+  EXPECT_EQ(t->contract.find_output("cloud")->type, "dfg.msg.PointCloud");
+  const Cameras cams = cameras({0.3, 0, 0}, 0.0);
+  Scene s = scene(points_in_view(50, 1.5, 4.0, cams), 0.0, cams);
+  auto r = NodeRunner::create(catalog, "triangulator");
+  auto cloud = run(r, s.rp);
+  ASSERT_TRUE(cloud);
+  EXPECT_EQ(cloud->points.size(), 50u);
 }
