@@ -402,6 +402,10 @@ Texture::Texture(const Canvas& c, float size_u, float size_v) : size_u_(size_u),
   }
   texels_per_m_u_ = static_cast<float>(c.w) / size_u_;
   texels_per_m_v_ = static_cast<float>(c.h) / size_v_;
+  for (auto& l : levels_) {
+    l.texels_per_m_u = static_cast<float>(l.w) / size_u_;
+    l.texels_per_m_v = static_cast<float>(l.h) / size_v_;
+  }
 }
 
 void Texture::stats(double& mean, double& stddev) const {

@@ -58,6 +58,7 @@ class Texture {
  private:
   struct Level {
     int w = 0, h = 0;
+    float texels_per_m_u = 0, texels_per_m_v = 0;
     std::vector<std::uint32_t> rgba;
   };
   std::vector<Level> levels_;
@@ -103,8 +104,7 @@ inline __attribute__((always_inline)) Rgb Texture::sample(float u, float v, floa
     if (level >= static_cast<int>(levels_.size())) level = static_cast<int>(levels_.size()) - 1;
   }
   const Level& L = levels_[static_cast<std::size_t>(level)];
-  const float k = 1.0f / static_cast<float>(1 << level);
-  const float s = u * texels_per_m_u_ * k - 0.5f, t = v * texels_per_m_v_ * k - 0.5f;
+  const float s = u * L.texels_per_m_u - 0.5f, t = v * L.texels_per_m_v - 0.5f;
   const int xi = texture_detail::floor_int(s), yi = texture_detail::floor_int(t);
   const float ax = s - static_cast<float>(xi), ay = t - static_cast<float>(yi);
   const int mx = L.w - 1, my = L.h - 1;

@@ -149,7 +149,7 @@ TEST(Dataset, MissingImageFilesAreReportedAndSkipped) {
 TEST(Dataset, UnreadableImageAndOutOfOrderRowsAreDroppedAndCounted) {
   REQUIRE_DATA(euroc());
   // a two-image EuRoC folder with one good and one corrupt PNG
-  fs::path d = fs::temp_directory_path() / ("dfg_euroc_corrupt_" + std::to_string(::getpid()));
+  fs::path d = temp_dir() / "euroc_corrupt";
   fs::create_directories(d / "mav0/cam0/data");
   fs::copy_file(euroc() + "/mav0/cam0/sensor.yaml", d / "mav0/cam0/sensor.yaml",
                 fs::copy_options::overwrite_existing);

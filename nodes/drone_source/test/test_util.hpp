@@ -24,12 +24,24 @@ inline std::string data_dir() {
 
 inline std::string repo_dir() { return DFG_SOURCE_DIR; }
 
-/// Writes `text` to a fresh file under the test's temporary folder; returns its path.
+/// The test binary's temporary folder, removed when the binary exits.
+inline const std::filesystem::path& temp_dir() {
+  struct Dir {
+    std::filesystem::path p = std::filesystem::temp_directory_path() /
+                              ("dfg_drone_source_test_" + std::to_string(::getpid()));
+    Dir() { std::filesystem::create_directories(p); }
+    ~Dir() {
+      std::error_code ec;
+      std::filesystem::remove_all(p, ec);
+    }
+  };
+  static Dir d;
+  return d.p;
+}
+
+/// Writes `text` to a file in the temporary folder; returns its path.
 inline std::string write_temp(const std::string& name, const std::string& text) {
-  auto dir = std::filesystem::temp_directory_path() /
-             ("dfg_drone_source_test_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  auto p = dir / name;
+  auto p = temp_dir() / name;
   std::ofstream(p) << text;
   return p.string();
 }
