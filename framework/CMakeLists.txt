@@ -38,3 +38,4 @@ install(DIRECTORY include/dfg DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 # The Cyclone DDS transport, its own library (libdfg_dds; skipped when Cyclone DDS is absent).
 add_subdirectory(dds)
+add_subdirectory(record)  # MCAP record/replay (libdfg_record), on top of the DDS codecs

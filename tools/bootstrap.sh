@@ -19,7 +19,7 @@ PACKAGES=(
   libopencv-dev libeigen3-dev liboctomap-dev libcgal-dev libgmp-dev libmpfr-dev
   cyclonedds-dev cyclonedds-tools
   libyaml-cpp-dev libvalijson-dev libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libzstd-dev
   python3 iproute2
 )
 

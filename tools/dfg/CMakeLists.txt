@@ -1,4 +1,4 @@
-add_executable(dfg_cli main.cpp commands.cpp launch.cpp topic.cpp)
+add_executable(dfg_cli main.cpp commands.cpp launch.cpp topic.cpp record_commands.cpp)
 set_target_properties(dfg_cli PROPERTIES OUTPUT_NAME dfg RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin
   INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 target_link_libraries(dfg_cli PRIVATE dfg::framework)
@@ -12,3 +12,8 @@ if(TARGET dfg::dds)
 endif()
 dfg_set_warnings(dfg_cli)
 install(TARGETS dfg_cli EXPORT dfgTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# MCAP recording and replay (`dfg record`, `dfg replay`, `dfg bag`), when libdfg_record was built.
+if(TARGET dfg::record)
+  target_link_libraries(dfg_cli PRIVATE dfg::record)
+  target_compile_definitions(dfg_cli PRIVATE DFG_HAVE_RECORD=1)
+endif()

@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
+#include "record_commands.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"dfg: typed dataflow graphs (validate, inspect and run YAML graph files)"};
@@ -64,7 +65,10 @@ int main(int argc, char** argv) {
   for (auto* c : {techo, thz}) c->add_option("--duration", topic.duration, "stop after this many seconds");
   thz->add_option("--window", topic.window, "seconds per report (default 1)");
 
+  dfg::cli::register_record_commands(app);
+
   CLI11_PARSE(app, argc, argv);
+  if (int rc = dfg::cli::run_record_commands(); rc >= 0) return rc;
   if (*nodes) return dfg::cli::cmd_nodes(type, json);
   if (*validate) return dfg::cli::cmd_validate(graph, set);
   if (*draw) return dfg::cli::cmd_graph(graph, format, set);

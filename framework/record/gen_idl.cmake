@@ -1,0 +1,11 @@
+# Embeds schemas/*.idl into idl_files.hpp (run at build time: IDL_DIR, OUT).
+file(GLOB files ${IDL_DIR}/*.idl)
+set(body "#pragma once\n// generated from schemas/*.idl by framework/record/gen_idl.cmake\n#include <string>\nnamespace dfg::record {\nstruct IdlFile { const char* name; std::string text; };\nstatic const IdlFile kIdlFiles[] = {\n")
+foreach(f ${files})
+  get_filename_component(n ${f} NAME)
+  file(READ ${f} t)
+  string(APPEND body "  {\"${n}\", R\"dfgidl(${t})dfgidl\"},\n")
+endforeach()
+string(APPEND body "};\n}  // namespace dfg::record\n")
+file(WRITE ${OUT}.tmp "${body}")
+execute_process(COMMAND ${CMAKE_COMMAND} -E copy_if_different ${OUT}.tmp ${OUT})

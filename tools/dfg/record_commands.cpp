@@ -1,0 +1,334 @@
+#include "record_commands.hpp"
+
+#include <CLI/CLI.hpp>
+#include <pthread.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cinttypes>
+#include <cstdio>
+#include <thread>
+
+#include "dfg/executor.hpp"
+#include "dfg/graph.hpp"
+#include "dfg/plugin.hpp"
+
+#ifdef DFG_HAVE_RECORD
+#include "dfg/dds/codec.hpp"
+#include "dfg/record/cdr.hpp"
+#include "dfg/record/mcap.hpp"
+#include "dfg/record/record.hpp"
+#endif
+
+namespace dfg::cli {
+
+namespace {
+
+struct Args {
+  std::string graph, file, topic, clock, compression = "zstd", speed = "max";
+  std::vector<std::string> set, edges, replace;
+  double duration = 0;
+  int count = 0;
+  bool loop = false, quiet = false;
+};
+Args args;
+CLI::App *record_cmd = nullptr, *replay_cmd = nullptr, *info_cmd = nullptr, *echo_cmd = nullptr;
+
+std::vector<std::string> split_commas(const std::vector<std::string>& in) {
+  std::vector<std::string> out;
+  for (const auto& s : in) {
+    std::size_t a = 0;
+    while (a <= s.size()) {
+      std::size_t b = s.find(',', a);
+      if (b == std::string::npos) b = s.size();
+      if (b > a) out.push_back(s.substr(a, b - a));
+      a = b + 1;
+    }
+  }
+  return out;
+}
+
+#ifdef DFG_HAVE_RECORD
+
+bool load(const std::string& path, const std::vector<std::string>& set, const Catalog& catalog, GraphSpec& g) {
+  try {
+    LoadOptions lo;
+    lo.overrides = set;
+    g = load_graph(path, catalog, lo);
+    return true;
+  } catch (const GraphError& e) {
+    for (const auto& d : e.diagnostics()) std::fprintf(stderr, "%s\n", d.str().c_str());
+    return false;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return false;
+  }
+}
+
+/// Runs `ex` with SIGINT/SIGTERM asking it to drain and stop (a second one quits at once),
+/// and `tick` called every 200 ms from another thread until the run ends.
+RunResult run_with_signals(Executor& ex, const sigset_t& signals, const std::function<void()>& tick) {
+  std::atomic<bool> done{false};
+  std::thread watcher([&ex, signals] {
+    int sig = 0, count = 0;
+    for (;;) {
+      if (sigwait(&signals, &sig) != 0 || sig == SIGUSR1) return;
+      if (++count == 1) {
+        std::fprintf(stderr, "\n%s: stopping (draining in-flight messages; again to quit at once)\n",
+                     sig == SIGINT ? "SIGINT" : "SIGTERM");
+        ex.request_stop(sig == SIGINT ? "SIGINT" : "SIGTERM");
+      } else {
+        std::_Exit(130);
+      }
+    }
+  });
+  std::thread ticker;
+  if (tick)
+    ticker = std::thread([&] {
+      while (!done) {
+        tick();
+        std::this_thread::sleep_for(std::chrono::milliseconds(200));
+      }
+    });
+  RunResult r;
+  try {
+    r = ex.run();
+  } catch (...) {
+    done = true;
+    if (ticker.joinable()) ticker.join();
+    pthread_kill(watcher.native_handle(), SIGUSR1);
+    watcher.join();
+    throw;
+  }
+  done = true;
+  if (ticker.joinable()) ticker.join();
+  pthread_kill(watcher.native_handle(), SIGUSR1);
+  watcher.join();
+  return r;
+}
+
+sigset_t block_signals() {
+  sigset_t s;
+  sigemptyset(&s);
+  sigaddset(&s, SIGINT);
+  sigaddset(&s, SIGTERM);
+  sigaddset(&s, SIGUSR1);
+  pthread_sigmask(SIG_BLOCK, &s, nullptr);
+  return s;
+}
+
+int report(const GraphSpec& g, const RunResult& r, ClockKind clock) {
+  if (!args.quiet) {
+    std::fprintf(stderr, "\n%s: %s after %.2f s (%s clock)\n", g.name.c_str(), r.stop_reason.c_str(), r.wall_seconds,
+                 clock == ClockKind::kDeterministic ? "deterministic" : "wall");
+    std::fputs(format_metrics(r.metrics).c_str(), stderr);
+  }
+  if (!r.ok) {
+    std::fprintf(stderr, "error: %s\n", r.error.c_str());
+    return 1;
+  }
+  return 0;
+}
+
+int cmd_record() {
+  tune_process_allocator();
+  sigset_t signals = block_signals();
+  Catalog catalog = Catalog::from_search_path();
+  GraphSpec g;
+  if (!load(args.graph, args.set, catalog, g)) return 1;
+  RunOptions o;
+  if (args.duration > 0) o.duration = args.duration;
+  if (!args.clock.empty()) o.clock = args.clock == "deterministic" ? ClockKind::kDeterministic : ClockKind::kWall;
+  const ClockKind clock = o.clock.value_or(g.clock);
+  try {
+    record::RecordOptions ro;
+    ro.edges = split_commas(args.edges);
+    ro.mcap.compression = args.compression == "none" ? "" : args.compression;
+    ro.clock = clock == ClockKind::kDeterministic ? "deterministic" : "wall";
+    record::Recording rec(g, catalog, args.file, ro);
+    for (const auto& s : rec.skipped()) std::fprintf(stderr, "note: not recorded (no DDS codec): %s\n", s.c_str());
+    Executor ex(g, catalog, o);
+    RunResult r = run_with_signals(ex, signals, nullptr);
+    rec.close();
+    if (!args.quiet)
+      std::fprintf(stderr, "recorded %" PRIu64 " messages on %zu channels into %s (%.1f MB)\n", rec.messages(),
+                   rec.topics().size(), args.file.c_str(), static_cast<double>(rec.bytes()) / 1e6);
+    return report(g, r, clock);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+}
+
+int cmd_replay() {
+  tune_process_allocator();
+  sigset_t signals = block_signals();
+  Catalog catalog = Catalog::from_search_path();
+  GraphSpec g;
+  if (!load(args.graph, args.set, catalog, g)) return 1;
+  try {
+    record::ReplayOptions ro;
+    ro.replace = split_commas(args.replace);
+    ro.loop = args.loop;
+    if (args.speed != "max") {
+      try {
+        ro.speed = std::stod(args.speed);
+      } catch (...) {
+        ro.speed = -1;
+      }
+      if (!(ro.speed > 0)) {
+        std::fprintf(stderr, "error: --speed is 'max' or a factor > 0 (1.0: as recorded), not '%s'\n", args.speed.c_str());
+        return 1;
+      }
+    }
+    record::Replay replay(args.file, g, catalog, ro);
+    if (replay.reader().truncated())
+      std::fprintf(stderr, "warning: %s is truncated (%s): replaying up to its last complete chunk\n",
+                   args.file.c_str(), replay.reader().truncation().c_str());
+    RunOptions o;
+    o.clock = replay.clock();
+    if (args.duration > 0) o.duration = args.duration;
+    Executor ex(g, catalog, o);
+    const bool tty = isatty(STDERR_FILENO) && !args.quiet;
+    const auto& p = replay.progress();
+    auto bar = [&p] {
+      const double f = p.span > 0 ? std::min(1.0, static_cast<double>(p.time.load()) / static_cast<double>(p.span))
+                                  : (p.total ? static_cast<double>(p.published.load()) / static_cast<double>(p.total) : 1.0);
+      const int w = 40, full = static_cast<int>(f * w);
+      std::fprintf(stderr, "\r[%.*s%*s] %5.1f%%  %.2f / %.2f s  %" PRIu64 " msgs", full,
+                   "========================================", w - full, "", 100 * f, p.time.load() * 1e-9, p.span * 1e-9,
+                   p.published.load());
+      std::fflush(stderr);
+    };
+    RunResult r = run_with_signals(ex, signals, tty ? std::function<void()>(bar) : nullptr);
+    if (tty) {
+      bar();
+      std::fputc('\n', stderr);
+    }
+    return report(g, r, *o.clock);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+}
+
+int cmd_info() {
+  try {
+    record::McapReader r(args.file);
+    record::McapStatistics s = r.statistics();
+    const double dur = s.message_count ? (s.message_end_time - s.message_start_time) * 1e-9 : 0.0;
+    std::printf("file:      %s%s\n", args.file.c_str(), r.truncated() ? "  (truncated)" : "");
+    if (r.truncated()) std::printf("truncated: %s; counts are of the complete chunks\n", r.truncation().c_str());
+    std::printf("messages:  %" PRIu64 "\n", s.message_count);
+    std::printf("duration:  %.3f s\n", dur);
+    if (!r.truncated()) std::printf("chunks:    %u (indexed: %zu)\n", s.chunk_count, r.chunk_index_count());
+    auto meta = r.metadata().find("dfg");
+    if (meta != r.metadata().end())
+      for (const auto& [k, v] : meta->second) std::printf("%-10s %s\n", (k + ":").c_str(), v.c_str());
+    std::printf("channels:\n");
+    for (const auto& [id, c] : r.channels()) {
+      const auto it = s.channel_message_counts.find(id);
+      const std::uint64_t n = it == s.channel_message_counts.end() ? 0 : it->second;
+      const auto sc = r.schemas().find(c.schema_id);
+      std::printf("  %-28s %-24s %8" PRIu64 " msgs  %8.2f Hz\n", c.topic.c_str(),
+                  sc == r.schemas().end() ? "?" : sc->second.name.c_str(), n, dur > 0 ? (n > 1 ? (n - 1) / dur : 0) : 0.0);
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+}
+
+int cmd_echo() {
+  try {
+    record::McapReader r(args.file);
+    const record::McapChannel* ch = r.find_channel(args.topic);
+    if (!ch) {
+      std::fprintf(stderr, "error: %s has no channel '%s'; it has:", args.file.c_str(), args.topic.c_str());
+      for (const auto& [id, c] : r.channels()) std::fprintf(stderr, " %s", c.topic.c_str());
+      std::fprintf(stderr, "\n");
+      return 1;
+    }
+    auto t = ch->metadata.find("dfg_type");
+    const dds::Codec* codec = t != ch->metadata.end() ? dds::find_codec(t->second) : nullptr;
+    if (!codec && r.schemas().count(ch->schema_id)) codec = dds::find_codec_by_wire_type(r.schemas().at(ch->schema_id).name);
+    if (!codec) {
+      std::fprintf(stderr, "error: channel '%s' has a type this dfg cannot decode\n", args.topic.c_str());
+      return 1;
+    }
+    record::McapCursor cur = r.messages();
+    record::McapMessage m;
+    int n = 0;
+    while (cur.next(m)) {
+      if (m.channel != ch->id) continue;
+      try {
+        MessagePtr msg = record::from_cdr(*codec, m.data, m.size);
+        std::printf("[%.6f] %s\n", m.log_time * 1e-9, codec->describe(*msg).c_str());
+      } catch (const dds::DecodeError& e) {
+        std::printf("[%.6f] undecodable (%s): %s\n", m.log_time * 1e-9, e.reason().c_str(), e.what());
+      }
+      if (args.count > 0 && ++n >= args.count) break;
+    }
+    if (r.truncated()) std::fprintf(stderr, "note: the file is truncated (%s)\n", r.truncation().c_str());
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+}
+
+#endif  // DFG_HAVE_RECORD
+
+}  // namespace
+
+void register_record_commands(CLI::App& app) {
+  record_cmd = app.add_subcommand("record", "run a graph and record its outputs into an MCAP file");
+  record_cmd->add_option("graph", args.graph, "graph file")->required();
+  record_cmd->add_option("file", args.file, "MCAP file to write")->required();
+  record_cmd->add_option("--edges", args.edges, "outputs to record: node/port,... (default: every output)");
+  record_cmd->add_option("--set", args.set, "override a parameter: node.param=value (repeatable)");
+  record_cmd->add_option("--duration", args.duration, "seconds to run");
+  record_cmd->add_option("--clock", args.clock, "wall or deterministic (default: the graph file's)")
+      ->check(CLI::IsMember({"wall", "deterministic"}));
+  record_cmd->add_option("--compression", args.compression, "zstd (default) or none")
+      ->check(CLI::IsMember({"zstd", "none"}));
+  record_cmd->add_flag("--quiet", args.quiet, "no metrics table at exit");
+
+  replay_cmd = app.add_subcommand("replay", "feed a recording into a graph in place of some of its nodes");
+  replay_cmd->add_option("file", args.file, "MCAP file")->required();
+  replay_cmd->add_option("graph", args.graph, "graph file")->required();
+  replay_cmd->add_option("--replace", args.replace, "nodes whose recorded outputs are replayed: id,...")->required();
+  replay_cmd->add_option("--speed", args.speed, "max (deterministic clock, default) or a factor of the recorded pace");
+  replay_cmd->add_flag("--loop", args.loop, "start over at the end");
+  replay_cmd->add_option("--set", args.set, "override a parameter: node.param=value (repeatable)");
+  replay_cmd->add_option("--duration", args.duration, "seconds to run");
+  replay_cmd->add_flag("--quiet", args.quiet, "no progress bar or metrics table");
+
+  auto* bag = app.add_subcommand("bag", "look into MCAP recordings");
+  bag->require_subcommand(1);
+  info_cmd = bag->add_subcommand("info", "channels, types, message counts, duration and rates");
+  info_cmd->add_option("file", args.file, "MCAP file")->required();
+  echo_cmd = bag->add_subcommand("echo", "print the messages of one channel");
+  echo_cmd->add_option("file", args.file, "MCAP file")->required();
+  echo_cmd->add_option("topic", args.topic, "channel topic, e.g. counter/out")->required();
+  echo_cmd->add_option("--count", args.count, "stop after this many messages");
+}
+
+int run_record_commands() {
+  const bool any = (record_cmd && *record_cmd) || (replay_cmd && *replay_cmd) || (info_cmd && *info_cmd) ||
+                   (echo_cmd && *echo_cmd);
+  if (!any) return -1;
+#ifdef DFG_HAVE_RECORD
+  if (*record_cmd) return cmd_record();
+  if (*replay_cmd) return cmd_replay();
+  if (*info_cmd) return cmd_info();
+  return cmd_echo();
+#else
+  std::fprintf(stderr, "error: this dfg was built without MCAP recording (needs cyclonedds-dev and libzstd-dev)\n");
+  return 1;
+#endif
+}
+
+}  // namespace dfg::cli
