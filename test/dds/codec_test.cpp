@@ -54,11 +54,14 @@ std::shared_ptr<const T> dds_round_trip(dds::Participant& p, const T& m, const s
   std::condition_variable cv;
   MessagePtr got;
   dds::Stats stats;
-  dds::Subscriber sub(p, topic, *c, {}, [&](MessagePtr x) {
-    std::lock_guard<std::mutex> lock(mu);
-    got = std::move(x);
-    cv.notify_all();
-  }, &stats);
+  dds::Subscriber sub(
+      p, topic, *c, {},
+      [&](MessagePtr x) {
+        std::lock_guard<std::mutex> lock(mu);
+        got = std::move(x);
+        cv.notify_all();
+      },
+      &stats);
   dds::Publisher pub(p, topic, *c, {}, &stats);
   EXPECT_TRUE(pub.publish(m));
   std::unique_lock<std::mutex> lock(mu);
@@ -160,7 +163,8 @@ TEST(Codec, BadImagesAreRejectedWithAReason) {
   c.width = 100;
   c.height = 20;  // 20 rows of 100 bytes do not fit in 1000 bytes
   c.step = 100;
-  c.data = {static_cast<std::uint32_t>(px.size()), static_cast<std::uint32_t>(px.size()), px.data(), false};
+  c.data = {static_cast<std::uint32_t>(px.size()), static_cast<std::uint32_t>(px.size()), px.data(),
+            false};
   EXPECT_EQ(decode_reason("dfg.msg.Image", c), "inconsistent");
   c.height = 10;
   EXPECT_EQ(decode_reason("dfg.msg.Image", c), "accepted");
@@ -259,7 +263,8 @@ struct Cdr {
 /// The serialized form (payload after the 4-byte encapsulation header) of `m` as the ROS 2
 /// mirror codec of its type writes it.
 template <class T>
-std::vector<std::uint8_t> ros2_wire(dds::Participant& p, const T& m, const std::string& topic, std::string* type) {
+std::vector<std::uint8_t> ros2_wire(dds::Participant& p, const T& m, const std::string& topic,
+                                    std::string* type) {
   const dds::Codec* c = dds::find_ros2_codec(T::kTypeName);
   if (!c) return {};
   *type = c->descriptor()->m_typename;
@@ -297,7 +302,8 @@ void expect_layout(const std::vector<std::uint8_t>& got, const Cdr& want, const 
   ASSERT_GE(got.size(), want.b.size()) << what;
   EXPECT_LT(got.size() - want.b.size(), 4u) << what;
   EXPECT_TRUE(std::equal(want.b.begin(), want.b.end(), got.begin())) << what << ": bytes differ";
-  for (std::size_t k = want.b.size(); k < got.size(); ++k) EXPECT_EQ(got[k], 0) << what << " padding";
+  for (std::size_t k = want.b.size(); k < got.size(); ++k)
+    EXPECT_EQ(got[k], 0) << what << " padding";
 }
 
 }  // namespace
@@ -495,16 +501,20 @@ TEST(Settings, GraphValuesAreUsedAndUnknownKeysNamed) {
   EXPECT_TRUE(s.ros2_compatible);
   std::string x = dds::cyclone_config(s);
   EXPECT_NE(x.find("<NetworkInterface address=\"192.168.1.20\"/>"), std::string::npos) << x;
-  EXPECT_NE(x.find("<Peer Address=\"192.168.1.10\"/><Peer Address=\"192.168.1.20\"/>"), std::string::npos);
+  EXPECT_NE(x.find("<Peer Address=\"192.168.1.10\"/><Peer Address=\"192.168.1.20\"/>"),
+            std::string::npos);
   EXPECT_NE(x.find("<MaxMessageSize>1472B</MaxMessageSize>"), std::string::npos);
   try {
     dds::parse_host_settings("ground", Value(Value::Map{{"domian", 3}}));
     FAIL() << "an unknown key was accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("hosts.ground.domian: unknown setting"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("hosts.ground.domian: unknown setting"), std::string::npos)
+        << e.what();
   }
-  EXPECT_THROW(dds::parse_host_settings("g", Value(Value::Map{{"domain", 999}})), std::invalid_argument);
-  EXPECT_THROW(dds::parse_host_settings("g", Value(Value::Map{{"peers", "x"}})), std::invalid_argument);
+  EXPECT_THROW(dds::parse_host_settings("g", Value(Value::Map{{"domain", 999}})),
+               std::invalid_argument);
+  EXPECT_THROW(dds::parse_host_settings("g", Value(Value::Map{{"peers", "x"}})),
+               std::invalid_argument);
 }
 
 TEST(Settings, TheGeneratedConfigurationIsAcceptedByCyclone) {

@@ -20,12 +20,13 @@
 // Equality of the message building blocks that do not have one (found by ADL).
 namespace dfg::msg {
 inline bool operator==(const CameraModel& a, const CameraModel& b) {
-  return a.width == b.width && a.height == b.height && a.fx == b.fx && a.fy == b.fy && a.cx == b.cx && a.cy == b.cy &&
-         a.k1 == b.k1 && a.k2 == b.k2 && a.p1 == b.p1 && a.p2 == b.p2 && a.k3 == b.k3;
+  return a.width == b.width && a.height == b.height && a.fx == b.fx && a.fy == b.fy &&
+         a.cx == b.cx && a.cy == b.cy && a.k1 == b.k1 && a.k2 == b.k2 && a.p1 == b.p1 &&
+         a.p2 == b.p2 && a.k3 == b.k3;
 }
 inline bool operator==(const Keypoint& a, const Keypoint& b) {
-  return a.x == b.x && a.y == b.y && a.size == b.size && a.angle == b.angle && a.response == b.response &&
-         a.octave == b.octave;
+  return a.x == b.x && a.y == b.y && a.size == b.size && a.angle == b.angle &&
+         a.response == b.response && a.octave == b.octave;
 }
 inline bool operator==(const Match& a, const Match& b) {
   return a.first == b.first && a.second == b.second && a.distance == b.distance;
@@ -52,7 +53,9 @@ inline void head(Message& m, std::uint64_t i) {
   m.stamp = static_cast<Nanos>(i) * 1'000'000 + 17;
   m.seq = i;
 }
-inline Vec3 vec(std::uint64_t i, std::uint64_t k) { return {val(i, k), val(i, k + 1), val(i, k + 2)}; }
+inline Vec3 vec(std::uint64_t i, std::uint64_t k) {
+  return {val(i, k), val(i, k + 1), val(i, k + 2)};
+}
 inline Transform transform(std::uint64_t i, std::uint64_t k) {
   Transform t;
   double a = val(i, k) / 50;  // a rotation about an axis, so that R is a rotation
@@ -78,11 +81,14 @@ inline Image make_image(std::uint64_t i, bool big) {
     m.encoding = n == 1 ? Image::Encoding::kGray8 : Image::Encoding::kBgr8;
     m.width = n == 1 ? 64 : 640;
     m.height = n == 1 ? 36 : 480;
-    m.step = m.width * Image::channels(m.encoding) + (n == 1 ? 8 : 0);  // padded rows in the small one
+    m.step =
+        m.width * Image::channels(m.encoding) + (n == 1 ? 8 : 0);  // padded rows in the small one
     m.data.resize(static_cast<std::size_t>(m.step) * m.height);
-    for (std::size_t k = 0; k < m.data.size(); ++k) m.data[k] = static_cast<std::uint8_t>((k * 31 + i) & 0xff);
+    for (std::size_t k = 0; k < m.data.size(); ++k)
+      m.data[k] = static_cast<std::uint8_t>((k * 31 + i) & 0xff);
   }
-  m.camera = {m.width, m.height, 500 + val(i, 2), 501, 320.5, 240.25, -0.1, 0.01, 0.001, -0.002, 0.0001};
+  m.camera = {m.width, m.height, 500 + val(i, 2), 501,    320.5, 240.25,
+              -0.1,    0.01,     0.001,           -0.002, 0.0001};
   return m;
 }
 
@@ -126,18 +132,23 @@ inline Features make_features(std::uint64_t i, bool big, bool with_image = true)
   Features m;
   head(m, i);
   std::size_t n = count(i, 10, 2000, big);
-  m.descriptor_type = i % 4 == 1 ? Features::DescriptorType::kBinary : Features::DescriptorType::kFloat32;
+  m.descriptor_type =
+      i % 4 == 1 ? Features::DescriptorType::kBinary : Features::DescriptorType::kFloat32;
   m.descriptor_size = m.descriptor_type == Features::DescriptorType::kFloat32 ? 128 : 32;
   for (std::size_t k = 0; k < n; ++k)
-    m.keypoints.push_back({static_cast<float>(val(i, k) + 100), static_cast<float>(val(i, k + 1) + 100), 3.5f,
-                           static_cast<float>(val(i, k + 2)), 0.01f * static_cast<float>(k), static_cast<std::int32_t>(k % 5)});
+    m.keypoints.push_back({static_cast<float>(val(i, k) + 100),
+                           static_cast<float>(val(i, k + 1) + 100), 3.5f,
+                           static_cast<float>(val(i, k + 2)), 0.01f * static_cast<float>(k),
+                           static_cast<std::int32_t>(k % 5)});
   std::size_t values = n * static_cast<std::size_t>(m.descriptor_size);
   if (m.descriptor_type == Features::DescriptorType::kFloat32) {
     m.descriptors_f32.resize(values);
-    for (std::size_t k = 0; k < values; ++k) m.descriptors_f32[k] = static_cast<float>((k * 13 + i) % 97) / 97.0f;
+    for (std::size_t k = 0; k < values; ++k)
+      m.descriptors_f32[k] = static_cast<float>((k * 13 + i) % 97) / 97.0f;
   } else {
     m.descriptors_u8.resize(values);
-    for (std::size_t k = 0; k < values; ++k) m.descriptors_u8[k] = static_cast<std::uint8_t>(k * 7 + i);
+    for (std::size_t k = 0; k < values; ++k)
+      m.descriptors_u8[k] = static_cast<std::uint8_t>(k * 7 + i);
   }
   if (with_image && i % 3 != 0) m.key_image = std::make_shared<KeyImage>(make_key_image(i, big));
   return m;
@@ -151,7 +162,8 @@ inline Matches make_matches(std::uint64_t i, bool big) {
     m.second = std::make_shared<Features>(make_features(i, big, /*with_image=*/false));
     std::size_t n = std::min(m.first->keypoints.size(), m.second->keypoints.size());
     for (std::size_t k = 0; k < n; k += 2)
-      m.matches.push_back({static_cast<std::int32_t>(k), static_cast<std::int32_t>(n - 1 - k), static_cast<float>(k) * 0.5f});
+      m.matches.push_back({static_cast<std::int32_t>(k), static_cast<std::int32_t>(n - 1 - k),
+                           static_cast<float>(k) * 0.5f});
   }
   return m;
 }
@@ -165,7 +177,8 @@ inline RelativePose make_relative_pose(std::uint64_t i, bool big) {
   m.refined = i % 2 == 0;
   if (i % 3 != 0) {
     m.matches = std::make_shared<Matches>(make_matches(i, big));
-    for (std::size_t k = 0; k < m.matches->matches.size(); ++k) m.inlier_mask.push_back(k % 3 ? 1 : 0);
+    for (std::size_t k = 0; k < m.matches->matches.size(); ++k)
+      m.inlier_mask.push_back(k % 3 ? 1 : 0);
   }
   m.inliers = static_cast<std::int32_t>(std::count(m.inlier_mask.begin(), m.inlier_mask.end(), 1));
   return m;
@@ -176,7 +189,8 @@ inline PointCloud make_point_cloud(std::uint64_t i, bool big) {
   head(m, i);
   std::size_t n = count(i, 50, 100000, big);
   for (std::size_t k = 0; k < n; ++k)
-    m.points.push_back({static_cast<float>(val(i, 3 * k)), static_cast<float>(val(i, 3 * k + 1)), static_cast<float>(val(i, 3 * k + 2))});
+    m.points.push_back({static_cast<float>(val(i, 3 * k)), static_cast<float>(val(i, 3 * k + 1)),
+                        static_cast<float>(val(i, 3 * k + 2))});
   if (n) m.origins = {vec(i, 1), vec(i, 4)};
   m.frame_id = "world";
   return m;
@@ -186,7 +200,8 @@ inline Mesh make_mesh(std::uint64_t i, bool big) {
   Mesh m;
   head(m, i);
   std::size_t n = count(i, 12, 30000, big);
-  for (std::size_t k = 0; k < n; ++k) m.vertices.push_back({static_cast<float>(k), static_cast<float>(val(i, k)), 1.0f});
+  for (std::size_t k = 0; k < n; ++k)
+    m.vertices.push_back({static_cast<float>(k), static_cast<float>(val(i, k)), 1.0f});
   for (std::size_t k = 0; k + 2 < n; k += 3)
     for (std::size_t j = 0; j < 3; ++j) m.triangles.push_back(static_cast<std::int32_t>(k + j));
   if (n) m.origins = {vec(i, 2)};
@@ -280,9 +295,9 @@ inline OccupancyMap make_occupancy_map(std::uint64_t i, bool big) {
 // ---------------------------------------------------------------------------------------------
 // Comparison: "" when equal, else the first difference.
 
-#define DFG_SAME(field)                                                       \
-  do {                                                                        \
-    if (!(a.field == b.field)) return std::string(#field " differs");        \
+#define DFG_SAME(field)                                               \
+  do {                                                                \
+    if (!(a.field == b.field)) return std::string(#field " differs"); \
   } while (0)
 
 inline bool same_double(double x, double y) { return x == y || (std::isnan(x) && std::isnan(y)); }
@@ -463,19 +478,30 @@ void for_each_type(F&& f) {
   f.template operator()<Image>("image", [](std::uint64_t i, bool b) { return make_image(i, b); });
   f.template operator()<Imu>("imu", [](std::uint64_t i, bool) { return make_imu(i); });
   f.template operator()<Pose>("pose", [](std::uint64_t i, bool) { return make_pose(i); });
-  f.template operator()<KeyImage>("key_image", [](std::uint64_t i, bool b) { return make_key_image(i, b); });
-  f.template operator()<Features>("features", [](std::uint64_t i, bool b) { return make_features(i, b); });
-  f.template operator()<Matches>("matches", [](std::uint64_t i, bool b) { return make_matches(i, b); });
-  f.template operator()<RelativePose>("relative_pose", [](std::uint64_t i, bool b) { return make_relative_pose(i, b); });
-  f.template operator()<PointCloud>("point_cloud", [](std::uint64_t i, bool b) { return make_point_cloud(i, b); });
+  f.template operator()<KeyImage>("key_image",
+                                  [](std::uint64_t i, bool b) { return make_key_image(i, b); });
+  f.template operator()<Features>("features",
+                                  [](std::uint64_t i, bool b) { return make_features(i, b); });
+  f.template operator()<Matches>("matches",
+                                 [](std::uint64_t i, bool b) { return make_matches(i, b); });
+  f.template operator()<RelativePose>(
+      "relative_pose", [](std::uint64_t i, bool b) { return make_relative_pose(i, b); });
+  f.template operator()<PointCloud>("point_cloud",
+                                    [](std::uint64_t i, bool b) { return make_point_cloud(i, b); });
   f.template operator()<Mesh>("mesh", [](std::uint64_t i, bool b) { return make_mesh(i, b); });
-  f.template operator()<MapQuery>("map_query", [](std::uint64_t i, bool) { return make_map_query(i); });
-  f.template operator()<MapQueryResult>("map_query_result", [](std::uint64_t i, bool) { return make_map_query_result(i); });
-  f.template operator()<VelocityCommand>("velocity_command", [](std::uint64_t i, bool) { return make_velocity_command(i); });
-  f.template operator()<ControllerState>("controller_state", [](std::uint64_t i, bool) { return make_controller_state(i); });
+  f.template operator()<MapQuery>("map_query",
+                                  [](std::uint64_t i, bool) { return make_map_query(i); });
+  f.template operator()<MapQueryResult>(
+      "map_query_result", [](std::uint64_t i, bool) { return make_map_query_result(i); });
+  f.template operator()<VelocityCommand>(
+      "velocity_command", [](std::uint64_t i, bool) { return make_velocity_command(i); });
+  f.template operator()<ControllerState>(
+      "controller_state", [](std::uint64_t i, bool) { return make_controller_state(i); });
   f.template operator()<Trigger>("trigger", [](std::uint64_t i, bool) { return make_trigger(i); });
-  f.template operator()<GroundTruthState>("ground_truth_state", [](std::uint64_t i, bool) { return make_ground_truth_state(i); });
-  f.template operator()<OccupancyMap>("occupancy_map", [](std::uint64_t i, bool b) { return make_occupancy_map(i, b); });
+  f.template operator()<GroundTruthState>(
+      "ground_truth_state", [](std::uint64_t i, bool) { return make_ground_truth_state(i); });
+  f.template operator()<OccupancyMap>(
+      "occupancy_map", [](std::uint64_t i, bool b) { return make_occupancy_map(i, b); });
 }
 
 }  // namespace dfg::testmsg

@@ -145,9 +145,23 @@ bool wait_for(const std::function<bool()>& pred, double timeout) {
   return pred();
 }
 
-const char* kTypes[] = {"scalar",        "image",     "imu",        "pose",     "key_image",        "features",
-                        "matches",       "relative_pose", "point_cloud", "mesh", "map_query", "map_query_result",
-                        "velocity_command", "controller_state", "trigger", "ground_truth_state", "occupancy_map"};
+const char* kTypes[] = {"scalar",
+                        "image",
+                        "imu",
+                        "pose",
+                        "key_image",
+                        "features",
+                        "matches",
+                        "relative_pose",
+                        "point_cloud",
+                        "mesh",
+                        "map_query",
+                        "map_query_result",
+                        "velocity_command",
+                        "controller_state",
+                        "trigger",
+                        "ground_truth_state",
+                        "occupancy_map"};
 
 }  // namespace
 
@@ -156,21 +170,26 @@ TEST(Transport, EveryMessageTypeCrossesBetweenTwoProcesses) {
   const std::string& dir = tmp.path;
   std::string inputs;
   for (const char* t : kTypes) inputs += std::string(inputs.empty() ? "" : ", ") + t + ": src/" + t;
-  write_file(dir + "/g.yaml", "graph: all_types\n"
-                              "hosts:\n"
-                              "  producer: {domain: 151, wait_for_peers: 20}\n"
-                              "  consumer: {domain: 151}\n"
-                              "nodes:\n"
-                              "  src:\n"
-                              "    type: all_types_source\n"
-                              "    host: producer\n"
-                              "    params: {count: 9, rate_hz: 20, large: true}\n"
-                              "  sink:\n"
-                              "    type: all_types_sink\n"
-                              "    host: consumer\n"
-                              "    params: {large: true, report: " + dir + "/report.txt}\n"
-                              "    inputs: {" + inputs + "}\n");
-  Proc consumer = spawn({"run", dir + "/g.yaml", "--host", "consumer", "--duration", "60"}, dir + "/consumer.log");
+  write_file(dir + "/g.yaml",
+             "graph: all_types\n"
+             "hosts:\n"
+             "  producer: {domain: 151, wait_for_peers: 20}\n"
+             "  consumer: {domain: 151}\n"
+             "nodes:\n"
+             "  src:\n"
+             "    type: all_types_source\n"
+             "    host: producer\n"
+             "    params: {count: 9, rate_hz: 20, large: true}\n"
+             "  sink:\n"
+             "    type: all_types_sink\n"
+             "    host: consumer\n"
+             "    params: {large: true, report: " +
+                 dir +
+                 "/report.txt}\n"
+                 "    inputs: {" +
+                 inputs + "}\n");
+  Proc consumer = spawn({"run", dir + "/g.yaml", "--host", "consumer", "--duration", "60"},
+                        dir + "/consumer.log");
   Proc producer = spawn({"run", dir + "/g.yaml", "--host", "producer"}, dir + "/producer.log");
   EXPECT_EQ(wait_exit(producer, 60), 0) << slurp(dir + "/producer.log");
   EXPECT_EQ(wait_exit(consumer, 30), 0) << slurp(dir + "/consumer.log");
@@ -194,20 +213,21 @@ TEST(Transport, EveryMessageTypeCrossesBetweenTwoProcesses) {
 TEST(Transport, AServiceCallCrossesHostsAndReturns) {
   TempDir tmp;
   const std::string& dir = tmp.path;
-  write_file(dir + "/g.yaml", "graph: service_split\n"
-                              "hosts:\n"
-                              "  server: {domain: 152}\n"
-                              "  client: {domain: 152, wait_for_peers: 20}\n"
-                              "nodes:\n"
-                              "  counter: {type: counter, host: server, params: {count: 300, rate_hz: 100}}\n"
-                              "  total: {type: accumulator, host: server, inputs: {in: counter/out}}\n"
-                              "  monitor:\n"
-                              "    type: monitor\n"
-                              "    host: client\n"
-                              "    clients: {total: total/total}\n"
-                              "    params: {rate_hz: 20, count: 10, timeout_ms: 500}\n"
-                              "  print: {type: printer, host: client, inputs: {in: monitor/reply}, params: {file: " +
-                                  dir + "/replies.txt}}\n");
+  write_file(dir + "/g.yaml",
+             "graph: service_split\n"
+             "hosts:\n"
+             "  server: {domain: 152}\n"
+             "  client: {domain: 152, wait_for_peers: 20}\n"
+             "nodes:\n"
+             "  counter: {type: counter, host: server, params: {count: 300, rate_hz: 100}}\n"
+             "  total: {type: accumulator, host: server, inputs: {in: counter/out}}\n"
+             "  monitor:\n"
+             "    type: monitor\n"
+             "    host: client\n"
+             "    clients: {total: total/total}\n"
+             "    params: {rate_hz: 20, count: 10, timeout_ms: 500}\n"
+             "  print: {type: printer, host: client, inputs: {in: monitor/reply}, params: {file: " +
+                 dir + "/replies.txt}}\n");
   Proc server = spawn({"run", dir + "/g.yaml", "--host", "server"}, dir + "/server.log");
   Proc client = spawn({"run", dir + "/g.yaml", "--host", "client"}, dir + "/client.log");
   EXPECT_EQ(wait_exit(client, 30), 0) << slurp(dir + "/client.log");
@@ -233,24 +253,26 @@ TEST(Transport, AServiceCallCrossesHostsAndReturns) {
 TEST(Transport, AClientTimesOutCleanlyWhenTheServerProcessIsGone) {
   TempDir tmp;
   const std::string& dir = tmp.path;
-  write_file(dir + "/g.yaml", "graph: service_split\n"
-                              "hosts:\n"
-                              "  server: {domain: 153, lease_duration: 1}\n"
-                              "  client: {domain: 153, wait_for_peers: 20, lease_duration: 1}\n"
-                              "nodes:\n"
-                              "  counter: {type: counter, host: server, params: {count: 0, rate_hz: 100}}\n"
-                              "  total: {type: accumulator, host: server, inputs: {in: counter/out}}\n"
-                              "  monitor:\n"
-                              "    type: monitor\n"
-                              "    host: client\n"
-                              "    clients: {total: total/total}\n"
-                              "    params: {rate_hz: 10, count: 25, timeout_ms: 200}\n"
-                              "  print: {type: printer, host: client, inputs: {in: monitor/reply}, params: {file: " +
-                                  dir + "/replies.txt}}\n");
+  write_file(dir + "/g.yaml",
+             "graph: service_split\n"
+             "hosts:\n"
+             "  server: {domain: 153, lease_duration: 1}\n"
+             "  client: {domain: 153, wait_for_peers: 20, lease_duration: 1}\n"
+             "nodes:\n"
+             "  counter: {type: counter, host: server, params: {count: 0, rate_hz: 100}}\n"
+             "  total: {type: accumulator, host: server, inputs: {in: counter/out}}\n"
+             "  monitor:\n"
+             "    type: monitor\n"
+             "    host: client\n"
+             "    clients: {total: total/total}\n"
+             "    params: {rate_hz: 10, count: 25, timeout_ms: 200}\n"
+             "  print: {type: printer, host: client, inputs: {in: monitor/reply}, params: {file: " +
+                 dir + "/replies.txt}}\n");
   Proc server = spawn({"run", dir + "/g.yaml", "--host", "server"}, dir + "/server.log");
   Proc client = spawn({"run", dir + "/g.yaml", "--host", "client"}, dir + "/client.log");
   // Some replies arrive; then the server process dies without a goodbye.
-  ASSERT_TRUE(wait_for([&] { return logged_values(dir + "/client.log").size() >= 3; }, 20)) << slurp(dir + "/client.log");
+  ASSERT_TRUE(wait_for([&] { return logged_values(dir + "/client.log").size() >= 3; }, 20))
+      << slurp(dir + "/client.log");
   kill(server.pid, SIGKILL);
   wait_exit(server, 5);
   auto t0 = std::chrono::steady_clock::now();
@@ -276,18 +298,21 @@ TEST(Transport, BadSamplesFromTheWireAreDroppedAndCounted) {
   ASSERT_NE(catalog.find("all_types_sink"), nullptr) << "test plugin not found (DFG_PLUGIN_PATH)";
   TempDir tmp;
   const std::string& dir = tmp.path;
-  GraphSpec g = load_graph_text("graph: bad_samples\n"
-                                "hosts:\n"
-                                "  producer: {domain: 154}\n"
-                                "  consumer: {domain: 154}\n"
-                                "nodes:\n"
-                                "  src: {type: all_types_source, host: producer}\n"
-                                "  sink:\n"
-                                "    type: all_types_sink\n"
-                                "    host: consumer\n"
-                                "    params: {report: " + dir + "/report.txt}\n"
-                                "    inputs: {image: src/image, pose: src/pose}\n",
-                                "bad_samples.yaml", catalog);
+  GraphSpec g = load_graph_text(
+      "graph: bad_samples\n"
+      "hosts:\n"
+      "  producer: {domain: 154}\n"
+      "  consumer: {domain: 154}\n"
+      "nodes:\n"
+      "  src: {type: all_types_source, host: producer}\n"
+      "  sink:\n"
+      "    type: all_types_sink\n"
+      "    host: consumer\n"
+      "    params: {report: " +
+          dir +
+          "/report.txt}\n"
+          "    inputs: {image: src/image, pose: src/pose}\n",
+      "bad_samples.yaml", catalog);
   dds::HostLink link(g, catalog, "consumer");
   RunOptions o;
   o.host = "consumer";
@@ -309,12 +334,14 @@ TEST(Transport, BadSamplesFromTheWireAreDroppedAndCounted) {
     dds_delete_qos(q);
     ASSERT_GT(wi, 0);
     ASSERT_GT(wp, 0);
-    ASSERT_TRUE(wait_for([&] {
-      dds_publication_matched_status_t a, b;
-      dds_get_publication_matched_status(wi, &a);
-      dds_get_publication_matched_status(wp, &b);
-      return a.current_count > 0 && b.current_count > 0;
-    }, 10));
+    ASSERT_TRUE(wait_for(
+        [&] {
+          dds_publication_matched_status_t a, b;
+          dds_get_publication_matched_status(wi, &a);
+          dds_get_publication_matched_status(wp, &b);
+          return a.current_count > 0 && b.current_count > 0;
+        },
+        10));
     std::this_thread::sleep_for(100ms);
     std::vector<std::uint8_t> px(64 * 36);
     auto image = [&](int w, int h, int step, std::uint64_t seq) {
@@ -324,7 +351,8 @@ TEST(Transport, BadSamplesFromTheWireAreDroppedAndCounted) {
       c.width = w;
       c.height = h;
       c.step = step;
-      c.data = {static_cast<std::uint32_t>(px.size()), static_cast<std::uint32_t>(px.size()), px.data(), false};
+      c.data = {static_cast<std::uint32_t>(px.size()), static_cast<std::uint32_t>(px.size()),
+                px.data(), false};
       EXPECT_EQ(dds_write(wi, &c), DDS_RETCODE_OK);
     };
     // (the sink also compares the good ones with what all_types_source would send, and warns)
@@ -364,28 +392,31 @@ TEST(Transport, BadSamplesFromTheWireAreDroppedAndCounted) {
   EXPECT_EQ(received["pose"], 1);
   bool in_metrics = false;
   for (const auto& m : result.metrics)
-    if (m.id == dds::HostLink::kNodeId) in_metrics = m.counters.count("dds_dropped_nan/dfg/src/pose") > 0;
+    if (m.id == dds::HostLink::kNodeId)
+      in_metrics = m.counters.count("dds_dropped_nan/dfg/src/pose") > 0;
   EXPECT_TRUE(in_metrics) << format_metrics(result.metrics);
 }
 
 TEST(Transport, TheGroundProcessKilledAndRestartedWhileTheDroneRunsOn) {
   TempDir tmp;
   const std::string& dir = tmp.path;
-  write_file(dir + "/g.yaml", "graph: restart\n"
-                              "hosts:\n"
-                              "  drone: {domain: 155, wait_for_peers: 20}\n"
-                              "  ground: {domain: 155}\n"
-                              "nodes:\n"
-                              "  counter: {type: counter, host: drone, params: {count: 300, rate_hz: 50}}\n"
-                              "  print: {type: printer, host: ground, inputs: {in: counter/out}}\n");
+  write_file(dir + "/g.yaml",
+             "graph: restart\n"
+             "hosts:\n"
+             "  drone: {domain: 155, wait_for_peers: 20}\n"
+             "  ground: {domain: 155}\n"
+             "nodes:\n"
+             "  counter: {type: counter, host: drone, params: {count: 300, rate_hz: 50}}\n"
+             "  print: {type: printer, host: ground, inputs: {in: counter/out}}\n");
   auto ground = [&](const char* name) {
-    return spawn({"run", dir + "/g.yaml", "--host", "ground", "--set", std::string("print.file=") + dir + "/" + name + ".txt",
-                  "--duration", "60"},
+    return spawn({"run", dir + "/g.yaml", "--host", "ground", "--set",
+                  std::string("print.file=") + dir + "/" + name + ".txt", "--duration", "60"},
                  dir + "/" + name + ".log");
   };
   Proc a = ground("a");
   Proc drone = spawn({"run", dir + "/g.yaml", "--host", "drone"}, dir + "/drone.log");
-  ASSERT_TRUE(wait_for([&] { return logged_values(dir + "/a.log").size() >= 50; }, 20)) << slurp(dir + "/a.log");
+  ASSERT_TRUE(wait_for([&] { return logged_values(dir + "/a.log").size() >= 50; }, 20))
+      << slurp(dir + "/a.log");
   kill(a.pid, SIGKILL);  // no clean shutdown: the drone learns of it from the lease only
   wait_exit(a, 5);
   std::this_thread::sleep_for(500ms);
@@ -400,9 +431,11 @@ TEST(Transport, TheGroundProcessKilledAndRestartedWhileTheDroneRunsOn) {
   EXPECT_EQ(logged_values(dir + "/b.log"), vb);
   ASSERT_GE(va.size(), 50u);
   ASSERT_GE(vb.size(), 50u) << slurp(dir + "/b.log");
-  for (std::size_t k = 0; k < va.size(); ++k) EXPECT_EQ(va[k], static_cast<double>(k)) << "first ground, sample " << k;
+  for (std::size_t k = 0; k < va.size(); ++k)
+    EXPECT_EQ(va[k], static_cast<double>(k)) << "first ground, sample " << k;
   // The second ground process gets the drone's stream from when it joined, to the end.
   EXPECT_GT(vb.front(), va.back());
-  for (std::size_t k = 1; k < vb.size(); ++k) EXPECT_EQ(vb[k], vb[k - 1] + 1) << "second ground, sample " << k;
+  for (std::size_t k = 1; k < vb.size(); ++k)
+    EXPECT_EQ(vb[k], vb[k - 1] + 1) << "second ground, sample " << k;
   EXPECT_EQ(vb.back(), 299.0);
 }

@@ -33,12 +33,12 @@ using Clock = std::chrono::steady_clock;
 struct Child {
   std::string host;
   pid_t pid = -1;
-  int out = -1, err = -1;      // read ends
+  int out = -1, err = -1;  // read ends
   std::string out_buf, err_buf;
   bool running = false;
   int restarts = 0;
-  int status = 0;              // exit status (128 + signal when killed)
-  bool done = false;           // exited and will not be restarted
+  int status = 0;     // exit status (128 + signal when killed)
+  bool done = false;  // exited and will not be restarted
 };
 
 std::string self_exe(const std::string& fallback) {
@@ -153,12 +153,14 @@ int cmd_launch(const LaunchArgs& a, const std::string& argv0) {
     return 1;
   }
   if (g.hosts.empty()) {
-    std::fprintf(stderr, "%s declares no hosts: use `dfg run` for a graph of one process\n", a.graph.c_str());
+    std::fprintf(stderr, "%s declares no hosts: use `dfg run` for a graph of one process\n",
+                 a.graph.c_str());
     return 1;
   }
   std::vector<Child> children;
   for (const auto& [h, _] : g.hosts)
-    if (a.hosts.empty() || std::find(a.hosts.begin(), a.hosts.end(), h) != a.hosts.end()) children.push_back({h});
+    if (a.hosts.empty() || std::find(a.hosts.begin(), a.hosts.end(), h) != a.hosts.end())
+      children.push_back({h});
   for (const auto& h : a.hosts)
     if (!g.hosts.count(h)) {
       std::fprintf(stderr, "%s declares no host '%s'\n", a.graph.c_str(), h.c_str());
@@ -236,14 +238,16 @@ int cmd_launch(const LaunchArgs& a, const std::string& argv0) {
       c.running = false;
       c.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
       if (WIFSIGNALED(st))
-        std::fprintf(stderr, "[launch] host %s: killed by signal %d\n", c.host.c_str(), WTERMSIG(st));
+        std::fprintf(stderr, "[launch] host %s: killed by signal %d\n", c.host.c_str(),
+                     WTERMSIG(st));
       else
         std::fprintf(stderr, "[launch] host %s: exited with status %d\n", c.host.c_str(), c.status);
       bool failed = c.status != 0 && !(stopping && c.status == 130);
       bool may_restart = std::find(a.restart.begin(), a.restart.end(), c.host) != a.restart.end();
       if (failed && may_restart && !stopping && c.restarts < a.max_restarts) {
         ++c.restarts;
-        std::fprintf(stderr, "[launch] restarting host %s (%d of %d)\n", c.host.c_str(), c.restarts, a.max_restarts);
+        std::fprintf(stderr, "[launch] restarting host %s (%d of %d)\n", c.host.c_str(), c.restarts,
+                     a.max_restarts);
         if (spawn(c, exe, a, sigs)) continue;
       }
       c.done = true;

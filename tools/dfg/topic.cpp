@@ -52,16 +52,18 @@ int cmd_topic(const TopicArgs& a) {
   try {
     if (a.action == "list") {
       auto topics = dds::list_topics(s, a.wait);
-      std::printf("%-34s %-40s %-32s %4s %4s  %s\n", "topic", "DDS type", "dfg type", "pub", "sub", "writers / readers");
+      std::printf("%-34s %-40s %-32s %4s %4s  %s\n", "topic", "DDS type", "dfg type", "pub", "sub",
+                  "writers / readers");
       for (const auto& t : topics) {
         std::string w, r;
         for (const auto& x : t.writers_from) w += (w.empty() ? "" : ", ") + x;
         for (const auto& x : t.readers_from) r += (r.empty() ? "" : ", ") + x;
         std::printf("%-34s %-40s %-32s %4d %4d  %s / %s\n", t.name.c_str(), t.type.c_str(),
-                    t.dfg_type.empty() ? "?" : t.dfg_type.c_str(), t.publishers, t.subscribers, w.empty() ? "-" : w.c_str(),
-                    r.empty() ? "-" : r.c_str());
+                    t.dfg_type.empty() ? "?" : t.dfg_type.c_str(), t.publishers, t.subscribers,
+                    w.empty() ? "-" : w.c_str(), r.empty() ? "-" : r.c_str());
       }
-      if (topics.empty()) std::fprintf(stderr, "no topics found on domain %d within %.1f s\n", s.domain, a.wait);
+      if (topics.empty())
+        std::fprintf(stderr, "no topics found on domain %d within %.1f s\n", s.domain, a.wait);
       return 0;
     }
     dds::WatchOptions o;
@@ -69,7 +71,8 @@ int cmd_topic(const TopicArgs& a) {
     o.duration = a.duration;
     o.window = a.window;
     o.stop = &g_stop;
-    return a.action == "echo" ? dds::echo_topic(s, a.topic, o, stdout) : dds::hz_topic(s, a.topic, o, stdout);
+    return a.action == "echo" ? dds::echo_topic(s, a.topic, o, stdout)
+                              : dds::hz_topic(s, a.topic, o, stdout);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;
@@ -77,7 +80,9 @@ int cmd_topic(const TopicArgs& a) {
 }
 #else
 int cmd_topic(const TopicArgs&) {
-  std::fprintf(stderr, "error: this dfg was built without the DDS transport (cyclonedds-dev, cyclonedds-tools)\n");
+  std::fprintf(
+      stderr,
+      "error: this dfg was built without the DDS transport (cyclonedds-dev, cyclonedds-tools)\n");
   return 1;
 }
 #endif

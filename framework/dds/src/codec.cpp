@@ -43,7 +43,8 @@ void register_codec(std::unique_ptr<Codec> codec) {
   const std::string wire = codec->descriptor()->m_typename;
   auto& by_type = codec->ros2() ? r.ros2 : r.native;
   if (by_type.count(codec->type_name()) || r.wire.count(wire))
-    throw std::logic_error("dfg_dds: two codecs for " + std::string(codec->type_name()) + " (" + wire + ")");
+    throw std::logic_error("dfg_dds: two codecs for " + std::string(codec->type_name()) + " (" +
+                           wire + ")");
   by_type.emplace(std::string(codec->type_name()), codec.get());
   r.wire.emplace(wire, codec.get());
   r.codecs.push_back(std::move(codec));

@@ -37,10 +37,14 @@ std::int64_t Stats::get(const std::string& name) const {
 
 dds_qos_t* make_qos(const TopicQos& q) {
   dds_qos_t* qos = dds_create_qos();
-  if (q.reliable) dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, q.max_blocking);
-  else dds_qset_reliability(qos, DDS_RELIABILITY_BEST_EFFORT, 0);
-  if (q.keep_all) dds_qset_history(qos, DDS_HISTORY_KEEP_ALL, 0);
-  else dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, std::max(1, q.depth));
+  if (q.reliable)
+    dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, q.max_blocking);
+  else
+    dds_qset_reliability(qos, DDS_RELIABILITY_BEST_EFFORT, 0);
+  if (q.keep_all)
+    dds_qset_history(qos, DDS_HISTORY_KEEP_ALL, 0);
+  else
+    dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, std::max(1, q.depth));
   if (q.deadline) dds_qset_deadline(qos, *q.deadline);
   dds_qset_durability(qos, DDS_DURABILITY_VOLATILE);
   return qos;
@@ -49,7 +53,8 @@ dds_qos_t* make_qos(const TopicQos& q) {
 // ---------------------------------------------------------------------------------------------
 // Publisher
 
-Publisher::Publisher(Participant& p, const std::string& topic, const Codec& codec, const TopicQos& qos, Stats* stats)
+Publisher::Publisher(Participant& p, const std::string& topic, const Codec& codec,
+                     const TopicQos& qos, Stats* stats)
     : topic_(topic), codec_(&codec), stats_(stats) {
   dds_entity_t t = p.topic(topic, codec.descriptor());
   dds_qos_t* q = make_qos(qos);
@@ -59,7 +64,9 @@ Publisher::Publisher(Participant& p, const std::string& topic, const Codec& code
   writer_ = dds_create_writer(p.handle(), t, q, l);
   dds_delete_listener(l);
   dds_delete_qos(q);
-  if (writer_ < 0) throw std::runtime_error("dds: cannot create a writer on '" + topic + "': " + dds_strretcode(writer_));
+  if (writer_ < 0)
+    throw std::runtime_error("dds: cannot create a writer on '" + topic +
+                             "': " + dds_strretcode(writer_));
 }
 
 Publisher::~Publisher() {
@@ -84,7 +91,9 @@ bool Publisher::publish(const Message& m) {
   return true;
 }
 
-bool Publisher::wait_for_acks(Nanos timeout) { return dds_wait_for_acks(writer_, timeout) == DDS_RETCODE_OK; }
+bool Publisher::wait_for_acks(Nanos timeout) {
+  return dds_wait_for_acks(writer_, timeout) == DDS_RETCODE_OK;
+}
 
 void Publisher::on_matched(dds_entity_t, const dds_publication_matched_status_t s, void* arg) {
   static_cast<Publisher*>(arg)->matched_.store(static_cast<int>(s.current_count));
@@ -93,14 +102,15 @@ void Publisher::on_matched(dds_entity_t, const dds_publication_matched_status_t 
 void Publisher::on_deadline(dds_entity_t, const dds_offered_deadline_missed_status_t s, void* arg) {
   auto* self = static_cast<Publisher*>(arg);
   if (self->stats_)
-    self->stats_->count("dds_deadline_missed_offered/" + self->topic_, "no sample written within the deadline", s.total_count_change);
+    self->stats_->count("dds_deadline_missed_offered/" + self->topic_,
+                        "no sample written within the deadline", s.total_count_change);
 }
 
 // ---------------------------------------------------------------------------------------------
 // Subscriber
 
-Subscriber::Subscriber(Participant& p, const std::string& topic, const Codec& codec, const TopicQos& qos, Callback cb,
-                       Stats* stats, bool paused)
+Subscriber::Subscriber(Participant& p, const std::string& topic, const Codec& codec,
+                       const TopicQos& qos, Callback cb, Stats* stats, bool paused)
     : topic_(topic), codec_(&codec), cb_(std::move(cb)), stats_(stats), paused_(paused) {
   dds_entity_t t = p.topic(topic, codec.descriptor());
   dds_qos_t* q = make_qos(qos);
@@ -112,7 +122,9 @@ Subscriber::Subscriber(Participant& p, const std::string& topic, const Codec& co
   reader_ = dds_create_reader(p.handle(), t, q, l);
   dds_delete_listener(l);
   dds_delete_qos(q);
-  if (reader_ < 0) throw std::runtime_error("dds: cannot create a reader on '" + topic + "': " + dds_strretcode(reader_));
+  if (reader_ < 0)
+    throw std::runtime_error("dds: cannot create a reader on '" + topic +
+                             "': " + dds_strretcode(reader_));
 }
 
 Subscriber::~Subscriber() {
@@ -155,8 +167,10 @@ void Subscriber::drain_reader(dds_entity_t reader) {
       // what the link lost (best effort, or a reliable writer's history overrun during an
       // outage); a step back is a restarted producer.
       if (m->seq > last_seq_ + 1 && last_seq_ > 0)
-        if (stats_) stats_->count("dds_lost/" + topic_, "messages missing before seq " + std::to_string(m->seq),
-                                  static_cast<std::int64_t>(m->seq - last_seq_ - 1));
+        if (stats_)
+          stats_->count("dds_lost/" + topic_,
+                        "messages missing before seq " + std::to_string(m->seq),
+                        static_cast<std::int64_t>(m->seq - last_seq_ - 1));
       last_seq_ = m->seq;
       try {
         cb_(std::move(m));
@@ -180,16 +194,18 @@ void Subscriber::on_matched(dds_entity_t, const dds_subscription_matched_status_
   self->ever_matched_.store(static_cast<std::int64_t>(s.total_count));
 }
 
-void Subscriber::on_deadline(dds_entity_t, const dds_requested_deadline_missed_status_t s, void* arg) {
+void Subscriber::on_deadline(dds_entity_t, const dds_requested_deadline_missed_status_t s,
+                             void* arg) {
   auto* self = static_cast<Subscriber*>(arg);
   if (self->stats_)
-    self->stats_->count("dds_deadline_missed/" + self->topic_, "no sample arrived within the edge's deadline",
-                        s.total_count_change);
+    self->stats_->count("dds_deadline_missed/" + self->topic_,
+                        "no sample arrived within the edge's deadline", s.total_count_change);
 }
 
 void Subscriber::on_lost(dds_entity_t, const dds_sample_lost_status_t s, void* arg) {
   auto* self = static_cast<Subscriber*>(arg);
-  if (self->stats_) self->stats_->count("dds_samples_lost/" + self->topic_, "", s.total_count_change);
+  if (self->stats_)
+    self->stats_->count("dds_samples_lost/" + self->topic_, "", s.total_count_change);
 }
 
 }  // namespace dfg::dds

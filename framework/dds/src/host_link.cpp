@@ -22,7 +22,9 @@ namespace dfg::dds {
 namespace {
 
 std::string where(const SourceLocation& w) {
-  return w.file.empty() ? std::string() : w.file + ":" + std::to_string(w.line) + ":" + std::to_string(w.column) + ": ";
+  return w.file.empty()
+             ? std::string()
+             : w.file + ":" + std::to_string(w.line) + ":" + std::to_string(w.column) + ": ";
 }
 
 bool best_effort_ok(const EdgeSpec& e) {
@@ -117,14 +119,16 @@ class LinkNode final : public Node {
     c.param<bool>("poll", true, "internal: poll the link (counters, remote producers)");
   }
   static void declare_source(Contract& c) {
-    c.doc("DDS host link: ends once the remote producers have gone; reports transport counters").source();
+    c.doc("DDS host link: ends once the remote producers have gone; reports transport counters")
+        .source();
     declare_common(c);
   }
   static void declare_passive(Contract& c) {
     c.doc("DDS host link: reports transport counters");
     declare_common(c);
   }
-  explicit LinkNode(const Params& p) : token_(p.get<std::int64_t>("token")), poll_(p.get<bool>("poll")) {}
+  explicit LinkNode(const Params& p)
+      : token_(p.get<std::int64_t>("token")), poll_(p.get<bool>("poll")) {}
 
   void start(Context& ctx) override {
     {
@@ -132,7 +136,8 @@ class LinkNode final : public Node {
       auto it = links().find(token_);
       if (it != links().end()) impl_ = it->second.lock();
     }
-    if (!impl_) throw std::runtime_error("no DDS host link for this node (it is added by HostLink only)");
+    if (!impl_)
+      throw std::runtime_error("no DDS host link for this node (it is added by HostLink only)");
     impl_->on_start();
     if (poll_) ctx.every("poll", from_millis(100));
   }
@@ -189,12 +194,14 @@ HostLink::HostLink(GraphSpec& graph, Catalog& catalog, const std::string& host, 
   I.catalog = &catalog;
   I.host = host;
   if (graph.hosts.empty())
-    throw std::invalid_argument(graph.file + ": the graph declares no hosts (add `hosts:` and `host:` to its nodes)");
+    throw std::invalid_argument(
+        graph.file + ": the graph declares no hosts (add `hosts:` and `host:` to its nodes)");
   auto hosts = graph_host_settings(graph);
   if (!hosts.count(host)) {
     std::string known;
     for (const auto& [h, _] : hosts) known += (known.empty() ? "" : ", ") + h;
-    throw std::invalid_argument(graph.file + ": no host '" + host + "' (the graph declares: " + known + ")");
+    throw std::invalid_argument(graph.file + ": no host '" + host +
+                                "' (the graph declares: " + known + ")");
   }
   I.settings = hosts.at(host);
   auto sink = options.log_sink;
@@ -211,20 +218,23 @@ HostLink::HostLink(GraphSpec& graph, Catalog& catalog, const std::string& host, 
   auto peer_domain = [&](const std::string& other, const SourceLocation& w) {
     const HostSettings& o = hosts.at(other);
     if (o.domain != I.settings.domain)
-      throw std::invalid_argument(where(w) + "hosts '" + host + "' (domain " + std::to_string(I.settings.domain) +
-                                  ") and '" + other + "' (domain " + std::to_string(o.domain) +
+      throw std::invalid_argument(where(w) + "hosts '" + host + "' (domain " +
+                                  std::to_string(I.settings.domain) + ") and '" + other +
+                                  "' (domain " + std::to_string(o.domain) +
                                   ") exchange messages but are in different DDS domains");
   };
   for (const auto& e : graph.edges) {
     const NodeSpec* from = graph.find(e.from_node);
     const NodeSpec* to = graph.find(e.to_node);
-    if (!from || !to || from->host == to->host || (from->host != host && to->host != host)) continue;
+    if (!from || !to || from->host == to->host || (from->host != host && to->host != host))
+      continue;
     I.crosses = true;
     if (to->host == host) I.remote_inputs = true;
     peer_domain(from->host == host ? to->host : from->host, e.where);
     if (!find_codec(e.type))
-      throw std::invalid_argument(where(e.where) + "edge " + e.from_node + "/" + e.from_port + " -> " + e.to_node + "/" +
-                                  e.to_port + " crosses hosts but " + e.type + " has no DDS codec (framework/dds/src/codecs)");
+      throw std::invalid_argument(where(e.where) + "edge " + e.from_node + "/" + e.from_port +
+                                  " -> " + e.to_node + "/" + e.to_port + " crosses hosts but " +
+                                  e.type + " has no DDS codec (framework/dds/src/codecs)");
   }
   for (const auto& c : graph.clients) {
     const NodeSpec* cl = graph.find(c.client_node);
@@ -248,8 +258,18 @@ HostLink::HostLink(GraphSpec& graph, Catalog& catalog, const std::string& host, 
   }
 
   // The bookkeeping node.
-  if (!catalog.find(kSourceType)) catalog.add(NodeTypeEntry{kSourceType, &LinkNode::declare_source, [](const Params& p) -> std::unique_ptr<Node> { return std::make_unique<LinkNode>(p); }}, "dfg_dds");
-  if (!catalog.find(kPassiveType)) catalog.add(NodeTypeEntry{kPassiveType, &LinkNode::declare_passive, [](const Params& p) -> std::unique_ptr<Node> { return std::make_unique<LinkNode>(p); }}, "dfg_dds");
+  if (!catalog.find(kSourceType))
+    catalog.add(NodeTypeEntry{kSourceType, &LinkNode::declare_source,
+                              [](const Params& p) -> std::unique_ptr<Node> {
+                                return std::make_unique<LinkNode>(p);
+                              }},
+                "dfg_dds");
+  if (!catalog.find(kPassiveType))
+    catalog.add(NodeTypeEntry{kPassiveType, &LinkNode::declare_passive,
+                              [](const Params& p) -> std::unique_ptr<Node> {
+                                return std::make_unique<LinkNode>(p);
+                              }},
+                "dfg_dds");
   {
     std::lock_guard<std::mutex> lock(g_links_mu);
     I.token = ++g_next_token;
@@ -296,8 +316,10 @@ void HostLink::attach(Executor& ex) {
     Publisher* p = pub.get();
     ex.tap(port.first, port.second, [p](const MessagePtr& m) { p->publish(*m); });
     std::string peers;
-    for (const EdgeSpec* e : edges) peers += (peers.empty() ? "" : ", ") + e->to_node + "/" + e->to_port;
-    I.endpoints.push_back({LinkEndpoint::Kind::kWriter, topic, edges.front()->type, peers, q.reliable});
+    for (const EdgeSpec* e : edges)
+      peers += (peers.empty() ? "" : ", ") + e->to_node + "/" + e->to_port;
+    I.endpoints.push_back(
+        {LinkEndpoint::Kind::kWriter, topic, edges.front()->type, peers, q.reliable});
     I.writers.push_back(std::move(pub));
   }
   // Readers: one per remote output port feeding nodes here; each sample goes to all of them.
@@ -316,7 +338,8 @@ void HostLink::attach(Executor& ex) {
           for (const auto& [node, input] : targets) exp->inject(node, input, m);
         },
         stats, /*paused=*/true);
-    I.endpoints.push_back({LinkEndpoint::Kind::kReader, topic, edges.front()->type, port.first + "/" + port.second, q.reliable});
+    I.endpoints.push_back({LinkEndpoint::Kind::kReader, topic, edges.front()->type,
+                           port.first + "/" + port.second, q.reliable});
     I.readers.push_back(std::move(sub));
   }
   // ROS 2 mirrors of the local outputs whose types have a ROS 2 message.
@@ -338,7 +361,8 @@ void HostLink::attach(Executor& ex) {
         ex.tap(n.id, o.name, [p](const MessagePtr& m) {
           if (p->matched() > 0) p->publish(*m);  // no serialization while nobody listens
         });
-        I.endpoints.push_back({LinkEndpoint::Kind::kRos2Mirror, topic, rc->descriptor()->m_typename, "ROS 2", true});
+        I.endpoints.push_back(
+            {LinkEndpoint::Kind::kRos2Mirror, topic, rc->descriptor()->m_typename, "ROS 2", true});
         I.writers.push_back(std::move(pub));
       }
     }
@@ -356,11 +380,14 @@ void HostLink::attach(Executor& ex) {
     const Codec& rep = *find_codec(s->reply_type);
     std::string topic = service_topic(c.server_node, c.service, "request");
     if (client_here) {
-      auto client = std::make_unique<ServiceClient>(*I.participant, c.server_node, c.service, req, rep, stats);
+      auto client = std::make_unique<ServiceClient>(*I.participant, c.server_node, c.service, req,
+                                                    rep, stats);
       ServiceClient* cp = client.get();
-      ex.bind_remote_client(c.client_node, c.client_port,
-                            [cp](MessagePtr request, Nanos timeout) { return cp->call(request, timeout); });
-      I.endpoints.push_back({LinkEndpoint::Kind::kClient, topic, s->request_type + " -> " + s->reply_type,
+      ex.bind_remote_client(c.client_node, c.client_port, [cp](MessagePtr request, Nanos timeout) {
+        return cp->call(request, timeout);
+      });
+      I.endpoints.push_back({LinkEndpoint::Kind::kClient, topic,
+                             s->request_type + " -> " + s->reply_type,
                              c.server_node + "/" + c.service, true});
       I.clients.push_back(std::move(client));
     } else if (served.insert({c.server_node, c.service}).second) {
@@ -368,9 +395,12 @@ void HostLink::attach(Executor& ex) {
       std::string node = c.server_node, service = c.service;
       auto server = std::make_unique<ServiceServer>(
           *I.participant, c.server_node, c.service, req, rep,
-          [exp, node, service](MessagePtr request, Nanos timeout) { return exp->call_service(node, service, request, timeout); },
+          [exp, node, service](MessagePtr request, Nanos timeout) {
+            return exp->call_service(node, service, request, timeout);
+          },
           stats, /*paused=*/true);
-      I.endpoints.push_back({LinkEndpoint::Kind::kServer, topic, s->request_type + " -> " + s->reply_type,
+      I.endpoints.push_back({LinkEndpoint::Kind::kServer, topic,
+                             s->request_type + " -> " + s->reply_type,
                              c.client_node + "/" + c.client_port, true});
       I.servers.push_back(std::move(server));
     }
@@ -378,7 +408,8 @@ void HostLink::attach(Executor& ex) {
   // Before anything runs: give the other hosts' readers and servers time to appear, so that the
   // first messages are not written to nobody (a volatile topic keeps nothing for late joiners).
   if (I.settings.wait_for_peers > 0 && (!I.writers.empty() || !I.clients.empty())) {
-    auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(I.settings.wait_for_peers);
+    auto end =
+        std::chrono::steady_clock::now() + std::chrono::duration<double>(I.settings.wait_for_peers);
     auto all_there = [&] {
       for (const auto& w : I.writers)
         if (w->matched() == 0 && !w->codec().ros2()) return false;
@@ -391,14 +422,18 @@ void HostLink::attach(Executor& ex) {
     if (I.interrupted.load())
       I.log->info("interrupted while waiting for peers");
     else if (!all_there())
-      I.log->warn("not every remote reader or server appeared within {} s (wait_for_peers): starting anyway",
-                  I.settings.wait_for_peers);
+      I.log->warn(
+          "not every remote reader or server appeared within {} s (wait_for_peers): starting "
+          "anyway",
+          I.settings.wait_for_peers);
     else
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));  // the readers' side of the match settles
+      std::this_thread::sleep_for(
+          std::chrono::milliseconds(20));  // the readers' side of the match settles
   }
   static const char* kKind[] = {"writes", "reads", "mirrors", "calls", "serves"};
   for (const auto& e : I.endpoints)
-    I.log->info("{} {} ({}{}) {} {}", kKind[static_cast<int>(e.kind)], e.topic, e.type, e.reliable ? "" : ", best effort",
+    I.log->info("{} {} ({}{}) {} {}", kKind[static_cast<int>(e.kind)], e.topic, e.type,
+                e.reliable ? "" : ", best effort",
                 e.kind == LinkEndpoint::Kind::kReader ? "from" : "for", e.peer);
   I.log->info("host '{}' on DDS domain {} (interface {}, peers {})", I.host, I.settings.domain,
               I.settings.interface.empty() ? "auto" : I.settings.interface, [&] {
@@ -418,7 +453,9 @@ void HostLink::Impl::close() {
   auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(settings.ack_timeout);
   for (auto& w : writers) {
     if (w->matched() == 0) continue;
-    auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(end - std::chrono::steady_clock::now()).count();
+    auto left =
+        std::chrono::duration_cast<std::chrono::nanoseconds>(end - std::chrono::steady_clock::now())
+            .count();
     if (left <= 0 || !w->wait_for_acks(left)) {
       log->warn("{}: not every reader acknowledged within {} s", w->topic(), settings.ack_timeout);
       break;

@@ -21,8 +21,8 @@ using Clock = std::chrono::steady_clock;
 
 std::string guid_text(const dds_guid_t& g) {
   char buf[40];
-  std::snprintf(buf, sizeof buf, "%02x%02x%02x%02x:%02x%02x%02x%02x", g.v[0], g.v[1], g.v[2], g.v[3], g.v[4], g.v[5],
-                g.v[6], g.v[7]);
+  std::snprintf(buf, sizeof buf, "%02x%02x%02x%02x:%02x%02x%02x%02x", g.v[0], g.v[1], g.v[2],
+                g.v[3], g.v[4], g.v[5], g.v[6], g.v[7]);
   return buf;
 }
 
@@ -34,7 +34,8 @@ struct Snapshot {
 };
 
 /// Reads what the builtin topics hold now.
-Snapshot snapshot(dds_entity_t participant, dds_entity_t preader, dds_entity_t wreader, dds_entity_t rreader) {
+Snapshot snapshot(dds_entity_t participant, dds_entity_t preader, dds_entity_t wreader,
+                  dds_entity_t rreader) {
   Snapshot s;
   dds_guid_t self;
   dds_get_guid(participant, &self);
@@ -77,10 +78,12 @@ Snapshot snapshot(dds_entity_t participant, dds_entity_t preader, dds_entity_t w
       if (it != s.participant_names.end()) who = it->second;
       if (pass == 0) {
         ++t.publishers;
-        if (std::find(t.writers_from.begin(), t.writers_from.end(), who) == t.writers_from.end()) t.writers_from.push_back(who);
+        if (std::find(t.writers_from.begin(), t.writers_from.end(), who) == t.writers_from.end())
+          t.writers_from.push_back(who);
       } else {
         ++t.subscribers;
-        if (std::find(t.readers_from.begin(), t.readers_from.end(), who) == t.readers_from.end()) t.readers_from.push_back(who);
+        if (std::find(t.readers_from.begin(), t.readers_from.end(), who) == t.readers_from.end())
+          t.readers_from.push_back(who);
       }
     }
     if (n > 0) dds_return_loan(rd, samples, n);
@@ -93,9 +96,12 @@ struct Observer {
   dds_entity_t preader, wreader, rreader;
   explicit Observer(const HostSettings& s)
       : participant(s, "dfg:topic-observer"),
-        preader(dds_create_reader(participant.handle(), DDS_BUILTIN_TOPIC_DCPSPARTICIPANT, nullptr, nullptr)),
-        wreader(dds_create_reader(participant.handle(), DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr)),
-        rreader(dds_create_reader(participant.handle(), DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr, nullptr)) {
+        preader(dds_create_reader(participant.handle(), DDS_BUILTIN_TOPIC_DCPSPARTICIPANT, nullptr,
+                                  nullptr)),
+        wreader(dds_create_reader(participant.handle(), DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr,
+                                  nullptr)),
+        rreader(dds_create_reader(participant.handle(), DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr,
+                                  nullptr)) {
     check(preader, "builtin participant reader");
     check(wreader, "builtin publication reader");
     check(rreader, "builtin subscription reader");
@@ -109,18 +115,23 @@ bool stopped(const WatchOptions& o, Clock::time_point t0) {
 }
 
 /// Waits for a writer of `topic` and returns its codec (nullptr: not found / unknown type).
-const Codec* find_topic_codec(Observer& obs, const std::string& topic, const WatchOptions& o, std::FILE* out) {
+const Codec* find_topic_codec(Observer& obs, const std::string& topic, const WatchOptions& o,
+                              std::FILE* out) {
   auto t0 = Clock::now();
   for (;;) {
     Snapshot s = obs.now();
     auto it = s.topics.find(topic);
     if (it != s.topics.end() && it->second.publishers > 0) {
       const Codec* c = find_codec_by_wire_type(it->second.type);
-      if (!c) std::fprintf(out, "topic '%s' has type %s, which no dfg codec knows\n", topic.c_str(), it->second.type.c_str());
+      if (!c)
+        std::fprintf(out, "topic '%s' has type %s, which no dfg codec knows\n", topic.c_str(),
+                     it->second.type.c_str());
       return c;
     }
-    if (std::chrono::duration<double>(Clock::now() - t0).count() >= o.discovery || (o.stop && o.stop->load())) {
-      std::fprintf(out, "no writer of topic '%s' found within %.1f s (see `dfg topic list`)\n", topic.c_str(), o.discovery);
+    if (std::chrono::duration<double>(Clock::now() - t0).count() >= o.discovery ||
+        (o.stop && o.stop->load())) {
+      std::fprintf(out, "no writer of topic '%s' found within %.1f s (see `dfg topic list`)\n",
+                   topic.c_str(), o.discovery);
       return nullptr;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
@@ -144,30 +155,34 @@ std::vector<TopicInfo> list_topics(const HostSettings& s, double wait_seconds) {
   return out;
 }
 
-int echo_topic(const HostSettings& s, const std::string& topic, const WatchOptions& o, std::FILE* out) {
+int echo_topic(const HostSettings& s, const std::string& topic, const WatchOptions& o,
+               std::FILE* out) {
   Observer obs(s);
   const Codec* codec = find_topic_codec(obs, topic, o, out);
   if (!codec) return 1;
   std::mutex mu;
   std::atomic<int> seen{0};
   Stats stats;
-  Subscriber sub(obs.participant, topic, *codec, observer_qos(),
-                 [&](MessagePtr m) {
-                   std::lock_guard<std::mutex> lock(mu);
-                   if (o.count > 0 && seen.load() >= o.count) return;
-                   std::fprintf(out, "%s\n", codec->describe(*m).c_str());
-                   std::fflush(out);
-                   ++seen;
-                 },
-                 &stats);
+  Subscriber sub(
+      obs.participant, topic, *codec, observer_qos(),
+      [&](MessagePtr m) {
+        std::lock_guard<std::mutex> lock(mu);
+        if (o.count > 0 && seen.load() >= o.count) return;
+        std::fprintf(out, "%s\n", codec->describe(*m).c_str());
+        std::fflush(out);
+        ++seen;
+      },
+      &stats);
   auto t0 = Clock::now();
   while (!stopped(o, t0) && !(o.count > 0 && seen.load() >= o.count))
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  for (const auto& [k, v] : stats.snapshot()) std::fprintf(out, "%s: %lld\n", k.c_str(), static_cast<long long>(v));
+  for (const auto& [k, v] : stats.snapshot())
+    std::fprintf(out, "%s: %lld\n", k.c_str(), static_cast<long long>(v));
   return 0;
 }
 
-int hz_topic(const HostSettings& s, const std::string& topic, const WatchOptions& o, std::FILE* out) {
+int hz_topic(const HostSettings& s, const std::string& topic, const WatchOptions& o,
+             std::FILE* out) {
   Observer obs(s);
   const Codec* codec = find_topic_codec(obs, topic, o, out);
   if (!codec) return 1;
@@ -175,12 +190,13 @@ int hz_topic(const HostSettings& s, const std::string& topic, const WatchOptions
   std::vector<double> arrivals;  // s since t0
   auto t0 = Clock::now();
   Stats stats;
-  Subscriber sub(obs.participant, topic, *codec, observer_qos(),
-                 [&](MessagePtr) {
-                   std::lock_guard<std::mutex> lock(mu);
-                   arrivals.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
-                 },
-                 &stats);
+  Subscriber sub(
+      obs.participant, topic, *codec, observer_qos(),
+      [&](MessagePtr) {
+        std::lock_guard<std::mutex> lock(mu);
+        arrivals.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+      },
+      &stats);
   double next = o.window;
   std::int64_t total = 0;
   while (!stopped(o, t0)) {
@@ -203,8 +219,10 @@ int hz_topic(const HostSettings& s, const std::string& topic, const WatchOptions
       double var = 0;
       for (double g : gaps) var += (g - mean) * (g - mean);
       auto [mn, mx] = std::minmax_element(gaps.begin(), gaps.end());
-      std::fprintf(out, "%s: average rate %.3f Hz  min %.4f s max %.4f s std dev %.5f s  window %zu\n", topic.c_str(),
-                   1.0 / mean, *mn, *mx, std::sqrt(var / static_cast<double>(gaps.size())), a.size());
+      std::fprintf(out,
+                   "%s: average rate %.3f Hz  min %.4f s max %.4f s std dev %.5f s  window %zu\n",
+                   topic.c_str(), 1.0 / mean, *mn, *mx,
+                   std::sqrt(var / static_cast<double>(gaps.size())), a.size());
     }
     std::fflush(out);
   }

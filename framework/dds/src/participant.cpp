@@ -35,7 +35,8 @@ std::map<int, std::weak_ptr<Participant::Domain>>& domains() {
 }
 }  // namespace
 
-Participant::Participant(const HostSettings& settings, const std::string& name) : settings_(settings) {
+Participant::Participant(const HostSettings& settings, const std::string& name)
+    : settings_(settings) {
   {
     std::lock_guard<std::mutex> lock(g_domains_mu);
     auto& slot = domains()[settings.domain];
@@ -45,10 +46,12 @@ Participant::Participant(const HostSettings& settings, const std::string& name) 
       domain_ = std::make_shared<Domain>();
       domain_->id = settings.domain;
       domain_->config = config;
-      dds_entity_t d = dds_create_domain(static_cast<dds_domainid_t>(settings.domain), config.c_str());
+      dds_entity_t d =
+          dds_create_domain(static_cast<dds_domainid_t>(settings.domain), config.c_str());
       if (d < 0 && d != DDS_RETCODE_PRECONDITION_NOT_MET)
-        throw std::runtime_error("dds: cannot create domain " + std::to_string(settings.domain) + " for host '" +
-                                 settings.host + "': " + dds_strretcode(d) + " (config: " + config + ")");
+        throw std::runtime_error("dds: cannot create domain " + std::to_string(settings.domain) +
+                                 " for host '" + settings.host + "': " + dds_strretcode(d) +
+                                 " (config: " + config + ")");
       domain_->handle = d > 0 ? d : 0;
       slot = domain_;
     }
@@ -58,8 +61,8 @@ Participant::Participant(const HostSettings& settings, const std::string& name) 
   participant_ = dds_create_participant(static_cast<dds_domainid_t>(settings.domain), qos, nullptr);
   dds_delete_qos(qos);
   if (participant_ < 0)
-    throw std::runtime_error("dds: cannot create a participant in domain " + std::to_string(settings.domain) + ": " +
-                             dds_strretcode(participant_));
+    throw std::runtime_error("dds: cannot create a participant in domain " +
+                             std::to_string(settings.domain) + ": " + dds_strretcode(participant_));
 }
 
 Participant::~Participant() {
@@ -70,8 +73,9 @@ Participant::~Participant() {
 
 dds_entity_t Participant::topic(const std::string& name, const dds_topic_descriptor_t* type) {
   dds_entity_t t = dds_create_topic(participant_, type, name.c_str(), nullptr, nullptr);
-  if (t < 0) throw std::runtime_error("dds: cannot create topic '" + name + "' of type " + type->m_typename + ": " +
-                                      dds_strretcode(t));
+  if (t < 0)
+    throw std::runtime_error("dds: cannot create topic '" + name + "' of type " + type->m_typename +
+                             ": " + dds_strretcode(t));
   return t;
 }
 

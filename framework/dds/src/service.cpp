@@ -9,7 +9,8 @@
 
 namespace dfg::dds {
 
-std::string service_topic(const std::string& server_node, const std::string& service, const char* kind) {
+std::string service_topic(const std::string& server_node, const std::string& service,
+                          const char* kind) {
   return topic_name(server_node, service) + "/" + kind;
 }
 
@@ -24,8 +25,9 @@ TopicQos service_qos() {
 }
 
 /// Writes an envelope: header fields, then the body encoded by `codec` (or its default message).
-dds_return_t write_call(dds_entity_t writer, const Codec& codec, const unsigned char client[16], std::uint64_t call_id,
-                        Nanos timeout, CallStatus status, const std::string& error, const Message& body) {
+dds_return_t write_call(dds_entity_t writer, const Codec& codec, const unsigned char client[16],
+                        std::uint64_t call_id, Nanos timeout, CallStatus status,
+                        const std::string& error, const Message& body) {
   Arena arena;
   void* env = arena.alloc(codec.call_descriptor()->m_size);
   auto* h = static_cast<dfg_msg_CallHeader*>(env);
@@ -39,7 +41,9 @@ dds_return_t write_call(dds_entity_t writer, const Codec& codec, const unsigned 
 }
 
 const Codec& need_call(const Codec& c) {
-  if (!c.call_descriptor()) throw std::invalid_argument("dds: type " + std::string(c.type_name()) + " has no call envelope");
+  if (!c.call_descriptor())
+    throw std::invalid_argument("dds: type " + std::string(c.type_name()) +
+                                " has no call envelope");
   return c;
 }
 
@@ -48,8 +52,9 @@ const Codec& need_call(const Codec& c) {
 // ---------------------------------------------------------------------------------------------
 // Client
 
-ServiceClient::ServiceClient(Participant& p, const std::string& server_node, const std::string& service,
-                             const Codec& request, const Codec& reply, Stats* stats)
+ServiceClient::ServiceClient(Participant& p, const std::string& server_node,
+                             const std::string& service, const Codec& request, const Codec& reply,
+                             Stats* stats)
     : request_topic_(service_topic(server_node, service, "request")),
       reply_topic_(service_topic(server_node, service, "reply")),
       request_(&need_call(request)),
@@ -58,14 +63,16 @@ ServiceClient::ServiceClient(Participant& p, const std::string& server_node, con
   dds_qos_t* q = make_qos(service_qos());
   dds_listener_t* wl = dds_create_listener(this);
   dds_lset_publication_matched(wl, &ServiceClient::on_matched);
-  writer_ = dds_create_writer(p.handle(), p.topic(request_topic_, request.call_descriptor()), q, wl);
+  writer_ =
+      dds_create_writer(p.handle(), p.topic(request_topic_, request.call_descriptor()), q, wl);
   dds_delete_listener(wl);
   dds_listener_t* rl = dds_create_listener(this);
   dds_lset_data_available(rl, &ServiceClient::on_reply);
   reader_ = dds_create_reader(p.handle(), p.topic(reply_topic_, reply.call_descriptor()), q, rl);
   dds_delete_listener(rl);
   dds_delete_qos(q);
-  if (writer_ < 0 || reader_ < 0) throw std::runtime_error("dds: cannot create the client endpoints of " + request_topic_);
+  if (writer_ < 0 || reader_ < 0)
+    throw std::runtime_error("dds: cannot create the client endpoints of " + request_topic_);
   dds_guid_t guid;
   check(dds_get_guid(writer_, &guid), "client id");
   std::memcpy(id_, guid.v, 16);
@@ -95,15 +102,17 @@ CallResult<Message> ServiceClient::call(const MessagePtr& request, Nanos timeout
   // A server is reachable once its request reader and its reply writer are matched with ours.
   auto reachable = [this] {
     dds_subscription_matched_status_t st;
-    return matched_.load() > 0 && dds_get_subscription_matched_status(reader_, &st) == DDS_RETCODE_OK &&
+    return matched_.load() > 0 &&
+           dds_get_subscription_matched_status(reader_, &st) == DDS_RETCODE_OK &&
            st.current_count > 0;
   };
   while (!reachable()) {
-    if (cv_.wait_until(lock, std::min(deadline, Clock::now() + std::chrono::milliseconds(10))) == std::cv_status::timeout &&
+    if (cv_.wait_until(lock, std::min(deadline, Clock::now() + std::chrono::milliseconds(10))) ==
+            std::cv_status::timeout &&
         Clock::now() >= deadline) {
       r.status = CallStatus::kTimeout;
-      r.error = "no server for '" + request_topic_ + "' discovered within the " + std::to_string(to_seconds(timeout)) +
-                " s timeout";
+      r.error = "no server for '" + request_topic_ + "' discovered within the " +
+                std::to_string(to_seconds(timeout)) + " s timeout";
       return r;
     }
   }
@@ -128,7 +137,8 @@ CallResult<Message> ServiceClient::call(const MessagePtr& request, Nanos timeout
   pending_.erase(id);
   if (slot.done) return std::move(slot.result);
   r.status = CallStatus::kTimeout;
-  r.error = "no reply from '" + request_topic_ + "' within the " + std::to_string(to_seconds(timeout)) + " s timeout";
+  r.error = "no reply from '" + request_topic_ + "' within the " +
+            std::to_string(to_seconds(timeout)) + " s timeout";
   return r;
 }
 
@@ -149,9 +159,11 @@ void ServiceClient::on_reply(dds_entity_t reader, void* arg) {
       res.status = h->status <= 3 ? static_cast<CallStatus>(h->status) : CallStatus::kServerError;
       if (res.status == CallStatus::kOk) {
         try {
-          res.reply = self->reply_->decode(static_cast<const char*>(samples[i]) + self->reply_->call_body_offset());
+          res.reply = self->reply_->decode(static_cast<const char*>(samples[i]) +
+                                           self->reply_->call_body_offset());
         } catch (const DecodeError& e) {
-          if (self->stats_) self->stats_->count("dds_dropped_" + e.reason() + "/" + self->reply_topic_, e.what());
+          if (self->stats_)
+            self->stats_->count("dds_dropped_" + e.reason() + "/" + self->reply_topic_, e.what());
           res.status = CallStatus::kServerError;
           res.error = std::string("reply dropped: ") + e.what();
         }
@@ -161,7 +173,9 @@ void ServiceClient::on_reply(dds_entity_t reader, void* arg) {
       std::lock_guard<std::mutex> lock(self->mu_);
       auto it = self->pending_.find(h->call_id);
       if (it == self->pending_.end()) {
-        if (self->stats_) self->stats_->count("dds_late_replies/" + self->reply_topic_, "reply after the client's timeout");
+        if (self->stats_)
+          self->stats_->count("dds_late_replies/" + self->reply_topic_,
+                              "reply after the client's timeout");
         continue;
       }
       it->second->result = std::move(res);
@@ -176,8 +190,9 @@ void ServiceClient::on_reply(dds_entity_t reader, void* arg) {
 // ---------------------------------------------------------------------------------------------
 // Server
 
-ServiceServer::ServiceServer(Participant& p, const std::string& server_node, const std::string& service,
-                             const Codec& request, const Codec& reply, Handler handler, Stats* stats, bool paused)
+ServiceServer::ServiceServer(Participant& p, const std::string& server_node,
+                             const std::string& service, const Codec& request, const Codec& reply,
+                             Handler handler, Stats* stats, bool paused)
     : request_topic_(service_topic(server_node, service, "request")),
       reply_topic_(service_topic(server_node, service, "reply")),
       request_(&need_call(request)),
@@ -187,11 +202,13 @@ ServiceServer::ServiceServer(Participant& p, const std::string& server_node, con
       paused_(paused) {
   worker_ = std::thread([this] { loop(); });
   dds_qos_t* q = make_qos(service_qos());
-  writer_ = dds_create_writer(p.handle(), p.topic(reply_topic_, reply.call_descriptor()), q, nullptr);
+  writer_ =
+      dds_create_writer(p.handle(), p.topic(reply_topic_, reply.call_descriptor()), q, nullptr);
   dds_listener_t* rl = dds_create_listener(this);
   dds_lset_data_available(rl, &ServiceServer::on_request);
   dds_lset_subscription_matched(rl, &ServiceServer::on_matched);
-  reader_ = dds_create_reader(p.handle(), p.topic(request_topic_, request.call_descriptor()), q, rl);
+  reader_ =
+      dds_create_reader(p.handle(), p.topic(request_topic_, request.call_descriptor()), q, rl);
   dds_delete_listener(rl);
   dds_delete_qos(q);
   if (writer_ < 0 || reader_ < 0) {
@@ -242,9 +259,11 @@ void ServiceServer::on_request(dds_entity_t reader, void* arg) {
       r.call_id = h->call_id;
       r.timeout = h->timeout;
       try {
-        r.msg = self->request_->decode(static_cast<const char*>(samples[i]) + self->request_->call_body_offset());
+        r.msg = self->request_->decode(static_cast<const char*>(samples[i]) +
+                                       self->request_->call_body_offset());
       } catch (const DecodeError& e) {
-        if (self->stats_) self->stats_->count("dds_dropped_" + e.reason() + "/" + self->request_topic_, e.what());
+        if (self->stats_)
+          self->stats_->count("dds_dropped_" + e.reason() + "/" + self->request_topic_, e.what());
         r.error = std::string("request dropped: ") + e.what();
       }
       {

@@ -21,8 +21,10 @@ struct Declare {
   bool outputs;
   template <class T, class Make>
   void operator()(const char* name, Make) {
-    if (outputs) c.output<T>(name);
-    else c.input<T>(name).default_queue(1024).make_optional();
+    if (outputs)
+      c.output<T>(name);
+    else
+      c.input<T>(name).default_queue(1024).make_optional();
   }
 };
 
@@ -38,7 +40,9 @@ class AllTypesSource final : public Node {
     c.param<bool>("large", false, "every third sample with large sequences");
   }
   explicit AllTypesSource(const Params& p)
-      : count_(p.get<std::int64_t>("count")), rate_(p.get<double>("rate_hz")), large_(p.get<bool>("large")) {}
+      : count_(p.get<std::int64_t>("count")),
+        rate_(p.get<double>("rate_hz")),
+        large_(p.get<bool>("large")) {}
   void start(Context& ctx) override { ctx.every("tick", from_seconds(1.0 / rate_)); }
   void process(Context& ctx) override {
     std::uint64_t i = static_cast<std::uint64_t>(++emitted_);
@@ -64,12 +68,14 @@ class AllTypesSource final : public Node {
 class AllTypesSink final : public Node {
  public:
   static void declare(Contract& c) {
-    c.doc("Test sink: checks every message against test/dds/messages.hpp; writes a report at stop()");
+    c.doc(
+        "Test sink: checks every message against test/dds/messages.hpp; writes a report at stop()");
     for_each_type(Declare{c, false});
     c.param<bool>("large", false, "as the source's");
     c.param<std::string>("report", "", "file for 'name received mismatched' lines");
   }
-  explicit AllTypesSink(const Params& p) : large_(p.get<bool>("large")), report_(p.get<std::string>("report")) {
+  explicit AllTypesSink(const Params& p)
+      : large_(p.get<bool>("large")), report_(p.get<std::string>("report")) {
     for_each_type(Register{*this});
   }
   void process(Context& ctx) override {
@@ -118,4 +124,5 @@ class AllTypesSink final : public Node {
 
 }  // namespace dfg::testmsg
 
-DFG_PLUGIN(DFG_TYPE(dfg::testmsg::AllTypesSource, "all_types_source"), DFG_TYPE(dfg::testmsg::AllTypesSink, "all_types_sink"))
+DFG_PLUGIN(DFG_TYPE(dfg::testmsg::AllTypesSource, "all_types_source"),
+           DFG_TYPE(dfg::testmsg::AllTypesSink, "all_types_sink"))

@@ -14,10 +14,10 @@
 namespace dfg::dds::codec {
 
 /// Limits of what a decoded sample may hold (anything beyond is "oversize").
-constexpr std::int64_t kMaxImageSide = 1 << 15;              // pixels
-constexpr std::size_t kMaxBytes = std::size_t{1} << 30;      // one buffer
-constexpr std::size_t kMaxElements = std::size_t{1} << 27;   // points, keypoints, matches, ...
-constexpr std::size_t kMaxString = std::size_t{1} << 20;     // characters
+constexpr std::int64_t kMaxImageSide = 1 << 15;             // pixels
+constexpr std::size_t kMaxBytes = std::size_t{1} << 30;     // one buffer
+constexpr std::size_t kMaxElements = std::size_t{1} << 27;  // points, keypoints, matches, ...
+constexpr std::size_t kMaxString = std::size_t{1} << 20;    // characters
 
 inline void put_header(const Message& m, dfg_msg_Header& h) {
   h.stamp = m.stamp;
@@ -33,7 +33,8 @@ inline char* cstr(const std::string& s) { return const_cast<char*>(s.c_str()); }
 inline std::string str(const char* s, const char* what) {
   if (!s) return {};
   std::size_t n = strnlen(s, kMaxString + 1);
-  if (n > kMaxString) throw DecodeError("oversize", std::string(what) + ": string longer than 1 MiB");
+  if (n > kMaxString)
+    throw DecodeError("oversize", std::string(what) + ": string longer than 1 MiB");
   return std::string(s, n);
 }
 
@@ -50,11 +51,15 @@ void view(Seq& seq, const std::vector<T>& v) {
 
 /// Copies a C sequence into a vector of a layout-identical type.
 template <class Seq, class T>
-void copy_out(const Seq& seq, std::vector<T>& v, const char* what, std::size_t limit = kMaxElements) {
+void copy_out(const Seq& seq, std::vector<T>& v, const char* what,
+              std::size_t limit = kMaxElements) {
   using E = std::remove_pointer_t<decltype(seq._buffer)>;
   static_assert(sizeof(E) == sizeof(T), "C and C++ element sizes differ");
-  if (seq._length > limit) throw DecodeError("oversize", std::string(what) + ": " + std::to_string(seq._length) + " elements");
-  if (seq._length && !seq._buffer) throw DecodeError("inconsistent", std::string(what) + ": no buffer");
+  if (seq._length > limit)
+    throw DecodeError("oversize",
+                      std::string(what) + ": " + std::to_string(seq._length) + " elements");
+  if (seq._length && !seq._buffer)
+    throw DecodeError("inconsistent", std::string(what) + ": no buffer");
   const T* b = reinterpret_cast<const T*>(seq._buffer);
   v.assign(b, b + seq._length);
 }
@@ -85,7 +90,9 @@ inline void finite(const dfg_msg_Vec3& v, const char* what) {
   finite(v.z, what);
 }
 inline unsigned enum_in(std::uint8_t v, unsigned max, const char* what) {
-  if (v > max) throw DecodeError("bad_enum", std::string(what) + " = " + std::to_string(v) + " (at most " + std::to_string(max) + ")");
+  if (v > max)
+    throw DecodeError("bad_enum", std::string(what) + " = " + std::to_string(v) + " (at most " +
+                                      std::to_string(max) + ")");
   return v;
 }
 

@@ -8,7 +8,8 @@
 namespace dfg::dds::codec {
 namespace {
 
-class ControllerStateCodec final : public TypedCodec<msg::ControllerState, dfg_msg_ControllerState> {
+class ControllerStateCodec final
+    : public TypedCodec<msg::ControllerState, dfg_msg_ControllerState> {
  public:
   using TypedCodec::TypedCodec;
   void to_c(const msg::ControllerState& m, dfg_msg_ControllerState& c, Arena&) const override {
@@ -20,7 +21,8 @@ class ControllerStateCodec final : public TypedCodec<msg::ControllerState, dfg_m
   }
   void from_c(const dfg_msg_ControllerState& c, msg::ControllerState& m) const override {
     get_header(c.header, m);
-    m.level = static_cast<msg::ControllerState::Level>(enum_in(c.level, 2, "controller state level"));
+    m.level =
+        static_cast<msg::ControllerState::Level>(enum_in(c.level, 2, "controller state level"));
     m.state = str(c.state, "controller state");
     m.reason = str(c.reason, "controller reason");
     not_nan(c.hit_rate, "controller hit rate");
@@ -28,8 +30,8 @@ class ControllerStateCodec final : public TypedCodec<msg::ControllerState, dfg_m
   }
   std::string text(const msg::ControllerState& m) const override {
     static const char* kLevel[] = {"info", "warning", "ALERT"};
-    return stamp_text(m) + "  " + kLevel[static_cast<int>(m.level) % 3] + " " + m.state + ": " + m.reason +
-           "  (hit rate " + std::to_string(m.hit_rate) + ")";
+    return stamp_text(m) + "  " + kLevel[static_cast<int>(m.level) % 3] + " " + m.state + ": " +
+           m.reason + "  (hit rate " + std::to_string(m.hit_rate) + ")";
   }
 };
 

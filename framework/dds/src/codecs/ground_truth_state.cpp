@@ -8,7 +8,8 @@
 namespace dfg::dds::codec {
 namespace {
 
-class GroundTruthStateCodec final : public TypedCodec<msg::GroundTruthState, dfg_msg_GroundTruthState> {
+class GroundTruthStateCodec final
+    : public TypedCodec<msg::GroundTruthState, dfg_msg_GroundTruthState> {
  public:
   using TypedCodec::TypedCodec;
   void to_c(const msg::GroundTruthState& m, dfg_msg_GroundTruthState& c, Arena&) const override {
@@ -31,8 +32,9 @@ class GroundTruthStateCodec final : public TypedCodec<msg::GroundTruthState, dfg
   }
   std::string text(const msg::GroundTruthState& m) const override {
     char buf[200];
-    std::snprintf(buf, sizeof buf, "  at (%.3f %.3f %.3f), nearest '%s' %.3f m%s%s", m.position_world.x,
-                  m.position_world.y, m.position_world.z, m.nearest_obstacle.c_str(), m.nearest_distance,
+    std::snprintf(buf, sizeof buf, "  at (%.3f %.3f %.3f), nearest '%s' %.3f m%s%s",
+                  m.position_world.x, m.position_world.y, m.position_world.z,
+                  m.nearest_obstacle.c_str(), m.nearest_distance,
                   m.collided ? ", COLLIDED with " : "", m.collided ? m.obstacle.c_str() : "");
     return stamp_text(m) + buf;
   }
@@ -40,7 +42,7 @@ class GroundTruthStateCodec final : public TypedCodec<msg::GroundTruthState, dfg
 
 }  // namespace
 
-DFG_DDS_CODEC(GroundTruthStateCodec, dfg_msg_GroundTruthState_desc, &dfg_msg_GroundTruthStateCall_desc,
-              offsetof(dfg_msg_GroundTruthStateCall, body));
+DFG_DDS_CODEC(GroundTruthStateCodec, dfg_msg_GroundTruthState_desc,
+              &dfg_msg_GroundTruthStateCall_desc, offsetof(dfg_msg_GroundTruthStateCall, body));
 
 }  // namespace dfg::dds::codec

@@ -19,9 +19,10 @@ void image_to_c(const msg::Image& m, dfg_msg_Image& c) {
 
 void image_from_c(const dfg_msg_Image& c, msg::Image& m) {
   get_header(c.header, m);
-  if (c.width < 0 || c.height < 0 || c.step < 0 || c.width > kMaxImageSide || c.height > kMaxImageSide)
-    throw DecodeError("oversize", "image " + std::to_string(c.width) + "x" + std::to_string(c.height) + " step " +
-                                      std::to_string(c.step));
+  if (c.width < 0 || c.height < 0 || c.step < 0 || c.width > kMaxImageSide ||
+      c.height > kMaxImageSide)
+    throw DecodeError("oversize", "image " + std::to_string(c.width) + "x" +
+                                      std::to_string(c.height) + " step " + std::to_string(c.step));
   auto enc = static_cast<msg::Image::Encoding>(enum_in(c.encoding, 2, "image encoding"));
   // An empty image (0x0, no data) may travel; anything else must be as large as it says.
   bool empty = c.width == 0 && c.height == 0 && c.data._length == 0;
@@ -29,8 +30,10 @@ void image_from_c(const dfg_msg_Image& c, msg::Image& m) {
     std::int64_t row = std::int64_t{c.width} * msg::Image::channels(enc);
     if (c.width == 0 || c.height == 0 || c.step < row ||
         std::int64_t{c.data._length} < std::int64_t{c.step} * c.height)
-      throw DecodeError("inconsistent", "image " + std::to_string(c.width) + "x" + std::to_string(c.height) + " step " +
-                                            std::to_string(c.step) + " with " + std::to_string(c.data._length) + " bytes");
+      throw DecodeError("inconsistent", "image " + std::to_string(c.width) + "x" +
+                                            std::to_string(c.height) + " step " +
+                                            std::to_string(c.step) + " with " +
+                                            std::to_string(c.data._length) + " bytes");
   }
   m.frame_id = str(c.frame_id, "image frame_id");
   m.width = c.width;
@@ -52,14 +55,16 @@ class ImageCodec final : public TypedCodec<msg::Image, dfg_msg_Image> {
   std::string text(const msg::Image& m) const override {
     static const char* kEnc[] = {"gray8", "bgr8", "depth32f"};
     char buf[160];
-    std::snprintf(buf, sizeof buf, "  %dx%d %s step %d, %zu bytes, frame '%s', fx %.1f", m.width, m.height,
-                  kEnc[static_cast<int>(m.encoding) % 3], m.step, m.data.size(), m.frame_id.c_str(), m.camera.fx);
+    std::snprintf(buf, sizeof buf, "  %dx%d %s step %d, %zu bytes, frame '%s', fx %.1f", m.width,
+                  m.height, kEnc[static_cast<int>(m.encoding) % 3], m.step, m.data.size(),
+                  m.frame_id.c_str(), m.camera.fx);
     return stamp_text(m) + buf;
   }
 };
 
 }  // namespace
 
-DFG_DDS_CODEC(ImageCodec, dfg_msg_Image_desc, &dfg_msg_ImageCall_desc, offsetof(dfg_msg_ImageCall, body));
+DFG_DDS_CODEC(ImageCodec, dfg_msg_Image_desc, &dfg_msg_ImageCall_desc,
+              offsetof(dfg_msg_ImageCall, body));
 
 }  // namespace dfg::dds::codec

@@ -27,7 +27,8 @@ class ImuCodec final : public TypedCodec<msg::Imu, dfg_msg_Imu> {
   void from_c(const dfg_msg_Imu& c, msg::Imu& m) const override {
     get_header(c.header, m);
     m.kind = static_cast<msg::Imu::Kind>(enum_in(c.kind, 1, "imu kind"));
-    for (double v : {c.rot_x, c.rot_y, c.rot_z, c.v_x, c.v_y, c.v_z}) finite(v, "imu angles/velocities");
+    for (double v : {c.rot_x, c.rot_y, c.rot_z, c.v_x, c.v_y, c.v_z})
+      finite(v, "imu angles/velocities");
     finite(c.gyro, "imu gyro");
     finite(c.accel, "imu accel");
     m.rot_x = c.rot_x;
@@ -43,10 +44,11 @@ class ImuCodec final : public TypedCodec<msg::Imu, dfg_msg_Imu> {
   std::string text(const msg::Imu& m) const override {
     char buf[200];
     if (m.kind == msg::Imu::Kind::kNavdata)
-      std::snprintf(buf, sizeof buf, "  navdata rot (%.4f %.4f %.4f) rad  v (%.3f %.3f %.3f) m/s", m.rot_x, m.rot_y,
-                    m.rot_z, m.v_x, m.v_y, m.v_z);
+      std::snprintf(buf, sizeof buf, "  navdata rot (%.4f %.4f %.4f) rad  v (%.3f %.3f %.3f) m/s",
+                    m.rot_x, m.rot_y, m.rot_z, m.v_x, m.v_y, m.v_z);
     else
-      std::snprintf(buf, sizeof buf, "  raw gyro (%.4f %.4f %.4f) rad/s  accel (%.3f %.3f %.3f) m/s^2", m.gyro.x,
+      std::snprintf(buf, sizeof buf,
+                    "  raw gyro (%.4f %.4f %.4f) rad/s  accel (%.3f %.3f %.3f) m/s^2", m.gyro.x,
                     m.gyro.y, m.gyro.z, m.accel.x, m.accel.y, m.accel.z);
     return stamp_text(m) + buf;
   }

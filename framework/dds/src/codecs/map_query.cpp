@@ -32,14 +32,16 @@ class MapQueryCodec final : public TypedCodec<msg::MapQuery, dfg_msg_MapQuery> {
   }
   std::string text(const msg::MapQuery& m) const override {
     char buf[160];
-    std::snprintf(buf, sizeof buf, "  alpha %.3f beta %.3f rad, d_crit %.2f m, %.2fx%.2f m%s", m.alpha, m.beta, m.d_crit,
-                  m.width, m.height, m.unknown_is_unsafe ? ", unknown unsafe" : "");
+    std::snprintf(buf, sizeof buf, "  alpha %.3f beta %.3f rad, d_crit %.2f m, %.2fx%.2f m%s",
+                  m.alpha, m.beta, m.d_crit, m.width, m.height,
+                  m.unknown_is_unsafe ? ", unknown unsafe" : "");
     return stamp_text(m) + buf;
   }
 };
 
 }  // namespace
 
-DFG_DDS_CODEC(MapQueryCodec, dfg_msg_MapQuery_desc, &dfg_msg_MapQueryCall_desc, offsetof(dfg_msg_MapQueryCall, body));
+DFG_DDS_CODEC(MapQueryCodec, dfg_msg_MapQuery_desc, &dfg_msg_MapQueryCall_desc,
+              offsetof(dfg_msg_MapQueryCall, body));
 
 }  // namespace dfg::dds::codec

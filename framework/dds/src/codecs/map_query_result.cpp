@@ -28,7 +28,8 @@ class MapQueryResultCodec final : public TypedCodec<msg::MapQueryResult, dfg_msg
     get_header(c.header, m);
     for (double v : {c.hit_rate, c.median_distance, c.unknown_rate}) finite(v, "map query result");
     if (c.rays < 0 || c.hits < 0 || c.unknown < 0 || c.hits > c.rays)
-      throw DecodeError("inconsistent", std::to_string(c.hits) + " hits of " + std::to_string(c.rays) + " rays");
+      throw DecodeError("inconsistent",
+                        std::to_string(c.hits) + " hits of " + std::to_string(c.rays) + " rays");
     m.hit_rate = c.hit_rate;
     m.median_distance = c.median_distance;
     m.unknown_rate = c.unknown_rate;
@@ -42,9 +43,10 @@ class MapQueryResultCodec final : public TypedCodec<msg::MapQueryResult, dfg_msg
   }
   std::string text(const msg::MapQueryResult& m) const override {
     char buf[200];
-    std::snprintf(buf, sizeof buf, "  hit rate %.3f (%d of %d rays), median %.2f m, unknown %.3f, map age %.3f s%s",
-                  m.hit_rate, m.hits, m.rays, m.median_distance, m.unknown_rate, to_seconds(m.map_age),
-                  m.map_empty ? ", map empty" : "");
+    std::snprintf(buf, sizeof buf,
+                  "  hit rate %.3f (%d of %d rays), median %.2f m, unknown %.3f, map age %.3f s%s",
+                  m.hit_rate, m.hits, m.rays, m.median_distance, m.unknown_rate,
+                  to_seconds(m.map_age), m.map_empty ? ", map empty" : "");
     return stamp_text(m) + buf;
   }
 };

@@ -7,7 +7,8 @@
 
 namespace dfg::dds::codec {
 
-static_assert(sizeof(msg::Match) == sizeof(dfg_msg_Match) && offsetof(msg::Match, distance) == offsetof(dfg_msg_Match, distance),
+static_assert(sizeof(msg::Match) == sizeof(dfg_msg_Match) &&
+                  offsetof(msg::Match, distance) == offsetof(dfg_msg_Match, distance),
               "Match layout differs from the IDL");
 
 void matches_to_c(const msg::Matches& m, dfg_msg_Matches& c, Arena& arena) {
@@ -17,8 +18,10 @@ void matches_to_c(const msg::Matches& m, dfg_msg_Matches& c, Arena& arena) {
   if (m.second) features_to_c(*m.second, *one_of(c.second, arena), arena);
 }
 
-static std::shared_ptr<const msg::Features> features_of(const dds_sequence_dfg_msg_Features& s, const char* what) {
-  if (s._length > 1) throw DecodeError("inconsistent", std::string("more than one '") + what + "' features");
+static std::shared_ptr<const msg::Features> features_of(const dds_sequence_dfg_msg_Features& s,
+                                                        const char* what) {
+  if (s._length > 1)
+    throw DecodeError("inconsistent", std::string("more than one '") + what + "' features");
   if (s._length == 0) return nullptr;
   auto f = std::make_shared<msg::Features>();
   features_from_c(s._buffer[0], *f);
@@ -35,8 +38,8 @@ void matches_from_c(const dfg_msg_Matches& c, msg::Matches& m) {
                (m.first && static_cast<std::size_t>(x.first) >= m.first->keypoints.size()) ||
                (m.second && static_cast<std::size_t>(x.second) >= m.second->keypoints.size());
     if (bad)
-      throw DecodeError("bad_index", "match (" + std::to_string(x.first) + ", " + std::to_string(x.second) +
-                                         ") outside the keypoints");
+      throw DecodeError("bad_index", "match (" + std::to_string(x.first) + ", " +
+                                         std::to_string(x.second) + ") outside the keypoints");
   }
 }
 
@@ -45,18 +48,22 @@ namespace {
 class MatchesCodec final : public TypedCodec<msg::Matches, dfg_msg_Matches> {
  public:
   using TypedCodec::TypedCodec;
-  void to_c(const msg::Matches& m, dfg_msg_Matches& c, Arena& a) const override { matches_to_c(m, c, a); }
+  void to_c(const msg::Matches& m, dfg_msg_Matches& c, Arena& a) const override {
+    matches_to_c(m, c, a);
+  }
   void from_c(const dfg_msg_Matches& c, msg::Matches& m) const override { matches_from_c(c, m); }
   std::string text(const msg::Matches& m) const override {
     char buf[160];
     std::snprintf(buf, sizeof buf, "  %zu matches between %zu and %zu keypoints", m.matches.size(),
-                  m.first ? m.first->keypoints.size() : 0, m.second ? m.second->keypoints.size() : 0);
+                  m.first ? m.first->keypoints.size() : 0,
+                  m.second ? m.second->keypoints.size() : 0);
     return stamp_text(m) + buf;
   }
 };
 
 }  // namespace
 
-DFG_DDS_CODEC(MatchesCodec, dfg_msg_Matches_desc, &dfg_msg_MatchesCall_desc, offsetof(dfg_msg_MatchesCall, body));
+DFG_DDS_CODEC(MatchesCodec, dfg_msg_Matches_desc, &dfg_msg_MatchesCall_desc,
+              offsetof(dfg_msg_MatchesCall, body));
 
 }  // namespace dfg::dds::codec

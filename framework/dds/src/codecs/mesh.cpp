@@ -22,23 +22,27 @@ class MeshCodec final : public TypedCodec<msg::Mesh, dfg_msg_Mesh> {
     copy_out(c.vertices, m.vertices, "vertices");
     copy_out(c.triangles, m.triangles, "triangles");
     copy_out(c.origins, m.origins, "origins");
-    if (m.triangles.size() % 3) throw DecodeError("inconsistent", "triangle index count not a multiple of 3");
+    if (m.triangles.size() % 3)
+      throw DecodeError("inconsistent", "triangle index count not a multiple of 3");
     for (auto i : m.triangles)
       if (i < 0 || static_cast<std::size_t>(i) >= m.vertices.size())
-        throw DecodeError("bad_index", "triangle vertex " + std::to_string(i) + " of " + std::to_string(m.vertices.size()));
+        throw DecodeError("bad_index", "triangle vertex " + std::to_string(i) + " of " +
+                                           std::to_string(m.vertices.size()));
     for (const auto& p : m.vertices)
-      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) throw DecodeError("nan", "a vertex is not finite");
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+        throw DecodeError("nan", "a vertex is not finite");
   }
   std::string text(const msg::Mesh& m) const override {
     char buf[160];
-    std::snprintf(buf, sizeof buf, "  %zu vertices, %zu triangles, %zu origins", m.vertices.size(), m.triangles.size() / 3,
-                  m.origins.size());
+    std::snprintf(buf, sizeof buf, "  %zu vertices, %zu triangles, %zu origins", m.vertices.size(),
+                  m.triangles.size() / 3, m.origins.size());
     return stamp_text(m) + buf;
   }
 };
 
 }  // namespace
 
-DFG_DDS_CODEC(MeshCodec, dfg_msg_Mesh_desc, &dfg_msg_MeshCall_desc, offsetof(dfg_msg_MeshCall, body));
+DFG_DDS_CODEC(MeshCodec, dfg_msg_Mesh_desc, &dfg_msg_MeshCall_desc,
+              offsetof(dfg_msg_MeshCall, body));
 
 }  // namespace dfg::dds::codec

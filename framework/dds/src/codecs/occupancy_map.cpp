@@ -26,8 +26,10 @@ class OccupancyMapCodec final : public TypedCodec<msg::OccupancyMap, dfg_msg_Occ
   void from_c(const dfg_msg_OccupancyMap& c, msg::OccupancyMap& m) const override {
     get_header(c.header, m);
     finite(c.resolution, "map resolution");
-    if (c.resolution <= 0) throw DecodeError("inconsistent", "map resolution " + std::to_string(c.resolution));
-    if (c.occupied_cells < 0 || c.free_cells < 0) throw DecodeError("inconsistent", "negative cell count");
+    if (c.resolution <= 0)
+      throw DecodeError("inconsistent", "map resolution " + std::to_string(c.resolution));
+    if (c.occupied_cells < 0 || c.free_cells < 0)
+      throw DecodeError("inconsistent", "negative cell count");
     finite(c.voi_center, "volume of interest");
     finite(c.voi_size, "volume of interest");
     m.resolution = c.resolution;
@@ -41,7 +43,8 @@ class OccupancyMapCodec final : public TypedCodec<msg::OccupancyMap, dfg_msg_Occ
   }
   std::string text(const msg::OccupancyMap& m) const override {
     char buf[200];
-    std::snprintf(buf, sizeof buf, "  %zu bytes, res %.3f m, %lld occupied / %lld free cells, %llu clouds",
+    std::snprintf(buf, sizeof buf,
+                  "  %zu bytes, res %.3f m, %lld occupied / %lld free cells, %llu clouds",
                   m.data.size(), m.resolution, static_cast<long long>(m.occupied_cells),
                   static_cast<long long>(m.free_cells), static_cast<unsigned long long>(m.clouds));
     return stamp_text(m) + buf;

@@ -1,4 +1,5 @@
-// dfg.msg.PointCloud <-> dfg::msg::PointCloud (schemas/dfg_vision.idl). Points are not copied on encode.
+// dfg.msg.PointCloud <-> dfg::msg::PointCloud (schemas/dfg_vision.idl). Points are not copied on
+// encode.
 #include <cstdio>
 
 #include "codec_util.hpp"
@@ -7,7 +8,8 @@
 
 namespace dfg::dds::codec {
 
-static_assert(sizeof(msg::Point3f) == sizeof(dfg_msg_Point3f) && sizeof(msg::Vec3) == sizeof(dfg_msg_Vec3),
+static_assert(sizeof(msg::Point3f) == sizeof(dfg_msg_Point3f) &&
+                  sizeof(msg::Vec3) == sizeof(dfg_msg_Vec3),
               "Point3f/Vec3 layout differs from the IDL");
 
 namespace {
@@ -26,7 +28,8 @@ class PointCloudCodec final : public TypedCodec<msg::PointCloud, dfg_msg_PointCl
     copy_out(c.points, m.points, "points");
     copy_out(c.origins, m.origins, "origins");
     for (const auto& p : m.points)
-      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) throw DecodeError("nan", "a point is not finite");
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+        throw DecodeError("nan", "a point is not finite");
     for (const auto& o : m.origins) {
       finite(o.x, "origin");
       finite(o.y, "origin");
@@ -36,14 +39,15 @@ class PointCloudCodec final : public TypedCodec<msg::PointCloud, dfg_msg_PointCl
   }
   std::string text(const msg::PointCloud& m) const override {
     char buf[160];
-    std::snprintf(buf, sizeof buf, "  %zu points from %zu origins in '%s'", m.points.size(), m.origins.size(),
-                  m.frame_id.c_str());
+    std::snprintf(buf, sizeof buf, "  %zu points from %zu origins in '%s'", m.points.size(),
+                  m.origins.size(), m.frame_id.c_str());
     return stamp_text(m) + buf;
   }
 };
 
 }  // namespace
 
-DFG_DDS_CODEC(PointCloudCodec, dfg_msg_PointCloud_desc, &dfg_msg_PointCloudCall_desc, offsetof(dfg_msg_PointCloudCall, body));
+DFG_DDS_CODEC(PointCloudCodec, dfg_msg_PointCloud_desc, &dfg_msg_PointCloudCall_desc,
+              offsetof(dfg_msg_PointCloudCall, body));
 
 }  // namespace dfg::dds::codec

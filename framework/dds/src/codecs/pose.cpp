@@ -32,15 +32,18 @@ class PoseCodec final : public TypedCodec<msg::Pose, dfg_msg_Pose> {
   void from_c(const dfg_msg_Pose& c, msg::Pose& m) const override { pose_from_c(c, m); }
   std::string text(const msg::Pose& m) const override {
     char buf[200];
-    std::snprintf(buf, sizeof buf, "  t (%.3f %.3f %.3f) m  R [%.3f %.3f %.3f; %.3f %.3f %.3f; %.3f %.3f %.3f] in '%s'",
-                  m.T.t.x, m.T.t.y, m.T.t.z, m.T.R[0], m.T.R[1], m.T.R[2], m.T.R[3], m.T.R[4], m.T.R[5], m.T.R[6],
-                  m.T.R[7], m.T.R[8], m.frame_id.c_str());
+    std::snprintf(
+        buf, sizeof buf,
+        "  t (%.3f %.3f %.3f) m  R [%.3f %.3f %.3f; %.3f %.3f %.3f; %.3f %.3f %.3f] in '%s'",
+        m.T.t.x, m.T.t.y, m.T.t.z, m.T.R[0], m.T.R[1], m.T.R[2], m.T.R[3], m.T.R[4], m.T.R[5],
+        m.T.R[6], m.T.R[7], m.T.R[8], m.frame_id.c_str());
     return stamp_text(m) + buf;
   }
 };
 
 }  // namespace
 
-DFG_DDS_CODEC(PoseCodec, dfg_msg_Pose_desc, &dfg_msg_PoseCall_desc, offsetof(dfg_msg_PoseCall, body));
+DFG_DDS_CODEC(PoseCodec, dfg_msg_Pose_desc, &dfg_msg_PoseCall_desc,
+              offsetof(dfg_msg_PoseCall, body));
 
 }  // namespace dfg::dds::codec

@@ -33,17 +33,19 @@ class RelativePoseCodec final : public TypedCodec<msg::RelativePose, dfg_msg_Rel
       auto mm = std::make_shared<msg::Matches>();
       matches_from_c(c.matches._buffer[0], *mm);
       if (!m.inlier_mask.empty() && m.inlier_mask.size() != mm->matches.size())
-        throw DecodeError("inconsistent", "inlier mask of " + std::to_string(m.inlier_mask.size()) + " for " +
-                                              std::to_string(mm->matches.size()) + " matches");
+        throw DecodeError("inconsistent", "inlier mask of " + std::to_string(m.inlier_mask.size()) +
+                                              " for " + std::to_string(mm->matches.size()) +
+                                              " matches");
       m.matches = std::move(mm);
     }
     if (m.inliers < 0) throw DecodeError("inconsistent", "negative inlier count");
   }
   std::string text(const msg::RelativePose& m) const override {
     char buf[200];
-    std::snprintf(buf, sizeof buf, "  %s, %d inliers, second camera at (%.3f %.3f %.3f), prior (%.3f %.3f %.3f)",
-                  m.refined ? "refined" : "not refined", m.inliers, m.second.T.t.x, m.second.T.t.y, m.second.T.t.z,
-                  m.second_prior.T.t.x, m.second_prior.T.t.y, m.second_prior.T.t.z);
+    std::snprintf(buf, sizeof buf,
+                  "  %s, %d inliers, second camera at (%.3f %.3f %.3f), prior (%.3f %.3f %.3f)",
+                  m.refined ? "refined" : "not refined", m.inliers, m.second.T.t.x, m.second.T.t.y,
+                  m.second.T.t.z, m.second_prior.T.t.x, m.second_prior.T.t.y, m.second_prior.T.t.z);
     return stamp_text(m) + buf;
   }
 };

@@ -29,8 +29,8 @@ class Ros2ImuCodec final : public TypedCodec<msg::Imu, sensor_msgs_msg_dds__Imu_
       double cx = std::cos(m.rot_x / 2), sx = std::sin(m.rot_x / 2);
       double cy = std::cos(m.rot_y / 2), sy = std::sin(m.rot_y / 2);
       double cz = std::cos(m.rot_z / 2), sz = std::sin(m.rot_z / 2);
-      c.orientation = {sx * cy * cz - cx * sy * sz, cx * sy * cz + sx * cy * sz, cx * cy * sz - sx * sy * cz,
-                       cx * cy * cz + sx * sy * sz};
+      c.orientation = {sx * cy * cz - cx * sy * sz, cx * sy * cz + sx * cy * sz,
+                       cx * cy * sz - sx * sy * cz, cx * cy * cz + sx * sy * sz};
       c.angular_velocity_covariance[0] = -1;
       c.linear_acceleration_covariance[0] = -1;
     }
@@ -41,7 +41,8 @@ class Ros2ImuCodec final : public TypedCodec<msg::Imu, sensor_msgs_msg_dds__Imu_
       m.kind = msg::Imu::Kind::kRaw;
       m.gyro = {c.angular_velocity.x, c.angular_velocity.y, c.angular_velocity.z};
       m.accel = {c.linear_acceleration.x, c.linear_acceleration.y, c.linear_acceleration.z};
-      for (double v : {m.gyro.x, m.gyro.y, m.gyro.z, m.accel.x, m.accel.y, m.accel.z}) finite(v, "imu rates");
+      for (double v : {m.gyro.x, m.gyro.y, m.gyro.z, m.accel.x, m.accel.y, m.accel.z})
+        finite(v, "imu rates");
     } else {
       m.kind = msg::Imu::Kind::kNavdata;
       auto R = rotation_of(c.orientation);  // R = Rz Ry Rx
@@ -52,9 +53,11 @@ class Ros2ImuCodec final : public TypedCodec<msg::Imu, sensor_msgs_msg_dds__Imu_
   }
   std::string text(const msg::Imu& m) const override {
     char buf[200];
-    std::snprintf(buf, sizeof buf, "  sensor_msgs/Imu %s rot (%.4f %.4f %.4f) gyro (%.4f %.4f %.4f) accel (%.3f %.3f %.3f)",
-                  m.kind == msg::Imu::Kind::kRaw ? "raw" : "navdata", m.rot_x, m.rot_y, m.rot_z, m.gyro.x, m.gyro.y,
-                  m.gyro.z, m.accel.x, m.accel.y, m.accel.z);
+    std::snprintf(
+        buf, sizeof buf,
+        "  sensor_msgs/Imu %s rot (%.4f %.4f %.4f) gyro (%.4f %.4f %.4f) accel (%.3f %.3f %.3f)",
+        m.kind == msg::Imu::Kind::kRaw ? "raw" : "navdata", m.rot_x, m.rot_y, m.rot_z, m.gyro.x,
+        m.gyro.y, m.gyro.z, m.accel.x, m.accel.y, m.accel.z);
     return stamp_text(m) + buf;
   }
 };

@@ -20,14 +20,16 @@ class Ros2PoseCodec final : public TypedCodec<msg::Pose, geometry_msgs_msg_dds__
   void from_c(const geometry_msgs_msg_dds__PoseStamped_& c, msg::Pose& m) const override {
     m.stamp = from_ros_time(c.header.stamp);
     m.frame_id = str(c.header.frame_id, "frame_id");
-    for (double v : {c.pose.position.x, c.pose.position.y, c.pose.position.z}) finite(v, "position");
+    for (double v : {c.pose.position.x, c.pose.position.y, c.pose.position.z})
+      finite(v, "position");
     m.T.t = {c.pose.position.x, c.pose.position.y, c.pose.position.z};
     m.T.R = rotation_of(c.pose.orientation);
   }
   std::string text(const msg::Pose& m) const override {
     char buf[160];
     auto q = quaternion_of(m.T.R);
-    std::snprintf(buf, sizeof buf, "  geometry_msgs/PoseStamped p (%.3f %.3f %.3f) q (%.4f %.4f %.4f %.4f) in '%s'",
+    std::snprintf(buf, sizeof buf,
+                  "  geometry_msgs/PoseStamped p (%.3f %.3f %.3f) q (%.4f %.4f %.4f %.4f) in '%s'",
                   m.T.t.x, m.T.t.y, m.T.t.z, q.x, q.y, q.z, q.w, m.frame_id.c_str());
     return stamp_text(m) + buf;
   }

@@ -1,6 +1,7 @@
-// ROS 2 mirror: dfg.msg.VelocityCommand <-> geometry_msgs/msg/Twist (schemas/ros2_geometry_msgs.idl).
-// Q (x front, y left, z up) is ROS's base_link convention, so linear = (vx, vy, vz) and
-// angular.z = yaw rate; hover sends zeros. Twist has no stamp, hover flag or action.
+// ROS 2 mirror: dfg.msg.VelocityCommand <-> geometry_msgs/msg/Twist
+// (schemas/ros2_geometry_msgs.idl). Q (x front, y left, z up) is ROS's base_link convention, so
+// linear = (vx, vy, vz) and angular.z = yaw rate; hover sends zeros. Twist has no stamp, hover flag
+// or action.
 #include <cstdio>
 
 #include "dfg/msg/control.hpp"
@@ -9,10 +10,12 @@
 namespace dfg::dds::codec {
 namespace {
 
-class Ros2TwistCodec final : public TypedCodec<msg::VelocityCommand, geometry_msgs_msg_dds__Twist_> {
+class Ros2TwistCodec final
+    : public TypedCodec<msg::VelocityCommand, geometry_msgs_msg_dds__Twist_> {
  public:
   using TypedCodec::TypedCodec;
-  void to_c(const msg::VelocityCommand& m, geometry_msgs_msg_dds__Twist_& c, Arena&) const override {
+  void to_c(const msg::VelocityCommand& m, geometry_msgs_msg_dds__Twist_& c,
+            Arena&) const override {
     if (m.hover) return;  // zeros
     c.linear = {m.vx, m.vy, m.vz};
     c.angular = {0, 0, m.yaw_rate};
@@ -26,8 +29,8 @@ class Ros2TwistCodec final : public TypedCodec<msg::VelocityCommand, geometry_ms
   }
   std::string text(const msg::VelocityCommand& m) const override {
     char buf[160];
-    std::snprintf(buf, sizeof buf, "geometry_msgs/Twist linear (%.3f %.3f %.3f) angular.z %.3f", m.vx, m.vy, m.vz,
-                  m.yaw_rate);
+    std::snprintf(buf, sizeof buf, "geometry_msgs/Twist linear (%.3f %.3f %.3f) angular.z %.3f",
+                  m.vx, m.vy, m.vz, m.yaw_rate);
     return buf;
   }
 };

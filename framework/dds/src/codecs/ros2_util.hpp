@@ -10,11 +10,14 @@
 namespace dfg::dds::codec {
 
 inline builtin_interfaces_msg_dds__Time_ ros_time(Nanos stamp) {
-  Nanos sec = stamp >= 0 ? stamp / kNanosPerSecond : -((-stamp + kNanosPerSecond - 1) / kNanosPerSecond);
-  return {static_cast<std::int32_t>(sec), static_cast<std::uint32_t>(stamp - sec * kNanosPerSecond)};
+  Nanos sec =
+      stamp >= 0 ? stamp / kNanosPerSecond : -((-stamp + kNanosPerSecond - 1) / kNanosPerSecond);
+  return {static_cast<std::int32_t>(sec),
+          static_cast<std::uint32_t>(stamp - sec * kNanosPerSecond)};
 }
 inline Nanos from_ros_time(const builtin_interfaces_msg_dds__Time_& t) {
-  if (t.nanosec >= kNanosPerSecond) throw DecodeError("inconsistent", "nanosec " + std::to_string(t.nanosec));
+  if (t.nanosec >= kNanosPerSecond)
+    throw DecodeError("inconsistent", "nanosec " + std::to_string(t.nanosec));
   return Nanos{t.sec} * kNanosPerSecond + t.nanosec;
 }
 

@@ -9,7 +9,8 @@ namespace dfg::dds::codec {
 
 std::string stamp_text(const Message& m) {
   char buf[64];
-  std::snprintf(buf, sizeof buf, "stamp %.6f s  seq %llu", to_seconds(m.stamp), static_cast<unsigned long long>(m.seq));
+  std::snprintf(buf, sizeof buf, "stamp %.6f s  seq %llu", to_seconds(m.stamp),
+                static_cast<unsigned long long>(m.seq));
   return buf;
 }
 
@@ -35,6 +36,7 @@ class ScalarCodec final : public TypedCodec<msg::Scalar, dfg_msg_Scalar> {
 
 }  // namespace
 
-DFG_DDS_CODEC(ScalarCodec, dfg_msg_Scalar_desc, &dfg_msg_ScalarCall_desc, offsetof(dfg_msg_ScalarCall, body));
+DFG_DDS_CODEC(ScalarCodec, dfg_msg_Scalar_desc, &dfg_msg_ScalarCall_desc,
+              offsetof(dfg_msg_ScalarCall, body));
 
 }  // namespace dfg::dds::codec

@@ -17,11 +17,14 @@ class TriggerCodec final : public TypedCodec<msg::Trigger, dfg_msg_Trigger> {
     get_header(c.header, m);
     m.reason = str(c.reason, "trigger reason");
   }
-  std::string text(const msg::Trigger& m) const override { return stamp_text(m) + "  reason '" + m.reason + "'"; }
+  std::string text(const msg::Trigger& m) const override {
+    return stamp_text(m) + "  reason '" + m.reason + "'";
+  }
 };
 
 }  // namespace
 
-DFG_DDS_CODEC(TriggerCodec, dfg_msg_Trigger_desc, &dfg_msg_TriggerCall_desc, offsetof(dfg_msg_TriggerCall, body));
+DFG_DDS_CODEC(TriggerCodec, dfg_msg_Trigger_desc, &dfg_msg_TriggerCall_desc,
+              offsetof(dfg_msg_TriggerCall, body));
 
 }  // namespace dfg::dds::codec

@@ -8,7 +8,8 @@
 namespace dfg::dds::codec {
 namespace {
 
-class VelocityCommandCodec final : public TypedCodec<msg::VelocityCommand, dfg_msg_VelocityCommand> {
+class VelocityCommandCodec final
+    : public TypedCodec<msg::VelocityCommand, dfg_msg_VelocityCommand> {
  public:
   using TypedCodec::TypedCodec;
   void to_c(const msg::VelocityCommand& m, dfg_msg_VelocityCommand& c, Arena&) const override {
@@ -23,7 +24,8 @@ class VelocityCommandCodec final : public TypedCodec<msg::VelocityCommand, dfg_m
   void from_c(const dfg_msg_VelocityCommand& c, msg::VelocityCommand& m) const override {
     get_header(c.header, m);
     for (double v : {c.vx, c.vy, c.vz, c.yaw_rate}) finite(v, "velocity command");
-    m.action = static_cast<msg::VelocityCommand::Action>(enum_in(c.action, 3, "velocity command action"));
+    m.action =
+        static_cast<msg::VelocityCommand::Action>(enum_in(c.action, 3, "velocity command action"));
     m.vx = c.vx;
     m.vy = c.vy;
     m.vz = c.vz;
@@ -33,8 +35,9 @@ class VelocityCommandCodec final : public TypedCodec<msg::VelocityCommand, dfg_m
   std::string text(const msg::VelocityCommand& m) const override {
     static const char* kAction[] = {"", ", take off", ", land", ", EMERGENCY"};
     char buf[160];
-    std::snprintf(buf, sizeof buf, "  v (%.3f %.3f %.3f) m/s  yaw rate %.3f rad/s%s%s", m.vx, m.vy, m.vz, m.yaw_rate,
-                  m.hover ? ", hover" : "", kAction[static_cast<int>(m.action) & 3]);
+    std::snprintf(buf, sizeof buf, "  v (%.3f %.3f %.3f) m/s  yaw rate %.3f rad/s%s%s", m.vx, m.vy,
+                  m.vz, m.yaw_rate, m.hover ? ", hover" : "",
+                  kAction[static_cast<int>(m.action) & 3]);
     return stamp_text(m) + buf;
   }
 };

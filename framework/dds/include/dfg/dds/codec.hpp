@@ -40,7 +40,8 @@ class Arena {
 /// "nan", "oversize", "inconsistent", "bad_enum", "bad_index", "unsupported".
 class DecodeError : public std::runtime_error {
  public:
-  DecodeError(std::string reason, const std::string& what) : std::runtime_error(what), reason_(std::move(reason)) {}
+  DecodeError(std::string reason, const std::string& what)
+      : std::runtime_error(what), reason_(std::move(reason)) {}
   const std::string& reason() const { return reason_; }
 
  private:
@@ -75,8 +76,8 @@ class Codec {
 template <class Msg, class C>
 class TypedCodec : public Codec {
  public:
-  TypedCodec(const dds_topic_descriptor_t& desc, const dds_topic_descriptor_t* call_desc, std::size_t body_offset,
-             bool ros2 = false)
+  TypedCodec(const dds_topic_descriptor_t& desc, const dds_topic_descriptor_t* call_desc,
+             std::size_t body_offset, bool ros2 = false)
       : desc_(&desc), call_desc_(call_desc), body_offset_(body_offset), ros2_(ros2) {}
 
   std::string_view type_name() const final { return Msg::kTypeName; }
@@ -128,5 +129,7 @@ struct CodecRegistrar {
 #define DFG_DDS_CONCAT_(a, b) a##b
 #define DFG_DDS_CONCAT(a, b) DFG_DDS_CONCAT_(a, b)
 /// DFG_DDS_CODEC(CodecClass, constructor args...): registers one codec instance.
-#define DFG_DDS_CODEC(CLASS, ...) \
-  static const ::dfg::dds::CodecRegistrar DFG_DDS_CONCAT(dfg_dds_codec_, __LINE__){std::make_unique<CLASS>(__VA_ARGS__)}
+#define DFG_DDS_CODEC(CLASS, ...)                                                    \
+  static const ::dfg::dds::CodecRegistrar DFG_DDS_CONCAT(dfg_dds_codec_, __LINE__) { \
+    std::make_unique<CLASS>(__VA_ARGS__)                                             \
+  }

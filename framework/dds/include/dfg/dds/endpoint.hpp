@@ -39,15 +39,16 @@ class Stats {
 
 struct TopicQos {
   bool reliable = true;
-  int depth = 16;                   ///< KEEP_LAST depth
-  bool keep_all = false;            ///< KEEP_ALL (edges with policy: block)
-  std::optional<Nanos> deadline;    ///< expected maximum gap between samples
+  int depth = 16;                 ///< KEEP_LAST depth
+  bool keep_all = false;          ///< KEEP_ALL (edges with policy: block)
+  std::optional<Nanos> deadline;  ///< expected maximum gap between samples
   Nanos max_blocking = from_millis(50);
 };
 
 class Publisher {
  public:
-  Publisher(Participant& p, const std::string& topic, const Codec& codec, const TopicQos& qos, Stats* stats = nullptr);
+  Publisher(Participant& p, const std::string& topic, const Codec& codec, const TopicQos& qos,
+            Stats* stats = nullptr);
   ~Publisher();
   Publisher(const Publisher&) = delete;
   Publisher& operator=(const Publisher&) = delete;
@@ -77,8 +78,8 @@ class Subscriber {
   using Callback = std::function<void(MessagePtr)>;
   /// Samples are delivered to `cb` on Cyclone's receive thread (keep it short). A paused
   /// subscriber leaves samples in the reader until resume().
-  Subscriber(Participant& p, const std::string& topic, const Codec& codec, const TopicQos& qos, Callback cb,
-             Stats* stats = nullptr, bool paused = false);
+  Subscriber(Participant& p, const std::string& topic, const Codec& codec, const TopicQos& qos,
+             Callback cb, Stats* stats = nullptr, bool paused = false);
   ~Subscriber();
   Subscriber(const Subscriber&) = delete;
   Subscriber& operator=(const Subscriber&) = delete;
@@ -105,7 +106,7 @@ class Subscriber {
   Callback cb_;
   Stats* stats_;
   dds_entity_t reader_ = 0;
-  std::mutex take_mu_;  // one taker at a time keeps the order
+  std::mutex take_mu_;          // one taker at a time keeps the order
   std::uint64_t last_seq_ = 0;  // guarded by take_mu_
   std::atomic<bool> paused_;
   std::atomic<int> matched_{0};

@@ -21,12 +21,13 @@
 
 namespace dfg::dds {
 
-std::string service_topic(const std::string& server_node, const std::string& service, const char* kind);
+std::string service_topic(const std::string& server_node, const std::string& service,
+                          const char* kind);
 
 class ServiceClient {
  public:
-  ServiceClient(Participant& p, const std::string& server_node, const std::string& service, const Codec& request,
-                const Codec& reply, Stats* stats);
+  ServiceClient(Participant& p, const std::string& server_node, const std::string& service,
+                const Codec& request, const Codec& reply, Stats* stats);
   ~ServiceClient();
   ServiceClient(const ServiceClient&) = delete;
   ServiceClient& operator=(const ServiceClient&) = delete;
@@ -61,8 +62,9 @@ class ServiceServer {
   /// Requests are served one at a time on a thread of the server's own (never on Cyclone's
   /// receive thread), with `handler` (HostLink: Executor::call_service). While paused, requests
   /// are answered kUnavailable.
-  ServiceServer(Participant& p, const std::string& server_node, const std::string& service, const Codec& request,
-                const Codec& reply, Handler handler, Stats* stats, bool paused = false);
+  ServiceServer(Participant& p, const std::string& server_node, const std::string& service,
+                const Codec& request, const Codec& reply, Handler handler, Stats* stats,
+                bool paused = false);
   ~ServiceServer();
   ServiceServer(const ServiceServer&) = delete;
   ServiceServer& operator=(const ServiceServer&) = delete;

@@ -3,7 +3,8 @@
 //
 //   hosts:
 //     drone:  {domain: 7, interface: wlan0, peers: [192.168.1.20, 192.168.1.10]}
-//     ground: {domain: 7, interface: wlan0, peers: [192.168.1.10, 192.168.1.20], ros2_compatible: true}
+//     ground: {domain: 7, interface: wlan0, peers: [192.168.1.10, 192.168.1.20], ros2_compatible:
+//     true}
 //
 // Every key is optional; the defaults run every host on this machine over loopback without
 // multicast (MEASURED.md trap 5). The Cyclone DDS XML configuration is generated from them and
@@ -18,26 +19,27 @@
 namespace dfg::dds {
 
 struct HostSettings {
-  std::string host;                                 ///< the host's name in the graph
-  int domain = 0;                                   ///< DDS domain id (0..230); env DFG_DDS_DOMAIN overrides
-  std::string interface = "lo";                     ///< network interface name or address ("" : Cyclone chooses)
-  std::vector<std::string> peers{"127.0.0.1"};     ///< unicast discovery addresses (host[:port])
-  bool multicast = false;                           ///< AllowMulticast (false: unicast discovery via peers)
-  bool ros2_compatible = false;                     ///< also publish ROS 2 typed "rt/" mirrors (see README)
-  std::string max_message_size = "65500B";          ///< General/MaxMessageSize
-  std::string fragment_size = "65000B";             ///< General/FragmentSize
-  std::string whc_high = "8MB";                     ///< Internal/Watermarks/WhcHigh
-  std::string socket_receive_buffer = "4MB";        ///< Internal/SocketReceiveBufferSize@max
-  std::string socket_send_buffer = "4MB";           ///< Internal/SocketSendBufferSize@max
-  double lease_duration = 5.0;                      ///< s, Discovery/LeaseDuration: a killed peer is gone after this
-  std::string participant_index = "auto";           ///< Discovery/ParticipantIndex
-  int max_participant_index = 32;                   ///< Discovery/MaxAutoParticipantIndex (> processes per machine)
-  double max_blocking_time = 0.05;                  ///< s, a reliable writer waits at most this for room, then drops
-  double ack_timeout = 2.0;                         ///< s, at exit: wait this long for readers to acknowledge
-  double wait_for_peers = 3.0;                      ///< s, at start: wait this long for the remote readers and
-                                                    ///< servers of this host's writers and clients to appear
-  std::string config;                               ///< raw XML inside <Domain> appended after the generated one
-  std::string config_file;                          ///< a whole Cyclone config file instead of the generated one
+  std::string host;              ///< the host's name in the graph
+  int domain = 0;                ///< DDS domain id (0..230); env DFG_DDS_DOMAIN overrides
+  std::string interface = "lo";  ///< network interface name or address ("" : Cyclone chooses)
+  std::vector<std::string> peers{"127.0.0.1"};  ///< unicast discovery addresses (host[:port])
+  bool multicast = false;                   ///< AllowMulticast (false: unicast discovery via peers)
+  bool ros2_compatible = false;             ///< also publish ROS 2 typed "rt/" mirrors (see README)
+  std::string max_message_size = "65500B";  ///< General/MaxMessageSize
+  std::string fragment_size = "65000B";     ///< General/FragmentSize
+  std::string whc_high = "8MB";             ///< Internal/Watermarks/WhcHigh
+  std::string socket_receive_buffer = "4MB";  ///< Internal/SocketReceiveBufferSize@max
+  std::string socket_send_buffer = "4MB";     ///< Internal/SocketSendBufferSize@max
+  double lease_duration = 5.0;  ///< s, Discovery/LeaseDuration: a killed peer is gone after this
+  std::string participant_index = "auto";  ///< Discovery/ParticipantIndex
+  int max_participant_index = 32;  ///< Discovery/MaxAutoParticipantIndex (> processes per machine)
+  double max_blocking_time =
+      0.05;                     ///< s, a reliable writer waits at most this for room, then drops
+  double ack_timeout = 2.0;     ///< s, at exit: wait this long for readers to acknowledge
+  double wait_for_peers = 3.0;  ///< s, at start: wait this long for the remote readers and
+                                ///< servers of this host's writers and clients to appear
+  std::string config;           ///< raw XML inside <Domain> appended after the generated one
+  std::string config_file;      ///< a whole Cyclone config file instead of the generated one
 };
 
 /// Reads `value` (a host's entry of `hosts:`; null for {}). Throws std::invalid_argument naming
