@@ -41,6 +41,7 @@ add_test(NAME cli_sigint_drains COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/sigint_t
 set_tests_properties(cli_sigint_drains PROPERTIES LABELS "cli" TIMEOUT 60)
 
 add_subdirectory(dds)  # the DDS transport's tests and benchmark (skipped without Cyclone DDS)
+add_subdirectory(record)  # MCAP record/replay (dfg record, dfg replay, dfg bag)
 
 if(DFG_BUILD_BENCHMARKS)
   add_executable(bench_messaging bench/messaging_bench.cpp)

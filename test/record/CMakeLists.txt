@@ -1,0 +1,27 @@
+# MCAP record/replay tests (label "record"): skipped when libdfg_record was not built.
+if(NOT TARGET dfg::record)
+  return()
+endif()
+add_executable(test_record mcap_test.cpp)
+target_link_libraries(test_record PRIVATE dfg::record GTest::gtest GTest::gtest_main)
+dfg_set_warnings(test_record)
+add_test(NAME test_record COMMAND test_record)
+set_tests_properties(test_record PROPERTIES LABELS "unit;record" TIMEOUT 120)
+
+add_test(NAME record_roundtrip COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/roundtrip_test.sh $<TARGET_FILE:dfg_cli>
+         ${CMAKE_CURRENT_BINARY_DIR}/roundtrip)
+set_tests_properties(record_roundtrip PROPERTIES LABELS "record;cli" TIMEOUT 180)
+
+add_executable(record_sample_writer sample_writer.cpp)
+target_link_libraries(record_sample_writer PRIVATE dfg::record)
+dfg_set_warnings(record_sample_writer)
+add_test(NAME record_interop_foxglove COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interop_test.sh
+         $<TARGET_FILE:record_sample_writer> ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/record_interop)
+set_tests_properties(record_interop_foxglove PROPERTIES LABELS "record" TIMEOUT 400 SKIP_RETURN_CODE 77)
+
+if(DFG_BUILD_BENCHMARKS)
+  add_executable(bench_record record_bench.cpp)
+  target_link_libraries(bench_record PRIVATE dfg::record benchmark::benchmark)
+  set_target_properties(bench_record PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
+  dfg_set_warnings(bench_record)
+endif()
