@@ -89,4 +89,8 @@ wait $lp; rc=$?
 [ $rc -eq 0 ] || { tail -30 "$work/ros.out"; fail "launch after SIGINT exited with $rc"; }
 grep -q "SIGINT: stopping every host" "$work/ros.out" || fail "launch did not report the SIGINT"
 grep -q "^\[drone\] ros host drone: SIGINT" "$work/ros.out" || { tail -30 "$work/ros.out"; fail "the drone did not drain on SIGINT"; }
+
+echo "== nothing is left behind: no participant, no topic after the processes ended"
+"$dfg" topic list --graph "$work/ros.yaml" >"$work/after.out" 2>&1
+grep -q "no topics found on domain 182" "$work/after.out" || { cat "$work/after.out"; fail "topics left after exit"; }
 echo PASS

@@ -439,3 +439,92 @@ TEST(Transport, TheGroundProcessKilledAndRestartedWhileTheDroneRunsOn) {
     EXPECT_EQ(vb[k], vb[k - 1] + 1) << "second ground, sample " << k;
   EXPECT_EQ(vb.back(), 299.0);
 }
+
+TEST(Transport, AnEdgeDeadlineMissIsCountedOnBothSides) {
+  TempDir tmp;
+  const std::string& dir = tmp.path;
+  write_file(dir + "/g.yaml", "graph: deadline\n"
+                              "hosts:\n"
+                              "  drone: {domain: 156, wait_for_peers: 20}\n"
+                              "  ground: {domain: 156}\n"
+                              "nodes:\n"
+                              "  counter: {type: counter, host: drone, params: {count: 6, rate_hz: 5}}\n"
+                              "  print:\n"
+                              "    type: printer\n"
+                              "    host: ground\n"
+                              "    inputs: {in: {from: counter/out, deadline: 0.05}}\n");
+  Proc ground = spawn({"run", dir + "/g.yaml", "--host", "ground", "--duration", "30"}, dir + "/ground.log");
+  Proc drone = spawn({"run", dir + "/g.yaml", "--host", "drone"}, dir + "/drone.log");
+  EXPECT_EQ(wait_exit(drone, 30), 0) << slurp(dir + "/drone.log");
+  EXPECT_EQ(wait_exit(ground, 30), 0) << slurp(dir + "/ground.log");
+  // Samples 200 ms apart on an edge that expects one every 50 ms.
+  std::string glog = slurp(dir + "/ground.log"), dlog = slurp(dir + "/drone.log");
+  EXPECT_NE(glog.find("dds_deadline_missed/dfg/counter/out"), std::string::npos) << glog;
+  EXPECT_NE(dlog.find("dds_deadline_missed_offered/dfg/counter/out"), std::string::npos) << dlog;
+  EXPECT_NE(glog.find("received 6 values"), std::string::npos) << glog;
+}
+
+TEST(Transport, QosFollowsTheEdge) {
+  Catalog catalog = Catalog::from_search_path();
+  ASSERT_NE(catalog.find("all_types_sink"), nullptr);
+  GraphSpec g = load_graph_text("graph: qos\n"
+                                "hosts: {producer: {domain: 157}, consumer: {domain: 157}}\n"
+                                "nodes:\n"
+                                "  src: {type: all_types_source, host: producer}\n"
+                                "  sink:\n"
+                                "    type: all_types_sink\n"
+                                "    host: consumer\n"
+                                "    inputs:\n"
+                                "      image: {from: src/image, queue: 1}\n"
+                                "      pose: {from: src/pose, queue: 1}\n"
+                                "      point_cloud: src/point_cloud\n"
+                                "  local: {type: all_types_sink, host: producer, inputs: {image: src/image}}\n",
+                                "qos.yaml", catalog);
+  GraphSpec g2 = g;
+  dds::HostLink consumer(g, catalog, "consumer");
+  RunOptions oc;
+  oc.host = "consumer";
+  Executor ex(g, catalog, oc);
+  consumer.attach(ex);
+  std::map<std::string, bool> reliable;
+  for (const auto& e : consumer.endpoints()) reliable[e.topic] = e.reliable;
+  // A camera image that only wants the newest frame may be lost; everything else is reliable.
+  EXPECT_FALSE(reliable.at("dfg/src/image"));
+  EXPECT_TRUE(reliable.at("dfg/src/pose"));
+  EXPECT_TRUE(reliable.at("dfg/src/point_cloud"));
+  // The producer writes only what crosses (not the image's local consumer), image best effort.
+  dds::HostLink producer(g2, catalog, "producer");
+  RunOptions op;
+  op.host = "producer";
+  Executor ex2(g2, catalog, op);
+  producer.attach(ex2);
+  std::map<std::string, std::string> written;
+  for (const auto& e : producer.endpoints())
+    if (e.kind == dds::LinkEndpoint::Kind::kWriter) written[e.topic] = e.peer + (e.reliable ? "" : " (best effort)");
+  EXPECT_EQ(written.size(), 3u);
+  EXPECT_EQ(written["dfg/src/image"], "sink/image (best effort)");
+  EXPECT_EQ(written["dfg/src/pose"], "sink/pose");
+}
+
+TEST(Transport, AGraphWithoutHostsOrAnUnknownHostIsRefused) {
+  Catalog catalog = Catalog::from_search_path();
+  GraphSpec one = load_graph_text("graph: one\nnodes:\n  c: {type: counter}\n", "one.yaml", catalog);
+  EXPECT_THROW(dds::HostLink(one, catalog, "drone"), std::invalid_argument);
+  GraphSpec two = load_graph_text("graph: two\nhosts: {a: {}, b: {}}\nnodes:\n  c: {type: counter, host: a}\n",
+                                  "two.yaml", catalog);
+  try {
+    dds::HostLink link(two, catalog, "c");
+    FAIL() << "an unknown host was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("no host 'c' (the graph declares: a, b)"), std::string::npos) << e.what();
+  }
+  GraphSpec split = load_graph_text("graph: s\nhosts: {a: {domain: 1}, b: {domain: 2}}\nnodes:\n"
+                                    "  c: {type: counter, host: a}\n  p: {type: printer, host: b, inputs: {in: c/out}}\n",
+                                    "s.yaml", catalog);
+  try {
+    dds::HostLink link(split, catalog, "a");
+    FAIL() << "hosts in different domains were accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("different DDS domains"), std::string::npos) << e.what();
+  }
+}
