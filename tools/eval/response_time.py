@@ -1,0 +1,113 @@
+#!/usr/bin/env python3
+"""Experiment 3 (thesis 6.4.2, table 6.3): response time to an emerging obstacle.
+
+graphs/eval_response.yaml (table 6.2 parameters, deterministic clock, fixed per-node latencies):
+the simulated drone flies up and down; at t0 = 8 s an obstacle appears 1.75 m ahead.
+t1 = first forward collision check with HR >= HR_max (a controller state carrying the hit
+rate) at or after t0; any such check before t0 is a false positive.  Five seeds per B_min.
+Writes docs/response_time.md and docs/response_time.png.
+
+    python3 tools/eval/response_time.py [--seeds 1 2 3 4 5] [--bmin 0.1 0.2 0.3]
+"""
+import argparse
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import common  # noqa: E402
+
+T0 = 8.0          # appear_at of graphs/scenes/emerging_obstacle.yaml
+HR_MAX = 0.1      # table 6.2
+THESIS = {0.1: [1.1, 1.2, 1.0, 1.7, 1.4], 0.2: [1.6, 1.5, 1.7, 1.6, 1.9], 0.3: [1.9, 2.4, 1.8, 1.9, 2.6]}
+THESIS_FP = {0.1: 1, 0.2: 0, 0.3: 0}
+
+
+def analyse(csv):
+    """(t1 or None, false positives before t0, key-image count unknown here)."""
+    t1, fp = None, 0
+    for t, kind, nums, text in common.read_flight_csv(csv):
+        if kind != "state":
+            continue
+        name = text.split(":", 1)[0]
+        if name.startswith("hover_failsafe"):
+            continue
+        hr = nums[0]
+        if hr >= HR_MAX - 1e-9:
+            if t < T0:
+                fp += 1
+            elif t1 is None:
+                t1 = t
+    return t1, fp
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3, 4, 5])
+    ap.add_argument("--bmin", type=float, nargs="+", default=[0.1, 0.2, 0.3])
+    ap.add_argument("--graph", default="graphs/eval_response.yaml")
+    a = ap.parse_args()
+    res = {}
+    bar = common.Progress(len(a.seeds) * len(a.bmin), "response time")
+    for b in a.bmin:
+        for s in a.seeds:
+            csv = os.path.join(common.WORK, f"response_b{b}_s{s}.csv")
+            text, _ = common.run_dfg(a.graph, sets=[f"gate.min_baseline={b}", f"source.seed={s}",
+                                                    f"log.file={csv}"],
+                                     log=os.path.join(common.WORK, f"response_b{b}_s{s}.log"))
+            m, _ = common.parse_metrics(text)
+            t1, fp = analyse(csv)
+            res[(b, s)] = (None if t1 is None else t1 - T0, fp, m["gate"]["out"])
+            bar.step(f"B_min {b}, seed {s}")
+    lines = ["| | " + " | ".join(f"thesis B_min={b} m | dfg B_min={b} m" for b in a.bmin) + " |",
+             "|---|" + "---|---|" * len(a.bmin)]
+    for i, s in enumerate(a.seeds):
+        cells = []
+        for b in a.bmin:
+            th = THESIS.get(b, [])
+            dt, fp, _ = res[(b, s)]
+            cells.append(f"{th[i]:.1f} s" if i < len(th) else "-")
+            cells.append("not detected" if dt is None else f"{dt:.2f} s")
+        lines.append(f"| run #{i + 1} (seed {s}) | " + " | ".join(cells) + " |")
+    avg, med, fps, keys, det = [], [], [], [], []
+    for b in a.bmin:
+        dts = [res[(b, s)][0] for s in a.seeds if res[(b, s)][0] is not None]
+        th = THESIS.get(b, [])
+        avg.append((sum(th) / len(th) if th else float("nan"),
+                    sum(dts) / len(dts) if dts else float("nan")))
+        med.append(common.median(dts))
+        fps.append((THESIS_FP.get(b, "-"), sum(res[(b, s)][1] for s in a.seeds),
+                    sum(1 for s in a.seeds if res[(b, s)][1])))
+        keys.append(common.median([res[(b, s)][2] for s in a.seeds]))
+        det.append(len(dts))
+    lines.append("| **average** | " + " | ".join(f"**{t:.2f} s** | **{d:.2f} s**" for t, d in avg) + " |")
+    lines.append("| median | " + " | ".join(f"- | {m:.2f} s" for m in med) + " |")
+    lines.append("| detected | " + " | ".join(f"5/5 | {d}/{len(a.seeds)}" for d in det) + " |")
+    lines.append("| false positives (unsafe checks before t0; runs affected) | " +
+                 " | ".join(f"{t} | {n} ({r} runs)" for t, n, r in fps) + " |")
+    lines.append("| key images per 20 s run (median) | " + " | ".join(f"- | {k:.0f}" for k in keys) + " |")
+    table = "\n".join(lines)
+    with open(os.path.join(common.OUT, "response_time.md"), "w") as f:
+        f.write(table + "\n")
+    print(table)
+
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for k, b in enumerate(a.bmin):
+        th = THESIS.get(b, [])
+        ax.scatter([k - 0.1] * len(th), th, color="gray", marker="s", label="thesis" if k == 0 else None)
+        dts = [res[(b, s)][0] for s in a.seeds if res[(b, s)][0] is not None]
+        ax.scatter([k + 0.1] * len(dts), dts, color="C0", label="dfg" if k == 0 else None)
+    ax.axhline(1.0, color="C3", ls="--", lw=1, label="target at B_min 0.2 m: 1.0 s")
+    ax.set_xticks(range(len(a.bmin)))
+    ax.set_xticklabels([f"B_min {b} m" for b in a.bmin])
+    ax.set_ylabel("response time t1 - t0 [s]")
+    ax.set_title("Response to an emerging obstacle (table 6.3)")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(common.OUT, "response_time.png"), dpi=110)
+
+
+if __name__ == "__main__":
+    main()
