@@ -64,7 +64,8 @@ case "$mode" in
   sanitize)
     install_packages
     # Benchmarks are not needed under the sanitizers; plugins and tests are built with them.
-    build "${BUILD_DIR}-asan" -DDFG_SANITIZE=ON -DDFG_BUILD_BENCHMARKS=OFF -DCMAKE_BUILD_TYPE=Debug
+    # Optimized (-O2 -g) so the vision tests on real images stay fast enough for CI.
+    build "${BUILD_DIR}-asan" -DDFG_SANITIZE=ON -DDFG_BUILD_BENCHMARKS=OFF
     echo "== running the unit and framework tests under AddressSanitizer + UBSan"
     (cd "${BUILD_DIR}-asan" && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
        ctest --output-on-failure -j "$JOBS" -LE "slow|netns|install" --timeout 900)
