@@ -7,6 +7,11 @@ import subprocess
 import sys
 import time
 
+try:  # Debian's python3-matplotlib, also when python3 is another interpreter (pyenv)
+    import matplotlib  # noqa: F401
+except ImportError:
+    sys.path.append("/usr/lib/python3/dist-packages")
+
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 DFG = os.environ.get("DFG_BIN", os.path.join(REPO, "build", "bin", "dfg"))
 OUT = os.path.join(REPO, "docs")

@@ -45,15 +45,17 @@ def main():
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3, 4, 5])
     ap.add_argument("--bmin", type=float, nargs="+", default=[0.1, 0.2, 0.3])
     ap.add_argument("--graph", default="graphs/eval_response.yaml")
+    ap.add_argument("--scene", default="", help="scene file instead of the graph's (e.g. eval_emerging_obstacle_wide.yaml)")
+    ap.add_argument("--tag", default="", help="suffix of the output files")
     a = ap.parse_args()
     res = {}
     bar = common.Progress(len(a.seeds) * len(a.bmin), "response time")
     for b in a.bmin:
         for s in a.seeds:
-            csv = os.path.join(common.WORK, f"response_b{b}_s{s}.csv")
+            csv = os.path.join(common.WORK, f"response{a.tag}_b{b}_s{s}.csv")
             text, _ = common.run_dfg(a.graph, sets=[f"gate.min_baseline={b}", f"source.seed={s}",
-                                                    f"log.file={csv}"],
-                                     log=os.path.join(common.WORK, f"response_b{b}_s{s}.log"))
+                                                    f"log.file={csv}"] + ([f"source.scene={a.scene}"] if a.scene else []),
+                                     log=os.path.join(common.WORK, f"response{a.tag}_b{b}_s{s}.log"))
             m, _ = common.parse_metrics(text)
             t1, fp = analyse(csv)
             res[(b, s)] = (None if t1 is None else t1 - T0, fp, m["gate"]["out"])
@@ -86,7 +88,7 @@ def main():
                  " | ".join(f"{t} | {n} ({r} runs)" for t, n, r in fps) + " |")
     lines.append("| key images per 20 s run (median) | " + " | ".join(f"- | {k:.0f}" for k in keys) + " |")
     table = "\n".join(lines)
-    with open(os.path.join(common.OUT, "response_time.md"), "w") as f:
+    with open(os.path.join(common.OUT, f"response_time{a.tag}.md"), "w") as f:
         f.write(table + "\n")
     print(table)
 
@@ -106,7 +108,7 @@ def main():
     ax.set_title("Response to an emerging obstacle (table 6.3)")
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(os.path.join(common.OUT, "response_time.png"), dpi=110)
+    fig.savefig(os.path.join(common.OUT, f"response_time{a.tag}.png"), dpi=110)
 
 
 if __name__ == "__main__":

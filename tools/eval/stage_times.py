@@ -35,16 +35,19 @@ def stage_durations(trace):
     for e in ev:
         by.setdefault(e["name"], []).append(e)
     out = {}
-    # the gate's callback for a key image: the last gate:image span that ends before each
-    # sift:key_image span starts (all other gate callbacks reject the frame: baseline too small)
-    gates = sorted(by.get("gate:image", []), key=lambda e: e["ts"] + e["dur"])
+    # the gate's callback that emitted a key image (baseline check + undistortion): the gate
+    # holds a frame until a pose at or after its stamp arrives, so the emitting callback is a
+    # gate:image or a gate:pose span; take the longest gate span that ended within 20 ms before
+    # each sift:key_image span started (all other gate callbacks only check the baseline)
+    gates = sorted(by.get("gate:image", []) + by.get("gate:pose", []), key=lambda e: e["ts"] + e["dur"])
+    ends = [g["ts"] + g["dur"] for g in gates]
+    import bisect
     key_gate = []
-    j = 0
-    for s in sorted(by.get("sift:key_image", []), key=lambda e: e["ts"]):
-        while j + 1 < len(gates) and gates[j + 1]["ts"] + gates[j + 1]["dur"] <= s["ts"]:
-            j += 1
-        if gates and gates[j]["ts"] + gates[j]["dur"] <= s["ts"]:
-            key_gate.append(gates[j]["dur"] * 1e-6)
+    for s in by.get("sift:key_image", []):
+        hi = bisect.bisect_right(ends, s["ts"])
+        lo = bisect.bisect_left(ends, s["ts"] - 20000.0)
+        if hi > lo:
+            key_gate.append(max(g["dur"] for g in gates[lo:hi]) * 1e-6)
     for label, name in STAGES:
         if name == "gate:image":
             out[label] = key_gate
@@ -99,6 +102,8 @@ def main():
     lines.append(f"Gate callbacks on non-key frames (baseline check only): median "
                  f"{ng[1] * 1e6:.1f} us (1 worker), {ng[2] * 1e6:.1f} us (2 workers). "
                  f"Key images per run: {counts[1] // a.runs} / {counts[2] // a.runs}.")
+    lines.append(f"Load average (1 min) at the end: {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores "
+                 "(other users of the machine included).")
     table = "\n".join(lines)
     with open(os.path.join(common.OUT, "stage_times.md"), "w") as f:
         f.write(table + "\n")

@@ -1,0 +1,95 @@
+#!/usr/bin/env python3
+"""Experiment 4 (thesis 6.5, figure 6.10): autonomous forward flight past two pylons.
+
+graphs/thesis.yaml (pylons scene, 40 s of simulated time, deterministic clock) for six seeds.
+Success = no collision and the true camera centre ends beyond the pylons (W z > 2.6 m: pylon
+axes at z = 2.3 m, foot radius 0.3 m).  Writes docs/autonomous.md and docs/autonomous_paths.png
+(top and side view; true path solid, IMU-estimated path dashed).
+
+    python3 tools/eval/autonomous.py [--seeds 1 2 3 4 5 6]
+"""
+import argparse
+import os
+import re
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import common  # noqa: E402
+
+PYLONS = [(-0.32, 2.3), (0.32, 2.3)]  # (W x, W z); S y left = -W x
+PAST_Z = 2.6
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3, 4, 5, 6])
+    ap.add_argument("--graph", default="graphs/thesis.yaml")
+    a = ap.parse_args()
+    bar = common.Progress(len(a.seeds), "autonomous flights")
+    runs = []
+    for s in a.seeds:
+        csv = os.path.join(common.WORK, f"autonomous_s{s}.csv")
+        text, _ = common.run_dfg(a.graph, sets=[f"source.seed={s}", f"log.file={csv}"],
+                                 log=os.path.join(common.WORK, f"autonomous_s{s}.log"))
+        m = re.search(r"flight: ([0-9.]+) s, (\d+) collision\(s\)(.*?), smallest clearance ([-0-9.]+) m, "
+                      r"path ([0-9.]+) m.*IMU position RMS error ([0-9.]+) m", text)
+        rows = common.read_flight_csv(csv)
+        truth = [r[2][:3] for r in rows if r[1] == "truth"]
+        est = [r[2][:3] for r in rows if r[1] == "estimate"]
+        coll = int(m.group(2)) if m else -1
+        zmax_end = truth[-1][2] if truth else float("nan")
+        ok = coll == 0 and zmax_end > PAST_Z
+        runs.append(dict(seed=s, truth=truth, est=est, coll=coll, what=(m.group(3) if m else ""),
+                         clear=float(m.group(4)) if m else float("nan"),
+                         path=float(m.group(5)) if m else float("nan"),
+                         rms=float(m.group(6)) if m else float("nan"), final=truth[-1] if truth else None,
+                         ok=ok))
+        bar.step(f"seed {s}: {'success' if ok else 'fail'}")
+    lines = ["| seed | success | collisions | smallest clearance | final position W (x, y, z) | path | IMU RMS error |",
+             "|---|---|---|---|---|---|---|"]
+    for r in runs:
+        f = r["final"]
+        lines.append(f"| {r['seed']} | {'yes' if r['ok'] else 'no'} | {r['coll']}{r['what']} | {r['clear']:.2f} m | "
+                     f"({f[0]:.2f}, {f[1]:.2f}, {f[2]:.2f}) m | {r['path']:.1f} m | {r['rms']:.2f} m |")
+    n = sum(r["ok"] for r in runs)
+    lines.append("")
+    lines.append(f"Success: **{n}/{len(runs)}** (thesis 6.5: the pylons were passed in its flights).")
+    table = "\n".join(lines)
+    with open(os.path.join(common.OUT, "autonomous.md"), "w") as fh:
+        fh.write(table + "\n")
+    print(table)
+
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, (top, side) = plt.subplots(1, 2, figsize=(11, 5))
+    for k, r in enumerate(runs):
+        c = f"C{k % 10}"
+        tx = [p[0] for p in r["truth"]]
+        tz = [p[2] for p in r["truth"]]
+        ty = [-p[1] for p in r["truth"]]
+        ex = [p[0] for p in r["est"]]
+        ez = [p[2] for p in r["est"]]
+        ey = [-p[1] for p in r["est"]]
+        top.plot(tx, tz, color=c, lw=1.2, label=f"seed {r['seed']} ({'ok' if r['ok'] else 'fail'})")
+        top.plot(ex, ez, color=c, lw=0.8, ls="--")
+        side.plot(tz, ty, color=c, lw=1.2)
+        side.plot(ez, ey, color=c, lw=0.8, ls="--")
+    for (px, pz) in PYLONS:
+        top.add_patch(plt.Circle((px, pz), 0.3, color="k", alpha=0.3))
+        side.add_patch(plt.Rectangle((pz - 0.3, -1.0), 0.6, 1.8, color="k", alpha=0.2))
+    top.set_xlabel("W x (right) [m]")
+    top.set_ylabel("W z (forward) [m]")
+    top.set_title("top view (solid: true, dashed: IMU estimate)")
+    top.set_aspect("equal")
+    top.legend(fontsize=7)
+    side.set_xlabel("W z (forward) [m]")
+    side.set_ylabel("-W y (up, from the start) [m]")
+    side.set_title("side view (pylons grey; floor at -1 m)")
+    fig.suptitle("Autonomous flights past two pylons (cf. thesis figure 6.10)")
+    fig.tight_layout()
+    fig.savefig(os.path.join(common.OUT, "autonomous_paths.png"), dpi=110)
+
+
+if __name__ == "__main__":
+    main()
