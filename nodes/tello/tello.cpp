@@ -1,0 +1,224 @@
+#include "tello.hpp"
+
+#include <spdlog/logger.h>
+
+#include <cmath>
+
+#include "dfg/msg/imu.hpp"
+#include "dfg/msg/scalar.hpp"
+
+namespace dfg::tello {
+
+void Tello::declare(Contract& c) {
+  c.doc("DJI/Ryze Tello over SDK 2.0 (UDP): state as navdata, velocity commands as rc at a steady rate, take-off/land/emergency; no video yet");
+  c.input<msg::VelocityCommand>("cmd", "velocity command in Q (x front, y left, z up) with actions").make_optional();
+  c.output<msg::Imu>("imu", "navdata (kind navdata): angles (rad) and velocities (m/s) in Q, stamp = receive time");
+  c.output<msg::Scalar>("battery", "battery percent, with every state datagram");
+  c.output<msg::Scalar>("height", "height (m) from the state's h field, with every state datagram");
+  c.output<msg::ControllerState>("status", "connected, link lost/restored, hover on command timeout, battery low");
+  c.param<std::string>("drone_ip", "192.168.10.1", "the Tello's address");
+  c.param<int>("command_port", 8889, "the Tello's command port").range(1, 65535);
+  c.param<std::string>("bind_ip", "0.0.0.0", "local address the sockets bind to");
+  c.param<int>("local_command_port", 0, "local port of the command socket (replies come back here); 0: any").range(0, 65535);
+  c.param<int>("state_port", 8890, "local port the Tello sends its state to").range(1, 65535);
+  c.param<double>("rc_rate_hz", 20.0, "rate of the rc command").range(1.0, 100.0);
+  c.param<double>("poll_rate_hz", 200.0, "how often the sockets are read (sets the state stamp resolution)").range(1.0, 10000.0);
+  c.param<double>("handshake_retry_s", 1.0, "resend 'command' until the Tello answers ok, this often (s)").range(0.01, 60.0);
+  c.param<double>("cmd_timeout_s", 0.5, "no velocity command for this long: rc 0 0 0 0 (hover)").range(0.01, 60.0);
+  c.param<double>("link_timeout_s", 1.0, "no state datagram for this long: link lost").range(0.05, 60.0);
+  c.param<int>("battery_land_percent", 15, "land when the battery falls below this (0: never)").range(0, 100);
+  c.param<double>("max_speed_xy", 1.0, "horizontal speed that maps to stick 100 (m/s)").range(0.01, 20.0);
+  c.param<double>("max_speed_z", 1.0, "vertical speed that maps to stick 100 (m/s)").range(0.01, 20.0);
+  c.param<double>("max_yaw_rate_deg", 100.0, "yaw rate that maps to stick 100 (deg/s)").range(1.0, 1000.0);
+  c.param<double>("velocity_unit_m", 0.1, "metres per unit of vgx/vgy/vgz (0.1: dm/s)").range(1e-4, 10.0);
+}
+
+Tello::Tello(const Params& p)
+    : drone_ip_(p.get<std::string>("drone_ip")),
+      bind_ip_(p.get<std::string>("bind_ip")),
+      command_port_(p.get<int>("command_port")),
+      local_command_port_(p.get<int>("local_command_port")),
+      state_port_(p.get<int>("state_port")),
+      rc_rate_hz_(p.get<double>("rc_rate_hz")),
+      poll_rate_hz_(p.get<double>("poll_rate_hz")),
+      handshake_retry_(from_seconds(p.get<double>("handshake_retry_s"))),
+      cmd_timeout_(from_seconds(p.get<double>("cmd_timeout_s"))),
+      link_timeout_(from_seconds(p.get<double>("link_timeout_s"))),
+      battery_land_(p.get<int>("battery_land_percent")),
+      velocity_unit_(p.get<double>("velocity_unit_m")) {
+  lim_.max_speed_xy = p.get<double>("max_speed_xy");
+  lim_.max_speed_z = p.get<double>("max_speed_z");
+  lim_.max_yaw_rate = p.get<double>("max_yaw_rate_deg") * M_PI / 180.0;
+}
+
+void Tello::status(Context& ctx, msg::ControllerState::Level level, const std::string& state,
+                   const std::string& reason) {
+  msg::ControllerState s;
+  s.stamp = ctx.now();
+  s.level = level;
+  s.state = state;
+  s.reason = reason;
+  ctx.publish("status", s);
+}
+
+bool Tello::send(Context& ctx, const std::string& text) {
+  if (cmd_sock_.send_to(drone_ip_, command_port_, text)) return true;
+  ctx.count("send_failed");
+  return false;
+}
+
+void Tello::start(Context& ctx) {
+  using L = msg::ControllerState::Level;
+  std::string e = cmd_sock_.open(bind_ip_, local_command_port_);
+  if (e.empty()) e = state_sock_.open(bind_ip_, state_port_);
+  if (!e.empty()) {
+    ctx.log().error("tello: {}", e);
+    ctx.count("socket_failed");
+    status(ctx, L::kAlert, "socket_failed", e);
+  }
+  next_handshake_ = ctx.now();
+  ctx.every("poll", std::max<Nanos>(1, from_seconds(1.0 / poll_rate_hz_)));
+  ctx.every("rc", std::max<Nanos>(1, from_seconds(1.0 / rc_rate_hz_)));
+  poll(ctx);  // the first 'command' goes out at once
+}
+
+void Tello::stop(Context&) {
+  cmd_sock_.close();
+  state_sock_.close();
+}
+
+void Tello::on_state(Context& ctx, const std::string& text) {
+  using L = msg::ControllerState::Level;
+  std::string err;
+  auto s = parse_state(text, &err);
+  if (!s) {
+    ctx.count("dropped_malformed_state");
+    ctx.log().warn("tello: malformed state datagram dropped ({})", err);
+    return;
+  }
+  const Nanos t = ctx.now();
+  last_state_ = t;
+  if (link_lost_) {
+    link_lost_ = false;
+    status(ctx, L::kInfo, "link_restored", "state datagrams arrive again");
+  }
+  constexpr double kDeg = M_PI / 180.0;
+  msg::Imu m;
+  m.stamp = t;
+  m.kind = msg::Imu::Kind::kNavdata;
+  // Tello: x front, y right, z down (pitch nose-up, roll right-down, yaw clockwise positive);
+  // Q: x front, y left, z up
+  m.rot_x = s->roll_deg * kDeg;
+  m.rot_y = -s->pitch_deg * kDeg;
+  m.rot_z = -s->yaw_deg * kDeg;
+  m.v_x = s->vgx * velocity_unit_;
+  m.v_y = -s->vgy * velocity_unit_;
+  m.v_z = -s->vgz * velocity_unit_;
+  ctx.publish("imu", m);
+  msg::Scalar b;
+  b.stamp = t;
+  b.value = s->battery;
+  ctx.publish("battery", b);
+  msg::Scalar h;
+  h.stamp = t;
+  h.value = s->height_cm * 0.01;
+  ctx.publish("height", h);
+  if (battery_land_ > 0 && s->battery < battery_land_ && !battery_landed_) {
+    battery_landed_ = true;
+    ctx.count("battery_land");
+    ctx.log().warn("tello: battery {}% below {}%: landing", s->battery, battery_land_);
+    send(ctx, "land");
+    status(ctx, L::kAlert, "battery_low",
+           "battery " + std::to_string(s->battery) + "% below " + std::to_string(battery_land_) + "%: landing");
+  }
+}
+
+void Tello::poll(Context& ctx) {
+  using L = msg::ControllerState::Level;
+  const Nanos now = ctx.now();
+  while (auto r = cmd_sock_.receive()) {
+    std::string t = *r;
+    while (!t.empty() && (t.back() == '\r' || t.back() == '\n' || t.back() == ' ')) t.pop_back();
+    if (t == "ok") {
+      ctx.count("replies_ok");
+      if (!connected_) {
+        connected_ = true;
+        connected_at_ = now;
+        status(ctx, L::kInfo, "connected", "SDK mode entered (command: ok)");
+      }
+    } else {
+      ctx.count("replies_other");
+      ctx.log().warn("tello: reply '{}'", t);
+    }
+  }
+  while (auto s = state_sock_.receive()) on_state(ctx, *s);
+  if (!connected_ && cmd_sock_.is_open() && now >= next_handshake_) {
+    send(ctx, "command");
+    ctx.count("handshakes_sent");
+    next_handshake_ = now + handshake_retry_;
+  }
+  if (connected_ && !link_lost_) {
+    const Nanos since = last_state_ >= 0 ? last_state_ : connected_at_;
+    if (now - since > link_timeout_) {
+      link_lost_ = true;
+      ctx.count("link_lost");
+      ctx.log().warn("tello: no state for {:.2f} s: link lost", to_seconds(now - since));
+      status(ctx, L::kAlert, "link_lost",
+             "no state datagram for more than " + std::to_string(to_seconds(link_timeout_)) + " s");
+    }
+  }
+}
+
+void Tello::send_rc(Context& ctx) {
+  using L = msg::ControllerState::Level;
+  if (!connected_) return;
+  const bool fresh = have_cmd_ && ctx.now() - last_cmd_time_ <= cmd_timeout_;
+  if (!fresh && !cmd_timed_out_) {
+    cmd_timed_out_ = true;
+    ctx.count("hover_timeouts");
+    status(ctx, L::kWarning, "hover_no_command", "no velocity command within the timeout: hovering");
+  }
+  const Rc rc = fresh ? to_rc(last_cmd_, lim_) : Rc{};
+  if (send(ctx, rc.text())) ctx.count("rc_sent");
+}
+
+void Tello::on_command(Context& ctx, const msg::VelocityCommand& c) {
+  using A = msg::VelocityCommand::Action;
+  if (!std::isfinite(c.vx) || !std::isfinite(c.vy) || !std::isfinite(c.vz) || !std::isfinite(c.yaw_rate)) {
+    ctx.count("dropped_nan_command");
+    ctx.log().warn("tello: command with NaN/inf dropped");
+    return;
+  }
+  if (c.action != A::kNone) {
+    const char* text = c.action == A::kTakeOff ? "takeoff" : c.action == A::kLand ? "land" : "emergency";
+    if (c.action == A::kTakeOff && battery_landed_) {
+      ctx.count("takeoff_refused_battery");
+      ctx.log().warn("tello: take-off refused, battery low");
+    } else if (!connected_ && c.action != A::kEmergency) {
+      ctx.count("dropped_not_connected");
+      ctx.log().warn("tello: '{}' dropped, not connected", text);
+    } else {
+      send(ctx, text);
+      ctx.count(std::string("sent_") + text);
+    }
+  }
+  last_cmd_ = c;
+  last_cmd_time_ = ctx.now();
+  have_cmd_ = true;
+  cmd_timed_out_ = false;
+}
+
+void Tello::process(Context& ctx) {
+  const auto trig = ctx.trigger();
+  if (trig == "poll") {
+    poll(ctx);
+  } else if (trig == "rc") {
+    send_rc(ctx);
+  } else if (auto c = ctx.input<msg::VelocityCommand>("cmd")) {
+    on_command(ctx, *c);
+  }
+}
+
+}  // namespace dfg::tello
+
+DFG_NODE(dfg::tello::Tello, "tello")

@@ -1,0 +1,50 @@
+#pragma once
+// tello: the DJI/Ryze Tello (SDK 2.0) as a drone: navdata in, velocity commands out.
+#include <string>
+
+#include "dfg/msg/control.hpp"
+#include "dfg/node.hpp"
+#include "tello_protocol.hpp"
+#include "udp_socket.hpp"
+
+namespace dfg::tello {
+
+class Tello final : public Node {
+ public:
+  static void declare(Contract& c);
+  explicit Tello(const Params& p);
+  void start(Context& ctx) override;
+  void process(Context& ctx) override;
+  void stop(Context& ctx) override;
+
+ private:
+  void poll(Context& ctx);
+  void send_rc(Context& ctx);
+  void on_command(Context& ctx, const msg::VelocityCommand& c);
+  void on_state(Context& ctx, const std::string& text);
+  bool send(Context& ctx, const std::string& text);
+  void status(Context& ctx, msg::ControllerState::Level level, const std::string& state,
+              const std::string& reason);
+
+  std::string drone_ip_, bind_ip_;
+  int command_port_, local_command_port_, state_port_;
+  double rc_rate_hz_, poll_rate_hz_;
+  Nanos handshake_retry_, cmd_timeout_, link_timeout_;
+  int battery_land_;
+  double velocity_unit_;
+  RcLimits lim_;
+
+  UdpSocket cmd_sock_, state_sock_;
+  bool connected_ = false;
+  Nanos next_handshake_ = 0;
+  Nanos connected_at_ = 0;
+  Nanos last_state_ = -1;
+  bool link_lost_ = false;
+  bool have_cmd_ = false;
+  msg::VelocityCommand last_cmd_;
+  Nanos last_cmd_time_ = 0;
+  bool cmd_timed_out_ = true;
+  bool battery_landed_ = false;
+};
+
+}  // namespace dfg::tello
