@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "dfg/msg/image.hpp"
 #include "dfg/msg/imu.hpp"
 #include "dfg/msg/scalar.hpp"
 
@@ -13,6 +14,7 @@ void Tello::declare(Contract& c) {
   c.doc("DJI/Ryze Tello over SDK 2.0 (UDP): state as navdata, velocity commands as rc at a steady rate, take-off/land/emergency; no video yet");
   c.input<msg::VelocityCommand>("cmd", "velocity command in Q (x front, y left, z up) with actions").make_optional();
   c.output<msg::Imu>("imu", "navdata (kind navdata): angles (rad) and velocities (m/s) in Q, stamp = receive time");
+  c.output<msg::Image>("image", "VIDEO PENDING: declared for the graph's wiring, nothing is published yet (H.264 on UDP 11111 not decoded)");
   c.output<msg::Scalar>("battery", "battery percent, with every state datagram");
   c.output<msg::Scalar>("height", "height (m) from the state's h field, with every state datagram");
   c.output<msg::ControllerState>("status", "connected, link lost/restored, hover on command timeout, battery low");
