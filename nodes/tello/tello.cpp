@@ -24,7 +24,7 @@ void Tello::declare(Contract& c) {
   c.param<int>("local_command_port", 0, "local port of the command socket (replies come back here); 0: any").range(0, 65535);
   c.param<int>("state_port", 8890, "local port the Tello sends its state to").range(1, 65535);
   c.param<double>("rc_rate_hz", 20.0, "rate of the rc command").range(1.0, 100.0);
-  c.param<double>("poll_rate_hz", 200.0, "how often the sockets are read (sets the state stamp resolution)").range(1.0, 10000.0);
+  c.param<double>("poll_rate_hz", 100.0, "how often the sockets are read (sets the state stamp resolution)").range(1.0, 10000.0);
   c.param<double>("handshake_retry_s", 1.0, "resend 'command' until the Tello answers ok, this often (s)").range(0.01, 60.0);
   c.param<double>("cmd_timeout_s", 0.5, "no velocity command for this long: rc 0 0 0 0 (hover)").range(0.01, 60.0);
   c.param<double>("link_timeout_s", 1.0, "no state datagram for this long: link lost").range(0.05, 60.0);
