@@ -22,17 +22,19 @@ THESIS = {0.1: [1.1, 1.2, 1.0, 1.7, 1.4], 0.2: [1.6, 1.5, 1.7, 1.6, 1.9], 0.3: [
 THESIS_FP = {0.1: 1, 0.2: 0, 0.3: 0}
 
 
+def forward_check(text):
+    """True for a controller state that reports a forward (alpha 0) check's hit rate."""
+    return (text.startswith("abort: forward") or "forward blocked" in text or "forward HR" in text
+            or text.startswith("forward:"))
+
+
 def analyse(csv):
-    """(t1 or None, false positives before t0, key-image count unknown here)."""
+    """(t1 or None, false positives = forward checks unsafe before t0)."""
     t1, fp = None, 0
     for t, kind, nums, text in common.read_flight_csv(csv):
-        if kind != "state":
+        if kind != "state" or not forward_check(text):
             continue
-        name = text.split(":", 1)[0]
-        if name.startswith("hover_failsafe"):
-            continue
-        hr = nums[0]
-        if hr >= HR_MAX - 1e-9:
+        if nums[0] >= HR_MAX - 1e-9:
             if t < T0:
                 fp += 1
             elif t1 is None:
@@ -68,7 +70,7 @@ def main():
             th = THESIS.get(b, [])
             dt, fp, _ = res[(b, s)]
             cells.append(f"{th[i]:.1f} s" if i < len(th) else "-")
-            cells.append("not detected" if dt is None else f"{dt:.2f} s")
+            cells.append(("not detected" if dt is None else f"{dt:.2f} s") + (f" (FP {fp})" if fp else ""))
         lines.append(f"| run #{i + 1} (seed {s}) | " + " | ".join(cells) + " |")
     avg, med, fps, keys, det = [], [], [], [], []
     for b in a.bmin:
@@ -83,6 +85,11 @@ def main():
         det.append(len(dts))
     lines.append("| **average** | " + " | ".join(f"**{t:.2f} s** | **{d:.2f} s**" for t, d in avg) + " |")
     lines.append("| median | " + " | ".join(f"- | {m:.2f} s" for m in med) + " |")
+    clean = []
+    for b in a.bmin:
+        d = [res[(b, s)][0] for s in a.seeds if res[(b, s)][0] is not None and res[(b, s)][1] == 0]
+        clean.append(f"- | {sum(d) / len(d):.2f} s (n={len(d)})" if d else "- | - (n=0)")
+    lines.append("| average over runs without false positives | " + " | ".join(clean) + " |")
     lines.append("| detected | " + " | ".join(f"5/5 | {d}/{len(a.seeds)}" for d in det) + " |")
     lines.append("| false positives (unsafe checks before t0; runs affected) | " +
                  " | ".join(f"{t} | {n} ({r} runs)" for t, n, r in fps) + " |")

@@ -37,14 +37,14 @@ def stage_durations(trace):
     out = {}
     # the gate's callback that emitted a key image (baseline check + undistortion): the gate
     # holds a frame until a pose at or after its stamp arrives, so the emitting callback is a
-    # gate:image or a gate:pose span; take the longest gate span that ended within 20 ms before
-    # each sift:key_image span started (all other gate callbacks only check the baseline)
+    # gate:image or a gate:pose span; take the longest gate span that ended within 20 ms before (2 ms
+    # after) each sift:key_image span started (all other gate callbacks only check the baseline)
     gates = sorted(by.get("gate:image", []) + by.get("gate:pose", []), key=lambda e: e["ts"] + e["dur"])
     ends = [g["ts"] + g["dur"] for g in gates]
     import bisect
     key_gate = []
     for s in by.get("sift:key_image", []):
-        hi = bisect.bisect_right(ends, s["ts"])
+        hi = bisect.bisect_right(ends, s["ts"] + 2000.0)  # 2 workers: sift may start first
         lo = bisect.bisect_left(ends, s["ts"] - 20000.0)
         if hi > lo:
             key_gate.append(max(g["dur"] for g in gates[lo:hi]) * 1e-6)
@@ -62,6 +62,7 @@ def main():
     ap.add_argument("--duration", type=float, default=30.0, help="wall seconds per run")
     ap.add_argument("--runs", type=int, default=1, help="runs per worker count")
     ap.add_argument("--graph", default="graphs/thesis.yaml")
+    ap.add_argument("--reuse", action="store_true", help="analyse the traces of the last run again")
     a = ap.parse_args()
     cols = {}
     counts = {}
@@ -70,9 +71,10 @@ def main():
         acc = {}
         for r in range(a.runs):
             tr = os.path.join(common.WORK, f"stage_w{w}_r{r}.json")
-            text, _ = common.run_dfg(a.graph, sets=[f"source.seed={r + 1}"], trace=tr,
-                                     clock="wall", workers=w, duration=a.duration,
-                                     log=os.path.join(common.WORK, f"stage_w{w}_r{r}.log"))
+            if not (a.reuse and os.path.exists(tr)):
+                common.run_dfg(a.graph, sets=[f"source.seed={r + 1}"], trace=tr,
+                               clock="wall", workers=w, duration=a.duration,
+                               log=os.path.join(common.WORK, f"stage_w{w}_r{r}.log"))
             for k, v in stage_durations(tr).items():
                 acc.setdefault(k, []).extend(v)
             bar.step(f"{w} worker(s), run {r + 1}")
@@ -102,8 +104,12 @@ def main():
     lines.append(f"Gate callbacks on non-key frames (baseline check only): median "
                  f"{ng[1] * 1e6:.1f} us (1 worker), {ng[2] * 1e6:.1f} us (2 workers). "
                  f"Key images per run: {counts[1] // a.runs} / {counts[2] // a.runs}.")
-    lines.append(f"Load average (1 min) at the end: {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores "
-                 "(other users of the machine included).")
+    lf = os.path.join(common.WORK, "stage_load.txt")
+    if not a.reuse or not os.path.exists(lf):
+        with open(lf, "w") as fh:
+            fh.write(f"{os.getloadavg()[0]:.1f}")
+    lines.append(f"Load average (1 min) at the end of the runs: {open(lf).read()} on {os.cpu_count()} "
+                 "cores (other users of the machine included).")
     table = "\n".join(lines)
     with open(os.path.join(common.OUT, "stage_times.md"), "w") as f:
         f.write(table + "\n")
