@@ -55,7 +55,7 @@ def main():
     lines.append("")
     lines.append(f"Success: **{n}/{len(runs)}** (thesis 6.5: the pylons were passed in its flights).")
     table = "\n".join(lines)
-    with open(os.path.join(common.OUT, "autonomous.md"), "w") as fh:
+    with open(os.path.join(common.TABLES, "autonomous.md"), "w") as fh:
         fh.write(table + "\n")
     print(table)
 

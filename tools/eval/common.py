@@ -14,10 +14,12 @@ except ImportError:
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 DFG = os.environ.get("DFG_BIN", os.path.join(REPO, "build", "bin", "dfg"))
-OUT = os.path.join(REPO, "docs")
+OUT = os.path.join(REPO, "docs")  # the report and its plots
+TABLES = os.path.join(REPO, "tools", "eval", "results")  # tables the report includes
 WORK = os.environ.get("DFG_EVAL_WORK", "/tmp/dfg_eval")
 os.makedirs(WORK, exist_ok=True)
 os.makedirs(OUT, exist_ok=True)
+os.makedirs(TABLES, exist_ok=True)
 
 
 class Progress:

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Assembles docs/evaluation.md from tools/eval/evaluation.md.in and the tables the experiment
-tools wrote into docs/ ({{name.md}} is replaced by docs/name.md; a missing table says so).
+tools wrote into tools/eval/results/ ({{name.md}} is replaced by tools/eval/results/name.md; a missing table says so).
 
     python3 tools/eval/report.py
 """
@@ -17,9 +17,9 @@ def main():
     text = open(os.path.join(here, "evaluation.md.in")).read()
 
     def table(m):
-        p = os.path.join(common.OUT, m.group(1))
+        p = os.path.join(common.TABLES, m.group(1))
         if not os.path.exists(p):
-            return f"*(not measured yet: run the command above to write docs/{m.group(1)})*"
+            return f"*(not measured yet: run the command above to write tools/eval/results/{m.group(1)})*"
         return open(p).read().rstrip("\n")
 
     text = re.sub(r"\{\{([a-z_]+\.md)\}\}", table, text)

@@ -95,7 +95,7 @@ def main():
                  " | ".join(f"{t} | {n} ({r} runs)" for t, n, r in fps) + " |")
     lines.append("| key images per 20 s run (median) | " + " | ".join(f"- | {k:.0f}" for k in keys) + " |")
     table = "\n".join(lines)
-    with open(os.path.join(common.OUT, f"response_time{a.tag}.md"), "w") as f:
+    with open(os.path.join(common.TABLES, f"response_time{a.tag}.md"), "w") as f:
         f.write(table + "\n")
     print(table)
 

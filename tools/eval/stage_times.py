@@ -111,7 +111,7 @@ def main():
     lines.append(f"Load average (1 min) at the end of the runs: {open(lf).read()} on {os.cpu_count()} "
                  "cores (other users of the machine included).")
     table = "\n".join(lines)
-    with open(os.path.join(common.OUT, "stage_times.md"), "w") as f:
+    with open(os.path.join(common.TABLES, "stage_times.md"), "w") as f:
         f.write(table + "\n")
     print(table)
 

@@ -48,7 +48,7 @@ def main():
     lines.append("")
     lines.append(f"Load average (1 min) at the end: {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores.")
     table = "\n".join(lines)
-    with open(os.path.join(common.OUT, "throughput.md"), "w") as f:
+    with open(os.path.join(common.TABLES, "throughput.md"), "w") as f:
         f.write(table + "\n")
     print(table)
 
