@@ -1,12 +1,16 @@
 #include "teleop.hpp"
 
 #include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <spdlog/logger.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <sstream>
+#include <vector>
 #include <linux/joystick.h>
 
 namespace dfg::teleop {
@@ -24,6 +28,8 @@ void Teleop::declare(Contract& c) {
       .range(-1, 1 << 20);
   c.param<int>("alert_fd", 2, "where alerts are written (2: stderr)").range(0, 1 << 20);
   c.param<bool>("bell", true, "ring the terminal bell (BEL) with every alert");
+  c.param<std::string>("alert_sound", "", "sound file played with every alert (empty: none)");
+  c.param<std::string>("sound_player", "aplay -q", "installed player run as '<player words...> <alert_sound>', not waited for");
   c.param<double>("rate_hz", 20.0, "command rate").range(0.5, 1000.0);
   c.param<double>("key_timeout_s", 0.6, "keyboard: a key counts as released when no auto-repeat came for this long")
       .range(0.01, 10.0);
@@ -72,6 +78,8 @@ Teleop::Teleop(const Params& p)
       given_fd_(p.get<int>("input_fd")),
       alert_fd_(p.get<int>("alert_fd")),
       bell_(p.get<bool>("bell")),
+      alert_sound_(p.get<std::string>("alert_sound")),
+      sound_player_(p.get<std::string>("sound_player")),
       rate_hz_(p.get<double>("rate_hz")),
       reopen_s_(p.get<double>("reopen_s")),
       keys_(limits(p), from_seconds(p.get<double>("key_timeout_s"))),
@@ -202,9 +210,50 @@ void Teleop::show_state(Context& ctx, const msg::ControllerState& s) {
   std::string line = bell_ ? "\a" : "";
   line += "[ALERT] " + s.state + ": " + s.reason + "\n";
   if (::write(alert_fd_, line.data(), line.size()) < 0) ctx.count("alert_write_failed");
+  if (!alert_sound_.empty()) play_sound(ctx);
+}
+
+extern "C" char** environ;
+
+void Teleop::play_sound(Context& ctx) {
+  reap_players();
+  if (players_.size() >= 4) {  // a player that hangs must not pile up processes
+    ctx.count("sound_skipped");
+    return;
+  }
+  std::vector<std::string> words;
+  std::istringstream in(sound_player_);
+  for (std::string w; in >> w;) words.push_back(w);
+  if (words.empty()) return;
+  words.push_back(alert_sound_);
+  std::vector<char*> argv;
+  for (auto& w : words) argv.push_back(w.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  const int e = posix_spawnp(&pid, argv[0], nullptr, nullptr, argv.data(), environ);
+  if (e != 0) {
+    ctx.count("sound_failed");
+    ctx.log().warn("cannot run sound player '{}': {}", words[0], std::strerror(e));
+    return;
+  }
+  players_.push_back(pid);
+  ctx.count("sounds");
+}
+
+void Teleop::reap_players() {
+  // only our own children: other nodes in the process may have theirs
+  for (std::size_t i = 0; i < players_.size();) {
+    int status = 0;
+    if (waitpid(players_[i], &status, WNOHANG) != 0) {
+      players_.erase(players_.begin() + static_cast<std::ptrdiff_t>(i));
+    } else {
+      ++i;
+    }
+  }
 }
 
 void Teleop::tick(Context& ctx) {
+  if (!players_.empty()) reap_players();
   if (fd_ < 0 && device_ == "joystick" && given_fd_ < 0 && ctx.now() >= next_open_) open_input(ctx);
   if (fd_ >= 0) {
     if (device_ == "joystick")

@@ -3,6 +3,7 @@
 #include <memory>
 #include <string>
 #include <termios.h>
+#include <vector>
 
 #include "dfg/msg/control.hpp"
 #include "dfg/node.hpp"
@@ -27,12 +28,17 @@ class Teleop final : public Node {
   void apply(Context& ctx, Action a);
   void tick(Context& ctx);
   void show_state(Context& ctx, const msg::ControllerState& s);
+  void play_sound(Context& ctx);
+  void reap_players();
 
   std::string device_;
   std::string joystick_path_;
   int given_fd_;
   int alert_fd_;
   bool bell_;
+  std::string alert_sound_;
+  std::string sound_player_;
+  std::vector<int> players_;  ///< pids of player processes not yet reaped
   double rate_hz_;
   double reopen_s_;
   KeyModel keys_;

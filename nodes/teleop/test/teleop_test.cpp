@@ -246,3 +246,32 @@ TEST(TeleopAlerts, AlertsAreWrittenWithTheBellOthersAreNot) {
   EXPECT_EQ(out.drain(), "\a[ALERT] blocked: obstacle ahead at 1.2 m\n");
   EXPECT_EQ(r.counter("alerts"), 1);
 }
+
+TEST(TeleopAlerts, SoundFileIsPlayedByTheConfiguredPlayer) {
+  // the "player" is touch(1): the alert must run it with the sound file as its argument
+  char dir[] = "/tmp/teleop_sound_XXXXXX";
+  ASSERT_NE(mkdtemp(dir), nullptr);
+  const std::string played = std::string(dir) + "/played";
+  Pipe in, out;
+  auto r = keyboard(in, {{"alert_fd", out.w}, {"alert_sound", played}, {"sound_player", "touch"}});
+  ControllerState alert;
+  alert.level = ControllerState::Level::kAlert;
+  alert.state = "blocked";
+  r.push("state", alert);
+  r.step();
+  bool exists = false;
+  for (int i = 0; i < 200 && !exists; ++i) {
+    exists = access(played.c_str(), F_OK) == 0;
+    if (!exists) usleep(10000);
+  }
+  EXPECT_TRUE(exists);
+  EXPECT_EQ(r.counter("sounds"), 1);
+  r.advance(from_seconds(0.1));  // reaps the player
+  unlink(played.c_str());
+  rmdir(dir);
+  // a player that does not exist is counted, not thrown
+  auto r2 = keyboard(in, {{"alert_fd", out.w}, {"alert_sound", played}, {"sound_player", "no-such-player-xyz"}});
+  r2.push("state", alert);
+  r2.step();
+  EXPECT_EQ(r2.counter("sound_failed"), 1);
+}
