@@ -11,6 +11,7 @@ Writes docs/response_time.md and docs/response_time.png.
 """
 import argparse
 import os
+import re
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -29,17 +30,24 @@ def forward_check(text):
 
 
 def analyse(csv):
-    """(t1 or None, false positives = forward checks unsafe before t0)."""
-    t1, fp = None, 0
+    """(t1 or None, false positives = forward checks unsafe before t0, median hit distance at t1,
+    t1 of the first unsafe forward check whose median hit distance is 1.2-2.0 m, i.e. consistent
+    with the obstacle's face at 1.75 m)."""
+    t1, fp, d1, t1_obst = None, 0, None, None
     for t, kind, nums, text in common.read_flight_csv(csv):
         if kind != "state" or not forward_check(text):
             continue
         if nums[0] >= HR_MAX - 1e-9:
+            m = re.search(r"median distance ([0-9.]+) m", text)
+            d = float(m.group(1)) if m else None
             if t < T0:
                 fp += 1
-            elif t1 is None:
-                t1 = t
-    return t1, fp
+            else:
+                if t1 is None:
+                    t1, d1 = t, d
+                if t1_obst is None and d is not None and 1.2 <= d <= 2.0:
+                    t1_obst = t
+    return t1, fp, d1, t1_obst
 
 
 def main():
@@ -49,18 +57,24 @@ def main():
     ap.add_argument("--graph", default="graphs/eval_response.yaml")
     ap.add_argument("--scene", default="", help="scene file instead of the graph's (e.g. eval_emerging_obstacle_wide.yaml)")
     ap.add_argument("--tag", default="", help="suffix of the output files")
+    ap.add_argument("--reuse", action="store_true", help="analyse the flight logs of the last run again")
     a = ap.parse_args()
     res = {}
     bar = common.Progress(len(a.seeds) * len(a.bmin), "response time")
     for b in a.bmin:
         for s in a.seeds:
             csv = os.path.join(common.WORK, f"response{a.tag}_b{b}_s{s}.csv")
-            text, _ = common.run_dfg(a.graph, sets=[f"gate.min_baseline={b}", f"source.seed={s}",
+            lg = os.path.join(common.WORK, f"response{a.tag}_b{b}_s{s}.log")
+            if a.reuse and os.path.exists(lg) and os.path.exists(csv):
+                text = open(lg).read()
+            else:
+                text, _ = common.run_dfg(a.graph, sets=[f"gate.min_baseline={b}", f"source.seed={s}",
                                                     f"log.file={csv}"] + ([f"source.scene={a.scene}"] if a.scene else []),
-                                     log=os.path.join(common.WORK, f"response{a.tag}_b{b}_s{s}.log"))
+                                         log=lg)
             m, _ = common.parse_metrics(text)
-            t1, fp = analyse(csv)
-            res[(b, s)] = (None if t1 is None else t1 - T0, fp, m["gate"]["out"])
+            t1, fp, d1, t1o = analyse(csv)
+            res[(b, s)] = (None if t1 is None else t1 - T0, fp, m["gate"]["out"], d1,
+                           None if t1o is None else t1o - T0)
             bar.step(f"B_min {b}, seed {s}")
     lines = ["| | " + " | ".join(f"thesis B_min={b} m | dfg B_min={b} m" for b in a.bmin) + " |",
              "|---|" + "---|---|" * len(a.bmin)]
@@ -68,9 +82,14 @@ def main():
         cells = []
         for b in a.bmin:
             th = THESIS.get(b, [])
-            dt, fp, _ = res[(b, s)]
+            dt, fp, _, d1, dto = res[(b, s)]
             cells.append(f"{th[i]:.1f} s" if i < len(th) else "-")
-            cells.append(("not detected" if dt is None else f"{dt:.2f} s") + (f" (FP {fp})" if fp else ""))
+            c = "not detected" if dt is None else f"{dt:.2f} s"
+            if dt is not None and d1 is not None:
+                c += f" @{d1:.2f} m"
+            if dto is not None and dto != dt:
+                c += f"; at 1.2-2 m: {dto:.2f} s"
+            cells.append(c + (f" (FP {fp})" if fp else ""))
         lines.append(f"| run #{i + 1} (seed {s}) | " + " | ".join(cells) + " |")
     avg, med, fps, keys, det = [], [], [], [], []
     for b in a.bmin:
@@ -90,6 +109,11 @@ def main():
         d = [res[(b, s)][0] for s in a.seeds if res[(b, s)][0] is not None and res[(b, s)][1] == 0]
         clean.append(f"- | {sum(d) / len(d):.2f} s (n={len(d)})" if d else "- | - (n=0)")
     lines.append("| average over runs without false positives | " + " | ".join(clean) + " |")
+    obst = []
+    for b in a.bmin:
+        d = [res[(b, s)][4] for s in a.seeds if res[(b, s)][4] is not None]
+        obst.append(f"- | {common.median(d):.2f} s ({len(d)}/{len(a.seeds)} runs)" if d else "- | - (0 runs)")
+    lines.append("| median t1 - t0 of the first check hitting at 1.2-2.0 m (the obstacle's face) | " + " | ".join(obst) + " |")
     lines.append("| detected | " + " | ".join(f"5/5 | {d}/{len(a.seeds)}" for d in det) + " |")
     lines.append("| false positives (unsafe checks before t0; runs affected) | " +
                  " | ".join(f"{t} | {n} ({r} runs)" for t, n, r in fps) + " |")
