@@ -127,12 +127,15 @@ void Teleop::open_input(Context& ctx) {
     ctx.log().info("joystick {} opened", joystick_path_);
   }
   const int fl = fcntl(fd_, F_GETFL);
-  if (fl >= 0) fcntl(fd_, F_SETFL, fl | O_NONBLOCK);
+  if (fl >= 0 && !(fl & O_NONBLOCK) && fcntl(fd_, F_SETFL, fl | O_NONBLOCK) == 0) saved_flags_ = fl;
 }
 
 void Teleop::close_input() {
   if (tty_raw_) tcsetattr(fd_, TCSANOW, &saved_);
   tty_raw_ = false;
+  // a shared descriptor (stdin, a given fd) gets its blocking mode back: the shell needs it
+  if (saved_flags_ >= 0 && fd_ >= 0 && !own_fd_) fcntl(fd_, F_SETFL, saved_flags_);
+  saved_flags_ = -1;
   if (own_fd_ && fd_ >= 0) ::close(fd_);
   fd_ = -1;
   own_fd_ = false;

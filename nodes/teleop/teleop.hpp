@@ -46,6 +46,7 @@ class Teleop final : public Node {
   int fd_ = -1;
   bool own_fd_ = false;
   bool tty_raw_ = false;
+  int saved_flags_ = -1;  ///< file status flags before O_NONBLOCK was added (restored at close)
   struct termios saved_ {};
   Nanos next_open_ = 0;
   msg::VelocityCommand::Action pending_ = msg::VelocityCommand::Action::kNone;

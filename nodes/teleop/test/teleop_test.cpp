@@ -1,6 +1,8 @@
 // teleop through the node harness: scripted key and js_event streams through a pipe.
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <stdlib.h>
+#include <termios.h>
 #include <linux/joystick.h>
 #include <unistd.h>
 
@@ -274,4 +276,41 @@ TEST(TeleopAlerts, SoundFileIsPlayedByTheConfiguredPlayer) {
   r2.push("state", alert);
   r2.step();
   EXPECT_EQ(r2.counter("sound_failed"), 1);
+}
+
+TEST(TeleopKeyboard, TerminalIsRawWhileRunningAndRestoredAtStop) {
+  // a pseudo-terminal stands in for the operator's terminal on stdin
+  const int master = posix_openpt(O_RDWR | O_NOCTTY);
+  ASSERT_GE(master, 0);
+  ASSERT_EQ(grantpt(master), 0);
+  ASSERT_EQ(unlockpt(master), 0);
+  const int slave = open(ptsname(master), O_RDWR | O_NOCTTY);
+  ASSERT_GE(slave, 0);
+  termios before{};
+  ASSERT_EQ(tcgetattr(slave, &before), 0);
+  ASSERT_NE(before.c_lflag & ICANON, 0u);  // a fresh pty is canonical (line-buffered)
+  const int saved_stdin = dup(STDIN_FILENO);
+  ASSERT_EQ(dup2(slave, STDIN_FILENO), STDIN_FILENO);
+  {
+    auto r = NodeRunner::of<dfg::teleop::Teleop>({{"device", "keyboard"}, {"rate_hz", 20.0}, {"max_speed_xy", 0.8}});
+    r.start();
+    termios during{};
+    tcgetattr(STDIN_FILENO, &during);
+    EXPECT_EQ(during.c_lflag & ICANON, 0u);
+    EXPECT_EQ(during.c_lflag & ECHO, 0u);
+    ASSERT_EQ(write(master, "w", 1), 1);  // no newline: raw mode delivers it at once
+    usleep(20000);
+    r.advance_to(from_seconds(0.05));
+    EXPECT_DOUBLE_EQ(r.last<VelocityCommand>("cmd")->vx, 0.8);
+    r.stop();
+    termios after{};
+    tcgetattr(STDIN_FILENO, &after);
+    EXPECT_NE(after.c_lflag & ICANON, 0u);
+    EXPECT_NE(after.c_lflag & ECHO, 0u);
+    EXPECT_EQ(fcntl(STDIN_FILENO, F_GETFL) & O_NONBLOCK, 0);  // blocking again for the shell
+  }
+  dup2(saved_stdin, STDIN_FILENO);
+  close(saved_stdin);
+  close(slave);
+  close(master);
 }
