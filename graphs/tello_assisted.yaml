@@ -10,7 +10,7 @@
 # see an obstacle. Its "map stayed empty" fail-safe is therefore switched off (max_empty_s), or
 # the drone would only hover. Until video works this is teleoperation through the controller's
 # other fail-safes (operator timeout, bad input) and the tello node's own (hover on command
-# timeout, battery-low landing, link loss alert on tello/status).
+# timeout, battery-low landing, link loss alert on tello/status, shown to the operator by teleop).
 # The camera model for the vision chain (calibration file) is pending too.
 #
 # Step by step:
@@ -35,6 +35,7 @@ nodes:
     params: {device: keyboard, rate_hz: 20, max_speed_xy: 0.5, max_speed_z: 0.4, max_yaw_rate_deg: 45}
     inputs:
       state: controller/state
+      drone_status: tello/status   # link lost, battery low: shown and rung like the controller's alerts
   tello:
     type: tello
     params:

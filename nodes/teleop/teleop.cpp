@@ -19,6 +19,8 @@ void Teleop::declare(Contract& c) {
   c.doc("Operator velocity commands in Q from the keyboard (terminal) or a Linux joystick; shows and sounds controller alerts");
   c.input<msg::ControllerState>("state", "controller state; level alert is shown on the terminal and rung with the bell")
       .make_optional();
+  c.input<msg::ControllerState>("drone_status", "the drone node's status (e.g. tello: link lost, battery low); alerts shown the same way")
+      .make_optional();
   c.output<msg::VelocityCommand>("cmd", "operator command in Q (x front, y left, z up), every tick, stamp = tick time");
   c.output<msg::Trigger>("reset", "operator reset (key c / reset button)");
   c.param<std::string>("device", "keyboard", "keyboard (the terminal on stdin), joystick, or none (hover commands only)")
@@ -284,6 +286,10 @@ void Teleop::tick(Context& ctx) {
 void Teleop::process(Context& ctx) {
   if (ctx.trigger() == "tick") {
     tick(ctx);
+    return;
+  }
+  if (ctx.trigger() == "drone_status") {
+    if (auto s = ctx.input<msg::ControllerState>("drone_status")) show_state(ctx, *s);
     return;
   }
   if (auto s = ctx.input<msg::ControllerState>("state")) show_state(ctx, *s);

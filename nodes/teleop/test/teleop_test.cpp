@@ -247,6 +247,15 @@ TEST(TeleopAlerts, AlertsAreWrittenWithTheBellOthersAreNot) {
   r.step();
   EXPECT_EQ(out.drain(), "\a[ALERT] blocked: obstacle ahead at 1.2 m\n");
   EXPECT_EQ(r.counter("alerts"), 1);
+  ControllerState lost;
+  lost.stamp = 3;
+  lost.level = ControllerState::Level::kAlert;
+  lost.state = "link_lost";
+  lost.reason = "no state datagram";
+  r.push("drone_status", lost);
+  r.step();
+  EXPECT_EQ(out.drain(), "\a[ALERT] link_lost: no state datagram\n");
+  EXPECT_EQ(r.counter("alerts"), 2);
 }
 
 TEST(TeleopAlerts, SoundFileIsPlayedByTheConfiguredPlayer) {
