@@ -1,5 +1,6 @@
 #include "tello.hpp"
 
+#include <fmt/format.h>
 #include <spdlog/logger.h>
 
 #include <cmath>
@@ -166,7 +167,7 @@ void Tello::poll(Context& ctx) {
       ctx.count("link_lost");
       ctx.log().warn("tello: no state for {:.2f} s: link lost", to_seconds(now - since));
       status(ctx, L::kAlert, "link_lost",
-             "no state datagram for more than " + std::to_string(to_seconds(link_timeout_)) + " s");
+             fmt::format("no state datagram for more than {:.2f} s", to_seconds(link_timeout_)));
     }
   }
 }

@@ -294,7 +294,7 @@ TEST(TelloLink, LossIsReportedAndCountedAndRecoveryToo) {
   auto st = g.r.last<ControllerState>("status");
   EXPECT_EQ(st->state, "link_lost");
   EXPECT_EQ(st->level, ControllerState::Level::kAlert);
-  EXPECT_FALSE(st->reason.empty());
+  EXPECT_EQ(st->reason, "no state datagram for more than 0.50 s");
   g.r.advance_to(g.r.now() + from_seconds(2.0));
   EXPECT_EQ(g.r.counter("link_lost"), 1);  // once per loss
   g.peer.send_state(g.state_port, state_text(0, 0, 0, 0, 0, 0, 80));
