@@ -38,6 +38,9 @@ struct TopicArgs {
   double window = 1.0;  // hz
 };
 
+/// Sets DFG_GRAPH_DIR to the graph file's folder (unless already set) for nodes' relative paths.
+void export_graph_dir(const std::string& graph_path);
+
 int cmd_nodes(const std::string& type, bool json);
 int cmd_validate(const std::string& graph, const std::vector<std::string>& set);
 int cmd_graph(const std::string& graph, const std::string& format, const std::vector<std::string>& set);

@@ -1,5 +1,7 @@
 #include "record_commands.hpp"
 
+#include "commands.hpp"
+
 #include <CLI/CLI.hpp>
 #include <pthread.h>
 #include <signal.h>
@@ -52,6 +54,7 @@ std::vector<std::string> split_commas(const std::vector<std::string>& in) {
 #ifdef DFG_HAVE_RECORD
 
 bool load(const std::string& path, const std::vector<std::string>& set, const Catalog& catalog, GraphSpec& g) {
+  dfg::cli::export_graph_dir(path);
   try {
     LoadOptions lo;
     lo.overrides = set;
