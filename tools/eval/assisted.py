@@ -1,0 +1,92 @@
+#!/usr/bin/env python3
+"""Experiment 5 (thesis 6.6, table 6.4): assisted flights towards four obstacles.
+
+graphs/eval_assisted.yaml (table 6.2 pipeline, controller in assisted mode, HR_max 0.15, d_crit
+2 m, B_min 0.2 m, automatic baseline motion) on the four graphs/scenes/assisted_*.yaml scenes
+(operator: 0.5 m/s towards the obstacle from 5 m), N seeds each.  Stop = the controller's first
+hold_obstacle state; its clearance (true distance from the drone's body surface to the obstacle,
+drone_source truth_state) decides: success = stopped without contact and not while the obstacle
+was farther than d_crit (strict) or d_crit + 0.5 m (tolerant, for reconstruction error);
+stopping farther away = false positive; no stop = miss.  Writes tools/eval/results/assisted.md.
+
+    python3 tools/eval/assisted.py [--seeds 1 2 ... 10]
+"""
+import argparse
+import os
+import re
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import common  # noqa: E402
+
+SCENES = [("textured pylon", "assisted_textured_pylon.yaml", 100),
+          ("weakly textured pylon", "assisted_weak_pylon.yaml", 50),
+          ("person", "assisted_person.yaml", 80),
+          ("wiry frame", "assisted_wiry_frame.yaml", 30)]
+TARGET = {"textured pylon": 95, "weakly textured pylon": 80, "person": 95, "wiry frame": 70}
+D_CRIT = 2.0
+TOL = 0.5
+
+
+def analyse(csv):
+    stop_t, clearance, collided, qd = None, None, False, None
+    last_clear = None
+    for t, kind, nums, text in common.read_flight_csv(csv):
+        if kind == "clearance":
+            last_clear = nums[0]
+            if nums[1] == 1.0:
+                collided = True
+        elif kind == "state" and text.startswith("hold_obstacle") and stop_t is None:
+            stop_t, clearance = t, last_clear
+            m = re.search(r"median distance ([0-9.]+) m", text)
+            qd = float(m.group(1)) if m else None
+            if collided:
+                break
+    return stop_t, clearance, collided, qd
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--seeds", type=int, nargs="+", default=list(range(1, 11)))
+    ap.add_argument("--graph", default="graphs/eval_assisted.yaml")
+    ap.add_argument("--reuse", action="store_true", help="analyse the flight logs of the last run again")
+    a = ap.parse_args()
+    bar = common.Progress(len(SCENES) * len(a.seeds), "assisted flights")
+    lines = ["| obstacle | thesis success | target | dfg success (strict: stop at <= 2.0 m) | "
+             "dfg success (tolerant: <= 2.5 m) | false positives (stop farther) | misses / contacts | "
+             "median clearance at the stop (true) / query's median hit distance |", "|---|---|---|---|---|---|---|---|"]
+    for label, scene, thesis in SCENES:
+        strict = tol = fp = miss = 0
+        cl, qds = [], []
+        for s in a.seeds:
+            csv = os.path.join(common.WORK, f"assisted_{scene[:-5]}_s{s}.csv")
+            if not (a.reuse and os.path.exists(csv)):
+                common.run_dfg(a.graph, sets=[f"source.scene=scenes/{scene}", f"source.seed={s}",
+                                              f"log.file={csv}"],
+                               log=os.path.join(common.WORK, f"assisted_{scene[:-5]}_s{s}.log"))
+            t, c, coll, q = analyse(csv)
+            if q is not None and not coll and t is not None:
+                qds.append(q)
+            if t is None or coll:
+                miss += 1
+            else:
+                cl.append(c)
+                if c <= D_CRIT:
+                    strict += 1
+                if c <= D_CRIT + TOL:
+                    tol += 1
+                else:
+                    fp += 1
+            bar.step(f"{label}, seed {s}")
+        n = len(a.seeds)
+        lines.append(f"| {label} | {thesis}% | {TARGET[label]}% | {100 * strict / n:.0f}% ({strict}/{n}) | "
+                     f"{100 * tol / n:.0f}% ({tol}/{n}) | {fp} | {miss} | "
+                     f"{common.median(cl):.2f} m / {common.median(qds):.2f} m |")
+    table = "\n".join(lines)
+    with open(os.path.join(common.TABLES, "assisted.md"), "w") as f:
+        f.write(table + "\n")
+    print(table)
+
+
+if __name__ == "__main__":
+    main()
