@@ -22,7 +22,8 @@
 #      l land, x EMERGENCY (motors off), c reset. Keys act while held (auto-repeat); releasing
 #      a key stops that motion after teleop.key_timeout_s. Alerts ring the terminal bell.
 #   4. A joystick instead: --set teleop.device=joystick (teleop.joystick_path=/dev/input/js0).
-#   5. Land (l) before Ctrl-C; without commands the drone hovers (tello.cmd_timeout_s).
+#   5. Ctrl-C (or --duration) ends the run: the tello node sends rc 0 0 0 0 and land
+#      (tello.land_on_stop). Without commands the drone hovers (tello.cmd_timeout_s).
 # Speeds are small on purpose (teleop max 0.5 m/s); tello.max_speed_xy is the speed the Tello's
 # stick value 100 gives (calibrate it: it sets how commands map to rc).
 graph: tello_assisted

@@ -33,6 +33,7 @@ void Tello::declare(Contract& c) {
   c.param<double>("max_speed_xy", 1.0, "horizontal speed that maps to stick 100 (m/s)").range(0.01, 20.0);
   c.param<double>("max_speed_z", 1.0, "vertical speed that maps to stick 100 (m/s)").range(0.01, 20.0);
   c.param<double>("max_yaw_rate_deg", 100.0, "yaw rate that maps to stick 100 (deg/s)").range(1.0, 1000.0);
+  c.param<bool>("land_on_stop", true, "when the graph stops: rc 0 0 0 0 and land (false: only rc 0 0 0 0)");
   c.param<double>("velocity_unit_m", 0.1, "metres per unit of vgx/vgy/vgz (0.1: dm/s)").range(1e-4, 10.0);
 }
 
@@ -48,7 +49,8 @@ Tello::Tello(const Params& p)
       cmd_timeout_(from_seconds(p.get<double>("cmd_timeout_s"))),
       link_timeout_(from_seconds(p.get<double>("link_timeout_s"))),
       battery_land_(p.get<int>("battery_land_percent")),
-      velocity_unit_(p.get<double>("velocity_unit_m")) {
+      velocity_unit_(p.get<double>("velocity_unit_m")),
+      land_on_stop_(p.get<bool>("land_on_stop")) {
   lim_.max_speed_xy = p.get<double>("max_speed_xy");
   lim_.max_speed_z = p.get<double>("max_speed_z");
   lim_.max_yaw_rate = p.get<double>("max_yaw_rate_deg") * M_PI / 180.0;
@@ -85,7 +87,14 @@ void Tello::start(Context& ctx) {
   poll(ctx);  // the first 'command' goes out at once
 }
 
-void Tello::stop(Context&) {
+void Tello::stop(Context& ctx) {
+  if (connected_) {  // the graph ends (Ctrl-C): never leave the drone on its last command
+    send(ctx, Rc{}.text());
+    if (land_on_stop_) {
+      send(ctx, "land");
+      ctx.count("sent_land");
+    }
+  }
   cmd_sock_.close();
   state_sock_.close();
 }

@@ -32,6 +32,7 @@ class Tello final : public Node {
   Nanos handshake_retry_, cmd_timeout_, link_timeout_;
   int battery_land_;
   double velocity_unit_;
+  bool land_on_stop_;
   RcLimits lim_;
 
   UdpSocket cmd_sock_, state_sock_;

@@ -318,3 +318,22 @@ TEST(TelloVideo, ImageOutputIsDeclaredButSilentUntilVideoIsDone) {
   EXPECT_TRUE(g.r.outputs<dfg::msg::Image>("image").empty());
   EXPECT_EQ(g.r.outputs<Imu>("imu").size(), 1u);
 }
+
+TEST(TelloStop, HoversAndLandsWhenTheGraphStops) {
+  {
+    Rig g({{"link_timeout_s", 10.0}});
+    g.connect();
+    g.r.push("cmd", cmd(1.0, 0, 0, 0));
+    g.r.advance_to(g.r.now() + from_seconds(0.1));
+    g.peer.receive(20);
+    g.r.stop();
+    EXPECT_EQ(g.peer.receive(), (std::vector<std::string>{"rc 0 0 0 0", "land"}));
+  }
+  {
+    Rig g({{"link_timeout_s", 10.0}, {"land_on_stop", false}});
+    g.connect();
+    g.peer.receive(20);
+    g.r.stop();
+    EXPECT_EQ(g.peer.receive(), (std::vector<std::string>{"rc 0 0 0 0"}));
+  }
+}
