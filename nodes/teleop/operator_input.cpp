@@ -28,25 +28,37 @@ std::optional<Action> KeyModel::key(char c, Nanos t) {
     return Action::kNone;
   };
   switch (c) {
-    case 'w': return set(x_, +1);
-    case 's': return set(x_, -1);
-    case 'a': return set(y_, +1);
-    case 'd': return set(y_, -1);
-    case 'r': return set(z_, +1);
-    case 'f': return set(z_, -1);
-    case 'q': return set(yaw_, +1);
-    case 'e': return set(yaw_, -1);
+    case 'w':
+      return set(x_, +1);
+    case 's':
+      return set(x_, -1);
+    case 'a':
+      return set(y_, +1);
+    case 'd':
+      return set(y_, -1);
+    case 'r':
+      return set(z_, +1);
+    case 'f':
+      return set(z_, -1);
+    case 'q':
+      return set(yaw_, +1);
+    case 'e':
+      return set(yaw_, -1);
     case ' ':
       x_ = y_ = z_ = yaw_ = Axis{};
       hover_ = true;
       return Action::kNone;
-    case 't': return Action::kTakeOff;
-    case 'l': return Action::kLand;
+    case 't':
+      return Action::kTakeOff;
+    case 'l':
+      return Action::kLand;
     case 'x':
       x_ = y_ = z_ = yaw_ = Axis{};
       return Action::kEmergency;
-    case 'c': return Action::kReset;
-    default: return std::nullopt;
+    case 'c':
+      return Action::kReset;
+    default:
+      return std::nullopt;
   }
 }
 
@@ -105,8 +117,6 @@ Demand JoystickModel::demand() const {
   return d;
 }
 
-void JoystickModel::release() {
-  std::fill(std::begin(axes_), std::end(axes_), 0.0);
-}
+void JoystickModel::release() { std::fill(std::begin(axes_), std::end(axes_), 0.0); }
 
 }  // namespace dfg::teleop

@@ -51,8 +51,7 @@ class KeyModel {
 /// (the device reports changes only), with a dead zone rescaled to the full range.
 struct JoystickMap {
   int axis_vx = 1, axis_vy = 0, axis_vz = 3, axis_yaw = 2;  ///< stick axes; up/left are negative
-  int button_takeoff = 0, button_land = 1, button_emergency = 2, button_reset = 3,
-      button_hover = 4;
+  int button_takeoff = 0, button_land = 1, button_emergency = 2, button_reset = 3, button_hover = 4;
   double dead_zone = 0.1;  ///< share of the half range
 };
 

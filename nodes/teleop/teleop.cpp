@@ -2,43 +2,60 @@
 
 #include <fcntl.h>
 #include <spawn.h>
-#include <sys/wait.h>
 #include <spdlog/logger.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <linux/joystick.h>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <sstream>
 #include <vector>
-#include <linux/joystick.h>
 
 namespace dfg::teleop {
 
 void Teleop::declare(Contract& c) {
-  c.doc("Operator velocity commands in Q from the keyboard (terminal) or a Linux joystick; shows and sounds controller alerts");
-  c.input<msg::ControllerState>("state", "controller state; level alert is shown on the terminal and rung with the bell")
+  c.doc(
+      "Operator velocity commands in Q from the keyboard (terminal) or a Linux joystick; shows and "
+      "sounds controller alerts");
+  c.input<msg::ControllerState>(
+       "state", "controller state; level alert is shown on the terminal and rung with the bell")
       .make_optional();
-  c.input<msg::ControllerState>("drone_status", "the drone node's status (e.g. tello: link lost, battery low); alerts shown the same way")
+  c.input<msg::ControllerState>(
+       "drone_status",
+       "the drone node's status (e.g. tello: link lost, battery low); alerts shown the same way")
       .make_optional();
-  c.output<msg::VelocityCommand>("cmd", "operator command in Q (x front, y left, z up), every tick, stamp = tick time");
+  c.output<msg::VelocityCommand>(
+      "cmd", "operator command in Q (x front, y left, z up), every tick, stamp = tick time");
   c.output<msg::Trigger>("reset", "operator reset (key c / reset button)");
-  c.param<std::string>("device", "keyboard", "keyboard (the terminal on stdin), joystick, or none (hover commands only)")
+  c.param<std::string>("device", "keyboard",
+                       "keyboard (the terminal on stdin), joystick, or none (hover commands only)")
       .one_of({"keyboard", "joystick", "none"});
-  c.param<std::string>("joystick_path", "/dev/input/js0", "Linux joystick device (device: joystick)");
-  c.param<int>("input_fd", -1, "read this already open file descriptor instead of stdin/the joystick (tests, pipes); -1: off")
+  c.param<std::string>("joystick_path", "/dev/input/js0",
+                       "Linux joystick device (device: joystick)");
+  c.param<int>("input_fd", -1,
+               "read this already open file descriptor instead of stdin/the joystick (tests, "
+               "pipes); -1: off")
       .range(-1, 1 << 20);
   c.param<int>("alert_fd", 2, "where alerts are written (2: stderr)").range(0, 1 << 20);
   c.param<bool>("bell", true, "ring the terminal bell (BEL) with every alert");
   c.param<std::string>("alert_sound", "", "sound file played with every alert (empty: none)");
-  c.param<std::string>("sound_player", "aplay -q", "installed player run as '<player words...> <alert_sound>', not waited for");
+  c.param<std::string>("sound_player", "aplay -q",
+                       "installed player run as '<player words...> <alert_sound>', not waited for");
   c.param<double>("rate_hz", 20.0, "command rate").range(0.5, 1000.0);
-  c.param<double>("key_timeout_s", 0.6, "keyboard: a key counts as released when no auto-repeat came for this long")
+  c.param<double>("key_timeout_s", 0.6,
+                  "keyboard: a key counts as released when no auto-repeat came for this long")
       .range(0.01, 10.0);
-  c.param<double>("max_speed_xy", 0.5, "horizontal speed of a full key / full stick (m/s)").range(0.0, 10.0);
-  c.param<double>("max_speed_z", 0.5, "vertical speed of a full key / full stick (m/s)").range(0.0, 10.0);
-  c.param<double>("max_yaw_rate_deg", 45.0, "yaw rate of a full key / full stick (deg/s)").range(0.0, 720.0);
-  c.param<double>("dead_zone", 0.1, "joystick: share of the half range around the centre that is zero").range(0.0, 0.95);
+  c.param<double>("max_speed_xy", 0.5, "horizontal speed of a full key / full stick (m/s)")
+      .range(0.0, 10.0);
+  c.param<double>("max_speed_z", 0.5, "vertical speed of a full key / full stick (m/s)")
+      .range(0.0, 10.0);
+  c.param<double>("max_yaw_rate_deg", 45.0, "yaw rate of a full key / full stick (deg/s)")
+      .range(0.0, 720.0);
+  c.param<double>("dead_zone", 0.1,
+                  "joystick: share of the half range around the centre that is zero")
+      .range(0.0, 0.95);
   c.param<int>("axis_vx", 1, "joystick axis for forward (stick up = forward)").range(-1, 31);
   c.param<int>("axis_vy", 0, "joystick axis for sideways (stick left = left)").range(-1, 31);
   c.param<int>("axis_vz", 3, "joystick axis for up/down (stick up = up)").range(-1, 31);
@@ -48,7 +65,8 @@ void Teleop::declare(Contract& c) {
   c.param<int>("button_emergency", 2, "joystick button: emergency (motors off)").range(-1, 255);
   c.param<int>("button_reset", 3, "joystick button: reset").range(-1, 255);
   c.param<int>("button_hover", 4, "joystick button: hover").range(-1, 255);
-  c.param<double>("reopen_s", 1.0, "joystick: retry opening a lost device this often (s)").range(0.01, 60.0);
+  c.param<double>("reopen_s", 1.0, "joystick: retry opening a lost device this often (s)")
+      .range(0.01, 60.0);
 }
 
 static Limits limits(const Params& p) {
@@ -103,7 +121,8 @@ void Teleop::open_input(Context& ctx) {
     own_fd_ = false;
   } else if (device_ == "keyboard") {
     if (!isatty(STDIN_FILENO)) {
-      ctx.log().warn("stdin is not a terminal: no keyboard input, the operator commands stay hover");
+      ctx.log().warn(
+          "stdin is not a terminal: no keyboard input, the operator commands stay hover");
       ctx.count("no_terminal");
       return;
     }
@@ -116,11 +135,13 @@ void Teleop::open_input(Context& ctx) {
       raw.c_cc[VTIME] = 0;
       if (tcsetattr(fd_, TCSANOW, &raw) == 0) tty_raw_ = true;
     }
-    ctx.log().info("keyboard: w/s a/d r/f q/e move, space hover, t take-off, l land, x emergency, c reset");
+    ctx.log().info(
+        "keyboard: w/s a/d r/f q/e move, space hover, t take-off, l land, x emergency, c reset");
   } else {
     fd_ = ::open(joystick_path_.c_str(), O_RDONLY | O_NONBLOCK);
     if (fd_ < 0) {
-      ctx.log().warn("cannot open joystick {}: {} (retrying)", joystick_path_, std::strerror(errno));
+      ctx.log().warn("cannot open joystick {}: {} (retrying)", joystick_path_,
+                     std::strerror(errno));
       ctx.count("joystick_open_failed");
       next_open_ = ctx.now() + from_seconds(reopen_s_);
       return;
@@ -147,10 +168,17 @@ void Teleop::close_input() {
 void Teleop::apply(Context& ctx, Action a) {
   using VA = msg::VelocityCommand::Action;
   switch (a) {
-    case Action::kNone: return;
-    case Action::kTakeOff: pending_ = VA::kTakeOff; break;
-    case Action::kLand: pending_ = VA::kLand; break;
-    case Action::kEmergency: pending_ = VA::kEmergency; break;  // wins over anything pending
+    case Action::kNone:
+      return;
+    case Action::kTakeOff:
+      pending_ = VA::kTakeOff;
+      break;
+    case Action::kLand:
+      pending_ = VA::kLand;
+      break;
+    case Action::kEmergency:
+      pending_ = VA::kEmergency;
+      break;  // wins over anything pending
     case Action::kReset: {
       msg::Trigger t;
       t.stamp = ctx.now();
@@ -204,7 +232,8 @@ void Teleop::read_joystick(Context& ctx) {
     partial_n_ = 0;
     js_event e;
     std::memcpy(&e, partial_, sizeof e);
-    const auto a = stick_.event(static_cast<std::uint8_t>(e.type & ~JS_EVENT_INIT), e.number, e.value);
+    const auto a =
+        stick_.event(static_cast<std::uint8_t>(e.type & ~JS_EVENT_INIT), e.number, e.value);
     if ((e.type & JS_EVENT_INIT) == 0) apply(ctx, a);  // initial button states are no presses
   }
 }

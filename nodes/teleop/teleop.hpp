@@ -1,8 +1,8 @@
 #pragma once
 // teleop: operator velocity commands for the assisted controller (thesis 5.2.2).
+#include <termios.h>
 #include <memory>
 #include <string>
-#include <termios.h>
 #include <vector>
 
 #include "dfg/msg/control.hpp"

@@ -12,29 +12,51 @@
 namespace dfg::tello {
 
 void Tello::declare(Contract& c) {
-  c.doc("DJI/Ryze Tello over SDK 2.0 (UDP): state as navdata, velocity commands as rc at a steady rate, take-off/land/emergency; no video yet");
-  c.input<msg::VelocityCommand>("cmd", "velocity command in Q (x front, y left, z up) with actions").make_optional();
-  c.output<msg::Imu>("imu", "navdata (kind navdata): angles (rad) and velocities (m/s) in Q, stamp = receive time");
-  c.output<msg::Image>("image", "VIDEO PENDING: declared for the graph's wiring, nothing is published yet (H.264 on UDP 11111 not decoded)");
+  c.doc(
+      "DJI/Ryze Tello over SDK 2.0 (UDP): state as navdata, velocity commands as rc at a steady "
+      "rate, take-off/land/emergency; no video yet");
+  c.input<msg::VelocityCommand>("cmd", "velocity command in Q (x front, y left, z up) with actions")
+      .make_optional();
+  c.output<msg::Imu>(
+      "imu",
+      "navdata (kind navdata): angles (rad) and velocities (m/s) in Q, stamp = receive time");
+  c.output<msg::Image>("image",
+                       "VIDEO PENDING: declared for the graph's wiring, nothing is published yet "
+                       "(H.264 on UDP 11111 not decoded)");
   c.output<msg::Scalar>("battery", "battery percent, with every state datagram");
   c.output<msg::Scalar>("height", "height (m) from the state's h field, with every state datagram");
-  c.output<msg::ControllerState>("status", "connected, link lost/restored, hover on command timeout, battery low");
+  c.output<msg::ControllerState>(
+      "status", "connected, link lost/restored, hover on command timeout, battery low");
   c.param<std::string>("drone_ip", "192.168.10.1", "the Tello's address");
   c.param<int>("command_port", 8889, "the Tello's command port").range(1, 65535);
   c.param<std::string>("bind_ip", "0.0.0.0", "local address the sockets bind to");
-  c.param<int>("local_command_port", 0, "local port of the command socket (replies come back here); 0: any").range(0, 65535);
+  c.param<int>("local_command_port", 0,
+               "local port of the command socket (replies come back here); 0: any")
+      .range(0, 65535);
   c.param<int>("state_port", 8890, "local port the Tello sends its state to").range(1, 65535);
   c.param<double>("rc_rate_hz", 20.0, "rate of the rc command").range(1.0, 100.0);
-  c.param<double>("poll_rate_hz", 100.0, "how often the sockets are read (sets the state stamp resolution)").range(1.0, 10000.0);
-  c.param<double>("handshake_retry_s", 1.0, "resend 'command' until the Tello answers ok, this often (s)").range(0.01, 60.0);
-  c.param<double>("cmd_timeout_s", 0.5, "no velocity command for this long: rc 0 0 0 0 (hover)").range(0.01, 60.0);
-  c.param<double>("link_timeout_s", 1.0, "no state datagram for this long: link lost").range(0.05, 60.0);
-  c.param<int>("battery_land_percent", 15, "land when the battery falls below this (0: never)").range(0, 100);
-  c.param<double>("max_speed_xy", 1.0, "horizontal speed that maps to stick 100 (m/s)").range(0.01, 20.0);
-  c.param<double>("max_speed_z", 1.0, "vertical speed that maps to stick 100 (m/s)").range(0.01, 20.0);
-  c.param<double>("max_yaw_rate_deg", 100.0, "yaw rate that maps to stick 100 (deg/s)").range(1.0, 1000.0);
-  c.param<bool>("land_on_stop", true, "when the graph stops: rc 0 0 0 0 and land (false: only rc 0 0 0 0)");
-  c.param<double>("velocity_unit_m", 0.1, "metres per unit of vgx/vgy/vgz (0.1: dm/s)").range(1e-4, 10.0);
+  c.param<double>("poll_rate_hz", 100.0,
+                  "how often the sockets are read (sets the state stamp resolution)")
+      .range(1.0, 10000.0);
+  c.param<double>("handshake_retry_s", 1.0,
+                  "resend 'command' until the Tello answers ok, this often (s)")
+      .range(0.01, 60.0);
+  c.param<double>("cmd_timeout_s", 0.5, "no velocity command for this long: rc 0 0 0 0 (hover)")
+      .range(0.01, 60.0);
+  c.param<double>("link_timeout_s", 1.0, "no state datagram for this long: link lost")
+      .range(0.05, 60.0);
+  c.param<int>("battery_land_percent", 15, "land when the battery falls below this (0: never)")
+      .range(0, 100);
+  c.param<double>("max_speed_xy", 1.0, "horizontal speed that maps to stick 100 (m/s)")
+      .range(0.01, 20.0);
+  c.param<double>("max_speed_z", 1.0, "vertical speed that maps to stick 100 (m/s)")
+      .range(0.01, 20.0);
+  c.param<double>("max_yaw_rate_deg", 100.0, "yaw rate that maps to stick 100 (deg/s)")
+      .range(1.0, 1000.0);
+  c.param<bool>("land_on_stop", true,
+                "when the graph stops: rc 0 0 0 0 and land (false: only rc 0 0 0 0)");
+  c.param<double>("velocity_unit_m", 0.1, "metres per unit of vgx/vgy/vgz (0.1: dm/s)")
+      .range(1e-4, 10.0);
 }
 
 Tello::Tello(const Params& p)
@@ -141,7 +163,8 @@ void Tello::on_state(Context& ctx, const std::string& text) {
     ctx.log().warn("tello: battery {}% below {}%: landing", s->battery, battery_land_);
     send(ctx, "land");
     status(ctx, L::kAlert, "battery_low",
-           "battery " + std::to_string(s->battery) + "% below " + std::to_string(battery_land_) + "%: landing");
+           "battery " + std::to_string(s->battery) + "% below " + std::to_string(battery_land_) +
+               "%: landing");
   }
 }
 
@@ -188,7 +211,8 @@ void Tello::send_rc(Context& ctx) {
   if (!fresh && !cmd_timed_out_) {
     cmd_timed_out_ = true;
     ctx.count("hover_timeouts");
-    status(ctx, L::kWarning, "hover_no_command", "no velocity command within the timeout: hovering");
+    status(ctx, L::kWarning, "hover_no_command",
+           "no velocity command within the timeout: hovering");
   }
   const Rc rc = fresh ? to_rc(last_cmd_, lim_) : Rc{};
   if (send(ctx, rc.text())) ctx.count("rc_sent");
@@ -196,13 +220,16 @@ void Tello::send_rc(Context& ctx) {
 
 void Tello::on_command(Context& ctx, const msg::VelocityCommand& c) {
   using A = msg::VelocityCommand::Action;
-  if (!std::isfinite(c.vx) || !std::isfinite(c.vy) || !std::isfinite(c.vz) || !std::isfinite(c.yaw_rate)) {
+  if (!std::isfinite(c.vx) || !std::isfinite(c.vy) || !std::isfinite(c.vz) ||
+      !std::isfinite(c.yaw_rate)) {
     ctx.count("dropped_nan_command");
     ctx.log().warn("tello: command with NaN/inf dropped");
     return;
   }
   if (c.action != A::kNone) {
-    const char* text = c.action == A::kTakeOff ? "takeoff" : c.action == A::kLand ? "land" : "emergency";
+    const char* text = c.action == A::kTakeOff ? "takeoff"
+                       : c.action == A::kLand  ? "land"
+                                               : "emergency";
     if (c.action == A::kTakeOff && battery_landed_) {
       ctx.count("takeoff_refused_battery");
       ctx.log().warn("tello: take-off refused, battery low");

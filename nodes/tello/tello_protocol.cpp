@@ -18,15 +18,19 @@ std::optional<TelloState> parse_state(const std::string& text, std::string* erro
     if (end == std::string::npos) end = text.size();
     std::string item = text.substr(pos, end - pos);
     pos = end + 1;
-    while (!item.empty() && (item.back() == '\r' || item.back() == '\n' || item.back() == ' ')) item.pop_back();
-    while (!item.empty() && (item.front() == '\r' || item.front() == '\n' || item.front() == ' ')) item.erase(0, 1);
+    while (!item.empty() && (item.back() == '\r' || item.back() == '\n' || item.back() == ' '))
+      item.pop_back();
+    while (!item.empty() && (item.front() == '\r' || item.front() == '\n' || item.front() == ' '))
+      item.erase(0, 1);
     if (item.empty()) continue;
     const std::size_t colon = item.find(':');
-    if (colon == std::string::npos || colon == 0) return fail("field without a key: '" + item + "'");
+    if (colon == std::string::npos || colon == 0)
+      return fail("field without a key: '" + item + "'");
     const std::string key = item.substr(0, colon), val = item.substr(colon + 1);
     char* e = nullptr;
     const double v = std::strtod(val.c_str(), &e);
-    if (val.empty() || *e != '\0' || !std::isfinite(v)) return fail("bad value for " + key + ": '" + val + "'");
+    if (val.empty() || *e != '\0' || !std::isfinite(v))
+      return fail("bad value for " + key + ": '" + val + "'");
     kv[key] = v;
   }
   for (const char* k : {"pitch", "roll", "yaw", "vgx", "vgy", "vgz", "bat"})

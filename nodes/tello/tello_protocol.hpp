@@ -14,7 +14,7 @@ struct TelloState {
   double pitch_deg = 0, roll_deg = 0, yaw_deg = 0;
   double vgx = 0, vgy = 0, vgz = 0;  ///< drone units (dm/s per the brief; see README)
   double height_cm = 0, tof_cm = 0, baro_m = 0;
-  int battery = -1;  ///< percent
+  int battery = -1;   ///< percent
   double time_s = 0;  ///< motor time
 };
 
@@ -29,8 +29,9 @@ struct RcLimits {
 };
 
 struct Rc {
-  int a = 0, b = 0, c = 0, d = 0;  ///< left/right (+right), forward/back (+forward), up/down (+up), yaw (+clockwise)
-  std::string text() const;        ///< "rc a b c d"
+  int a = 0, b = 0, c = 0,
+      d = 0;  ///< left/right (+right), forward/back (+forward), up/down (+up), yaw (+clockwise)
+  std::string text() const;  ///< "rc a b c d"
 };
 
 /// Maps a command in Q (x front, y left, z up, yaw positive left) to stick values -100..100.

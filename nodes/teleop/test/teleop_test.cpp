@@ -1,9 +1,9 @@
 // teleop through the node harness: scripted key and js_event streams through a pipe.
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <linux/joystick.h>
 #include <stdlib.h>
 #include <termios.h>
-#include <linux/joystick.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -34,7 +34,9 @@ struct Pipe {
     if (r >= 0) close(r);
     if (w >= 0) close(w);
   }
-  void send(const std::string& s) const { ASSERT_EQ(write(w, s.data(), s.size()), (ssize_t)s.size()); }
+  void send(const std::string& s) const {
+    ASSERT_EQ(write(w, s.data(), s.size()), (ssize_t)s.size());
+  }
   void send(const void* p, std::size_t n) const { ASSERT_EQ(write(w, p, n), (ssize_t)n); }
   std::string drain() const {
     fcntl(r, F_SETFL, fcntl(r, F_GETFL) | O_NONBLOCK);
@@ -47,8 +49,8 @@ struct Pipe {
 };
 
 NodeRunner keyboard(const Pipe& p, dfg::Value::Map extra = {}) {
-  dfg::Value::Map m{{"device", "keyboard"}, {"input_fd", p.r},       {"rate_hz", 20.0},
-                    {"key_timeout_s", 0.3}, {"max_speed_xy", 0.8},   {"max_speed_z", 0.4},
+  dfg::Value::Map m{{"device", "keyboard"},    {"input_fd", p.r},     {"rate_hz", 20.0},
+                    {"key_timeout_s", 0.3},    {"max_speed_xy", 0.8}, {"max_speed_z", 0.4},
                     {"max_yaw_rate_deg", 90.0}};
   for (auto& [k, v] : extra) m[k] = v;
   return NodeRunner::of<dfg::teleop::Teleop>(m);
@@ -88,7 +90,8 @@ TEST(TeleopKeyboard, HeldKeyMovesAndReleaseStopsAfterTheTimeout) {
   // steady rate: one command per 50 ms, stamped with the tick time
   auto all = r.outputs<VelocityCommand>("cmd");
   ASSERT_EQ(all.size(), 17u);
-  for (std::size_t i = 0; i < all.size(); ++i) EXPECT_EQ(all[i]->stamp, from_seconds(0.05 * (i + 1)));
+  for (std::size_t i = 0; i < all.size(); ++i)
+    EXPECT_EQ(all[i]->stamp, from_seconds(0.05 * (i + 1)));
 }
 
 TEST(TeleopKeyboard, EveryMotionKeyMapsToItsAxisInQ) {
@@ -98,8 +101,8 @@ TEST(TeleopKeyboard, EveryMotionKeyMapsToItsAxisInQ) {
   struct Case {
     char key;
     double vx, vy, vz, yaw;
-  } cases[] = {{'w', 0.8, 0, 0, 0}, {'s', -0.8, 0, 0, 0},  {'a', 0, 0.8, 0, 0},
-               {'d', 0, -0.8, 0, 0}, {'r', 0, 0, 0.4, 0},   {'f', 0, 0, -0.4, 0},
+  } cases[] = {{'w', 0.8, 0, 0, 0},      {'s', -0.8, 0, 0, 0},     {'a', 0, 0.8, 0, 0},
+               {'d', 0, -0.8, 0, 0},     {'r', 0, 0, 0.4, 0},      {'f', 0, 0, -0.4, 0},
                {'q', 0, 0, 0, M_PI / 2}, {'E', 0, 0, 0, -M_PI / 2}};
   double t = 0;
   for (const auto& k : cases) {
@@ -163,7 +166,9 @@ TEST(TeleopKeyboard, ActionKeysGoOutOnceAndResetIsATrigger) {
 TEST(TeleopKeyboard, UnknownBytesAreCountedAndIgnored) {
   Pipe p;
   auto r = keyboard(p);
-  p.send("\x1b[A" "9w");  // an arrow key (ESC [ A, not a left "a"), a digit, then w
+  p.send(
+      "\x1b[A"
+      "9w");  // an arrow key (ESC [ A, not a left "a"), a digit, then w
   r.advance_to(from_seconds(0.05));
   EXPECT_EQ(r.counter("ignored_keys"), 4);
   EXPECT_EQ(r.last<VelocityCommand>("cmd")->vy, 0.0);  // the arrow did not move left
@@ -182,11 +187,15 @@ TEST(TeleopKeyboard, WithoutATerminalItStillPublishesHoverCommands) {
 
 TEST(TeleopJoystick, AxesWithDeadZoneButtonsAndSplitEvents) {
   Pipe p;
-  auto r = NodeRunner::of<dfg::teleop::Teleop>({{"device", "joystick"}, {"input_fd", p.r},
-                                                {"rate_hz", 10.0}, {"dead_zone", 0.2},
-                                                {"max_speed_xy", 1.0}, {"max_yaw_rate_deg", 60.0}});
+  auto r = NodeRunner::of<dfg::teleop::Teleop>({{"device", "joystick"},
+                                                {"input_fd", p.r},
+                                                {"rate_hz", 10.0},
+                                                {"dead_zone", 0.2},
+                                                {"max_speed_xy", 1.0},
+                                                {"max_yaw_rate_deg", 60.0}});
   // initial state events (JS_EVENT_INIT) set axes but press no button
-  js_event init[] = {ev(JS_EVENT_BUTTON | JS_EVENT_INIT, 0, 1), ev(JS_EVENT_AXIS | JS_EVENT_INIT, 1, 0)};
+  js_event init[] = {ev(JS_EVENT_BUTTON | JS_EVENT_INIT, 0, 1),
+                     ev(JS_EVENT_AXIS | JS_EVENT_INIT, 1, 0)};
   p.send(init, sizeof init);
   r.advance_to(from_seconds(0.1));
   EXPECT_EQ(r.last<VelocityCommand>("cmd")->action, Action::kNone);
@@ -223,8 +232,10 @@ TEST(TeleopJoystick, AxesWithDeadZoneButtonsAndSplitEvents) {
 }
 
 TEST(TeleopJoystick, MissingDeviceIsRetriedAndCommandsHover) {
-  auto r = NodeRunner::of<dfg::teleop::Teleop>(
-      {{"device", "joystick"}, {"joystick_path", "/nonexistent/js9"}, {"reopen_s", 0.25}, {"rate_hz", 20.0}});
+  auto r = NodeRunner::of<dfg::teleop::Teleop>({{"device", "joystick"},
+                                                {"joystick_path", "/nonexistent/js9"},
+                                                {"reopen_s", 0.25},
+                                                {"rate_hz", 20.0}});
   r.advance_to(from_seconds(1.0));
   EXPECT_GE(r.counter("joystick_open_failed"), 4);
   EXPECT_EQ(r.outputs<VelocityCommand>("cmd").size(), 20u);
@@ -281,7 +292,8 @@ TEST(TeleopAlerts, SoundFileIsPlayedByTheConfiguredPlayer) {
   unlink(played.c_str());
   rmdir(dir);
   // a player that does not exist is counted, not thrown
-  auto r2 = keyboard(in, {{"alert_fd", out.w}, {"alert_sound", played}, {"sound_player", "no-such-player-xyz"}});
+  auto r2 = keyboard(
+      in, {{"alert_fd", out.w}, {"alert_sound", played}, {"sound_player", "no-such-player-xyz"}});
   r2.push("state", alert);
   r2.step();
   EXPECT_EQ(r2.counter("sound_failed"), 1);
@@ -301,7 +313,8 @@ TEST(TeleopKeyboard, TerminalIsRawWhileRunningAndRestoredAtStop) {
   const int saved_stdin = dup(STDIN_FILENO);
   ASSERT_EQ(dup2(slave, STDIN_FILENO), STDIN_FILENO);
   {
-    auto r = NodeRunner::of<dfg::teleop::Teleop>({{"device", "keyboard"}, {"rate_hz", 20.0}, {"max_speed_xy", 0.8}});
+    auto r = NodeRunner::of<dfg::teleop::Teleop>(
+        {{"device", "keyboard"}, {"rate_hz", 20.0}, {"max_speed_xy", 0.8}});
     r.start();
     termios during{};
     tcgetattr(STDIN_FILENO, &during);

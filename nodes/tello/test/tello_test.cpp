@@ -88,12 +88,14 @@ int free_udp_port() {
   return ntohs(a.sin_port);
 }
 
-std::string state_text(int pitch, int roll, int yaw, int vgx, int vgy, int vgz, int bat, int h = 50) {
+std::string state_text(int pitch, int roll, int yaw, int vgx, int vgy, int vgz, int bat,
+                       int h = 50) {
   char buf[256];
   std::snprintf(buf, sizeof buf,
                 "pitch:%d;roll:%d;yaw:%d;vgx:%d;vgy:%d;vgz:%d;templ:%d;temph:%d;tof:%d;h:%d;bat:%d;"
                 "baro:%.2f;time:%d;agx:%.2f;agy:%.2f;agz:%.2f;\r\n",
-                pitch, roll, yaw, vgx, vgy, vgz, 63, 66, h + 10, h, bat, 184.63, 12, -8.0, 3.0, -999.0);
+                pitch, roll, yaw, vgx, vgy, vgz, 63, 66, h + 10, h, bat, 184.63, 12, -8.0, 3.0,
+                -999.0);
   return buf;
 }
 
@@ -101,12 +103,11 @@ struct Rig {
   TelloPeer peer;
   int state_port = free_udp_port();
   NodeRunner r;
-  explicit Rig(dfg::Value::Map extra = {})
-      : r(NodeRunner::of<dfg::tello::Tello>(params(extra))) {}
+  explicit Rig(dfg::Value::Map extra = {}) : r(NodeRunner::of<dfg::tello::Tello>(params(extra))) {}
   dfg::Value::Map params(const dfg::Value::Map& extra) const {
-    dfg::Value::Map m{{"drone_ip", "127.0.0.1"}, {"bind_ip", "127.0.0.1"},
+    dfg::Value::Map m{{"drone_ip", "127.0.0.1"},     {"bind_ip", "127.0.0.1"},
                       {"command_port", peer.port()}, {"state_port", state_port},
-                      {"rc_rate_hz", 20.0}, {"poll_rate_hz", 100.0}};
+                      {"rc_rate_hz", 20.0},          {"poll_rate_hz", 100.0}};
     for (auto& [k, v] : extra) m[k] = v;
     return m;
   }
@@ -172,9 +173,9 @@ TEST(TelloState, RealDatagramBecomesNavdataInQ) {
   auto m = g.r.last<Imu>("imu");
   ASSERT_TRUE(m);
   EXPECT_EQ(m->kind, Imu::Kind::kNavdata);
-  EXPECT_NEAR(m->rot_x, -5 * kDeg, 1e-12);  // roll right-down positive = rotation about Q's x
-  EXPECT_NEAR(m->rot_y, -3 * kDeg, 1e-12);  // nose-up pitch is negative about Q's y (left)
-  EXPECT_NEAR(m->rot_z, -90 * kDeg, 1e-12); // clockwise yaw is negative about Q's z (up)
+  EXPECT_NEAR(m->rot_x, -5 * kDeg, 1e-12);   // roll right-down positive = rotation about Q's x
+  EXPECT_NEAR(m->rot_y, -3 * kDeg, 1e-12);   // nose-up pitch is negative about Q's y (left)
+  EXPECT_NEAR(m->rot_z, -90 * kDeg, 1e-12);  // clockwise yaw is negative about Q's z (up)
   EXPECT_NEAR(m->v_x, 1.2, 1e-12);
   EXPECT_NEAR(m->v_y, 0.4, 1e-12);
   EXPECT_NEAR(m->v_z, -0.6, 1e-12);
@@ -192,8 +193,11 @@ TEST(TelloState, RealDatagramBecomesNavdataInQ) {
 }
 
 TEST(TelloRc, ValuesAndSteadyRate) {
-  Rig g({{"max_speed_xy", 1.0}, {"max_speed_z", 0.5}, {"max_yaw_rate_deg", 100.0},
-         {"link_timeout_s", 10.0}, {"cmd_timeout_s", 0.5}});
+  Rig g({{"max_speed_xy", 1.0},
+         {"max_speed_z", 0.5},
+         {"max_yaw_rate_deg", 100.0},
+         {"link_timeout_s", 10.0},
+         {"cmd_timeout_s", 0.5}});
   g.connect();
   g.peer.receive(10);
   const dfg::Nanos t0 = g.r.now();
