@@ -54,7 +54,7 @@ void RelativePoseRefiner::declare(Contract& c) {
   c.output<msg::RelativePose>(
       "relative_pose",
       "the refined second camera P2' in the world frame, or the prior (refined = false)");
-  c.param("method", "usac_default", "robust estimator of cv::findEssentialMat")
+  c.param("method", "usac_fast", "robust estimator of cv::findEssentialMat")
       .one_of({"ransac", "lmeds", "usac_default", "usac_fast", "usac_accurate", "usac_parallel",
                "usac_magsac"});
   c.param<double>("threshold_px", 1.0, "inlier threshold (px; normalized by the mean focal length)")

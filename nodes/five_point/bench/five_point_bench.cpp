@@ -112,6 +112,15 @@ BENCHMARK_CAPTURE(BM_BareFindEssentialRecoverPose, usac_default, cv::USAC_DEFAUL
 BENCHMARK_CAPTURE(BM_BareFindEssentialRecoverPose, usac_magsac, cv::USAC_MAGSAC)
     ->Arg(500)
     ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_BareFindEssentialRecoverPose, usac_fast, cv::USAC_FAST)
+    ->Arg(500)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_FivePointNode, usac_fast_lm10, "usac_fast", 10)
+    ->Arg(500)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_FivePointNode, usac_fast_lm0, "usac_fast", 0)
+    ->Arg(500)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_FivePointNode, usac_default_lm10, "usac_default", 10)
     ->Arg(500)
     ->Unit(benchmark::kMillisecond);

@@ -260,7 +260,8 @@ Outcome evaluate(const RealPair& p, const char* method, double rot_deg, double d
 }  // namespace
 
 TEST(FivePoint, ExactSyntheticGeometryIsRecoveredFromAWrongPrior) {
-  for (const char* method : {"ransac", "lmeds", "usac_default", "usac_accurate", "usac_magsac"}) {
+  for (const char* method :
+       {"ransac", "lmeds", "usac_default", "usac_fast", "usac_accurate", "usac_magsac"}) {
     SCOPED_TRACE(method);
     Synthetic s0 = synthetic(300, 0.2, 0.0, RigidPose{});
     const RigidPose prior = perturbed(s0.p1, s0.p2, 5, 20);
@@ -297,7 +298,8 @@ TEST(FivePoint, NoisySyntheticGeometryPerMethod) {
   // 500 correspondences, 0.5 px noise, 20% outliers (MEASURED.md's setting) and 50%, 5 scenes
   // each, with and without the Levenberg-Marquardt step. Bounds (refined): the largest error
   // measured over all methods (README) with a margin.
-  const char* methods[] = {"ransac", "lmeds", "usac_default", "usac_accurate", "usac_magsac"};
+  const char* methods[] = {"ransac",    "lmeds",         "usac_default",
+                           "usac_fast", "usac_accurate", "usac_magsac"};
   for (double outliers : {0.2, 0.5}) {
     for (const char* method : methods) {
       if (outliers > 0.45 && std::string(method) == "lmeds") continue;  // breaks down at 50%
@@ -338,7 +340,8 @@ TEST(FivePoint, NoisySyntheticGeometryPerMethod) {
 TEST(FivePoint, EurocStereoPairGivesTheCalibratedExtrinsic) {
   if (!euroc::available()) GTEST_SKIP() << "EuRoC data not found under " << euroc::root();
   const auto pairs = stereo_pairs();
-  for (const char* method : {"ransac", "lmeds", "usac_default", "usac_accurate", "usac_magsac"}) {
+  for (const char* method :
+       {"ransac", "lmeds", "usac_default", "usac_fast", "usac_accurate", "usac_magsac"}) {
     for (const auto& p : pairs) {
       const Outcome o = evaluate(p, method, 5, 40);
       std::printf(
@@ -365,7 +368,8 @@ TEST(FivePoint, EurocLcdPairsGiveTheGroundTruthMotion) {
   EXPECT_NEAR((pairs[1].p2.t - pairs[1].p1.t).norm(), 0.32, 0.01);
   EXPECT_NEAR(dfg::five_point::rotation_angle(pairs[1].p1.R.transpose() * pairs[1].p2.R) / kDeg,
               15.6, 0.5);
-  for (const char* method : {"ransac", "lmeds", "usac_default", "usac_accurate", "usac_magsac"}) {
+  for (const char* method :
+       {"ransac", "lmeds", "usac_default", "usac_fast", "usac_accurate", "usac_magsac"}) {
     for (const auto& p : pairs) {
       const Outcome o = evaluate(p, method, 5, 30);
       std::printf(
