@@ -5,7 +5,6 @@
 
 #include <cmath>
 
-#include "dfg/msg/image.hpp"
 #include "dfg/msg/imu.hpp"
 #include "dfg/msg/scalar.hpp"
 
@@ -20,9 +19,6 @@ void Tello::declare(Contract& c) {
   c.output<msg::Imu>(
       "imu",
       "navdata (kind navdata): angles (rad) and velocities (m/s) in Q, stamp = receive time");
-  c.output<msg::Image>("image",
-                       "VIDEO PENDING: declared for the graph's wiring, nothing is published yet "
-                       "(H.264 on UDP 11111 not decoded)");
   c.output<msg::Scalar>("battery", "battery percent, with every state datagram");
   c.output<msg::Scalar>("height", "height (m) from the state's h field, with every state datagram");
   c.output<msg::ControllerState>(

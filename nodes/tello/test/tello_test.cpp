@@ -11,7 +11,6 @@
 #include <thread>
 #include <vector>
 
-#include "dfg/msg/image.hpp"
 #include "dfg/msg/imu.hpp"
 #include "dfg/msg/scalar.hpp"
 #include "dfg/testing.hpp"
@@ -313,14 +312,10 @@ TEST(TelloSockets, BadAddressIsReportedNotThrown) {
   EXPECT_EQ(r.last<ControllerState>("status")->state, "socket_failed");
 }
 
-TEST(TelloVideo, ImageOutputIsDeclaredButSilentUntilVideoIsDone) {
+TEST(TelloVideo, NoImageOutputUntilVideoIsDecoded) {
+  // The H.264 stream is not decoded yet: the node must not pretend to have a camera.
   Rig g({{"link_timeout_s", 10.0}});
-  g.connect();
-  ASSERT_NE(g.r.contract().find_output("image"), nullptr);
-  g.peer.send_state(g.state_port, state_text(0, 0, 0, 0, 0, 0, 80));
-  g.r.advance_to(g.r.now() + from_seconds(0.1));
-  EXPECT_TRUE(g.r.outputs<dfg::msg::Image>("image").empty());
-  EXPECT_EQ(g.r.outputs<Imu>("imu").size(), 1u);
+  EXPECT_EQ(g.r.contract().find_output("image"), nullptr);
 }
 
 TEST(TelloStop, HoversAndLandsWhenTheGraphStops) {
