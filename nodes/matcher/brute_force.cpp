@@ -10,12 +10,13 @@
 namespace dfg::matching {
 namespace {
 
-// The running two smallest values (and their indices) of many rows at once: element-wise over
-// i, so the compiler vectorizes it.
-template <class T>
-inline void update_rows(const T* col, int n, int j, T* r1, T* r2, int* ri1, int* ri2) {
+// The running two smallest values (and their indices) of many rows at once, for column j:
+// element-wise over i, so the compiler vectorizes it. value(i) is row i's value in column j
+// (anything that orders row i's candidates like their distances do).
+template <class T, class Value>
+inline void update_rows(Value value, int n, int j, T* r1, T* r2, int* ri1, int* ri2) {
   for (int i = 0; i < n; ++i) {
-    const T v = col[i];
+    const T v = value(i);
     const bool lt1 = v < r1[i], lt2 = v < r2[i];
     r2[i] = lt1 ? r1[i] : (lt2 ? v : r2[i]);
     ri2[i] = lt1 ? ri1[i] : (lt2 ? j : ri2[i]);
@@ -24,10 +25,10 @@ inline void update_rows(const T* col, int n, int j, T* r1, T* r2, int* ri1, int*
   }
 }
 
-// The two smallest values of one column: kept per lane (so it vectorizes like update_rows),
-// then the lanes' winners merged.
-template <class T>
-inline void column_top2(const T* col, int n, T& m1, T& m2, int& i1, int& i2) {
+// The two smallest values of one column (value(i) for row i): kept per lane, so it vectorizes
+// like update_rows, then the lanes' winners merged.
+template <class T, class Value>
+inline void column_top2(Value value, int n, T& m1, T& m2, int& i1, int& i2) {
   constexpr int L = 16;
   constexpr T kMax = std::numeric_limits<T>::max();
   T l1[L], l2[L];
@@ -39,7 +40,7 @@ inline void column_top2(const T* col, int n, T& m1, T& m2, int& i1, int& i2) {
   int i0 = 0;
   for (; i0 + L <= n; i0 += L) {
     for (int l = 0; l < L; ++l) {
-      const T v = col[i0 + l];
+      const T v = value(i0 + l);
       const bool lt1 = v < l1[l], lt2 = v < l2[l];
       l2[l] = lt1 ? l1[l] : (lt2 ? v : l2[l]);
       li2[l] = lt1 ? li1[l] : (lt2 ? i0 + l : li2[l]);
@@ -65,7 +66,7 @@ inline void column_top2(const T* col, int n, T& m1, T& m2, int& i1, int& i2) {
     offer(l1[l], li1[l]);
     offer(l2[l], li2[l]);
   }
-  for (int i = i0; i < n; ++i) offer(col[i], i);
+  for (int i = i0; i < n; ++i) offer(value(i), i);
 }
 
 template <class T>
@@ -146,42 +147,59 @@ std::vector<msg::Match> L2Matcher::match(const float* a, int na, const float* b,
   c2_.resize(nbu);
   ci1_.resize(nbu);
   ci2_.resize(nbu);
+  // Squared distance d(i, j) = na2[i] + nb2[j] - 2 G(i, j): row i orders its candidates by
+  // nb2[j] - 2G, column j by na2[i] - 2G; the constant is added back afterwards. G is read
+  // twice per column while it is in L1 and never rewritten.
   const float* na2 = na2_.data();
   for (int j = 0; j < nb; ++j) {
-    float* col = d_.data() + static_cast<std::ptrdiff_t>(j) * na;
+    const float* g = d_.data() + static_cast<std::ptrdiff_t>(j) * na;
     const float bj = nb2_[j];
-    for (int i = 0; i < na; ++i) col[i] = na2[i] + bj - 2.0f * col[i];  // squared distance
-    update_rows(col, na, j, r1_.data(), r2_.data(), ri1_.data(), ri2_.data());
+    update_rows<float>([&](int i) { return bj - 2.0f * g[i]; }, na, j, r1_.data(), r2_.data(),
+                       ri1_.data(), ri2_.data());
     const auto ju = static_cast<std::size_t>(j);
-    column_top2(col, na, c1_[ju], c2_[ju], ci1_[ju], ci2_[ju]);
+    column_top2<float>([&](int i) { return na2[i] - 2.0f * g[i]; }, na, c1_[ju], c2_[ju], ci1_[ju],
+                       ci2_[ju]);
   }
 
+  // Ratio test on the GEMM distances; a decision within the GEMM's rounding of the threshold
+  // is taken again on exact distances, so the result is that of a direct L2 matcher.
+  const float max_b2 = nb2_.size() ? nb2_.maxCoeff() : 0.f,
+              max_a2 = na2_.size() ? na2_.maxCoeff() : 0.f;
+  const double r2 = static_cast<double>(s.ratio) * s.ratio;
+  auto decide_gemm = [&](int c1, int c2, double d1, double d2, double scale, auto exact) {
+    if (c1 < 0 || c2 < 0) return -1;
+    const double margin = 1e-5 * scale;
+    if (d1 < r2 * d2 - margin) return c1;
+    if (d1 > r2 * d2 + margin) return -1;
+    float unused = 0;
+    return decide(c1, c2, s.ratio, exact, unused);
+  };
   std::vector<int> fwd(nau, -1), bwd(nbu, -1);
-  std::vector<float> fwd_d(nau, 0.f);
-  float unused = 0;
   for (int i = 0; i < na; ++i) {
     const auto iu = static_cast<std::size_t>(i);
-    fwd[iu] = decide(
-        ri1_[iu], ri2_[iu], s.ratio,
-        [&](int j) {
-          return l2(a + iu * static_cast<std::size_t>(dim),
-                    b + static_cast<std::size_t>(j) * static_cast<std::size_t>(dim), dim);
-        },
-        fwd_d[iu]);
+    const float* ai = a + iu * static_cast<std::size_t>(dim);
+    fwd[iu] = decide_gemm(
+        ri1_[iu], ri2_[iu], r1_[iu] + na2[i], r2_[iu] + na2[i], na2[i] + max_b2, [&](int j) {
+          return l2(ai, b + static_cast<std::size_t>(j) * static_cast<std::size_t>(dim), dim);
+        });
   }
   if (s.mutual) {
     for (int j = 0; j < nb; ++j) {
       const auto ju = static_cast<std::size_t>(j);
-      bwd[ju] = decide(
-          ci1_[ju], ci2_[ju], s.ratio,
-          [&](int i) {
-            return l2(b + ju * static_cast<std::size_t>(dim),
-                      a + static_cast<std::size_t>(i) * static_cast<std::size_t>(dim), dim);
-          },
-          unused);
+      const float* bj = b + ju * static_cast<std::size_t>(dim);
+      bwd[ju] = decide_gemm(
+          ci1_[ju], ci2_[ju], c1_[ju] + nb2_[j], c2_[ju] + nb2_[j], nb2_[j] + max_a2, [&](int i) {
+            return l2(bj, a + static_cast<std::size_t>(i) * static_cast<std::size_t>(dim), dim);
+          });
     }
   }
-  return combine(fwd, fwd_d, bwd, s.mutual);
+  std::vector<float> no_d(nau, 0.f);
+  std::vector<msg::Match> out = combine(fwd, no_d, bwd, s.mutual);
+  for (auto& m : out)  // the exact distance of every kept match
+    m.distance = static_cast<float>(
+        l2(a + static_cast<std::size_t>(m.first) * static_cast<std::size_t>(dim),
+           b + static_cast<std::size_t>(m.second) * static_cast<std::size_t>(dim), dim));
+  return out;
 }
 
 std::vector<msg::Match> HammingMatcher::match(const std::uint8_t* a, int na, const std::uint8_t* b,
@@ -202,9 +220,12 @@ std::vector<msg::Match> HammingMatcher::match(const std::uint8_t* a, int na, con
   for (int j = 0; j < nb; ++j) {
     const std::uint8_t* bj = b + static_cast<std::size_t>(j) * bu;
     for (std::size_t i = 0; i < nau; ++i) d_[i] = hamming(a + i * bu, bj, bytes);
-    update_rows(d_.data(), na, j, r1_.data(), r2_.data(), ri1_.data(), ri2_.data());
+    const std::int32_t* d = d_.data();
+    update_rows<std::int32_t>([&](int i) { return d[i]; }, na, j, r1_.data(), r2_.data(),
+                              ri1_.data(), ri2_.data());
     const auto ju = static_cast<std::size_t>(j);
-    column_top2(d_.data(), na, c1_[ju], c2_[ju], ci1_[ju], ci2_[ju]);
+    column_top2<std::int32_t>([&](int i) { return d[i]; }, na, c1_[ju], c2_[ju], ci1_[ju],
+                              ci2_[ju]);
   }
   std::vector<int> fwd(nau, -1), bwd(nbu, -1);
   std::vector<float> fwd_d(nau, 0.f);
