@@ -317,19 +317,22 @@ TEST(Executor, ServiceCallsReturnRepliesOrTimeOut) {
 nodes:
   c: {type: counter, params: {count: 10, rate_hz: 100}}
   total: {type: accumulator, inputs: {in: c/out}, params: {service_cost_ms: COST}}
-  monitor: {type: monitor, clients: {total: total/total}, params: {rate_hz: 50, timeout_ms: 20, count: 5}}
+  monitor: {type: monitor, clients: {total: total/total}, params: {rate_hz: 50, timeout_ms: TIMEOUT, count: 5}}
 )";
-  auto run = [&](const std::string& cost) {
+  // Wall clock: the fast case gets a timeout no scheduling hiccup on a loaded machine reaches;
+  // the slow case's replies take 60 ms of sleep, always past its 20 ms timeout.
+  auto run = [&](const std::string& cost, const std::string& timeout) {
     std::string t = text;
     t.replace(t.find("COST"), 4, cost);
+    t.replace(t.find("TIMEOUT"), 7, timeout);
     auto r = dfg::Executor(graph(t), catalog()).run();
     EXPECT_TRUE(r.ok) << r.error;
     return metrics_of(r, "monitor");
   };
-  auto fast = run("0");
+  auto fast = run("0", "2000");
   EXPECT_EQ(fast.outputs[0].published, 5);
   EXPECT_EQ(fast.counters.count("call_timeout"), 0u);
-  auto slow = run("60");  // every reply takes 60 ms; the client waits 20 ms
+  auto slow = run("60", "20");  // every reply takes 60 ms; the client waits 20 ms
   EXPECT_EQ(slow.outputs[0].published, 0);
   EXPECT_EQ(slow.counters.at("call_timeout"), 5);
 }
