@@ -1,7 +1,7 @@
 # Every folder with a CMakeLists.txt is one node plugin. DFG_NODES (a ;-list of folder names)
 # builds a subset, e.g. -DDFG_NODES="demo;sift" for a quick build.
 set(DFG_NODES "" CACHE STRING "node folders to build (empty: all)")
-file(GLOB children RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
+file(GLOB children CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
 list(SORT children)
 foreach(child ${children})
   if(DFG_NODES AND NOT child IN_LIST DFG_NODES)
