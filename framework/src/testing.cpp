@@ -1,5 +1,6 @@
 #include "dfg/testing.hpp"
 
+#include <cstdio>
 #include <map>
 #include <stdexcept>
 
@@ -8,6 +9,17 @@
 #include "params_resolve.hpp"
 
 namespace dfg::testing {
+
+std::string plugin_file(const std::string& folder) {
+  for (const auto& dir : Catalog::default_search_path()) {
+    const std::string path = dir + "/libdfg_" + folder + ".so";
+    if (FILE* f = std::fopen(path.c_str(), "rb")) {
+      std::fclose(f);
+      return path;
+    }
+  }
+  return {};
+}
 
 namespace {
 int index_of(const std::vector<PortSpec>& ports, std::string_view name) {

@@ -23,6 +23,10 @@
 
 namespace dfg::testing {
 
+/// The plugin file libdfg_<folder>.so of a node folder, looked up on the plugin search path
+/// (DFG_PLUGIN_PATH first, as ctest sets it); "" when it is not built.
+std::string plugin_file(const std::string& folder);
+
 class NodeRunner {
  public:
   /// Constructs node type N (linked into the test) with `params` over its declared defaults.

@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
-#include <filesystem>
 
 #include <Eigen/Geometry>
 #include <cstring>
@@ -468,17 +467,8 @@ TEST(FivePoint, BadInputPassesThePriorOrDropsNeverCrashes) {
   EXPECT_EQ(same->inliers, 0);
 }
 
-namespace {
-std::string plugin_path(const char* name) {
-  const char* dir = std::getenv("DFG_PLUGIN_PATH");
-  if (!dir || !*dir) return {};
-  const std::string path = std::string(dir) + "/libdfg_" + name + ".so";
-  return std::filesystem::exists(path) ? path : std::string();
-}
-}  // namespace
-
 TEST(Plugin, LoadsThroughTheCatalogWithItsContract) {
-  const std::string path = plugin_path("five_point");
+  const std::string path = dfg::testing::plugin_file("five_point");
   if (path.empty()) GTEST_SKIP() << "plugin not built or DFG_PLUGIN_PATH not set (ctest sets it)";
   dfg::Catalog catalog;
   ASSERT_TRUE(catalog.load_plugin(path))

@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
-#include <filesystem>
 
 #include <algorithm>
 #include <opencv2/imgcodecs.hpp>
@@ -266,17 +265,8 @@ TEST(Matcher, BadInputIsCountedNeverACrash) {
   EXPECT_EQ(out[0]->first->stamp, 13);
 }
 
-namespace {
-std::string plugin_path(const char* name) {
-  const char* dir = std::getenv("DFG_PLUGIN_PATH");
-  if (!dir || !*dir) return {};
-  const std::string path = std::string(dir) + "/libdfg_" + name + ".so";
-  return std::filesystem::exists(path) ? path : std::string();
-}
-}  // namespace
-
 TEST(Plugin, LoadsThroughTheCatalogWithItsContract) {
-  const std::string path = plugin_path("matcher");
+  const std::string path = dfg::testing::plugin_file("matcher");
   if (path.empty()) GTEST_SKIP() << "plugin not built or DFG_PLUGIN_PATH not set (ctest sets it)";
   dfg::Catalog catalog;
   ASSERT_TRUE(catalog.load_plugin(path))

@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
-#include <filesystem>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -252,17 +251,8 @@ TEST(Sift, ParametersAreCheckedLikeTheGraphLoader) {
   EXPECT_THROW(NodeRunner::of<FeatureExtractor>({{"max_features", 0}}), dfg::ValueError);
 }
 
-namespace {
-std::string plugin_path(const char* name) {
-  const char* dir = std::getenv("DFG_PLUGIN_PATH");
-  if (!dir || !*dir) return {};
-  const std::string path = std::string(dir) + "/libdfg_" + name + ".so";
-  return std::filesystem::exists(path) ? path : std::string();
-}
-}  // namespace
-
 TEST(Plugin, LoadsThroughTheCatalogWithItsContract) {
-  const std::string path = plugin_path("sift");
+  const std::string path = dfg::testing::plugin_file("sift");
   if (path.empty()) GTEST_SKIP() << "plugin not built or DFG_PLUGIN_PATH not set (ctest sets it)";
   dfg::Catalog catalog;
   ASSERT_TRUE(catalog.load_plugin(path))
