@@ -1,6 +1,7 @@
 #pragma once
 // Test helpers: the EuRoC V1_01 micro excerpt (../shared/data) as key images and features.
-// (A copy lives in each vision node's test folder: nodes share no code.)
+// Shared by the vision nodes' tests (test/support is on every node test's include path); nodes
+// themselves share no code.
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
