@@ -49,4 +49,23 @@ msg::Imu ImuModel::raw(const Vec3& gyro, const Vec3& accel) {
   return m;
 }
 
+NavdataNoise navdata_noise_from(const Params& p) {
+  NavdataNoise nav;
+  nav.velocity_noise = p.get<double>("navdata_velocity_noise");
+  nav.velocity_bias = p.get<double>("navdata_velocity_bias");
+  nav.velocity_bias_walk = p.get<double>("navdata_velocity_bias_walk");
+  nav.angle_noise = p.get<double>("navdata_angle_noise");
+  nav.yaw_bias_walk = p.get<double>("navdata_yaw_bias_walk");
+  return nav;
+}
+
+RawNoise raw_noise_from(const Params& p) {
+  RawNoise raw;
+  raw.gyro_noise = p.get<double>("raw_gyro_noise");
+  raw.gyro_bias = p.get<double>("raw_gyro_bias");
+  raw.accel_noise = p.get<double>("raw_accel_noise");
+  raw.accel_bias = p.get<double>("raw_accel_bias");
+  return raw;
+}
+
 }  // namespace dfg::drone_source

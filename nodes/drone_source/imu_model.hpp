@@ -15,6 +15,7 @@
 #include <cstdint>
 
 #include "dfg/msg/imu.hpp"
+#include "dfg/value.hpp"
 #include "rng.hpp"
 #include "vec3.hpp"
 
@@ -56,5 +57,9 @@ class ImuModel {
   double last_t_ = 0;
   bool started_ = false;
 };
+
+/// The noise settings from the node's navdata_* / raw_* parameters (both backends use them).
+NavdataNoise navdata_noise_from(const Params& p);
+RawNoise raw_noise_from(const Params& p);
 
 }  // namespace dfg::drone_source

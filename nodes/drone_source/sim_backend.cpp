@@ -298,17 +298,8 @@ std::unique_ptr<SimBackend> SimBackend::from_params(const Params& p) {
   dp.turbulence_time = p.get<double>("turbulence_time");
   dp.step = p.get<double>("physics_step");
 
-  NavdataNoise nav;
-  nav.velocity_noise = p.get<double>("navdata_velocity_noise");
-  nav.velocity_bias = p.get<double>("navdata_velocity_bias");
-  nav.velocity_bias_walk = p.get<double>("navdata_velocity_bias_walk");
-  nav.angle_noise = p.get<double>("navdata_angle_noise");
-  nav.yaw_bias_walk = p.get<double>("navdata_yaw_bias_walk");
-  RawNoise raw;
-  raw.gyro_noise = p.get<double>("raw_gyro_noise");
-  raw.gyro_bias = p.get<double>("raw_gyro_bias");
-  raw.accel_noise = p.get<double>("raw_accel_noise");
-  raw.accel_bias = p.get<double>("raw_accel_bias");
+  const NavdataNoise nav = navdata_noise_from(p);
+  const RawNoise raw = raw_noise_from(p);
 
   SimSettings s;
   s.fps = p.get<double>("fps");
