@@ -315,7 +315,8 @@ nodes:
 TEST(Executor, ServiceCallsReturnRepliesOrTimeOut) {
   const std::string text = R"(graph: services
 nodes:
-  c: {type: counter, params: {count: 10, rate_hz: 100}}
+  # the counter runs 0.5 s: the graph must outlive the monitor's 5 calls (0.1 s at 50 Hz)
+  c: {type: counter, params: {count: 50, rate_hz: 100}}
   total: {type: accumulator, inputs: {in: c/out}, params: {service_cost_ms: COST}}
   monitor: {type: monitor, clients: {total: total/total}, params: {rate_hz: 50, timeout_ms: TIMEOUT, count: 5}}
 )";
