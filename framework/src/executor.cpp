@@ -1194,6 +1194,8 @@ bool Executor::has_node(const std::string& node) const {
   return impl_->by_id.count(node) > 0;
 }
 
+Nanos Executor::now() const { return impl_->now(); }
+
 void Executor::inject(const std::string& node, const std::string& input, MessagePtr msg) {
   impl_->build();
   auto it = impl_->by_id.find(node);

@@ -8,6 +8,7 @@
 #include <CGAL/Triangulation_data_structure_3.h>
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
 
+#include <algorithm>
 #include <array>
 #include <utility>
 
@@ -17,8 +18,9 @@ namespace {
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point = Kernel::Point_3;
 using VertexBase = CGAL::Triangulation_vertex_base_with_info_3<std::uint32_t, Kernel>;
-using CellBase = CGAL::Triangulation_cell_base_with_info_3<unsigned char, Kernel,
-                                                           CGAL::Delaunay_triangulation_cell_base_3<Kernel>>;
+using CellBase =
+    CGAL::Triangulation_cell_base_with_info_3<unsigned char, Kernel,
+                                              CGAL::Delaunay_triangulation_cell_base_3<Kernel>>;
 using Tds = CGAL::Triangulation_data_structure_3<VertexBase, CellBase>;
 using Delaunay = CGAL::Delaunay_triangulation_3<Kernel, Tds>;
 
@@ -49,6 +51,20 @@ BallPivotingResult ball_pivoting_triangles(const std::vector<msg::Point3f>& poin
 
   std::vector<unsigned char> used(points.size(), 0);
   auto finish = [&] {
+    // Canonical order: CGAL's facet iteration order is not the same from run to run for the
+    // same points (two live runs of one flight gave other orders), and the face sampler draws
+    // its random numbers in triangle order, so the dense cloud differed between identical runs.
+    // Each triangle is rotated to start at its smallest index (keeps its winding), then sorted.
+    std::vector<std::array<std::int32_t, 3>> tris(out.triangles.size() / 3);
+    for (std::size_t t = 0; t < tris.size(); ++t) {
+      std::array<std::int32_t, 3> x{out.triangles[3 * t], out.triangles[3 * t + 1],
+                                    out.triangles[3 * t + 2]};
+      while (x[0] > x[1] || x[0] > x[2]) x = {x[1], x[2], x[0]};
+      tris[t] = x;
+    }
+    std::sort(tris.begin(), tris.end());
+    for (std::size_t t = 0; t < tris.size(); ++t)
+      for (int k = 0; k < 3; ++k) out.triangles[3 * t + k] = tris[t][k];
     for (auto k : out.triangles) used[k] = 1;
     for (std::size_t k = 0; k < used.size(); ++k)
       if (used[k]) out.connected.push_back(static_cast<std::int32_t>(k));
@@ -100,9 +116,9 @@ BallPivotingResult ball_pivoting_triangles(const std::vector<msg::Point3f>& poin
       c->info() = 0;
       continue;
     }
-    const bool interior = compare_squared_radius(c->vertex(0)->point(), c->vertex(1)->point(),
-                                                 c->vertex(2)->point(), c->vertex(3)->point(),
-                                                 alpha) != CGAL::POSITIVE;
+    const bool interior =
+        compare_squared_radius(c->vertex(0)->point(), c->vertex(1)->point(), c->vertex(2)->point(),
+                               c->vertex(3)->point(), alpha) != CGAL::POSITIVE;
     c->info() = interior ? 1 : 0;
     if (interior) {
       ++out.interior_cells;

@@ -11,6 +11,10 @@ set_tests_properties(test_record PROPERTIES LABELS "unit;record" TIMEOUT 120)
 add_test(NAME record_roundtrip COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/roundtrip_test.sh $<TARGET_FILE:dfg_cli>
          ${CMAKE_CURRENT_BINARY_DIR}/roundtrip)
 set_tests_properties(record_roundtrip PROPERTIES LABELS "record;cli" TIMEOUT 180)
+# The main pipeline recorded and replayed (about 30 s); skipped when its nodes are not built.
+add_test(NAME record_flight_roundtrip COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/flight_roundtrip_test.sh $<TARGET_FILE:dfg_cli>
+         ${PROJECT_SOURCE_DIR}/graphs/collision_avoidance.yaml ${CMAKE_CURRENT_BINARY_DIR}/flight_roundtrip)
+set_tests_properties(record_flight_roundtrip PROPERTIES LABELS "record;cli" TIMEOUT 300 SKIP_RETURN_CODE 77)
 
 add_executable(record_sample_writer sample_writer.cpp)
 target_link_libraries(record_sample_writer PRIVATE dfg::record)

@@ -14,6 +14,9 @@ struct RunArgs {
   int workers = 0;
   bool quiet = false;
   std::string host;     // "": every node in this process; else only this host's, DDS to the others
+  std::string record;   // MCAP file to record into ("": no recording)
+  std::vector<std::string> record_edges;  // node/port outputs to record (default: every output)
+  std::string record_compression = "zstd";  // or "none"
 };
 
 struct LaunchArgs {
@@ -23,6 +26,7 @@ struct LaunchArgs {
   std::vector<std::string> hosts;    // default: every host the graph declares
   std::vector<std::string> restart;  // hosts whose process is restarted when it fails
   int max_restarts = 3;
+  std::string record;  // each host records its nodes' outputs into RECORD-<host>.mcap
   bool quiet = false;
 };
 

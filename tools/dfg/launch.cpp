@@ -91,6 +91,12 @@ bool spawn(Child& c, const std::string& exe, const LaunchArgs& a, const sigset_t
     args.push_back(std::to_string(a.duration));
   }
   if (a.quiet) args.push_back("--quiet");
+  if (!a.record.empty()) {
+    // A restarted host records into a new file: the one it was writing ends where it failed.
+    args.push_back("--record");
+    args.push_back(a.record + "-" + c.host + (c.restarts ? "." + std::to_string(c.restarts) : "") +
+                   ".mcap");
+  }
   pid_t pid = fork();
   if (pid < 0) {
     std::perror("dfg launch: fork");

@@ -14,11 +14,13 @@ int main(int argc, char** argv) {
   std::vector<std::string> set;
   dfg::cli::RunArgs run;
 
-  auto* nodes = app.add_subcommand("nodes", "list node types on the plugin path with their ports and parameters");
+  auto* nodes = app.add_subcommand(
+      "nodes", "list node types on the plugin path with their ports and parameters");
   nodes->add_option("type", type, "show one node type");
   nodes->add_flag("--json", json, "machine-readable output");
 
-  auto* validate = app.add_subcommand("validate", "check a graph file; prints every error as file:line:col");
+  auto* validate =
+      app.add_subcommand("validate", "check a graph file; prints every error as file:line:col");
   validate->add_option("graph", graph, "graph file")->required();
   validate->add_option("--set", set, "override a parameter: node.param=value (repeatable)");
 
@@ -27,26 +29,40 @@ int main(int argc, char** argv) {
   draw->add_option("--format", format, "dot or mermaid")->check(CLI::IsMember({"dot", "mermaid"}));
   draw->add_option("--set", set, "override a parameter: node.param=value");
 
-  auto* runc = app.add_subcommand("run", "run a graph until its sources finish, --duration passes, or Ctrl-C");
+  auto* runc = app.add_subcommand(
+      "run", "run a graph until its sources finish, --duration passes, or Ctrl-C");
   runc->add_option("graph", run.graph, "graph file")->required();
   runc->add_option("--set", run.set, "override a parameter: node.param=value (repeatable)");
   runc->add_option("--trace", run.trace, "write a Chrome trace-event JSON of every callback");
-  runc->add_option("--duration", run.duration, "seconds to run (simulated seconds under the deterministic clock)");
+  runc->add_option("--duration", run.duration,
+                   "seconds to run (simulated seconds under the deterministic clock)");
   runc->add_option("--clock", run.clock, "wall or deterministic (default: the graph file's)")
       ->check(CLI::IsMember({"wall", "deterministic"}));
   runc->add_option("--workers", run.workers, "worker threads (default: one per core)");
   runc->add_flag("--quiet", run.quiet, "no metrics table at exit");
-  runc->add_option("--host", run.host, "run only this host's nodes; edges to other hosts travel over DDS");
+  runc->add_option("--host", run.host,
+                   "run only this host's nodes; edges to other hosts travel over DDS");
+  runc->add_option("--record", run.record,
+                   "record the outputs into this MCAP file (with --host: this host's nodes')");
+  runc->add_option("--edges", run.record_edges, "with --record: only these outputs, node/port,...")
+      ->delimiter(',');
+  runc->add_option("--compression", run.record_compression, "with --record: zstd (default) or none")
+      ->check(CLI::IsMember({"zstd", "none"}));
 
   dfg::cli::LaunchArgs launch;
-  auto* launchc = app.add_subcommand("launch", "run every host of a split graph as its own process on this machine");
+  auto* launchc = app.add_subcommand(
+      "launch", "run every host of a split graph as its own process on this machine");
   launchc->add_option("graph", launch.graph, "graph file")->required();
   launchc->add_option("--set", launch.set, "override a parameter: node.param=value (repeatable)");
   launchc->add_option("--duration", launch.duration, "seconds to run");
   launchc->add_option("--hosts", launch.hosts, "only these hosts (default: every declared host)");
-  launchc->add_option("--restart", launch.restart, "restart this host's process when it fails (repeatable)");
-  launchc->add_option("--max-restarts", launch.max_restarts, "restarts per host before giving up (default 3)");
+  launchc->add_option("--restart", launch.restart,
+                      "restart this host's process when it fails (repeatable)");
+  launchc->add_option("--max-restarts", launch.max_restarts,
+                      "restarts per host before giving up (default 3)");
   launchc->add_flag("--quiet", launch.quiet, "pass --quiet to every host");
+  launchc->add_option("--record", launch.record,
+                      "each host records its nodes' outputs into RECORD-<host>.mcap");
 
   dfg::cli::TopicArgs topic;
   auto* topicc = app.add_subcommand("topic", "look at the DDS topics of a running split graph");
@@ -55,14 +71,16 @@ int main(int argc, char** argv) {
   auto* techo = topicc->add_subcommand("echo", "print the samples of one topic");
   auto* thz = topicc->add_subcommand("hz", "measure the rate of one topic");
   for (auto* c : {tlist, techo, thz}) {
-    if (c != tlist) c->add_option("topic", topic.topic, "topic name, e.g. dfg/source/image")->required();
+    if (c != tlist)
+      c->add_option("topic", topic.topic, "topic name, e.g. dfg/source/image")->required();
     c->add_option("--graph", topic.graph, "join with the DDS settings of this graph file's host");
     c->add_option("--host", topic.host, "which host's settings (default: the graph's first)");
     c->add_option("--domain", topic.domain, "DDS domain id (default: the graph's, else 0)");
   }
   tlist->add_option("--wait", topic.wait, "seconds to wait for discovery (default 1.5)");
   techo->add_option("--count", topic.count, "stop after this many samples");
-  for (auto* c : {techo, thz}) c->add_option("--duration", topic.duration, "stop after this many seconds");
+  for (auto* c : {techo, thz})
+    c->add_option("--duration", topic.duration, "stop after this many seconds");
   thz->add_option("--window", topic.window, "seconds per report (default 1)");
 
   dfg::cli::register_record_commands(app);

@@ -2,14 +2,18 @@
 
 #include "commands.hpp"
 
-#include <CLI/CLI.hpp>
 #include <pthread.h>
 #include <signal.h>
 #include <unistd.h>
+#include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cinttypes>
 #include <cstdio>
+#include <map>
+#include <memory>
+#include <set>
 #include <thread>
 
 #include "dfg/executor.hpp"
@@ -28,14 +32,15 @@ namespace dfg::cli {
 namespace {
 
 struct Args {
-  std::string graph, file, topic, clock, compression = "zstd", speed = "max";
+  std::string graph, file, topic, clock, compression = "zstd", speed = "max", host, out, other;
   std::vector<std::string> set, edges, replace;
   double duration = 0;
   int count = 0;
   bool loop = false, quiet = false;
 };
 Args args;
-CLI::App *record_cmd = nullptr, *replay_cmd = nullptr, *info_cmd = nullptr, *echo_cmd = nullptr;
+CLI::App *record_cmd = nullptr, *replay_cmd = nullptr, *info_cmd = nullptr, *echo_cmd = nullptr,
+         *diff_cmd = nullptr;
 
 std::vector<std::string> split_commas(const std::vector<std::string>& in) {
   std::vector<std::string> out;
@@ -53,7 +58,8 @@ std::vector<std::string> split_commas(const std::vector<std::string>& in) {
 
 #ifdef DFG_HAVE_RECORD
 
-bool load(const std::string& path, const std::vector<std::string>& set, const Catalog& catalog, GraphSpec& g) {
+bool load(const std::string& path, const std::vector<std::string>& set, const Catalog& catalog,
+          GraphSpec& g) {
   dfg::cli::export_graph_dir(path);
   try {
     LoadOptions lo;
@@ -71,14 +77,16 @@ bool load(const std::string& path, const std::vector<std::string>& set, const Ca
 
 /// Runs `ex` with SIGINT/SIGTERM asking it to drain and stop (a second one quits at once),
 /// and `tick` called every 200 ms from another thread until the run ends.
-RunResult run_with_signals(Executor& ex, const sigset_t& signals, const std::function<void()>& tick) {
+RunResult run_with_signals(Executor& ex, const sigset_t& signals,
+                           const std::function<void()>& tick) {
   std::atomic<bool> done{false};
   std::thread watcher([&ex, signals] {
     int sig = 0, count = 0;
     for (;;) {
       if (sigwait(&signals, &sig) != 0 || sig == SIGUSR1) return;
       if (++count == 1) {
-        std::fprintf(stderr, "\n%s: stopping (draining in-flight messages; again to quit at once)\n",
+        std::fprintf(stderr,
+                     "\n%s: stopping (draining in-flight messages; again to quit at once)\n",
                      sig == SIGINT ? "SIGINT" : "SIGTERM");
         ex.request_stop(sig == SIGINT ? "SIGINT" : "SIGTERM");
       } else {
@@ -123,7 +131,8 @@ sigset_t block_signals() {
 
 int report(const GraphSpec& g, const RunResult& r, ClockKind clock) {
   if (!args.quiet) {
-    std::fprintf(stderr, "\n%s: %s after %.2f s (%s clock)\n", g.name.c_str(), r.stop_reason.c_str(), r.wall_seconds,
+    std::fprintf(stderr, "\n%s: %s after %.2f s (%s clock)\n", g.name.c_str(),
+                 r.stop_reason.c_str(), r.wall_seconds,
                  clock == ClockKind::kDeterministic ? "deterministic" : "wall");
     std::fputs(format_metrics(r.metrics).c_str(), stderr);
   }
@@ -134,34 +143,19 @@ int report(const GraphSpec& g, const RunResult& r, ClockKind clock) {
   return 0;
 }
 
+// `dfg record GRAPH FILE` is `dfg run GRAPH --record FILE`, kept because users look for it.
 int cmd_record() {
-  tune_process_allocator();
-  sigset_t signals = block_signals();
-  Catalog catalog = Catalog::from_search_path();
-  GraphSpec g;
-  if (!load(args.graph, args.set, catalog, g)) return 1;
-  RunOptions o;
-  if (args.duration > 0) o.duration = args.duration;
-  if (!args.clock.empty()) o.clock = args.clock == "deterministic" ? ClockKind::kDeterministic : ClockKind::kWall;
-  const ClockKind clock = o.clock.value_or(g.clock);
-  try {
-    record::RecordOptions ro;
-    ro.edges = split_commas(args.edges);
-    ro.mcap.compression = args.compression == "none" ? "" : args.compression;
-    ro.clock = clock == ClockKind::kDeterministic ? "deterministic" : "wall";
-    record::Recording rec(g, catalog, args.file, ro);
-    for (const auto& s : rec.skipped()) std::fprintf(stderr, "note: not recorded (no DDS codec): %s\n", s.c_str());
-    Executor ex(g, catalog, o);
-    RunResult r = run_with_signals(ex, signals, nullptr);
-    rec.close();
-    if (!args.quiet)
-      std::fprintf(stderr, "recorded %" PRIu64 " messages on %zu channels into %s (%.1f MB)\n", rec.messages(),
-                   rec.topics().size(), args.file.c_str(), static_cast<double>(rec.bytes()) / 1e6);
-    return report(g, r, clock);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 1;
-  }
+  RunArgs r;
+  r.graph = args.graph;
+  r.set = args.set;
+  r.duration = args.duration;
+  r.clock = args.clock;
+  r.quiet = args.quiet;
+  r.host = args.host;
+  r.record = args.file;
+  r.record_edges = split_commas(args.edges);
+  r.record_compression = args.compression;
+  return cmd_run(r);
 }
 
 int cmd_replay() {
@@ -181,33 +175,55 @@ int cmd_replay() {
         ro.speed = -1;
       }
       if (!(ro.speed > 0)) {
-        std::fprintf(stderr, "error: --speed is 'max' or a factor > 0 (1.0: as recorded), not '%s'\n", args.speed.c_str());
+        std::fprintf(stderr,
+                     "error: --speed is 'max' or a factor > 0 (1.0: as recorded), not '%s'\n",
+                     args.speed.c_str());
         return 1;
       }
     }
     record::Replay replay(args.file, g, catalog, ro);
     if (replay.reader().truncated())
-      std::fprintf(stderr, "warning: %s is truncated (%s): replaying up to its last complete chunk\n",
+      std::fprintf(stderr,
+                   "warning: %s is truncated (%s): replaying up to its last complete chunk\n",
                    args.file.c_str(), replay.reader().truncation().c_str());
     RunOptions o;
     o.clock = replay.clock();
     if (args.duration > 0) o.duration = args.duration;
+    // --record: the replayed run's outputs (and the replayed ones) into a new file, e.g. to
+    // compare with the live recording (dfg bag diff).
+    std::unique_ptr<record::Recording> recording;
+    if (!args.out.empty()) {
+      record::RecordOptions rec;
+      rec.mcap.compression = args.compression == "none" ? "" : args.compression;
+      rec.clock = *o.clock == ClockKind::kDeterministic ? "deterministic" : "wall";
+      recording = std::make_unique<record::Recording>(g, catalog, args.out, rec);
+    }
     Executor ex(g, catalog, o);
+    if (recording) recording->attach(ex);
     const bool tty = isatty(STDERR_FILENO) && !args.quiet;
     const auto& p = replay.progress();
     auto bar = [&p] {
-      const double f = p.span > 0 ? std::min(1.0, static_cast<double>(p.time.load()) / static_cast<double>(p.span))
-                                  : (p.total ? static_cast<double>(p.published.load()) / static_cast<double>(p.total) : 1.0);
+      const double f =
+          p.span > 0
+              ? std::min(1.0, static_cast<double>(p.time.load()) / static_cast<double>(p.span))
+              : (p.total ? static_cast<double>(p.published.load()) / static_cast<double>(p.total)
+                         : 1.0);
       const int w = 40, full = static_cast<int>(f * w);
       std::fprintf(stderr, "\r[%.*s%*s] %5.1f%%  %.2f / %.2f s  %" PRIu64 " msgs", full,
-                   "========================================", w - full, "", 100 * f, p.time.load() * 1e-9, p.span * 1e-9,
-                   p.published.load());
+                   "========================================", w - full, "", 100 * f,
+                   p.time.load() * 1e-9, p.span * 1e-9, p.published.load());
       std::fflush(stderr);
     };
     RunResult r = run_with_signals(ex, signals, tty ? std::function<void()>(bar) : nullptr);
     if (tty) {
       bar();
       std::fputc('\n', stderr);
+    }
+    if (recording) {
+      recording->close(r.end_time);
+      if (!args.quiet)
+        std::fprintf(stderr, "recorded %" PRIu64 " messages into %s\n", recording->messages(),
+                     args.out.c_str());
     }
     return report(g, r, *o.clock);
   } catch (const std::exception& e) {
@@ -222,20 +238,24 @@ int cmd_info() {
     record::McapStatistics s = r.statistics();
     const double dur = s.message_count ? (s.message_end_time - s.message_start_time) * 1e-9 : 0.0;
     std::printf("file:      %s%s\n", args.file.c_str(), r.truncated() ? "  (truncated)" : "");
-    if (r.truncated()) std::printf("truncated: %s; counts are of the complete chunks\n", r.truncation().c_str());
+    if (r.truncated())
+      std::printf("truncated: %s; counts are of the complete chunks\n", r.truncation().c_str());
     std::printf("messages:  %" PRIu64 "\n", s.message_count);
     std::printf("duration:  %.3f s\n", dur);
-    if (!r.truncated()) std::printf("chunks:    %u (indexed: %zu)\n", s.chunk_count, r.chunk_index_count());
+    if (!r.truncated())
+      std::printf("chunks:    %u (indexed: %zu)\n", s.chunk_count, r.chunk_index_count());
     auto meta = r.metadata().find("dfg");
     if (meta != r.metadata().end())
-      for (const auto& [k, v] : meta->second) std::printf("%-10s %s\n", (k + ":").c_str(), v.c_str());
+      for (const auto& [k, v] : meta->second)
+        std::printf("%-10s %s\n", (k + ":").c_str(), v.c_str());
     std::printf("channels:\n");
     for (const auto& [id, c] : r.channels()) {
       const auto it = s.channel_message_counts.find(id);
       const std::uint64_t n = it == s.channel_message_counts.end() ? 0 : it->second;
       const auto sc = r.schemas().find(c.schema_id);
       std::printf("  %-28s %-24s %8" PRIu64 " msgs  %8.2f Hz\n", c.topic.c_str(),
-                  sc == r.schemas().end() ? "?" : sc->second.name.c_str(), n, dur > 0 ? (n > 1 ? (n - 1) / dur : 0) : 0.0);
+                  sc == r.schemas().end() ? "?" : sc->second.name.c_str(), n,
+                  dur > 0 ? (n > 1 ? (n - 1) / dur : 0) : 0.0);
     }
     return 0;
   } catch (const std::exception& e) {
@@ -249,16 +269,19 @@ int cmd_echo() {
     record::McapReader r(args.file);
     const record::McapChannel* ch = r.find_channel(args.topic);
     if (!ch) {
-      std::fprintf(stderr, "error: %s has no channel '%s'; it has:", args.file.c_str(), args.topic.c_str());
+      std::fprintf(stderr, "error: %s has no channel '%s'; it has:", args.file.c_str(),
+                   args.topic.c_str());
       for (const auto& [id, c] : r.channels()) std::fprintf(stderr, " %s", c.topic.c_str());
       std::fprintf(stderr, "\n");
       return 1;
     }
     auto t = ch->metadata.find("dfg_type");
     const dds::Codec* codec = t != ch->metadata.end() ? dds::find_codec(t->second) : nullptr;
-    if (!codec && r.schemas().count(ch->schema_id)) codec = dds::find_codec_by_wire_type(r.schemas().at(ch->schema_id).name);
+    if (!codec && r.schemas().count(ch->schema_id))
+      codec = dds::find_codec_by_wire_type(r.schemas().at(ch->schema_id).name);
     if (!codec) {
-      std::fprintf(stderr, "error: channel '%s' has a type this dfg cannot decode\n", args.topic.c_str());
+      std::fprintf(stderr, "error: channel '%s' has a type this dfg cannot decode\n",
+                   args.topic.c_str());
       return 1;
     }
     record::McapCursor cur = r.messages();
@@ -270,15 +293,113 @@ int cmd_echo() {
         MessagePtr msg = record::from_cdr(*codec, m.data, m.size);
         std::printf("[%.6f] %s\n", m.log_time * 1e-9, codec->describe(*msg).c_str());
       } catch (const dds::DecodeError& e) {
-        std::printf("[%.6f] undecodable (%s): %s\n", m.log_time * 1e-9, e.reason().c_str(), e.what());
+        std::printf("[%.6f] undecodable (%s): %s\n", m.log_time * 1e-9, e.reason().c_str(),
+                    e.what());
       }
       if (args.count > 0 && ++n >= args.count) break;
     }
-    if (r.truncated()) std::fprintf(stderr, "note: the file is truncated (%s)\n", r.truncation().c_str());
+    if (r.truncated())
+      std::fprintf(stderr, "note: the file is truncated (%s)\n", r.truncation().c_str());
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;
+  }
+}
+
+// Compares two recordings channel by channel: the sequence of (stamp, serialized message) of
+// each topic, ignoring when the messages were logged (a replay at max speed logs them at other
+// times than the live run). For "did my change, or the replay, alter any output?".
+int cmd_diff() {
+  struct Msg {
+    std::uint64_t stamp;
+    std::vector<std::uint8_t> data;
+  };
+  struct Side {
+    std::map<std::string, std::vector<Msg>> topics;
+    std::map<std::string, const dds::Codec*> codecs;
+  };
+  try {
+    const std::vector<std::string> only = split_commas(args.edges);
+    auto read = [&only](const std::string& path, Side& side) {
+      record::McapReader r(path);
+      if (r.truncated())
+        std::fprintf(stderr, "note: %s is truncated (%s)\n", path.c_str(), r.truncation().c_str());
+      std::map<std::uint16_t, std::string> names;
+      for (const auto& [id, c] : r.channels()) {
+        if (!only.empty() && std::find(only.begin(), only.end(), c.topic) == only.end()) continue;
+        names[id] = c.topic;
+        side.topics[c.topic];
+        auto t = c.metadata.find("dfg_type");
+        side.codecs[c.topic] = t != c.metadata.end() ? dds::find_codec(t->second) : nullptr;
+      }
+      record::McapCursor cur = r.messages();
+      record::McapMessage m;
+      while (cur.next(m)) {
+        auto it = names.find(m.channel);
+        if (it != names.end())
+          side.topics[it->second].push_back(
+              {m.publish_time, std::vector<std::uint8_t>(m.data, m.data + m.size)});
+      }
+    };
+    Side a, b;
+    read(args.file, a);
+    read(args.other, b);
+    for (const auto& t : only)
+      if (!a.topics.count(t) && !b.topics.count(t)) {
+        std::fprintf(stderr, "error: neither file has a channel '%s'\n", t.c_str());
+        return 2;
+      }
+    int differing = 0, compared = 0;
+    auto show = [](const Side& s, const std::string& topic, const Msg& m) {
+      const dds::Codec* c = s.codecs.at(topic);
+      if (!c) return std::string("(no codec)");
+      try {
+        std::string d = c->describe(*record::from_cdr(*c, m.data.data(), m.data.size()));
+        return d.size() > 160 ? d.substr(0, 160) + "..." : d;
+      } catch (const std::exception& e) {
+        return std::string("(undecodable: ") + e.what() + ")";
+      }
+    };
+    std::set<std::string> all;
+    for (const auto& [t, v] : a.topics) all.insert(t);
+    for (const auto& [t, v] : b.topics) all.insert(t);
+    for (const auto& t : all) {
+      if (!a.topics.count(t) || !b.topics.count(t)) {
+        std::printf("  %-30s only in %s\n", t.c_str(),
+                    a.topics.count(t) ? args.file.c_str() : args.other.c_str());
+        if (!only.empty()) ++differing;
+        continue;
+      }
+      ++compared;
+      const auto& va = a.topics.at(t);
+      const auto& vb = b.topics.at(t);
+      std::size_t same = 0, first = std::min(va.size(), vb.size());
+      for (std::size_t i = 0; i < std::min(va.size(), vb.size()); ++i) {
+        if (va[i].stamp == vb[i].stamp && va[i].data == vb[i].data) {
+          ++same;
+        } else if (first == std::min(va.size(), vb.size())) {
+          first = i;
+        }
+      }
+      const bool equal = va.size() == vb.size() && same == va.size();
+      std::printf("  %-30s %s  %zu vs %zu msgs, %zu identical\n", t.c_str(),
+                  equal ? "same   " : "DIFFERS", va.size(), vb.size(), same);
+      if (!equal) {
+        ++differing;
+        if (first < std::min(va.size(), vb.size())) {
+          std::printf(
+              "      first difference at message %zu:\n      < [%.6f] %s\n      > [%.6f] %s\n",
+              first, va[first].stamp * 1e-9, show(a, t, va[first]).c_str(), vb[first].stamp * 1e-9,
+              show(b, t, vb[first]).c_str());
+        }
+      }
+    }
+    std::printf("%d of %d compared channels differ\n", differing, compared);
+    return differing ? 1 : 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
   }
 }
 
@@ -290,23 +411,34 @@ void register_record_commands(CLI::App& app) {
   record_cmd = app.add_subcommand("record", "run a graph and record its outputs into an MCAP file");
   record_cmd->add_option("graph", args.graph, "graph file")->required();
   record_cmd->add_option("file", args.file, "MCAP file to write")->required();
-  record_cmd->add_option("--edges", args.edges, "outputs to record: node/port,... (default: every output)");
+  record_cmd->add_option("--edges", args.edges,
+                         "outputs to record: node/port,... (default: every output)");
   record_cmd->add_option("--set", args.set, "override a parameter: node.param=value (repeatable)");
   record_cmd->add_option("--duration", args.duration, "seconds to run");
   record_cmd->add_option("--clock", args.clock, "wall or deterministic (default: the graph file's)")
       ->check(CLI::IsMember({"wall", "deterministic"}));
   record_cmd->add_option("--compression", args.compression, "zstd (default) or none")
       ->check(CLI::IsMember({"zstd", "none"}));
+  record_cmd->add_option("--host", args.host,
+                         "run and record only this host's nodes (as dfg run --host)");
   record_cmd->add_flag("--quiet", args.quiet, "no metrics table at exit");
 
-  replay_cmd = app.add_subcommand("replay", "feed a recording into a graph in place of some of its nodes");
+  replay_cmd =
+      app.add_subcommand("replay", "feed a recording into a graph in place of some of its nodes");
   replay_cmd->add_option("file", args.file, "MCAP file")->required();
   replay_cmd->add_option("graph", args.graph, "graph file")->required();
-  replay_cmd->add_option("--replace", args.replace, "nodes whose recorded outputs are replayed: id,...")->required();
-  replay_cmd->add_option("--speed", args.speed, "max (deterministic clock, default) or a factor of the recorded pace");
+  replay_cmd
+      ->add_option("--replace", args.replace, "nodes whose recorded outputs are replayed: id,...")
+      ->required();
+  replay_cmd->add_option("--speed", args.speed,
+                         "max (deterministic clock, default) or a factor of the recorded pace");
   replay_cmd->add_flag("--loop", args.loop, "start over at the end");
   replay_cmd->add_option("--set", args.set, "override a parameter: node.param=value (repeatable)");
   replay_cmd->add_option("--duration", args.duration, "seconds to run");
+  replay_cmd->add_option("--record", args.out,
+                         "record the replayed run's outputs into this MCAP file");
+  replay_cmd->add_option("--compression", args.compression, "with --record: zstd (default) or none")
+      ->check(CLI::IsMember({"zstd", "none"}));
   replay_cmd->add_flag("--quiet", args.quiet, "no progress bar or metrics table");
 
   auto* bag = app.add_subcommand("bag", "look into MCAP recordings");
@@ -317,19 +449,29 @@ void register_record_commands(CLI::App& app) {
   echo_cmd->add_option("file", args.file, "MCAP file")->required();
   echo_cmd->add_option("topic", args.topic, "channel topic, e.g. counter/out")->required();
   echo_cmd->add_option("--count", args.count, "stop after this many messages");
+  diff_cmd = bag->add_subcommand(
+      "diff",
+      "compare two recordings channel by channel (stamps and contents); exit 1 if they differ");
+  diff_cmd->add_option("file", args.file, "first MCAP file")->required();
+  diff_cmd->add_option("other", args.other, "second MCAP file")->required();
+  diff_cmd->add_option("--topics", args.edges,
+                       "only these channels: node/port,... (default: every channel in both)");
 }
 
 int run_record_commands() {
-  const bool any = (record_cmd && *record_cmd) || (replay_cmd && *replay_cmd) || (info_cmd && *info_cmd) ||
-                   (echo_cmd && *echo_cmd);
+  const bool any = (record_cmd && *record_cmd) || (replay_cmd && *replay_cmd) ||
+                   (info_cmd && *info_cmd) || (echo_cmd && *echo_cmd) || (diff_cmd && *diff_cmd);
   if (!any) return -1;
 #ifdef DFG_HAVE_RECORD
   if (*record_cmd) return cmd_record();
   if (*replay_cmd) return cmd_replay();
   if (*info_cmd) return cmd_info();
+  if (*diff_cmd) return cmd_diff();
   return cmd_echo();
 #else
-  std::fprintf(stderr, "error: this dfg was built without MCAP recording (needs cyclonedds-dev and libzstd-dev)\n");
+  std::fprintf(
+      stderr,
+      "error: this dfg was built without MCAP recording (needs cyclonedds-dev and libzstd-dev)\n");
   return 1;
 #endif
 }

@@ -107,6 +107,10 @@ class Executor {
   /// Whether `node` runs in this executor (false for other hosts' nodes).
   bool has_node(const std::string& node) const;
 
+  /// The executor's clock: simulated time under the deterministic clock (the instant of the
+  /// event being handled, so a tap sees the time its message is delivered), else wall time.
+  Nanos now() const;
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -387,6 +387,8 @@ void McapWriter::write(std::uint16_t channel, std::uint32_t sequence, std::uint6
   offset_ = I.offset;
 }
 
+bool McapWriter::closed() const { return impl_->closed; }
+
 void McapWriter::close() {
   auto& I = *impl_;
   if (I.closed || I.fd < 0) return;

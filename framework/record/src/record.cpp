@@ -17,14 +17,11 @@ namespace dfg::record {
 
 namespace {
 
-// Recorder and replay nodes carry ports whose types are known only at run time. Contract's
-// typed port helpers return the PortSpec, whose type is then set; messages are read and
-// published through Context's type-erased entry points (protected; reached through a
-// pointer to member taken in a derived class).
+// Replay nodes carry ports whose types are known only at run time. Contract's typed port
+// helpers return the PortSpec, whose type is then set; messages are published through
+// Context's type-erased entry point (protected; reached through a pointer to member taken in
+// a derived class).
 struct ContextAccess : Context {
-  static MessagePtr input(const Context& c, std::string_view port, std::string_view type) {
-    return (c.*(&ContextAccess::input_erased))(port, type);
-  }
   static void publish(Context& c, std::string_view port, std::string_view type, MessagePtr m) {
     (c.*(&ContextAccess::publish_erased))(port, type, std::move(m), nullptr);
   }
@@ -38,75 +35,53 @@ struct Port {
 
 // =============================================================================================
 // Recording
+//
+// Messages are taken from Executor::tap, at the moment the executor delivers them, rather than
+// by a sink node: a sink reads its inputs port by port, so messages of different outputs that
+// are delivered at one instant would be written in port order, and a replay would deliver
+// them in that order instead of the live run's (this reordered the controller's inputs).
 
 struct Recording::State {
-  std::unique_ptr<McapWriter> writer;
-  std::vector<Port> ports;  // "c<k>" -> channel k
-  std::vector<const dds::Codec*> codecs;
-  std::vector<std::uint16_t> channels;
-  std::vector<std::uint8_t> scratch;
-  std::mutex mu;  // close() against a late process()
-};
-
-namespace {
-
-std::shared_ptr<Recording::State>& current_recording() {
-  static std::shared_ptr<Recording::State> s;
-  return s;
-}
-
-}  // namespace
-
-class RecorderNode final : public Node {
- public:
-  static void declare(Contract& c) {
-    c.doc("Writes every message it receives into an MCAP file (added by `dfg record`)");
-    auto s = current_recording();
-    if (!s) return;
-    for (const auto& p : s->ports) c.input<msg::Scalar>(p.name).type = p.type;
-  }
-  explicit RecorderNode(const Params&) : s_(current_recording()) {}
-  void process(Context& ctx) override {
-    std::string_view trig = ctx.trigger();
-    if (trig.size() < 2 || trig[0] != 'c') return;
-    std::size_t k = std::stoul(std::string(trig.substr(1)));
-    if (k >= s_->ports.size()) return;
-    MessagePtr m = ContextAccess::input(ctx, trig, s_->ports[k].type);
-    if (!m) return;
-    std::lock_guard<std::mutex> lock(s_->mu);
-    if (!s_->writer) return;
-    s_->scratch.clear();
-    to_cdr(*s_->codecs[k], *m, s_->scratch);
-    s_->writer->write(s_->channels[k], static_cast<std::uint32_t>(m->seq), static_cast<std::uint64_t>(ctx.now()),
-                      static_cast<std::uint64_t>(m->stamp), s_->scratch.data(), s_->scratch.size());
-  }
-
- private:
-  std::shared_ptr<Recording::State> s_;
-};
-
-Recording::Recording(GraphSpec& g, Catalog& catalog, const std::string& path, RecordOptions opt)
-    : state_(std::make_shared<State>()) {
-  if (current_recording()) throw std::runtime_error("one recording per process at a time");
-  struct Out {
+  struct Channel {
     std::string node, port, type;
+    const dds::Codec* codec = nullptr;
+    std::uint16_t id = 0;
   };
-  std::vector<Out> outs;
+  std::unique_ptr<McapWriter> writer;
+  std::vector<Channel> channels;
+  std::vector<std::uint8_t> scratch;
+  std::mutex mu;  // taps run on the publishing threads; close() against a late message
+  bool attached = false;
+};
+
+Recording::Recording(const GraphSpec& g, const Catalog& catalog, const std::string& path,
+                     RecordOptions opt)
+    : state_(std::make_shared<State>()) {
+  std::vector<State::Channel> outs;
   std::set<std::string> explicit_edges(opt.edges.begin(), opt.edges.end());
   for (const auto& n : g.nodes) {
     const NodeType* t = catalog.find(n.type);
     if (!t) continue;
+    const bool local = opt.host.empty() || n.host.empty() || n.host == opt.host;
     for (const auto& o : t->contract.outputs()) {
       const std::string topic = n.id + "/" + o.name;
       if (!explicit_edges.empty() && !explicit_edges.count(topic)) continue;
       explicit_edges.erase(topic);
+      if (!local) {
+        if (!opt.edges.empty())
+          throw std::runtime_error("cannot record " + topic + " on host '" + opt.host +
+                                   "': node '" + n.id + "' runs on host '" + n.host +
+                                   "' (record it there)");
+        continue;
+      }
       if (!dds::find_codec(o.type)) {
         if (!opt.edges.empty())
-          throw std::runtime_error("cannot record " + topic + ": type " + o.type + " has no DDS codec");
+          throw std::runtime_error("cannot record " + topic + ": type " + o.type +
+                                   " has no DDS codec");
         skipped_.push_back(topic + " (" + o.type + ")");
         continue;
       }
-      outs.push_back({n.id, o.name, o.type});
+      outs.push_back({n.id, o.name, o.type, nullptr, 0});
     }
   }
   if (!explicit_edges.empty())
@@ -115,35 +90,46 @@ Recording::Recording(GraphSpec& g, Catalog& catalog, const std::string& path, Re
   if (outs.empty()) throw std::runtime_error("nothing to record: no output of a serializable type");
 
   state_->writer = std::make_unique<McapWriter>(path, opt.mcap);
-  state_->writer->add_metadata("dfg", {{"clock", opt.clock}, {"graph", g.file}, {"graph_name", g.name}});
+  std::map<std::string, std::string> meta{
+      {"clock", opt.clock}, {"graph", g.file}, {"graph_name", g.name}};
+  if (!opt.host.empty()) meta["host"] = opt.host;
+  state_->writer->add_metadata("dfg", meta);
   std::map<std::string, std::uint16_t> schema_ids;
-  NodeSpec rec;
-  rec.id = "__record";
-  rec.type = "dfg.record";
-  for (std::size_t k = 0; k < outs.size(); ++k) {
-    const dds::Codec* codec = dds::find_codec(outs[k].type);
-    const std::string wire = codec->descriptor()->m_typename;
+  for (auto& ch : outs) {
+    ch.codec = dds::find_codec(ch.type);
+    const std::string wire = ch.codec->descriptor()->m_typename;
     auto it = schema_ids.find(wire);
-    if (it == schema_ids.end()) it = schema_ids.emplace(wire, state_->writer->add_schema(wire, "omgidl", idl_schema(*codec))).first;
-    const std::string topic = outs[k].node + "/" + outs[k].port;
-    state_->channels.push_back(state_->writer->add_channel(it->second, topic, "cdr", {{"dfg_type", outs[k].type}}));
-    state_->codecs.push_back(codec);
-    state_->ports.push_back({"c" + std::to_string(k), outs[k].type});
+    if (it == schema_ids.end())
+      it = schema_ids
+               .emplace(wire, state_->writer->add_schema(wire, "omgidl", idl_schema(*ch.codec)))
+               .first;
+    const std::string topic = ch.node + "/" + ch.port;
+    ch.id = state_->writer->add_channel(it->second, topic, "cdr", {{"dfg_type", ch.type}});
     topics_.push_back(topic);
-    EdgeSpec e;
-    e.from_node = outs[k].node;
-    e.from_port = outs[k].port;
-    e.to_node = rec.id;
-    e.to_port = state_->ports.back().name;
-    e.type = outs[k].type;
-    e.queue = {256, QueuePolicy::kBlock};
-    g.edges.push_back(e);
   }
-  if (g.find(rec.id)) throw std::runtime_error("the graph already has a node '__record'");
-  if (!g.hosts.empty() && !g.nodes.empty()) rec.host = g.nodes.front().host;
-  g.nodes.push_back(rec);
-  current_recording() = state_;
-  catalog.add(DFG_TYPE(RecorderNode, "dfg.record"), "dfg_record");
+  state_->channels = std::move(outs);
+}
+
+void Recording::attach(Executor& ex) {
+  if (state_->attached) throw std::logic_error("Recording::attach() twice");
+  state_->attached = true;
+  for (std::size_t k = 0; k < state_->channels.size(); ++k) {
+    const auto& ch = state_->channels[k];
+    std::weak_ptr<State> weak = state_;
+    ex.tap(ch.node, ch.port, [weak, k, &ex](const MessagePtr& m) {
+      auto s = weak.lock();
+      if (!s || !m) return;
+      std::lock_guard<std::mutex> lock(s->mu);
+      if (!s->writer || s->writer->closed()) return;
+      const auto& c = s->channels[k];
+      s->scratch.clear();
+      to_cdr(*c.codec, *m, s->scratch);
+      // The clock is read under the lock so that log times never go backwards in the file.
+      s->writer->write(c.id, static_cast<std::uint32_t>(m->seq),
+                       static_cast<std::uint64_t>(ex.now()), static_cast<std::uint64_t>(m->stamp),
+                       s->scratch.data(), s->scratch.size());
+    });
+  }
 }
 
 Recording::~Recording() {
@@ -151,16 +137,22 @@ Recording::~Recording() {
     close();
   } catch (...) {
   }
-  if (current_recording() == state_) current_recording().reset();
 }
 
-void Recording::close() {
+void Recording::close(Nanos end_time) {
   std::lock_guard<std::mutex> lock(state_->mu);
-  if (state_->writer) state_->writer->close();
+  if (!state_->writer || state_->writer->closed()) return;
+  if (end_time > 0)
+    state_->writer->add_metadata("dfg.end", {{"end_time", std::to_string(end_time)}});
+  state_->writer->close();
 }
 
-std::uint64_t Recording::messages() const { return state_->writer ? state_->writer->messages() : 0; }
-std::uint64_t Recording::bytes() const { return state_->writer ? state_->writer->bytes_written() : 0; }
+std::uint64_t Recording::messages() const {
+  return state_->writer ? state_->writer->messages() : 0;
+}
+std::uint64_t Recording::bytes() const {
+  return state_->writer ? state_->writer->bytes_written() : 0;
+}
 
 // =============================================================================================
 // Replay
@@ -176,6 +168,7 @@ struct Replay::State {
   std::int64_t first = 0;  // first log time of the file
   std::int64_t base = 0;   // deterministic: subtracted from log times
   std::int64_t span = 0;
+  std::int64_t end = 0;  // the recorded run's end (log-time clock), 0 when not recorded
   std::mutex mu;
   bool started = false;
   Nanos wall_start = 0;
@@ -225,11 +218,13 @@ class ReplayNode final : public Node {
       emit(ctx);
       advance(ctx);
     }
+    if (ending_ && ctx.now() >= end_at_) ctx.finish();
   }
 
  private:
-  Nanos when(const McapMessage& m) const {
-    const std::int64_t t = static_cast<std::int64_t>(m.log_time) + offset_;
+  Nanos when(const McapMessage& m) const { return when(static_cast<std::int64_t>(m.log_time)); }
+  Nanos when(std::int64_t log_time) const {
+    const std::int64_t t = log_time + offset_;
     if (s_->opt.speed <= 0) return t - s_->base;
     return s_->wall_start + static_cast<Nanos>(static_cast<double>(t - s_->first) / s_->opt.speed);
   }
@@ -241,10 +236,12 @@ class ReplayNode final : public Node {
       ContextAccess::publish(ctx, slot_.ports[k].name, slot_.ports[k].type, std::move(m));
     } catch (const dds::DecodeError& e) {
       ctx.count("dropped_" + e.reason());
-      ctx.log().warn("recorded message {} on {}/{} dropped: {}", msg_.sequence, slot_.node, slot_.ports[k].name, e.what());
+      ctx.log().warn("recorded message {} on {}/{} dropped: {}", msg_.sequence, slot_.node,
+                     slot_.ports[k].name, e.what());
     }
     s_->progress.published.fetch_add(1, std::memory_order_relaxed);
-    s_->progress.time.store(static_cast<std::int64_t>(msg_.log_time) - s_->first, std::memory_order_relaxed);
+    s_->progress.time.store(static_cast<std::int64_t>(msg_.log_time) - s_->first,
+                            std::memory_order_relaxed);
   }
 
   // Moves to the next message of this node's channels and arms the timer for it.
@@ -266,15 +263,23 @@ class ReplayNode final : public Node {
       }
       if (!have_ && s_->opt.loop && pass == 0) {
         cursor_ = std::make_unique<McapCursor>(*s_->reader);
-        const std::int64_t total = static_cast<std::int64_t>(std::max<std::uint64_t>(s_->progress.total, 2));
+        const std::int64_t total =
+            static_cast<std::int64_t>(std::max<std::uint64_t>(s_->progress.total, 2));
         offset_ += s_->span + std::max<std::int64_t>(s_->span / (total - 1), 1'000'000);
         continue;
       }
     }
-    if (have_)
+    if (have_) {
       ctx.at("next", when(msg_));
-    else
+    } else if (s_->end > 0 && !s_->opt.loop && when(s_->end) > ctx.now()) {
+      // The recorded run went on after its last message (until its sources ended): so does
+      // this one, so that the other nodes' timers fire up to the same instant.
+      ending_ = true;
+      end_at_ = when(s_->end);
+      ctx.at("end", end_at_);
+    } else {
       ctx.finish();
+    }
   }
 
   std::shared_ptr<Replay::State> s_;
@@ -282,14 +287,17 @@ class ReplayNode final : public Node {
   std::unique_ptr<McapCursor> cursor_;
   McapMessage msg_;
   bool have_ = false;
+  bool ending_ = false;
+  Nanos end_at_ = 0;
   std::int64_t offset_ = 0;
 };
 
 template <int I>
 NodeTypeEntry replay_entry() {
   static const std::string name = "dfg.replay." + std::to_string(I);
-  return NodeTypeEntry{name.c_str(), &ReplayNode<I>::declare,
-                       [](const Params& p) -> std::unique_ptr<Node> { return std::make_unique<ReplayNode<I>>(p); }};
+  return NodeTypeEntry{
+      name.c_str(), &ReplayNode<I>::declare,
+      [](const Params& p) -> std::unique_ptr<Node> { return std::make_unique<ReplayNode<I>>(p); }};
 }
 
 template <int... I>
@@ -306,7 +314,8 @@ Replay::Replay(const std::string& path, GraphSpec& g, Catalog& catalog, ReplayOp
   auto& S = *state_;
   S.reader = std::make_unique<McapReader>(path);
   S.opt = opt;
-  if (opt.replace.empty()) throw std::runtime_error("replay: name the nodes to replace (--replace node,...)");
+  if (opt.replace.empty())
+    throw std::runtime_error("replay: name the nodes to replace (--replace node,...)");
   if (static_cast<int>(opt.replace.size()) > kSlots)
     throw std::runtime_error("replay: at most " + std::to_string(kSlots) + " replaced nodes");
   for (auto& s : replay_slots())
@@ -316,13 +325,24 @@ Replay::Replay(const std::string& path, GraphSpec& g, Catalog& catalog, ReplayOp
   S.first = static_cast<std::int64_t>(stats.message_start_time);
   S.span = static_cast<std::int64_t>(stats.message_end_time - stats.message_start_time);
   auto meta = S.reader->metadata().find("dfg");
-  const bool recorded_deterministic =
-      meta != S.reader->metadata().end() && meta->second.count("clock") && meta->second.at("clock") == "deterministic";
+  const bool recorded_deterministic = meta != S.reader->metadata().end() &&
+                                      meta->second.count("clock") &&
+                                      meta->second.at("clock") == "deterministic";
   S.base = recorded_deterministic ? 0 : S.first;
+  auto end = S.reader->metadata().find("dfg.end");
+  if (end != S.reader->metadata().end() && end->second.count("end_time")) {
+    try {
+      S.end = std::stoll(end->second.at("end_time"));
+    } catch (const std::exception&) {
+      throw McapError("replay: " + path + ": metadata dfg.end has a bad end_time '" +
+                      end->second.at("end_time") + "'");
+    }
+  }
 
   std::set<std::string> replaced(opt.replace.begin(), opt.replace.end());
   for (const auto& id : opt.replace) {
-    if (!g.find(id)) throw std::runtime_error("replay: the graph has no node '" + id + "' to replace");
+    if (!g.find(id))
+      throw std::runtime_error("replay: the graph has no node '" + id + "' to replace");
     State::Slot slot;
     slot.node = id;
     for (const auto& [cid, ch] : S.reader->channels()) {
@@ -330,40 +350,48 @@ Replay::Replay(const std::string& path, GraphSpec& g, Catalog& catalog, ReplayOp
       auto t = ch.metadata.find("dfg_type");
       const dds::Codec* codec = t == ch.metadata.end() ? nullptr : dds::find_codec(t->second);
       if (!codec) {
-        const McapSchema* sc = S.reader->schemas().count(ch.schema_id) ? &S.reader->schemas().at(ch.schema_id) : nullptr;
+        const McapSchema* sc = S.reader->schemas().count(ch.schema_id)
+                                   ? &S.reader->schemas().at(ch.schema_id)
+                                   : nullptr;
         codec = sc ? dds::find_codec_by_wire_type(sc->name) : nullptr;
       }
-      if (!codec) throw std::runtime_error("replay: channel " + ch.topic + " has a type without codec");
+      if (!codec)
+        throw std::runtime_error("replay: channel " + ch.topic + " has a type without codec");
       if (ch.message_encoding != "cdr")
-        throw std::runtime_error("replay: channel " + ch.topic + " is encoded as '" + ch.message_encoding + "', not cdr");
+        throw std::runtime_error("replay: channel " + ch.topic + " is encoded as '" +
+                                 ch.message_encoding + "', not cdr");
       slot.by_channel[cid] = slot.ports.size();
       slot.ports.push_back({ch.topic.substr(id.size() + 1), std::string(codec->type_name())});
       slot.codecs.push_back(codec);
-      S.progress.total += stats.channel_message_counts.count(cid) ? stats.channel_message_counts.at(cid) : 0;
+      S.progress.total +=
+          stats.channel_message_counts.count(cid) ? stats.channel_message_counts.at(cid) : 0;
     }
     for (const auto& e : g.edges) {
       if (e.from_node != id || replaced.count(e.to_node)) continue;
-      auto it = std::find_if(slot.ports.begin(), slot.ports.end(), [&](const Port& p) { return p.name == e.from_port; });
+      auto it = std::find_if(slot.ports.begin(), slot.ports.end(),
+                             [&](const Port& p) { return p.name == e.from_port; });
       if (it == slot.ports.end())
-        throw std::runtime_error("replay: " + e.to_node + "/" + e.to_port + " reads " + id + "/" + e.from_port +
-                                 ", which is not recorded in " + path);
+        throw std::runtime_error("replay: " + e.to_node + "/" + e.to_port + " reads " + id + "/" +
+                                 e.from_port + ", which is not recorded in " + path);
       if (it->type != e.type)
-        throw std::runtime_error("replay: " + id + "/" + e.from_port + " was recorded as " + it->type +
-                                 ", the graph wants " + e.type);
+        throw std::runtime_error("replay: " + id + "/" + e.from_port + " was recorded as " +
+                                 it->type + ", the graph wants " + e.type);
     }
     for (const auto& c : g.clients)
       if (c.server_node == id && !replaced.count(c.client_node))
-        throw std::runtime_error("replay: '" + id + "' serves " + c.service + " to " + c.client_node +
-                                 "; a node that serves others cannot be replaced");
+        throw std::runtime_error("replay: '" + id + "' serves " + c.service + " to " +
+                                 c.client_node + "; a node that serves others cannot be replaced");
     S.slots.push_back(std::move(slot));
   }
   S.progress.span = S.span;
   // rewire: replaced nodes lose their inputs and clients; their outputs come from the file
-  g.edges.erase(std::remove_if(g.edges.begin(), g.edges.end(), [&](const EdgeSpec& e) { return replaced.count(e.to_node) > 0; }),
+  g.edges.erase(std::remove_if(g.edges.begin(), g.edges.end(),
+                               [&](const EdgeSpec& e) { return replaced.count(e.to_node) > 0; }),
                 g.edges.end());
-  g.clients.erase(std::remove_if(g.clients.begin(), g.clients.end(),
-                                 [&](const ClientBinding& c) { return replaced.count(c.client_node) > 0; }),
-                  g.clients.end());
+  g.clients.erase(
+      std::remove_if(g.clients.begin(), g.clients.end(),
+                     [&](const ClientBinding& c) { return replaced.count(c.client_node) > 0; }),
+      g.clients.end());
   for (std::size_t k = 0; k < S.slots.size(); ++k) {
     replay_slots()[k] = state_;
     NodeTypeEntry entry = entry_of(static_cast<int>(k), std::make_integer_sequence<int, kSlots>{});
@@ -382,7 +410,9 @@ Replay::~Replay() {
     if (s == state_) s.reset();
 }
 
-ClockKind Replay::clock() const { return state_->opt.speed > 0 ? ClockKind::kWall : ClockKind::kDeterministic; }
+ClockKind Replay::clock() const {
+  return state_->opt.speed > 0 ? ClockKind::kWall : ClockKind::kDeterministic;
+}
 const ReplayProgress& Replay::progress() const { return state_->progress; }
 const McapReader& Replay::reader() const { return *state_->reader; }
 

@@ -3,6 +3,8 @@
 
 #include <cstdlib>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -157,12 +159,16 @@ TEST(Bpa, CylinderAreaAndSamplesOnTheSurface) {
   ASSERT_TRUE(dense);
   const double truth = 2 * kPi * 0.5 * 1.0;
   EXPECT_NEAR(dfg::bpa::mesh_area(mesh->vertices, mesh->triangles), truth, 0.05 * truth);
-  double max_dev = 0;
-  for (const auto& p : dense->points) {
-    const double radial = std::hypot(p.x, p.z - 3.0);
-    max_dev = std::max(max_dev, std::abs(radial - 0.5));
-  }
-  EXPECT_LT(max_dev, 0.03) << "samples stay on the cylinder (noise 5 mm, chords of ~6 cm faces)";
+  std::vector<double> dev;
+  for (const auto& p : dense->points) dev.push_back(std::abs(std::hypot(p.x, p.z - 3.0) - 0.5));
+  std::sort(dev.begin(), dev.end());
+  const double p99 = dev[dev.size() * 99 / 100], worst = dev.back();
+  std::printf("radial deviation of %zu samples: median %.4f, p99 %.4f, max %.4f m\n", dev.size(),
+              dev[dev.size() / 2], p99, worst);
+  // Vertices carry 5 mm noise (p99 of |n| ~ 13 mm); faces of ~6 cm chords sag < 1 mm. A few
+  // faces bridge noisy vertices across a larger chord (up to 2 rho), hence the looser max.
+  EXPECT_LT(p99, 0.02) << "samples stay on the cylinder";
+  EXPECT_LT(worst, 0.06);
 }
 
 TEST(Bpa, IsolatedOutlierStaysUnconnected) {
@@ -184,7 +190,8 @@ TEST(Bpa, SparsePointsGiveNoFaceAndACountedDrop) {
   PointCloud c;
   c.stamp = 5;
   c.origins = {{0, 0, 0}};
-  for (int i = 0; i < 10; ++i) c.points.push_back({static_cast<float>(i), static_cast<float>(i % 3), 4.0f + i % 2});
+  for (int i = 0; i < 10; ++i)
+    c.points.push_back({static_cast<float>(i), static_cast<float>(i % 3), 4.0f + i % 2});
   auto r = run_bpa(c);  // points ~1 m apart, ball diameter 0.6 m
   EXPECT_EQ(r.outputs<PointCloud>("dense_cloud").size(), 0u);
   EXPECT_EQ(r.counter("dropped_no_faces"), 1);
@@ -230,7 +237,8 @@ TEST(Bpa, TrianglesAreExactlyThoseWithAnEmptyBallOfRadiusRho) {
         // circumcentre of the triangle
         V cc = cross(nrm, ab);
         const V t2 = cross(ac, nrm);
-        for (int d = 0; d < 3; ++d) cc[d] = a[d] + (dot(ac, ac) * cc[d] + dot(ab, ab) * t2[d]) / (2 * n2);
+        for (int d = 0; d < 3; ++d)
+          cc[d] = a[d] + (dot(ac, ac) * cc[d] + dot(ab, ab) * t2[d]) / (2 * n2);
         const double r2 = dot(sub(cc, a), sub(cc, a));
         if (r2 > rho * rho) continue;
         const double h = std::sqrt(rho * rho - r2) / std::sqrt(n2);
@@ -312,7 +320,8 @@ TEST(Bpa, SampleCapKeepsHugeMeshesBounded) {
 }
 
 TEST(Bpa, WritesPlyFilesMeshLabCanRead) {
-  const auto dir = std::filesystem::temp_directory_path() / ("dfg_bpa_ply_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("dfg_bpa_ply_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   auto cloud = plane_cloud(300, 0.01);
   auto r = run_bpa(cloud, {{"ply_dir", dir.string()}});
@@ -327,13 +336,18 @@ TEST(Bpa, WritesPlyFilesMeshLabCanRead) {
   };
   const auto base = dir / ("bpa_" + std::to_string(cloud.stamp));
   const std::string mh = header(base.string() + "_mesh.ply");
-  EXPECT_NE(mh.find("element vertex " + std::to_string(mesh->vertices.size()) + "\n"), std::string::npos) << mh;
-  EXPECT_NE(mh.find("element face " + std::to_string(mesh->triangles.size() / 3) + "\n"), std::string::npos) << mh;
+  EXPECT_NE(mh.find("element vertex " + std::to_string(mesh->vertices.size()) + "\n"),
+            std::string::npos)
+      << mh;
+  EXPECT_NE(mh.find("element face " + std::to_string(mesh->triangles.size() / 3) + "\n"),
+            std::string::npos)
+      << mh;
   const auto size = std::filesystem::file_size(base.string() + "_mesh.ply");
   EXPECT_EQ(size, mh.size() + std::string("end_header\n").size() + 12 * mesh->vertices.size() +
                       13 * (mesh->triangles.size() / 3));
   const std::string ch = header(base.string() + "_cloud.ply");
-  EXPECT_NE(ch.find("element vertex " + std::to_string(dense->points.size()) + "\n"), std::string::npos);
+  EXPECT_NE(ch.find("element vertex " + std::to_string(dense->points.size()) + "\n"),
+            std::string::npos);
   EXPECT_EQ(ch.find("element face"), std::string::npos);
   std::filesystem::remove_all(dir);
 
@@ -353,4 +367,22 @@ TEST(Bpa, PluginRegistersTheNodeType) {
   EXPECT_NE(t->contract.find_output("dense_cloud"), nullptr);
   EXPECT_NE(t->contract.find_output("mesh"), nullptr);
   EXPECT_TRUE(t->contract.self_check().empty());
+}
+
+// Run-to-run reproducibility: CGAL's facet order varies between processes for the same points,
+// and the sampler draws in triangle order, so the mesher hands out triangles in one canonical
+// order (each starting at its smallest index, then sorted). Two live runs of the same flight
+// differ otherwise (seen with `dfg bag diff` on two recordings).
+TEST(Bpa, TrianglesComeInCanonicalOrder) {
+  const auto cloud = cylinder_cloud(1000, 0.005);
+  const auto r = dfg::bpa::ball_pivoting_triangles(cloud.points, cloud.origins, 0.3);
+  ASSERT_GT(r.triangles.size(), 300u);
+  std::array<std::int32_t, 3> prev{-1, -1, -1};
+  for (std::size_t t = 0; t + 2 < r.triangles.size(); t += 3) {
+    const std::array<std::int32_t, 3> x{r.triangles[t], r.triangles[t + 1], r.triangles[t + 2]};
+    EXPECT_LT(x[0], x[1]);
+    EXPECT_LT(x[0], x[2]);
+    EXPECT_LT(prev, x) << "triangle " << t / 3;
+    prev = x;
+  }
 }

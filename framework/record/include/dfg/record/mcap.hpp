@@ -52,6 +52,7 @@ class McapWriter {
              const std::uint8_t* data, std::size_t size);
   /// Flushes the open chunk, writes data end, summary and footer. Idempotent.
   void close();
+  bool closed() const;
 
   std::uint64_t messages() const { return message_count_; }
   std::uint64_t bytes_written() const { return offset_; }
