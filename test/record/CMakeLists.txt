@@ -15,6 +15,11 @@ set_tests_properties(record_roundtrip PROPERTIES LABELS "record;cli" TIMEOUT 180
 add_test(NAME record_flight_roundtrip COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/flight_roundtrip_test.sh $<TARGET_FILE:dfg_cli>
          ${PROJECT_SOURCE_DIR}/graphs/collision_avoidance.yaml ${CMAKE_CURRENT_BINARY_DIR}/flight_roundtrip)
 set_tests_properties(record_flight_roundtrip PROPERTIES LABELS "record;cli" TIMEOUT 300 SKIP_RETURN_CODE 77)
+# A split graph recorded on both hosts (dfg launch --record); the drone's file replayed on the
+# ground reproduces the ground's outputs (about 25 s, two processes over DDS on loopback).
+add_test(NAME record_split_roundtrip COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/split_roundtrip_test.sh $<TARGET_FILE:dfg_cli>
+         ${PROJECT_SOURCE_DIR}/graphs/collision_avoidance_split.yaml ${CMAKE_CURRENT_BINARY_DIR}/split_roundtrip)
+set_tests_properties(record_split_roundtrip PROPERTIES LABELS "record;dds" TIMEOUT 300 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 
 add_executable(record_sample_writer sample_writer.cpp)
 target_link_libraries(record_sample_writer PRIVATE dfg::record)

@@ -36,7 +36,7 @@ struct Args {
   std::vector<std::string> set, edges, replace;
   double duration = 0;
   int count = 0;
-  bool loop = false, quiet = false;
+  bool loop = false, quiet = false, prefix = false;
 };
 Args args;
 CLI::App *record_cmd = nullptr, *replay_cmd = nullptr, *info_cmd = nullptr, *echo_cmd = nullptr,
@@ -382,9 +382,12 @@ int cmd_diff() {
           first = i;
         }
       }
-      const bool equal = va.size() == vb.size() && same == va.size();
+      const std::size_t common = std::min(va.size(), vb.size());
+      // --prefix: recordings that stopped at different moments (two hosts of a split run)
+      // agree when the shorter one is a prefix of the longer one.
+      const bool equal = same == common && (va.size() == vb.size() || (args.prefix && common > 0));
       std::printf("  %-30s %s  %zu vs %zu msgs, %zu identical\n", t.c_str(),
-                  equal ? "same   " : "DIFFERS", va.size(), vb.size(), same);
+                  !equal ? "DIFFERS" : va.size() == vb.size() ? "same   " : "prefix ", va.size(), vb.size(), same);
       if (!equal) {
         ++differing;
         if (first < std::min(va.size(), vb.size())) {
@@ -456,6 +459,7 @@ void register_record_commands(CLI::App& app) {
   diff_cmd->add_option("other", args.other, "second MCAP file")->required();
   diff_cmd->add_option("--topics", args.edges,
                        "only these channels: node/port,... (default: every channel in both)");
+  diff_cmd->add_flag("--prefix", args.prefix, "a channel also agrees when the shorter recording is a prefix of the longer");
 }
 
 int run_record_commands() {
