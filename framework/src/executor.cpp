@@ -899,15 +899,38 @@ void ExecutorCore::run_deterministic(RunResult& result) {
     // Events at the next time.
     // Timers of non-sources do not keep a finished graph alive.
     bool pending_messages = pending_message_events > 0;
-    if (!pending_messages && idle() && (draining || sources_done())) {
-      if (stop_reason.empty()) stop_reason = draining ? "stop requested" : "sources finished";
-      break;
+    const bool finished_here = !pending_messages && idle() && (draining || sources_done());
+    Nanos t = 0;
+    if (StepClock* clock = options.step_clock) {
+      // A split graph: every host's executor takes the same next instant (the earliest of
+      // all), after receiving what the others sent during this one.
+      if (draining) {
+        if (stop_reason.empty()) stop_reason = "stop requested";
+        break;
+      }
+      const Nanos next_local = events.empty() ? StepClock::kNoEvent : events.top().t;
+      try {
+        t = clock->next_step(sim_now, next_local, finished_here);
+      } catch (const std::exception& e) {
+        fail(std::string("step clock: ") + e.what());
+        log->error("{}", failure);
+        break;
+      }
+      if (t == StepClock::kNoEvent) {
+        if (stop_reason.empty()) stop_reason = finished_here ? "every host finished" : "no more events";
+        break;
+      }
+    } else {
+      if (finished_here) {
+        if (stop_reason.empty()) stop_reason = draining ? "stop requested" : "sources finished";
+        break;
+      }
+      if (events.empty()) {
+        if (stop_reason.empty()) stop_reason = "no more events";
+        break;
+      }
+      t = events.top().t;
     }
-    if (events.empty()) {
-      if (stop_reason.empty()) stop_reason = "no more events";
-      break;
-    }
-    Nanos t = events.top().t;
     if (first_event) {
       first_event = false;
       if (duration) t_end = t + from_seconds(*duration);
@@ -986,6 +1009,7 @@ RunResult ExecutorCore::run() {
     else
       run_live(result);
   }
+  if (deterministic() && options.step_clock) options.step_clock->leave();
   // stop() in graph order.
   for (std::size_t i = 0; i < started; ++i) {
     auto& n = nodes[i];

@@ -249,15 +249,11 @@ int cmd_run(const RunArgs& args) {
     if (!args.host.empty()) {
       dds::LinkOptions lo;
       lo.log_sink = sink;
+      // Under the deterministic clock the hosts take the same simulated instants together
+      // (framework/dds/src/step_clock.hpp): every host of the graph must run so.
+      lo.lockstep = o.clock.value_or(g.clock) == ClockKind::kDeterministic;
       link = std::make_unique<dds::HostLink>(g, catalog, args.host, lo);
-      if (link->crosses() && o.clock.value_or(g.clock) == ClockKind::kDeterministic) {
-        std::fprintf(
-            stderr,
-            "warning: host '%s' exchanges messages with other hosts: running on the wall clock "
-            "(the deterministic clock is for one process)\n",
-            args.host.c_str());
-        o.clock = ClockKind::kWall;
-      }
+      o.step_clock = link->step_clock();  // nullptr unless lockstep and crossing
     }
 #else
     if (!args.host.empty()) {

@@ -91,6 +91,10 @@ bool spawn(Child& c, const std::string& exe, const LaunchArgs& a, const sigset_t
     args.push_back(std::to_string(a.duration));
   }
   if (a.quiet) args.push_back("--quiet");
+  if (!a.clock.empty()) {
+    args.push_back("--clock");
+    args.push_back(a.clock);
+  }
   if (!a.record.empty()) {
     // A restarted host records into a new file: the one it was writing ends where it failed.
     args.push_back("--record");

@@ -152,6 +152,10 @@ void Subscriber::drain_reader(dds_entity_t reader) {
     if (n <= 0) break;
     for (int i = 0; i < n; ++i) {
       if (!infos[i].valid_data) continue;
+      struct Taken {
+        std::atomic<std::int64_t>& n;
+        ~Taken() { ++n; }
+      } taken{taken_};
       MessagePtr m;
       try {
         m = codec_->decode(samples[i]);

@@ -16,6 +16,7 @@
 #include "dfg/dds/participant.hpp"
 #include "dfg/dds/service.hpp"
 #include "dfg/node.hpp"
+#include "step_clock.hpp"
 
 namespace dfg::dds {
 
@@ -53,6 +54,19 @@ TopicQos qos_of(const std::vector<const EdgeSpec*>& edges, const HostSettings& s
 // ---------------------------------------------------------------------------------------------
 
 struct HostLink::Impl {
+  // The executor is built before attach() creates the DDS entities, so it gets this proxy.
+  struct ClockProxy final : StepClock {
+    std::unique_ptr<DdsStepClock> real;
+    Nanos next_step(Nanos done, Nanos next_local, bool finished) override {
+      if (!real) throw std::runtime_error("HostLink::attach() was not called");
+      return real->next_step(done, next_local, finished);
+    }
+    void leave() override {
+      if (real) real->leave();
+    }
+  };
+  bool lockstep = false;
+  ClockProxy clock;
   GraphSpec* graph = nullptr;
   Catalog* catalog = nullptr;
   std::string host;
@@ -117,6 +131,7 @@ class LinkNode final : public Node {
   static void declare_common(Contract& c) {
     c.param<std::int64_t>("token", 0, "internal: which HostLink this node belongs to");
     c.param<bool>("poll", true, "internal: poll the link (counters, remote producers)");
+    c.param<bool>("lockstep", false, "internal: the step clock ends the run, not the remote producers");
   }
   static void declare_source(Contract& c) {
     c.doc("DDS host link: ends once the remote producers have gone; reports transport counters")
@@ -128,7 +143,7 @@ class LinkNode final : public Node {
     declare_common(c);
   }
   explicit LinkNode(const Params& p)
-      : token_(p.get<std::int64_t>("token")), poll_(p.get<bool>("poll")) {}
+      : token_(p.get<std::int64_t>("token")), poll_(p.get<bool>("poll")), lockstep_(p.get<bool>("lockstep")) {}
 
   void start(Context& ctx) override {
     {
@@ -139,6 +154,12 @@ class LinkNode final : public Node {
     if (!impl_)
       throw std::runtime_error("no DDS host link for this node (it is added by HostLink only)");
     impl_->on_start();
+    if (lockstep_) {
+      // Under the step clock the run ends when every host has finished; polling would only
+      // add instants. The counters are reported at stop().
+      ctx.finish();
+      return;
+    }
     if (poll_) ctx.every("poll", from_millis(100));
   }
   void process(Context& ctx) override {
@@ -168,7 +189,7 @@ class LinkNode final : public Node {
     }
   }
   std::int64_t token_;
-  bool poll_;
+  bool poll_, lockstep_;
   std::shared_ptr<HostLink::Impl> impl_;
   std::map<std::string, std::int64_t> last_;
   int done_polls_ = 0;
@@ -204,6 +225,7 @@ HostLink::HostLink(GraphSpec& graph, Catalog& catalog, const std::string& host, 
                                 "' (the graph declares: " + known + ")");
   }
   I.settings = hosts.at(host);
+  I.lockstep = options.lockstep;
   auto sink = options.log_sink;
   if (!sink) {
     auto s = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
@@ -256,6 +278,7 @@ HostLink::HostLink(GraphSpec& graph, Catalog& catalog, const std::string& host, 
     const NodeType* t = catalog.find(n.type);
     if (t && t->contract.is_source()) I.local_sources = true;
   }
+  I.lockstep = I.lockstep && I.crosses;  // a host on its own needs no common clock
 
   // The bookkeeping node.
   if (!catalog.find(kSourceType))
@@ -282,7 +305,7 @@ HostLink::HostLink(GraphSpec& graph, Catalog& catalog, const std::string& host, 
   spec.type = source ? kSourceType : kPassiveType;
   // A host without sources or remote producers ends when its own timers stop: no polling timer.
   bool poll = source || I.local_sources;
-  spec.params = Params{{"token", Value(I.token)}, {"poll", Value(poll)}};
+  spec.params = Params{{"token", Value(I.token)}, {"poll", Value(poll)}, {"lockstep", Value(I.lockstep)}};
   spec.where = SourceLocation{"<dds>", 0, 0};
   graph.nodes.push_back(std::move(spec));
 }
@@ -300,6 +323,32 @@ void HostLink::attach(Executor& ex) {
   const GraphSpec& g = *I.graph;
   I.participant = std::make_unique<Participant>(I.settings, "dfg:" + g.name + ":" + I.host);
   Stats* stats = I.stats.get();
+  DdsStepClock* clock = nullptr;
+  if (I.lockstep) {
+    std::set<std::string> hosts;
+    std::map<std::string, std::string> topics;  // every cross-host topic of the graph -> writer
+    // the hosts that exchange anything take part (each of them runs with lockstep)
+    for (const auto& e : g.edges) {
+      const NodeSpec* from = g.find(e.from_node);
+      const NodeSpec* to = g.find(e.to_node);
+      if (!from || !to || from->host == to->host) continue;
+      topics[topic_name(e.from_node, e.from_port)] = from->host;
+      hosts.insert(from->host);
+      hosts.insert(to->host);
+    }
+    for (const auto& c : g.clients) {
+      const NodeSpec* cl = g.find(c.client_node);
+      const NodeSpec* sv = g.find(c.server_node);
+      if (!cl || !sv || cl->host == sv->host) continue;
+      hosts.insert(cl->host);
+      hosts.insert(sv->host);
+    }
+    I.clock.real = std::make_unique<DdsStepClock>(
+        *I.participant, g.name, I.host, std::vector<std::string>(hosts.begin(), hosts.end()),
+        std::vector<std::pair<std::string, std::string>>(topics.begin(), topics.end()), I.log);
+    clock = I.clock.real.get();
+  }
+  std::map<int, const Subscriber*> clock_readers;
 
   // Writers: one per local output port that feeds another host.
   std::map<std::pair<std::string, std::string>, std::vector<const EdgeSpec*>> out_edges, in_edges;
@@ -312,9 +361,16 @@ void HostLink::attach(Executor& ex) {
     const Codec& codec = *find_codec(edges.front()->type);
     std::string topic = topic_name(port.first, port.second);
     TopicQos q = qos_of(edges, I.settings);
+    if (clock) {  // the step clock counts every message: none may be lost or overwritten
+      q.reliable = true;
+      q.keep_all = true;
+    }
     auto pub = std::make_unique<Publisher>(*I.participant, topic, codec, q, stats);
     Publisher* p = pub.get();
-    ex.tap(port.first, port.second, [p](const MessagePtr& m) { p->publish(*m); });
+    const int index = clock ? clock->topic_index(topic) : -1;
+    ex.tap(port.first, port.second, [p, clock, index](const MessagePtr& m) {
+      if (p->publish(*m) && clock && index >= 0) clock->count_sent(index);
+    });
     std::string peers;
     for (const EdgeSpec* e : edges)
       peers += (peers.empty() ? "" : ", ") + e->to_node + "/" + e->to_port;
@@ -327,17 +383,26 @@ void HostLink::attach(Executor& ex) {
     const Codec& codec = *find_codec(edges.front()->type);
     std::string topic = topic_name(port.first, port.second);
     TopicQos q = qos_of(edges, I.settings);
+    if (clock) {
+      q.reliable = true;
+      q.keep_all = true;
+    }
     std::vector<std::pair<std::string, std::string>> targets;
     for (const EdgeSpec* e : edges) targets.emplace_back(e->to_node, e->to_port);
     Impl* ip = &I;
     Executor* exp = &ex;
     auto sub = std::make_unique<Subscriber>(
         *I.participant, topic, codec, q,
-        [ip, exp, targets](MessagePtr m) {
+        [ip, exp, targets, clock](MessagePtr m) {
+          if (clock) {  // delivered at the next round, at the instant it was sent
+            clock->receive(targets, std::move(m));
+            return;
+          }
           if (!ip->running.load()) return;
           for (const auto& [node, input] : targets) exp->inject(node, input, m);
         },
         stats, /*paused=*/true);
+    if (clock) clock_readers[clock->topic_index(topic)] = sub.get();
     I.endpoints.push_back({LinkEndpoint::Kind::kReader, topic, edges.front()->type,
                            port.first + "/" + port.second, q.reliable});
     I.readers.push_back(std::move(sub));
@@ -383,8 +448,11 @@ void HostLink::attach(Executor& ex) {
       auto client = std::make_unique<ServiceClient>(*I.participant, c.server_node, c.service, req,
                                                     rep, stats);
       ServiceClient* cp = client.get();
-      ex.bind_remote_client(c.client_node, c.client_port, [cp](MessagePtr request, Nanos timeout) {
-        return cp->call(request, timeout);
+      const bool lockstep = clock != nullptr;
+      ex.bind_remote_client(c.client_node, c.client_port, [cp, lockstep](MessagePtr request, Nanos timeout) {
+        // Under the step clock simulated time stands still during a call; the server answers
+        // between its instants, however long that takes on the wall clock.
+        return cp->call(request, lockstep ? std::max<Nanos>(timeout, from_seconds(90)) : timeout);
       });
       I.endpoints.push_back({LinkEndpoint::Kind::kClient, topic,
                              s->request_type + " -> " + s->reply_type,
@@ -395,7 +463,9 @@ void HostLink::attach(Executor& ex) {
       std::string node = c.server_node, service = c.service;
       auto server = std::make_unique<ServiceServer>(
           *I.participant, c.server_node, c.service, req, rep,
-          [exp, node, service](MessagePtr request, Nanos timeout) {
+          [exp, node, service, clock](MessagePtr request, Nanos timeout) {
+            if (clock)  // served on the executor's thread between two instants
+              return clock->serve([=] { return exp->call_service(node, service, request, timeout); });
             return exp->call_service(node, service, request, timeout);
           },
           stats, /*paused=*/true);
@@ -430,6 +500,11 @@ void HostLink::attach(Executor& ex) {
       std::this_thread::sleep_for(
           std::chrono::milliseconds(20));  // the readers' side of the match settles
   }
+  if (clock) {
+    clock->attach(ex, clock_readers);
+    I.log->info("step clock: waiting for every host of the graph");
+    if (clock->wait_for_peers(I.interrupted)) I.log->info("step clock: every host is there");
+  }
   static const char* kKind[] = {"writes", "reads", "mirrors", "calls", "serves"};
   for (const auto& e : I.endpoints)
     I.log->info("{} {} ({}{}) {} {}", kKind[static_cast<int>(e.kind)], e.topic, e.type,
@@ -448,6 +523,7 @@ void HostLink::Impl::close() {
   if (closed) return;
   closed = true;
   running.store(false);
+  clock.leave();  // calls waiting for this host are answered; no new ones are served
   for (auto& r : readers) r->pause();
   // Let the remote readers acknowledge what was written (reliable topics), within ack_timeout.
   auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(settings.ack_timeout);
@@ -465,6 +541,7 @@ void HostLink::Impl::close() {
   servers.clear();
   readers.clear();
   writers.clear();
+  clock.real.reset();
   participant.reset();  // deletes the participant (and the domain with the last one)
 }
 
@@ -474,5 +551,6 @@ const HostSettings& HostLink::settings() const { return impl_->settings; }
 const std::vector<LinkEndpoint>& HostLink::endpoints() const { return impl_->endpoints; }
 std::map<std::string, std::int64_t> HostLink::counters() const { return impl_->stats->snapshot(); }
 bool HostLink::crosses() const { return impl_->crosses; }
+StepClock* HostLink::step_clock() { return impl_->lockstep ? &impl_->clock : nullptr; }
 
 }  // namespace dfg::dds

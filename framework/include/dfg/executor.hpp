@@ -8,6 +8,7 @@
 // event only when nothing is runnable at the current time; callbacks run one at a time in a
 // fixed order; a node's outputs are delayed by its latency model (graph file: `latency:`).
 // Two runs of one graph on the same inputs produce identical outputs.
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <memory>
@@ -26,6 +27,25 @@ class sink;
 
 namespace dfg {
 
+/// Advances the deterministic executors of a split graph's hosts (one process each) together,
+/// one simulated instant at a time, so that a split run gives the results of the same graph in
+/// one process. A transport implements it (framework/dds: HostLink::step_clock()); an executor
+/// given one calls it between instants from its event loop.
+class StepClock {
+ public:
+  static constexpr Nanos kNoEvent = INT64_MAX;
+  virtual ~StepClock() = default;
+  /// Called after the instant `done` (the run's start before the first) with this executor's
+  /// earliest pending event (kNoEvent: none) and whether it has finished (sources done, nothing
+  /// in flight). Hands the executor (Executor::inject) what the other hosts sent during `done`,
+  /// then returns the next instant, the same on every host, or kNoEvent once every host has
+  /// finished. Blocks until the other hosts have reported; throws std::runtime_error when one
+  /// cannot be reached.
+  virtual Nanos next_step(Nanos done, Nanos next_local, bool finished) = 0;
+  /// This executor leaves the run (stopped, failed, duration reached): the others go on.
+  virtual void leave() = 0;
+};
+
 struct RunOptions {
   std::optional<ClockKind> clock;  ///< overrides the graph file's clock
   std::optional<double> duration;  ///< seconds (wall or simulated); overrides the file's
@@ -36,6 +56,9 @@ struct RunOptions {
   /// clients that cross to other hosts are left to a transport (tap, inject, bind_remote_client).
   std::string host;
   std::shared_ptr<spdlog::sinks::sink> log_sink;  ///< default: stderr
+  /// Deterministic clock only: advance together with other hosts' executors (see StepClock).
+  /// Not owned; must outlive run().
+  StepClock* step_clock = nullptr;
 };
 
 struct PortMetrics {

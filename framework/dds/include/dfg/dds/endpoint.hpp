@@ -90,6 +90,9 @@ class Subscriber {
   int matched() const { return matched_.load(); }
   std::int64_t ever_matched() const { return ever_matched_.load(); }
   std::int64_t received() const { return received_.load(); }
+  /// Valid samples taken and handled (delivered or dropped as undecodable): what the step
+  /// clock compares with the writer's count. Counted after the callback returned.
+  std::int64_t taken() const { return taken_.load(); }
   const std::string& topic() const { return topic_; }
   dds_entity_t handle() const { return reader_; }
   /// Takes and delivers what is waiting (also called by the listener).
@@ -110,7 +113,7 @@ class Subscriber {
   std::uint64_t last_seq_ = 0;  // guarded by take_mu_
   std::atomic<bool> paused_;
   std::atomic<int> matched_{0};
-  std::atomic<std::int64_t> ever_matched_{0}, received_{0};
+  std::atomic<std::int64_t> ever_matched_{0}, received_{0}, taken_{0};
 };
 
 /// The QoS objects (callers delete them with dds_delete_qos).

@@ -46,6 +46,9 @@ namespace dfg::dds {
 
 struct LinkOptions {
   std::shared_ptr<spdlog::sinks::sink> log_sink;  ///< default: stderr
+  /// Run under the distributed deterministic clock: give step_clock() to the executor
+  /// (RunOptions::step_clock, clock deterministic); every host of the graph must do the same.
+  bool lockstep = false;
 };
 
 /// What a link created, for humans and tests.
@@ -79,6 +82,9 @@ class HostLink {
   std::map<std::string, std::int64_t> counters() const;
   /// Whether this host crosses to another at all.
   bool crosses() const;
+  /// With LinkOptions::lockstep: the clock for RunOptions::step_clock (valid while this link
+  /// lives); nullptr otherwise. See src/step_clock.hpp for the protocol.
+  StepClock* step_clock();
 
   /// The id of the bookkeeping node added to the graph.
   static constexpr const char* kNodeId = "dds.link";
