@@ -917,7 +917,8 @@ void ExecutorCore::run_deterministic(RunResult& result) {
         break;
       }
       if (t == StepClock::kNoEvent) {
-        if (stop_reason.empty()) stop_reason = finished_here ? "every host finished" : "no more events";
+        if (stop_reason.empty())
+          stop_reason = finished_here ? "every host finished" : "no more events";
         break;
       }
     } else {

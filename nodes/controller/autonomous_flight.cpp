@@ -11,7 +11,8 @@ namespace {
 using Level = msg::ControllerState::Level;
 constexpr double kSideways = M_PI / 2;  // sidestep check direction
 
-StateReport report(std::string state, Level level, std::string cause, std::string reason, double hr = 0) {
+StateReport report(std::string state, Level level, std::string cause, std::string reason,
+                   double hr = 0) {
   return StateReport{std::move(state), level, std::move(cause), std::move(reason), hr};
 }
 StateReport failsafe_report(const CheckResult& r) {
@@ -37,8 +38,9 @@ void AutonomousFlight::halt(std::string why) {
   seg_ = Segment{};
 }
 
-AutonomousFlight::Segment AutonomousFlight::motion(std::string name, double vx, double vy, double alpha,
-                                                   double distance, double speed, StateReport state) const {
+AutonomousFlight::Segment AutonomousFlight::motion(std::string name, double vx, double vy,
+                                                   double alpha, double distance, double speed,
+                                                   StateReport state) const {
   Segment g;
   g.kind = Segment::Kind::kMotion;
   g.vx = vx;
@@ -61,6 +63,15 @@ AutonomousFlight::Segment AutonomousFlight::hold(StateReport state, Nanos durati
 AutonomousFlight::Segment AutonomousFlight::next_segment(Context& ctx, MapCheck& map) {
   using K = Segment::Kind;
   const K after = seg_.kind;
+  // A fail-safe because the map could not be asked (no reply, no server, a bad reply) goes on
+  // hovering and asks again after each hold: baseline motion would move the drone without any
+  // collision check and cannot bring the link back. (A stale or empty map, the other fail-safe
+  // causes, does need new key images: the baseline motion follows as after any other hold.)
+  const std::string& cause = seg_.state.cause;
+  if (after == K::kHold && seg_.state.state == "hover_failsafe" &&
+      (cause == "timeout" || cause == "unavailable" || cause == "server_error" ||
+       cause == "bad_reply"))
+    return decide(ctx, map);
   if ((after == K::kNone || after == K::kMotion || after == K::kHold) && baseline_.enabled()) {
     Segment g;
     g.kind = K::kBaseline;
@@ -94,9 +105,10 @@ AutonomousFlight::Segment AutonomousFlight::decide(Context& ctx, MapCheck& map) 
     if (r.verdict == Verdict::kFailsafe) return hold(failsafe_report(r), s_.hold);
     if (r.safe()) {
       balance_.evaded(side);
-      return motion(std::string("evade_") + name_of(side), s_.evade_speed * c, sign_of(side) * s_.evade_speed * sn,
-                    alpha, s_.evade_distance, s_.evade_speed,
-                    report("", Level::kInfo, "obstacle", fmt::format("forward blocked (HR {:.2f}); {}", fwd.hit_rate, r.reason),
+      return motion(std::string("evade_") + name_of(side), s_.evade_speed * c,
+                    sign_of(side) * s_.evade_speed * sn, alpha, s_.evade_distance, s_.evade_speed,
+                    report("", Level::kInfo, "obstacle",
+                           fmt::format("forward blocked (HR {:.2f}); {}", fwd.hit_rate, r.reason),
                            fwd.hit_rate));
     }
   }
@@ -114,7 +126,8 @@ AutonomousFlight::Segment AutonomousFlight::decide(Context& ctx, MapCheck& map) 
     if (r.verdict == Verdict::kFailsafe) return hold(failsafe_report(r), s_.hold);
     if (r.safe()) return sidestep(side, blocked + "; " + r.reason);
   }
-  return hold(report("trapped", Level::kAlert, "obstacle", blocked + "; both sides blocked too: hovering", fwd.hit_rate),
+  return hold(report("trapped", Level::kAlert, "obstacle",
+                     blocked + "; both sides blocked too: hovering", fwd.hit_rate),
               s_.hold);
 }
 
@@ -129,7 +142,8 @@ ControlOutput AutonomousFlight::tick(Context& ctx, MapCheck& map) {
   if (s_.goal_distance > 0 && progress() >= s_.goal_distance - 1e-9) {
     out.cmd = hover_command();
     out.state = report("goal_reached", Level::kInfo, "",
-                       fmt::format("flew {:.2f} m forward (goal {:.2f} m): hovering", progress(), s_.goal_distance));
+                       fmt::format("flew {:.2f} m forward (goal {:.2f} m): hovering", progress(),
+                                   s_.goal_distance));
     return out;
   }
 
@@ -141,7 +155,9 @@ ControlOutput AutonomousFlight::tick(Context& ctx, MapCheck& map) {
     if (r.verdict == Verdict::kFailsafe) {
       seg_ = hold(failsafe_report(r), s_.hold);
     } else if (!r.safe()) {
-      seg_ = hold(report("abort", Level::kWarning, r.cause, seg_.state.state + " aborted: " + r.reason, r.hit_rate), 0);
+      seg_ = hold(report("abort", Level::kWarning, r.cause,
+                         seg_.state.state + " aborted: " + r.reason, r.hit_rate),
+                  0);
     }
   }
 

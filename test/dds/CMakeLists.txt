@@ -45,3 +45,12 @@ if(DFG_BUILD_BENCHMARKS)
   set_target_properties(bench_dds PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
   dfg_set_warnings(bench_dds)
 endif()
+
+# The split pipeline (needs every node): in-process vs launched under the deterministic clock
+# (identical recordings), and the loss of the ground station mid-flight (controller hover).
+add_test(NAME dds_split_deterministic COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/split_deterministic_test.sh $<TARGET_FILE:dfg_cli>
+         ${PROJECT_SOURCE_DIR}/graphs/collision_avoidance_split.yaml ${CMAKE_CURRENT_BINARY_DIR}/split_deterministic)
+set_tests_properties(dds_split_deterministic PROPERTIES LABELS "dds" TIMEOUT 300 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+add_test(NAME dds_split_ground_lost COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/split_fault_test.sh $<TARGET_FILE:dfg_cli>
+         ${PROJECT_SOURCE_DIR}/graphs/collision_avoidance_split.yaml ${CMAKE_CURRENT_BINARY_DIR}/split_fault)
+set_tests_properties(dds_split_ground_lost PROPERTIES LABELS "dds" TIMEOUT 300 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)

@@ -63,8 +63,10 @@ int main(int argc, char** argv) {
   launchc->add_flag("--quiet", launch.quiet, "pass --quiet to every host");
   launchc->add_option("--record", launch.record,
                       "each host records its nodes' outputs into RECORD-<host>.mcap");
-  launchc->add_option("--clock", launch.clock,
-                      "wall or deterministic (default: the graph file's); deterministic: the hosts advance together")
+  launchc
+      ->add_option("--clock", launch.clock,
+                   "wall or deterministic (default: the graph file's); deterministic: the hosts "
+                   "advance together")
       ->check(CLI::IsMember({"wall", "deterministic"}));
 
   dfg::cli::TopicArgs topic;

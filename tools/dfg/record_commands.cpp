@@ -387,7 +387,10 @@ int cmd_diff() {
       // agree when the shorter one is a prefix of the longer one.
       const bool equal = same == common && (va.size() == vb.size() || (args.prefix && common > 0));
       std::printf("  %-30s %s  %zu vs %zu msgs, %zu identical\n", t.c_str(),
-                  !equal ? "DIFFERS" : va.size() == vb.size() ? "same   " : "prefix ", va.size(), vb.size(), same);
+                  !equal                   ? "DIFFERS"
+                  : va.size() == vb.size() ? "same   "
+                                           : "prefix ",
+                  va.size(), vb.size(), same);
       if (!equal) {
         ++differing;
         if (first < std::min(va.size(), vb.size())) {
@@ -459,7 +462,8 @@ void register_record_commands(CLI::App& app) {
   diff_cmd->add_option("other", args.other, "second MCAP file")->required();
   diff_cmd->add_option("--topics", args.edges,
                        "only these channels: node/port,... (default: every channel in both)");
-  diff_cmd->add_flag("--prefix", args.prefix, "a channel also agrees when the shorter recording is a prefix of the longer");
+  diff_cmd->add_flag("--prefix", args.prefix,
+                     "a channel also agrees when the shorter recording is a prefix of the longer");
 }
 
 int run_record_commands() {

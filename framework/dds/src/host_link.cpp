@@ -131,7 +131,8 @@ class LinkNode final : public Node {
   static void declare_common(Contract& c) {
     c.param<std::int64_t>("token", 0, "internal: which HostLink this node belongs to");
     c.param<bool>("poll", true, "internal: poll the link (counters, remote producers)");
-    c.param<bool>("lockstep", false, "internal: the step clock ends the run, not the remote producers");
+    c.param<bool>("lockstep", false,
+                  "internal: the step clock ends the run, not the remote producers");
   }
   static void declare_source(Contract& c) {
     c.doc("DDS host link: ends once the remote producers have gone; reports transport counters")
@@ -143,7 +144,9 @@ class LinkNode final : public Node {
     declare_common(c);
   }
   explicit LinkNode(const Params& p)
-      : token_(p.get<std::int64_t>("token")), poll_(p.get<bool>("poll")), lockstep_(p.get<bool>("lockstep")) {}
+      : token_(p.get<std::int64_t>("token")),
+        poll_(p.get<bool>("poll")),
+        lockstep_(p.get<bool>("lockstep")) {}
 
   void start(Context& ctx) override {
     {
@@ -305,7 +308,8 @@ HostLink::HostLink(GraphSpec& graph, Catalog& catalog, const std::string& host, 
   spec.type = source ? kSourceType : kPassiveType;
   // A host without sources or remote producers ends when its own timers stop: no polling timer.
   bool poll = source || I.local_sources;
-  spec.params = Params{{"token", Value(I.token)}, {"poll", Value(poll)}, {"lockstep", Value(I.lockstep)}};
+  spec.params =
+      Params{{"token", Value(I.token)}, {"poll", Value(poll)}, {"lockstep", Value(I.lockstep)}};
   spec.where = SourceLocation{"<dds>", 0, 0};
   graph.nodes.push_back(std::move(spec));
 }
@@ -449,11 +453,13 @@ void HostLink::attach(Executor& ex) {
                                                     rep, stats);
       ServiceClient* cp = client.get();
       const bool lockstep = clock != nullptr;
-      ex.bind_remote_client(c.client_node, c.client_port, [cp, lockstep](MessagePtr request, Nanos timeout) {
-        // Under the step clock simulated time stands still during a call; the server answers
-        // between its instants, however long that takes on the wall clock.
-        return cp->call(request, lockstep ? std::max<Nanos>(timeout, from_seconds(90)) : timeout);
-      });
+      ex.bind_remote_client(
+          c.client_node, c.client_port, [cp, lockstep](MessagePtr request, Nanos timeout) {
+            // Under the step clock simulated time stands still during a call; the server answers
+            // between its instants, however long that takes on the wall clock.
+            return cp->call(request,
+                            lockstep ? std::max<Nanos>(timeout, from_seconds(90)) : timeout);
+          });
       I.endpoints.push_back({LinkEndpoint::Kind::kClient, topic,
                              s->request_type + " -> " + s->reply_type,
                              c.server_node + "/" + c.service, true});
@@ -465,7 +471,8 @@ void HostLink::attach(Executor& ex) {
           *I.participant, c.server_node, c.service, req, rep,
           [exp, node, service, clock](MessagePtr request, Nanos timeout) {
             if (clock)  // served on the executor's thread between two instants
-              return clock->serve([=] { return exp->call_service(node, service, request, timeout); });
+              return clock->serve(
+                  [=] { return exp->call_service(node, service, request, timeout); });
             return exp->call_service(node, service, request, timeout);
           },
           stats, /*paused=*/true);

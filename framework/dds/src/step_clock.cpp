@@ -19,7 +19,8 @@ namespace {
 constexpr auto kSilence = std::chrono::seconds(60);
 }  // namespace
 
-DdsStepClock::DdsStepClock(Participant& p, std::string graph, std::string host, std::vector<std::string> hosts,
+DdsStepClock::DdsStepClock(Participant& p, std::string graph, std::string host,
+                           std::vector<std::string> hosts,
                            std::vector<std::pair<std::string, std::string>> topics,
                            std::shared_ptr<spdlog::logger> log)
     : graph_(std::move(graph)),
@@ -111,8 +112,10 @@ bool DdsStepClock::wait_for_peers(const std::atomic<bool>& interrupted) {
     if (interrupted.load()) return false;
     if (std::chrono::steady_clock::now() - last_note > std::chrono::seconds(5)) {
       last_note = std::chrono::steady_clock::now();
-      log_->info("step clock: waiting for the other hosts ({} of {} there); each must run with the deterministic clock",
-                 std::min<std::size_t>(sm.current_count, peers_.size() + 1) - 1, peers_.size());
+      log_->info(
+          "step clock: waiting for the other hosts ({} of {} there); each must run with the "
+          "deterministic clock",
+          std::min<std::size_t>(sm.current_count, peers_.size() + 1) - 1, peers_.size());
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
@@ -192,8 +195,9 @@ void DdsStepClock::wait(const std::function<bool()>& ready, const char* what) {
     }
     if (ready()) return;
     if (std::chrono::steady_clock::now() - since > kSilence)
-      throw std::runtime_error(std::string("no word from the other hosts for 60 s while waiting for ") + what +
-                               " (round " + std::to_string(round_) + ")");
+      throw std::runtime_error(
+          std::string("no word from the other hosts for 60 s while waiting for ") + what +
+          " (round " + std::to_string(round_) + ")");
     dds_attach_t hit[2];
     dds_waitset_wait(waitset_, hit, 2, DDS_MSECS(20));
     bool fired = false;
@@ -215,7 +219,8 @@ Nanos DdsStepClock::next_step(Nanos done, Nanos next_local, bool finished) {
           for (std::size_t i = 0; i < topics_.size() && i < s->sent.size(); ++i) {
             if (topics_[i].second != h) continue;
             auto r = readers_.find(static_cast<int>(i));
-            if (r != readers_.end() && static_cast<std::uint64_t>(r->second->taken()) < s->sent[i]) return false;
+            if (r != readers_.end() && static_cast<std::uint64_t>(r->second->taken()) < s->sent[i])
+              return false;
           }
         }
         return true;

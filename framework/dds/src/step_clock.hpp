@@ -47,7 +47,8 @@ class DdsStepClock final : public StepClock {
   /// `hosts`: every host of the graph with nodes; `topics`: every cross-host topic of the graph
   /// with the host that writes it (the same list on every host).
   DdsStepClock(Participant& p, std::string graph, std::string host, std::vector<std::string> hosts,
-               std::vector<std::pair<std::string, std::string>> topics, std::shared_ptr<spdlog::logger> log);
+               std::vector<std::pair<std::string, std::string>> topics,
+               std::shared_ptr<spdlog::logger> log);
   ~DdsStepClock() override;
   DdsStepClock(const DdsStepClock&) = delete;
   DdsStepClock& operator=(const DdsStepClock&) = delete;

@@ -19,8 +19,8 @@
 #include "dfg/plugin.hpp"
 #include "dfg/testing.hpp"
 
-using dfg::Nanos;
 using dfg::from_seconds;
+using dfg::Nanos;
 using dfg::msg::ControllerState;
 using dfg::msg::MapQuery;
 using dfg::msg::MapQueryResult;
@@ -40,7 +40,7 @@ Nanos tick(int k) { return k * from_seconds(0.1); }
 /// One scripted reply of the map-query service.
 struct Reply {
   double hit_rate = 0;
-  bool answer = true;          ///< false: no reply (the controller sees a timeout)
+  bool answer = true;  ///< false: no reply (the controller sees a timeout)
   double map_age_s = 0.2;
   bool empty = false;
   double unknown_rate = 0;
@@ -66,27 +66,28 @@ struct ScriptedMap {
   std::vector<MapQuery> queries;
 
   void attach(NodeRunner& r) {
-    r.answer<MapQuery, MapQueryResult>("map", [this](const MapQuery& q) -> std::optional<MapQueryResult> {
-      queries.push_back(q);
-      Reply s = fallback;
-      if (!script.empty()) {
-        s = script.front();
-        script.pop_front();
-      }
-      if (!s.answer) return std::nullopt;
-      MapQueryResult m;
-      m.stamp = q.stamp;
-      m.query_stamp = s.wrong_stamp ? q.stamp - 1 : q.stamp;
-      m.hit_rate = s.hit_rate;
-      m.unknown_rate = s.unknown_rate;
-      m.rays = 50;
-      m.hits = static_cast<int>(std::lround(50 * s.hit_rate));
-      m.median_distance = s.hit_rate > 0 ? 1.5 : 0.0;
-      m.map_empty = s.empty;
-      m.map_stamp = s.empty ? 0 : q.stamp - from_seconds(s.map_age_s);
-      m.map_age = s.empty ? q.stamp : from_seconds(s.map_age_s);
-      return m;
-    });
+    r.answer<MapQuery, MapQueryResult>(
+        "map", [this](const MapQuery& q) -> std::optional<MapQueryResult> {
+          queries.push_back(q);
+          Reply s = fallback;
+          if (!script.empty()) {
+            s = script.front();
+            script.pop_front();
+          }
+          if (!s.answer) return std::nullopt;
+          MapQueryResult m;
+          m.stamp = q.stamp;
+          m.query_stamp = s.wrong_stamp ? q.stamp - 1 : q.stamp;
+          m.hit_rate = s.hit_rate;
+          m.unknown_rate = s.unknown_rate;
+          m.rays = 50;
+          m.hits = static_cast<int>(std::lround(50 * s.hit_rate));
+          m.median_distance = s.hit_rate > 0 ? 1.5 : 0.0;
+          m.map_empty = s.empty;
+          m.map_stamp = s.empty ? 0 : q.stamp - from_seconds(s.map_age_s);
+          m.map_age = s.empty ? q.stamp : from_seconds(s.map_age_s);
+          return m;
+        });
   }
   std::vector<double> alphas_deg() const {
     std::vector<double> a;
@@ -131,7 +132,8 @@ constexpr int kFirstDecision = kBaselineTicks + 1;
 constexpr int kStepTicks = 10;
 constexpr int kSidestepTicks = 5;
 
-const VelocityCommand& cmd_at(const std::vector<std::shared_ptr<const VelocityCommand>>& cmds, int k) {
+const VelocityCommand& cmd_at(const std::vector<std::shared_ptr<const VelocityCommand>>& cmds,
+                              int k) {
   return *cmds.at(static_cast<std::size_t>(k - 1));  // tick k is the k-th command
 }
 
@@ -273,9 +275,10 @@ TEST(Autonomous, EvasionSidesAreBalanced) {
   // cycle = 16 baseline ticks + 10 evasion ticks: decisions at ticks 17, 43, 69
   auto r = autonomous();
   ScriptedMap map;
-  map.script = {blocked(), free_(),              // tie -> left first: free (left 1, right 0)
-                blocked(), blocked(), free_(),   // right first (less evaded): blocked, left free (2:0)
-                blocked(), free_()};             // right first again: free (2:1)
+  map.script = {blocked(), free_(),  // tie -> left first: free (left 1, right 0)
+                blocked(), blocked(),
+                free_(),              // right first (less evaded): blocked, left free (2:0)
+                blocked(), free_()};  // right first again: free (2:1)
   map.attach(r);
   const int cycle = kBaselineTicks + kStepTicks;
   r.advance_to(tick(kFirstDecision + 2 * cycle));
@@ -284,7 +287,8 @@ TEST(Autonomous, EvasionSidesAreBalanced) {
   EXPECT_GT(cmd_at(cmds, kFirstDecision).vy, 0.0);
   EXPECT_GT(cmd_at(cmds, kFirstDecision + cycle).vy, 0.0);
   EXPECT_LT(cmd_at(cmds, kFirstDecision + 2 * cycle).vy, 0.0);
-  for (int d = 0; d < 3; ++d) EXPECT_EQ(map.queries[d == 0 ? 0 : d == 1 ? 2 : 5].stamp, tick(kFirstDecision + d * cycle));
+  for (int d = 0; d < 3; ++d)
+    EXPECT_EQ(map.queries[d == 0 ? 0 : d == 1 ? 2 : 5].stamp, tick(kFirstDecision + d * cycle));
   // after 2 left and 1 right, both counts differ by one: next time right is first again
   r.clear_outputs();
   map.script = {blocked(), free_()};
@@ -297,8 +301,8 @@ TEST(Autonomous, BothDiagonalsBlockedStepsSidewaysToTheLessEvadedSide) {
   // first an evasion to the left, so that right is the less evaded side afterwards
   auto r = autonomous();
   ScriptedMap map;
-  map.script = {blocked(), free_(),                                  // evade left
-                blocked(), blocked(), blocked(), free_()};            // -45, +45 blocked, -90 free
+  map.script = {blocked(), free_(),                         // evade left
+                blocked(), blocked(), blocked(), free_()};  // -45, +45 blocked, -90 free
   map.attach(r);
   const int cycle = kBaselineTicks + kStepTicks;
   const int second = kFirstDecision + cycle;
@@ -314,7 +318,8 @@ TEST(Autonomous, BothDiagonalsBlockedStepsSidewaysToTheLessEvadedSide) {
   EXPECT_NEAR(y, -0.25, kEps);  // sidestep_distance to the right
   EXPECT_EQ(cmd_at(cmds, second + kSidestepTicks).vz, 0.5) << "then the cycle repeats";
   auto st = r.outputs<ControllerState>("state");
-  auto it = std::find_if(st.begin(), st.end(), [](const auto& s) { return s->state == "sidestep_right"; });
+  auto it = std::find_if(st.begin(), st.end(),
+                         [](const auto& s) { return s->state == "sidestep_right"; });
   ASSERT_NE(it, st.end());
   EXPECT_EQ((*it)->level, Level::kWarning);
 }
@@ -326,7 +331,7 @@ TEST(Autonomous, SidestepWithoutCheckIsTheThesisBehaviour) {
   map.attach(r);
   r.advance_to(tick(kFirstDecision));
   EXPECT_EQ(map.alphas_deg(), (std::vector<double>{0, 45, -45}));  // no +-90 query
-  EXPECT_EQ(r.last<VelocityCommand>("cmd")->vy, 0.5);               // the tie side: left
+  EXPECT_EQ(r.last<VelocityCommand>("cmd")->vy, 0.5);              // the tie side: left
   EXPECT_EQ(r.last<ControllerState>("state")->state, "sidestep_left");
 }
 
@@ -368,14 +373,18 @@ TEST(Autonomous, EverythingBlockedHoversTrappedThenRetries) {
 TEST(Autonomous, MissingReplyHoversWithTheReason) {
   auto r = autonomous();
   ScriptedMap map;
-  map.script = {no_reply()};
+  map.script = {no_reply(), no_reply(), free_()};
   map.attach(r);
-  r.advance_to(tick(kFirstDecision + 10));
+  r.advance_to(tick(kFirstDecision + 20));
   auto cmds = r.outputs<VelocityCommand>("cmd");
-  for (int k = kFirstDecision; k < kFirstDecision + 10; ++k) EXPECT_TRUE(cmd_at(cmds, k).hover) << k;
-  EXPECT_EQ(cmd_at(cmds, kFirstDecision + 10).vz, 0.5) << "baseline motion again after hold_s";
-  EXPECT_EQ(map.queries.size(), 1u);
-  EXPECT_EQ(r.counter("failsafe_timeout"), 1);
+  // No baseline motion while the map cannot be asked: it would move the drone unchecked. The
+  // controller hovers and asks again after each hold_s, and flies on once the map answers.
+  for (int k = kFirstDecision; k < kFirstDecision + 20; ++k)
+    EXPECT_TRUE(cmd_at(cmds, k).hover) << k;
+  EXPECT_FALSE(cmd_at(cmds, kFirstDecision + 20).hover) << "the map answered again";
+  EXPECT_GT(cmd_at(cmds, kFirstDecision + 20).vx, 0.0) << "forward once the way is free";
+  EXPECT_EQ(map.queries.size(), 3u);
+  EXPECT_EQ(r.counter("failsafe_timeout"), 2);
   auto st = r.outputs<ControllerState>("state");
   ASSERT_GE(st.size(), 2u);
   EXPECT_EQ(st[1]->state, "hover_failsafe");
@@ -493,8 +502,8 @@ TEST(Autonomous, MonitoringAbortsAMotionThatBecameUnsafe) {
   auto cmds = r.outputs<VelocityCommand>("cmd");
   EXPECT_EQ(cmd_at(cmds, kFirstDecision).vx, 0.5);
   EXPECT_EQ(cmd_at(cmds, kFirstDecision + 1).vx, 0.5);
-  EXPECT_TRUE(cmd_at(cmds, kFirstDecision + 2).hover);      // aborted at once
-  EXPECT_EQ(cmd_at(cmds, kFirstDecision + 3).vz, 0.5);      // then a new cycle
+  EXPECT_TRUE(cmd_at(cmds, kFirstDecision + 2).hover);  // aborted at once
+  EXPECT_EQ(cmd_at(cmds, kFirstDecision + 3).vz, 0.5);  // then a new cycle
   auto st = state_names(r);
   EXPECT_EQ(st, (std::vector<std::string>{"baseline", "forward", "abort", "baseline"}));
 }
@@ -589,9 +598,10 @@ TEST(Assisted, QueryDirectionFollowsTheCommand) {
     double vx, vy, vz, alpha_deg, beta_deg;
   };
   const Case cases[] = {
-      {0.5, 0.0, 0.0, 0, 0},     {0.0, 0.5, 0.0, 90, 0},  {0.5, 0.5, 0.0, 45, 0},
-      {0.5, -0.5, 0.0, -45, 0},  {-0.5, 0.0, 0.0, 180, 0}, {0.5, 0.0, 0.5, 0, 45},
-      {0.0, 0.0, -0.4, 0, -90},  {0.3, 0.4, 0.5, std::atan2(0.4, 0.3) / kDeg, 45},
+      {0.5, 0.0, 0.0, 0, 0},    {0.0, 0.5, 0.0, 90, 0},
+      {0.5, 0.5, 0.0, 45, 0},   {0.5, -0.5, 0.0, -45, 0},
+      {-0.5, 0.0, 0.0, 180, 0}, {0.5, 0.0, 0.5, 0, 45},
+      {0.0, 0.0, -0.4, 0, -90}, {0.3, 0.4, 0.5, std::atan2(0.4, 0.3) / kDeg, 45},
   };
   auto r = assisted({{"assisted_baseline", false}});
   ScriptedMap map;
@@ -632,7 +642,8 @@ TEST(Assisted, SafeCommandPassesWithTheBaselineMotionAdded) {
   }
   EXPECT_NEAR(z, 0.0, kEps);  // one full baseline cycle
   EXPECT_EQ(map.queries.size(), 16u);
-  for (const auto& q : map.queries) EXPECT_EQ(q.beta, 0.0) << "the baseline is not part of the direction";
+  for (const auto& q : map.queries)
+    EXPECT_EQ(q.beta, 0.0) << "the baseline is not part of the direction";
   EXPECT_EQ(r.last<ControllerState>("state")->state, "pass");
 }
 
@@ -865,7 +876,8 @@ TEST(Contract, ThePluginProvidesTheNodeType) {
 TEST(Contract, ParametersAreChecked) {
   EXPECT_THROW(NodeRunner::of<dfg::controller::Controller>({{"mode", "manual"}}), dfg::ValueError);
   EXPECT_THROW(NodeRunner::of<dfg::controller::Controller>({{"hr_max", 1.5}}), dfg::ValueError);
-  EXPECT_THROW(NodeRunner::of<dfg::controller::Controller>({{"evade_angle_deg", 90.0}}), dfg::ValueError);
+  EXPECT_THROW(NodeRunner::of<dfg::controller::Controller>({{"evade_angle_deg", 90.0}}),
+               dfg::ValueError);
   auto r = NodeRunner::of<dfg::controller::Controller>();
   const auto& c = r.contract();
   ASSERT_NE(c.find_client("map"), nullptr);
@@ -899,7 +911,7 @@ struct PylonWorld {
     m.map_age = from_seconds(0.3);
     m.map_stamp = q.stamp - m.map_age;
     const double dx = std::cos(q.alpha), dy = std::sin(q.alpha);  // look direction
-    const double lx = -dy, ly = dx;                                // across the rectangle
+    const double lx = -dy, ly = dx;                               // across the rectangle
     const int n = static_cast<int>(std::lround(q.width / 0.1));
     std::vector<double> hits;
     for (int i = 0; i <= n; ++i) {
@@ -941,9 +953,9 @@ struct Flight {
 
 Flight fly(PylonWorld world, dfg::Value::Map params, double seconds) {
   auto r = NodeRunner::of<dfg::controller::Controller>(params);
-  r.answer<MapQuery, MapQueryResult>("map", [&world](const MapQuery& q) -> std::optional<MapQueryResult> {
-    return world.answer(q);
-  });
+  r.answer<MapQuery, MapQueryResult>(
+      "map",
+      [&world](const MapQuery& q) -> std::optional<MapQueryResult> { return world.answer(q); });
   Flight f;
   const int n = static_cast<int>(std::lround(seconds / 0.1));
   for (int k = 1; k <= n; ++k) {
@@ -971,7 +983,8 @@ TEST(ClosedLoop, PassesAPylonTwoMetresAhead) {
   // rectangle hits: the pylon may reach past the outermost ray (0.5 m) but not the next one
   // (0.4 m), so the drone passes with at least about 0.4 m between its centre and the surface
   EXPECT_GT(f.min_clearance, 0.39);
-  EXPECT_LT(f.min_clearance, 0.5) << "the thesis' HR_max lets the edge ray hit (else this test is not what it says)";
+  EXPECT_LT(f.min_clearance, 0.5)
+      << "the thesis' HR_max lets the edge ray hit (else this test is not what it says)";
   EXPECT_LT(f.max_abs_y, 2.0) << "went around, not far away";
   EXPECT_NE(std::find(f.states.begin(), f.states.end(), "evade_left"), f.states.end());
 }
