@@ -79,7 +79,8 @@ nodes:
     # simulated drone's velocity lag, enough to exceed B_min = 0.2 m once per half cycle.
     params: {mode: autonomous, hr_max: 0.1, d_crit: 2.0, baseline_amplitude: 0.4}
     inputs:
-      pose: {from: pose/pose, queue: 4, policy: drop_oldest}
+      # no pose for 0.2 s (IMU at 170 Hz): the controller hovers (Context::input_late)
+      pose: {from: pose/pose, queue: 4, policy: drop_oldest, deadline: 0.2}
     clients: {map: query/collision_check}
   log:
     host: drone

@@ -222,6 +222,7 @@ struct NodeRt {
   std::unique_ptr<std::atomic<bool>[]> input_full;
   std::vector<std::pair<NodeRt*, int>> block_routes;  // my outputs that go to block inputs
   std::vector<std::vector<NodeRt*>> producers;        // per input: who feeds it
+  std::vector<detail::DeadlineWatch> deadlines;       // per input, guarded by mu
 
   // clients: per client port, the server and its service
   struct Binding {
@@ -307,6 +308,19 @@ class NodeContext final : public Context {
     n_.ex->state_cv.notify_all();
   }
   bool finished() const override { return n_.finished; }
+  bool input_late(std::string_view port) override {
+    const int i = n_.input_index(port);
+    if (i < 0)
+      throw std::logic_error("node '" + n_.spec->id + "' asks for unknown input '" +
+                             std::string(port) + "'");
+    bool late = false, newly = false;
+    {
+      std::lock_guard<std::mutex> lock(n_.mu);
+      late = n_.deadlines[static_cast<std::size_t>(i)].late(now(), newly);
+    }
+    if (newly) count("deadline_missed_" + std::string(port), 1);
+    return late;
+  }
   void count(std::string_view counter, std::int64_t k) override {
     auto it = n_.counters.find(counter);
     if (it == n_.counters.end())
@@ -405,6 +419,11 @@ void ExecutorCore::build() {
     n->inputs = std::make_unique<detail::InputSet>(t->contract, queues);
     n->input_full = std::make_unique<std::atomic<bool>[]>(t->contract.inputs().size());
     n->producers.resize(t->contract.inputs().size());
+    n->deadlines.resize(t->contract.inputs().size());
+    for (const auto& e : graph.edges)
+      if (e.to_node == spec.id && e.deadline)
+        for (std::size_t i = 0; i < t->contract.inputs().size(); ++i)
+          if (t->contract.inputs()[i].name == e.to_port) n->deadlines[i].deadline = e.deadline;
     for (const auto& o : t->contract.outputs()) n->output_names.push_back(o.name);
     n->routes.resize(n->output_names.size());
     n->taps.resize(n->output_names.size());
@@ -467,6 +486,7 @@ void ExecutorCore::deliver(NodeRt* to, int input, MessagePtr msg) {
   bool wake = false;
   {
     std::lock_guard<std::mutex> lock(to->mu);
+    to->deadlines[static_cast<std::size_t>(input)].arrived(now());
     to->inputs->offer(input, std::move(msg));
     if (to->inputs->has_block_inputs())
       to->input_full[input].store(to->inputs->over_capacity(input), std::memory_order_release);
@@ -994,6 +1014,7 @@ RunResult ExecutorCore::run() {
     NodeContext ctx(*n);
     try {
       std::lock_guard<std::timed_mutex> exec(n->exec);
+      for (auto& d : n->deadlines) d.arrived(now());  // a deadline counts from start
       n->node->start(ctx);
       ++started;
     } catch (const std::exception& e) {

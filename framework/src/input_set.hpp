@@ -5,6 +5,7 @@
 // serializes access.
 #include <cstdint>
 #include <deque>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,26 @@
 #include "dfg/message.hpp"
 
 namespace dfg::detail {
+
+/// An input's deadline (graph file: `deadline: S` on the edge): the longest gap the consumer
+/// expects between two messages. Shared by the executor and the test harness.
+struct DeadlineWatch {
+  std::optional<Nanos> deadline;
+  Nanos last = 0;        ///< the last arrival, or the node's start
+  bool counted = false;  ///< this gap was counted already
+  void arrived(Nanos now) {
+    last = now;
+    counted = false;
+  }
+  /// Late now; `newly` is set the first time for one gap (the caller counts it).
+  bool late(Nanos now, bool& newly) {
+    newly = false;
+    if (!deadline || now - last <= *deadline) return false;
+    newly = !counted;
+    counted = true;
+    return true;
+  }
+};
 
 struct WorkItem {
   int trigger = -1;              ///< input index that triggers (group's first input for groups)

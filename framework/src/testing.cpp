@@ -50,6 +50,7 @@ struct NodeRunner::Impl final : Context {
   std::map<std::string, std::function<MessagePtr(const Message&)>, std::less<>> answers;
   std::map<std::string, std::size_t, std::less<>> call_counts;
   std::map<std::string, std::int64_t, std::less<>> counters;
+  std::vector<detail::DeadlineWatch> deadlines;  // per input
 
   // --- Context
   const std::string& node_id() const override { return id; }
@@ -74,6 +75,16 @@ struct NodeRunner::Impl final : Context {
   bool finished() const override { return is_finished; }
   void count(std::string_view counter, std::int64_t n) override {
     counters[std::string(counter)] += n;
+  }
+  bool input_late(std::string_view port) override {
+    int i = index_of(contract.inputs(), port);
+    if (i < 0)
+      throw std::logic_error("node '" + id + "' asks for unknown input '" + std::string(port) +
+                             "'");
+    bool newly = false;
+    const bool late = deadlines[static_cast<std::size_t>(i)].late(clock, newly);
+    if (newly) count("deadline_missed_" + std::string(port), 1);
+    return late;
   }
   spdlog::logger& log() override { return *logger; }
 
@@ -142,6 +153,7 @@ struct NodeRunner::Impl final : Context {
   void ensure_started() {
     if (started) return;
     started = true;
+    for (auto& d : deadlines) d.arrived(clock);
     guarded("", [&] { node->start(*this); });
   }
   // Runs one due callback; false when nothing is due at the current time.
@@ -195,6 +207,7 @@ void NodeRunner::init(std::string type, Contract contract,
   std::vector<QueueSettings> queues;
   for (const auto& in : impl_->contract.inputs()) queues.push_back(in.queue);
   impl_->inputs = std::make_unique<detail::InputSet>(impl_->contract, std::move(queues));
+  impl_->deadlines.resize(impl_->contract.inputs().size());
   impl_->logger = detail::make_logger(impl_->id, detail::make_stderr_sink());
   impl_->node = create(p);
 }
@@ -229,7 +242,16 @@ void NodeRunner::push_erased(std::string_view port, std::string_view type, Messa
   if (impl_->contract.inputs()[i].type != type)
     throw std::invalid_argument("input '" + std::string(port) + "' takes " +
                                 impl_->contract.inputs()[i].type + ", not " + std::string(type));
+  impl_->deadlines[static_cast<std::size_t>(i)].arrived(impl_->clock);
   impl_->inputs->offer(i, std::move(msg));
+}
+
+void NodeRunner::set_deadline(std::string_view port, Nanos deadline) {
+  int i = index_of(impl_->contract.inputs(), port);
+  if (i < 0) throw std::invalid_argument("node has no input '" + std::string(port) + "'");
+  if (deadline <= 0)
+    throw std::invalid_argument("deadline of '" + std::string(port) + "' must be > 0");
+  impl_->deadlines[static_cast<std::size_t>(i)].deadline = deadline;
 }
 
 std::size_t NodeRunner::step() {

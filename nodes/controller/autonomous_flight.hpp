@@ -47,6 +47,8 @@ class AutonomousFlight {
 
   /// The next tick begins a new cycle (after a reset or a take-off).
   void restart();
+  /// Drops the segment under way (the next tick decides anew); a halt stays.
+  void interrupt() { seg_ = Segment{}; }
   /// Hover from the next tick on until restart() (the operator landed or stopped the drone).
   void halt(std::string why);
   /// Forward progress measured from the pose (replaces the open-loop estimate).

@@ -12,7 +12,8 @@ constexpr double kDegToRad = M_PI / 180.0;
 using Level = msg::ControllerState::Level;
 
 bool finite(const msg::VelocityCommand& c) {
-  return std::isfinite(c.vx) && std::isfinite(c.vy) && std::isfinite(c.vz) && std::isfinite(c.yaw_rate);
+  return std::isfinite(c.vx) && std::isfinite(c.vy) && std::isfinite(c.vz) &&
+         std::isfinite(c.yaw_rate);
 }
 bool finite(const msg::Pose& p) {
   for (double v : p.T.R)
@@ -36,54 +37,81 @@ QuerySettings query_settings(const Params& p) {
 }  // namespace
 
 void Controller::declare(Contract& c) {
-  c.doc("Reactive controller (thesis 5.2): autonomous forward flight with evasion, or assisted flight "
-        "gating operator commands by map queries; hovers when the map cannot vouch for a motion");
+  c.doc(
+      "Reactive controller (thesis 5.2): autonomous forward flight with evasion, or assisted "
+      "flight "
+      "gating operator commands by map queries; hovers when the map cannot vouch for a motion");
   c.client<msg::MapQuery, msg::MapQueryResult>("map", "collision-check service (query_server)");
-  c.input<msg::Pose>("pose", "camera pose in W; gives the forward progress for goal_distance").make_optional();
-  c.input<msg::VelocityCommand>("operator_cmd", "operator velocity commands in Q (assisted mode)").make_optional();
-  c.input<msg::Trigger>("reset", "operator reset: releases the hold, clears the map").make_optional();
-  c.output<msg::VelocityCommand>("cmd", "velocity command for the drone, in Q (x front, y left, z up)");
-  c.output<msg::ControllerState>("state", "what the controller does and why (alerts), on every change");
+  c.input<msg::Pose>("pose", "camera pose in W; gives the forward progress for goal_distance")
+      .make_optional();
+  c.input<msg::VelocityCommand>("operator_cmd", "operator velocity commands in Q (assisted mode)")
+      .make_optional();
+  c.input<msg::Trigger>("reset", "operator reset: releases the hold, clears the map")
+      .make_optional();
+  c.output<msg::VelocityCommand>("cmd",
+                                 "velocity command for the drone, in Q (x front, y left, z up)");
+  c.output<msg::ControllerState>("state",
+                                 "what the controller does and why (alerts), on every change");
   c.output<msg::Trigger>("map_reset", "forwarded reset for the map node");
 
   c.param<std::string>("mode", "autonomous", "autonomous (thesis 5.2.1) or assisted (5.2.2)")
       .one_of({"autonomous", "assisted"});
   c.param<double>("control_period_s", 0.1, "control tick period").range(0.001, 10.0);
   // map query (thesis 5.1, table 6.2)
-  c.param<double>("hr_max", 0.1, "a direction is safe when its hit rate is below this").range(0.0, 1.0);
+  c.param<double>("hr_max", 0.1, "a direction is safe when its hit rate is below this")
+      .range(0.0, 1.0);
   c.param<double>("d_crit", 2.0, "critical distance of the query (m)").range(0.05, 100.0);
   c.param<double>("rect_width", 1.0, "collision-check rectangle width (m)").range(0.01, 100.0);
   c.param<double>("rect_height", 0.5, "collision-check rectangle height (m)").range(0.01, 100.0);
   c.param<bool>("unknown_is_unsafe", false, "ask for unexplored rays and treat them as unsafe");
-  c.param<double>("unknown_rate_max", 0.1, "with unknown_is_unsafe: unsafe when unknown_rate >= this").range(0.0, 1.0);
+  c.param<double>("unknown_rate_max", 0.1,
+                  "with unknown_is_unsafe: unsafe when unknown_rate >= this")
+      .range(0.0, 1.0);
   // fail-safe (beyond the thesis)
-  c.param<double>("query_timeout_s", 0.05, "map query deadline; no reply in time: hover").range(0.0001, 10.0);
-  c.param<double>("max_map_age_s", 3.0, "hover when the map's newest cloud is older than this (s)").range(0.0, 1e6);
-  c.param<double>("max_empty_s", 5.0, "hover when the map stayed empty longer than this (s)").range(0.0, 1e6);
-  c.param<double>("hold_s", 1.0, "autonomous: hover this long after a fail-safe or when trapped (s)").range(0.0, 600.0);
+  c.param<double>("query_timeout_s", 0.05, "map query deadline; no reply in time: hover")
+      .range(0.0001, 10.0);
+  c.param<double>("max_map_age_s", 3.0, "hover when the map's newest cloud is older than this (s)")
+      .range(0.0, 1e6);
+  c.param<double>("max_empty_s", 5.0, "hover when the map stayed empty longer than this (s)")
+      .range(0.0, 1e6);
+  c.param<double>("hold_s", 1.0,
+                  "autonomous: hover this long after a fail-safe or when trapped (s)")
+      .range(0.0, 600.0);
   // baseline motion (thesis 5.2.1, 5.2.2; 6.6: +-0.2 m at about 0.5 m/s)
-  c.param<double>("baseline_amplitude", 0.2, "altitude deviation of the baseline motion, +- (m); 0: off").range(0.0, 10.0);
-  c.param<double>("baseline_speed", 0.5, "vertical speed of the baseline motion (m/s)").range(0.01, 10.0);
-  c.param<bool>("assisted_baseline", true, "assisted: add the baseline motion to the operator's commands");
+  c.param<double>("baseline_amplitude", 0.2,
+                  "altitude deviation of the baseline motion, +- (m); 0: off")
+      .range(0.0, 10.0);
+  c.param<double>("baseline_speed", 0.5, "vertical speed of the baseline motion (m/s)")
+      .range(0.01, 10.0);
+  c.param<bool>("assisted_baseline", true,
+                "assisted: add the baseline motion to the operator's commands");
   // autonomous motion steps (open loop: fixed speed for distance/speed seconds)
   c.param<double>("forward_distance", 0.5, "forward step (m)").range(0.01, 100.0);
   c.param<double>("forward_speed", 0.5, "forward speed (m/s)").range(0.01, 10.0);
   c.param<double>("evade_angle_deg", 45.0, "evasion direction off forward (deg)").range(1.0, 89.0);
   c.param<double>("evade_distance", 0.5, "evasion step along the diagonal (m)").range(0.01, 100.0);
   c.param<double>("evade_speed", 0.5, "evasion speed (m/s)").range(0.01, 10.0);
-  c.param<double>("sidestep_distance", 0.25, "sideways step when forward and both diagonals are blocked (m)")
+  c.param<double>("sidestep_distance", 0.25,
+                  "sideways step when forward and both diagonals are blocked (m)")
       .range(0.01, 100.0);
   c.param<double>("sidestep_speed", 0.5, "sideways speed (m/s)").range(0.01, 10.0);
-  c.param<bool>("check_sidestep", true, "query +-90 deg before a sideways step; none free: hover (trapped)");
-  c.param<bool>("check_during_motion", true, "re-query the direction of a horizontal motion every tick; abort when unsafe");
-  c.param<std::string>("first_side", "left", "side tried first while both were evaded equally often")
+  c.param<bool>("check_sidestep", true,
+                "query +-90 deg before a sideways step; none free: hover (trapped)");
+  c.param<bool>("check_during_motion", true,
+                "re-query the direction of a horizontal motion every tick; abort when unsafe");
+  c.param<std::string>("first_side", "left",
+                       "side tried first while both were evaded equally often")
       .one_of({"left", "right"});
-  c.param<double>("settle_s", 0.0, "autonomous: hover between baseline motion and decision (s)").range(0.0, 10.0);
-  c.param<double>("goal_distance", 0.0, "autonomous: hover once this far forward (m); 0: never").range(0.0, 1e6);
+  c.param<double>("settle_s", 0.0, "autonomous: hover between baseline motion and decision (s)")
+      .range(0.0, 10.0);
+  c.param<double>("goal_distance", 0.0, "autonomous: hover once this far forward (m); 0: never")
+      .range(0.0, 1e6);
   // assisted
-  c.param<double>("operator_timeout_s", 0.5, "assisted: an operator command older than this is void (s); 0: never")
+  c.param<double>("operator_timeout_s", 0.5,
+                  "assisted: an operator command older than this is void (s); 0: never")
       .range(0.0, 600.0);
-  c.param<double>("min_speed", 0.05, "assisted: commands slower than this are no motion (m/s)").range(0.0, 10.0);
+  c.param<double>("min_speed", 0.05, "assisted: commands slower than this are no motion (m/s)")
+      .range(0.0, 10.0);
 }
 
 Controller::Controller(const Params& p)
@@ -125,13 +153,30 @@ void Controller::start(Context& ctx) {
 
 void Controller::process(Context& ctx) {
   const std::string_view trig = ctx.trigger();
-  if (trig == "control") on_tick(ctx);
-  else if (trig == "operator_cmd") on_operator(ctx);
-  else if (trig == "pose") on_pose(ctx);
-  else if (trig == "reset") on_reset(ctx);
+  if (trig == "control")
+    on_tick(ctx);
+  else if (trig == "operator_cmd")
+    on_operator(ctx);
+  else if (trig == "pose")
+    on_pose(ctx);
+  else if (trig == "reset")
+    on_reset(ctx);
 }
 
 void Controller::on_tick(Context& ctx) {
+  // The pose stream's deadline (graph file: `deadline:` on the pose edge, e.g. from another
+  // host over DDS): without fresh poses the drone's state is unknown, so it hovers, and the
+  // flight logic starts over once poses are back.
+  if (ctx.input_late("pose")) {
+    ControlOutput out;
+    out.cmd = hover_command();
+    out.state = StateReport{"hover_failsafe", msg::ControllerState::Level::kWarning, "pose_late",
+                            "no pose within the pose edge's deadline: hovering", 0.0};
+    if (auto_) auto_->interrupt();
+    ctx.count("failsafe_pose_late");
+    emit(ctx, std::move(out));
+    return;
+  }
   emit(ctx, autonomous_ ? auto_->tick(ctx, map_) : assisted_->tick(ctx, map_));
 }
 
@@ -150,8 +195,10 @@ void Controller::report(Context& ctx, const StateReport& s) {
   m.state = s.state;
   m.reason = s.reason;
   m.hit_rate = s.hit_rate;
-  if (s.level == Level::kInfo) ctx.log().debug("{}: {}", s.state, s.reason);
-  else ctx.log().warn("{}: {}", s.state, s.reason);
+  if (s.level == Level::kInfo)
+    ctx.log().debug("{}: {}", s.state, s.reason);
+  else
+    ctx.log().warn("{}: {}", s.state, s.reason);
   ctx.publish("state", std::move(m));
 }
 
@@ -160,8 +207,8 @@ void Controller::on_operator(Context& ctx) {
   if (!in) return;
   if (last_operator_stamp_ && in->stamp < *last_operator_stamp_) {
     ctx.count("dropped_out_of_order");
-    ctx.log().warn("operator command stamped {} ns is older than the previous one ({} ns): dropped", in->stamp,
-                   *last_operator_stamp_);
+    ctx.log().warn("operator command stamped {} ns is older than the previous one ({} ns): dropped",
+                   in->stamp, *last_operator_stamp_);
     return;
   }
   last_operator_stamp_ = in->stamp;
@@ -183,14 +230,19 @@ void Controller::on_operator(Context& ctx) {
     ctx.count("forwarded_actions");
     const bool stop = in->action == Action::kLand || in->action == Action::kEmergency;
     if (auto_) {
-      if (stop) auto_->halt(in->action == Action::kLand ? "operator landed the drone" : "operator emergency stop");
-      else auto_->restart();
+      if (stop)
+        auto_->halt(in->action == Action::kLand ? "operator landed the drone"
+                                                : "operator emergency stop");
+      else
+        auto_->restart();
     }
     if (assisted_ && stop) assisted_->forget_command();
     return;
   }
-  if (assisted_) assisted_->command(*in, ctx.now());
-  else ctx.count("ignored_operator_cmd");
+  if (assisted_)
+    assisted_->command(*in, ctx.now());
+  else
+    ctx.count("ignored_operator_cmd");
 }
 
 void Controller::on_pose(Context& ctx) {
@@ -203,7 +255,8 @@ void Controller::on_pose(Context& ctx) {
   }
   if (last_pose_stamp_ && in->stamp < *last_pose_stamp_) {
     ctx.count("dropped_out_of_order");
-    ctx.log().warn("pose stamped {} ns is older than the previous one ({} ns): dropped", in->stamp, *last_pose_stamp_);
+    ctx.log().warn("pose stamped {} ns is older than the previous one ({} ns): dropped", in->stamp,
+                   *last_pose_stamp_);
     return;
   }
   last_pose_stamp_ = in->stamp;
@@ -213,7 +266,9 @@ void Controller::on_pose(Context& ctx) {
     forward_axis_ = msg::Vec3{R[2], R[5], R[8]};  // the camera's z (viewing) axis in W
   }
   const msg::Vec3 d{in->T.t.x - origin_->x, in->T.t.y - origin_->y, in->T.t.z - origin_->z};
-  if (auto_) auto_->set_measured_progress(d.x * forward_axis_->x + d.y * forward_axis_->y + d.z * forward_axis_->z);
+  if (auto_)
+    auto_->set_measured_progress(d.x * forward_axis_->x + d.y * forward_axis_->y +
+                                 d.z * forward_axis_->z);
 }
 
 void Controller::on_reset(Context& ctx) {

@@ -80,6 +80,12 @@ class Context {
   virtual void finish() = 0;
   virtual bool finished() const = 0;
 
+  /// Whether input `port` has gone longer than its edge's deadline (graph file: `deadline: S`)
+  /// without a message, since the last one or since start(); false when the edge gives none.
+  /// Works the same for in-process edges and edges from other hosts (arrival at this node).
+  /// Each late gap is counted once as "deadline_missed_<port>". For fail-safes on a timer.
+  virtual bool input_late(std::string_view port) = 0;
+
   /// Adds n to a named counter of this node (e.g. "dropped_nan"); printed with the metrics.
   virtual void count(std::string_view counter, std::int64_t n = 1) = 0;
 

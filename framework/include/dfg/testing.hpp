@@ -62,6 +62,10 @@ class NodeRunner {
     push_erased(port, type_name<T>(), std::move(msg));
   }
 
+  /// Gives input `port` a deadline, as `deadline: S` on its edge in a graph file does
+  /// (Context::input_late); counted from start() and from each push.
+  void set_deadline(std::string_view port, Nanos deadline);
+
   /// Runs every callback that is due now (queued inputs, timers due); returns how many ran.
   std::size_t step();
   /// Moves the manual clock to t, firing every timer due on the way, in time order.

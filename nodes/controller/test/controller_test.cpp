@@ -1004,3 +1004,44 @@ TEST(ClosedLoop, WideWallIsFollowedSidewaysNeverCrossed) {
   EXPECT_GE(left, 10);  // once the evasion counts are even, the tie side (left) every time
   EXPECT_LE(right, 1);
 }
+
+// ---------------------------------------------------------------- deadlines (issue: DDS QoS)
+
+// A pose edge with a deadline (graph file: `deadline: 0.2`): while poses keep coming the flight
+// goes on; when they stop for longer than the deadline the controller hovers (fail-safe,
+// counted once per gap), and it flies again once they are back.
+TEST(Deadline, LatePosesHoverUntilTheyAreBack) {
+  auto r = autonomous();
+  r.set_deadline("pose", from_seconds(0.2));
+  ScriptedMap map;
+  map.script = {free_(), free_(), free_(), free_()};
+  map.attach(r);
+  auto poses_until = [&](int k_end) {
+    while (r.now() < tick(k_end)) {
+      r.push("pose", pose_at(r.now(), 0, 0, 0));
+      r.advance(from_seconds(0.05));
+    }
+  };
+  poses_until(kFirstDecision + 2);
+  EXPECT_FALSE(r.last<VelocityCommand>("cmd")->hover) << "flying forward with poses";
+  r.advance_to(tick(kFirstDecision + 8));  // 0.6 s without a pose
+  auto cmds = r.outputs<VelocityCommand>("cmd");
+  EXPECT_TRUE(cmd_at(cmds, kFirstDecision + 8).hover);
+  EXPECT_EQ(r.last<ControllerState>("state")->state, "hover_failsafe");
+  EXPECT_NE(r.last<ControllerState>("state")->reason.find("deadline"), std::string::npos);
+  EXPECT_EQ(r.counter("deadline_missed_pose"), 1) << "one gap, counted once";
+  EXPECT_GE(r.counter("failsafe_pose_late"), 3);
+  poses_until(kFirstDecision + 40);
+  EXPECT_FALSE(r.last<VelocityCommand>("cmd")->hover) << "flying again once poses are back";
+  EXPECT_EQ(r.counter("deadline_missed_pose"), 1);
+}
+
+TEST(Deadline, WithoutADeadlineMissingPosesChangeNothing) {
+  auto r = autonomous();
+  ScriptedMap map;
+  map.script = {free_()};
+  map.attach(r);
+  r.advance_to(tick(kFirstDecision + 2));  // no pose at all, no deadline: the thesis' controller
+  EXPECT_FALSE(r.last<VelocityCommand>("cmd")->hover);
+  EXPECT_EQ(r.counter("failsafe_pose_late"), 0);
+}
