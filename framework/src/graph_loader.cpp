@@ -186,6 +186,7 @@ class Loader {
   bool check_schema(const YAML::Node& root, const std::string& file) {
     if (!schema_) {
       schema_ = std::make_shared<valijson::Schema>();
+      schema_doc_ = nlohmann::ordered_json::parse(detail::kGraphSchemaJson);
       nlohmann::json doc = nlohmann::json::parse(detail::kGraphSchemaJson);
       valijson::SchemaParser parser;
       valijson::adapters::NlohmannJsonAdapter adapter(doc);
@@ -261,6 +262,42 @@ class Loader {
     return false;
   }
 
+  // The keys the schema allows in the map at `context` (walking properties,
+  // additionalProperties and $refs), in the schema's order: "" when it names none.
+  std::string allowed_keys(const std::vector<std::string>& context) const {
+    const nlohmann::ordered_json* cur = &schema_doc_;
+    auto resolve = [&](const nlohmann::ordered_json* n) {
+      for (int hops = 0; hops < 8 && n->is_object() && n->contains("$ref"); ++hops) {
+        std::string ref = (*n)["$ref"].get<std::string>();  // "#/definitions/x"
+        if (ref.rfind("#/definitions/", 0) != 0) break;
+        const auto& defs = schema_doc_["definitions"];
+        auto it = defs.find(ref.substr(14));
+        if (it == defs.end()) break;
+        n = &*it;
+      }
+      return n;
+    };
+    for (std::size_t i = 1; i < context.size(); ++i) {
+      std::string key = context[i];
+      if (key.size() >= 2 && key.front() == '[' && key.back() == ']')
+        key = key.substr(1, key.size() - 2);
+      cur = resolve(cur);
+      if (!cur->is_object()) return "";
+      auto props = cur->find("properties");
+      if (props != cur->end() && props->contains(key))
+        cur = &(*props)[key];
+      else if (cur->contains("additionalProperties") && (*cur)["additionalProperties"].is_object())
+        cur = &(*cur)["additionalProperties"];
+      else
+        return "";
+    }
+    cur = resolve(cur);
+    if (!cur->is_object() || !cur->contains("properties")) return "";
+    std::string out;
+    for (const auto& [k, _] : (*cur)["properties"].items()) out += (out.empty() ? "" : ", ") + k;
+    return out;
+  }
+
   // Walks a valijson context ("<root>", "[nodes]", "[gate]", ...) to the YAML node it names,
   // and turns the description into a message that names the path.
   SourceLocation locate(const YAML::Node& root, const std::vector<std::string>& context,
@@ -304,12 +341,7 @@ class Loader {
       name = name.substr(0, name.find('\''));
       for (const auto& kv : cur)
         if (kv.first.Scalar() == name) where = at(file, kv.first.Mark());
-      bool is_node = context.size() == 3 && context[1] == "[nodes]";
-      std::string allowed =
-          is_node ? "type, include, host, params, inputs, clients, latency, on_error"
-                  : (context.size() == 1 ? "graph, description, clock, duration, on_error, hosts, "
-                                           "params, inputs, outputs, nodes"
-                                         : "");
+      std::string allowed = allowed_keys(context);
       msg = "unknown key '" + name + "'" +
             (path.empty() ? " at the top level" : " in '" + path + "'") +
             (allowed.empty() ? "" : " (expected one of: " + allowed + ")");
@@ -360,12 +392,23 @@ class Loader {
       g.on_error = root["on_error"].Scalar() == "drop" ? ErrorPolicy::kDrop : ErrorPolicy::kStop;
     if (root["duration"]) g.duration = root["duration"].as<double>();
     if (root["hosts"]) {
-      for (const auto& kv : root["hosts"])
+      for (const auto& kv : root["hosts"]) {
         g.hosts[kv.first.Scalar()] = detail::yaml_to_value(kv.second);
+        note_host_where(kv.first.Scalar(), kv.first, kv.second, file, g.host_where);
+      }
     }
     hosts_ = g.hosts;
     default_policy_ = g.on_error;
     top_file_ = file;
+  }
+
+  // The place of every key under a host (the value's place for the deepest ones).
+  void note_host_where(const std::string& path, const YAML::Node& key, const YAML::Node& value,
+                       const std::string& file, std::map<std::string, SourceLocation>& out) {
+    out[path] = at(file, (value.IsMap() || value.IsNull()) ? key.Mark() : value.Mark());
+    if (value.IsMap())
+      for (const auto& kv : value)
+        note_host_where(path + "." + kv.first.Scalar(), kv.first, kv.second, file, out);
   }
 
   // Substitutes ${name} in strings of a subgraph's parameters.
@@ -858,6 +901,7 @@ class Loader {
   const LoadOptions& options_;
   std::vector<Diagnostic> diags_;
   std::shared_ptr<valijson::Schema> schema_;
+  nlohmann::ordered_json schema_doc_;  // for naming the keys a map allows
   Value::Map hosts_;
   ErrorPolicy default_policy_ = ErrorPolicy::kStop;
   std::string top_file_;

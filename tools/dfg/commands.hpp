@@ -36,6 +36,7 @@ struct TopicArgs {
   int count = 0;       // echo
   double duration = 0;
   double window = 1.0;  // hz
+  std::string partition;  // join this DDS partition (default: the graph host's, else none)
 };
 
 /// Sets DFG_GRAPH_DIR to the graph file's folder (unless already set) for nodes' relative paths.
@@ -47,5 +48,7 @@ int cmd_graph(const std::string& graph, const std::string& format, const std::ve
 int cmd_run(const RunArgs& args);
 int cmd_launch(const LaunchArgs& args, const std::string& self_exe);
 int cmd_topic(const TopicArgs& args);
+/// `dfg security topics`: the topics each host publishes and subscribes (for permissions).
+int cmd_security_topics(const std::string& graph, const std::vector<std::string>& set);
 
 }  // namespace dfg::cli

@@ -64,6 +64,14 @@ int main(int argc, char** argv) {
   techo->add_option("--count", topic.count, "stop after this many samples");
   for (auto* c : {techo, thz}) c->add_option("--duration", topic.duration, "stop after this many seconds");
   thz->add_option("--window", topic.window, "seconds per report (default 1)");
+  for (auto* c : {tlist, techo, thz})
+    c->add_option("--partition", topic.partition, "DDS partition (default: the graph host's, else none)");
+
+  auto* securityc = app.add_subcommand("security", "DDS Security of a split graph (tools/dds_security/)");
+  securityc->require_subcommand(1);
+  auto* stopics = securityc->add_subcommand("topics", "the DDS topics each host publishes and subscribes");
+  stopics->add_option("graph", graph, "graph file")->required();
+  stopics->add_option("--set", set, "override a parameter: node.param=value");
 
   dfg::cli::register_record_commands(app);
 
@@ -74,6 +82,7 @@ int main(int argc, char** argv) {
   if (*draw) return dfg::cli::cmd_graph(graph, format, set);
   if (*runc) return dfg::cli::cmd_run(run);
   if (*launchc) return dfg::cli::cmd_launch(launch, argv[0]);
+  if (*stopics) return dfg::cli::cmd_security_topics(graph, set);
   if (*topicc) {
     topic.action = *tlist ? "list" : *techo ? "echo" : "hz";
     return dfg::cli::cmd_topic(topic);

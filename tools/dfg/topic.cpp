@@ -47,6 +47,7 @@ int cmd_topic(const TopicArgs& a) {
     }
   }
   if (a.domain >= 0) s.domain = a.domain;
+  if (!a.partition.empty()) s.partitions = {a.partition};
   signal(SIGINT, on_signal);
   signal(SIGTERM, on_signal);
   try {

@@ -61,7 +61,7 @@ Publisher::Publisher(Participant& p, const std::string& topic, const Codec& code
   dds_listener_t* l = dds_create_listener(this);
   dds_lset_publication_matched(l, &Publisher::on_matched);
   if (qos.deadline) dds_lset_offered_deadline_missed(l, &Publisher::on_deadline);
-  writer_ = dds_create_writer(p.handle(), t, q, l);
+  writer_ = dds_create_writer(p.publisher(), t, q, l);
   dds_delete_listener(l);
   dds_delete_qos(q);
   if (writer_ < 0)
@@ -119,7 +119,7 @@ Subscriber::Subscriber(Participant& p, const std::string& topic, const Codec& co
   dds_lset_subscription_matched(l, &Subscriber::on_matched);
   dds_lset_sample_lost(l, &Subscriber::on_lost);
   if (qos.deadline) dds_lset_requested_deadline_missed(l, &Subscriber::on_deadline);
-  reader_ = dds_create_reader(p.handle(), t, q, l);
+  reader_ = dds_create_reader(p.subscriber(), t, q, l);
   dds_delete_listener(l);
   dds_delete_qos(q);
   if (reader_ < 0)

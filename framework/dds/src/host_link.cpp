@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <filesystem>
 #include <mutex>
 #include <set>
 #include <stdexcept>
@@ -182,8 +183,52 @@ const char* kPassiveType = "dds_link_passive";
 // ---------------------------------------------------------------------------------------------
 
 std::map<std::string, HostSettings> graph_host_settings(const GraphSpec& graph) {
+  SettingsSource source;
+  // Relative security paths are the graph file's (as `include:` paths are).
+  source.base_dir = std::filesystem::path(graph.file).parent_path().string();
+  source.where = [&graph](const std::string& path) {
+    auto it = graph.host_where.find(path);
+    return it == graph.host_where.end() ? std::string() : where(it->second);
+  };
   std::map<std::string, HostSettings> out;
-  for (const auto& [name, v] : graph.hosts) out.emplace(name, parse_host_settings(name, v));
+  for (const auto& [name, v] : graph.hosts) out.emplace(name, parse_host_settings(name, v, source));
+  return out;
+}
+
+std::map<std::string, HostTopics> graph_topics(const GraphSpec& graph, const Catalog& catalog) {
+  std::map<std::string, HostTopics> out;
+  auto hosts = graph_host_settings(graph);
+  for (const auto& [name, _] : hosts) out[name];
+  auto host_of = [&](const std::string& node) {
+    const NodeSpec* n = graph.find(node);
+    return n ? n->host : std::string();
+  };
+  // As HostLink::attach: a topic per producing port with a consumer on another host.
+  for (const auto& e : graph.edges) {
+    std::string from = host_of(e.from_node), to = host_of(e.to_node);
+    if (from == to || from.empty() || to.empty()) continue;
+    std::string t = topic_name(e.from_node, e.from_port);
+    out[from].publish.insert(t);
+    out[to].subscribe.insert(t);
+  }
+  for (const auto& n : graph.nodes) {
+    auto h = hosts.find(n.host);
+    if (h == hosts.end() || !h->second.ros2_compatible) continue;
+    const NodeType* t = catalog.find(n.type);
+    if (!t) continue;
+    for (const auto& o : t->contract.outputs())
+      if (find_ros2_codec(o.type)) out[n.host].publish.insert(topic_name(n.id, o.name, true));
+  }
+  for (const auto& c : graph.clients) {
+    std::string cl = host_of(c.client_node), sv = host_of(c.server_node);
+    if (cl == sv || cl.empty() || sv.empty()) continue;
+    std::string req = service_topic(c.server_node, c.service, "request");
+    std::string rep = service_topic(c.server_node, c.service, "reply");
+    out[cl].publish.insert(req);
+    out[cl].subscribe.insert(rep);
+    out[sv].subscribe.insert(req);
+    out[sv].publish.insert(rep);
+  }
   return out;
 }
 
@@ -435,12 +480,17 @@ void HostLink::attach(Executor& ex) {
     I.log->info("{} {} ({}{}) {} {}", kKind[static_cast<int>(e.kind)], e.topic, e.type,
                 e.reliable ? "" : ", best effort",
                 e.kind == LinkEndpoint::Kind::kReader ? "from" : "for", e.peer);
-  I.log->info("host '{}' on DDS domain {} (interface {}, peers {})", I.host, I.settings.domain,
-              I.settings.interface.empty() ? "auto" : I.settings.interface, [&] {
-                std::string p;
-                for (const auto& x : I.settings.peers) p += (p.empty() ? "" : " ") + x;
-                return p.empty() ? std::string("none") : p;
-              }());
+  auto join = [](const std::vector<std::string>& v, const char* none) {
+    std::string p;
+    for (const auto& x : v) p += (p.empty() ? "" : " ") + x;
+    return p.empty() ? std::string(none) : p;
+  };
+  I.log->info(
+      "host '{}' on DDS domain {}, partition {} (interface {}, peers {}), security {}", I.host,
+      I.settings.domain, join(I.settings.partitions, "default"),
+      I.settings.interface.empty() ? "auto" : I.settings.interface, join(I.settings.peers, "none"),
+      I.settings.security.enabled() ? "on (" + I.settings.security.identity_certificate + ")"
+                                    : std::string("off"));
 }
 
 void HostLink::Impl::close() {

@@ -3,6 +3,7 @@
 #include <map>
 #include <mutex>
 #include <stdexcept>
+#include <vector>
 
 namespace dfg::dds {
 
@@ -61,8 +62,29 @@ Participant::Participant(const HostSettings& settings, const std::string& name)
   participant_ = dds_create_participant(static_cast<dds_domainid_t>(settings.domain), qos, nullptr);
   dds_delete_qos(qos);
   if (participant_ < 0)
-    throw std::runtime_error("dds: cannot create a participant in domain " +
-                             std::to_string(settings.domain) + ": " + dds_strretcode(participant_));
+    throw std::runtime_error(
+        "dds: cannot create a participant in domain " + std::to_string(settings.domain) + ": " +
+        dds_strretcode(participant_) +
+        (settings.security.enabled()
+             ? " (DDS Security refused this host's files: Cyclone's log line above says why; "
+               "the permissions must grant this certificate's subject on this domain)"
+             : ""));
+  dds_qos_t* pq = dds_create_qos();
+  if (!settings.partitions.empty()) {
+    std::vector<const char*> names;
+    for (const auto& p : settings.partitions) names.push_back(p.c_str());
+    dds_qset_partition(pq, static_cast<uint32_t>(names.size()), names.data());
+  }
+  publisher_ = dds_create_publisher(participant_, pq, nullptr);
+  subscriber_ = dds_create_subscriber(participant_, pq, nullptr);
+  dds_delete_qos(pq);
+  if (publisher_ < 0 || subscriber_ < 0) {
+    dds_return_t rc = publisher_ < 0 ? publisher_ : subscriber_;
+    dds_delete(participant_);
+    participant_ = 0;
+    throw std::runtime_error("dds: cannot create a publisher/subscriber for host '" +
+                             settings.host + "': " + dds_strretcode(rc));
+  }
 }
 
 Participant::~Participant() {

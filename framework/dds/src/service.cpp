@@ -64,11 +64,11 @@ ServiceClient::ServiceClient(Participant& p, const std::string& server_node,
   dds_listener_t* wl = dds_create_listener(this);
   dds_lset_publication_matched(wl, &ServiceClient::on_matched);
   writer_ =
-      dds_create_writer(p.handle(), p.topic(request_topic_, request.call_descriptor()), q, wl);
+      dds_create_writer(p.publisher(), p.topic(request_topic_, request.call_descriptor()), q, wl);
   dds_delete_listener(wl);
   dds_listener_t* rl = dds_create_listener(this);
   dds_lset_data_available(rl, &ServiceClient::on_reply);
-  reader_ = dds_create_reader(p.handle(), p.topic(reply_topic_, reply.call_descriptor()), q, rl);
+  reader_ = dds_create_reader(p.subscriber(), p.topic(reply_topic_, reply.call_descriptor()), q, rl);
   dds_delete_listener(rl);
   dds_delete_qos(q);
   if (writer_ < 0 || reader_ < 0)
@@ -203,12 +203,12 @@ ServiceServer::ServiceServer(Participant& p, const std::string& server_node,
   worker_ = std::thread([this] { loop(); });
   dds_qos_t* q = make_qos(service_qos());
   writer_ =
-      dds_create_writer(p.handle(), p.topic(reply_topic_, reply.call_descriptor()), q, nullptr);
+      dds_create_writer(p.publisher(), p.topic(reply_topic_, reply.call_descriptor()), q, nullptr);
   dds_listener_t* rl = dds_create_listener(this);
   dds_lset_data_available(rl, &ServiceServer::on_request);
   dds_lset_subscription_matched(rl, &ServiceServer::on_matched);
   reader_ =
-      dds_create_reader(p.handle(), p.topic(request_topic_, request.call_descriptor()), q, rl);
+      dds_create_reader(p.subscriber(), p.topic(request_topic_, request.call_descriptor()), q, rl);
   dds_delete_listener(rl);
   dds_delete_qos(q);
   if (writer_ < 0 || reader_ < 0) {

@@ -4,6 +4,7 @@
 // A graph file (YAML) is checked first against schemas/graph.schema.json, then against the
 // contracts of the node types it names. Every problem found is reported, each with the file,
 // line and column it comes from; nothing runs unless the graph is clean.
+#include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -83,6 +84,9 @@ struct GraphSpec {
   std::string file;
   std::string description;
   Value::Map hosts;  ///< host name -> its settings (empty: one implicit host)
+  /// Where each host setting is written, by dotted path ("drone", "drone.security.governance"),
+  /// so that the transport's errors about a setting can name its line.
+  std::map<std::string, SourceLocation> host_where;
   std::vector<NodeSpec> nodes;
   std::vector<EdgeSpec> edges;
   std::vector<ClientBinding> clients;

@@ -27,6 +27,7 @@
 // transport's counters (drops by reason, deadline misses) to the run's metrics.
 #include <map>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -90,6 +91,15 @@ class HostLink {
 };
 
 /// The settings of every host the graph declares (for tools: `dfg topic` joins a graph's domain).
+/// Relative security paths are resolved against the graph file's folder; errors name the line.
 std::map<std::string, HostSettings> graph_host_settings(const GraphSpec& graph);
+
+/// The DDS topics a host writes and reads when it runs its part of `graph` (what its DDS
+/// Security permissions must grant, see tools/dds_security/): edges to and from other hosts,
+/// ROS 2 mirrors, service requests and replies. The same topics HostLink::attach creates.
+struct HostTopics {
+  std::set<std::string> publish, subscribe;
+};
+std::map<std::string, HostTopics> graph_topics(const GraphSpec& graph, const Catalog& catalog);
 
 }  // namespace dfg::dds

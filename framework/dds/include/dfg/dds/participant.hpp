@@ -1,7 +1,9 @@
 #pragma once
 // A DDS domain participant of this process, configured from a host's settings. The domain is
 // created once per process and domain id (dds_create_domain with the generated config) and
-// deleted with its last participant, so nothing is left behind at exit.
+// deleted with its last participant, so nothing is left behind at exit. Readers and writers are
+// created under the participant's one publisher and one subscriber, which carry the host's
+// partitions.
 #include <dds/dds.h>
 
 #include <memory>
@@ -20,6 +22,9 @@ class Participant {
   Participant& operator=(const Participant&) = delete;
 
   dds_entity_t handle() const { return participant_; }
+  /// The parents of writers and readers (they carry the host's partition QoS).
+  dds_entity_t publisher() const { return publisher_; }
+  dds_entity_t subscriber() const { return subscriber_; }
   const HostSettings& settings() const { return settings_; }
   /// A topic of this participant (created once per name).
   dds_entity_t topic(const std::string& name, const dds_topic_descriptor_t* type);
@@ -30,6 +35,7 @@ class Participant {
   HostSettings settings_;
   std::shared_ptr<Domain> domain_;
   dds_entity_t participant_ = 0;
+  dds_entity_t publisher_ = 0, subscriber_ = 0;
 };
 
 /// Throws std::runtime_error with Cyclone's text for a negative return code.
