@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <fstream>
 #include <map>
 #include <memory>
@@ -351,6 +352,38 @@ class Loader {
         description.find("exactly one") != std::string::npos) {
       msg =
           prefix + "a node has exactly one of 'type' (a node type) or 'include' (a subgraph file)";
+      return where;
+    }
+    if (path.rfind("hosts.", 0) == 0 && context.size() >= 4) {
+      // A host setting (framework/dds/README.md): say what the key takes.
+      std::string key = path.substr(path.rfind('.') + 1);
+      bool in_list = !key.empty() && std::isdigit(static_cast<unsigned char>(key[0]));
+      if (in_list) {
+        std::string up = path.substr(0, path.rfind('.'));
+        key = up.substr(up.rfind('.') + 1);
+      }
+      static const std::map<std::string, std::string> kTakes = {
+          {"partition",
+           "a partition name is a non-empty string without * ? [ ] or \\, or a list of them"},
+          {"domain", "a DDS domain id is an integer 0..230"},
+          {"max_message_size", "expected a size: bytes (65500) or a string such as 64kB, 8MB"},
+          {"fragment_size", "expected a size: bytes (65000) or a string such as 64kB, 8MB"},
+          {"whc_high", "expected a size: bytes or a string such as 64kB, 8MB"},
+          {"socket_receive_buffer", "expected a size: bytes or a string such as 64kB, 8MB"},
+          {"socket_send_buffer", "expected a size: bytes or a string such as 64kB, 8MB"},
+          {"participant_index", "expected an index, auto, none or default"}};
+      auto it = kTakes.find(key);
+      if (it != kTakes.end()) {
+        msg = prefix + it->second;
+        return where;
+      }
+      if (description.find("Missing required property") != std::string::npos) {
+        msg = prefix + description +
+              " (security needs identity_ca, identity_certificate, private_key, permissions_ca, "
+              "governance and permissions: tools/dds_security/make_security.sh makes them)";
+        return where;
+      }
+      msg = prefix + description;
       return where;
     }
     if (description.find("regex") != std::string::npos ||

@@ -30,6 +30,19 @@ dfg_set_warnings(test_dds_transport)
 add_test(NAME test_dds_transport COMMAND test_dds_transport)
 set_tests_properties(test_dds_transport PROPERTIES LABELS "dds" TIMEOUT 240 ENVIRONMENT "${DFG_DDS_TEST_ENV}")
 
+# DDS Security of the drone link (certificates made by tools/dds_security/make_security.sh;
+# skipped with the reason without openssl or the plugins) and isolation by domain and partition.
+add_executable(test_dds_security security_test.cpp)
+target_link_libraries(test_dds_security PRIVATE dfg::dds GTest::gtest GTest::gtest_main)
+target_compile_definitions(test_dds_security PRIVATE
+  DFG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  DFG_BIN="$<TARGET_FILE:dfg_cli>"
+  DFG_DDS_TEST_PLUGIN_DIR="${DFG_DDS_TEST_PLUGIN_DIR}")
+add_dependencies(test_dds_security dfg_cli dfg_ddstest dfg_demo)
+dfg_set_warnings(test_dds_security)
+add_test(NAME test_dds_security COMMAND test_dds_security)
+set_tests_properties(test_dds_security PROPERTIES LABELS "dds" TIMEOUT 240 ENVIRONMENT "${DFG_DDS_TEST_ENV}")
+
 # Two hosts in two network namespaces joined by a veth pair (root and CAP_NET_ADMIN needed;
 # skipped with a message otherwise).
 add_test(NAME dds_netns COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/netns_test.sh $<TARGET_FILE:dfg_cli> ${CMAKE_CURRENT_SOURCE_DIR})
