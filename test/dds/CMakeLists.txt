@@ -56,5 +56,13 @@ if(DFG_BUILD_BENCHMARKS)
   add_executable(bench_dds bench/dds_bench.cpp)
   target_link_libraries(bench_dds PRIVATE dfg::dds benchmark::benchmark)
   set_target_properties(bench_dds PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
+  # The secure cases make their certificates with tools/dds_security/make_security.sh for a
+  # graph of the test and demo nodes.
+  target_compile_definitions(bench_dds PRIVATE
+    DFG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    DFG_BIN="$<TARGET_FILE:dfg_cli>"
+    DFG_DDS_TEST_PLUGIN_DIR="${DFG_DDS_TEST_PLUGIN_DIR}"
+    DFG_PLUGIN_BUILD_DIR="${DFG_PLUGIN_BUILD_DIR}")
+  add_dependencies(bench_dds dfg_cli dfg_ddstest dfg_demo)
   dfg_set_warnings(bench_dds)
 endif()

@@ -6,9 +6,16 @@
 //   dfg:  dfg::dds::Publisher::publish(C++ message) (encode + write); the echo's Subscriber
 //         decodes it into a C++ message and publishes it back; our Subscriber decodes the reply.
 //
+//   dfg_secure: the same over a second domain with DDS Security on (the files of
+//         tools/dds_security/make_security.sh for a graph whose topics these are: payloads and
+//         submessages encrypted, discovery and liveliness encrypted).
+//   query / query_secure: a service call (dfg.msg.MapQuery -> dfg.msg.MapQueryResult, the
+//         controller's map query) through ServiceClient::call and the echo's ServiceServer.
+//
 // One iteration is a round trip; the hop latency is half of it. Payloads: a 64 B message
 // (dfg.msg.Trigger, 64 bytes serialized), a 640x360 gray image and a 1 MiB image. Counters:
-// p50_us / p90_us of the round trip over all iterations.
+// p50_us / p90_us of the round trip over all iterations. The secure cases are skipped with the
+// reason where openssl or Cyclone's security plugins are missing.
 #include <benchmark/benchmark.h>
 #include <signal.h>
 #include <sys/prctl.h>
@@ -19,7 +26,10 @@
 #include <chrono>
 #include <climits>
 #include <condition_variable>
+#include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <map>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -27,6 +37,7 @@
 
 #include "dfg/dds/endpoint.hpp"
 #include "dfg/dds/participant.hpp"
+#include "dfg/dds/service.hpp"
 #include "dfg/executor.hpp"
 #include "dfg/msg/control.hpp"
 #include "dfg/msg/image.hpp"
@@ -38,12 +49,98 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-constexpr int kDomain = 199;
+constexpr int kDomain = 199, kSecureDomain = 198;
 
 dds::HostSettings settings() {
   dds::HostSettings s = dds::parse_host_settings("bench", Value());
   s.domain = kDomain;
   return s;
+}
+
+/// The secure domain's settings for host `host` ("main" or "echo") with the files in `keys`.
+dds::HostSettings secure_settings(const std::string& keys, const std::string& host) {
+  dds::HostSettings s = settings();
+  s.host = host;
+  s.domain = kSecureDomain;
+  s.security.identity_ca = keys + "/identity_ca.pem";
+  s.security.identity_certificate = keys + "/" + host + "/identity.pem";
+  s.security.private_key = keys + "/" + host + "/identity_key.pem";
+  s.security.permissions_ca = keys + "/permissions_ca.pem";
+  s.security.governance = keys + "/governance.p7s";
+  s.security.permissions = keys + "/permissions.p7s";
+  return s;
+}
+
+/// The graph whose topics the secure cases use: its hosts' permissions are what the user's
+/// script grants, so the cost measured is that of a real deployment's documents.
+const char* kSecureGraph =
+    "graph: bench_secure\n"
+    "hosts: {main: {domain: 198}, echo: {domain: 198}}\n"
+    "nodes:\n"
+    "  ping: {type: all_types_source, host: main}\n"
+    "  pong: {type: all_types_source, host: echo}\n"
+    "  echo_in: {type: all_types_sink, host: echo, inputs: {trigger: ping/trigger, image: "
+    "ping/image, scalar: ping/scalar}}\n"
+    "  main_in: {type: all_types_sink, host: main, inputs: {trigger: pong/trigger, image: "
+    "pong/image}}\n"
+    "  query: {type: accumulator, host: echo, inputs: {in: ping/scalar}}\n"
+    "  client: {type: monitor, host: main, clients: {total: query/total}}\n";
+
+/// Makes the security files with tools/dds_security/make_security.sh; their folder, or "" and
+/// the reason in `why`.
+std::string make_security_files(std::string& why) {
+  if (std::system("command -v openssl >/dev/null 2>&1") != 0) {
+    why = "openssl is not installed";
+    return "";
+  }
+  if (dds::security_plugins_dir({}).empty()) {
+    why = "Cyclone's DDS Security plugins are not installed";
+    return "";
+  }
+  char tmpl[] = "/tmp/dfg_bench_security_XXXXXX";
+  const char* dir = mkdtemp(tmpl);
+  if (!dir) {
+    why = "no temporary folder";
+    return "";
+  }
+  std::string d = dir;
+  std::ofstream(d + "/bench.yaml") << kSecureGraph;
+  setenv("DFG_PLUGIN_PATH", DFG_DDS_TEST_PLUGIN_DIR ":" DFG_PLUGIN_BUILD_DIR, 0);
+  std::string cmd = std::string(DFG_SOURCE_DIR) + "/tools/dds_security/make_security.sh " + d +
+                    "/bench.yaml " + d + "/keys --dfg " + DFG_BIN + " >" + d + "/make.log 2>&1";
+  if (std::system(cmd.c_str()) != 0) {
+    why = "make_security.sh failed (" + d + "/make.log)";
+    return "";
+  }
+  return d + "/keys";
+}
+
+/// Topic names of one link: the plain one uses bench topics, the secure one the graph's.
+struct Names {
+  std::string ping[3], pong[3];
+  std::string server, service;
+};
+Names plain_names() {
+  Names n;
+  const char* p[] = {"64B", "image_640x360", "1MiB"};
+  for (int k = 0; k < 3; ++k) {
+    n.ping[k] = std::string("bench/dfg/ping/") + p[k];
+    n.pong[k] = std::string("bench/dfg/pong/") + p[k];
+  }
+  n.server = "bench_query";
+  n.service = "collision_check";
+  return n;
+}
+Names secure_names() {
+  Names n;
+  const char* p[] = {"trigger", "image", "image"};  // both images on the graph's image topic
+  for (int k = 0; k < 3; ++k) {
+    n.ping[k] = std::string("dfg/ping/") + p[k];
+    n.pong[k] = std::string("dfg/pong/") + p[k];
+  }
+  n.server = "query";
+  n.service = "total";
+  return n;
 }
 
 struct Payload {
@@ -73,12 +170,44 @@ MessagePtr make_message(int k) {
 // ---------------------------------------------------------------------------------------------
 // The echo process.
 
-int echo_main() {
+/// The echo's dfg side on one participant: every ping topic published back on its pong topic,
+/// and a map query server.
+struct EchoLink {
+  std::unique_ptr<dds::Participant> p;
+  std::map<std::string, std::unique_ptr<dds::Publisher>> pubs;
+  std::vector<std::unique_ptr<dds::Subscriber>> subs;
+  std::unique_ptr<dds::ServiceServer> server;
+  EchoLink(const dds::HostSettings& s, const Names& names) {
+    p = std::make_unique<dds::Participant>(s, "dfg:bench:echo");
+    for (int k = 0; k < 3; ++k) {
+      if (pubs.count(names.pong[k])) continue;
+      const dds::Codec& c = *dds::find_codec(kPayloads[k].dfg_type);
+      auto pub = std::make_unique<dds::Publisher>(*p, names.pong[k], c, dds::TopicQos{});
+      dds::Publisher* pp = pub.get();
+      pubs[names.pong[k]] = std::move(pub);
+      subs.push_back(std::make_unique<dds::Subscriber>(*p, names.ping[k], c, dds::TopicQos{},
+                                                       [pp](MessagePtr m) { pp->publish(*m); }));
+    }
+    server = std::make_unique<dds::ServiceServer>(
+        *p, names.server, names.service, *dds::find_codec("dfg.msg.MapQuery"),
+        *dds::find_codec("dfg.msg.MapQueryResult"),
+        [](MessagePtr request, Nanos) {
+          auto r = std::make_shared<msg::MapQueryResult>();
+          r->query_stamp = request->stamp;
+          r->rays = 50;
+          CallResult<Message> out;
+          out.status = CallStatus::kOk;
+          out.reply = r;
+          return out;
+        },
+        nullptr);
+  }
+};
+
+int echo_main(const std::string& keys) {
   prctl(PR_SET_PDEATHSIG, SIGTERM);
   tune_process_allocator();
   dds::Participant p(settings(), "dfg:bench:echo");
-  std::vector<std::unique_ptr<dds::Publisher>> pubs;
-  std::vector<std::unique_ptr<dds::Subscriber>> subs;
   struct Bare {
     dds_entity_t reader, writer;
   };
@@ -103,20 +232,18 @@ int echo_main() {
     b->reader = dds_create_reader(p.handle(), p.topic("bench/bare/ping/" + n, pl.desc), q, l);
     dds_delete_listener(l);
     bare.push_back(std::move(b));
-    // dfg: decode into a C++ message, publish it back
-    const dds::Codec& c = *dds::find_codec(pl.dfg_type);
-    auto pub = std::make_unique<dds::Publisher>(p, "bench/dfg/pong/" + n, c, dds::TopicQos{});
-    dds::Publisher* pp = pub.get();
-    pubs.push_back(std::move(pub));
-    subs.push_back(std::make_unique<dds::Subscriber>(p, "bench/dfg/ping/" + n, c, dds::TopicQos{},
-                                                     [pp](MessagePtr m) { pp->publish(*m); }));
   }
   dds_delete_qos(q);
+  // dfg: decode into a C++ message, publish it back; on the secure domain too
+  auto plain = std::make_unique<EchoLink>(settings(), plain_names());
+  std::unique_ptr<EchoLink> secure;
+  if (!keys.empty())
+    secure = std::make_unique<EchoLink>(secure_settings(keys, "echo"), secure_names());
   char buf[16];
   while (read(STDIN_FILENO, buf, sizeof buf) > 0) {
   }  // until the parent closes the pipe
-  subs.clear();
-  pubs.clear();
+  secure.reset();
+  plain.reset();
   for (auto& b : bare) {
     dds_delete(b->reader);
     dds_delete(b->writer);
@@ -144,19 +271,50 @@ struct Waiter {
   }
 };
 
+/// The measuring side's dfg endpoints on one participant (plain or secure).
+struct Link {
+  std::unique_ptr<dds::Participant> p;
+  Names names;
+  std::map<std::string, std::unique_ptr<dds::Publisher>> pubs;
+  std::map<std::string, std::unique_ptr<Waiter>> waits;  // by pong topic
+  std::vector<std::unique_ptr<dds::Subscriber>> subs;
+  std::unique_ptr<dds::ServiceClient> client;
+  Link(const dds::HostSettings& s, Names n) : names(std::move(n)) {
+    p = std::make_unique<dds::Participant>(s, "dfg:bench:main");
+    for (int k = 0; k < 3; ++k) {
+      if (pubs.count(names.ping[k])) continue;
+      const dds::Codec& c = *dds::find_codec(kPayloads[k].dfg_type);
+      pubs[names.ping[k]] = std::make_unique<dds::Publisher>(*p, names.ping[k], c, dds::TopicQos{});
+      Waiter* w = (waits[names.pong[k]] = std::make_unique<Waiter>()).get();
+      subs.push_back(std::make_unique<dds::Subscriber>(*p, names.pong[k], c, dds::TopicQos{},
+                                                       [w](MessagePtr) { w->hit(); }));
+    }
+    client = std::make_unique<dds::ServiceClient>(
+        *p, names.server, names.service, *dds::find_codec("dfg.msg.MapQuery"),
+        *dds::find_codec("dfg.msg.MapQueryResult"), nullptr);
+  }
+  dds::Publisher& pub(int k) { return *pubs.at(names.ping[k]); }
+  Waiter& wait(int k) { return *waits.at(names.pong[k]); }
+  bool matched() const {
+    for (const auto& [_, pb] : pubs)
+      if (pb->matched() == 0) return false;
+    for (const auto& sb : subs)
+      if (sb->matched() == 0) return false;
+    return client->servers() > 0;
+  }
+};
+
 struct Side {
   std::unique_ptr<dds::Participant> p;
   // bare
   dds_entity_t bare_writer[3] = {}, bare_reader[3] = {};
-  std::vector<std::uint8_t> bare_sample[3];
   dds::Arena bare_arena[3];
   void* bare_c[3] = {};
   MessagePtr msg[3];
   Waiter bare_wait[3];
-  // dfg
-  std::unique_ptr<dds::Publisher> pub[3];
-  std::unique_ptr<dds::Subscriber> sub[3];
-  Waiter dfg_wait[3];
+  // dfg, plain and secure
+  std::unique_ptr<Link> plain, secure;
+  std::string secure_missing;  // why there is no secure link
   pid_t echo = -1;
   int echo_stdin = -1;
 };
@@ -177,13 +335,14 @@ void on_bare_pong(dds_entity_t rd, void* arg) {
 bool setup(const char* self) {
   tune_process_allocator();
   auto* side = new Side;
+  std::string keys = make_security_files(side->secure_missing);
   int in[2];
   if (pipe(in) != 0) return false;
   side->echo = fork();
   if (side->echo == 0) {
     dup2(in[0], STDIN_FILENO);
     close(in[1]);
-    execl(self, self, "--echo", static_cast<char*>(nullptr));
+    execl(self, self, "--echo", keys.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
   close(in[0]);
@@ -205,25 +364,21 @@ bool setup(const char* self) {
     side->bare_reader[k] =
         dds_create_reader(side->p->handle(), side->p->topic("bench/bare/pong/" + n, pl.desc), q, l);
     dds_delete_listener(l);
-    side->pub[k] =
-        std::make_unique<dds::Publisher>(*side->p, "bench/dfg/ping/" + n, c, dds::TopicQos{});
-    Waiter* w = &side->dfg_wait[k];
-    side->sub[k] = std::make_unique<dds::Subscriber>(
-        *side->p, "bench/dfg/pong/" + n, c, dds::TopicQos{}, [w](MessagePtr) { w->hit(); });
   }
-  dds_qos_t* unused = q;
-  dds_delete_qos(unused);
-  // Wait until both directions of every pair are matched.
-  auto end = Clock::now() + std::chrono::seconds(20);
+  dds_delete_qos(q);
+  side->plain = std::make_unique<Link>(settings(), plain_names());
+  if (!keys.empty())
+    side->secure = std::make_unique<Link>(secure_settings(keys, "main"), secure_names());
+  // Wait until both directions of every pair are matched (the secure ones after the handshake).
+  auto end = Clock::now() + std::chrono::seconds(30);
   for (;;) {
-    bool all = true;
+    bool all = side->plain->matched() && (!side->secure || side->secure->matched());
     for (int k = 0; k < 3; ++k) {
       dds_publication_matched_status_t pm;
       dds_subscription_matched_status_t sm;
       dds_get_publication_matched_status(side->bare_writer[k], &pm);
       dds_get_subscription_matched_status(side->bare_reader[k], &sm);
-      all = all && pm.current_count > 0 && sm.current_count > 0 && side->pub[k]->matched() > 0 &&
-            side->sub[k]->matched() > 0;
+      all = all && pm.current_count > 0 && sm.current_count > 0;
     }
     if (all) break;
     if (Clock::now() > end) {
@@ -242,9 +397,9 @@ void teardown() {
   close(g_side->echo_stdin);
   int st;
   waitpid(g_side->echo, &st, 0);
+  g_side->secure.reset();
+  g_side->plain.reset();
   for (int k = 0; k < 3; ++k) {
-    g_side->sub[k].reset();
-    g_side->pub[k].reset();
     dds_delete(g_side->bare_reader[k]);
     dds_delete(g_side->bare_writer[k]);
   }
@@ -285,19 +440,24 @@ void BM_Bare(benchmark::State& state) {
   report(state, rt);
 }
 
-void BM_Dfg(benchmark::State& state) {
+void run_dfg(benchmark::State& state, Link* link, const char* label) {
   int k = static_cast<int>(state.range(0));
-  Side& s = *g_side;
+  if (!link) {
+    state.SkipWithError(("no secure link: " + g_side->secure_missing).c_str());
+    return;
+  }
   std::vector<double> rt;
+  Waiter& w = link->wait(k);
+  dds::Publisher& pub = link->pub(k);
   for (auto _ : state) {
     std::uint64_t before;
     {
-      std::lock_guard<std::mutex> lock(s.dfg_wait[k].mu);
-      before = s.dfg_wait[k].count;
+      std::lock_guard<std::mutex> lock(w.mu);
+      before = w.count;
     }
     auto t0 = Clock::now();
-    s.pub[k]->publish(*s.msg[k]);
-    if (!s.dfg_wait[k].wait_past(before)) {
+    pub.publish(*g_side->msg[k]);
+    if (!w.wait_past(before)) {
       state.SkipWithError("no reply");
       break;
     }
@@ -305,22 +465,57 @@ void BM_Dfg(benchmark::State& state) {
     rt.push_back(dt);
     state.SetIterationTime(dt);
   }
-  state.SetLabel(kPayloads[k].name);
+  state.SetLabel(std::string(kPayloads[k].name) + label);
   report(state, rt);
 }
 
+void BM_Dfg(benchmark::State& state) { run_dfg(state, g_side->plain.get(), ""); }
+void BM_DfgSecure(benchmark::State& state) { run_dfg(state, g_side->secure.get(), " secure"); }
+
+void run_query(benchmark::State& state, Link* link, const char* label) {
+  if (!link) {
+    state.SkipWithError(("no secure link: " + g_side->secure_missing).c_str());
+    return;
+  }
+  auto q = std::make_shared<msg::MapQuery>();
+  q->alpha = 0.3;
+  std::vector<double> rt;
+  for (auto _ : state) {
+    auto t0 = Clock::now();
+    auto r = link->client->call(q, from_seconds(1.0));
+    if (!r.ok()) {
+      state.SkipWithError(("call failed: " + r.error).c_str());
+      break;
+    }
+    double dt = std::chrono::duration<double>(Clock::now() - t0).count();
+    rt.push_back(dt);
+    state.SetIterationTime(dt);
+  }
+  state.SetLabel(std::string("map query") + label);
+  report(state, rt);
+}
+
+void BM_Query(benchmark::State& state) { run_query(state, g_side->plain.get(), ""); }
+void BM_QuerySecure(benchmark::State& state) { run_query(state, g_side->secure.get(), " secure"); }
+
 }  // namespace
 
-// Interleaved so that machine noise hits both alike: bare and dfg for each payload in turn.
+// Interleaved so that machine noise hits all alike: bare, dfg and dfg secure for each payload
+// in turn, then the map query plain and secure.
 BENCHMARK(BM_Bare)->Arg(0)->UseManualTime()->Iterations(3000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Dfg)->Arg(0)->UseManualTime()->Iterations(3000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_DfgSecure)->Arg(0)->UseManualTime()->Iterations(3000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Bare)->Arg(1)->UseManualTime()->Iterations(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Dfg)->Arg(1)->UseManualTime()->Iterations(1000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_DfgSecure)->Arg(1)->UseManualTime()->Iterations(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Bare)->Arg(2)->UseManualTime()->Iterations(500)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Dfg)->Arg(2)->UseManualTime()->Iterations(500)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_DfgSecure)->Arg(2)->UseManualTime()->Iterations(500)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Query)->UseManualTime()->Iterations(2000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_QuerySecure)->UseManualTime()->Iterations(2000)->Unit(benchmark::kMicrosecond);
 
 int main(int argc, char** argv) {
-  if (argc > 1 && std::strcmp(argv[1], "--echo") == 0) return echo_main();
+  if (argc > 1 && std::strcmp(argv[1], "--echo") == 0) return echo_main(argc > 2 ? argv[2] : "");
   char self[PATH_MAX];
   ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
   if (n <= 0) return 1;
