@@ -17,7 +17,7 @@ JOBS=${JOBS:-$(nproc)}
 PACKAGES=(
   build-essential cmake ninja-build pkg-config git
   libopencv-dev libeigen3-dev liboctomap-dev libcgal-dev libgmp-dev libmpfr-dev
-  cyclonedds-dev cyclonedds-tools
+  cyclonedds-dev cyclonedds-tools libddsc0debian openssl
   libyaml-cpp-dev libvalijson-dev libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev libzstd-dev
   python3 python3-matplotlib iproute2
