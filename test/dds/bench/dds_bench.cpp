@@ -9,7 +9,7 @@
 //   dfg_secure: the same over a second domain with DDS Security on (the files of
 //         tools/dds_security/make_security.sh for a graph whose topics these are: payloads and
 //         submessages encrypted, discovery and liveliness encrypted).
-//   query / query_secure: a service call (dfg.msg.MapQuery -> dfg.msg.MapQueryResult, the
+//   query plain and secure: a service call (dfg.msg.MapQuery -> dfg.msg.MapQueryResult, the
 //         controller's map query) through ServiceClient::call and the echo's ServiceServer.
 //
 // One iteration is a round trip; the hop latency is half of it. Payloads: a 64 B message
@@ -315,6 +315,7 @@ struct Side {
   // dfg, plain and secure
   std::unique_ptr<Link> plain, secure;
   std::string secure_missing;  // why there is no secure link
+  std::string keys;            // the security files (removed at the end)
   pid_t echo = -1;
   int echo_stdin = -1;
 };
@@ -336,6 +337,7 @@ bool setup(const char* self) {
   tune_process_allocator();
   auto* side = new Side;
   std::string keys = make_security_files(side->secure_missing);
+  side->keys = keys;
   int in[2];
   if (pipe(in) != 0) return false;
   side->echo = fork();
@@ -404,6 +406,11 @@ void teardown() {
     dds_delete(g_side->bare_writer[k]);
   }
   g_side->p.reset();
+  if (!g_side->keys.empty()) {
+    std::string dir = g_side->keys.substr(0, g_side->keys.rfind('/'));
+    if (dir.rfind("/tmp/dfg_bench_security_", 0) == 0)
+      std::system(("rm -rf '" + dir + "'").c_str());
+  }
   delete g_side;
   g_side = nullptr;
 }
@@ -472,36 +479,46 @@ void run_dfg(benchmark::State& state, Link* link, const char* label) {
 void BM_Dfg(benchmark::State& state) { run_dfg(state, g_side->plain.get(), ""); }
 void BM_DfgSecure(benchmark::State& state) { run_dfg(state, g_side->secure.get(), " secure"); }
 
-void run_query(benchmark::State& state, Link* link, const char* label) {
-  if (!link) {
-    state.SkipWithError(("no secure link: " + g_side->secure_missing).c_str());
-    return;
-  }
+/// The map query round trip, plain and secure calls alternating in one loop (the query's
+/// round trip is short enough for the machine's noise to swamp two separate runs).
+void BM_QueryPlainAndSecure(benchmark::State& state) {
+  Side& s = *g_side;
   auto q = std::make_shared<msg::MapQuery>();
   q->alpha = 0.3;
-  std::vector<double> rt;
-  for (auto _ : state) {
+  std::vector<double> plain, secure;
+  auto call = [&](Link& link, std::vector<double>& out) {
     auto t0 = Clock::now();
-    auto r = link->client->call(q, from_seconds(1.0));
+    auto r = link.client->call(q, from_seconds(1.0));
     if (!r.ok()) {
       state.SkipWithError(("call failed: " + r.error).c_str());
-      break;
+      return false;
     }
-    double dt = std::chrono::duration<double>(Clock::now() - t0).count();
-    rt.push_back(dt);
-    state.SetIterationTime(dt);
+    out.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+    return true;
+  };
+  for (auto _ : state) {
+    if (!call(*s.plain, plain)) break;
+    if (s.secure && !call(*s.secure, secure)) break;
+    state.SetIterationTime(plain.back() + (secure.empty() ? 0.0 : secure.back()));
   }
-  state.SetLabel(std::string("map query") + label);
-  report(state, rt);
+  auto p50 = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0.0 : v[v.size() / 2] * 1e6;
+  };
+  state.counters["plain_p50_us"] = p50(plain);
+  if (!s.secure) {
+    state.SetLabel("map query (secure skipped: " + s.secure_missing + ")");
+    return;
+  }
+  state.counters["secure_p50_us"] = p50(secure);
+  state.counters["secure_over_plain"] = p50(secure) / p50(plain);
+  state.SetLabel("map query, plain and secure alternating");
 }
-
-void BM_Query(benchmark::State& state) { run_query(state, g_side->plain.get(), ""); }
-void BM_QuerySecure(benchmark::State& state) { run_query(state, g_side->secure.get(), " secure"); }
 
 }  // namespace
 
 // Interleaved so that machine noise hits all alike: bare, dfg and dfg secure for each payload
-// in turn, then the map query plain and secure.
+// in turn, then the map query plain and secure alternating.
 BENCHMARK(BM_Bare)->Arg(0)->UseManualTime()->Iterations(3000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Dfg)->Arg(0)->UseManualTime()->Iterations(3000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_DfgSecure)->Arg(0)->UseManualTime()->Iterations(3000)->Unit(benchmark::kMicrosecond);
@@ -511,8 +528,7 @@ BENCHMARK(BM_DfgSecure)->Arg(1)->UseManualTime()->Iterations(1000)->Unit(benchma
 BENCHMARK(BM_Bare)->Arg(2)->UseManualTime()->Iterations(500)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Dfg)->Arg(2)->UseManualTime()->Iterations(500)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_DfgSecure)->Arg(2)->UseManualTime()->Iterations(500)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_Query)->UseManualTime()->Iterations(2000)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_QuerySecure)->UseManualTime()->Iterations(2000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_QueryPlainAndSecure)->UseManualTime()->Iterations(2000)->Unit(benchmark::kMicrosecond);
 
 int main(int argc, char** argv) {
   if (argc > 1 && std::strcmp(argv[1], "--echo") == 0) return echo_main(argc > 2 ? argv[2] : "");
