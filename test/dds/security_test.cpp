@@ -204,10 +204,10 @@ TEST_F(Security, TheScriptGrantsEachHostOnlyTheTopicsItWritesAndReads) {
 }
 
 TEST_F(Security, WithCertificatesTheCameraAndTheCommandsCross) {
-  Proc drone = dfg_proc({"run", path("secure.yaml"), "--host", "drone", "--duration", "7", "--set",
+  Proc drone = dfg_proc({"run", path("secure.yaml"), "--host", "drone", "--duration", "9", "--set",
                          "drone_in.report=" + path("ok_drone.txt")},
                         path("ok_drone.log"));
-  Proc ground = dfg_proc({"run", path("secure.yaml"), "--host", "ground", "--duration", "5",
+  Proc ground = dfg_proc({"run", path("secure.yaml"), "--host", "ground", "--duration", "7",
                           "--set", "ground_in.report=" + path("ok_ground.txt")},
                          path("ok_ground.log"));
   EXPECT_EQ(wait_exit(ground, 40), 0) << slurp(path("ok_ground.log"));
@@ -216,7 +216,8 @@ TEST_F(Security, WithCertificatesTheCameraAndTheCommandsCross) {
   EXPECT_TRUE(contains(dlog, "security on")) << dlog;
   EXPECT_TRUE(contains(glog, "security on")) << glog;
   auto d = report(path("ok_drone.txt")), g = report(path("ok_ground.txt"));
-  // 50 Hz for the seconds both ran (a few after the handshake): well over 50 each way.
+  // 50 Hz for the seconds both ran after the handshake (at least 2 even under the sanitizers
+  // on a loaded machine): over 50 each way.
   EXPECT_GT(d["velocity_command"].first, 50) << dlog;
   EXPECT_EQ(d["velocity_command"].second, 0);
   EXPECT_GT(g["image"].first, 50) << glog;
