@@ -15,7 +15,9 @@
 // One iteration is a round trip; the hop latency is half of it. Payloads: a 64 B message
 // (dfg.msg.Trigger, 64 bytes serialized), a 640x360 gray image and a 1 MiB image. Counters:
 // p50_us / p90_us of the round trip over all iterations. The secure cases are skipped with the
-// reason where openssl or Cyclone's security plugins are missing.
+// reason where openssl or Cyclone's security plugins are missing. DFG_BENCH_SECURITY_DIR=DIR
+// uses the files in DIR instead (made by make_security.sh for kSecureGraph, then edited: e.g.
+// another governance document), to measure what a choice of protection costs.
 #include <benchmark/benchmark.h>
 #include <signal.h>
 #include <sys/prctl.h>
@@ -89,6 +91,8 @@ const char* kSecureGraph =
 /// Makes the security files with tools/dds_security/make_security.sh; their folder, or "" and
 /// the reason in `why`.
 std::string make_security_files(std::string& why) {
+  // Files of one's own (e.g. another governance document) for the same graph's hosts.
+  if (const char* own = std::getenv("DFG_BENCH_SECURITY_DIR"); own && *own) return own;
   if (std::system("command -v openssl >/dev/null 2>&1") != 0) {
     why = "openssl is not installed";
     return "";
@@ -406,7 +410,7 @@ void teardown() {
     dds_delete(g_side->bare_writer[k]);
   }
   g_side->p.reset();
-  if (!g_side->keys.empty()) {
+  if (!g_side->keys.empty() && !std::getenv("DFG_BENCH_SECURITY_DIR")) {
     std::string dir = g_side->keys.substr(0, g_side->keys.rfind('/'));
     if (dir.rfind("/tmp/dfg_bench_security_", 0) == 0)
       std::system(("rm -rf '" + dir + "'").c_str());
