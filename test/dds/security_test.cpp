@@ -321,6 +321,17 @@ TEST(SecuritySettings, AMissingFileIsNamedWithItsGraphLineAndRelativePathsAreThe
   dds::HostSettings bad = hosts.at("drone");
   bad.security.plugins = dir;
   EXPECT_THROW(dds::cyclone_config(bad), std::invalid_argument);
+  // A whole config file of one's own would silently drop security: refused.
+  Value::Map sec;
+  for (const auto& [k, v] : g.hosts.at("drone").as_map().at("security").as_map())
+    sec[k] = Value(dir + "/" + v.as_string());
+  Value::Map with_file{{"security", Value(sec)}, {"config_file", Value(dir + "/cyclone.xml")}};
+  try {
+    dds::parse_host_settings("drone", Value(with_file));
+    FAIL() << "security with config_file was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_TRUE(contains(e.what(), "config_file")) << e.what();
+  }
 }
 
 TEST(SecuritySettings, TheSchemaNamesMissingAndUnknownKeysAndBadPartitions) {

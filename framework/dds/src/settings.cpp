@@ -206,6 +206,10 @@ HostSettings parse_host_settings(const std::string& host, const Value& value,
                                 ".domain: " + std::to_string(s.domain) + " is outside 0..230");
   if (s.lease_duration <= 0 || s.max_blocking_time < 0 || s.ack_timeout < 0 || s.wait_for_peers < 0)
     throw std::invalid_argument(where("") + "hosts." + host + ": durations must be positive");
+  if (s.security.enabled() && !s.config_file.empty())
+    throw std::invalid_argument(where("config_file") + "hosts." + host +
+                                ": config_file replaces the generated configuration, security: "
+                                "with it; put the <Security> element into that file instead");
   return s;
 }
 
