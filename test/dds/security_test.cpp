@@ -262,7 +262,10 @@ TEST_F(Security, ACertifiedHostCannotPublishATopicItsGrantDoesNotList) {
   std::string log = slurp(path("swapped.log"));
   EXPECT_NE(rc, 0) << log;
   EXPECT_TRUE(contains(log, "dfg/camera/image")) << log;
-  EXPECT_TRUE(contains(log, "not permitted") || contains(log, "cannot create a writer")) << log;
+  EXPECT_TRUE(
+      contains(log, "cannot create a writer on 'dfg/camera/image': Not Allowed By Security"))
+      << log;
+  EXPECT_TRUE(contains(log, "make_security.sh")) << log;  // what to do about it
 }
 
 // ---------------------------------------------------------------------------------------------

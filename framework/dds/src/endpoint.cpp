@@ -32,6 +32,13 @@ std::int64_t Stats::get(const std::string& name) const {
   return it == counters_.end() ? 0 : it->second;
 }
 
+std::string security_hint(dds_return_t rc) {
+  return rc == DDS_RETCODE_NOT_ALLOWED_BY_SECURITY
+             ? " (this host's grant in the permissions document does not list the topic: make "
+               "the permissions for this graph again, tools/dds_security/make_security.sh)"
+             : "";
+}
+
 // ---------------------------------------------------------------------------------------------
 // QoS
 
@@ -66,7 +73,7 @@ Publisher::Publisher(Participant& p, const std::string& topic, const Codec& code
   dds_delete_qos(q);
   if (writer_ < 0)
     throw std::runtime_error("dds: cannot create a writer on '" + topic +
-                             "': " + dds_strretcode(writer_));
+                             "': " + dds_strretcode(writer_) + security_hint(writer_));
 }
 
 Publisher::~Publisher() {
@@ -124,7 +131,7 @@ Subscriber::Subscriber(Participant& p, const std::string& topic, const Codec& co
   dds_delete_qos(q);
   if (reader_ < 0)
     throw std::runtime_error("dds: cannot create a reader on '" + topic +
-                             "': " + dds_strretcode(reader_));
+                             "': " + dds_strretcode(reader_) + security_hint(reader_));
 }
 
 Subscriber::~Subscriber() {

@@ -96,8 +96,14 @@ Participant::~Participant() {
 dds_entity_t Participant::topic(const std::string& name, const dds_topic_descriptor_t* type) {
   dds_entity_t t = dds_create_topic(participant_, type, name.c_str(), nullptr, nullptr);
   if (t < 0)
-    throw std::runtime_error("dds: cannot create topic '" + name + "' of type " + type->m_typename +
-                             ": " + dds_strretcode(t));
+    throw std::runtime_error(
+        "dds: cannot create topic '" + name + "' of type " + type->m_typename + ": " +
+        dds_strretcode(t) +
+        (t == DDS_RETCODE_NOT_ALLOWED_BY_SECURITY
+             ? " (this host's grant in the permissions document lists the topic neither to "
+               "publish nor to subscribe: make the permissions for this graph again, "
+               "tools/dds_security/make_security.sh)"
+             : ""));
   return t;
 }
 

@@ -68,11 +68,14 @@ ServiceClient::ServiceClient(Participant& p, const std::string& server_node,
   dds_delete_listener(wl);
   dds_listener_t* rl = dds_create_listener(this);
   dds_lset_data_available(rl, &ServiceClient::on_reply);
-  reader_ = dds_create_reader(p.subscriber(), p.topic(reply_topic_, reply.call_descriptor()), q, rl);
+  reader_ =
+      dds_create_reader(p.subscriber(), p.topic(reply_topic_, reply.call_descriptor()), q, rl);
   dds_delete_listener(rl);
   dds_delete_qos(q);
   if (writer_ < 0 || reader_ < 0)
-    throw std::runtime_error("dds: cannot create the client endpoints of " + request_topic_);
+    throw std::runtime_error("dds: cannot create the client endpoints of " + request_topic_ + ": " +
+                             dds_strretcode(writer_ < 0 ? writer_ : reader_) +
+                             security_hint(writer_ < 0 ? writer_ : reader_));
   dds_guid_t guid;
   check(dds_get_guid(writer_, &guid), "client id");
   std::memcpy(id_, guid.v, 16);
@@ -218,7 +221,9 @@ ServiceServer::ServiceServer(Participant& p, const std::string& server_node,
     }
     cv_.notify_all();
     worker_.join();
-    throw std::runtime_error("dds: cannot create the server endpoints of " + request_topic_);
+    throw std::runtime_error("dds: cannot create the server endpoints of " + request_topic_ + ": " +
+                             dds_strretcode(writer_ < 0 ? writer_ : reader_) +
+                             security_hint(writer_ < 0 ? writer_ : reader_));
   }
 }
 

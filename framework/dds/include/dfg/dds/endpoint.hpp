@@ -113,6 +113,9 @@ class Subscriber {
   std::atomic<std::int64_t> ever_matched_{0}, received_{0};
 };
 
+/// What to tell a user when Cyclone refuses an entity with `rc` ("" unless security refused it).
+std::string security_hint(dds_return_t rc);
+
 /// The QoS objects (callers delete them with dds_delete_qos).
 dds_qos_t* make_qos(const TopicQos& q);
 
