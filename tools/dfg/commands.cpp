@@ -21,8 +21,7 @@ namespace dfg::cli {
 namespace {
 
 void print_failures(const Catalog& catalog) {
-  for (const auto& f : catalog.failures())
-    std::fprintf(stderr, "warning: plugin %s: %s\n", f.path.c_str(), f.reason.c_str());
+  for (const auto& f : catalog.failures()) std::fprintf(stderr, "warning: plugin %s: %s\n", f.path.c_str(), f.reason.c_str());
 }
 
 std::string json_str(const std::string& s) {
@@ -50,14 +49,13 @@ std::string range_text(const ParamSpec& p) {
 
 void print_type(const NodeType& t) {
   const Contract& c = t.contract;
-  std::printf("%s%s\n  %s\n  plugin: %s\n", t.name.c_str(), c.is_source() ? "  (source)" : "",
-              c.doc().c_str(), t.plugin.c_str());
+  std::printf("%s%s\n  %s\n  plugin: %s\n", t.name.c_str(), c.is_source() ? "  (source)" : "", c.doc().c_str(),
+              t.plugin.c_str());
   if (!c.inputs().empty()) {
     std::printf("  inputs:\n");
     for (const auto& p : c.inputs())
-      std::printf("    %-18s %-26s queue %d %s%s  %s\n", p.name.c_str(), p.type.c_str(),
-                  p.queue.depth, to_string(p.queue.policy), p.optional ? ", optional" : "",
-                  p.doc.c_str());
+      std::printf("    %-18s %-26s queue %d %s%s  %s\n", p.name.c_str(), p.type.c_str(), p.queue.depth,
+                  to_string(p.queue.policy), p.optional ? ", optional" : "", p.doc.c_str());
   }
   if (!c.sync_groups().empty()) {
     std::printf("  sync:\n");
@@ -69,20 +67,17 @@ void print_type(const NodeType& t) {
   }
   if (!c.outputs().empty()) {
     std::printf("  outputs:\n");
-    for (const auto& p : c.outputs())
-      std::printf("    %-18s %-26s %s\n", p.name.c_str(), p.type.c_str(), p.doc.c_str());
+    for (const auto& p : c.outputs()) std::printf("    %-18s %-26s %s\n", p.name.c_str(), p.type.c_str(), p.doc.c_str());
   }
   if (!c.services().empty()) {
     std::printf("  services:\n");
     for (const auto& s : c.services())
-      std::printf("    %-18s %s -> %s  %s\n", s.name.c_str(), s.request_type.c_str(),
-                  s.reply_type.c_str(), s.doc.c_str());
+      std::printf("    %-18s %s -> %s  %s\n", s.name.c_str(), s.request_type.c_str(), s.reply_type.c_str(), s.doc.c_str());
   }
   if (!c.clients().empty()) {
     std::printf("  clients:\n");
     for (const auto& s : c.clients())
-      std::printf("    %-18s %s -> %s  %s\n", s.name.c_str(), s.request_type.c_str(),
-                  s.reply_type.c_str(), s.doc.c_str());
+      std::printf("    %-18s %s -> %s  %s\n", s.name.c_str(), s.request_type.c_str(), s.reply_type.c_str(), s.doc.c_str());
   }
   if (!c.params().empty()) {
     std::printf("  parameters:\n");
@@ -94,15 +89,13 @@ void print_type(const NodeType& t) {
 
 void print_type_json(const NodeType& t, bool last) {
   const Contract& c = t.contract;
-  std::printf("  {\"type\": %s, \"doc\": %s, \"source\": %s, \"plugin\": %s,\n",
-              json_str(t.name).c_str(), json_str(c.doc()).c_str(), c.is_source() ? "true" : "false",
-              json_str(t.plugin).c_str());
+  std::printf("  {\"type\": %s, \"doc\": %s, \"source\": %s, \"plugin\": %s,\n", json_str(t.name).c_str(),
+              json_str(c.doc()).c_str(), c.is_source() ? "true" : "false", json_str(t.plugin).c_str());
   auto ports = [](const char* key, const std::vector<PortSpec>& ps) {
     std::printf("   %s: [", json_str(key).c_str());
     for (std::size_t i = 0; i < ps.size(); ++i)
-      std::printf("%s{\"name\": %s, \"type\": %s, \"optional\": %s}", i ? ", " : "",
-                  json_str(ps[i].name).c_str(), json_str(ps[i].type).c_str(),
-                  ps[i].optional ? "true" : "false");
+      std::printf("%s{\"name\": %s, \"type\": %s, \"optional\": %s}", i ? ", " : "", json_str(ps[i].name).c_str(),
+                  json_str(ps[i].type).c_str(), ps[i].optional ? "true" : "false");
     std::printf("],\n");
   };
   ports("inputs", c.inputs());
@@ -110,9 +103,8 @@ void print_type_json(const NodeType& t, bool last) {
   auto services = [](const char* key, const std::vector<ServiceSpec>& ss) {
     std::printf("   %s: [", json_str(key).c_str());
     for (std::size_t i = 0; i < ss.size(); ++i)
-      std::printf("%s{\"name\": %s, \"request\": %s, \"reply\": %s}", i ? ", " : "",
-                  json_str(ss[i].name).c_str(), json_str(ss[i].request_type).c_str(),
-                  json_str(ss[i].reply_type).c_str());
+      std::printf("%s{\"name\": %s, \"request\": %s, \"reply\": %s}", i ? ", " : "", json_str(ss[i].name).c_str(),
+                  json_str(ss[i].request_type).c_str(), json_str(ss[i].reply_type).c_str());
     std::printf("],\n");
   };
   services("services", c.services());
@@ -120,15 +112,14 @@ void print_type_json(const NodeType& t, bool last) {
   std::printf("   \"params\": [");
   for (std::size_t i = 0; i < c.params().size(); ++i) {
     const auto& p = c.params()[i];
-    std::printf("%s{\"name\": %s, \"type\": %s, \"default\": %s, \"doc\": %s}", i ? ", " : "",
-                json_str(p.name).c_str(), json_str(ParamSpec::type_name(p.type)).c_str(),
-                json_str(p.default_value.to_string()).c_str(), json_str(p.doc).c_str());
+    std::printf("%s{\"name\": %s, \"type\": %s, \"default\": %s, \"doc\": %s}", i ? ", " : "", json_str(p.name).c_str(),
+                json_str(ParamSpec::type_name(p.type)).c_str(), json_str(p.default_value.to_string()).c_str(),
+                json_str(p.doc).c_str());
   }
   std::printf("]}%s\n", last ? "" : ",");
 }
 
-bool load(const std::string& path, const std::vector<std::string>& set, const Catalog& catalog,
-          GraphSpec& out) {
+bool load(const std::string& path, const std::vector<std::string>& set, const Catalog& catalog, GraphSpec& out) {
   export_graph_dir(path);
   try {
     LoadOptions o;
@@ -137,8 +128,7 @@ bool load(const std::string& path, const std::vector<std::string>& set, const Ca
     return true;
   } catch (const GraphError& e) {
     for (const auto& d : e.diagnostics()) std::fprintf(stderr, "%s\n", d.str().c_str());
-    std::fprintf(stderr, "%zu error%s in %s\n", e.diagnostics().size(),
-                 e.diagnostics().size() == 1 ? "" : "s", path.c_str());
+    std::fprintf(stderr, "%zu error%s in %s\n", e.diagnostics().size(), e.diagnostics().size() == 1 ? "" : "s", path.c_str());
     return false;
   }
 }
@@ -162,8 +152,7 @@ int cmd_nodes(const std::string& type, bool json) {
     if (!t) {
       std::string near;
       for (const auto& n : catalog.nearest(type)) near += (near.empty() ? "" : ", ") + n;
-      std::fprintf(stderr, "unknown node type '%s'%s\n", type.c_str(),
-                   near.empty() ? "" : (" (nearest: " + near + ")").c_str());
+      std::fprintf(stderr, "unknown node type '%s'%s\n", type.c_str(), near.empty() ? "" : (" (nearest: " + near + ")").c_str());
       return 1;
     }
     if (json) {
@@ -178,8 +167,7 @@ int cmd_nodes(const std::string& type, bool json) {
   if (json) std::printf("[\n");
   std::size_t i = 0;
   for (const auto& [name, t] : catalog.types()) {
-    if (json)
-      print_type_json(t, ++i == catalog.types().size());
+    if (json) print_type_json(t, ++i == catalog.types().size());
     else {
       print_type(t);
       std::printf("\n");
@@ -209,13 +197,12 @@ int cmd_validate(const std::string& graph, const std::vector<std::string>& set) 
     return 1;
   }
 #endif
-  std::printf("%s: ok (%zu nodes, %zu edges, %zu service clients)\n", graph.c_str(), g.nodes.size(),
-              g.edges.size(), g.clients.size());
+  std::printf("%s: ok (%zu nodes, %zu edges, %zu service clients)\n", graph.c_str(), g.nodes.size(), g.edges.size(),
+              g.clients.size());
   return 0;
 }
 
-int cmd_graph(const std::string& graph, const std::string& format,
-              const std::vector<std::string>& set) {
+int cmd_graph(const std::string& graph, const std::string& format, const std::vector<std::string>& set) {
   Catalog catalog = Catalog::from_search_path();
   GraphSpec g;
   if (!load(graph, set, catalog, g)) return 1;
@@ -239,8 +226,7 @@ int cmd_run(const RunArgs& args) {
   if (!load(args.graph, args.set, catalog, g)) return 1;
   RunOptions o;
   if (args.duration > 0) o.duration = args.duration;
-  if (!args.clock.empty())
-    o.clock = args.clock == "deterministic" ? ClockKind::kDeterministic : ClockKind::kWall;
+  if (!args.clock.empty()) o.clock = args.clock == "deterministic" ? ClockKind::kDeterministic : ClockKind::kWall;
   o.trace_path = args.trace;
   o.workers = args.workers;
   o.host = args.host;
@@ -257,20 +243,15 @@ int cmd_run(const RunArgs& args) {
       lo.log_sink = sink;
       link = std::make_unique<dds::HostLink>(g, catalog, args.host, lo);
       if (link->crosses() && o.clock.value_or(g.clock) == ClockKind::kDeterministic) {
-        std::fprintf(
-            stderr,
-            "warning: host '%s' exchanges messages with other hosts: running on the wall clock "
-            "(the deterministic clock is for one process)\n",
-            args.host.c_str());
+        std::fprintf(stderr, "warning: host '%s' exchanges messages with other hosts: running on the wall clock "
+                             "(the deterministic clock is for one process)\n", args.host.c_str());
         o.clock = ClockKind::kWall;
       }
     }
 #else
     if (!args.host.empty()) {
-      std::fprintf(
-          stderr,
-          "error: --host needs the DDS transport, which this dfg was built without (install "
-          "cyclonedds-dev and cyclonedds-tools, then rebuild)\n");
+      std::fprintf(stderr, "error: --host needs the DDS transport, which this dfg was built without (install "
+                           "cyclonedds-dev and cyclonedds-tools, then rebuild)\n");
       return 1;
     }
 #endif
@@ -286,8 +267,7 @@ int cmd_run(const RunArgs& args) {
       for (;;) {
         if (sigwait(&signals, &sig) != 0 || sig == SIGUSR1) return;
         if (++count == 1) {
-          std::fprintf(stderr,
-                       "\n%s: stopping (draining in-flight messages; again to quit at once)\n",
+          std::fprintf(stderr, "\n%s: stopping (draining in-flight messages; again to quit at once)\n",
                        sig == SIGINT ? "SIGINT" : "SIGTERM");
 #ifdef DFG_HAVE_DDS
           if (lp) lp->interrupt();  // a wait for peers in attach() ends
@@ -315,11 +295,9 @@ int cmd_run(const RunArgs& args) {
     if (link) link->close();  // acknowledgements awaited, every DDS entity deleted
 #endif
     if (!args.quiet) {
-      std::fprintf(
-          stderr, "\n%s%s%s: %s after %.2f s (%s clock)\n", g.name.c_str(),
-          args.host.empty() ? "" : " host ", args.host.c_str(), r.stop_reason.c_str(),
-          r.wall_seconds,
-          (o.clock.value_or(g.clock) == ClockKind::kDeterministic ? "deterministic" : "wall"));
+      std::fprintf(stderr, "\n%s%s%s: %s after %.2f s (%s clock)\n", g.name.c_str(), args.host.empty() ? "" : " host ",
+                   args.host.c_str(), r.stop_reason.c_str(), r.wall_seconds,
+                   (o.clock.value_or(g.clock) == ClockKind::kDeterministic ? "deterministic" : "wall"));
       std::fputs(format_metrics(r.metrics).c_str(), stderr);
     }
     if (!r.ok) {
