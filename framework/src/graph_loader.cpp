@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <fstream>
 #include <map>
 #include <memory>
@@ -186,6 +187,7 @@ class Loader {
   bool check_schema(const YAML::Node& root, const std::string& file) {
     if (!schema_) {
       schema_ = std::make_shared<valijson::Schema>();
+      schema_doc_ = nlohmann::ordered_json::parse(detail::kGraphSchemaJson);
       nlohmann::json doc = nlohmann::json::parse(detail::kGraphSchemaJson);
       valijson::SchemaParser parser;
       valijson::adapters::NlohmannJsonAdapter adapter(doc);
@@ -261,6 +263,42 @@ class Loader {
     return false;
   }
 
+  // The keys the schema allows in the map at `context` (walking properties,
+  // additionalProperties and $refs), in the schema's order: "" when it names none.
+  std::string allowed_keys(const std::vector<std::string>& context) const {
+    const nlohmann::ordered_json* cur = &schema_doc_;
+    auto resolve = [&](const nlohmann::ordered_json* n) {
+      for (int hops = 0; hops < 8 && n->is_object() && n->contains("$ref"); ++hops) {
+        std::string ref = (*n)["$ref"].get<std::string>();  // "#/definitions/x"
+        if (ref.rfind("#/definitions/", 0) != 0) break;
+        const auto& defs = schema_doc_["definitions"];
+        auto it = defs.find(ref.substr(14));
+        if (it == defs.end()) break;
+        n = &*it;
+      }
+      return n;
+    };
+    for (std::size_t i = 1; i < context.size(); ++i) {
+      std::string key = context[i];
+      if (key.size() >= 2 && key.front() == '[' && key.back() == ']')
+        key = key.substr(1, key.size() - 2);
+      cur = resolve(cur);
+      if (!cur->is_object()) return "";
+      auto props = cur->find("properties");
+      if (props != cur->end() && props->contains(key))
+        cur = &(*props)[key];
+      else if (cur->contains("additionalProperties") && (*cur)["additionalProperties"].is_object())
+        cur = &(*cur)["additionalProperties"];
+      else
+        return "";
+    }
+    cur = resolve(cur);
+    if (!cur->is_object() || !cur->contains("properties")) return "";
+    std::string out;
+    for (const auto& [k, _] : (*cur)["properties"].items()) out += (out.empty() ? "" : ", ") + k;
+    return out;
+  }
+
   // Walks a valijson context ("<root>", "[nodes]", "[gate]", ...) to the YAML node it names,
   // and turns the description into a message that names the path.
   SourceLocation locate(const YAML::Node& root, const std::vector<std::string>& context,
@@ -304,12 +342,7 @@ class Loader {
       name = name.substr(0, name.find('\''));
       for (const auto& kv : cur)
         if (kv.first.Scalar() == name) where = at(file, kv.first.Mark());
-      bool is_node = context.size() == 3 && context[1] == "[nodes]";
-      std::string allowed =
-          is_node ? "type, include, host, params, inputs, clients, latency, on_error"
-                  : (context.size() == 1 ? "graph, description, clock, duration, on_error, hosts, "
-                                           "params, inputs, outputs, nodes"
-                                         : "");
+      std::string allowed = allowed_keys(context);
       msg = "unknown key '" + name + "'" +
             (path.empty() ? " at the top level" : " in '" + path + "'") +
             (allowed.empty() ? "" : " (expected one of: " + allowed + ")");
@@ -319,6 +352,38 @@ class Loader {
         description.find("exactly one") != std::string::npos) {
       msg =
           prefix + "a node has exactly one of 'type' (a node type) or 'include' (a subgraph file)";
+      return where;
+    }
+    if (path.rfind("hosts.", 0) == 0 && context.size() >= 4) {
+      // A host setting (framework/dds/README.md): say what the key takes.
+      std::string key = path.substr(path.rfind('.') + 1);
+      bool in_list = !key.empty() && std::isdigit(static_cast<unsigned char>(key[0]));
+      if (in_list) {
+        std::string up = path.substr(0, path.rfind('.'));
+        key = up.substr(up.rfind('.') + 1);
+      }
+      static const std::map<std::string, std::string> kTakes = {
+          {"partition",
+           "a partition name is a non-empty string without * ? [ ] or \\, or a list of them"},
+          {"domain", "a DDS domain id is an integer 0..230"},
+          {"max_message_size", "expected a size: bytes (65500) or a string such as 64kB, 8MB"},
+          {"fragment_size", "expected a size: bytes (65000) or a string such as 64kB, 8MB"},
+          {"whc_high", "expected a size: bytes or a string such as 64kB, 8MB"},
+          {"socket_receive_buffer", "expected a size: bytes or a string such as 64kB, 8MB"},
+          {"socket_send_buffer", "expected a size: bytes or a string such as 64kB, 8MB"},
+          {"participant_index", "expected an index, auto, none or default"}};
+      auto it = kTakes.find(key);
+      if (it != kTakes.end()) {
+        msg = prefix + it->second;
+        return where;
+      }
+      if (description.find("Missing required property") != std::string::npos) {
+        msg = prefix + description +
+              " (security needs identity_ca, identity_certificate, private_key, permissions_ca, "
+              "governance and permissions: tools/dds_security/make_security.sh makes them)";
+        return where;
+      }
+      msg = prefix + description;
       return where;
     }
     if (description.find("regex") != std::string::npos ||
@@ -360,12 +425,23 @@ class Loader {
       g.on_error = root["on_error"].Scalar() == "drop" ? ErrorPolicy::kDrop : ErrorPolicy::kStop;
     if (root["duration"]) g.duration = root["duration"].as<double>();
     if (root["hosts"]) {
-      for (const auto& kv : root["hosts"])
+      for (const auto& kv : root["hosts"]) {
         g.hosts[kv.first.Scalar()] = detail::yaml_to_value(kv.second);
+        note_host_where(kv.first.Scalar(), kv.first, kv.second, file, g.host_where);
+      }
     }
     hosts_ = g.hosts;
     default_policy_ = g.on_error;
     top_file_ = file;
+  }
+
+  // The place of every key under a host (the value's place for the deepest ones).
+  void note_host_where(const std::string& path, const YAML::Node& key, const YAML::Node& value,
+                       const std::string& file, std::map<std::string, SourceLocation>& out) {
+    out[path] = at(file, (value.IsMap() || value.IsNull()) ? key.Mark() : value.Mark());
+    if (value.IsMap())
+      for (const auto& kv : value)
+        note_host_where(path + "." + kv.first.Scalar(), kv.first, kv.second, file, out);
   }
 
   // Substitutes ${name} in strings of a subgraph's parameters.
@@ -858,6 +934,7 @@ class Loader {
   const LoadOptions& options_;
   std::vector<Diagnostic> diags_;
   std::shared_ptr<valijson::Schema> schema_;
+  nlohmann::ordered_json schema_doc_;  // for naming the keys a map allows
   Value::Map hosts_;
   ErrorPolicy default_policy_ = ErrorPolicy::kStop;
   std::string top_file_;

@@ -203,8 +203,17 @@ int cmd_validate(const std::string& graph, const std::vector<std::string>& set) 
   GraphSpec g;
   if (!load(graph, set, catalog, g)) return 1;
   print_failures(catalog);
-  std::printf("%s: ok (%zu nodes, %zu edges, %zu service clients)\n", graph.c_str(), g.nodes.size(),
-              g.edges.size(), g.clients.size());
+#ifdef DFG_HAVE_DDS
+  // The hosts' DDS settings too: a missing security file is reported here, with its line.
+  try {
+    dds::graph_host_settings(g);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 1;
+  }
+#endif
+  std::printf("%s: ok (%zu nodes, %zu edges, %zu service clients)\n", graph.c_str(), g.nodes.size(), g.edges.size(),
+              g.clients.size());
   return 0;
 }
 

@@ -32,6 +32,13 @@ std::int64_t Stats::get(const std::string& name) const {
   return it == counters_.end() ? 0 : it->second;
 }
 
+std::string security_hint(dds_return_t rc) {
+  return rc == DDS_RETCODE_NOT_ALLOWED_BY_SECURITY
+             ? " (this host's grant in the permissions document does not list the topic: make "
+               "the permissions for this graph again, tools/dds_security/make_security.sh)"
+             : "";
+}
+
 // ---------------------------------------------------------------------------------------------
 // QoS
 
@@ -61,12 +68,12 @@ Publisher::Publisher(Participant& p, const std::string& topic, const Codec& code
   dds_listener_t* l = dds_create_listener(this);
   dds_lset_publication_matched(l, &Publisher::on_matched);
   if (qos.deadline) dds_lset_offered_deadline_missed(l, &Publisher::on_deadline);
-  writer_ = dds_create_writer(p.handle(), t, q, l);
+  writer_ = dds_create_writer(p.publisher(), t, q, l);
   dds_delete_listener(l);
   dds_delete_qos(q);
   if (writer_ < 0)
     throw std::runtime_error("dds: cannot create a writer on '" + topic +
-                             "': " + dds_strretcode(writer_));
+                             "': " + dds_strretcode(writer_) + security_hint(writer_));
 }
 
 Publisher::~Publisher() {
@@ -119,12 +126,12 @@ Subscriber::Subscriber(Participant& p, const std::string& topic, const Codec& co
   dds_lset_subscription_matched(l, &Subscriber::on_matched);
   dds_lset_sample_lost(l, &Subscriber::on_lost);
   if (qos.deadline) dds_lset_requested_deadline_missed(l, &Subscriber::on_deadline);
-  reader_ = dds_create_reader(p.handle(), t, q, l);
+  reader_ = dds_create_reader(p.subscriber(), t, q, l);
   dds_delete_listener(l);
   dds_delete_qos(q);
   if (reader_ < 0)
     throw std::runtime_error("dds: cannot create a reader on '" + topic +
-                             "': " + dds_strretcode(reader_));
+                             "': " + dds_strretcode(reader_) + security_hint(reader_));
 }
 
 Subscriber::~Subscriber() {

@@ -64,15 +64,18 @@ ServiceClient::ServiceClient(Participant& p, const std::string& server_node,
   dds_listener_t* wl = dds_create_listener(this);
   dds_lset_publication_matched(wl, &ServiceClient::on_matched);
   writer_ =
-      dds_create_writer(p.handle(), p.topic(request_topic_, request.call_descriptor()), q, wl);
+      dds_create_writer(p.publisher(), p.topic(request_topic_, request.call_descriptor()), q, wl);
   dds_delete_listener(wl);
   dds_listener_t* rl = dds_create_listener(this);
   dds_lset_data_available(rl, &ServiceClient::on_reply);
-  reader_ = dds_create_reader(p.handle(), p.topic(reply_topic_, reply.call_descriptor()), q, rl);
+  reader_ =
+      dds_create_reader(p.subscriber(), p.topic(reply_topic_, reply.call_descriptor()), q, rl);
   dds_delete_listener(rl);
   dds_delete_qos(q);
   if (writer_ < 0 || reader_ < 0)
-    throw std::runtime_error("dds: cannot create the client endpoints of " + request_topic_);
+    throw std::runtime_error("dds: cannot create the client endpoints of " + request_topic_ + ": " +
+                             dds_strretcode(writer_ < 0 ? writer_ : reader_) +
+                             security_hint(writer_ < 0 ? writer_ : reader_));
   dds_guid_t guid;
   check(dds_get_guid(writer_, &guid), "client id");
   std::memcpy(id_, guid.v, 16);
@@ -203,12 +206,12 @@ ServiceServer::ServiceServer(Participant& p, const std::string& server_node,
   worker_ = std::thread([this] { loop(); });
   dds_qos_t* q = make_qos(service_qos());
   writer_ =
-      dds_create_writer(p.handle(), p.topic(reply_topic_, reply.call_descriptor()), q, nullptr);
+      dds_create_writer(p.publisher(), p.topic(reply_topic_, reply.call_descriptor()), q, nullptr);
   dds_listener_t* rl = dds_create_listener(this);
   dds_lset_data_available(rl, &ServiceServer::on_request);
   dds_lset_subscription_matched(rl, &ServiceServer::on_matched);
   reader_ =
-      dds_create_reader(p.handle(), p.topic(request_topic_, request.call_descriptor()), q, rl);
+      dds_create_reader(p.subscriber(), p.topic(request_topic_, request.call_descriptor()), q, rl);
   dds_delete_listener(rl);
   dds_delete_qos(q);
   if (writer_ < 0 || reader_ < 0) {
@@ -218,7 +221,9 @@ ServiceServer::ServiceServer(Participant& p, const std::string& server_node,
     }
     cv_.notify_all();
     worker_.join();
-    throw std::runtime_error("dds: cannot create the server endpoints of " + request_topic_);
+    throw std::runtime_error("dds: cannot create the server endpoints of " + request_topic_ + ": " +
+                             dds_strretcode(writer_ < 0 ? writer_ : reader_) +
+                             security_hint(writer_ < 0 ? writer_ : reader_));
   }
 }
 
