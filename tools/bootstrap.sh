@@ -20,6 +20,7 @@ PACKAGES=(
   cyclonedds-dev cyclonedds-tools
   libyaml-cpp-dev libvalijson-dev libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev libzstd-dev
+  libavcodec-dev libavutil-dev libswscale-dev ffmpeg
   python3 python3-matplotlib iproute2
 )
 
