@@ -1,3 +1,6 @@
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dfg/CMakeLists.txt)
   add_subdirectory(dfg)
 endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/calibrate/CMakeLists.txt)
+  add_subdirectory(calibrate)
+endif()
