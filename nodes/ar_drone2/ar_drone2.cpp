@@ -44,14 +44,16 @@ std::vector<ConfigSession::Item> config_items(const Params& p) {
   return v;
 }
 
+// Relative: the graph file's folder first (DFG_GRAPH_DIR, set by `dfg run`), then the working
+// directory; when neither has it, the graph folder's path, so that the error names where the
+// graph expects the file.
 std::string resolve(const std::string& file) {
   namespace fs = std::filesystem;
   if (file.empty() || fs::path(file).is_absolute()) return file;
-  if (const char* g = std::getenv("DFG_GRAPH_DIR"); g && *g) {
-    const fs::path c = fs::path(g) / file;
-    if (fs::exists(c)) return c.string();
-  }
-  return file;  // relative to the working directory
+  const char* g = std::getenv("DFG_GRAPH_DIR");
+  if (g && *g && fs::exists(fs::path(g) / file)) return (fs::path(g) / file).string();
+  if (fs::exists(file) || !(g && *g)) return file;
+  return (fs::path(g) / file).string();
 }
 
 }  // namespace
