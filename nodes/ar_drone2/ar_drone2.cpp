@@ -240,8 +240,8 @@ void ArDrone2::stop(Context& ctx) {
     want_emergency_ = false;
     if (land_on_stop_) want_fly_ = false;
     for (int i = 0; i < 3; ++i) {
-      std::string d = at_pcmd(seq_, Pcmd{});
-      if (land_on_stop_) d = at_ref(seq_, kRefBase) + d;
+      std::string d = land_on_stop_ ? at_ref(seq_, kRefBase) : std::string();
+      d += at_pcmd(seq_, Pcmd{});  // numbered after the AT*REF before it
       if (!at_sock_.send_to(drone_ip_, at_port_, d)) ctx.count("send_failed");
     }
     if (land_on_stop_) ctx.count("sent_land");

@@ -449,7 +449,13 @@ TEST(ArDrone2Stop, HoversAndLandsWhenTheGraphStops) {
     g.r.stop();
     auto d = g.drone.at_datagrams();
     ASSERT_EQ(d.size(), 3u);
+    long long last = 0;
     for (auto& s : d) {
+      for (std::size_t b = 0, e; (e = s.find('\r', b)) != std::string::npos; b = e + 1) {
+        const long long n = args(s.substr(b, e - b))[0];
+        EXPECT_GT(n, last) << s;  // in the order they are sent
+        last = n;
+      }
       EXPECT_NE(s.find("AT*REF="), std::string::npos);
       EXPECT_NE(s.find(",290717696\r"), std::string::npos);  // land
       EXPECT_NE(s.find(",0,0,0,0,0\r"), std::string::npos);  // hover
