@@ -78,6 +78,9 @@ std::optional<Navdata> parse_navdata(const std::uint8_t* data, std::size_t size,
       d.num_frames = u32(o + 40);
       for (float v : {d.theta_mdeg, d.phi_mdeg, d.psi_mdeg, d.vx, d.vy, d.vz})
         if (!std::isfinite(v)) return fail(error, "demo option with a non-finite value");
+      if (d.battery_percent > 100)
+        return fail(error,
+                    "demo option with battery " + std::to_string(d.battery_percent) + "% (> 100)");
       n.demo = d;
     }
     ++n.options;

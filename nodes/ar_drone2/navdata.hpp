@@ -54,8 +54,8 @@ struct Navdata {
 
 /// Parses one datagram. std::nullopt with `error` set when it is shorter than the header, the
 /// magic is wrong, an option's size is below 4 or runs past the end (truncated), the checksum
-/// option is missing, has the wrong size or does not match, the demo option is too short, or a
-/// demo angle/velocity is not finite. Unknown options are skipped.
+/// option is missing, has the wrong size or does not match, the demo option is too short, a demo
+/// angle/velocity is not finite, or its battery is above 100%. Unknown options are skipped.
 std::optional<Navdata> parse_navdata(const std::uint8_t* data, std::size_t size,
                                      std::string* error = nullptr);
 

@@ -134,6 +134,9 @@ TEST(Navdata, BadPacketsAreRejectedWithTheReason) {
   fake::Demo nan;
   nan.vx = NAN;
   EXPECT_EQ(reason(fake::navdata_packet(0, 3, &nan)), "demo option with a non-finite value");
+  fake::Demo full;
+  full.battery = 255;
+  EXPECT_EQ(reason(fake::navdata_packet(0, 3, &full)), "demo option with battery 255% (> 100)");
 }
 
 TEST(AtCommands, FloatsTravelAsTheirBitPatterns) {
