@@ -479,3 +479,36 @@ TEST(ArDrone2Calibration, MissingFileIsAClearError) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/front.yaml"), std::string::npos) << e.what();
   }
 }
+
+TEST(ArDrone2Video, ReconnectsAfterTheStreamEndsAndDropsOtherCodecs) {
+  fake::VideoServer server;
+  Rig g({{"link_timeout_s", 10.0},
+         {"video", true},
+         {"video_port", server.port()},
+         {"video_retry_s", 0.5}});
+  g.r.start();
+  ASSERT_TRUE(server.accept_client());
+  g.step(0.02);
+  EXPECT_EQ(g.r.counter("video_connects"), 1);
+  // a P264 frame (codec 2, the AR.Drone 1.0's): framed right, not decodable here
+  PaveHeader h;
+  h.codec = 2;
+  h.payload_size = 100;
+  auto f = pave_header(h);
+  f.resize(f.size() + 100, 0x11);
+  server.send(f);
+  fake::settle();
+  g.step(0.02);
+  EXPECT_EQ(g.r.counter("video_frames"), 1);
+  EXPECT_EQ(g.r.counter("dropped_video_codec"), 1);
+  EXPECT_EQ(g.r.counter("images"), 0);
+  server.drop_client();  // the drone closes the stream
+  fake::settle();
+  g.step(0.02);
+  EXPECT_EQ(g.r.counter("video_disconnected"), 1);
+  g.step(0.3);
+  EXPECT_EQ(g.r.counter("video_connects"), 1);  // not before video_retry_s
+  g.step(0.3);
+  EXPECT_EQ(g.r.counter("video_connects"), 2);
+  EXPECT_TRUE(server.accept_client());
+}
