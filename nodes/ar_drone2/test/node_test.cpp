@@ -3,7 +3,9 @@
 // hover on timeout, take-off/land/emergency, low battery, link loss, stop.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cmath>
+
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -12,6 +14,7 @@
 #include "dfg/msg/imu.hpp"
 #include "dfg/msg/scalar.hpp"
 #include "dfg/testing.hpp"
+#include "dfg_drivers/camera_calibration.hpp"
 #include "fake_drone.hpp"
 
 using dfg::from_seconds;
@@ -511,4 +514,36 @@ TEST(ArDrone2Video, ReconnectsAfterTheStreamEndsAndDropsOtherCodecs) {
   g.step(0.3);
   EXPECT_EQ(g.r.counter("video_connects"), 2);
   EXPECT_TRUE(server.accept_client());
+}
+
+TEST(ArDrone2Calibration, FileBecomesTheImagesCameraModel) {
+  const std::string path = "/tmp/dfg_ar_drone2_cal_" + std::to_string(getpid()) + ".yaml";
+  dfg::drivers::CameraCalibration cal;
+  cal.width = 640;
+  cal.height = 360;
+  cal.K = cv::Matx33d(561.5, 0, 320.25, 0, 560.75, 181.5, 0, 0, 1);
+  cal.distortion = {-0.5, 0.25, 0.01, -0.005, 0.125};
+  dfg::drivers::write_camera_calibration(path, cal);
+  const dfg::msg::CameraModel c = load_camera_model(path);
+  EXPECT_EQ(c.width, 640);
+  EXPECT_EQ(c.height, 360);
+  EXPECT_EQ(c.fx, 561.5);
+  EXPECT_EQ(c.fy, 560.75);
+  EXPECT_EQ(c.cx, 320.25);
+  EXPECT_EQ(c.cy, 181.5);
+  EXPECT_EQ(c.k1, -0.5);
+  EXPECT_EQ(c.k2, 0.25);
+  EXPECT_EQ(c.p1, 0.01);
+  EXPECT_EQ(c.p2, -0.005);
+  EXPECT_EQ(c.k3, 0.125);
+  // the rational model (8 terms) does not fit dfg.msg.Image's camera: refused, not truncated
+  cal.distortion = {-0.5, 0.25, 0.01, -0.005, 0.125, 0.1, 0, 0};
+  dfg::drivers::write_camera_calibration(path, cal);
+  try {
+    load_camera_model(path);
+    ADD_FAILURE() << "no error";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("beyond k1 k2 p1 p2 k3"), std::string::npos) << e.what();
+  }
+  std::remove(path.c_str());
 }
