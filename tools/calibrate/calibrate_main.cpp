@@ -44,9 +44,13 @@ class FrameSource {
       folder_ = true;
       ok_ = !files_.empty();
       if (!ok_) error_ = "no image files (png, jpg, bmp, tif, pgm, ppm) in folder '" + input + "'";
+    } else if (!fs::exists(input)) {
+      error_ = "no such file or folder: '" + input + "'";
     } else {
-      ok_ = cap_.open(input, cv::CAP_ANY);
-      if (!ok_) error_ = "cannot open '" + input + "' as a video (cv::VideoCapture)";
+      // FFmpeg's backend reads raw H.264 (the drone recordings) and every common container;
+      // letting OpenCV probe its other backends (GStreamer, ...) adds nothing here.
+      ok_ = cap_.open(input, cv::CAP_FFMPEG);
+      if (!ok_) error_ = "cannot open '" + input + "' as a video (cv::VideoCapture, FFmpeg)";
     }
   }
   bool ok() const { return ok_; }

@@ -234,7 +234,17 @@ TEST(Calibrate, TooFewViewsAreRefusedWithTheReason) {
       (d.p / "many").string() + " -o " + (d.p / "cal.yaml").string() + " --board 8x6", d.p);
   EXPECT_EQ(w.code, 2);
   EXPECT_NE(w.out.find("found whole in 0 of the 12"), std::string::npos) << w.out;
-  const ToolRun bad = run_tool("/nonexistent/video.mp4", d.p);
+  const ToolRun missing = run_tool("/nonexistent/video.mp4", d.p);
+  EXPECT_EQ(missing.code, 1);
+  EXPECT_NE(missing.err.find("no such file or folder: '/nonexistent/video.mp4'"), std::string::npos)
+      << missing.err;
+  {
+    std::ofstream junk(d.p / "junk.mp4");
+    junk << "this is no video";
+  }
+  const ToolRun bad = run_tool((d.p / "junk.mp4").string(), d.p);
   EXPECT_EQ(bad.code, 1);
-  EXPECT_NE(bad.err.find("cannot open '/nonexistent/video.mp4'"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("cannot open '" + (d.p / "junk.mp4").string() + "' as a video"),
+            std::string::npos)
+      << bad.err;
 }
