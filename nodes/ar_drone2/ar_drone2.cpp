@@ -373,7 +373,9 @@ void ArDrone2::poll_video(Context& ctx) {
   }
   std::vector<std::uint8_t> buf;
   std::string err;
+  const bool was_established = video_.established();
   const auto r = video_.read(buf, 4u << 20, &err);
+  if (!was_established && video_.established()) ctx.count("video_connected");
   if (!buf.empty()) {
     pave_.feed(buf.data(), buf.size());
     const std::uint64_t skipped = pave_.skipped_bytes(), resyncs = pave_.resyncs();
@@ -387,8 +389,10 @@ void ArDrone2::poll_video(Context& ctx) {
     }
   }
   if (r == TcpClient::Read::kClosed || !video_.is_open()) {
-    ctx.count("video_disconnected");
-    ctx.log().warn("ar_drone2: video stream closed ({}); reconnecting in {:.1f} s", err,
+    // a connection that never came up (drone off, port closed) is no disconnection
+    ctx.count(was_established || !buf.empty() ? "video_disconnected" : "video_connect_failed");
+    ctx.log().warn("ar_drone2: video stream {} ({}); trying again in {:.1f} s",
+                   was_established || !buf.empty() ? "closed" : "not connected", err,
                    to_seconds(video_retry_));
     next_video_try_ = now + video_retry_;
   }

@@ -45,6 +45,7 @@ class TcpClient {
   std::string connect(const std::string& ip, int port);
   void close();
   bool is_open() const { return fd_ >= 0; }
+  bool established() const { return fd_ >= 0 && established_; }
   /// True once the connection is established; sets `error` (and closes) when it failed.
   bool connected(std::string* error);
   enum class Read { kData, kNone, kClosed };

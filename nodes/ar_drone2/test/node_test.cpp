@@ -514,6 +514,21 @@ TEST(ArDrone2Video, ReconnectsAfterTheStreamEndsAndDropsOtherCodecs) {
   g.step(0.3);
   EXPECT_EQ(g.r.counter("video_connects"), 2);
   EXPECT_TRUE(server.accept_client());
+  g.step(0.02);
+  EXPECT_EQ(g.r.counter("video_connected"), 2);
+  EXPECT_EQ(g.r.counter("video_connect_failed"), 0);
+}
+
+TEST(ArDrone2Video, APortThatRefusesIsAFailedConnectNotADisconnection) {
+  int port = 0;
+  close(fake::bound_udp(port));  // a loopback port nobody listens on (TCP)
+  Rig g({{"link_timeout_s", 10.0}, {"video", true}, {"video_port", port}, {"video_retry_s", 0.2}});
+  g.r.start();
+  g.step(0.5);
+  EXPECT_EQ(g.r.counter("video_connects"), 3);
+  EXPECT_EQ(g.r.counter("video_connect_failed"), 3);
+  EXPECT_EQ(g.r.counter("video_disconnected"), 0);
+  EXPECT_EQ(g.r.counter("video_connected"), 0);
 }
 
 TEST(ArDrone2Calibration, FileBecomesTheImagesCameraModel) {
