@@ -5,14 +5,17 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(DFG_FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavutil libswscale)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 
-add_library(dfg_drivers STATIC src/h264_decoder.cpp src/camera_calibration.cpp)
+add_library(dfg_drivers STATIC src/h264_decoder.cpp src/camera_calibration.cpp src/camera_model.cpp
+                               src/image_message.cpp)
 target_include_directories(dfg_drivers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(dfg_drivers SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(dfg_drivers PUBLIC opencv_core PRIVATE PkgConfig::DFG_FFMPEG)
+# dfg::framework for the message types only (dfg/msg/image.hpp).
+target_link_libraries(dfg_drivers PUBLIC dfg::framework opencv_core PRIVATE PkgConfig::DFG_FFMPEG)
 dfg_set_warnings(dfg_drivers)
 
 if(DFG_BUILD_TESTS)
-  add_executable(test_drivers test/h264_decoder_test.cpp test/camera_calibration_test.cpp)
+  add_executable(test_drivers test/h264_decoder_test.cpp test/camera_calibration_test.cpp
+                              test/camera_model_test.cpp)
   target_link_libraries(test_drivers PRIVATE dfg_drivers opencv_imgproc PkgConfig::DFG_FFMPEG GTest::gtest GTest::gtest_main)
   target_compile_definitions(test_drivers PRIVATE DFG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   dfg_set_warnings(test_drivers)

@@ -48,6 +48,10 @@ int UdpSocket::local_port() const {
   return ntohs(a.sin_port);
 }
 
+bool UdpSocket::set_receive_buffer(int bytes) {
+  return fd_ >= 0 && setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &bytes, sizeof bytes) == 0;
+}
+
 bool UdpSocket::send_to(const std::string& ip, int port, const std::string& data) {
   sockaddr_in a;
   if (fd_ < 0 || !make_addr(ip, port, a)) return false;
@@ -61,6 +65,12 @@ std::optional<std::string> UdpSocket::receive() {
   const ssize_t n = ::recv(fd_, buf, sizeof buf, 0);
   if (n < 0) return std::nullopt;
   return std::string(buf, static_cast<std::size_t>(n));
+}
+
+long UdpSocket::receive(std::uint8_t* buf, std::size_t size) {
+  if (fd_ < 0) return -1;
+  const ssize_t n = ::recv(fd_, buf, size, 0);
+  return n < 0 ? -1 : static_cast<long>(n);
 }
 
 }  // namespace dfg::tello
