@@ -113,7 +113,9 @@ void write_camera_calibration(const std::string& path, const CameraCalibration& 
     fs << "image_width" << c.width;
     fs << "image_height" << c.height;
     fs << "camera_matrix" << cv::Mat(c.K);
-    fs << "distortion_coefficients" << cv::Mat(c.distortion, true).reshape(1, 1);
+    // No distortion is written as k1 k2 p1 p2 k3 = 0 (FileStorage has no empty matrix to read).
+    const std::vector<double> d = c.distortion.empty() ? std::vector<double>(5, 0.0) : c.distortion;
+    fs << "distortion_coefficients" << cv::Mat(d, true).reshape(1, 1);
     if (c.reprojection_error >= 0) fs << "avg_reprojection_error" << c.reprojection_error;
     fs.release();
   } catch (const cv::Exception& e) {

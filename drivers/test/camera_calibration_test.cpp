@@ -107,6 +107,16 @@ TEST_F(CameraCalibrationFile, WriteThenReadGivesTheSameCalibration) {
   EXPECT_DOUBLE_EQ(r.reprojection_error, c.reprojection_error);
 }
 
+TEST_F(CameraCalibrationFile, NoDistortionIsWrittenAsFiveZeros) {
+  CameraCalibration c;
+  c.width = 1280;
+  c.height = 720;
+  c.K = cv::Matx33d(900, 0, 640, 0, 900, 360, 0, 0, 1);
+  const std::string p = path("pinhole.yaml");
+  write_camera_calibration(p, c);
+  EXPECT_EQ(read_camera_calibration(p).distortion, std::vector<double>(5, 0.0));
+}
+
 TEST_F(CameraCalibrationFile, ReprojectionErrorIsOptional) {
   std::string text = kOpenCvSample;
   text.erase(text.find("avg_reprojection_error"),

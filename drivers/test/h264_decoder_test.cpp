@@ -76,8 +76,11 @@ TEST(H264Decoder, GrayIsTheFullRangeLumaOfTheOriginal) {
     ASSERT_EQ(frames[i].type(), CV_8UC1);
     cv::Mat gray;
     cv::cvtColor(s.frames[i], gray, cv::COLOR_BGR2GRAY);
-    // Limited-range luma left unexpanded would be 16..235 and fall below 30 dB here.
     EXPECT_GT(testing::psnr(frames[i], gray), kMinPsnr) << "frame " << i;
+    // Limited-range luma (16..235) left unexpanded fails the bound.
+    cv::Mat limited;
+    frames[i].convertTo(limited, CV_8U, 219.0 / 255.0, 16.0);
+    EXPECT_LT(testing::psnr(limited, gray), kMinPsnr) << "frame " << i;
     cv::Scalar mean_diff = cv::mean(frames[i]) - cv::mean(gray);
     EXPECT_LT(std::abs(mean_diff[0]), 1.0) << "frame " << i;
   }

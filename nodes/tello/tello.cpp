@@ -4,16 +4,49 @@
 #include <spdlog/logger.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <stdexcept>
+#include <vector>
 
+#include "dfg/msg/image.hpp"
 #include "dfg/msg/imu.hpp"
 #include "dfg/msg/scalar.hpp"
+#include "dfg_drivers/camera_calibration.hpp"
 
 namespace dfg::tello {
+namespace {
+
+// A relative calibration path is looked up next to the graph file (DFG_GRAPH_DIR, set by `dfg
+// run`), then in the working directory.
+std::string find_calibration(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> tried;
+  std::vector<fs::path> candidates;
+  if (fs::path(path).is_absolute()) {
+    candidates.emplace_back(path);
+  } else {
+    if (const char* g = std::getenv("DFG_GRAPH_DIR"); g && *g)
+      candidates.push_back(fs::path(g) / path);
+    candidates.emplace_back(path);
+  }
+  std::error_code ec;
+  for (const auto& c : candidates) {
+    if (fs::exists(c, ec)) return c.lexically_normal().string();
+    tried.push_back(c.lexically_normal().string());
+  }
+  std::string list;
+  for (const auto& t : tried) list += "\n  " + t;
+  throw std::runtime_error("tello: calibration file '" + path + "' not found; looked at:" + list);
+}
+
+}  // namespace
 
 void Tello::declare(Contract& c) {
   c.doc(
       "DJI/Ryze Tello over SDK 2.0 (UDP): state as navdata, velocity commands as rc at a steady "
-      "rate, take-off/land/emergency; no video yet");
+      "rate, take-off/land/emergency; H.264 video decoded into images with the calibration's "
+      "camera model");
   c.input<msg::VelocityCommand>("cmd", "velocity command in Q (x front, y left, z up) with actions")
       .make_optional();
   c.output<msg::Imu>(
@@ -21,8 +54,12 @@ void Tello::declare(Contract& c) {
       "navdata (kind navdata): angles (rad) and velocities (m/s) in Q, stamp = receive time");
   c.output<msg::Scalar>("battery", "battery percent, with every state datagram");
   c.output<msg::Scalar>("height", "height (m) from the state's h field, with every state datagram");
+  c.output<msg::Image>("image",
+                       "camera frames (gray8 or bgr8, 960x720), camera model from `calibration`, "
+                       "stamp = receive time of the frame's first datagram (the imu's clock)");
   c.output<msg::ControllerState>(
-      "status", "connected, link lost/restored, hover on command timeout, battery low");
+      "status",
+      "connected, link lost/restored, video lost/restored, hover on command timeout, battery low");
   c.param<std::string>("drone_ip", "192.168.10.1", "the Tello's address");
   c.param<int>("command_port", 8889, "the Tello's command port").range(1, 65535);
   c.param<std::string>("bind_ip", "0.0.0.0", "local address the sockets bind to");
@@ -53,6 +90,20 @@ void Tello::declare(Contract& c) {
                 "when the graph stops: rc 0 0 0 0 and land (false: only rc 0 0 0 0)");
   c.param<double>("velocity_unit_m", 0.1, "metres per unit of vgx/vgy/vgz (0.1: dm/s)")
       .range(1e-4, 10.0);
+  c.param<bool>("video", true, "send streamon, decode the H.264 stream, publish `image`");
+  c.param<int>("video_port", 11111, "local port the Tello sends its video to").range(1, 65535);
+  c.param<double>("video_timeout_s", 1.0,
+                  "no video datagram for this long (after streamon): video lost, streamon resent")
+      .range(0.05, 60.0);
+  c.param("encoding", "gray", "image encoding: gray (what SIFT uses) or bgr")
+      .one_of({"gray", "bgr"});
+  c.param("calibration", "",
+          "camera calibration file (OpenCV YAML, dfg-calibrate); relative: to the graph file's "
+          "folder; empty: images carry no camera model (key_image_gate drops them)");
+  c.param<double>("video_latency_s", 0.0,
+                  "subtracted from the receive time of a frame (camera-to-datagram delay, if "
+                  "measured)")
+      .range(0.0, 5.0);
 }
 
 Tello::Tello(const Params& p)
@@ -72,6 +123,20 @@ Tello::Tello(const Params& p)
   lim_.max_speed_xy = p.get<double>("max_speed_xy");
   lim_.max_speed_z = p.get<double>("max_speed_z");
   lim_.max_yaw_rate = p.get<double>("max_yaw_rate_deg") * M_PI / 180.0;
+  if (p.get<bool>("video")) {
+    TelloVideo::Settings v;
+    v.bind_ip = bind_ip_;
+    v.port = p.get<int>("video_port");
+    v.gray = p.get<std::string>("encoding") == "gray";
+    v.latency = from_seconds(p.get<double>("video_latency_s"));
+    v.frame_id = "camera";
+    const std::string calibration = p.get<std::string>("calibration");
+    if (!calibration.empty()) {
+      v.calibration = drivers::read_camera_calibration(find_calibration(calibration));
+    }
+    video_ = std::make_unique<TelloVideo>(std::move(v));
+    video_timeout_ = from_seconds(p.get<double>("video_timeout_s"));
+  }
 }
 
 void Tello::status(Context& ctx, msg::ControllerState::Level level, const std::string& state,
@@ -94,6 +159,7 @@ void Tello::start(Context& ctx) {
   using L = msg::ControllerState::Level;
   std::string e = cmd_sock_.open(bind_ip_, local_command_port_);
   if (e.empty()) e = state_sock_.open(bind_ip_, state_port_);
+  if (e.empty() && video_) e = video_->open();
   if (!e.empty()) {
     ctx.log().error("tello: {}", e);
     ctx.count("socket_failed");
@@ -115,6 +181,7 @@ void Tello::stop(Context& ctx) {
   }
   cmd_sock_.close();
   state_sock_.close();
+  if (video_) video_->close();
 }
 
 void Tello::on_state(Context& ctx, const std::string& text) {
@@ -183,6 +250,7 @@ void Tello::poll(Context& ctx) {
     }
   }
   while (auto s = state_sock_.receive()) on_state(ctx, *s);
+  if (video_) poll_video(ctx);
   if (!connected_ && cmd_sock_.is_open() && now >= next_handshake_) {
     send(ctx, "command");
     ctx.count("handshakes_sent");
@@ -196,6 +264,61 @@ void Tello::poll(Context& ctx) {
       ctx.log().warn("tello: no state for {:.2f} s: link lost", to_seconds(now - since));
       status(ctx, L::kAlert, "link_lost",
              fmt::format("no state datagram for more than {:.2f} s", to_seconds(link_timeout_)));
+    }
+  }
+}
+
+void Tello::poll_video(Context& ctx) {
+  using L = msg::ControllerState::Level;
+  const Nanos now = ctx.now();
+  std::vector<msg::Image> images;
+  const int datagrams = video_->poll(now, images);
+  if (datagrams > 0) {
+    ctx.count("video_datagrams", datagrams);
+    last_video_ = now;
+    if (video_lost_) {
+      video_lost_ = false;
+      status(ctx, L::kInfo, "video_restored", "video datagrams arrive again");
+    }
+  }
+  for (const auto& im : images) ctx.publish("image", im);
+  if (!images.empty()) ctx.count("video_frames", static_cast<std::int64_t>(images.size()));
+  // Damage in the stream (lost datagrams on Wi-Fi): counted, logged per poll, not per frame.
+  if (video_->decode_errors() > decode_errors_) {
+    const auto n = video_->decode_errors() - decode_errors_;
+    decode_errors_ = video_->decode_errors();
+    ctx.count("video_decode_errors", static_cast<std::int64_t>(n));
+    ctx.log().warn("tello: {} damaged video frame(s) dropped (lost datagrams?)", n);
+  }
+  if (video_->frames_skipped() > frames_skipped_) {
+    ctx.count("video_frames_skipped",
+              static_cast<std::int64_t>(video_->frames_skipped() - frames_skipped_));
+    frames_skipped_ = video_->frames_skipped();
+  }
+  if (video_->dropped_size() > dropped_size_) {
+    if (dropped_size_ == 0) {
+      ctx.log().error("tello: video frames dropped: {}", video_->size_error());
+      status(ctx, L::kAlert, "calibration_mismatch", video_->size_error());
+    }
+    ctx.count("dropped_calibration_size",
+              static_cast<std::int64_t>(video_->dropped_size() - dropped_size_));
+    dropped_size_ = video_->dropped_size();
+  }
+  if (!connected_ || !video_->is_open()) return;
+  // streamon once connected; again while no video arrives (the datagram or its effect was lost,
+  // or the Tello restarted its stream).
+  if (streamon_at_ < 0 || (video_lost_ && now - streamon_at_ >= handshake_retry_)) {
+    if (send(ctx, "streamon")) ctx.count("streamon_sent");
+    streamon_at_ = now;
+  }
+  if (!video_lost_) {
+    const Nanos since = last_video_ >= 0 ? last_video_ : streamon_at_;
+    if (now - since > video_timeout_) {
+      video_lost_ = true;
+      ctx.count("video_lost");
+      ctx.log().warn("tello: no video for {:.2f} s: video lost", to_seconds(now - since));
+      status(ctx, L::kAlert, "video_lost",
+             fmt::format("no video datagram for more than {:.2f} s", to_seconds(video_timeout_)));
     }
   }
 }

@@ -1,10 +1,12 @@
 #pragma once
 // tello: the DJI/Ryze Tello (SDK 2.0) as a drone: navdata in, velocity commands out.
+#include <memory>
 #include <string>
 
 #include "dfg/msg/control.hpp"
 #include "dfg/node.hpp"
 #include "tello_protocol.hpp"
+#include "tello_video.hpp"
 #include "udp_socket.hpp"
 
 namespace dfg::tello {
@@ -22,6 +24,7 @@ class Tello final : public Node {
   void send_rc(Context& ctx);
   void on_command(Context& ctx, const msg::VelocityCommand& c);
   void on_state(Context& ctx, const std::string& text);
+  void poll_video(Context& ctx);
   bool send(Context& ctx, const std::string& text);
   void status(Context& ctx, msg::ControllerState::Level level, const std::string& state,
               const std::string& reason);
@@ -46,6 +49,14 @@ class Tello final : public Node {
   Nanos last_cmd_time_ = 0;
   bool cmd_timed_out_ = true;
   bool battery_landed_ = false;
+
+  // Video (nullptr when the `video` parameter is off).
+  std::unique_ptr<TelloVideo> video_;
+  Nanos video_timeout_ = 0;
+  Nanos streamon_at_ = -1;  // last `streamon` sent; -1: not yet
+  Nanos last_video_ = -1;   // last video datagram
+  bool video_lost_ = false;
+  std::uint64_t decode_errors_ = 0, frames_skipped_ = 0, dropped_size_ = 0;  // reported so far
 };
 
 }  // namespace dfg::tello

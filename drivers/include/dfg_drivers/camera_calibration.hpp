@@ -24,7 +24,8 @@ struct CameraCalibration {
 // avg_reprojection_error is optional (hand-written files often lack it).
 CameraCalibration read_camera_calibration(const std::string& path);
 
-// Writes the keys above (and a calibration_time); throws std::runtime_error if it cannot.
+// Writes the keys above (and a calibration_time; no distortion as five zeros); throws
+// std::runtime_error if it cannot.
 void write_camera_calibration(const std::string& path, const CameraCalibration& calibration);
 
 // The checks read_camera_calibration applies; throws std::runtime_error with `what` prefixed.

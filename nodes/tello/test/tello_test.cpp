@@ -104,9 +104,13 @@ struct Rig {
   NodeRunner r;
   explicit Rig(dfg::Value::Map extra = {}) : r(NodeRunner::of<dfg::tello::Tello>(params(extra))) {}
   dfg::Value::Map params(const dfg::Value::Map& extra) const {
-    dfg::Value::Map m{{"drone_ip", "127.0.0.1"},     {"bind_ip", "127.0.0.1"},
-                      {"command_port", peer.port()}, {"state_port", state_port},
-                      {"rc_rate_hz", 20.0},          {"poll_rate_hz", 100.0}};
+    dfg::Value::Map m{{"drone_ip", "127.0.0.1"},
+                      {"bind_ip", "127.0.0.1"},
+                      {"command_port", peer.port()},
+                      {"state_port", state_port},
+                      {"rc_rate_hz", 20.0},
+                      {"poll_rate_hz", 100.0},
+                      {"video", false}};  // video: tello_video_test.cpp
     for (auto& [k, v] : extra) m[k] = v;
     return m;
   }
@@ -310,12 +314,6 @@ TEST(TelloSockets, BadAddressIsReportedNotThrown) {
   r.advance_to(from_seconds(0.2));
   EXPECT_EQ(r.counter("socket_failed"), 1);
   EXPECT_EQ(r.last<ControllerState>("status")->state, "socket_failed");
-}
-
-TEST(TelloVideo, NoImageOutputUntilVideoIsDecoded) {
-  // The H.264 stream is not decoded yet: the node must not pretend to have a camera.
-  Rig g({{"link_timeout_s", 10.0}});
-  EXPECT_EQ(g.r.contract().find_output("image"), nullptr);
 }
 
 TEST(TelloStop, HoversAndLandsWhenTheGraphStops) {

@@ -1,0 +1,63 @@
+#include "tello_video.hpp"
+
+#include <stdexcept>
+#include <utility>
+
+#include "dfg_drivers/camera_model.hpp"
+#include "dfg_drivers/image_message.hpp"
+
+namespace dfg::tello {
+
+TelloVideo::TelloVideo(Settings s)
+    : s_(std::move(s)), decoder_(s_.gray), buffer_(65536) {  // a UDP datagram is at most 64 KiB
+  if (s_.calibration) {
+    // Refused here, at graph start, rather than at the first frame.
+    drivers::camera_model(*s_.calibration, s_.calibration->width, s_.calibration->height);
+  }
+}
+
+std::string TelloVideo::open() {
+  std::string e = socket_.open(s_.bind_ip, s_.port);
+  // 30 frames/s of up to ~40 kB key frames: room for a few frames if a poll comes late.
+  if (e.empty()) socket_.set_receive_buffer(1 << 20);
+  return e;
+}
+
+void TelloVideo::close() { socket_.close(); }
+
+int TelloVideo::poll(Nanos now, std::vector<msg::Image>& images) {
+  int datagrams = 0;
+  for (;;) {
+    const long n = socket_.receive(buffer_.data(), buffer_.size());
+    if (n < 0) break;
+    ++datagrams;
+    decoder_.feed(buffer_.data(), static_cast<std::size_t>(n), now);
+  }
+  cv::Mat frame;
+  std::int64_t received = 0;
+  while (decoder_.next_frame(frame, received)) {
+    if (frame.cols != model_width_ || frame.rows != model_height_) {
+      model_width_ = frame.cols;
+      model_height_ = frame.rows;
+      model_ = msg::CameraModel{};  // no calibration: an empty model (fx 0)
+      if (s_.calibration) {
+        try {
+          model_ = drivers::camera_model(*s_.calibration, frame.cols, frame.rows);
+        } catch (const std::runtime_error& e) {
+          model_.reset();
+          if (size_error_.empty()) size_error_ = e.what();
+        }
+      }
+    }
+    if (!model_) {
+      ++dropped_size_;
+      continue;
+    }
+    // A frame that began in the same datagram as the one before has no stamp of its own.
+    if (received == drivers::H264Decoder::kNoStamp) received = now;
+    images.push_back(drivers::image_message(frame, received - s_.latency, *model_, s_.frame_id));
+  }
+  return datagrams;
+}
+
+}  // namespace dfg::tello
