@@ -1,11 +1,12 @@
 # Manual flight of a real DJI/Ryze Tello over SDK 2.0 (issue 9), keyboard or joystick.
 #
-# NO COLLISION AVOIDANCE: the tello node does not decode the Tello's H.264 video yet, so the
-# vision chain and the assisted controller cannot run on it (an assisted graph would fly with an
-# always-empty map and could never see an obstacle; it is left out on purpose until video works).
+# NO COLLISION AVOIDANCE here: graphs/tello_assisted.yaml adds the vision chain on the Tello's
+# video and the assisted controller. This graph is for flying by hand and for recording a
+# chessboard video for the camera calibration (nodes/tello/README.md, "Fly it on a Tello"):
+#   dfg run graphs/tello_teleop.yaml --set tello.record_video=chessboard.h264 --duration 60
 # What protects the drone here: the tello node hovers when no command came for cmd_timeout_s,
-# lands when the battery is low and when the graph stops, and reports link loss, which teleop
-# shows and rings.
+# lands when the battery is low and when the graph stops, and reports link and video loss, which
+# teleop shows and rings.
 #
 # Step by step:
 #   1. Switch the Tello on and join its Wi-Fi (TELLO-xxxxxx); the drone is 192.168.10.1.
@@ -17,7 +18,7 @@
 #   5. Ctrl-C (or --duration) ends the run: rc 0 0 0 0, then land (tello.land_on_stop).
 # Without a drone: tools/fake_tello.py answers on loopback (see nodes/tello/README.md).
 graph: tello_teleop
-description: operator -> Tello over SDK 2.0 (manual flight; no collision avoidance until video works)
+description: operator -> Tello over SDK 2.0 (manual flight, no collision avoidance; video recordable)
 clock: wall
 on_error: drop
 nodes:

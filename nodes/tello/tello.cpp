@@ -104,6 +104,9 @@ void Tello::declare(Contract& c) {
                   "subtracted from the receive time of a frame (camera-to-datagram delay, if "
                   "measured)")
       .range(0.0, 5.0);
+  c.param("record_video", "",
+          "also write the raw H.264 stream to this file (e.g. a chessboard video for "
+          "dfg-calibrate); empty: no recording");
 }
 
 Tello::Tello(const Params& p)
@@ -130,6 +133,7 @@ Tello::Tello(const Params& p)
     v.gray = p.get<std::string>("encoding") == "gray";
     v.latency = from_seconds(p.get<double>("video_latency_s"));
     v.frame_id = "camera";
+    v.record_path = p.get<std::string>("record_video");
     const std::string calibration = p.get<std::string>("calibration");
     if (!calibration.empty()) {
       v.calibration = drivers::read_camera_calibration(find_calibration(calibration));

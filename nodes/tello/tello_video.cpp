@@ -20,10 +20,17 @@ std::string TelloVideo::open() {
   std::string e = socket_.open(s_.bind_ip, s_.port);
   // 30 frames/s of up to ~40 kB key frames: room for a few frames if a poll comes late.
   if (e.empty()) socket_.set_receive_buffer(1 << 20);
+  if (e.empty() && !s_.record_path.empty()) {
+    record_.open(s_.record_path, std::ios::binary | std::ios::trunc);
+    if (!record_) e = "cannot write the video recording '" + s_.record_path + "'";
+  }
   return e;
 }
 
-void TelloVideo::close() { socket_.close(); }
+void TelloVideo::close() {
+  socket_.close();
+  if (record_.is_open()) record_.close();
+}
 
 int TelloVideo::poll(Nanos now, std::vector<msg::Image>& images) {
   int datagrams = 0;
@@ -31,6 +38,7 @@ int TelloVideo::poll(Nanos now, std::vector<msg::Image>& images) {
     const long n = socket_.receive(buffer_.data(), buffer_.size());
     if (n < 0) break;
     ++datagrams;
+    if (record_.is_open()) record_.write(reinterpret_cast<const char*>(buffer_.data()), n);
     decoder_.feed(buffer_.data(), static_cast<std::size_t>(n), now);
   }
   cv::Mat frame;

@@ -2,6 +2,7 @@
 // The Tello's camera: its H.264 stream (UDP, port 11111 after `streamon`, Annex-B in datagrams of
 // up to 1460 bytes) decoded into stamped images with the calibration's camera model.
 #include <cstdint>
+#include <fstream>
 #include <optional>
 #include <string>
 #include <vector>
@@ -23,12 +24,14 @@ class TelloVideo {
     std::optional<drivers::CameraCalibration> calibration;  // none: images carry no camera model
     Nanos latency = 0;  // subtracted from the receive time (camera to datagram, if measured)
     std::string frame_id = "camera";
+    std::string record_path;  // non-empty: the raw H.264 stream is also written there
   };
 
   // Throws std::runtime_error when the calibration cannot become the pipeline's camera model.
   explicit TelloVideo(Settings s);
 
-  std::string open();  // binds the video port; the error text, empty on success
+  // Binds the video port (and opens the recording); the error text, empty on success.
+  std::string open();
   void close();
   bool is_open() const { return socket_.is_open(); }
   int local_port() const { return socket_.local_port(); }
@@ -47,6 +50,7 @@ class TelloVideo {
  private:
   Settings s_;
   UdpSocket socket_;
+  std::ofstream record_;
   drivers::H264Decoder decoder_;
   std::vector<std::uint8_t> buffer_;
   int model_width_ = -1, model_height_ = -1;  // size the camera model was made for

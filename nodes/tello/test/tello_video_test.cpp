@@ -474,6 +474,24 @@ TEST_F(TelloVideoTest, ACalibrationOfAnotherAspectDropsFramesWithAnAlert) {
   EXPECT_NE(st->reason.find("960x720"), std::string::npos) << st->reason;
 }
 
+TEST_F(TelloVideoTest, RecordVideoWritesTheStreamAsReceived) {
+  const std::string path = (dir_->path / "recorded.h264").string();
+  std::vector<std::uint8_t> sent;
+  {
+    NodeRunner r = node({{"record_video", path}});
+    connect(r);
+    for (std::size_t i = 0; i < 5; ++i) {
+      drone_.send_frame(video_port_, access_units_[i]);
+      sent.insert(sent.end(), access_units_[i].begin(), access_units_[i].end());
+      r.advance_to(r.now() + from_seconds(1.0 / 30));
+    }
+    r.stop();
+  }
+  std::ifstream f(path, std::ios::binary);
+  const std::vector<std::uint8_t> recorded(std::istreambuf_iterator<char>(f), {});
+  EXPECT_EQ(recorded, sent);
+}
+
 TEST_F(TelloVideoTest, WithoutCalibrationImagesCarryNoCameraModel) {
   NodeRunner r = node({{"calibration", ""}});
   connect(r);
@@ -507,4 +525,19 @@ TEST(TelloCalibration, AMissingOrBadFileStopsTheNodeAtConstructionWithTheReason)
         << e.what();
   }
   fs::remove(bad);
+}
+
+TEST(TelloCalibration, TheShippedExampleIsFoundNextToTheGraphAndReads) {
+  const std::string graphs = std::string(DFG_SOURCE_DIR) + "/graphs";
+  const auto c = dfg::drivers::read_camera_calibration(graphs + "/calibration/tello_example.yaml");
+  EXPECT_EQ(c.width, 960);
+  EXPECT_EQ(c.height, 720);
+  EXPECT_DOUBLE_EQ(c.K(0, 0), 921.170702);
+  EXPECT_EQ(c.distortion.size(), 5u);
+  // `calibration: calibration/tello_example.yaml` in a graph of graphs/ (dfg run sets
+  // DFG_GRAPH_DIR to the graph file's folder).
+  setenv("DFG_GRAPH_DIR", graphs.c_str(), 1);
+  EXPECT_NO_THROW(NodeRunner::of<dfg::tello::Tello>(
+      {{"calibration", "calibration/tello_example.yaml"}, {"video_port", free_udp_port()}}));
+  unsetenv("DFG_GRAPH_DIR");
 }
