@@ -38,6 +38,9 @@ nodes:
       encoding: gray           # SIFT works on gray; decoding straight to gray skips a conversion
       calibration: calibration/tello_example.yaml   # EXAMPLE: replace with your drone's file
       video_timeout_s: 1.0
+      # 640x480: SIFT (1000 features) took 124 ms there against 284 ms at the full 960x720 in
+      # one side-by-side run on the 2-core EPYC VM (busy); intrinsics are scaled with the frames.
+      image_scale: 0.6667
     inputs:
       cmd: controller/cmd
   pose:
@@ -49,7 +52,9 @@ nodes:
     inputs:
       image: {from: tello/image, queue: 4, policy: drop_oldest}
       pose: {from: pose/pose, queue: 256}
-    params: {min_baseline: 0.2}   # B_min
+    # B_min 0.2 m. The Tello's state (the pose) comes at about 10 Hz, not the AR.Drone's 170: a
+    # frame is placed between two poses up to 0.3 s apart (0.1 s, the default, drops most).
+    params: {min_baseline: 0.2, max_pose_gap_s: 0.3}
   sift:
     type: sift
     inputs:

@@ -104,6 +104,10 @@ void Tello::declare(Contract& c) {
                   "subtracted from the receive time of a frame (camera-to-datagram delay, if "
                   "measured)")
       .range(0.0, 5.0);
+  c.param<double>("image_scale", 1.0,
+                  "frames resized by this factor before publishing, intrinsics scaled with them "
+                  "(e.g. 0.6667: 640x480, less work for SIFT)")
+      .range(0.1, 1.0);
   c.param("record_video", "",
           "also write the raw H.264 stream to this file (e.g. a chessboard video for "
           "dfg-calibrate); empty: no recording");
@@ -134,6 +138,7 @@ Tello::Tello(const Params& p)
     v.latency = from_seconds(p.get<double>("video_latency_s"));
     v.frame_id = "camera";
     v.record_path = p.get<std::string>("record_video");
+    v.scale = p.get<double>("image_scale");
     const std::string calibration = p.get<std::string>("calibration");
     if (!calibration.empty()) {
       v.calibration = drivers::read_camera_calibration(find_calibration(calibration));
@@ -298,6 +303,10 @@ void Tello::poll_video(Context& ctx) {
     ctx.count("video_frames_skipped",
               static_cast<std::int64_t>(video_->frames_skipped() - frames_skipped_));
     frames_skipped_ = video_->frames_skipped();
+  }
+  if (video_->bunched() > bunched_) {
+    ctx.count("video_frames_same_poll", static_cast<std::int64_t>(video_->bunched() - bunched_));
+    bunched_ = video_->bunched();
   }
   if (video_->dropped_size() > dropped_size_) {
     if (dropped_size_ == 0) {

@@ -56,7 +56,8 @@ class Tello final : public Node {
   Nanos streamon_at_ = -1;  // last `streamon` sent; -1: not yet
   Nanos last_video_ = -1;   // last video datagram
   bool video_lost_ = false;
-  std::uint64_t decode_errors_ = 0, frames_skipped_ = 0, dropped_size_ = 0;  // reported so far
+  std::uint64_t decode_errors_ = 0, frames_skipped_ = 0, dropped_size_ = 0,
+                bunched_ = 0;  // reported so far
 };
 
 }  // namespace dfg::tello

@@ -1,7 +1,10 @@
 #include "tello_video.hpp"
 
+#include <cmath>
 #include <stdexcept>
 #include <utility>
+
+#include <opencv2/imgproc.hpp>
 
 #include "dfg_drivers/camera_model.hpp"
 #include "dfg_drivers/image_message.hpp"
@@ -43,7 +46,15 @@ int TelloVideo::poll(Nanos now, std::vector<msg::Image>& images) {
   }
   cv::Mat frame;
   std::int64_t received = 0;
+  const std::size_t first = images.size();
   while (decoder_.next_frame(frame, received)) {
+    if (s_.scale != 1.0) {
+      cv::Mat small;
+      const cv::Size size(static_cast<int>(std::lround(frame.cols * s_.scale)),
+                          static_cast<int>(std::lround(frame.rows * s_.scale)));
+      cv::resize(frame, small, size, 0, 0, cv::INTER_AREA);  // area averaging: no aliasing
+      frame = small;
+    }
     if (frame.cols != model_width_ || frame.rows != model_height_) {
       model_width_ = frame.cols;
       model_height_ = frame.rows;
@@ -63,8 +74,22 @@ int TelloVideo::poll(Nanos now, std::vector<msg::Image>& images) {
     }
     // A frame that began in the same datagram as the one before has no stamp of its own.
     if (received == drivers::H264Decoder::kNoStamp) received = now;
-    images.push_back(drivers::image_message(frame, received - s_.latency, *model_, s_.frame_id));
+    // Frames whose first datagrams came in one poll (a late poll) share its time, and stamps
+    // must increase (key_image_gate drops the others). Of such frames decoded in one poll the
+    // last, which arrived nearest to that time, is kept; one whose stamp a frame published by an
+    // earlier poll already has is dropped.
+    const Nanos stamp = received - s_.latency;
+    if (stamp <= last_published_) {
+      ++bunched_;
+      continue;
+    }
+    if (images.size() > first && images.back().stamp >= stamp) {
+      images.pop_back();
+      ++bunched_;
+    }
+    images.push_back(drivers::image_message(frame, stamp, *model_, s_.frame_id));
   }
+  if (images.size() > first) last_published_ = images.back().stamp;
   return datagrams;
 }
 

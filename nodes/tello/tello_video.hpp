@@ -3,6 +3,7 @@
 // up to 1460 bytes) decoded into stamped images with the calibration's camera model.
 #include <cstdint>
 #include <fstream>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -25,6 +26,7 @@ class TelloVideo {
     Nanos latency = 0;  // subtracted from the receive time (camera to datagram, if measured)
     std::string frame_id = "camera";
     std::string record_path;  // non-empty: the raw H.264 stream is also written there
+    double scale = 1.0;       // frames resized by this (INTER_AREA), intrinsics scaled with them
   };
 
   // Throws std::runtime_error when the calibration cannot become the pipeline's camera model.
@@ -45,6 +47,8 @@ class TelloVideo {
   // Frames whose size the calibration cannot describe (another aspect ratio); the reason is in
   // size_error(), set at the first one.
   std::uint64_t dropped_size() const { return dropped_size_; }
+  // Frames dropped because another one has their stamp (read in the same poll).
+  std::uint64_t bunched() const { return bunched_; }
   const std::string& size_error() const { return size_error_; }
 
  private:
@@ -56,6 +60,8 @@ class TelloVideo {
   int model_width_ = -1, model_height_ = -1;  // size the camera model was made for
   std::optional<msg::CameraModel> model_;     // for that size; none: size mismatch
   std::uint64_t dropped_size_ = 0;
+  std::uint64_t bunched_ = 0;
+  Nanos last_published_ = std::numeric_limits<Nanos>::min();
   std::string size_error_;
 };
 

@@ -367,6 +367,50 @@ TEST_F(TelloVideoTest, BgrFramesMatchTheOriginals) {
   }
 }
 
+TEST_F(TelloVideoTest, ImageScaleShrinksFramesAndIntrinsicsTogether) {
+  NodeRunner r = node({{"image_scale", 2.0 / 3.0}});
+  connect(r);
+  for (std::size_t i = 0; i < 3; ++i) {
+    drone_.send_frame(video_port_, access_units_[i]);
+    r.advance_to(r.now() + from_seconds(1.0 / 30));
+  }
+  const auto images = r.outputs<Image>("image");
+  ASSERT_EQ(images.size(), 2u);
+  EXPECT_EQ(images[0]->width, 640);
+  EXPECT_EQ(images[0]->height, 480);
+  EXPECT_EQ(images[0]->camera.width, 640);
+  EXPECT_NEAR(images[0]->camera.fx, camera_.fx * 2 / 3, 1e-9);
+  EXPECT_NEAR(images[0]->camera.cx, (camera_.cx + 0.5) * 2 / 3 - 0.5, 1e-9);
+  EXPECT_DOUBLE_EQ(images[0]->camera.k1, camera_.k1);
+  cv::Mat gray, small;
+  cv::cvtColor(frames_[0], gray, cv::COLOR_BGR2GRAY);
+  cv::resize(gray, small, cv::Size(640, 480), 0, 0, cv::INTER_AREA);
+  EXPECT_GT(cv::PSNR(as_mat(*images[0]), small), kMinPsnr);
+}
+
+TEST_F(TelloVideoTest, FramesOfOneLatePollKeepStampsIncreasing) {
+  NodeRunner r = node();
+  connect(r);
+  drone_.send_frame(video_port_, access_units_[0]);
+  r.advance_to(r.now() + from_seconds(1.0 / 30));
+  // A late poll: frames 1, 2 and 3 all wait in the socket and are read at one time. It decodes
+  // frame 0 (stamped by the poll before), 1 and 2 (this poll's time: 2 is kept, the last to
+  // arrive); frame 3, decoded when frame 4 begins, has that time too and is dropped.
+  for (std::size_t i = 1; i <= 3; ++i) drone_.send_frame(video_port_, access_units_[i]);
+  r.advance_to(r.now() + from_seconds(0.011));
+  drone_.send_frame(video_port_, access_units_[4]);
+  r.advance_to(r.now() + from_seconds(0.011));
+  const auto images = r.outputs<Image>("image");
+  ASSERT_EQ(images.size(), 2u);
+  EXPECT_LT(images[0]->stamp, images[1]->stamp);
+  EXPECT_EQ(r.counter("video_frames_same_poll"), 2);
+  for (std::size_t k : {0, 1}) {
+    cv::Mat gray;
+    cv::cvtColor(frames_[2 * k], gray, cv::COLOR_BGR2GRAY);  // frames 0 and 2
+    EXPECT_GT(cv::PSNR(as_mat(*images[k]), gray), kMinPsnr) << k;
+  }
+}
+
 TEST_F(TelloVideoTest, ImageAndImuOfOneMomentShareTheStamp) {
   NodeRunner r = node();
   connect(r);
