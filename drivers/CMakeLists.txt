@@ -22,3 +22,11 @@ if(DFG_BUILD_TESTS)
   add_test(NAME test_drivers COMMAND test_drivers)
   set_tests_properties(test_drivers PROPERTIES LABELS "unit;drivers" TIMEOUT 120)
 endif()
+
+if(DFG_BUILD_BENCHMARKS)
+  add_executable(bench_drivers bench/h264_decoder_bench.cpp)
+  target_include_directories(bench_drivers PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test)
+  target_link_libraries(bench_drivers PRIVATE dfg_drivers opencv_imgproc PkgConfig::DFG_FFMPEG
+                                              benchmark::benchmark)
+  set_target_properties(bench_drivers PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
+endif()

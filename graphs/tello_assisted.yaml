@@ -52,7 +52,8 @@ nodes:
     inputs:
       image: {from: tello/image, queue: 4, policy: drop_oldest}
       pose: {from: pose/pose, queue: 256}
-    # B_min 0.2 m. The Tello's state (the pose) comes at about 10 Hz, not the AR.Drone's 170: a
+    # B_min 0.2 m. The Tello's state (the pose) is reported to come at about 10 Hz (not measured
+    # here; fake_tello.py sends 10 Hz), not the AR.Drone's 170: a
     # frame is placed between two poses up to 0.3 s apart (0.1 s, the default, drops most).
     params: {min_baseline: 0.2, max_pose_gap_s: 0.3}
   sift:
