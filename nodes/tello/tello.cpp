@@ -55,11 +55,13 @@ void Tello::declare(Contract& c) {
   c.output<msg::Scalar>("battery", "battery percent, with every state datagram");
   c.output<msg::Scalar>("height", "height (m) from the state's h field, with every state datagram");
   c.output<msg::Image>("image",
-                       "camera frames (gray8 or bgr8, 960x720), camera model from `calibration`, "
+                       "camera frames (gray8 or bgr8, 960x720 times image_scale), camera model "
+                       "from `calibration`, "
                        "stamp = receive time of the frame's first datagram (the imu's clock)");
   c.output<msg::ControllerState>(
       "status",
-      "connected, link lost/restored, video lost/restored, hover on command timeout, battery low");
+      "connected, link lost/restored, video lost/restored, calibration mismatch, hover on "
+      "command timeout, battery low");
   c.param<std::string>("drone_ip", "192.168.10.1", "the Tello's address");
   c.param<int>("command_port", 8889, "the Tello's command port").range(1, 65535);
   c.param<std::string>("bind_ip", "0.0.0.0", "local address the sockets bind to");
