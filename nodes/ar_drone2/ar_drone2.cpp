@@ -13,7 +13,9 @@
 #include "dfg/msg/imu.hpp"
 #include "dfg/msg/scalar.hpp"
 #include "dfg_drivers/camera_calibration.hpp"
+#include "dfg_drivers/camera_model.hpp"
 #include "dfg_drivers/h264_decoder.hpp"
+#include "dfg_drivers/image_message.hpp"
 
 namespace dfg::ar_drone2 {
 
@@ -59,25 +61,14 @@ std::string resolve(const std::string& file) {
 
 }  // namespace
 
-msg::CameraModel load_camera_model(const std::string& path) {
-  const drivers::CameraCalibration cal = drivers::read_camera_calibration(path);
-  const auto& d = cal.distortion;
-  for (std::size_t i = 5; i < d.size(); ++i)
-    if (d[i] != 0)
-      throw std::runtime_error(
-          "calibration file '" + path +
-          "': distortion terms beyond k1 k2 p1 p2 k3 (the rational/thin-prism model) are not "
-          "supported by dfg.msg.Image's camera model; calibrate with the 5-term model");
-  msg::CameraModel c;
-  c.width = cal.width;
-  c.height = cal.height;
-  c.fx = cal.K(0, 0);
-  c.fy = cal.K(1, 1);
-  c.cx = cal.K(0, 2);
-  c.cy = cal.K(1, 2);
-  double* k[5] = {&c.k1, &c.k2, &c.p1, &c.p2, &c.k3};
-  for (std::size_t i = 0; i < 5 && i < d.size(); ++i) *k[i] = d[i];
-  return c;
+drivers::CameraCalibration load_calibration(const std::string& path) {
+  drivers::CameraCalibration cal = drivers::read_camera_calibration(path);
+  try {
+    drivers::camera_model(cal, cal.width, cal.height);  // refused at graph start, not per frame
+  } catch (const std::exception& e) {
+    throw std::runtime_error("calibration file '" + path + "': " + e.what());
+  }
+  return cal;
 }
 
 void ArDrone2::declare(Contract& c) {
@@ -191,7 +182,7 @@ ArDrone2::ArDrone2(const Params& p)
   lim_.max_speed_z = p.get<double>("max_speed_z");
   lim_.max_yaw_rate = p.get<double>("max_yaw_rate_deg") * kDeg;
   const std::string cal = p.get<std::string>("calibration");
-  if (!cal.empty()) camera_ = load_camera_model(resolve(cal));  // throws with the file named
+  if (!cal.empty()) calibration_ = load_calibration(resolve(cal));  // throws with the file named
   if (video_enabled_) decoder_ = std::make_unique<drivers::H264Decoder>(gray_);
   if (!record_path_.empty()) {
     record_.open(record_path_, std::ios::binary | std::ios::app);
@@ -221,7 +212,7 @@ void ArDrone2::start(Context& ctx) {
     ctx.count("socket_failed");
     status(ctx, L::kAlert, "socket_failed", e);
   }
-  if (!camera_) {
+  if (!calibration_) {
     ctx.log().warn(
         "ar_drone2: no calibration file: frames carry no camera model (the vision chain drops "
         "them); calibrate with dfg-calibrate (nodes/ar_drone2/README.md)");
@@ -379,8 +370,15 @@ void ArDrone2::poll_video(Context& ctx) {
   if (!buf.empty()) {
     pave_.feed(buf.data(), buf.size());
     const std::uint64_t skipped = pave_.skipped_bytes(), resyncs = pave_.resyncs();
-    PaveFrame f;
-    while (pave_.next(f)) on_video_frame(ctx, f);
+    // Frames that arrived in one read share its time; the drone's PaVE timestamps (ms) spread
+    // them back over the time they were sent: the newest gets the read's time.
+    std::vector<PaveFrame> frames;
+    for (PaveFrame f; pave_.next(f);) frames.push_back(std::move(f));
+    const std::uint32_t newest = frames.empty() ? 0 : frames.back().header.timestamp_ms;
+    for (const auto& f : frames) {
+      const std::uint32_t back = newest - f.header.timestamp_ms;  // wraps if out of order
+      on_video_frame(ctx, f, back < 1000 ? now - from_seconds(back * 1e-3) : now);
+    }
     if (pave_.skipped_bytes() != skipped) {
       const auto n = static_cast<std::int64_t>(pave_.skipped_bytes() - skipped);
       ctx.count("video_skipped_bytes", n);
@@ -398,7 +396,7 @@ void ArDrone2::poll_video(Context& ctx) {
   }
 }
 
-void ArDrone2::on_video_frame(Context& ctx, const PaveFrame& f) {
+void ArDrone2::on_video_frame(Context& ctx, const PaveFrame& f, Nanos stamp) {
   ctx.count("video_frames");
   if (f.header.codec != kPaveCodecH264) {
     ctx.count("dropped_video_codec");
@@ -418,45 +416,47 @@ void ArDrone2::on_video_frame(Context& ctx, const PaveFrame& f) {
     }
   }
   const std::uint64_t errors = decoder_->decode_errors();
-  decoder_->feed(f.payload.data(), f.payload.size(), ctx.now());
+  decoder_->feed(f.payload.data(), f.payload.size(), stamp);
   publish_frames(ctx);
   if (decoder_->decode_errors() != errors) ctx.count("video_decode_errors");
 }
 
 void ArDrone2::publish_frames(Context& ctx) {
+  using L = msg::ControllerState::Level;
   cv::Mat m;
   std::int64_t stamp = 0;
   while (decoder_->next_frame(m, stamp)) {
     // the encoder works on whole macroblocks (640x368); the picture is the display size
     const int w = display_w_ > 0 && display_w_ <= m.cols ? display_w_ : m.cols;
     const int h = display_h_ > 0 && display_h_ <= m.rows ? display_h_ : m.rows;
-    const cv::Mat view = m(cv::Rect(0, 0, w, h));
-    msg::Image img;
-    img.stamp = stamp == drivers::H264Decoder::kNoStamp ? ctx.now() : stamp;
-    img.frame_id = "camera";
-    img.width = w;
-    img.height = h;
-    img.encoding = gray_ ? msg::Image::Encoding::kGray8 : msg::Image::Encoding::kBgr8;
-    img.step = w * msg::Image::channels(img.encoding);
-    img.data.resize(static_cast<std::size_t>(img.step) * static_cast<std::size_t>(h));
-    for (int y = 0; y < h; ++y)
-      std::memcpy(img.data.data() + static_cast<std::size_t>(y) * img.step, view.ptr(y),
-                  static_cast<std::size_t>(img.step));
-    if (camera_) {
-      img.camera = *camera_;
-      if ((camera_->width != w || camera_->height != h) && !warned_calibration_size_) {
-        warned_calibration_size_ = true;
-        ctx.log().warn(
-            "ar_drone2: the calibration is for {}x{} images but the video is {}x{}: the vision "
-            "chain drops these frames; calibrate at the video's size",
-            camera_->width, camera_->height, w, h);
+    if (w != model_w_ || h != model_h_) {
+      model_w_ = w;
+      model_h_ = h;
+      model_ = msg::CameraModel{};  // no calibration: an empty model (fx 0)
+      model_->width = w;
+      model_->height = h;
+      if (calibration_) {
+        try {  // the same sensor area at another resolution is scaled; a crop is refused
+          model_ = drivers::camera_model(*calibration_, w, h);
+        } catch (const std::runtime_error& e) {
+          model_.reset();
+          ctx.log().error("ar_drone2: video frames dropped: {}", e.what());
+          status(ctx, L::kAlert, "calibration_mismatch", e.what());
+        }
       }
-    } else {
-      img.camera.width = w;
-      img.camera.height = h;
     }
+    if (!model_) {
+      ctx.count("dropped_calibration_size");
+      continue;
+    }
+    if (stamp == drivers::H264Decoder::kNoStamp) stamp = ctx.now();
+    if (stamp <= last_image_stamp_) {  // key_image_gate needs increasing stamps
+      ctx.count("dropped_video_stamp");
+      continue;
+    }
+    last_image_stamp_ = stamp;
     ctx.count("images");
-    ctx.publish("image", std::move(img));
+    ctx.publish("image", drivers::image_message(m(cv::Rect(0, 0, w, h)), stamp, *model_));
   }
 }
 

@@ -16,6 +16,8 @@
 #include "pave.hpp"
 #include "sockets.hpp"
 
+#include "dfg_drivers/camera_calibration.hpp"
+
 namespace dfg::drivers {
 class H264Decoder;
 }
@@ -38,7 +40,7 @@ class ArDrone2 final : public Node {
   std::uint32_t ref_bits(Context& ctx);
   void on_command(Context& ctx, const msg::VelocityCommand& c);
   void on_navdata(Context& ctx, const std::vector<std::uint8_t>& d);
-  void on_video_frame(Context& ctx, const PaveFrame& f);
+  void on_video_frame(Context& ctx, const PaveFrame& f, Nanos stamp);
   void publish_frames(Context& ctx);
   void status(Context& ctx, msg::ControllerState::Level level, const std::string& state,
               const std::string& reason);
@@ -53,7 +55,7 @@ class ArDrone2 final : public Node {
   bool land_on_stop_, video_enabled_, gray_;
   PcmdLimits lim_;
   std::string record_path_;
-  std::optional<msg::CameraModel> camera_;  ///< from the calibration file
+  std::optional<drivers::CameraCalibration> calibration_;  ///< from the calibration file
 
   // link
   UdpSocket nav_sock_, at_sock_;
@@ -79,11 +81,14 @@ class ArDrone2 final : public Node {
   std::unique_ptr<drivers::H264Decoder> decoder_;
   std::uint16_t display_w_ = 0, display_h_ = 0;
   std::ofstream record_;
-  bool warned_calibration_size_ = false;
+  int model_w_ = -1, model_h_ = -1;        ///< frame size the camera model below is for
+  std::optional<msg::CameraModel> model_;  ///< none: the calibration does not fit that size
+  Nanos last_image_stamp_ = -1;
 };
 
-/// Reads a calibration file into the message's camera model (throws std::runtime_error naming the
-/// file when it is unusable or has distortion terms beyond k1 k2 p1 p2 k3).
-msg::CameraModel load_camera_model(const std::string& path);
+/// Reads a calibration file and checks that it fits dfg.msg.Image's camera model (throws
+/// std::runtime_error naming the file when it is unusable, has a skew, or has distortion terms
+/// beyond k1 k2 p1 p2 k3).
+drivers::CameraCalibration load_calibration(const std::string& path);
 
 }  // namespace dfg::ar_drone2

@@ -15,6 +15,7 @@
 #include "dfg/msg/scalar.hpp"
 #include "dfg/testing.hpp"
 #include "dfg_drivers/camera_calibration.hpp"
+#include "dfg_drivers/camera_model.hpp"
 #include "fake_drone.hpp"
 
 using dfg::from_seconds;
@@ -539,7 +540,7 @@ TEST(ArDrone2Calibration, FileBecomesTheImagesCameraModel) {
   cal.K = cv::Matx33d(561.5, 0, 320.25, 0, 560.75, 181.5, 0, 0, 1);
   cal.distortion = {-0.5, 0.25, 0.01, -0.005, 0.125};
   dfg::drivers::write_camera_calibration(path, cal);
-  const dfg::msg::CameraModel c = load_camera_model(path);
+  const auto c = dfg::drivers::camera_model(load_calibration(path), 640, 360);
   EXPECT_EQ(c.width, 640);
   EXPECT_EQ(c.height, 360);
   EXPECT_EQ(c.fx, 561.5);
@@ -551,14 +552,16 @@ TEST(ArDrone2Calibration, FileBecomesTheImagesCameraModel) {
   EXPECT_EQ(c.p1, 0.01);
   EXPECT_EQ(c.p2, -0.005);
   EXPECT_EQ(c.k3, 0.125);
-  // the rational model (8 terms) does not fit dfg.msg.Image's camera: refused, not truncated
+  // the rational model (8 terms) does not fit dfg.msg.Image's camera: refused at start, with
+  // the file named
   cal.distortion = {-0.5, 0.25, 0.01, -0.005, 0.125, 0.1, 0, 0};
   dfg::drivers::write_camera_calibration(path, cal);
   try {
-    load_camera_model(path);
+    NodeRunner::of<ArDrone2>({{"calibration", path}, {"video", false}});
     ADD_FAILURE() << "no error";
   } catch (const std::exception& e) {
-    EXPECT_NE(std::string(e.what()).find("beyond k1 k2 p1 p2 k3"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("k3"), std::string::npos) << e.what();
   }
   std::remove(path.c_str());
 }

@@ -139,7 +139,9 @@ TEST(ArDrone2Video, SimulatorFramesThroughFfmpegPaveAndTheDecoder) {
   // 3. PaVE-framed on TCP, 64-byte headers, 640x368 encoded / 640x360 shown as the drone says;
   //    garbage after frames 4 and 17 (a resync each)
   std::vector<std::uint8_t> stream;
+  std::vector<std::size_t> starts;  // where each frame (and the garbage after it) begins
   for (int i = 0; i < kFrames; ++i) {
+    starts.push_back(stream.size());
     PaveHeader h;
     h.version = 3;
     h.codec = kPaveCodecH264;
@@ -149,6 +151,7 @@ TEST(ArDrone2Video, SimulatorFramesThroughFfmpegPaveAndTheDecoder) {
     h.display_width = 640;
     h.display_height = 360;
     h.frame_number = static_cast<std::uint32_t>(i);
+    h.timestamp_ms = static_cast<std::uint32_t>(5000 + 100 * i);  // the drone's clock, 10 fps
     h.frame_type = i % 10 == 0 ? 1 : 3;
     auto b = pave_header(h);
     stream.insert(stream.end(), b.begin(), b.end());
@@ -176,10 +179,20 @@ TEST(ArDrone2Video, SimulatorFramesThroughFfmpegPaveAndTheDecoder) {
                                      {"record_video", (dir.p / "rec.h264").string()}});
   r.start();
   ASSERT_TRUE(server.accept_client());
-  for (std::size_t at = 0; at < stream.size(); at += 1460) {  // TCP segments
-    server.send({stream.begin() + at, stream.begin() + std::min(stream.size(), at + 1460)});
-    r.advance_to(r.now() + from_seconds(0.005));
+  starts.push_back(stream.size());
+  // frames 0..19 as the drone sends them, one per 100 ms, in TCP segments of 1460 bytes; then a
+  // stall of the link: frames 20..29 (sent during it) arrive together in one read
+  const dfg::Nanos t0 = r.now();
+  for (int i = 0; i < 20; ++i) {
+    for (std::size_t at = starts[i]; at < starts[i + 1]; at += 1460)
+      server.send({stream.begin() + at, stream.begin() + std::min(starts[i + 1], at + 1460)});
+    fake::settle();
+    r.advance_to(t0 + from_seconds(0.1 * (i + 1)));
   }
+  r.advance_to(t0 + from_seconds(3.0 - 0.005));
+  server.send({stream.begin() + starts[20], stream.end()});
+  fake::settle();
+  fake::settle();
   for (int i = 0; i < 100 && r.outputs<Image>("image").size() < kFrames - 1; ++i) {
     fake::settle();
     r.advance_to(r.now() + from_seconds(0.005));
@@ -191,6 +204,7 @@ TEST(ArDrone2Video, SimulatorFramesThroughFfmpegPaveAndTheDecoder) {
   EXPECT_EQ(r.counter("video_skipped_bytes"), 2 * 777);
   EXPECT_EQ(r.counter("video_resyncs"), 2);
   EXPECT_EQ(r.counter("video_decode_errors"), 0);
+  EXPECT_EQ(r.counter("dropped_video_stamp"), 0);
   double min_psnr = 1e9, max_shifted = 0;
   for (int i = 0; i < kFrames; ++i) {
     ASSERT_EQ(out[i]->width, 640);
@@ -200,12 +214,15 @@ TEST(ArDrone2Video, SimulatorFramesThroughFfmpegPaveAndTheDecoder) {
     EXPECT_DOUBLE_EQ(out[i]->camera.k1, -0.25);
     EXPECT_GT(out[i]->stamp, 0);
     if (i > 0) {
-      EXPECT_GE(out[i]->stamp, out[i - 1]->stamp);
+      EXPECT_GT(out[i]->stamp, out[i - 1]->stamp);  // spread by the PaVE timestamps
     }
     const cv::Mat m = to_mat(*out[i]);
     min_psnr = std::min(min_psnr, cv::PSNR(m, originals[i]));
     if (i + 1 < kFrames) max_shifted = std::max(max_shifted, cv::PSNR(m, originals[i + 1]));
   }
+  // the ten frames of one read: stamped back from the read's time by their PaVE timestamps
+  for (int i = 21; i < kFrames; ++i)
+    EXPECT_EQ(out[i]->stamp - out[i - 1]->stamp, from_seconds(0.1)) << "frame " << i;
   std::printf("PSNR decoded vs original: min %.2f dB; vs the next original: max %.2f dB\n",
               min_psnr, max_shifted);
   EXPECT_GT(min_psnr, 35.0);
