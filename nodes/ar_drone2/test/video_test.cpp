@@ -227,6 +227,31 @@ TEST(ArDrone2Video, SimulatorFramesThroughFfmpegPaveAndTheDecoder) {
               min_psnr, max_shifted);
   EXPECT_GT(min_psnr, 35.0);
   EXPECT_LT(max_shifted, min_psnr - 5.0);  // a frame mix-up would fail
+  // a calibration of another aspect ratio (640x480) cannot describe these frames: dropped,
+  // counted, and said once on the status output
+  cal.height = 480;
+  cal.K = cv::Matx33d(565, 0, 319.5, 0, 565, 239.5, 0, 0, 1);
+  dfg::drivers::write_camera_calibration((dir.p / "cal43.yaml").string(), cal);
+  fake::VideoServer server2;
+  auto r2 = NodeRunner::of<ArDrone2>({{"drone_ip", "127.0.0.1"},
+                                      {"bind_ip", "127.0.0.1"},
+                                      {"navdata_port", 9},
+                                      {"at_port", 9},
+                                      {"video_port", server2.port()},
+                                      {"calibration", (dir.p / "cal43.yaml").string()}});
+  r2.start();
+  ASSERT_TRUE(server2.accept_client());
+  server2.send(stream);
+  for (int i = 0; i < 20; ++i) {
+    fake::settle();
+    r2.advance_to(r2.now() + from_seconds(0.005));
+  }
+  r2.stop();
+  EXPECT_TRUE(r2.outputs<Image>("image").empty());
+  EXPECT_EQ(r2.counter("dropped_calibration_size"), kFrames);
+  auto st = r2.outputs<dfg::msg::ControllerState>("status");
+  ASSERT_EQ(st.size(), 1u);
+  EXPECT_EQ(st[0]->state, "calibration_mismatch");
   // the recording is the Annex-B stream without PaVE headers or garbage
   std::ifstream rec(dir.p / "rec.h264", std::ios::binary);
   std::vector<std::uint8_t> recorded((std::istreambuf_iterator<char>(rec)), {});
