@@ -374,11 +374,17 @@ void ArDrone2::poll_video(Context& ctx) {
     // them back over the time they were sent: the newest gets the read's time.
     std::vector<PaveFrame> frames;
     for (PaveFrame f; pave_.next(f);) frames.push_back(std::move(f));
+    // Not before the previous read, which did not complete them (the drone's clock and the
+    // link's delays disagree by some milliseconds): stamps stay increasing.
     const std::uint32_t newest = frames.empty() ? 0 : frames.back().header.timestamp_ms;
-    for (const auto& f : frames) {
-      const std::uint32_t back = newest - f.header.timestamp_ms;  // wraps if out of order
-      on_video_frame(ctx, f, back < 1000 ? now - from_seconds(back * 1e-3) : now);
+    for (std::size_t k = 0; k < frames.size(); ++k) {
+      const std::uint32_t back = newest - frames[k].header.timestamp_ms;  // wraps if disordered
+      Nanos stamp = back < 1000 ? now - from_seconds(back * 1e-3) : now;
+      if (last_video_read_ >= 0)
+        stamp = std::max(stamp, last_video_read_ + 1 + static_cast<Nanos>(k));
+      on_video_frame(ctx, frames[k], std::min(stamp, now));
     }
+    last_video_read_ = now;
     if (pave_.skipped_bytes() != skipped) {
       const auto n = static_cast<std::int64_t>(pave_.skipped_bytes() - skipped);
       ctx.count("video_skipped_bytes", n);

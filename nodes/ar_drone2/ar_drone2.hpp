@@ -84,6 +84,7 @@ class ArDrone2 final : public Node {
   int model_w_ = -1, model_h_ = -1;        ///< frame size the camera model below is for
   std::optional<msg::CameraModel> model_;  ///< none: the calibration does not fit that size
   Nanos last_image_stamp_ = -1;
+  Nanos last_video_read_ = -1;  ///< time of the last read that brought video bytes
 };
 
 /// Reads a calibration file and checks that it fits dfg.msg.Image's camera model (throws
