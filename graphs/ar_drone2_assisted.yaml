@@ -54,7 +54,10 @@ nodes:
     inputs:
       image: {from: drone/image, queue: 4, policy: drop_oldest}
       pose: {from: pose/pose, queue: 512}
-    params: {min_baseline: 0.2}   # B_min (table 6.2)
+    # B_min 0.2 m (table 6.2). Navdata demo comes at 15 Hz (67 ms apart, more with Wi-Fi jitter),
+    # not the thesis' 170 Hz: a frame is placed between two poses up to 0.2 s apart (the default
+    # 0.1 s would drop frames after every late packet).
+    params: {min_baseline: 0.2, max_pose_gap_s: 0.2}
   sift:
     type: sift
     inputs:
