@@ -10,7 +10,9 @@
 #   dfg run graphs/collision_avoidance_split.yaml --host drone   # on the drone
 #   dfg run graphs/collision_avoidance_split.yaml --host ground  # on the ground station
 #
-# Split runs use the wall clock (a simulated clock is not distributed across processes).
+# The file says wall clock (a real drone); `--clock deterministic` runs both hosts under one
+# simulated clock (framework/dds/src/step_clock.hpp) and gives the in-process results exactly:
+#   dfg launch graphs/collision_avoidance_split.yaml --clock deterministic --record split
 graph: collision_avoidance_split
 description: thesis pipeline split between drone and ground over Cyclone DDS
 clock: wall

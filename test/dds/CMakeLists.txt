@@ -46,7 +46,7 @@ set_tests_properties(test_dds_security PROPERTIES LABELS "dds" TIMEOUT 240 ENVIR
 # Two hosts in two network namespaces joined by a veth pair (root and CAP_NET_ADMIN needed;
 # skipped with a message otherwise).
 add_test(NAME dds_netns COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/netns_test.sh $<TARGET_FILE:dfg_cli> ${CMAKE_CURRENT_SOURCE_DIR})
-set_tests_properties(dds_netns PROPERTIES LABELS "dds;netns" TIMEOUT 120 SKIP_RETURN_CODE 77 ENVIRONMENT "${DFG_DDS_TEST_ENV}")
+set_tests_properties(dds_netns PROPERTIES LABELS "dds;netns" TIMEOUT 240 SKIP_RETURN_CODE 77 ENVIRONMENT "${DFG_DDS_TEST_ENV}")
 
 # The command line: launch, topic list/echo/hz.
 add_test(NAME dds_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:dfg_cli> ${CMAKE_CURRENT_SOURCE_DIR})

@@ -71,4 +71,34 @@ lost=$(grep -o "dds_lost/dfg/counter/out *[0-9]*" "$work/ground.log" | tail -1 |
 echo "lost on the link (counted by the ground host): ${lost:-0}"
 [ $((n + ${lost:-0})) -eq 400 ] || fail "$n received + ${lost:-0} counted as lost != 400 sent"
 [ "$n" -ge 200 ] || fail "only $n values arrived"
+
+# 2. The split main pipeline across the namespaces, under the distributed deterministic clock:
+#    the same recordings as the graph in one process (skipped when its nodes are not built).
+graphs=$(cd "$2/../../graphs" && pwd)
+if "$dfg" validate "$graphs/collision_avoidance_split.yaml" >/dev/null 2>&1 && "$dfg" bag --help >/dev/null 2>&1; then
+  sed -e "s|^  drone: {}|  drone: {domain: 171, interface: vd$tag, peers: [10.231.7.2], wait_for_peers: 20}|" \
+      -e "s|^  ground: {}|  ground: {domain: 171, interface: vg$tag, peers: [10.231.7.1], wait_for_peers: 20}|" \
+      "$graphs/collision_avoidance_split.yaml" > "$work/split.yaml"
+  grep -q "interface: vd$tag" "$work/split.yaml" || fail "could not set the hosts of the split graph"
+  export DFG_GRAPH_DIR=$graphs  # the scene file is relative to the graphs folder
+  "$dfg" run "$work/split.yaml" --clock deterministic --duration 8 --record "$work/inproc.mcap" --quiet 2>"$work/inproc.log" ||
+    fail "in-process run of the split pipeline"
+  ip netns exec "$g" "$dfg" run "$work/split.yaml" --host ground --clock deterministic --duration 8 \
+    --record "$work/ground.mcap" >"$work/pground.log" 2>&1 &
+  gpid=$!
+  ip netns exec "$d" "$dfg" run "$work/split.yaml" --host drone --clock deterministic --duration 8 \
+    --record "$work/drone.mcap" >"$work/pdrone.log" 2>&1 &
+  dpid=$!
+  wait $dpid; drc=$?; dpid=
+  wait $gpid; grc=$?; gpid=
+  [ $drc -eq 0 ] && [ $grc -eq 0 ] || { tail -20 "$work/pdrone.log" "$work/pground.log"; fail "split pipeline across namespaces: exit $drc / $grc"; }
+  for h in drone ground; do
+    "$dfg" bag diff "$work/inproc.mcap" "$work/$h.mcap" > "$work/diff-$h.txt"
+    grep -q "^0 of [1-9][0-9]* compared channels differ" "$work/diff-$h.txt" || { cat "$work/diff-$h.txt"; fail "split pipeline: host $h differs from the in-process run"; }
+  done
+  grep -Eq "^  bpa/mesh +same +[1-9]" "$work/diff-ground.txt" || fail "no mesh made across the namespaces"
+  echo "split pipeline across the namespaces: $(grep -hE '^  (gate/key_image|map/map|controller/cmd) +same' "$work"/diff-*.txt | awk '{printf "%s %s msgs, ", $1, $3}')identical to one process"
+else
+  echo "note: the split pipeline part is skipped (its nodes or recording are not built)"
+fi
 echo PASS
