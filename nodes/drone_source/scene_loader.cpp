@@ -134,6 +134,7 @@ struct Builder {
   const Reader& rd;
   Scene& scene;
   std::string folder;
+  SceneTextures textures;
 
   TextureSpec texture_spec(const YAML::Node& n, const std::string& what, TextureSpec def) const {
     if (!n) return def;
@@ -182,6 +183,10 @@ struct Builder {
   int texture(TextureSpec s, float default_scale, float default_scale_v = 0) {
     if (s.scale <= 0) s.scale = default_scale;
     if (s.scale_v <= 0) s.scale_v = default_scale_v > 0 && s.kind != "photo" ? default_scale_v : 0;
+    if (textures == SceneTextures::kSkip) {
+      scene.textures.push_back(nullptr);
+      return static_cast<int>(scene.textures.size()) - 1;
+    }
     std::string warning;
     auto tex = make_texture(s, warning);
     if (!warning.empty()) scene.warnings.push_back(warning);
@@ -445,8 +450,8 @@ void parse_object(const Reader& rd, Builder& b, const YAML::Node& n, std::size_t
 
 }  // namespace
 
-Scene load_scene_text(const std::string& text, const std::string& origin,
-                      const std::string& folder) {
+Scene load_scene_text(const std::string& text, const std::string& origin, const std::string& folder,
+                      SceneTextures textures) {
   Reader rd(origin);
   YAML::Node root;
   try {
@@ -487,7 +492,7 @@ Scene load_scene_text(const std::string& text, const std::string& origin,
   YAML::Node objs = root["objects"];
   if (!objs) rd.fail(root, "the scene needs 'objects' (a list)");
   if (!objs.IsSequence()) rd.fail(objs, "'objects' must be a list");
-  Builder b{rd, scene, folder};
+  Builder b{rd, scene, folder, textures};
   std::set<std::string> names;
   for (std::size_t i = 0; i < objs.size(); ++i) parse_object(rd, b, objs[i], i, names);
   if (YAML::Node op = root["operator"]) parse_operator(rd, op, scene.op);

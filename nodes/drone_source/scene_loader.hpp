@@ -29,9 +29,16 @@ class SceneError : public std::runtime_error {
 
 /// Reads and validates a scene file; throws SceneError.
 Scene load_scene_file(const std::string& path);
+/// What load_scene_text() builds besides the checked geometry.
+enum class SceneTextures {
+  kBuild,  ///< synthesize every texture (what rendering needs)
+  kSkip,   ///< check the file only: Scene::textures holds nullptr for each texture (the
+           ///< synthesis costs about 0.1 s per object; the fuzzer checks files thousands of times)
+};
+
 /// Parses scene text; `origin` names it in error messages, `folder` resolves photo paths.
-Scene load_scene_text(const std::string& text, const std::string& origin,
-                      const std::string& folder);
+Scene load_scene_text(const std::string& text, const std::string& origin, const std::string& folder,
+                      SceneTextures textures = SceneTextures::kBuild);
 
 /// The built-in default scene (graphs/scenes/pylons.yaml, embedded at build time).
 const char* default_scene_text();

@@ -23,8 +23,9 @@ PoseBuffer::Lookup PoseBuffer::at(Nanos t, Nanos max_gap, StampedPose& out) cons
   if (it == poses_.begin()) return Lookup::kTooOld;
   const StampedPose& b = *it;
   const StampedPose& a = *(it - 1);
-  if (b.stamp - a.stamp > max_gap) return Lookup::kGap;
-  const double u = static_cast<double>(t - a.stamp) / static_cast<double>(b.stamp - a.stamp);
+  const Nanos gap = elapsed(a.stamp, b.stamp);  // saturated: stamps may be anywhere in int64
+  if (gap > max_gap) return Lookup::kGap;
+  const double u = static_cast<double>(t - a.stamp) / static_cast<double>(gap);
   out = interpolate(a, b, u);
   out.stamp = t;
   out.msg = u < 0.5 ? a.msg : b.msg;
@@ -37,7 +38,7 @@ void PoseBuffer::forget_before(Nanos t) {
 
 void PoseBuffer::keep_span(Nanos span) {
   if (poses_.empty()) return;
-  const Nanos limit = poses_.back().stamp - span;
+  const Nanos limit = elapsed(span, poses_.back().stamp);  // back - span, saturated
   while (poses_.size() > 1 && poses_.front().stamp < limit) poses_.pop_front();
 }
 

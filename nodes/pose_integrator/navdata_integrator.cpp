@@ -58,7 +58,7 @@ void NavdataIntegrator::add(const NavdataSample& s) {
     R_ = R0t_ * camera_rotation_from_q_angles(s.rot_x, s.rot_y, s.rot_z);
   }
   const Eigen::Vector3d v_w = R_ * camera_velocity_from_q(s.v_x, s.v_y, s.v_z);  // eq. 3.2, 3.3
-  const double dt = to_seconds(s.stamp - last_stamp_);
+  const double dt = to_seconds(elapsed(last_stamp_, s.stamp));
   x_ += v_w * dt;  // eq. 3.4
   last_stamp_ = s.stamp;
 }

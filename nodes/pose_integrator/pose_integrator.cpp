@@ -15,6 +15,27 @@ bool rotation_valid(const Eigen::Matrix3d& R) {
 }
 }  // namespace
 
+// Far beyond any real sensor (consumer IMUs saturate at about 35 rad/s and 160 m/s^2, navdata
+// angles are within +-pi), yet small enough that no sum of v*dt or a*dt^2 over int64 stamps
+// reaches infinity.
+constexpr double kMaxAngle = 100.0;        // rad (navdata rot_*)
+constexpr double kMaxSpeed = 1000.0;       // m/s (navdata v_*)
+constexpr double kMaxRate = 1000.0;        // rad/s (raw gyro)
+constexpr double kMaxSpecificForce = 1e4;  // m/s^2 (raw accel)
+constexpr double kMaxLeverArm = 1000.0;    // m (imu_to_camera.t)
+
+bool imu_plausible(const msg::Imu& m) {
+  auto within = [](double v, double lim) { return std::abs(v) <= lim; };
+  auto within3 = [&](const msg::Vec3& v, double lim) {
+    return within(v.x, lim) && within(v.y, lim) && within(v.z, lim);
+  };
+  if (m.kind == msg::Imu::Kind::kNavdata)
+    return within(m.rot_x, kMaxAngle) && within(m.rot_y, kMaxAngle) && within(m.rot_z, kMaxAngle) &&
+           within(m.v_x, kMaxSpeed) && within(m.v_y, kMaxSpeed) && within(m.v_z, kMaxSpeed);
+  return within3(m.gyro, kMaxRate) && within3(m.accel, kMaxSpecificForce) &&
+         within3(m.imu_to_camera.t, kMaxLeverArm);
+}
+
 bool imu_finite(const msg::Imu& m) {
   if (m.kind == msg::Imu::Kind::kNavdata)
     return std::isfinite(m.rot_x) && std::isfinite(m.rot_y) && std::isfinite(m.rot_z) &&
@@ -75,6 +96,11 @@ bool PoseIntegrator::accept(Context& ctx, const msg::Imu& imu) {
     ctx.log().warn("IMU message at {} holds NaN/Inf: dropped", imu.stamp);
     return false;
   }
+  if (!imu_plausible(imu)) {
+    ctx.count("dropped_implausible");
+    ctx.log().warn("IMU message at {} holds values beyond any IMU's range: dropped", imu.stamp);
+    return false;
+  }
   if (have_last_ && imu.stamp == last_stamp_) {
     ctx.count("dropped_duplicate_stamp");
     ctx.log().warn("IMU message at {} repeats the previous stamp: dropped", imu.stamp);
@@ -112,10 +138,10 @@ void PoseIntegrator::process(Context& ctx) {
   const msg::Imu& imu = *in;
   if (!accept(ctx, imu)) return;
 
-  if (have_last_ && to_seconds(imu.stamp - last_stamp_) > max_dt_) {
+  if (have_last_ && to_seconds(elapsed(last_stamp_, imu.stamp)) > max_dt_) {
     ctx.count("large_gap");
-    ctx.log().warn("IMU gap of {:.3f} s before {} (max_dt_s {})", to_seconds(imu.stamp - last_stamp_),
-                   imu.stamp, max_dt_);
+    ctx.log().warn("IMU gap of {:.3f} s before {} (max_dt_s {})",
+                   to_seconds(elapsed(last_stamp_, imu.stamp)), imu.stamp, max_dt_);
   }
   have_last_ = true;
   last_stamp_ = imu.stamp;

@@ -38,5 +38,9 @@ class PoseIntegrator final : public Node {
 
 /// Checks that every number of the message's kind is finite.
 bool imu_finite(const msg::Imu& imu);
+/// Checks that every number of the message's kind is within what any IMU can measure (see
+/// kMax* in pose_integrator.cpp): beyond, it is corrupt data, and integrating a finite but huge
+/// value overflows the pose to infinity for good (found by fuzz/pose_integrator_fuzzer.cpp).
+bool imu_plausible(const msg::Imu& imu);
 
 }  // namespace dfg::pose_integrator

@@ -38,14 +38,14 @@ bool StrapdownIntegrator::add(const RawSample& s) {
     sq_g_ += s.gyro.cwiseAbs2();
     sq_a_ += s.accel.cwiseAbs2();
     last_ = s;
-    if (to_seconds(s.stamp - first_stamp_) >= static_duration_) {
+    if (to_seconds(elapsed(first_stamp_, s.stamp)) >= static_duration_) {
       finish_static();
       return true;
     }
     return false;
   }
 
-  const double dt = to_seconds(s.stamp - last_.stamp);
+  const double dt = to_seconds(elapsed(last_.stamp, s.stamp));
   const Eigen::Vector3d w = 0.5 * (last_.gyro + s.gyro) - stats_.gyro_bias;
   q_wi_ = (q_wi_ * quaternion_exp(w * dt)).normalized();
   const Eigen::Vector3d a = q_wi_ * (s.accel - stats_.accel_bias) + stats_.gravity_w;
@@ -64,7 +64,7 @@ void StrapdownIntegrator::finish_static() {
   const Eigen::Vector3d var_g = (sq_g_ / n - mg.cwiseAbs2()).cwiseMax(0.0);
   const Eigen::Vector3d var_a = (sq_a_ / n - ma.cwiseAbs2()).cwiseMax(0.0);
   stats_.samples = n_;
-  stats_.duration = to_seconds(last_.stamp - first_stamp_);
+  stats_.duration = to_seconds(elapsed(first_stamp_, last_.stamp));
   stats_.gyro_std = std::sqrt(var_g.sum() / 3.0);
   stats_.accel_std = std::sqrt(var_a.sum() / 3.0);
   stats_.gyro_bias = estimate_bias_ ? mg : Eigen::Vector3d::Zero();

@@ -3,6 +3,7 @@
 // hold), and field-by-field comparison. Sample i has empty sequences when i % 3 == 0, small ones
 // when i % 3 == 1 and, with `large`, large ones when i % 3 == 2 (a 640x480 colour image, 100k
 // points, 2000 SIFT keypoints, ...).
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <memory>

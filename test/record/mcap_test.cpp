@@ -159,6 +159,21 @@ TEST(Mcap, MalformedCdrIsADecodeError) {
   EXPECT_THROW(from_cdr(*c, xcdr2.data(), xcdr2.size()), dds::DecodeError);
 }
 
+// Found by fuzz/dds_decode_fuzzer.cpp (input fuzz/corpus/dds_decode/crash-empty-body): a
+// message of only the 4-byte header handed Cyclone's normalizer a null buffer (undefined
+// behaviour). Every codec must call it malformed.
+TEST(Mcap, FuzzCdrWithNothingAfterTheHeaderIsMalformed) {
+  const std::uint8_t header_only[4] = {0x00, 0x01, 0x2d, 0x00};
+  for (const dds::Codec* c : dds::all_codecs()) {
+    try {
+      from_cdr(*c, header_only, sizeof header_only);
+      ADD_FAILURE() << c->type_name() << ": a header without a body decoded";
+    } catch (const dds::DecodeError& e) {
+      EXPECT_EQ(e.reason(), "malformed") << c->type_name();
+    }
+  }
+}
+
 TEST(Mcap, TruncatedFileReadsUpToTheLastCompleteChunk) {
   const std::string full = write_scalars("full", 300, "zstd");
   const auto bytes = slurp(full);

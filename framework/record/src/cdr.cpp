@@ -59,6 +59,9 @@ MessagePtr from_cdr(const dds::Codec& codec, const std::uint8_t* data, std::size
   if (size - 4 > 0xFFFFFFFFu) throw dds::DecodeError("oversize", "CDR message over 4 GiB");
   const bool bswap = (data[1] == 1) != little_endian();
   const auto n = static_cast<std::uint32_t>(size - 4);
+  // Every wire type has a header (or fields) before anything else: a body of zero bytes is no
+  // sample (and would hand Cyclone's normalizer a null buffer).
+  if (n == 0) throw dds::DecodeError("malformed", "CDR message with no body after its header");
   // normalize in place works on a copy (it byte-swaps and checks every length against n)
   std::vector<char> buf(data + 4, data + size);
   const dds_topic_descriptor_t* d = codec.descriptor();

@@ -526,6 +526,43 @@ TEST(BadInput, BadPosesAndOutOfOrderStampsAreCountedDrops) {
   EXPECT_EQ(keys[0]->pose.T.t.x, 0.0);
 }
 
+// Found by fuzz/key_image_gate_fuzzer.cpp: width * channels overflowed int in
+// Image::consistent(), so a BGR frame 2^31-210 px wide with an 8-byte buffer passed the check
+// (undefined behaviour; in practice a wrapped negative row size) and reached the undistorter.
+TEST(BadInput, FuzzHugeWidthOverflowingTheRowSizeIsACorruptImage) {
+  auto r = NodeRunner::of<KeyImageGate>();
+  r.push("pose", pose_at(10, {0, 0, 0}));
+  auto wide = std::make_shared<Image>(*gray_image(10));
+  wide->encoding = Image::Encoding::kBgr8;
+  wide->width = 2147483438;  // * 3 channels > INT_MAX
+  wide->height = 1;
+  wide->step = 8;
+  wide->data.assign(8, 1);
+  wide->camera = CameraModel{};
+  wide->camera.fx = wide->camera.fy = 100;
+  r.push("image", std::shared_ptr<const Image>(wide));
+  EXPECT_NO_THROW(r.step());
+  EXPECT_EQ(r.counter("dropped_corrupt_image"), 1);
+  EXPECT_TRUE(r.outputs<KeyImage>("key_image").empty());
+}
+
+// Found by fuzz/key_image_gate_fuzzer.cpp: stamps at the ends of int64 overflowed the pose
+// buffer's arithmetic (newest - pose_history_s, and the gap between two poses).
+TEST(BadInput, FuzzStampsAtTheEndsOfInt64AreHandled) {
+  constexpr Nanos kMin = std::numeric_limits<Nanos>::min(),
+                  kMax = std::numeric_limits<Nanos>::max();
+  auto r = NodeRunner::of<KeyImageGate>();
+  r.push("pose", pose_at(kMin, {0, 0, 0}));  // newest - 5 s would be below INT64_MIN
+  r.push("pose", pose_at(kMax, {1, 0, 0}));  // a gap of 2^64 ns
+  r.push("image", gray_image(0));            // between the two: in the gap
+  EXPECT_NO_THROW(r.step());
+  EXPECT_EQ(r.counter("dropped_pose_gap") + r.counter("dropped_no_pose_before"), 1);
+  r.push("image", gray_image(kMax));  // exactly on the newest pose
+  EXPECT_NO_THROW(r.step());
+  ASSERT_EQ(r.outputs<KeyImage>("key_image").size(), 1u);
+  EXPECT_EQ(r.outputs<KeyImage>("key_image")[0]->pose.T.t.x, 1.0);
+}
+
 // ---------------------------------------------------------------------------------------------
 // the plugin (libdfg_key_image_gate.so) as the executor loads it
 

@@ -252,6 +252,64 @@ TEST(BadInput, RawNanKindMismatchAndBrokenExtrinsic) {
   EXPECT_EQ(r.outputs<Pose>("pose").size(), 1u);
 }
 
+bool finite_pose(const Pose& p) {
+  for (double v : p.T.R)
+    if (!std::isfinite(v)) return false;
+  return std::isfinite(p.T.t.x) && std::isfinite(p.T.t.y) && std::isfinite(p.T.t.z);
+}
+
+// Found by fuzz/pose_integrator_fuzzer.cpp: a finite but huge velocity (4e306 m/s) was
+// integrated and the position overflowed to infinity, for every later pose too.
+TEST(BadInput, FuzzValuesBeyondAnyImuAreDroppedNotIntegratedToInfinity) {
+  auto r = NodeRunner::of<PoseIntegrator>();
+  r.push("imu", navdata(0, 0, 0, 0));
+  r.push("imu", navdata(from_seconds(1.0), 0, 0, 0, 4.3575e306, 0, 0));
+  r.push("imu", navdata(from_seconds(2.0), 0, 0, 0, 0, 1e305, 0));
+  r.push("imu", navdata(from_seconds(3.0), 1e300, 0, 0));
+  r.push("imu", navdata(from_seconds(4.0), 0, 0, 0, 1.0, 0, 0));
+  EXPECT_NO_THROW(r.step());
+  EXPECT_EQ(r.counter("dropped_implausible"), 3);
+  auto out = r.outputs<Pose>("pose");
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_TRUE(finite_pose(*out[1]));
+  expect_vec(t_of(*out[1]), {0, 0, 4.0}, 1e-12);  // 1 m/s forward over the 4 s since the first
+
+  auto raw_r = NodeRunner::of<PoseIntegrator>({{"static_duration_s", 0.01}});
+  Imu raw;
+  raw.kind = Imu::Kind::kRaw;
+  raw.accel = {0, 0, 9.81};
+  for (int i = 0; i < 3; ++i) {
+    raw.stamp = from_seconds(0.01 * i);
+    raw_r.push("imu", raw);
+  }
+  Imu spin = raw;
+  spin.stamp = from_seconds(0.05);
+  spin.gyro.x = 1e308;
+  raw_r.push("imu", spin);
+  Imu shove = raw;
+  shove.stamp = from_seconds(0.06);
+  shove.accel.y = -1e300;
+  raw_r.push("imu", shove);
+  EXPECT_NO_THROW(raw_r.step());
+  EXPECT_EQ(raw_r.counter("dropped_implausible"), 2);
+  for (const auto& p : raw_r.outputs<Pose>("pose")) EXPECT_TRUE(finite_pose(*p));
+}
+
+// Found by fuzz/pose_integrator_fuzzer.cpp: the difference of stamps at the two ends of int64
+// overflowed (undefined behaviour) in the gap check and in dt.
+TEST(BadInput, FuzzStampsAtTheEndsOfInt64GiveAFiniteGapNotAnOverflow) {
+  auto r = NodeRunner::of<PoseIntegrator>();
+  r.push("imu", navdata(std::numeric_limits<Nanos>::min(), 0, 0, 0, 1.0, 0, 0));
+  r.push("imu", navdata(std::numeric_limits<Nanos>::max(), 0, 0, 0, 1.0, 0, 0));
+  EXPECT_NO_THROW(r.step());
+  EXPECT_EQ(r.counter("large_gap"), 1);
+  auto out = r.outputs<Pose>("pose");
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_TRUE(finite_pose(*out[1]));
+  EXPECT_NEAR(out[1]->T.t.z, dfg::to_seconds(std::numeric_limits<Nanos>::max()),
+              1.0);  // saturated dt
+}
+
 TEST(BadInput, LargeGapIsCountedButIntegrated) {
   auto r = NodeRunner::of<PoseIntegrator>({{"max_dt_s", 0.5}});
   r.push("imu", navdata(0, 0, 0, 0));

@@ -246,6 +246,24 @@ TEST(Sift, BadInputIsCountedAndNeverPublished) {
   EXPECT_EQ(r.counter("errors"), 0);
 }
 
+// Found by fuzz/sift_fuzzer.cpp: width * channels overflowed int in Image::consistent(), so a
+// BGR image 718591188 px wide passed the check (undefined behaviour; in practice a wrapped row
+// size) and was wrapped in a cv::Mat larger than its buffer.
+TEST(Sift, FuzzHugeWidthOverflowingTheRowSizeIsABadImage) {
+  auto r = NodeRunner::of<FeatureExtractor>();
+  KeyImage k;
+  k.stamp = 1;
+  k.image.encoding = Image::Encoding::kBgr8;
+  k.image.width = 718591188;  // * 3 channels > INT_MAX
+  k.image.height = 2;
+  k.image.step = 16;
+  k.image.data.assign(32, 7);
+  r.push("key_image", k);
+  EXPECT_NO_THROW(r.step());
+  EXPECT_EQ(r.counter("dropped_bad_image"), 1);
+  EXPECT_TRUE(r.outputs<Features>("features").empty());
+}
+
 TEST(Sift, ParametersAreCheckedLikeTheGraphLoader) {
   EXPECT_THROW(NodeRunner::of<FeatureExtractor>({{"descriptor", "surf"}}), dfg::ValueError);
   EXPECT_THROW(NodeRunner::of<FeatureExtractor>({{"max_features", 0}}), dfg::ValueError);

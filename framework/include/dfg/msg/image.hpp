@@ -29,9 +29,11 @@ struct Image : Message {
   static int channels(Encoding e) {
     return e == Encoding::kBgr8 ? 3 : e == Encoding::kDepth32F ? 4 : 1;
   }
-  /// True when the buffer is as large as width, height, step and encoding say.
+  /// True when the buffer is as large as width, height, step and encoding say. (The row size
+  /// is computed in 64 bits: width * channels overflows int for widths above 2^29.)
   bool consistent() const {
-    return width > 0 && height > 0 && step >= width * channels(encoding) &&
+    return width > 0 && height > 0 &&
+           std::int64_t{step} >= std::int64_t{width} * channels(encoding) &&
            data.size() >= static_cast<std::size_t>(step) * static_cast<std::size_t>(height);
   }
 };
