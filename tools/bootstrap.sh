@@ -4,10 +4,13 @@
 #   tools/bootstrap.sh demo      install packages, build, run the main graph (a simulated flight)
 #   tools/bootstrap.sh test      install packages, build, run every test (what CI runs)
 #   tools/bootstrap.sh sanitize  build under AddressSanitizer + UBSan and run the unit tests
+#   tools/bootstrap.sh fuzz      build the libFuzzer targets (clang) and run each for a bounded time
+#   tools/bootstrap.sh tsan      build under ThreadSanitizer and run the executor and DDS tests
 #   tools/bootstrap.sh build     install packages and build only
 #
 # Environment: BUILD_DIR (default build), JOBS (default: number of cores), DFG_DATA (real data,
-# default ../shared/data; tests that need it skip when it is absent).
+# default ../shared/data; tests that need it skip when it is absent), FUZZ_SECONDS (per fuzz
+# target, default 60).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mode=${1:-demo}
@@ -22,10 +25,13 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev libzstd-dev
   python3 python3-matplotlib iproute2
 )
+# Only for `fuzz`: clang with libFuzzer and the sanitizer runtimes; llvm-symbolizer (llvm-14)
+# for readable stack traces.
+FUZZ_PACKAGES=(clang libclang-rt-14-dev llvm-14)
 
-install_packages() {
+install_packages() {  # install_packages [extra packages...]
   local missing=()
-  for p in "${PACKAGES[@]}"; do
+  for p in "${PACKAGES[@]}" "$@"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done
   [ ${#missing[@]} -eq 0 ] && return 0
@@ -70,8 +76,34 @@ case "$mode" in
     (cd "${BUILD_DIR}-asan" && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
        ctest --output-on-failure -j "$JOBS" -LE "slow|netns|install" --timeout 900)
     ;;
+  fuzz)
+    install_packages "${FUZZ_PACKAGES[@]}"
+    # Only what the fuzzers reach: the framework, DDS codecs, record, and the nodes they feed.
+    cmake -S . -B "${BUILD_DIR}-fuzz" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+      -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DDFG_FUZZ=ON \
+      -DDFG_BUILD_TESTS=OFF -DDFG_BUILD_BENCHMARKS=OFF \
+      -DDFG_NODES="demo;drone_source;pose_integrator;key_image_gate;sift"
+    cmake --build "${BUILD_DIR}-fuzz" -j "$JOBS" --target fuzz_all
+    echo "== fuzzing (any crash, leak, hang or sanitizer report fails; fuzz/README.md)"
+    JOBS=$JOBS fuzz/run.sh "${BUILD_DIR}-fuzz" "${FUZZ_SECONDS:-60}"
+    ;;
+  tsan)
+    install_packages
+    # The framework (executor), the DDS transport, the demo nodes and their tests only.
+    cmake -S . -B "${BUILD_DIR}-tsan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDFG_TSAN=ON \
+      -DDFG_BUILD_BENCHMARKS=OFF -DDFG_NODES=demo
+    cmake --build "${BUILD_DIR}-tsan" -j "$JOBS" --target test_framework test_dds_codec \
+      test_dds_transport dfg_cli dfg_ddstest dfg_demo dfg_bad_abi dfg_not_a_plugin
+    # One test at a time: the multi-process DDS tests have timing expectations that the 5-15x
+    # slowdown of ThreadSanitizer plus a second test process can break (seen on a loaded VM).
+    echo "== running the executor and DDS transport tests under ThreadSanitizer"
+    supp="$(pwd)/tools/tsan.supp"
+    (cd "${BUILD_DIR}-tsan" && \
+       TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$supp" \
+       ctest --output-on-failure -L "framework|dds" -LE "slow|netns" --timeout 900)
+    ;;
   *)
-    echo "usage: $0 demo|test|sanitize|build" >&2
+    echo "usage: $0 demo|test|sanitize|fuzz|tsan|build" >&2
     exit 2
     ;;
 esac

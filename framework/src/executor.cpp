@@ -197,6 +197,39 @@ struct ExecutorCore {
 
 namespace {
 
+// A node's strand: held while one of its callbacks or a service call on it runs, so that a node
+// never runs concurrently with itself. A mutex, a condition variable and a flag rather than
+// std::timed_mutex: libstdc++ 12 implements timed_mutex::try_lock_for with
+// pthread_mutex_clocklock, which ThreadSanitizer (GCC 12 and clang 14) does not intercept; it
+// then misses the lock, reports the unlock as "unlock of an unlocked mutex" and cannot see what
+// the strand orders. Same semantics, visible to the tool (tools/bootstrap.sh tsan).
+class Strand {
+ public:
+  void lock() {
+    std::unique_lock<std::mutex> l(mu_);
+    free_.wait(l, [this] { return !held_; });
+    held_ = true;
+  }
+  bool try_lock_for(std::chrono::nanoseconds timeout) {
+    std::unique_lock<std::mutex> l(mu_);
+    if (!free_.wait_for(l, timeout, [this] { return !held_; })) return false;
+    held_ = true;
+    return true;
+  }
+  void unlock() {
+    {
+      std::lock_guard<std::mutex> l(mu_);
+      held_ = false;
+    }
+    free_.notify_one();
+  }
+
+ private:
+  std::mutex mu_;
+  std::condition_variable free_;
+  bool held_ = false;
+};
+
 struct NodeRt {
   ExecutorCore* ex = nullptr;
   const NodeSpec* spec = nullptr;
@@ -206,7 +239,7 @@ struct NodeRt {
   std::shared_ptr<spdlog::logger> logger;
 
   std::mutex mu;
-  std::timed_mutex exec;
+  Strand exec;
   std::unique_ptr<detail::InputSet> inputs;  // guarded by mu
   bool scheduled = false;                    // guarded by mu
   std::vector<TimerRt> timers;               // guarded by mu
@@ -243,6 +276,10 @@ struct NodeRt {
   detail::Histogram hist;
   std::int64_t errors = 0;
   std::map<std::string, std::int64_t, std::less<>> counters;
+  // Raised by the timer thread, which does not hold the strand (only `mu`): kept out of
+  // `counters` (a race ThreadSanitizer found between a timer overrun and the node's own count()),
+  // merged into them as "timer_overrun" by collect_metrics().
+  std::atomic<std::int64_t> timer_overruns{0};
 
   bool blocked_by_backpressure() const {
     for (const auto& [to, input] : block_routes)
@@ -555,7 +592,7 @@ bool ExecutorCore::run_one(NodeRt* n, int tid) {
     for (NodeRt* p : n->producers[i]) maybe_schedule(p);
 
   // Everything below touches strand-owned state: under exec, like a service call would.
-  std::lock_guard<std::timed_mutex> exec(n->exec);
+  std::lock_guard<Strand> exec(n->exec);
   std::swap(n->item, item);
   n->trigger = std::move(trig);
   NodeContext ctx(*n);
@@ -632,7 +669,7 @@ CallResult<Message> ExecutorCore::call_local(NodeRt& s, const ServiceSpec& servi
   CallResult<Message> r;
   const ServiceSpec* svc = &service;
   auto start = SteadyClock::now();
-  std::unique_lock<std::timed_mutex> exec(s.exec, std::defer_lock);
+  std::unique_lock<Strand> exec(s.exec, std::defer_lock);
   if (deterministic()) {
     exec.lock();  // one thread: never contended
   } else if (!exec.try_lock_for(std::chrono::nanoseconds(std::max<Nanos>(timeout, 0)))) {
@@ -789,7 +826,7 @@ void ExecutorCore::timer_loop() {
           t.pending = true;
           n->due.push_back(top.timer);
         } else {
-          ++n->counters["timer_overrun"];  // the node is behind: skip, never pile up
+          ++n->timer_overruns;  // the node is behind: skip, never pile up
         }
         if (t.period > 0) {
           t.next += t.period;
@@ -939,7 +976,7 @@ void ExecutorCore::run_deterministic(RunResult& result) {
               tm.pending = true;
               n->due.push_back(e.index);
             } else {
-              ++n->counters["timer_overrun"];
+              ++n->timer_overruns;
             }
             if (tm.period > 0) {
               tm.next += tm.period;
@@ -969,7 +1006,7 @@ RunResult ExecutorCore::run() {
   for (auto& n : nodes) {
     NodeContext ctx(*n);
     try {
-      std::lock_guard<std::timed_mutex> exec(n->exec);
+      std::lock_guard<Strand> exec(n->exec);
       n->node->start(ctx);
       ++started;
     } catch (const std::exception& e) {
@@ -991,7 +1028,7 @@ RunResult ExecutorCore::run() {
     auto& n = nodes[i];
     NodeContext ctx(*n);
     try {
-      std::lock_guard<std::timed_mutex> exec(n->exec);
+      std::lock_guard<Strand> exec(n->exec);
       n->node->stop(ctx);
     } catch (const std::exception& e) {
       n->logger->error("stop() threw: {}", e.what());
@@ -1041,6 +1078,7 @@ std::vector<NodeMetrics> ExecutorCore::collect_metrics() {
     m.max = n->hist.max();
     m.total = n->hist.total();
     for (const auto& [k, v] : n->counters) m.counters[k] = v;
+    if (const std::int64_t o = n->timer_overruns.load()) m.counters["timer_overrun"] += o;
     out.push_back(std::move(m));
   }
   return out;

@@ -139,6 +139,21 @@ std::vector<Diagnostic> sorted(std::vector<Diagnostic> d) {
   return d;
 }
 
+// The parsed graph schema, built once per process and only read after: it is a constant
+// compiled into the library, and parsing it took about 20 ms of every load under the
+// sanitizers (most of the time of a small graph; fuzz/graph_loader_fuzzer.cpp runs many).
+const valijson::Schema& graph_schema() {
+  static const std::unique_ptr<const valijson::Schema> schema = [] {
+    auto s = std::make_unique<valijson::Schema>();
+    nlohmann::json doc = nlohmann::json::parse(detail::kGraphSchemaJson);
+    valijson::SchemaParser parser;
+    valijson::adapters::NlohmannJsonAdapter adapter(doc);
+    parser.populateSchema(adapter, *s);
+    return std::unique_ptr<const valijson::Schema>(std::move(s));
+  }();
+  return *schema;
+}
+
 class Loader {
  public:
   Loader(const Catalog& catalog, const LoadOptions& options)
@@ -184,20 +199,14 @@ class Loader {
 
   // --- JSON Schema stage ---------------------------------------------------------------
   bool check_schema(const YAML::Node& root, const std::string& file) {
-    if (!schema_) {
-      schema_ = std::make_shared<valijson::Schema>();
-      nlohmann::json doc = nlohmann::json::parse(detail::kGraphSchemaJson);
-      valijson::SchemaParser parser;
-      valijson::adapters::NlohmannJsonAdapter adapter(doc);
-      parser.populateSchema(adapter, *schema_);
-    }
+    const valijson::Schema& schema = graph_schema();
     // Validated as JSON converted with YAML's own scalar typing, so that the schema's types
     // are checked strictly (valijson's yaml-cpp adapter sees every scalar as a string).
     nlohmann::json doc = to_json(detail::yaml_to_value(root));
     valijson::Validator validator(valijson::Validator::kStrongTypes);
     valijson::ValidationResults results;
     valijson::adapters::NlohmannJsonAdapter target(doc);
-    if (validator.validate(*schema_, target, &results)) return true;
+    if (validator.validate(schema, target, &results)) return true;
     // valijson reports a problem and then every enclosing constraint that failed because of
     // it; keep the deepest message of each path and word it for a graph-file author.
     std::map<std::vector<std::string>, std::string> deepest;
@@ -857,7 +866,6 @@ class Loader {
   const Catalog& catalog_;
   const LoadOptions& options_;
   std::vector<Diagnostic> diags_;
-  std::shared_ptr<valijson::Schema> schema_;
   Value::Map hosts_;
   ErrorPolicy default_policy_ = ErrorPolicy::kStop;
   std::string top_file_;

@@ -81,12 +81,33 @@ class Poker final : public dfg::Node {
   }
 };
 
+// A source whose 1 ms timer fires while its callback (3 ms) still runs: the timer thread counts
+// overruns while the node counts its own ticks.
+class BusyTicker final : public dfg::Node {
+ public:
+  static void declare(dfg::Contract& c) {
+    c.source();
+    c.output<dfg::msg::Scalar>("out");
+  }
+  explicit BusyTicker(const dfg::Params&) {}
+  void start(dfg::Context& ctx) override { ctx.every("tick", dfg::from_seconds(0.001)); }
+  void process(dfg::Context& ctx) override {
+    ctx.count("ticks");
+    std::this_thread::sleep_for(std::chrono::milliseconds(3));
+    if (++ticks_ == 20) ctx.finish();
+  }
+
+ private:
+  int ticks_ = 0;
+};
+
 const dfg::Catalog& catalog() {
   static const dfg::Catalog c = [] {
     dfg::Catalog cat = dfg::test::test_catalog();
     cat.add(DFG_TYPE(Rendezvous, "rendezvous"), "test");
     cat.add(DFG_TYPE(OverlapProbe, "overlap_probe"), "test");
     cat.add(DFG_TYPE(Poker, "poker"), "test");
+    cat.add(DFG_TYPE(BusyTicker, "busy_ticker"), "test");
     return cat;
   }();
   return c;
@@ -179,6 +200,21 @@ nodes:
       << "callbacks overlapped " << m.counters.at("overlap") << " times";
   EXPECT_EQ(m.counters.at("calls"), 900);  // 300 + 300 inputs + 300 service calls
   EXPECT_EQ(metrics_of(r, "poker").counters.count("failed"), 0u);
+}
+
+// Found by ThreadSanitizer (tools/bootstrap.sh tsan): the timer thread counted an overrun in the
+// node's counter map while the node's callback counted into the same map on a worker thread
+// (different locks). Overruns are now a separate atomic, merged into the metrics at the end.
+TEST(Executor, TimerOverrunsAndTheNodesOwnCountersDoNotRace) {
+  auto g = graph("graph: overrun\nnodes:\n  t: {type: busy_ticker}\n");
+  dfg::RunOptions o;
+  o.workers = 2;
+  auto r = dfg::Executor(g, catalog(), o).run();
+  ASSERT_TRUE(r.ok) << r.error;
+  const auto& m = metrics_of(r, "t");
+  EXPECT_EQ(m.counters.at("ticks"), 20);
+  ASSERT_TRUE(m.counters.count("timer_overrun"));
+  EXPECT_GT(m.counters.at("timer_overrun"), 0);  // 1 ms period, 3 ms callbacks
 }
 
 TEST(Executor, DifferentNodesRunInParallel) {
