@@ -8,6 +8,8 @@
 // size), has an undistorted camera and a finite pose.
 #include <fuzzer/FuzzedDataProvider.h>
 
+#include <opencv2/core.hpp>
+
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -42,6 +44,14 @@ dfg::msg::Pose pose(FuzzedDataProvider& in) {
 }
 
 }  // namespace
+
+// OpenCV single-threaded: its worker threads made LeakSanitizer's stop-the-world fail ("Tracer
+// caught signal 11", a fatal LSan error, not a finding) on a loaded machine, and one thread keeps
+// every run of an input the same.
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  cv::setNumThreads(0);
+  return 0;
+}
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   FuzzedDataProvider in(data, size);

@@ -7,6 +7,8 @@
 // inside the image.
 #include <fuzzer/FuzzedDataProvider.h>
 
+#include <opencv2/core.hpp>
+
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -15,6 +17,14 @@
 #include "dfg/testing.hpp"
 #include "feature_extractor.hpp"
 #include "image_values.hpp"
+
+// OpenCV single-threaded: its worker threads made LeakSanitizer's stop-the-world fail ("Tracer
+// caught signal 11", a fatal LSan error, not a finding) on a loaded machine, and one thread keeps
+// every run of an input the same.
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  cv::setNumThreads(0);
+  return 0;
+}
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   FuzzedDataProvider in(data, size);

@@ -162,7 +162,7 @@ class Loader {
   GraphSpec load(const std::string& text, const std::string& file) {
     YAML::Node root;
     if (!parse(text, file, root)) throw GraphError(diags_);
-    if (!check_schema(root, file)) throw GraphError(sorted(diags_));
+    if (!unique_keys(root, file, "") || !check_schema(root, file)) throw GraphError(sorted(diags_));
     GraphSpec g;
     g.file = file;
     read_top(root, file, g);
@@ -195,6 +195,50 @@ class Loader {
       return false;
     }
     return true;
+  }
+
+  // --- keys given twice -------------------------------------------------------------------
+  // yaml-cpp keeps both entries of a key given twice in one map. The schema stage sees the last
+  // (through Value::Map), node["key"] below reads the first, so a first entry of any shape
+  // slipped past the schema (found by fuzz/graph_loader_fuzzer.cpp: a node given twice, first
+  // as a scalar, threw YAML::BadSubscript out of the loader). Every such key is an error, before
+  // anything else reads the file. `prefix` is the include prefix of the file's node ids.
+  bool unique_keys(const YAML::Node& root, const std::string& file, const std::string& prefix) {
+    const std::size_t before = diags_.size();
+    walk_keys(root, file, prefix, {});
+    return diags_.size() == before;
+  }
+  void walk_keys(const YAML::Node& n, const std::string& file, const std::string& prefix,
+                 const std::vector<std::string>& path) {
+    if (n.IsSequence()) {
+      for (const auto& e : n) walk_keys(e, file, prefix, path);
+      return;
+    }
+    if (!n.IsMap()) return;
+    std::set<std::string> seen;
+    for (const auto& kv : n) {
+      const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string();
+      if (kv.first.IsScalar() && !seen.insert(key).second) {
+        std::string msg;
+        if (path.size() == 1 && path[0] == "nodes")
+          msg = "duplicate node id '" + prefix + key + "'";
+        else if (path.size() == 3 && path[0] == "nodes" && path[2] == "inputs")
+          msg = "input '" + key + "' of node '" + prefix + path[1] +
+                "' is wired twice (one producer per input)";
+        else if (path.size() == 3 && path[0] == "nodes" && path[2] == "params")
+          msg = "parameter '" + key + "' of node '" + prefix + path[1] + "' is given twice";
+        else {
+          std::string where;
+          for (const auto& p : path) where += (where.empty() ? "" : ".") + p;
+          msg = "key '" + key + "' is given twice" +
+                (where.empty() ? std::string(" at the top level") : " in '" + where + "'");
+        }
+        error(at(file, kv.first.Mark()), msg);
+      }
+      std::vector<std::string> sub = path;
+      sub.push_back(key);
+      walk_keys(kv.second, file, prefix, sub);
+    }
   }
 
   // --- JSON Schema stage ---------------------------------------------------------------
@@ -655,7 +699,7 @@ class Loader {
     ss << in.rdbuf();
     YAML::Node child;
     if (!parse(ss.str(), path, child)) return {};
-    if (!check_schema(child, path)) return {};
+    if (!unique_keys(child, path, prefix + id + ".") || !check_schema(child, path)) return {};
     // The subgraph's own parameters: defaults from its file, values from the include node.
     Value::Map args;
     if (child["params"]) {

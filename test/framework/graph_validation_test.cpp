@@ -138,6 +138,21 @@ TEST(GraphValidation, DuplicateNodeId) {
   expect_error(d, 4, 3, "duplicate node id 'c'");
 }
 
+// Found by fuzz/graph_loader_fuzzer.cpp: a node id given twice, first as a scalar, passed the
+// schema (which saw the second, a map) and the loader's n["host"] on the first threw
+// YAML::BadSubscript instead of a GraphError. Any key given twice is now an error.
+TEST(GraphValidation, FuzzAKeyGivenTwiceIsAnErrorNotAnException) {
+  std::vector<Diagnostic> d;
+  EXPECT_NO_THROW(d = errors_of("graph: t\nnodes:\n  c: oops\n  c: {type: counter}\n"));
+  expect_error(d, 4, 3, "duplicate node id 'c'");
+  d = errors_of("graph: t\nnodes:\n  c: {type: counter}\nnodes: 3\n");
+  expect_error(d, 4, 1, "key 'nodes' is given twice at the top level");
+  d = errors_of("graph: t\nnodes:\n  c:\n    type: counter\n    type: [printer]\n");
+  expect_error(d, 5, 5, "key 'type' is given twice in 'nodes.c'");
+  d = errors_of("graph: t\nnodes:\n  c:\n    type: counter\n    params: {count: 2, count: x}\n");
+  expect_error(d, 5, 24, "parameter 'count' of node 'c' is given twice");
+}
+
 TEST(GraphValidation, ClientMustBeWiredToAServiceOfTheRightTypes) {
   auto d = errors_of(
       "graph: t\nnodes:\n  c: {type: counter}\n  m:\n    type: monitor\n    clients: {total: "
