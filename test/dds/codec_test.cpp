@@ -457,6 +457,23 @@ TEST(Ros2, PointCloudLayoutIsPointCloud2OfFloatXyz) {
   EXPECT_EQ(back->stamp, m.stamp);
 }
 
+// Found by fuzz/dds_decode_fuzzer.cpp (a timeout): a PointCloud2 of width 0 and height 2^32-1
+// walked four billion empty rows. It is an empty cloud.
+TEST(Ros2, FuzzAZeroWidthCloudOfHugeHeightIsEmptyAtOnce) {
+  const dds::Codec* c = dds::find_ros2_codec("dfg.msg.PointCloud");
+  ASSERT_NE(c, nullptr);
+  msg::PointCloud m;
+  dds::Arena a;
+  void* s = a.alloc(c->descriptor()->m_size);
+  c->encode(m, s, a);
+  auto& cloud = *static_cast<sensor_msgs_msg_dds__PointCloud2_*>(s);
+  cloud.width = 0;
+  cloud.height = 0xFFFFFFFFu;
+  cloud.row_step = 0;
+  auto back = std::static_pointer_cast<const msg::PointCloud>(c->decode(s));
+  EXPECT_TRUE(back->points.empty());
+}
+
 TEST(Ros2, NavdataOrientationRoundTripsThroughTheQuaternion) {
   const dds::Codec* c = dds::find_ros2_codec("dfg.msg.Imu");
   msg::Imu m;

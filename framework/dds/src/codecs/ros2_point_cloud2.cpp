@@ -65,7 +65,9 @@ class Ros2PointCloudCodec final
                                             " bytes for " + std::to_string(n) + " points");
     m.points.resize(n);
     std::size_t i = 0;
-    for (std::uint32_t r = 0; r < c.height; ++r)
+    // n == 0 (width 0): no rows to walk, however many the height says (2^32 empty rows took
+    // seconds; found by fuzz/dds_decode_fuzzer.cpp as a timeout).
+    for (std::uint32_t r = 0; n > 0 && r < c.height; ++r)
       for (std::uint32_t col = 0; col < c.width; ++col, ++i) {
         const std::uint8_t* p =
             c.data._buffer + std::size_t{r} * c.row_step + std::size_t{col} * c.point_step;
