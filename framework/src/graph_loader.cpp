@@ -140,6 +140,21 @@ std::vector<Diagnostic> sorted(std::vector<Diagnostic> d) {
   return d;
 }
 
+// The parsed graph schema, built once per process and only read after: it is a constant
+// compiled into the library, and parsing it took about 20 ms of every load under the
+// sanitizers (most of the time of a small graph; fuzz/graph_loader_fuzzer.cpp runs many).
+const valijson::Schema& graph_schema() {
+  static const std::unique_ptr<const valijson::Schema> schema = [] {
+    auto s = std::make_unique<valijson::Schema>();
+    nlohmann::json doc = nlohmann::json::parse(detail::kGraphSchemaJson);
+    valijson::SchemaParser parser;
+    valijson::adapters::NlohmannJsonAdapter adapter(doc);
+    parser.populateSchema(adapter, *s);
+    return std::unique_ptr<const valijson::Schema>(std::move(s));
+  }();
+  return *schema;
+}
+
 class Loader {
  public:
   Loader(const Catalog& catalog, const LoadOptions& options)
@@ -148,7 +163,7 @@ class Loader {
   GraphSpec load(const std::string& text, const std::string& file) {
     YAML::Node root;
     if (!parse(text, file, root)) throw GraphError(diags_);
-    if (!check_schema(root, file)) throw GraphError(sorted(diags_));
+    if (!unique_keys(root, file, "") || !check_schema(root, file)) throw GraphError(sorted(diags_));
     GraphSpec g;
     g.file = file;
     read_top(root, file, g);
@@ -183,23 +198,61 @@ class Loader {
     return true;
   }
 
+  // --- keys given twice -------------------------------------------------------------------
+  // yaml-cpp keeps both entries of a key given twice in one map. The schema stage sees the last
+  // (through Value::Map), node["key"] below reads the first, so a first entry of any shape
+  // slipped past the schema (found by fuzz/graph_loader_fuzzer.cpp: a node given twice, first
+  // as a scalar, threw YAML::BadSubscript out of the loader). Every such key is an error, before
+  // anything else reads the file. `prefix` is the include prefix of the file's node ids.
+  bool unique_keys(const YAML::Node& root, const std::string& file, const std::string& prefix) {
+    const std::size_t before = diags_.size();
+    walk_keys(root, file, prefix, {});
+    return diags_.size() == before;
+  }
+  void walk_keys(const YAML::Node& n, const std::string& file, const std::string& prefix,
+                 const std::vector<std::string>& path) {
+    if (n.IsSequence()) {
+      for (const auto& e : n) walk_keys(e, file, prefix, path);
+      return;
+    }
+    if (!n.IsMap()) return;
+    std::set<std::string> seen;
+    for (const auto& kv : n) {
+      const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string();
+      if (kv.first.IsScalar() && !seen.insert(key).second) {
+        std::string msg;
+        if (path.size() == 1 && path[0] == "nodes")
+          msg = "duplicate node id '" + prefix + key + "'";
+        else if (path.size() == 3 && path[0] == "nodes" && path[2] == "inputs")
+          msg = "input '" + key + "' of node '" + prefix + path[1] +
+                "' is wired twice (one producer per input)";
+        else if (path.size() == 3 && path[0] == "nodes" && path[2] == "params")
+          msg = "parameter '" + key + "' of node '" + prefix + path[1] + "' is given twice";
+        else {
+          std::string where;
+          for (const auto& p : path) where += (where.empty() ? "" : ".") + p;
+          msg = "key '" + key + "' is given twice" +
+                (where.empty() ? std::string(" at the top level") : " in '" + where + "'");
+        }
+        error(at(file, kv.first.Mark()), msg);
+      }
+      std::vector<std::string> sub = path;
+      sub.push_back(key);
+      walk_keys(kv.second, file, prefix, sub);
+    }
+  }
+
   // --- JSON Schema stage ---------------------------------------------------------------
   bool check_schema(const YAML::Node& root, const std::string& file) {
-    if (!schema_) {
-      schema_ = std::make_shared<valijson::Schema>();
-      schema_doc_ = nlohmann::ordered_json::parse(detail::kGraphSchemaJson);
-      nlohmann::json doc = nlohmann::json::parse(detail::kGraphSchemaJson);
-      valijson::SchemaParser parser;
-      valijson::adapters::NlohmannJsonAdapter adapter(doc);
-      parser.populateSchema(adapter, *schema_);
-    }
+    if (schema_doc_.is_null()) schema_doc_ = nlohmann::ordered_json::parse(detail::kGraphSchemaJson);
+    const valijson::Schema& schema = graph_schema();
     // Validated as JSON converted with YAML's own scalar typing, so that the schema's types
     // are checked strictly (valijson's yaml-cpp adapter sees every scalar as a string).
     nlohmann::json doc = to_json(detail::yaml_to_value(root));
     valijson::Validator validator(valijson::Validator::kStrongTypes);
     valijson::ValidationResults results;
     valijson::adapters::NlohmannJsonAdapter target(doc);
-    if (validator.validate(*schema_, target, &results)) return true;
+    if (validator.validate(schema, target, &results)) return true;
     // valijson reports a problem and then every enclosing constraint that failed because of
     // it; keep the deepest message of each path and word it for a graph-file author.
     std::map<std::vector<std::string>, std::string> deepest;
@@ -722,7 +775,7 @@ class Loader {
     ss << in.rdbuf();
     YAML::Node child;
     if (!parse(ss.str(), path, child)) return {};
-    if (!check_schema(child, path)) return {};
+    if (!unique_keys(child, path, prefix + id + ".") || !check_schema(child, path)) return {};
     // The subgraph's own parameters: defaults from its file, values from the include node.
     Value::Map args;
     if (child["params"]) {
@@ -933,7 +986,6 @@ class Loader {
   const Catalog& catalog_;
   const LoadOptions& options_;
   std::vector<Diagnostic> diags_;
-  std::shared_ptr<valijson::Schema> schema_;
   nlohmann::ordered_json schema_doc_;  // for naming the keys a map allows
   Value::Map hosts_;
   ErrorPolicy default_policy_ = ErrorPolicy::kStop;
