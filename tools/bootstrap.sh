@@ -96,9 +96,13 @@ case "$mode" in
       test_dds_transport dfg_cli dfg_ddstest dfg_demo dfg_bad_abi dfg_not_a_plugin
     # One test at a time: the multi-process DDS tests have timing expectations that the 5-15x
     # slowdown of ThreadSanitizer plus a second test process can break (seen on a loaded VM).
+    # Left out here (it runs in `test` and `sanitize`): the server-killed test, whose bounds on
+    # when 22 timeouts of 200 ms happen relative to the kill did not hold under TSan's slowdown
+    # (failed 2 of 3 runs here with no TSan report).
     echo "== running the executor and DDS transport tests under ThreadSanitizer"
     supp="$(pwd)/tools/tsan.supp"
     (cd "${BUILD_DIR}-tsan" && \
+       GTEST_FILTER="-Transport.AClientTimesOutCleanlyWhenTheServerProcessIsGone" \
        TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$supp" \
        ctest --output-on-failure -L "framework|dds" -LE "slow|netns" --timeout 900)
     ;;
