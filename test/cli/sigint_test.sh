@@ -6,7 +6,10 @@ dfg=$1; src=$2
 out=$(mktemp)
 "$dfg" run "$src/graphs/examples/demo.yaml" --set counter.count=0 >"$out" 2>&1 &
 pid=$!
-sleep 1.5
+# SIGINT once the graph runs (its first printed value): on a loaded machine the start-up
+# itself may take longer than a fixed sleep, and a signal before dfg blocks it kills it.
+for i in $(seq 1 200); do grep -q "\[print\] stamp" "$out" && break; sleep 0.1; done
+sleep 0.5
 kill -INT $pid
 wait $pid; rc=$?
 cat "$out"
