@@ -127,6 +127,12 @@ struct ExecutorCore {
   std::uint64_t timer_order = 0;
   bool timer_stop = false;
   std::thread timer_thread;
+  // the watchdog thread (only when a node has `watchdog:`), for both clocks
+  std::mutex watch_stop_mu;
+  std::condition_variable watch_stop_cv;
+  bool watch_stop = false;
+  std::thread watchdog_thread;
+  void watchdog_loop();
 
   // deterministic: event queue
   struct Event {
@@ -281,6 +287,13 @@ struct NodeRt {
   // `counters` (a race ThreadSanitizer found between a timer overrun and the node's own count()),
   // merged into them as "timer_overrun" by collect_metrics().
   std::atomic<std::int64_t> timer_overruns{0};
+  // watchdog (graph file `watchdog: S`): when the running callback began (steady ns, 0: none),
+  // read by the watchdog thread; its trigger under watch_mu; expiries counted like overruns.
+  std::atomic<Nanos> busy_since{0};
+  std::atomic<bool> watchdog_fired{false};
+  std::mutex watch_mu;
+  std::string watch_trigger;
+  std::atomic<std::int64_t> watchdog_expired{0};
 
   bool blocked_by_backpressure() const {
     for (const auto& [to, input] : block_routes)
@@ -617,6 +630,11 @@ bool ExecutorCore::run_one(NodeRt* n, int tid) {
   n->trigger = std::move(trig);
   NodeContext ctx(*n);
   Nanos t0 = steady_now();
+  if (n->spec->watchdog) {
+    std::lock_guard<std::mutex> lock(n->watch_mu);
+    n->watch_trigger = n->trigger;
+    n->busy_since.store(t0);
+  }
   bool threw = false;
   std::string what;
   try {
@@ -629,6 +647,11 @@ bool ExecutorCore::run_one(NodeRt* n, int tid) {
     what = "unknown exception";
   }
   Nanos dur = steady_now() - t0;
+  if (n->spec->watchdog) {
+    n->busy_since.store(0);
+    if (n->watchdog_fired.exchange(false))
+      n->logger->warn("watchdog: process({}) returned after {:.3f} s", n->trigger, to_seconds(dur));
+  }
   n->hist.add(dur);
   if (tracing) {
     std::lock_guard<std::mutex> lock(trace_mu);
@@ -816,6 +839,41 @@ void ExecutorCore::worker_loop(int tid) {
       ready_cv.notify_one();
     } else {
       state_cv.notify_all();  // the monitor may be waiting for idleness
+    }
+  }
+}
+
+// Reports a node whose callback has run longer than its `watchdog:` (it is hung, or far too slow
+// for its graph). A callback cannot be stopped from outside without corrupting the node, so the
+// graph runs on: the node's consumers see no new messages, which their own fail-safes handle
+// (the controller hovers on a late pose or map, or on a query without reply).
+void ExecutorCore::watchdog_loop() {
+  Nanos period = from_millis(250);
+  for (const auto& n : nodes)
+    if (n->spec->watchdog)
+      period = std::min(period, std::max(from_millis(5), *n->spec->watchdog / 4));
+  std::unique_lock<std::mutex> lock(watch_stop_mu);
+  while (!watch_stop) {
+    watch_stop_cv.wait_for(lock, std::chrono::nanoseconds(period));
+    const Nanos now_s = steady_now();
+    for (const auto& n : nodes) {
+      if (!n->spec->watchdog) continue;
+      const Nanos since = n->busy_since.load();
+      if (since == 0 || now_s - since <= *n->spec->watchdog || n->watchdog_fired.load()) continue;
+      std::string trig;
+      {
+        std::lock_guard<std::mutex> wl(n->watch_mu);
+        if (n->busy_since.load() != since) continue;  // it returned meanwhile
+        trig = n->watch_trigger;
+      }
+      n->watchdog_fired.store(true);
+      ++n->watchdog_expired;
+      log->error(
+          "watchdog: node '{}' ({}) has been in process({}) for {:.3f} s (watchdog {:.3f} s): hung "
+          "or far "
+          "too slow; its outputs have stopped",
+          n->spec->id, n->spec->type, trig, to_seconds(now_s - since),
+          to_seconds(*n->spec->watchdog));
     }
   }
 }
@@ -1063,10 +1121,21 @@ RunResult ExecutorCore::run() {
     }
   }
   if (started == nodes.size()) {
+    const bool watched = std::any_of(nodes.begin(), nodes.end(),
+                                     [](const auto& n) { return n->spec->watchdog.has_value(); });
+    if (watched) watchdog_thread = std::thread([this] { watchdog_loop(); });
     if (deterministic())
       run_deterministic(result);
     else
       run_live(result);
+    if (watched) {
+      {
+        std::lock_guard<std::mutex> lock(watch_stop_mu);
+        watch_stop = true;
+      }
+      watch_stop_cv.notify_all();
+      watchdog_thread.join();
+    }
   }
   if (deterministic() && options.step_clock) options.step_clock->leave();
   // stop() in graph order.
@@ -1125,6 +1194,7 @@ std::vector<NodeMetrics> ExecutorCore::collect_metrics() {
     m.total = n->hist.total();
     for (const auto& [k, v] : n->counters) m.counters[k] = v;
     if (const std::int64_t o = n->timer_overruns.load()) m.counters["timer_overrun"] += o;
+    if (const std::int64_t w = n->watchdog_expired.load()) m.counters["watchdog_expired"] += w;
     out.push_back(std::move(m));
   }
   return out;

@@ -83,6 +83,7 @@ struct RawNode {
   std::map<std::string, SourceLocation> param_where;
   LatencyModel latency;
   std::optional<ErrorPolicy> on_error;
+  std::optional<Nanos> watchdog;
   SourceLocation where, type_where;
 };
 
@@ -244,7 +245,8 @@ class Loader {
 
   // --- JSON Schema stage ---------------------------------------------------------------
   bool check_schema(const YAML::Node& root, const std::string& file) {
-    if (schema_doc_.is_null()) schema_doc_ = nlohmann::ordered_json::parse(detail::kGraphSchemaJson);
+    if (schema_doc_.is_null())
+      schema_doc_ = nlohmann::ordered_json::parse(detail::kGraphSchemaJson);
     const valijson::Schema& schema = graph_schema();
     // Validated as JSON converted with YAML's own scalar typing, so that the schema's types
     // are checked strictly (valijson's yaml-cpp adapter sees every scalar as a string).
@@ -594,6 +596,7 @@ class Loader {
       }
       if (n["on_error"])
         raw.on_error = n["on_error"].Scalar() == "drop" ? ErrorPolicy::kDrop : ErrorPolicy::kStop;
+      if (n["watchdog"]) raw.watchdog = from_seconds(n["watchdog"].as<double>());
       if (!hosts_.empty() && raw.host.empty()) {
         std::vector<std::string> known;
         for (const auto& [h, _] : hosts_) known.push_back(h);
@@ -796,7 +799,7 @@ class Loader {
         args[name] = detail::yaml_to_value(p.second);
       }
     }
-    if (n["latency"] || n["on_error"] || n["type"])
+    if (n["latency"] || n["on_error"] || n["watchdog"] || n["type"])
       error(where, "an include node takes include, host, params and inputs only");
     stack.push_back(path);
     Scope s = flatten(child, path, prefix + id + ".", args, host, stack);
@@ -863,6 +866,7 @@ class Loader {
       spec.host = raw.host;
       spec.latency = raw.latency;
       spec.on_error = raw.on_error.value_or(default_policy_);
+      spec.watchdog = raw.watchdog;
       spec.where = raw.where;
       g.nodes.push_back(std::move(spec));
     }

@@ -2,6 +2,7 @@
 // services, error policies, shutdown, tracing.
 #include <gtest/gtest.h>
 
+#include <spdlog/sinks/ostream_sink.h>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -515,4 +516,41 @@ TEST(Harness, LatestSyncGivesTheNewestOfTheOtherInput) {
   ASSERT_EQ(out.size(), 2u);
   EXPECT_EQ(out[0]->value, -1.0);
   EXPECT_EQ(out[1]->value, 7.0);
+}
+
+// A node whose callback runs longer than its `watchdog:` is reported by name (log and the
+// counter "watchdog_expired", once per callback) while the graph runs on; a node within its
+// watchdog is not reported.
+TEST(Executor, WatchdogReportsAHungCallbackByName) {
+  auto g = graph(R"(graph: t
+clock: wall
+nodes:
+  c: {type: counter, params: {count: 3, rate_hz: 100}}
+  hung: {type: slow, inputs: {in: c/out}, params: {cost_ms: 300}, watchdog: 0.1}
+  fine: {type: slow, inputs: {in: c/out}, params: {cost_ms: 300}, watchdog: 2}
+)");
+  std::ostringstream log;
+  dfg::RunOptions o;
+  o.log_sink = std::make_shared<spdlog::sinks::ostream_sink_mt>(log);
+  auto r = dfg::Executor(g, catalog(), o).run();
+  EXPECT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(metrics_of(r, "hung").outputs[0].published, 3) << "the graph runs on";
+  EXPECT_EQ(metrics_of(r, "hung").counters.count("watchdog_expired")
+                ? metrics_of(r, "hung").counters.at("watchdog_expired")
+                : 0,
+            3);
+  EXPECT_EQ(metrics_of(r, "fine").counters.count("watchdog_expired"), 0u);
+  EXPECT_NE(log.str().find("watchdog: node 'hung' (slow) has been in process(in)"),
+            std::string::npos)
+      << log.str();
+  EXPECT_EQ(log.str().find("node 'fine'"), std::string::npos) << log.str();
+}
+
+TEST(Executor, WatchdogMustBePositive) {
+  try {
+    graph("graph: t\nnodes:\n  c: {type: counter, watchdog: 0}\n");
+    FAIL() << "a watchdog of 0 s was accepted";
+  } catch (const dfg::GraphError& e) {
+    EXPECT_NE(std::string(e.what()).find("watchdog"), std::string::npos) << e.what();
+  }
 }

@@ -61,6 +61,9 @@ struct NodeSpec {
   Params params;     ///< resolved: defaults filled in, every value checked
   LatencyModel latency;
   ErrorPolicy on_error = ErrorPolicy::kStop;
+  /// Graph file `watchdog: S`: a callback (process) running longer than this (wall time) is
+  /// reported by name as hung, and counted "watchdog_expired"; the graph runs on.
+  std::optional<Nanos> watchdog;
   SourceLocation where;
 };
 
