@@ -3,6 +3,7 @@
 // `dfg` with its output in a log, reading files back.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -64,6 +65,9 @@ inline Proc spawn(const std::string& exe, const std::vector<std::string>& args,
   p.pid = fork();
   if (p.pid == 0) {
     setpgid(0, 0);
+    // Dies with the test: a test killed by ctest's timeout must not leave a dfg process behind
+    // on its DDS domain (one left by a timed-out run answered another run's calls).
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
     FILE* f = std::fopen(log.c_str(), "w");
     if (f) {
       dup2(fileno(f), STDOUT_FILENO);

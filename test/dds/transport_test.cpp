@@ -22,6 +22,7 @@
 #include "dfg_image.h"
 #include "dfg_pose.h"
 #include "messages.hpp"
+#include "processes.hpp"
 
 using namespace dfg;
 using namespace std::chrono_literals;
@@ -32,83 +33,16 @@ struct Env {
   Env() { setenv("DFG_PLUGIN_PATH", DFG_DDS_TEST_PLUGIN_DIR, 0); }
 } g_env;
 
-/// A folder for one test's files, removed afterwards unless the test failed.
-struct TempDir {
-  std::string path;
-  TempDir() {
-    char tmpl[] = "/tmp/dfg_dds_test_XXXXXX";
-    const char* d = mkdtemp(tmpl);
-    path = d ? d : "/tmp";
-  }
-  ~TempDir() {
-    if (!::testing::Test::HasFailure() && path.rfind("/tmp/dfg_dds_test_", 0) == 0)
-      std::system(("rm -rf '" + path + "'").c_str());
-  }
-};
-
-void write_file(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
-
-std::string slurp(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using testproc::lines;
+using testproc::Proc;
+using testproc::slurp;
+using testproc::TempDir;
+using testproc::wait_exit;
+using testproc::write_file;
 
 /// `dfg` with arguments, output to `log`, in a process group of its own.
-struct Proc {
-  pid_t pid = -1;
-  std::string log;
-};
-
 Proc spawn(const std::vector<std::string>& args, const std::string& log) {
-  Proc p;
-  p.log = log;
-  p.pid = fork();
-  if (p.pid == 0) {
-    setpgid(0, 0);
-    FILE* f = std::fopen(log.c_str(), "w");
-    if (f) {
-      dup2(fileno(f), STDOUT_FILENO);
-      dup2(fileno(f), STDERR_FILENO);
-    }
-    std::vector<std::string> a{DFG_BIN};
-    a.insert(a.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (auto& s : a) argv.push_back(s.data());
-    argv.push_back(nullptr);
-    execv(DFG_BIN, argv.data());
-    _exit(127);
-  }
-  return p;
-}
-
-/// The exit status, or -1 after `timeout` (the process is then killed).
-int wait_exit(Proc& p, double timeout) {
-  auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);
-  for (;;) {
-    int st = 0;
-    pid_t r = waitpid(p.pid, &st, WNOHANG);
-    if (r == p.pid) {
-      p.pid = -1;
-      return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-    }
-    if (std::chrono::steady_clock::now() > end) {
-      kill(p.pid, SIGKILL);
-      waitpid(p.pid, &st, 0);
-      p.pid = -1;
-      return -1;
-    }
-    std::this_thread::sleep_for(20ms);
-  }
-}
-
-std::vector<std::string> lines(const std::string& path) {
-  std::vector<std::string> out;
-  std::ifstream f(path);
-  for (std::string l; std::getline(f, l);)
-    if (!l.empty()) out.push_back(l);
-  return out;
+  return testproc::spawn(DFG_BIN, args, log);
 }
 
 /// The values a demo printer wrote ('stamp seq value' lines).
@@ -443,17 +377,19 @@ TEST(Transport, TheGroundProcessKilledAndRestartedWhileTheDroneRunsOn) {
 TEST(Transport, AnEdgeDeadlineMissIsCountedOnBothSides) {
   TempDir tmp;
   const std::string& dir = tmp.path;
-  write_file(dir + "/g.yaml", "graph: deadline\n"
-                              "hosts:\n"
-                              "  drone: {domain: 156, wait_for_peers: 20}\n"
-                              "  ground: {domain: 156}\n"
-                              "nodes:\n"
-                              "  counter: {type: counter, host: drone, params: {count: 6, rate_hz: 5}}\n"
-                              "  print:\n"
-                              "    type: printer\n"
-                              "    host: ground\n"
-                              "    inputs: {in: {from: counter/out, deadline: 0.05}}\n");
-  Proc ground = spawn({"run", dir + "/g.yaml", "--host", "ground", "--duration", "30"}, dir + "/ground.log");
+  write_file(dir + "/g.yaml",
+             "graph: deadline\n"
+             "hosts:\n"
+             "  drone: {domain: 156, wait_for_peers: 20}\n"
+             "  ground: {domain: 156}\n"
+             "nodes:\n"
+             "  counter: {type: counter, host: drone, params: {count: 6, rate_hz: 5}}\n"
+             "  print:\n"
+             "    type: printer\n"
+             "    host: ground\n"
+             "    inputs: {in: {from: counter/out, deadline: 0.05}}\n");
+  Proc ground =
+      spawn({"run", dir + "/g.yaml", "--host", "ground", "--duration", "30"}, dir + "/ground.log");
   Proc drone = spawn({"run", dir + "/g.yaml", "--host", "drone"}, dir + "/drone.log");
   EXPECT_EQ(wait_exit(drone, 30), 0) << slurp(dir + "/drone.log");
   EXPECT_EQ(wait_exit(ground, 30), 0) << slurp(dir + "/ground.log");
@@ -467,19 +403,20 @@ TEST(Transport, AnEdgeDeadlineMissIsCountedOnBothSides) {
 TEST(Transport, QosFollowsTheEdge) {
   Catalog catalog = Catalog::from_search_path();
   ASSERT_NE(catalog.find("all_types_sink"), nullptr);
-  GraphSpec g = load_graph_text("graph: qos\n"
-                                "hosts: {producer: {domain: 157}, consumer: {domain: 157}}\n"
-                                "nodes:\n"
-                                "  src: {type: all_types_source, host: producer}\n"
-                                "  sink:\n"
-                                "    type: all_types_sink\n"
-                                "    host: consumer\n"
-                                "    inputs:\n"
-                                "      image: {from: src/image, queue: 1}\n"
-                                "      pose: {from: src/pose, queue: 1}\n"
-                                "      point_cloud: src/point_cloud\n"
-                                "  local: {type: all_types_sink, host: producer, inputs: {image: src/image}}\n",
-                                "qos.yaml", catalog);
+  GraphSpec g = load_graph_text(
+      "graph: qos\n"
+      "hosts: {producer: {domain: 157}, consumer: {domain: 157}}\n"
+      "nodes:\n"
+      "  src: {type: all_types_source, host: producer}\n"
+      "  sink:\n"
+      "    type: all_types_sink\n"
+      "    host: consumer\n"
+      "    inputs:\n"
+      "      image: {from: src/image, queue: 1}\n"
+      "      pose: {from: src/pose, queue: 1}\n"
+      "      point_cloud: src/point_cloud\n"
+      "  local: {type: all_types_sink, host: producer, inputs: {image: src/image}}\n",
+      "qos.yaml", catalog);
   GraphSpec g2 = g;
   dds::HostLink consumer(g, catalog, "consumer");
   RunOptions oc;
@@ -500,7 +437,8 @@ TEST(Transport, QosFollowsTheEdge) {
   producer.attach(ex2);
   std::map<std::string, std::string> written;
   for (const auto& e : producer.endpoints())
-    if (e.kind == dds::LinkEndpoint::Kind::kWriter) written[e.topic] = e.peer + (e.reliable ? "" : " (best effort)");
+    if (e.kind == dds::LinkEndpoint::Kind::kWriter)
+      written[e.topic] = e.peer + (e.reliable ? "" : " (best effort)");
   EXPECT_EQ(written.size(), 3u);
   EXPECT_EQ(written["dfg/src/image"], "sink/image (best effort)");
   EXPECT_EQ(written["dfg/src/pose"], "sink/pose");
@@ -508,19 +446,24 @@ TEST(Transport, QosFollowsTheEdge) {
 
 TEST(Transport, AGraphWithoutHostsOrAnUnknownHostIsRefused) {
   Catalog catalog = Catalog::from_search_path();
-  GraphSpec one = load_graph_text("graph: one\nnodes:\n  c: {type: counter}\n", "one.yaml", catalog);
+  GraphSpec one =
+      load_graph_text("graph: one\nnodes:\n  c: {type: counter}\n", "one.yaml", catalog);
   EXPECT_THROW(dds::HostLink(one, catalog, "drone"), std::invalid_argument);
-  GraphSpec two = load_graph_text("graph: two\nhosts: {a: {}, b: {}}\nnodes:\n  c: {type: counter, host: a}\n",
-                                  "two.yaml", catalog);
+  GraphSpec two =
+      load_graph_text("graph: two\nhosts: {a: {}, b: {}}\nnodes:\n  c: {type: counter, host: a}\n",
+                      "two.yaml", catalog);
   try {
     dds::HostLink link(two, catalog, "c");
     FAIL() << "an unknown host was accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("no host 'c' (the graph declares: a, b)"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("no host 'c' (the graph declares: a, b)"),
+              std::string::npos)
+        << e.what();
   }
-  GraphSpec split = load_graph_text("graph: s\nhosts: {a: {domain: 1}, b: {domain: 2}}\nnodes:\n"
-                                    "  c: {type: counter, host: a}\n  p: {type: printer, host: b, inputs: {in: c/out}}\n",
-                                    "s.yaml", catalog);
+  GraphSpec split = load_graph_text(
+      "graph: s\nhosts: {a: {domain: 1}, b: {domain: 2}}\nnodes:\n"
+      "  c: {type: counter, host: a}\n  p: {type: printer, host: b, inputs: {in: c/out}}\n",
+      "s.yaml", catalog);
   try {
     dds::HostLink link(split, catalog, "a");
     FAIL() << "hosts in different domains were accepted";
