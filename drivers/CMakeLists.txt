@@ -1,12 +1,12 @@
 # dfg_drivers: code shared by the real-drone nodes (tello, ardrone): H.264 decoding with FFmpeg's
-# libavcodec and the camera calibration file. A static library outside framework/ (the core does
+# libavcodec, the camera calibration file and non-blocking sockets. A static library outside framework/ (the core does
 # not depend on FFmpeg) and outside nodes/ (every folder there is a plugin).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(DFG_FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavutil libswscale)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 
 add_library(dfg_drivers STATIC src/h264_decoder.cpp src/camera_calibration.cpp src/camera_model.cpp
-                               src/image_message.cpp)
+                               src/image_message.cpp src/sockets.cpp)
 target_include_directories(dfg_drivers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(dfg_drivers SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 # dfg::framework for the message types only (dfg/msg/image.hpp).

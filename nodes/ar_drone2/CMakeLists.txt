@@ -2,7 +2,7 @@
 # 5555 decoded by dfg_drivers' libavcodec decoder).
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 dfg_add_node(NAME ar_drone2
-  SOURCES ar_drone2.cpp navdata.cpp at_commands.cpp config_session.cpp pave.cpp sockets.cpp
+  SOURCES ar_drone2.cpp navdata.cpp at_commands.cpp config_session.cpp pave.cpp
   LIBS dfg_drivers opencv_core)
 dfg_add_node_test(NAME ar_drone2
   SOURCES test/protocol_test.cpp test/node_test.cpp test/video_test.cpp

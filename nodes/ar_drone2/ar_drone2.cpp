@@ -248,10 +248,10 @@ void ArDrone2::stop(Context& ctx) {
   record_.close();
 }
 
-void ArDrone2::on_navdata(Context& ctx, const std::vector<std::uint8_t>& d) {
+void ArDrone2::on_navdata(Context& ctx, const std::string& d) {
   using L = msg::ControllerState::Level;
   std::string err;
-  auto n = parse_navdata(d.data(), d.size(), &err);
+  auto n = parse_navdata(reinterpret_cast<const std::uint8_t*>(d.data()), d.size(), &err);
   if (!n) {
     ctx.count("dropped_bad_navdata");
     ctx.log().warn("ar_drone2: navdata datagram of {} bytes dropped ({})", d.size(), err);
@@ -392,7 +392,7 @@ void ArDrone2::poll_video(Context& ctx) {
       ctx.log().warn("ar_drone2: video: {} bytes without PaVE framing skipped (resync)", n);
     }
   }
-  if (r == TcpClient::Read::kClosed || !video_.is_open()) {
+  if (r == drivers::TcpClient::Read::kClosed || !video_.is_open()) {
     // a connection that never came up (drone off, port closed) is no disconnection
     ctx.count(was_established || !buf.empty() ? "video_disconnected" : "video_connect_failed");
     ctx.log().warn("ar_drone2: video stream {} ({}); trying again in {:.1f} s",

@@ -12,9 +12,9 @@
 #include "dfg/msg/control.hpp"
 #include "dfg/msg/image.hpp"
 #include "dfg/node.hpp"
+#include "dfg_drivers/sockets.hpp"
 #include "navdata.hpp"
 #include "pave.hpp"
-#include "sockets.hpp"
 
 #include "dfg_drivers/camera_calibration.hpp"
 
@@ -39,7 +39,7 @@ class ArDrone2 final : public Node {
   void send_at(Context& ctx);
   std::uint32_t ref_bits(Context& ctx);
   void on_command(Context& ctx, const msg::VelocityCommand& c);
-  void on_navdata(Context& ctx, const std::vector<std::uint8_t>& d);
+  void on_navdata(Context& ctx, const std::string& d);
   void on_video_frame(Context& ctx, const PaveFrame& f, Nanos stamp);
   void publish_frames(Context& ctx);
   void status(Context& ctx, msg::ControllerState::Level level, const std::string& state,
@@ -58,7 +58,7 @@ class ArDrone2 final : public Node {
   std::optional<drivers::CameraCalibration> calibration_;  ///< from the calibration file
 
   // link
-  UdpSocket nav_sock_, at_sock_;
+  drivers::UdpSocket nav_sock_, at_sock_;
   AtSequence seq_;
   ConfigSession config_;
   Nanos next_wakeup_ = 0;
@@ -75,7 +75,7 @@ class ArDrone2 final : public Node {
   Nanos last_cmd_time_ = 0;
 
   // video
-  TcpClient video_;
+  drivers::TcpClient video_;
   Nanos next_video_try_ = 0;
   PaveDepacketizer pave_;
   std::unique_ptr<drivers::H264Decoder> decoder_;

@@ -5,9 +5,9 @@
 
 #include "dfg/msg/control.hpp"
 #include "dfg/node.hpp"
+#include "dfg_drivers/sockets.hpp"
 #include "tello_protocol.hpp"
 #include "tello_video.hpp"
-#include "udp_socket.hpp"
 
 namespace dfg::tello {
 
@@ -38,7 +38,7 @@ class Tello final : public Node {
   bool land_on_stop_;
   RcLimits lim_;
 
-  UdpSocket cmd_sock_, state_sock_;
+  drivers::UdpSocket cmd_sock_, state_sock_;
   bool connected_ = false;
   Nanos next_handshake_ = 0;
   Nanos connected_at_ = 0;

@@ -12,7 +12,7 @@
 #include "dfg/time.hpp"
 #include "dfg_drivers/camera_calibration.hpp"
 #include "dfg_drivers/h264_decoder.hpp"
-#include "udp_socket.hpp"
+#include "dfg_drivers/sockets.hpp"
 
 namespace dfg::tello {
 
@@ -53,7 +53,7 @@ class TelloVideo {
 
  private:
   Settings s_;
-  UdpSocket socket_;
+  drivers::UdpSocket socket_;
   std::ofstream record_;
   drivers::H264Decoder decoder_;
   std::vector<std::uint8_t> buffer_;

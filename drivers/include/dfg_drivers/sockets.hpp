@@ -1,14 +1,13 @@
 #pragma once
-// Non-blocking IPv4 sockets (POSIX only): UDP for navdata and AT commands, a TCP client for the
-// video stream. (nodes/tello has the same UDP socket; a node may not include another node, and
-// a shared home for both, drivers/, is named in the README's open points.)
+// Non-blocking IPv4 sockets (POSIX only) for the real-drone nodes: UDP for commands, state,
+// navdata and the Tello's video, a TCP client for the AR.Drone's video stream.
 #include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
-namespace dfg::ar_drone2 {
+namespace dfg::drivers {
 
 class UdpSocket {
  public:
@@ -22,12 +21,17 @@ class UdpSocket {
   void close();
   bool is_open() const { return fd_ >= 0; }
   int local_port() const;
+  /// Asks for a kernel receive buffer of `bytes` (capped by net.core.rmem_max); false on error.
+  bool set_receive_buffer(int bytes);
+  /// Sends one datagram to ip:port; false on error.
   bool send_to(const std::string& ip, int port, const void* data, std::size_t size);
   bool send_to(const std::string& ip, int port, const std::string& s) {
     return send_to(ip, port, s.data(), s.size());
   }
-  /// One datagram, or std::nullopt when none is waiting.
-  std::optional<std::vector<std::uint8_t>> receive();
+  /// One datagram (read whole, up to 64 KiB), or std::nullopt when none is waiting.
+  std::optional<std::string> receive();
+  /// One datagram into `buf` (up to `size` bytes); its length, or -1 when none is waiting.
+  long receive(std::uint8_t* buf, std::size_t size);
 
  private:
   int fd_ = -1;
@@ -57,4 +61,4 @@ class TcpClient {
   bool established_ = false;
 };
 
-}  // namespace dfg::ar_drone2
+}  // namespace dfg::drivers

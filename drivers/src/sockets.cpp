@@ -1,4 +1,4 @@
-#include "sockets.hpp"
+#include "dfg_drivers/sockets.hpp"
 
 #include <arpa/inet.h>
 #include <fcntl.h>
@@ -11,7 +11,7 @@
 #include <cerrno>
 #include <cstring>
 
-namespace dfg::ar_drone2 {
+namespace dfg::drivers {
 
 static bool make_addr(const std::string& ip, int port, sockaddr_in& a) {
   std::memset(&a, 0, sizeof a);
@@ -57,12 +57,22 @@ bool UdpSocket::send_to(const std::string& ip, int port, const void* data, std::
          static_cast<ssize_t>(size);
 }
 
-std::optional<std::vector<std::uint8_t>> UdpSocket::receive() {
+bool UdpSocket::set_receive_buffer(int bytes) {
+  return fd_ >= 0 && setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &bytes, sizeof bytes) == 0;
+}
+
+std::optional<std::string> UdpSocket::receive() {
   if (fd_ < 0) return std::nullopt;
-  std::uint8_t buf[65536];  // navdata is at most 4 KB; a larger datagram is still read whole
+  char buf[65536];  // a datagram is read whole (navdata is at most 4 KB, Tello state ~200 B)
   const ssize_t n = ::recv(fd_, buf, sizeof buf, 0);
   if (n < 0) return std::nullopt;
-  return std::vector<std::uint8_t>(buf, buf + n);
+  return std::string(buf, static_cast<std::size_t>(n));
+}
+
+long UdpSocket::receive(std::uint8_t* buf, std::size_t size) {
+  if (fd_ < 0) return -1;
+  const ssize_t n = ::recv(fd_, buf, size, 0);
+  return n < 0 ? -1 : static_cast<long>(n);
 }
 
 TcpClient::~TcpClient() { close(); }
@@ -132,4 +142,4 @@ TcpClient::Read TcpClient::read(std::vector<std::uint8_t>& out, std::size_t max,
   return got ? Read::kData : Read::kNone;
 }
 
-}  // namespace dfg::ar_drone2
+}  // namespace dfg::drivers
