@@ -24,7 +24,11 @@ endif()
 if(DFG_BUILD_TESTS AND _all_built)
   foreach(g ar_drone2_assisted ar_drone2_teleop)
     add_test(NAME validate_${g} COMMAND $<TARGET_FILE:dfg_cli> validate ${PROJECT_SOURCE_DIR}/graphs/${g}.yaml)
+    # Under the sanitize stage LeakSanitizer's tracer crashed (signal 11 in StopTheWorld) at the
+    # exit of these validations twice in one CI rehearsal, in parallel with the drone tests, and
+    # never alone; they run no node code (cli_validate_ok checks the same plugin loading with
+    # leak detection on), so leak detection is off for them only.
     set_tests_properties(validate_${g} PROPERTIES LABELS "cli" PASS_REGULAR_EXPRESSION "ok \\("
-      ENVIRONMENT "DFG_PLUGIN_PATH=${DFG_PLUGIN_BUILD_DIR}")
+      ENVIRONMENT "DFG_PLUGIN_PATH=${DFG_PLUGIN_BUILD_DIR};LSAN_OPTIONS=detect_leaks=0")
   endforeach()
 endif()
