@@ -4,8 +4,9 @@
 # deterministic clock) reproduces the ground side's outputs of the live run, message by message:
 # features, matches, relative poses, clouds and meshes identical (stamps and contents). The live
 # ground host may stop before the drone's last key image reaches it, so its channels may be a
-# prefix of the replay's (--prefix). The map is compared by its occupancy counts only: it crops
-# around the drone's latest pose when a cloud arrives, which on the wall clock depends on timing.
+# prefix of the replay's (--prefix). The map is compared by the clouds it integrated: it crops
+# around the drone's latest pose when a cloud arrives, which on the wall clock depends on timing
+# (its cell counts differed by a few percent in a sanitizer build).
 #   split_roundtrip_test.sh DFG_BINARY GRAPH WORK_DIR        exit 77: nodes or DDS missing
 set -uo pipefail
 dfg=$1; graph=$2; work=$3
@@ -28,7 +29,10 @@ stages=sift/features,matcher/matches,five_point/relative_pose,triangulator/cloud
 "$dfg" bag diff flight-ground.mcap ground-replay.mcap --topics $stages --prefix | tee diff.txt || fail "the ground's outputs differ"
 n=$(grep -E "^  bpa/mesh " diff.txt | awk '{print $7}')
 [ "${n:-0}" -ge 5 ] || fail "only ${n:-0} meshes compared"
-live=$("$dfg" bag echo flight-ground.mcap map/map | sed -E 's/.*seq ([0-9]+) .* ([0-9]+) occupied \/ ([0-9]+) free.*/\1 \2 \3/')
-replayed=$("$dfg" bag echo ground-replay.mcap map/map | sed -E 's/.*seq ([0-9]+) .* ([0-9]+) occupied \/ ([0-9]+) free.*/\1 \2 \3/' | head -n "$(echo "$live" | wc -l)")
-[ -n "$live" ] && [ "$live" = "$replayed" ] || { diff <(echo "$live") <(echo "$replayed"); fail "map occupancy differs"; }
+# the map: the same clouds integrated into each map message (its cells depend on the crop around
+# the drone's latest pose at a cloud's arrival, which on the wall clock follows timing)
+clouds() { "$dfg" bag echo "$1" map/map | sed -E 's/.*seq ([0-9]+) .* ([0-9]+) clouds.*/\1 \2/'; }
+live=$(clouds flight-ground.mcap)
+replayed=$(clouds ground-replay.mcap | head -n "$(echo "$live" | wc -l)")
+[ -n "$live" ] && [ "$live" = "$replayed" ] || { diff <(echo "$live") <(echo "$replayed"); fail "the maps integrated other clouds"; }
 echo "PASS"
