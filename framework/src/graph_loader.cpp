@@ -199,6 +199,11 @@ class Loader {
     return true;
   }
 
+  // Numbers are read with the typing the schema stage checked (yaml_to_value), not yaml-cpp's
+  // as<T>(), which accepts other spellings: a scalar the schema passed as a number must not
+  // throw here (the fuzzer found one).
+  static double number(const YAML::Node& n) { return detail::yaml_to_value(n).as_double(); }
+
   // --- keys given twice -------------------------------------------------------------------
   // yaml-cpp keeps both entries of a key given twice in one map. The schema stage sees the last
   // (through Value::Map), node["key"] below reads the first, so a first entry of any shape
@@ -478,7 +483,7 @@ class Loader {
           root["clock"].Scalar() == "deterministic" ? ClockKind::kDeterministic : ClockKind::kWall;
     if (root["on_error"])
       g.on_error = root["on_error"].Scalar() == "drop" ? ErrorPolicy::kDrop : ErrorPolicy::kStop;
-    if (root["duration"]) g.duration = root["duration"].as<double>();
+    if (root["duration"]) g.duration = number(root["duration"]);
     if (root["hosts"]) {
       for (const auto& kv : root["hosts"]) {
         g.hosts[kv.first.Scalar()] = detail::yaml_to_value(kv.second);
@@ -592,11 +597,11 @@ class Loader {
         if (l.Scalar() == "measured")
           raw.latency.kind = LatencyModel::Kind::kMeasured;
         else if (l.Scalar() != "none")
-          raw.latency = {LatencyModel::Kind::kFixed, from_seconds(l.as<double>())};
+          raw.latency = {LatencyModel::Kind::kFixed, from_seconds(number(l))};
       }
       if (n["on_error"])
         raw.on_error = n["on_error"].Scalar() == "drop" ? ErrorPolicy::kDrop : ErrorPolicy::kStop;
-      if (n["watchdog"]) raw.watchdog = from_seconds(n["watchdog"].as<double>());
+      if (n["watchdog"]) raw.watchdog = from_seconds(number(n["watchdog"]));
       if (!hosts_.empty() && raw.host.empty()) {
         std::vector<std::string> known;
         for (const auto& [h, _] : hosts_) known.push_back(h);
@@ -660,9 +665,11 @@ class Loader {
           } else {
             from = v["from"].Scalar();
             e.where = at(file, v["from"].Mark());
-            if (v["queue"]) e.queue = v["queue"].as<int>();
+            if (v["queue"])
+              e.queue = static_cast<int>(
+                  std::min<std::int64_t>(detail::yaml_to_value(v["queue"]).as_int(), 1 << 30));
             if (v["policy"]) e.policy = parse_queue_policy(v["policy"].Scalar());
-            if (v["deadline"]) e.deadline = from_seconds(v["deadline"].as<double>());
+            if (v["deadline"]) e.deadline = from_seconds(number(v["deadline"]));
           }
           bool ok = false;
           e.from = resolve(from, e.where, ok);

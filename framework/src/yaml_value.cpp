@@ -1,5 +1,6 @@
 #include "yaml_value.hpp"
 
+#include <cctype>
 #include <cerrno>
 #include <cstdlib>
 
@@ -12,7 +13,11 @@ static Value scalar_to_value(const YAML::Node& node) {
   if (s == "false" || s == "False" || s == "FALSE") return Value(false);
   if (s == "null" || s == "~" || s.empty()) return Value();
   // integers (decimal, optional sign); then floats (YAML 1.2 core schema incl. .inf/.nan)
-  {
+  // (strtoll/strtod skip leading white space such as a form feed, which YAML keeps in a plain
+  // scalar: a number starts with a digit, a sign or a point; found by the graph loader fuzzer)
+  const bool numeric_start =
+      std::isdigit(static_cast<unsigned char>(s[0])) || s[0] == '-' || s[0] == '+' || s[0] == '.';
+  if (numeric_start) {
     char* end = nullptr;
     errno = 0;
     long long i = std::strtoll(s.c_str(), &end, 10);
@@ -25,8 +30,6 @@ static Value scalar_to_value(const YAML::Node& node) {
   {
     char* end = nullptr;
     double d = std::strtod(s.c_str(), &end);
-    bool numeric_start = !s.empty() && (std::isdigit(static_cast<unsigned char>(s[0])) ||
-                                        s[0] == '-' || s[0] == '+' || s[0] == '.');
     if (numeric_start && end && *end == '\0') return Value(d);
   }
   return Value(s);

@@ -153,6 +153,23 @@ TEST(GraphValidation, FuzzAKeyGivenTwiceIsAnErrorNotAnException) {
   expect_error(d, 5, 24, "parameter 'count' of node 'c' is given twice");
 }
 
+// Numbers the schema passed must be read the same way by the loader: a queue depth written with
+// form feeds before it ("\f\f4", a plain scalar to YAML) passed the schema as the integer 4 and
+// then threw YAML::TypedBadConversion out of the loader (found by the fuzz stage in CI).
+TEST(GraphValidation, FuzzNumbersWithLeadingWhiteSpaceAreNotNumbers) {
+  std::vector<Diagnostic> d;
+  EXPECT_NO_THROW(d = errors_of("graph: t\nnodes:\n  c: {type: counter}\n  p:\n    type: printer\n"
+                                "    inputs: {in: {from: c/out, queue: \f\f4}}\n"));
+  ASSERT_FALSE(d.empty()) << "a queue of '\\f\\f4' was accepted";
+  EXPECT_NE(d.front().message.find("queue"), std::string::npos) << d.front().message;
+  // a number the schema accepts is read as such everywhere (also past yaml-cpp's own parsing)
+  EXPECT_NO_THROW(
+      d = errors_of(
+          "graph: t\nduration: 1e1\nnodes:\n  c: {type: counter, latency: .5, watchdog: +2}\n"
+          "  p:\n    type: printer\n    inputs: {in: {from: c/out, queue: +4, deadline: 1E-1}}\n"));
+  EXPECT_TRUE(d.empty()) << d.front().str();
+}
+
 TEST(GraphValidation, ClientMustBeWiredToAServiceOfTheRightTypes) {
   auto d = errors_of(
       "graph: t\nnodes:\n  c: {type: counter}\n  m:\n    type: monitor\n    clients: {total: "
