@@ -99,13 +99,15 @@ case "$mode" in
     # slowdown of ThreadSanitizer plus a second test process can break (seen on a loaded VM).
     # Left out here (it runs in `test` and `sanitize`): the server-killed test, whose bounds on
     # when 22 timeouts of 200 ms happen relative to the kill did not hold under TSan's slowdown
-    # (failed 2 of 3 runs here with no TSan report).
+    # (failed 2 of 3 runs here with no TSan report). test_dds_security (certificates made by
+    # openssl, secured handshakes) is not built here and has not been run under TSan yet; it runs
+    # in `test` and `sanitize`. The split-pipeline tests skip here (their nodes are not built).
     echo "== running the executor and DDS transport tests under ThreadSanitizer"
     supp="$(pwd)/tools/tsan.supp"
     (cd "${BUILD_DIR}-tsan" && \
        GTEST_FILTER="-Transport.AClientTimesOutCleanlyWhenTheServerProcessIsGone" \
        TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$supp" \
-       ctest --output-on-failure -L "framework|dds" -LE "slow|netns" --timeout 900)
+       ctest --output-on-failure -L "framework|dds" -LE "slow|netns" -E "test_dds_security" --timeout 900)
     ;;
   *)
     echo "usage: $0 demo|test|sanitize|fuzz|tsan|build" >&2
