@@ -1,5 +1,32 @@
 # Every folder with a CMakeLists.txt is one node plugin. DFG_NODES (a ;-list of folder names)
 # builds a subset, e.g. -DDFG_NODES="demo;sift" for a quick build.
+# dfg_validate_graphs(GRAPHS g... NEEDS node...): a ctest `validate_<g>` per graphs/<g>.yaml
+# (label cli), registered only where every node folder the graphs use is built (all nodes, or
+# a DFG_NODES list that holds them; folders are configured in name order, so a TARGET check in
+# a node's folder would not see the later ones).
+function(dfg_validate_graphs)
+  cmake_parse_arguments(V "" "" "GRAPHS;NEEDS" ${ARGN})
+  if(NOT DFG_BUILD_TESTS)
+    return()
+  endif()
+  if(DFG_NODES)
+    foreach(n ${V_NEEDS})
+      if(NOT n IN_LIST DFG_NODES)
+        return()
+      endif()
+    endforeach()
+  endif()
+  foreach(g ${V_GRAPHS})
+    add_test(NAME validate_${g} COMMAND $<TARGET_FILE:dfg_cli> validate ${PROJECT_SOURCE_DIR}/graphs/${g}.yaml)
+    # Under the sanitize stage LeakSanitizer's tracer crashed (signal 11 in StopTheWorld) at the
+    # exit of two such validations in one CI rehearsal, in parallel with the drone tests, and
+    # never alone; they run no node code (cli_validate_ok checks the same plugin loading with
+    # leak detection on), so leak detection is off for them only.
+    set_tests_properties(validate_${g} PROPERTIES LABELS "cli" PASS_REGULAR_EXPRESSION "ok \\("
+      ENVIRONMENT "DFG_PLUGIN_PATH=${DFG_PLUGIN_BUILD_DIR};LSAN_OPTIONS=detect_leaks=0")
+  endforeach()
+endfunction()
+
 set(DFG_NODES "" CACHE STRING "node folders to build (empty: all)")
 file(GLOB children CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
 list(SORT children)
