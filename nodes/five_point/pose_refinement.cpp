@@ -36,10 +36,23 @@ struct Model {
   Eigen::Matrix3d E() const { return skew(t) * R; }
 };
 
+// The prior's residuals: the rotation vector of R R_prior^T and the direction change of t (its
+// components in the prior's tangent plane; sin of the angle), weighted.
+Vec5 prior_residual(const Model& m, const PosePrior& p) {
+  const Eigen::AngleAxisd d(m.R * p.R.transpose());
+  Vec5 r;
+  r.head<3>() = d.angle() * d.axis() * p.rotation_weight;
+  const Eigen::Vector3d u = p.t.unitOrthogonal(), w = p.t.cross(u);
+  r(3) = m.t.dot(u) * p.direction_weight;
+  r(4) = m.t.dot(w) * p.direction_weight;
+  if (m.t.dot(p.t) < 0) r.tail<2>() *= 1e3;  // the opposite direction is never the prior's
+  return r;
+}
+
 double cost(const Model& m, const std::vector<Eigen::Vector3d>& a,
-            const std::vector<Eigen::Vector3d>& b, double thr2) {
+            const std::vector<Eigen::Vector3d>& b, double thr2, const PosePrior* prior) {
   const Eigen::Matrix3d E = m.E();
-  double c = 0;
+  double c = prior ? prior_residual(m, *prior).squaredNorm() : 0.0;
   for (std::size_t i = 0; i < a.size(); ++i) {
     const double r = sampson(E, a[i], b[i]);
     c += std::min(r * r, thr2);
@@ -57,14 +70,15 @@ double sampson(const Eigen::Matrix3d& E, const Eigen::Vector3d& a, const Eigen::
 
 int refine_relative_pose(Eigen::Matrix3d& R, Eigen::Vector3d& t,
                          const std::vector<Eigen::Vector3d>& a,
-                         const std::vector<Eigen::Vector3d>& b, double thr, int iterations) {
+                         const std::vector<Eigen::Vector3d>& b, double thr, int iterations,
+                         const PosePrior* prior) {
   Model m;
   m.R = R;
   m.t = t.normalized();
   m.u = m.t.unitOrthogonal();
   m.w = m.t.cross(m.u);
   const double thr2 = thr * thr;
-  double c = cost(m, a, b, thr2), lambda = 1e-4;
+  double c = cost(m, a, b, thr2, prior), lambda = 1e-4;
   int accepted = 0;
   constexpr double h = 1e-7;
   for (int it = 0; it < iterations; ++it) {
@@ -89,6 +103,13 @@ int refine_relative_pose(Eigen::Matrix3d& R, Eigen::Vector3d& t,
       H.noalias() += J * J.transpose();
       g.noalias() += J * r;
     }
+    if (prior) {
+      const Vec5 r = prior_residual(m, *prior);
+      Eigen::Matrix<double, 5, 5> J;
+      for (int k = 0; k < 5; ++k) J.col(k) = (prior_residual(mh[k], *prior) - r) / h;
+      H.noalias() += J.transpose() * J;
+      g.noalias() += J.transpose() * r;
+    }
     bool improved = false;
     for (int tries = 0; tries < 5 && !improved; ++tries) {
       Eigen::Matrix<double, 5, 5> A = H;
@@ -96,7 +117,7 @@ int refine_relative_pose(Eigen::Matrix3d& R, Eigen::Vector3d& t,
       const Vec5 step = -A.ldlt().solve(g);
       if (!step.allFinite()) break;
       const Model next = m.moved(step);
-      const double cn = cost(next, a, b, thr2);
+      const double cn = cost(next, a, b, thr2, prior);
       if (cn < c) {
         m = next;
         c = cn;

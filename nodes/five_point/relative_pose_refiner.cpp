@@ -57,6 +57,25 @@ void RelativePoseRefiner::declare(Contract& c) {
   c.param("method", "usac_fast", "robust estimator of cv::findEssentialMat")
       .one_of({"ransac", "lmeds", "usac_default", "usac_fast", "usac_accurate", "usac_parallel",
                "usac_magsac"});
+  c.param("refinement", "five_point",
+          "five_point: essential matrix by the robust estimator, then LM (thesis 4.2.2); "
+          "imu_anchored: LM from the prior with the prior's rotation and direction as soft "
+          "constraints (no robust estimator); none: the prior passes on with the matches that fit "
+          "its epipolar geometry (within prior_gate_px)")
+      .one_of({"five_point", "imu_anchored", "none"});
+  c.param<double>("prior_rotation_sigma_deg", 0.5,
+                  "imu_anchored: standard deviation of the prior's relative rotation (deg)")
+      .range(1e-3, 180.0);
+  c.param<double>("prior_direction_sigma_deg", 5.0,
+                  "imu_anchored: standard deviation of the prior's baseline direction (deg)")
+      .range(1e-3, 180.0);
+  c.param<double>("pixel_sigma_px", 0.5,
+                  "imu_anchored: standard deviation of a keypoint's position (px)")
+      .range(1e-3, 100.0);
+  c.param<double>("prior_gate_px", 4.0,
+                  "imu_anchored: matches farther than this (px, Sampson) from the prior's "
+                  "epipolar geometry do not pull on the estimate; none: they are no inliers")
+      .range(0.01, 1000.0);
   c.param<double>("threshold_px", 1.0, "inlier threshold (px; normalized by the mean focal length)")
       .range(0.01, 100.0);
   c.param<double>("confidence", 0.999, "RANSAC confidence").range(0.5, 0.999999);
@@ -74,7 +93,12 @@ void RelativePoseRefiner::declare(Contract& c) {
 }
 
 RelativePoseRefiner::RelativePoseRefiner(const Params& p)
-    : method_(parse_method(p.get<std::string>("method"))),
+    : refinement_(p.get<std::string>("refinement")),
+      prior_rotation_sigma_(p.get<double>("prior_rotation_sigma_deg") * M_PI / 180.0),
+      prior_direction_sigma_(p.get<double>("prior_direction_sigma_deg") * M_PI / 180.0),
+      pixel_sigma_px_(p.get<double>("pixel_sigma_px")),
+      prior_gate_px_(p.get<double>("prior_gate_px")),
+      method_(parse_method(p.get<std::string>("method"))),
       threshold_px_(p.get<double>("threshold_px")),
       confidence_(p.get<double>("confidence")),
       max_iters_(p.get<int>("max_iters")),
@@ -102,6 +126,9 @@ int RelativePoseRefiner::sampson_mask(const Eigen::Matrix3d& E, double thr,
 
 void RelativePoseRefiner::prior_mask(const RigidPose& p1, const RigidPose& p2,
                                      msg::RelativePose& out) const {
+  // refinement: none asks for the prior's matches within prior_gate_px (the prior is not
+  // corrected, so its own error must fit); otherwise those within the inlier threshold
+  const double px = refinement_ == "none" ? prior_gate_px_ : threshold_px_;
   // matches consistent with the prior's epipolar geometry (Sampson distance), so the
   // triangulator gets the geometry it is handed and the matches that fit it
   out.inlier_mask.assign(x1_.size(), 0);
@@ -111,8 +138,8 @@ void RelativePoseRefiner::prior_mask(const RigidPose& p1, const RigidPose& p2,
   Eigen::Matrix3d R;
   Eigen::Vector3d t;
   relative(p1, p2, R, t);
-  out.inliers =
-      sampson_mask(cross_matrix(t.normalized()) * R, threshold(*out.matches), out.inlier_mask);
+  out.inliers = sampson_mask(cross_matrix(t.normalized()) * R,
+                             threshold(*out.matches) * px / threshold_px_, out.inlier_mask);
 }
 
 std::string RelativePoseRefiner::refine(const std::shared_ptr<const msg::Matches>& m,
@@ -154,6 +181,9 @@ std::string RelativePoseRefiner::refine(const std::shared_ptr<const msg::Matches
   const std::size_t n = m->matches.size();
   if (n < static_cast<std::size_t>(std::max(5, min_inliers_)))
     return unrefined("unrefined_too_few_matches", std::to_string(n) + " matches");
+
+  if (refinement_ == "none") return unrefined("unrefined_by_choice", "refinement: none");
+  if (refinement_ == "imu_anchored") return anchored(p1, p2, baseline, *m, out, detail, unrefined);
 
   const double thr = threshold(*m);
   cv::Mat E, mask, R, t;
@@ -207,6 +237,16 @@ std::string RelativePoseRefiner::refine(const std::shared_ptr<const msg::Matches
     b_[k] = {x2_[k].x, x2_[k].y, 1.0};
   }
   if (refine_iterations_ > 0) refine_relative_pose(Rr, tr, a_, b_, thr, refine_iterations_);
+  return accept(p1, baseline, Rr, tr, thr, out, detail, unrefined);
+}
+
+template <class Unrefined>
+std::string RelativePoseRefiner::accept(const RigidPose& p1, double baseline,
+                                        const Eigen::Matrix3d& Rr, const Eigen::Vector3d& tr,
+                                        double thr, msg::RelativePose& out, std::string& detail,
+                                        Unrefined&& unrefined) {
+  (void)detail;
+  const std::size_t n = a_.size();
   const Eigen::Matrix3d Er = cross_matrix(tr) * Rr;
   int inliers = 0;
   for (std::size_t k = 0; k < n; ++k) {
@@ -229,6 +269,53 @@ std::string RelativePoseRefiner::refine(const std::shared_ptr<const msg::Matches
   out.refined = true;
   out.inliers = inliers;
   return "refined";
+}
+
+template <class Unrefined>
+std::string RelativePoseRefiner::anchored(const RigidPose& p1, const RigidPose& p2, double baseline,
+                                          const msg::Matches& m, msg::RelativePose& out,
+                                          std::string& detail, Unrefined&& unrefined) {
+  // Why not the robust estimator here: between key images B_min apart with the obstacle several
+  // metres away, the matches hardly separate a small rotation from a translation (the
+  // bas-relief ambiguity), and the five-point estimate was measured 2.6-3.2 deg and up to 130
+  // deg (direction) off where the IMU prior was 0.2-0.5 deg off (docs/evaluation.md, "IMU-
+  // anchored refinement"). Starting from the prior, with the prior as a soft constraint, the
+  // matches only correct what they do determine.
+  Eigen::Matrix3d R;
+  Eigen::Vector3d t;
+  relative(p1, p2, R, t);
+  t.normalize();
+  const std::size_t n = x1_.size();
+  a_.resize(n);
+  b_.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    a_[k] = {x1_[k].x, x1_[k].y, 1.0};
+    b_[k] = {x2_[k].x, x2_[k].y, 1.0};
+  }
+  const double thr = threshold(m), per_px = thr / threshold_px_;
+  const double gate = prior_gate_px_ * per_px;
+  PosePrior prior{R, t, pixel_sigma_px_ * per_px / prior_rotation_sigma_,
+                  pixel_sigma_px_ * per_px / prior_direction_sigma_};
+  const Eigen::Matrix3d E0 = cross_matrix(t) * R;
+  int gated = 0;
+  for (std::size_t k = 0; k < n; ++k) gated += std::abs(sampson(E0, a_[k], b_[k])) < gate;
+  if (gated < min_inliers_)
+    return unrefined("unrefined_too_few_inliers", std::to_string(gated) + " matches within " +
+                                                      std::to_string(prior_gate_px_) +
+                                                      " px of the prior's epipolar geometry");
+  if (refine_iterations_ > 0) {
+    // Graduated truncation: the gate must be wide enough for the prior's own error, but a wide
+    // truncation lets the few outlier pairs that happen to fall inside it outweigh the inliers
+    // (each adds up to gate^2, an inlier about pixel_sigma^2): measured on the synthetic scene
+    // of the tests, a 0.5 deg / 3 deg prior ended 2.5 deg off in direction after the gate
+    // alone. So: the gate first, then 3 pixel sigmas around the estimate it gave.
+    refine_relative_pose(R, t, a_, b_, gate, refine_iterations_, &prior);
+    const double tight = std::min(gate, std::max(thr, 3.0 * pixel_sigma_px_ * per_px));
+    if (tight < gate) refine_relative_pose(R, t, a_, b_, tight, refine_iterations_, &prior);
+  }
+  if (!R.allFinite() || !t.allFinite())
+    return unrefined("unrefined_degenerate", "non-finite relative pose");
+  return accept(p1, baseline, R, t, thr, out, detail, unrefined);
 }
 
 void RelativePoseRefiner::process(Context& ctx) {

@@ -31,7 +31,19 @@ class RelativePoseRefiner final : public Node {
   /// Marks the matches whose Sampson distance to E (normalized coordinates) is below thr.
   int sampson_mask(const Eigen::Matrix3d& E, double thr, std::vector<std::uint8_t>& mask) const;
   double threshold(const msg::Matches& m) const;  ///< threshold_px in normalized coordinates
+  /// Final inliers of the refined [Rr|tr] (a_, b_ filled), scale from the prior baseline.
+  template <class Unrefined>
+  std::string accept(const RigidPose& p1, double baseline, const Eigen::Matrix3d& Rr,
+                     const Eigen::Vector3d& tr, double thr, msg::RelativePose& out,
+                     std::string& detail, Unrefined&& unrefined);
+  /// refinement: imu_anchored.
+  template <class Unrefined>
+  std::string anchored(const RigidPose& p1, const RigidPose& p2, double baseline,
+                       const msg::Matches& m, msg::RelativePose& out, std::string& detail,
+                       Unrefined&& unrefined);
 
+  std::string refinement_;
+  double prior_rotation_sigma_, prior_direction_sigma_, pixel_sigma_px_, prior_gate_px_;
   int method_;
   double threshold_px_, confidence_;
   int max_iters_, min_inliers_, refine_iterations_;

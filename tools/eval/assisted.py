@@ -9,9 +9,10 @@ drone_source truth_state) decides: success = stopped without contact and not whi
 was farther than d_crit (strict) or d_crit + 0.5 m (tolerant, for reconstruction error);
 stopping farther away = false positive; no stop = miss.  Writes tools/eval/results/assisted.md.
 
-    python3 tools/eval/assisted.py [--seeds 1 2 ... 10]
+    python3 tools/eval/assisted.py [--seeds 1 2 ... 10] [--graph G --tag _T]   # a variant
 """
 import argparse
+import json
 import os
 import re
 import sys
@@ -49,9 +50,11 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, nargs="+", default=list(range(1, 11)))
     ap.add_argument("--graph", default="graphs/eval_assisted.yaml")
+    ap.add_argument("--tag", default="", help="suffix of the output files (a variant: common.VARIANTS)")
     ap.add_argument("--reuse", action="store_true", help="analyse the flight logs of the last run again")
     a = ap.parse_args()
-    bar = common.Progress(len(SCENES) * len(a.seeds), "assisted flights")
+    bar = common.Progress(len(SCENES) * len(a.seeds), f"assisted flights {a.graph}")
+    summary = {}
     lines = ["| obstacle | thesis success | target | dfg success (strict: stop at <= 2.0 m) | "
              "dfg success (tolerant: <= 2.5 m) | false positives (stop farther) | misses / contacts | "
              "median clearance at the stop (true) / query's median hit distance |", "|---|---|---|---|---|---|---|---|"]
@@ -59,11 +62,11 @@ def main():
         strict = tol = fp = miss = 0
         cl, qds = [], []
         for s in a.seeds:
-            csv = os.path.join(common.WORK, f"assisted_{scene[:-5]}_s{s}.csv")
+            csv = os.path.join(common.WORK, f"assisted{a.tag}_{scene[:-5]}_s{s}.csv")
             if not (a.reuse and os.path.exists(csv)):
                 common.run_dfg(a.graph, sets=[f"source.scene=scenes/{scene}", f"source.seed={s}",
                                               f"log.file={csv}"],
-                               log=os.path.join(common.WORK, f"assisted_{scene[:-5]}_s{s}.log"))
+                               log=os.path.join(common.WORK, f"assisted{a.tag}_{scene[:-5]}_s{s}.log"))
             t, c, coll, q = analyse(csv)
             if q is not None and not coll and t is not None:
                 qds.append(q)
@@ -79,12 +82,16 @@ def main():
                     fp += 1
             bar.step(f"{label}, seed {s}")
         n = len(a.seeds)
+        summary[label] = dict(n=n, strict=strict, tolerant=tol, fp=fp, miss=miss,
+                              clearance=common.median(cl), hit_distance=common.median(qds))
         lines.append(f"| {label} | {thesis}% | {TARGET[label]}% | {100 * strict / n:.0f}% ({strict}/{n}) | "
                      f"{100 * tol / n:.0f}% ({tol}/{n}) | {fp} | {miss} | "
                      f"{common.median(cl):.2f} m / {common.median(qds):.2f} m |")
     table = "\n".join(lines)
-    with open(os.path.join(common.TABLES, "assisted.md"), "w") as f:
+    with open(os.path.join(common.TABLES, f"assisted{a.tag}.md"), "w") as f:
         f.write(table + "\n")
+    with open(os.path.join(common.TABLES, f"assisted{a.tag}.json"), "w") as f:
+        json.dump(dict(graph=a.graph, seeds=a.seeds, obstacles=summary), f, indent=1)
     print(table)
 
 

@@ -9,6 +9,7 @@ axes at z = 2.3 m, foot radius 0.3 m).  Writes docs/autonomous.md and docs/auton
     python3 tools/eval/autonomous.py [--seeds 1 2 3 4 5 6]
 """
 import argparse
+import json
 import os
 import re
 import sys
@@ -24,13 +25,14 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3, 4, 5, 6])
     ap.add_argument("--graph", default="graphs/thesis.yaml")
+    ap.add_argument("--tag", default="", help="suffix of the output files (a variant: common.VARIANTS)")
     a = ap.parse_args()
     bar = common.Progress(len(a.seeds), "autonomous flights")
     runs = []
     for s in a.seeds:
-        csv = os.path.join(common.WORK, f"autonomous_s{s}.csv")
+        csv = os.path.join(common.WORK, f"autonomous{a.tag}_s{s}.csv")
         text, _ = common.run_dfg(a.graph, sets=[f"source.seed={s}", f"log.file={csv}"],
-                                 log=os.path.join(common.WORK, f"autonomous_s{s}.log"))
+                                 log=os.path.join(common.WORK, f"autonomous{a.tag}_s{s}.log"))
         m = re.search(r"flight: ([0-9.]+) s, (\d+) collision\(s\)(.*?), smallest clearance ([-0-9.]+) m, "
                       r"path ([0-9.]+) m.*IMU position RMS error ([0-9.]+) m", text)
         rows = common.read_flight_csv(csv)
@@ -55,8 +57,12 @@ def main():
     lines.append("")
     lines.append(f"Success: **{n}/{len(runs)}** (thesis 6.5: the pylons were passed in its flights).")
     table = "\n".join(lines)
-    with open(os.path.join(common.TABLES, "autonomous.md"), "w") as fh:
+    with open(os.path.join(common.TABLES, f"autonomous{a.tag}.md"), "w") as fh:
         fh.write(table + "\n")
+    with open(os.path.join(common.TABLES, f"autonomous{a.tag}.json"), "w") as fh:
+        json.dump(dict(graph=a.graph, seeds=a.seeds, success=n, n=len(runs),
+                       collided=sum(r["coll"] > 0 for r in runs),
+                       rms=common.median([r["rms"] for r in runs])), fh, indent=1)
     print(table)
 
     import matplotlib
@@ -88,7 +94,7 @@ def main():
     side.set_title("side view (pylons grey; floor at -1 m)")
     fig.suptitle("Autonomous flights past two pylons (cf. thesis figure 6.10)")
     fig.tight_layout()
-    fig.savefig(os.path.join(common.OUT, "autonomous_paths.png"), dpi=110)
+    fig.savefig(os.path.join(common.OUT, f"autonomous_paths{a.tag}.png"), dpi=110)
 
 
 if __name__ == "__main__":

@@ -10,6 +10,7 @@ Writes docs/response_time.md and docs/response_time.png.
     python3 tools/eval/response_time.py [--seeds 1 2 3 4 5] [--bmin 0.1 0.2 0.3]
 """
 import argparse
+import json
 import os
 import re
 import sys
@@ -121,6 +122,17 @@ def main():
     table = "\n".join(lines)
     with open(os.path.join(common.TABLES, f"response_time{a.tag}.md"), "w") as f:
         f.write(table + "\n")
+    summary = {}
+    for b in a.bmin:
+        dts = [res[(b, s)][0] for s in a.seeds if res[(b, s)][0] is not None]
+        face = [res[(b, s)][4] for s in a.seeds if res[(b, s)][4] is not None]
+        summary[str(b)] = dict(n=len(a.seeds), detected=len(dts), median=common.median(dts),
+                               average=sum(dts) / len(dts) if dts else float("nan"),
+                               fp=sum(res[(b, s)][1] for s in a.seeds),
+                               fp_runs=sum(1 for s in a.seeds if res[(b, s)][1]),
+                               face_median=common.median(face), face_runs=len(face))
+    with open(os.path.join(common.TABLES, f"response_time{a.tag}.json"), "w") as f:
+        json.dump(dict(graph=a.graph, scene=a.scene, seeds=a.seeds, bmin=summary), f, indent=1)
     print(table)
 
     import matplotlib

@@ -88,7 +88,8 @@ struct Synthetic {
   std::vector<bool> inlier;
 };
 Synthetic synthetic(int n, double outliers, double noise_px, const RigidPose& prior2,
-                    unsigned seed = 7) {
+                    unsigned seed = 7, double z_min = 2, double z_max = 10,
+                    bool fill_view = false) {
   Synthetic s;
   s.p1.R = Eigen::AngleAxisd(0.4, Eigen::Vector3d(0.2, 1, 0.3).normalized()).toRotationMatrix();
   s.p1.t = {1.0, -2.0, 0.5};
@@ -97,8 +98,8 @@ Synthetic synthetic(int n, double outliers, double noise_px, const RigidPose& pr
   s.p2.R = s.p1.R * Rrel;                                     // camera 2 -> world
   s.p2.t = s.p1.t + s.p1.R * Eigen::Vector3d(0.4, 0.1, 0.1);  // mostly sideways
   std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> ux(-0.6, 0.6), uy(-0.4, 0.4), uz(2, 10), upx(0, 752),
-      upy(0, 480);
+  std::uniform_real_distribution<double> ux(-0.6, 0.6), uy(-0.4, 0.4), uz(z_min, z_max),
+      upx(0, 752), upy(0, 480);
   std::normal_distribution<double> noise(0, noise_px);
   auto k1 = bare_key_image(s.p1, 100),
        k2 = bare_key_image(prior2.R.allFinite() ? prior2 : s.p2, 200);
@@ -112,7 +113,8 @@ Synthetic synthetic(int n, double outliers, double noise_px, const RigidPose& pr
   m->stamp = 200;
   const auto& c = k1->image.camera;
   while (static_cast<int>(f1->keypoints.size()) < n) {
-    const Eigen::Vector3d Xc1(ux(rng) * 10, uy(rng) * 10, uz(rng));
+    const double z = uz(rng), spread = fill_view ? z : 10.0;  // fill_view: x, y grow with depth
+    const Eigen::Vector3d Xc1(ux(rng) * spread, uy(rng) * spread, z);
     const Eigen::Vector3d Xw = s.p1.R * Xc1 + s.p1.t;
     const Eigen::Vector3d Xc2 = s.p2.R.transpose() * (Xw - s.p2.t);
     if (Xc2.z() < 0.5) continue;
@@ -405,6 +407,77 @@ TEST(FivePoint, UnrefinedPassesThePriorWithTheMatchesThatFitIt) {
   EXPECT_EQ(out->inliers, marked);
   EXPECT_LE(wrong, 2);  // a random outlier pair lies near its epipolar line now and then
   EXPECT_GE(marked, 148);
+}
+
+TEST(FivePoint, RefinementNonePassesTheImuPriorWithTheMatchesWithinTheGate) {
+  // refinement: none trusts the prior (the IMU's, 0.2 deg and 2 deg off here) and marks the
+  // matches within prior_gate_px of its epipolar geometry: with 1 px noise nearly all true
+  // matches, nearly no outlier pair
+  Synthetic s0 = synthetic(300, 0.2, 1.0, RigidPose{});
+  const RigidPose prior = perturbed(s0.p1, s0.p2, 0.2, 2);
+  Synthetic s = synthetic(300, 0.2, 1.0, prior);
+  auto r = NodeRunner::of<RelativePoseRefiner>({{"refinement", "none"}, {"prior_gate_px", 4.0}});
+  auto out = run(r, s.matches);
+  ASSERT_TRUE(out);
+  EXPECT_FALSE(out->refined);
+  EXPECT_EQ(r.counter("unrefined_by_choice"), 1);
+  EXPECT_EQ(out->second.T, out->second_prior.T);
+  int true_kept = 0, false_kept = 0, n_true = 0, marked = 0;
+  for (std::size_t k = 0; k < s.inlier.size(); ++k) {
+    n_true += s.inlier[k];
+    marked += out->inlier_mask[k];
+    true_kept += s.inlier[k] && out->inlier_mask[k];
+    false_kept += !s.inlier[k] && out->inlier_mask[k];
+  }
+  EXPECT_EQ(out->inliers, marked);
+  EXPECT_GE(true_kept, 0.9 * n_true);
+  EXPECT_LE(false_kept, 6);
+  // a tighter gate keeps fewer: the gate is what decides
+  auto tight =
+      NodeRunner::of<RelativePoseRefiner>({{"refinement", "none"}, {"prior_gate_px", 0.3}});
+  auto out_tight = run(tight, s.matches);
+  ASSERT_TRUE(out_tight);
+  EXPECT_LT(out_tight->inliers, out->inliers / 2);
+}
+
+TEST(FivePoint, ImuAnchoredCorrectsWhatTheMatchesDetermine) {
+  // Points 2-10 m away and a 0.42 m baseline determine the pose well: starting from a prior
+  // 1 deg and 5 deg off, the anchored refinement moves most of the way to the truth.
+  Synthetic s0 = synthetic(300, 0.2, 0.5, RigidPose{});
+  const RigidPose prior = perturbed(s0.p1, s0.p2, 0.5, 3);
+  Synthetic s = synthetic(300, 0.2, 0.5, prior);
+  auto r =
+      NodeRunner::of<RelativePoseRefiner>({{"refinement", "imu_anchored"}, {"prior_gate_px", 8.0}});
+  auto out = run(r, s.matches);
+  ASSERT_TRUE(out);
+  ASSERT_TRUE(out->refined) << "counters: " << r.counter("unrefined_too_few_inliers");
+  const Errors before = errors(s.p1, s.p2, prior);
+  const Errors e = errors(s.p1, s.p2, dfg::five_point::from_msg(out->second));
+  EXPECT_LT(e.rot_deg, 0.3 * before.rot_deg) << before.rot_deg;
+  EXPECT_LT(e.dir_deg, 0.3 * before.dir_deg) << before.dir_deg;
+  EXPECT_NEAR((dfg::five_point::from_msg(out->second).t - s.p1.t).norm(), (prior.t - s.p1.t).norm(),
+              1e-12);
+}
+
+TEST(FivePoint, ImuAnchoredHoldsThePriorWhereTheMatchesAreAmbiguous) {
+  // Far points (40-60 m) and 2 px noise: the matches hardly tell a small rotation from a change
+  // of the baseline direction. The robust five-point estimate may go anywhere there (the
+  // evaluation measured up to 130 deg on the simulator, docs/evaluation.md); anchored to a
+  // prior 0.3 deg and 3 deg off, the estimate stays near the prior and the truth.
+  for (unsigned seed : {3u, 5u, 11u}) {
+    SCOPED_TRACE(seed);
+    Synthetic s0 = synthetic(200, 0.2, 2.0, RigidPose{}, seed, 40, 60, true);
+    const RigidPose prior = perturbed(s0.p1, s0.p2, 0.3, 3);
+    Synthetic s = synthetic(200, 0.2, 2.0, prior, seed, 40, 60, true);
+    auto r = NodeRunner::of<RelativePoseRefiner>(
+        {{"refinement", "imu_anchored"}, {"pixel_sigma_px", 2.0}, {"prior_gate_px", 6.0}});
+    auto out = run(r, s.matches);
+    ASSERT_TRUE(out);
+    ASSERT_TRUE(out->refined);
+    const Errors e = errors(s.p1, s.p2, dfg::five_point::from_msg(out->second));
+    EXPECT_LT(e.rot_deg, 0.6);
+    EXPECT_LT(e.dir_deg, 8.0);
+  }
 }
 
 TEST(FivePoint, BadInputPassesThePriorOrDropsNeverCrashes) {

@@ -1,0 +1,124 @@
+#!/usr/bin/env python3
+"""The improvements beyond the thesis, side by side with its configuration (issue 7).
+
+A variant is a set of graph files: graphs/thesis<suffix>.yaml (autonomous flight),
+graphs/eval_response<suffix>.yaml (response time) and graphs/eval_assisted<suffix>.yaml (assisted
+flights); the thesis' own configuration has the empty suffix.  This command runs experiments 3,
+4 and 5 for the variants asked for (their tools write results/<experiment><suffix>.json) and then
+writes one comparison table per experiment, a column per variant, the thesis' figures first:
+results/variants_assisted.md, variants_response.md, variants_autonomous.md.
+
+    python3 tools/eval/variants.py                 # every variant, every experiment (~15 min)
+    python3 tools/eval/variants.py --only imu --experiments assisted
+    python3 tools/eval/variants.py --tables        # only rebuild the tables from the results
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import common  # noqa: E402
+
+# (name, file suffix, what differs from the thesis configuration)
+VARIANTS = [
+    ("thesis", "", "table 6.2 as in the thesis: five-point refinement of the IMU prior"),
+    ("imu", "_imu", "the IMU relative pose between key images, no five-point refinement "
+                    "(five_point refinement: none)"),
+]
+
+EXPERIMENTS = {
+    "response": ("response_time.py", "eval_response", ["--scene", "eval_emerging_obstacle_wide.yaml"],
+                 "_wide"),
+    "autonomous": ("autonomous.py", "thesis", [], ""),
+    "assisted": ("assisted.py", "eval_assisted", [], ""),
+}
+
+
+def result(exp, suffix):
+    tag = suffix + EXPERIMENTS[exp][3]
+    p = os.path.join(common.TABLES, f"{ {'response': 'response_time'}.get(exp, exp)}{tag}.json")
+    return json.load(open(p)) if os.path.exists(p) else None
+
+
+def run(exp, suffix):
+    tool, graph, extra, tag = EXPERIMENTS[exp]
+    cmd = [sys.executable, os.path.join(os.path.dirname(os.path.abspath(__file__)), tool),
+           "--graph", f"graphs/{graph}{suffix}.yaml", "--tag", suffix + tag] + extra
+    subprocess.run(cmd, cwd=common.REPO, check=True, stdout=subprocess.DEVNULL)
+
+
+def header(names):
+    return ["| | thesis (its figures) | " + " | ".join(f"dfg {n}" for n in names) + " |",
+            "|---|---|" + "---|" * len(names)]
+
+
+def assisted_table(found):
+    from assisted import SCENES, TARGET  # noqa: E402
+    lines = header([n for n, _ in found])
+    for label, _, thesis in SCENES:
+        cells = []
+        for _, r in found:
+            o = r["obstacles"].get(label)
+            cells.append("-" if not o else
+                         f"{100 * o['strict'] / o['n']:.0f}% ({100 * o['tolerant'] / o['n']:.0f}%); "
+                         f"FP {o['fp']}, missed {o['miss']}")
+        lines.append(f"| {label} (target {TARGET[label]}%) | {thesis}% | " + " | ".join(cells) + " |")
+    return lines + ["", "Success strict (stop at <= 2.0 m; tolerant <= 2.5 m in brackets); FP: stops "
+                    "farther than 2.5 m; missed: no stop or a contact. Ten seeds per obstacle."]
+
+
+def response_table(found):
+    from response_time import THESIS, THESIS_FP  # noqa: E402
+    lines = header([n for n, _ in found])
+    for b in sorted(THESIS):
+        th = THESIS[b]
+        cells = []
+        for _, r in found:
+            o = r["bmin"].get(str(b))
+            cells.append("-" if not o else
+                         f"median {o['median']:.2f} s, average {o['average']:.2f} s; detected "
+                         f"{o['detected']}/{o['n']}; FP {o['fp']} in {o['fp_runs']} runs; "
+                         f"first hit on the face: {o['face_median']:.2f} s ({o['face_runs']} runs)")
+        lines.append(f"| B_min {b} m | average {sum(th) / len(th):.2f} s; 5/5; FP {THESIS_FP[b]} | "
+                     + " | ".join(cells) + " |")
+    return lines + ["", "Wide up-and-down motion (graphs/eval_emerging_obstacle_wide.yaml), five seeds "
+                    "per B_min; target: below 1.0 s at B_min 0.2 m."]
+
+
+def autonomous_table(found):
+    lines = header([n for n, _ in found])
+    lines.append("| flights past the pylons without collision | 6/6 | " + " | ".join(
+        f"{r['success']}/{r['n']} ({r['collided']} with a collision)" for _, r in found) + " |")
+    lines.append("| IMU position RMS error (median over flights) | - | " + " | ".join(
+        f"{r['rms']:.2f} m" for _, r in found) + " |")
+    return lines
+
+
+def tables():
+    for exp, make in (("assisted", assisted_table), ("response", response_table),
+                      ("autonomous", autonomous_table)):
+        found = [(name, r) for name, suffix, _ in VARIANTS if (r := result(exp, suffix))]
+        lines = make(found) if found else ["*(no variant measured yet)*"]
+        lines += [""] + [f"- **{n}**: {what}" for n, _, what in VARIANTS if any(n == f for f, _ in found)]
+        with open(os.path.join(common.TABLES, f"variants_{exp}.md"), "w") as f:
+            f.write("\n".join(lines) + "\n")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--only", nargs="+", default=[v[0] for v in VARIANTS], help="variant names")
+    ap.add_argument("--experiments", nargs="+", default=list(EXPERIMENTS), choices=list(EXPERIMENTS))
+    ap.add_argument("--tables", action="store_true", help="only rebuild the comparison tables")
+    a = ap.parse_args()
+    if not a.tables:
+        for name, suffix, _ in VARIANTS:
+            if name in a.only:
+                for exp in a.experiments:
+                    run(exp, suffix)
+    tables()
+
+
+if __name__ == "__main__":
+    main()
