@@ -38,3 +38,12 @@ foreach(child ${children})
     add_subdirectory(${child})
   endif()
 endforeach()
+
+# The pipeline's graph files (the main job, the split deployment, the evaluations and their
+# variants beyond the thesis) must validate against the nodes as built.
+dfg_validate_graphs(
+  GRAPHS collision_avoidance collision_avoidance_split thesis thesis_imu eval_response
+         eval_response_imu eval_assisted eval_assisted_imu
+         thesis_anchored eval_response_anchored eval_assisted_anchored soak
+  NEEDS bpa controller drone_source five_point flight_log key_image_gate map matcher
+        pose_integrator query_server resource_monitor sift triangulator)

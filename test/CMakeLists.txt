@@ -52,3 +52,20 @@ endif()
 # The installed package: a node built out of tree with find_package(dfg), run by the installed dfg.
 add_test(NAME install_out_of_tree_node COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree/run_test.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(install_out_of_tree_node PROPERTIES LABELS "install" TIMEOUT 300)
+
+# Node faults in the real pipeline (docs/reliability.md, "Node faults"): test nodes that throw,
+# hang or segfault on purpose, in a folder of their own, spliced into the pipeline's graphs.
+set(DFG_FAULT_PLUGIN_DIR ${CMAKE_BINARY_DIR}/fault_plugins)
+add_library(dfg_fault_nodes MODULE plugins/fault_nodes.cpp)
+target_link_libraries(dfg_fault_nodes PRIVATE dfg::framework)
+set_target_properties(dfg_fault_nodes PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${DFG_FAULT_PLUGIN_DIR})
+dfg_set_warnings(dfg_fault_nodes)
+foreach(fault throw hang segfault)
+  add_test(NAME node_fault_${fault} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/faults/node_fault_test.sh
+           $<TARGET_FILE:dfg_cli> ${DFG_FAULT_PLUGIN_DIR} ${PROJECT_SOURCE_DIR}
+           ${CMAKE_CURRENT_BINARY_DIR}/node_fault_${fault} ${fault})
+  # hang and segfault run on the wall clock (two processes over DDS for segfault): alone
+  set_tests_properties(node_fault_${fault} PROPERTIES LABELS "faults" TIMEOUT 300
+    SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+endforeach()
+set_tests_properties(node_fault_segfault PROPERTIES LABELS "faults;dds")

@@ -11,6 +11,7 @@
 #include <malloc.h>
 #include <spdlog/logger.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <atomic>
@@ -1177,6 +1178,11 @@ std::vector<NodeMetrics> ExecutorCore::collect_metrics() {
       p.received = n->inputs->received(static_cast<int>(i));
       p.dropped = n->inputs->dropped(static_cast<int>(i));
       p.unmatched = n->inputs->unmatched(static_cast<int>(i));
+      p.max_queued = n->inputs->max_queued(static_cast<int>(i));
+      p.depth = n->inputs->settings(static_cast<int>(i)).depth;
+      p.policy = n->inputs->latest_only(static_cast<int>(i))
+                     ? "latest"
+                     : to_string(n->inputs->settings(static_cast<int>(i)).policy);
       m.inputs.push_back(p);
     }
     for (std::size_t o = 0; o < n->output_names.size(); ++o) {
@@ -1288,6 +1294,43 @@ std::string format_metrics(const std::vector<NodeMetrics>& metrics) {
     }
   }
   return os.str();
+}
+
+std::string format_metrics_json(const RunResult& result,
+                                const std::map<std::string, std::string>& labels) {
+  nlohmann::ordered_json j;
+  for (const auto& [k, v] : labels) j[k] = v;
+  j["ok"] = result.ok;
+  j["error"] = result.error;
+  j["stop_reason"] = result.stop_reason;
+  j["wall_seconds"] = result.wall_seconds;
+  j["end_time_ns"] = result.end_time;
+  auto& nodes = j["nodes"] = nlohmann::ordered_json::array();
+  for (const auto& m : result.metrics) {
+    nlohmann::ordered_json n;
+    n["id"] = m.id;
+    n["type"] = m.type;
+    n["callbacks"] = m.callbacks;
+    n["errors"] = m.errors;
+    n["time_ns"] = {
+        {"p50", m.p50}, {"p90", m.p90}, {"p99", m.p99}, {"max", m.max}, {"total", m.total}};
+    auto& ins = n["inputs"] = nlohmann::ordered_json::array();
+    for (const auto& p : m.inputs)
+      ins.push_back({{"port", p.port},
+                     {"received", p.received},
+                     {"dropped", p.dropped},
+                     {"unmatched", p.unmatched},
+                     {"max_queued", p.max_queued},
+                     {"depth", p.depth},
+                     {"policy", p.policy}});
+    auto& outs = n["outputs"] = nlohmann::ordered_json::array();
+    for (const auto& p : m.outputs) outs.push_back({{"port", p.port}, {"published", p.published}});
+    auto& counters = n["counters"] = nlohmann::ordered_json::object();
+    for (const auto& [k, v] : m.counters) counters[k] = v;
+    nodes.push_back(std::move(n));
+  }
+  // Invalid UTF-8 in a node's error text is replaced, never thrown
+  return j.dump(1, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
 }
 
 struct Executor::Impl : ExecutorCore {

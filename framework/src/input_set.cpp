@@ -61,6 +61,7 @@ InputSet::Offer InputSet::offer(int input, MessagePtr msg) {
     }
   }
   in.queue.push_back({std::move(msg), ++arrivals_});
+  in.max_queued = std::max(in.max_queued, static_cast<std::int64_t>(in.queue.size()));
   if (in.group >= 0 && groups_[in.group].policy == Sync::kExactStamp)
     align_exact(groups_[in.group]);
   return result;

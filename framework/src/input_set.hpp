@@ -63,6 +63,11 @@ class InputSet {
   std::int64_t received(int input) const { return inputs_[input].received; }
   std::int64_t dropped(int input) const { return inputs_[input].dropped; }
   std::int64_t unmatched(int input) const { return inputs_[input].unmatched; }
+  const QueueSettings& settings(int input) const { return inputs_[input].settings; }
+  /// A non-trigger member of a kLatest group: keeps only its newest message, never queues.
+  bool latest_only(int input) const { return inputs_[input].latest_only; }
+  /// The most messages the input's queue held at once (its high-water mark).
+  std::int64_t max_queued(int input) const { return inputs_[input].max_queued; }
   void clear();
 
  private:
@@ -76,7 +81,7 @@ class InputSet {
     MessagePtr latest;  // kLatest groups: non-trigger members
     int group = -1;     // index into groups_, -1: on its own
     bool latest_only = false;
-    std::int64_t received = 0, dropped = 0, unmatched = 0;
+    std::int64_t received = 0, dropped = 0, unmatched = 0, max_queued = 0;
   };
   struct Group {
     Sync policy;

@@ -53,6 +53,10 @@ void Controller::declare(Contract& c) {
   c.output<msg::ControllerState>("state",
                                  "what the controller does and why (alerts), on every change");
   c.output<msg::Trigger>("map_reset", "forwarded reset for the map node");
+  c.output<msg::MapQueryResult>(
+      "check",
+      "every collision-check reply the controller judged, as received (map_age: how old the map "
+      "its decision was based on was); none for a query that got no reply");
 
   c.param<std::string>("mode", "autonomous", "autonomous (thesis 5.2.1) or assisted (5.2.2)")
       .one_of({"autonomous", "assisted"});

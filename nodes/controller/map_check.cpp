@@ -36,7 +36,8 @@ CheckResult MapCheck::check(Context& ctx, double alpha, double beta) {
   CheckResult r;
   r.alpha = alpha;
   r.beta = beta;
-  const std::string dir = fmt::format("alpha {:.0f} deg, beta {:.0f} deg", alpha * kRadToDeg, beta * kRadToDeg);
+  const std::string dir =
+      fmt::format("alpha {:.0f} deg, beta {:.0f} deg", alpha * kRadToDeg, beta * kRadToDeg);
   ctx.count("queries");
   auto res = ctx.call<msg::MapQueryResult>("map", request(now, alpha, beta), s_.timeout);
   auto fail = [&](const char* cause, std::string reason) {
@@ -47,7 +48,8 @@ CheckResult MapCheck::check(Context& ctx, double alpha, double beta) {
     case CallStatus::kOk:
       break;
     case CallStatus::kTimeout:
-      return fail("timeout", fmt::format("map query ({}) got no reply within {:.0f} ms", dir, to_seconds(s_.timeout) * 1e3));
+      return fail("timeout", fmt::format("map query ({}) got no reply within {:.0f} ms", dir,
+                                         to_seconds(s_.timeout) * 1e3));
     case CallStatus::kUnavailable:
       return fail("unavailable", fmt::format("map query service unavailable: {}", res.error));
     case CallStatus::kServerError:
@@ -55,10 +57,15 @@ CheckResult MapCheck::check(Context& ctx, double alpha, double beta) {
   }
   if (!res.reply) return fail("bad_reply", "map query returned no reply object");
   const msg::MapQueryResult& rep = *res.reply;
+  // What this decision is based on, for logs and evaluations (the age of the map at each check)
+  ctx.publish("check", rep);
   if (rep.query_stamp != now)
-    return fail("bad_reply", fmt::format("reply belongs to another query (stamp {} ns, asked {} ns)", rep.query_stamp, now));
+    return fail("bad_reply",
+                fmt::format("reply belongs to another query (stamp {} ns, asked {} ns)",
+                            rep.query_stamp, now));
   if (!is_rate(rep.hit_rate) || (s_.unknown_is_unsafe && !is_rate(rep.unknown_rate)))
-    return fail("bad_reply", fmt::format("reply has an invalid rate (hit {}, unknown {})", rep.hit_rate, rep.unknown_rate));
+    return fail("bad_reply", fmt::format("reply has an invalid rate (hit {}, unknown {})",
+                                         rep.hit_rate, rep.unknown_rate));
   r.hit_rate = rep.hit_rate;
   r.unknown_rate = rep.unknown_rate;
   r.median_distance = rep.median_distance;
@@ -67,27 +74,27 @@ CheckResult MapCheck::check(Context& ctx, double alpha, double beta) {
     if (!empty_since_) empty_since_ = now;
     const Nanos empty_for = now - *empty_since_;
     if (empty_for > s_.max_empty)
-      return fail("map_empty", fmt::format("map has been empty for {:.2f} s (limit {:.2f} s)", to_seconds(empty_for),
-                                           to_seconds(s_.max_empty)));
+      return fail("map_empty", fmt::format("map has been empty for {:.2f} s (limit {:.2f} s)",
+                                           to_seconds(empty_for), to_seconds(s_.max_empty)));
   } else {
     empty_since_.reset();
     if (rep.map_age > s_.max_map_age || rep.map_age < 0)
-      return fail("map_age", fmt::format("map is {:.2f} s old (limit {:.2f} s)", to_seconds(rep.map_age),
-                                         to_seconds(s_.max_map_age)));
+      return fail("map_age", fmt::format("map is {:.2f} s old (limit {:.2f} s)",
+                                         to_seconds(rep.map_age), to_seconds(s_.max_map_age)));
   }
 
   if (rep.hit_rate >= s_.hr_max) {
     r.verdict = Verdict::kUnsafe;
     r.cause = "obstacle";
-    r.reason = fmt::format("obstacle towards {}: HR {:.2f} >= {:.2f}, median distance {:.2f} m", dir, rep.hit_rate,
-                           s_.hr_max, rep.median_distance);
+    r.reason = fmt::format("obstacle towards {}: HR {:.2f} >= {:.2f}, median distance {:.2f} m",
+                           dir, rep.hit_rate, s_.hr_max, rep.median_distance);
     return r;
   }
   if (s_.unknown_is_unsafe && rep.unknown_rate >= s_.unknown_rate_max) {
     r.verdict = Verdict::kUnsafe;
     r.cause = "unknown";
-    r.reason = fmt::format("unexplored space towards {}: unknown rate {:.2f} >= {:.2f}", dir, rep.unknown_rate,
-                           s_.unknown_rate_max);
+    r.reason = fmt::format("unexplored space towards {}: unknown rate {:.2f} >= {:.2f}", dir,
+                           rep.unknown_rate, s_.unknown_rate_max);
     return r;
   }
   r.verdict = Verdict::kSafe;

@@ -43,7 +43,7 @@ class MapCheck {
   void map_emptied(Nanos t) { empty_since_ = t; }
 
   /// Queries the map in direction (alpha, beta) [rad] and judges the reply. Counts "queries"
-  /// and, on a fail-safe, "failsafe_<cause>".
+  /// and, on a fail-safe, "failsafe_<cause>"; publishes every reply on the output "check".
   CheckResult check(Context& ctx, double alpha, double beta);
 
   /// The request check() sends (exposed for the README and tests).

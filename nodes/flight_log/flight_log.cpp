@@ -27,6 +27,15 @@ void FlightLog::declare(Contract& c) {
   c.input<msg::ControllerState>("state", "controller states and alerts")
       .make_optional()
       .default_queue(1024);
+  c.input<msg::OccupancyMap>("map",
+                             "the maps as they come (map/map): size, and age on arrival = the "
+                             "key-image latency of its newest cloud")
+      .make_optional()
+      .default_queue(64);
+  c.input<msg::MapQueryResult>(
+       "check", "the collision-check replies the controller judged (controller/check)")
+      .make_optional()
+      .default_queue(1024);
   c.param<std::string>("file", "", "CSV file to write ('' for the summary only)");
 }
 
@@ -104,6 +113,21 @@ void FlightLog::process(Context& ctx) {
     auto c = ctx.input<msg::VelocityCommand>("cmd");
     stamp = c->stamp;
     row(stamp, "cmd", nums({c->vx, c->vy, c->vz, c->yaw_rate, c->hover ? 1.0 : 0.0}));
+  } else if (t == "map") {
+    // stamped on arrival: the map's own stamp is its newest cloud's (a key image's) measurement
+    auto m = ctx.input<msg::OccupancyMap>("map");
+    stamp = ctx.now();
+    row(stamp, "map",
+        nums({to_seconds(stamp - m->stamp), static_cast<double>(m->occupied_cells),
+              static_cast<double>(m->free_cells), static_cast<double>(m->data.size()),
+              static_cast<double>(m->clouds)}));
+  } else if (t == "check") {
+    auto q = ctx.input<msg::MapQueryResult>("check");
+    stamp = q->query_stamp;
+    row(stamp, "check",
+        nums({q->map_empty ? std::nan("") : to_seconds(q->map_age), q->hit_rate,
+              q->map_empty ? 1.0 : 0.0, static_cast<double>(q->rays), static_cast<double>(q->hits),
+              q->unknown_rate}));
   } else if (t == "state") {
     auto s = ctx.input<msg::ControllerState>("state");
     stamp = s->stamp;

@@ -1,12 +1,24 @@
 #pragma once
 // flight_log: the flight's record for evaluation. Writes one CSV row per message it receives
-// (true and estimated camera pose, clearance and collisions, commands, controller states) and
-// sums the flight up at stop(): collisions, smallest clearance, distance flown, position error.
+// (true and estimated camera pose, clearance and collisions, commands, controller states, map
+// sizes and ages, collision-check replies) and sums the flight up at stop(): collisions,
+// smallest clearance, distance flown, position error.
+//
+// CSV columns stamp_s,kind,x,y,z,a,b,c,text; per kind:
+//   truth, estimate  x, y, z = camera centre in W (m)
+//   clearance        x = nearest distance (m), y = 1 while in contact; text = nearest obstacle
+//   cmd              x, y, z = vx, vy, vz (m/s), a = yaw rate (rad/s), b = 1 for hover
+//   state            x = hit rate, y = level (0 info, 1 warning, 2 alert); text = state: reason
+//   map              stamp = arrival; x = age on arrival (s), y = occupied cells, z = free cells,
+//                    a = serialized bytes, b = clouds since start or reset
+//   check            stamp = the query's; x = map age (s; nan for an empty map), y = hit rate,
+//                    z = 1 for an empty map, a = rays, b = hits, c = unknown rate
 #include <cstdio>
 #include <optional>
 #include <string>
 
 #include "dfg/msg/control.hpp"
+#include "dfg/msg/map.hpp"
 #include "dfg/msg/pose.hpp"
 #include "dfg/node.hpp"
 

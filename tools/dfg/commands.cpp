@@ -3,8 +3,12 @@
 #include <pthread.h>
 #include <signal.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
+#include <map>
+#include <memory>
 #include <thread>
 
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -212,8 +216,8 @@ int cmd_validate(const std::string& graph, const std::vector<std::string>& set) 
     return 1;
   }
 #endif
-  std::printf("%s: ok (%zu nodes, %zu edges, %zu service clients)\n", graph.c_str(), g.nodes.size(), g.edges.size(),
-              g.clients.size());
+  std::printf("%s: ok (%zu nodes, %zu edges, %zu service clients)\n", graph.c_str(), g.nodes.size(),
+              g.edges.size(), g.clients.size());
   return 0;
 }
 
@@ -240,6 +244,16 @@ int cmd_run(const RunArgs& args) {
   Catalog catalog = Catalog::from_search_path();
   GraphSpec g;
   if (!load(args.graph, args.set, catalog, g)) return 1;
+  // Opened before the run: a path that cannot be written is an error now, not after the flight.
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> metrics_file(nullptr, &std::fclose);
+  if (!args.metrics.empty()) {
+    metrics_file.reset(std::fopen(args.metrics.c_str(), "w"));
+    if (!metrics_file) {
+      std::fprintf(stderr, "error: cannot write the metrics to '%s': %s\n", args.metrics.c_str(),
+                   std::strerror(errno));
+      return 1;
+    }
+  }
   RunOptions o;
   if (args.duration > 0) o.duration = args.duration;
   if (!args.clock.empty())
@@ -355,6 +369,20 @@ int cmd_run(const RunArgs& args) {
           (o.clock.value_or(g.clock) == ClockKind::kDeterministic ? "deterministic" : "wall"));
       std::fputs(format_metrics(r.metrics).c_str(), stderr);
     }
+    if (metrics_file) {
+      const std::map<std::string, std::string> labels{
+          {"graph", g.name},
+          {"host", args.host},
+          {"clock",
+           o.clock.value_or(g.clock) == ClockKind::kDeterministic ? "deterministic" : "wall"}};
+      const std::string text = format_metrics_json(r, labels);
+      const bool written =
+          std::fwrite(text.data(), 1, text.size(), metrics_file.get()) == text.size();
+      if (std::fclose(metrics_file.release()) != 0 || !written) {
+        std::fprintf(stderr, "error: cannot write the metrics to '%s'\n", args.metrics.c_str());
+        status = 1;
+      }
+    }
     if (!r.ok) {
       std::fprintf(stderr, "error: %s\n", r.error.c_str());
       status = 1;
@@ -362,6 +390,15 @@ int cmd_run(const RunArgs& args) {
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     status = 1;
+    if (metrics_file) {  // the run did not start or end normally: say so, with no nodes
+      RunResult failed;
+      failed.ok = false;
+      failed.error = e.what();
+      failed.stop_reason = "error";
+      const std::string text =
+          format_metrics_json(failed, {{"graph", g.name}, {"host", args.host}});
+      std::fwrite(text.data(), 1, text.size(), metrics_file.get());
+    }
   }
   return status;
 }

@@ -17,6 +17,7 @@ struct RunArgs {
   std::string record;   // MCAP file to record into ("": no recording)
   std::vector<std::string> record_edges;  // node/port outputs to record (default: every output)
   std::string record_compression = "zstd";  // or "none"
+  std::string metrics;  // write the metrics as JSON into this file at exit ("": none)
 };
 
 struct LaunchArgs {
@@ -29,6 +30,7 @@ struct LaunchArgs {
   std::string record;  // each host records its nodes' outputs into RECORD-<host>.mcap
   std::string clock;   // "", "wall", "deterministic": passed to every host
   bool quiet = false;
+  std::string metrics;  // each host writes its metrics JSON into METRICS-<host>.json
 };
 
 struct TopicArgs {

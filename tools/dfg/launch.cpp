@@ -101,6 +101,11 @@ bool spawn(Child& c, const std::string& exe, const LaunchArgs& a, const sigset_t
     args.push_back(a.record + "-" + c.host + (c.restarts ? "." + std::to_string(c.restarts) : "") +
                    ".mcap");
   }
+  if (!a.metrics.empty()) {  // like --record: a restarted host writes a file of its own
+    args.push_back("--metrics");
+    args.push_back(a.metrics + "-" + c.host + (c.restarts ? "." + std::to_string(c.restarts) : "") +
+                   ".json");
+  }
   pid_t pid = fork();
   if (pid < 0) {
     std::perror("dfg launch: fork");

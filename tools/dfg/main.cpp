@@ -48,6 +48,9 @@ int main(int argc, char** argv) {
       ->delimiter(',');
   runc->add_option("--compression", run.record_compression, "with --record: zstd (default) or none")
       ->check(CLI::IsMember({"zstd", "none"}));
+  runc->add_option("--metrics", run.metrics,
+                   "write the metrics (per node and port, counters, the outcome) as JSON into this "
+                   "file at exit");
 
   dfg::cli::LaunchArgs launch;
   auto* launchc = app.add_subcommand(
@@ -63,6 +66,8 @@ int main(int argc, char** argv) {
   launchc->add_flag("--quiet", launch.quiet, "pass --quiet to every host");
   launchc->add_option("--record", launch.record,
                       "each host records its nodes' outputs into RECORD-<host>.mcap");
+  launchc->add_option("--metrics", launch.metrics,
+                      "each host writes its metrics JSON into METRICS-<host>.json at exit");
   launchc
       ->add_option("--clock", launch.clock,
                    "wall or deterministic (default: the graph file's); deterministic: the hosts "
@@ -88,11 +93,14 @@ int main(int argc, char** argv) {
     c->add_option("--duration", topic.duration, "stop after this many seconds");
   thz->add_option("--window", topic.window, "seconds per report (default 1)");
   for (auto* c : {tlist, techo, thz})
-    c->add_option("--partition", topic.partition, "DDS partition (default: the graph host's, else none)");
+    c->add_option("--partition", topic.partition,
+                  "DDS partition (default: the graph host's, else none)");
 
-  auto* securityc = app.add_subcommand("security", "DDS Security of a split graph (tools/dds_security/)");
+  auto* securityc =
+      app.add_subcommand("security", "DDS Security of a split graph (tools/dds_security/)");
   securityc->require_subcommand(1);
-  auto* stopics = securityc->add_subcommand("topics", "the DDS topics each host publishes and subscribes");
+  auto* stopics =
+      securityc->add_subcommand("topics", "the DDS topics each host publishes and subscribes");
   stopics->add_option("graph", graph, "graph file")->required();
   stopics->add_option("--set", set, "override a parameter: node.param=value");
 

@@ -63,9 +63,12 @@ struct RunOptions {
 
 struct PortMetrics {
   std::string port;
-  std::int64_t received = 0;   ///< inputs: messages offered to the queue
-  std::int64_t dropped = 0;    ///< inputs: lost to the queue policy
-  std::int64_t unmatched = 0;  ///< inputs: dropped by exact-stamp sync (no partner)
+  std::int64_t received = 0;    ///< inputs: messages offered to the queue
+  std::int64_t dropped = 0;     ///< inputs: lost to the queue policy
+  std::int64_t unmatched = 0;   ///< inputs: dropped by exact-stamp sync (no partner)
+  std::int64_t max_queued = 0;  ///< inputs: the most messages the queue held at once
+  int depth = 0;                ///< inputs: the queue's depth (graph file or contract)
+  std::string policy;  ///< inputs: drop_oldest, drop_newest, block; "latest" for a kLatest member
   std::int64_t published = 0;  ///< outputs
 };
 
@@ -88,6 +91,14 @@ struct RunResult {
 
 /// A per-node metrics table for humans (messages in/out, drops, callback time percentiles).
 std::string format_metrics(const std::vector<NodeMetrics>& metrics);
+
+/// The same for programs: one JSON object with the run's outcome (ok, error, stop_reason,
+/// wall_seconds, end_time_ns), `labels` as extra string members (graph, host, ...) and `nodes`,
+/// one object per node (id, type, callbacks, errors, time_ns {p50, p90, p99, max, total},
+/// inputs [{port, received, dropped, unmatched, max_queued, depth, policy}], outputs [{port,
+/// published}], counters {name: value}). `dfg run --metrics FILE` writes it.
+std::string format_metrics_json(const RunResult& result,
+                                const std::map<std::string, std::string>& labels = {});
 
 /// Keeps glibc malloc from returning large blocks to the kernel after every message
 /// (MEASURED.md trap 3: ~25 ms per key-image cycle). Called by `dfg run`; call it in your own

@@ -728,6 +728,40 @@ TEST(Assisted, OldMapHovers) {
   EXPECT_EQ(r.counter("failsafe_map_age"), 1);
 }
 
+// The `check` output carries every judged reply as it came: the map age behind each decision,
+// including the ones that made the controller hover; a query without reply publishes nothing.
+TEST(Assisted, EveryJudgedReplyIsPublishedOnCheckWithItsMapAge) {
+  auto r = assisted({{"assisted_baseline", false}});
+  ScriptedMap map;
+  Reply fresh = free_();
+  fresh.map_age_s = 0.4;
+  Reply old = free_();
+  old.map_age_s = 3.5;  // > max_map_age_s 3.0
+  map.script = {fresh, no_reply(), old, fresh};
+  map.attach(r);
+  r.push("operator_cmd", velocity(1, 0.5, 0, 0));
+  for (int k = 1; k <= 4; ++k) {
+    r.push("operator_cmd", velocity(tick(k - 1) + 2, 0.5, 0, 0));
+    r.advance_to(tick(k));
+  }
+  auto checks = r.outputs<MapQueryResult>("check");
+  auto cmds = r.outputs<VelocityCommand>("cmd");
+  ASSERT_EQ(map.queries.size(), 4u);
+  ASSERT_EQ(checks.size(), 3u) << "the tick without a reply has no check";
+  EXPECT_EQ(checks[0]->query_stamp, tick(1));
+  EXPECT_EQ(checks[0]->map_age, from_seconds(0.4));
+  EXPECT_EQ(checks[1]->query_stamp, tick(3));
+  EXPECT_EQ(checks[1]->map_age, from_seconds(3.5));
+  EXPECT_EQ(checks[2]->query_stamp, tick(4));
+  // the command of each tick follows its check: the old map's tick hovers
+  ASSERT_EQ(cmds.size(), 4u);
+  EXPECT_EQ(cmd_at(cmds, 1).vx, 0.5);
+  EXPECT_TRUE(cmd_at(cmds, 2).hover);
+  EXPECT_TRUE(cmd_at(cmds, 3).hover);
+  EXPECT_EQ(cmd_at(cmds, 3).stamp, checks[1]->query_stamp);
+  EXPECT_EQ(cmd_at(cmds, 4).vx, 0.5);
+}
+
 TEST(Assisted, UnexploredDirectionHoversWithoutLatching) {
   auto r = assisted({{"unknown_is_unsafe", true}, {"unknown_rate_max", 0.5}});
   ScriptedMap map;

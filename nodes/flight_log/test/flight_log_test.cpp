@@ -56,3 +56,42 @@ TEST(FlightLog, SumsUpPathClearanceCollisionsAndError) {
   EXPECT_NE(text.str().find("2.000000,clearance,0,1,"), std::string::npos) << text.str();
   std::remove(path.c_str());
 }
+
+// Maps are logged on arrival with their age then (the key-image latency of their newest cloud)
+// and size; collision-check replies at their query's stamp with the map age behind them.
+TEST(FlightLog, LogsMapsOnArrivalAndCheckRepliesWithTheirMapAge) {
+  const std::string path = testing::TempDir() + "/flight_log_map_test.csv";
+  auto r = NodeRunner::of<FlightLog>({{"file", path}});
+  dfg::msg::OccupancyMap m;
+  m.stamp = dfg::from_seconds(1.0);  // its newest cloud's key image
+  m.occupied_cells = 1200;
+  m.free_cells = 34000;
+  m.data.assign(5000, 0);
+  m.clouds = 7;
+  r.advance_to(dfg::from_seconds(1.25));
+  r.push("map", m);
+  r.step();
+  dfg::msg::MapQueryResult q;
+  q.query_stamp = q.stamp = dfg::from_seconds(2.0);
+  q.map_stamp = m.stamp;
+  q.map_age = q.query_stamp - q.map_stamp;
+  q.map_empty = false;
+  q.hit_rate = 0.25;
+  q.rays = 40;
+  q.hits = 10;
+  r.push("check", q);
+  dfg::msg::MapQueryResult empty;
+  empty.query_stamp = empty.stamp = dfg::from_seconds(2.1);
+  empty.map_age = empty.query_stamp;  // what the server sends for an empty map
+  r.push("check", empty);
+  r.step();
+  r.stop();
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_NE(text.str().find("1.250000,map,0.25,1200,34000,5000,7,,"), std::string::npos)
+      << text.str();
+  EXPECT_NE(text.str().find("2.000000,check,1,0.25,0,40,10,0,"), std::string::npos) << text.str();
+  EXPECT_NE(text.str().find("2.100000,check,nan,0,1,0,0,0,"), std::string::npos) << text.str();
+  std::remove(path.c_str());
+}

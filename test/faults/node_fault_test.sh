@@ -1,0 +1,117 @@
+#!/usr/bin/env bash
+# Node faults in the real pipeline (issue 8, docs/reliability.md "Node faults"). A test node,
+# fault_relay_map (test/plugins/fault_nodes.cpp), is spliced between the map and the query
+# server, where a fault starves the collision checks of new maps, and fails on purpose:
+#
+#   throw     graphs/collision_avoidance.yaml, deterministic clock: with on_error: drop the
+#             node's failing messages are counted and dropped, the graph runs on, and the
+#             controller hovers on its map-age fail-safe while no new map arrives; with
+#             on_error: stop on the node the run ends with an error that names it.
+#   hang      the same graph on the wall clock, the relay blocks 6 s in one callback: its
+#             watchdog (1 s in the graph file) reports it by name, the controller holds the
+#             drone (fail-safe hover) and flies on once maps come again.
+#   segfault  graphs/collision_avoidance_split.yaml under `dfg launch --restart ground`: the
+#             ground process dies of SIGSEGV in the relay's callback, dfg launch starts it
+#             again, the drone process keeps running and hovers while its queries fail, and
+#             the pipeline resumes with the new ground.
+#
+#   node_fault_test.sh DFG_BINARY FAULT_PLUGIN_DIR REPO WORK_DIR CASE     exit 77: skipped
+set -uo pipefail
+dfg=$1; plugins=$2; repo=$3; work=$4; case=$5
+rm -rf "$work"; mkdir -p "$work"; cd "$work"
+export DFG_PLUGIN_PATH="$plugins${DFG_PLUGIN_PATH:+:$DFG_PLUGIN_PATH}"
+fail() { echo "FAIL: $*"; exit 1; }
+py() { /usr/bin/python3 "$@"; }
+
+# faulty_graph SOURCE OUT FAULT_PARAMS [HOST]: SOURCE with the relay on the map -> query edge
+faulty_graph() {
+  local src=$1 out=$2 params=$3 host=${4:-}
+  grep -q "map: {from: map/map, queue: 1, policy: drop_oldest}" "$src" || fail "$src: no map -> query edge to splice into"
+  sed 's|map: {from: map/map, queue: 1, policy: drop_oldest}|map: {from: fault/out, queue: 1, policy: drop_oldest}|' "$src" > "$out"
+  {
+    echo "  fault:"
+    [ -n "$host" ] && echo "    host: $host"
+    echo "    type: fault_relay_map"
+    echo "    inputs: {in: {from: map/map, queue: 4, policy: drop_oldest}}"
+    echo "    params: {$params}"
+    echo "    watchdog: 1.0"
+  } >> "$out"
+  # scenes are found relative to the graph file's folder
+  ln -sfn "$repo/graphs/scenes" scenes
+  "$dfg" validate "$out" > validate.txt 2>&1 || { cat validate.txt; echo "SKIP: the pipeline's nodes or the fault plugin are not built"; exit 77; }
+}
+
+# metric FILE NODE FIELD|counters.NAME: one number from `dfg run --metrics` JSON (0 if absent)
+metric() {
+  py - "$@" <<'EOF'
+import json, sys
+j = json.load(open(sys.argv[1]))
+node = next((n for n in j["nodes"] if n["id"] == sys.argv[2]), None)
+v = node
+for k in sys.argv[3].split("."):
+    v = v.get(k, 0) if isinstance(v, dict) else 0
+print(v if v is not None else 0)
+EOF
+}
+
+case "$case" in
+throw)
+  faulty_graph "$repo/graphs/collision_avoidance.yaml" throw.yaml "fault: throw, after: 3, count: 8"
+  "$dfg" run throw.yaml --quiet --duration 30 --metrics throw.json > throw.log 2>&1
+  rc=$?
+  [ $rc = 0 ] || { tail -30 throw.log; fail "on_error: drop, a throwing node: the run exited with $rc"; }
+  errors=$(metric throw.json fault errors)
+  [ "$errors" = 8 ] || { tail -30 throw.log; fail "expected 8 errors counted on node 'fault', got $errors"; }
+  passed=$(metric throw.json fault counters.passed)
+  [ "$passed" -gt 3 ] || fail "the relay passed $passed maps: it did not recover after its 8 failures"
+  map_age=$(metric throw.json controller counters.failsafe_map_age)
+  [ "$map_age" -ge 1 ] || { tail -30 throw.log; fail "the controller never hovered on an old map while the relay failed"; }
+  echo "on_error: drop: 8 errors counted on 'fault', $passed maps passed, $map_age map-age fail-safes"
+  # the same fault with on_error: stop on the node: the run ends, the error names the node
+  sed 's|^    watchdog: 1.0|    watchdog: 1.0\n    on_error: stop|' throw.yaml > throw_stop.yaml
+  "$dfg" run throw_stop.yaml --quiet --duration 30 --metrics stop.json > stop.log 2>&1
+  rc=$?
+  [ $rc != 0 ] || fail "on_error: stop: a throwing node did not end the run"
+  grep -q "fault" stop.log && grep -q "fault injected on message 4" stop.log ||
+    { tail -20 stop.log; fail "on_error: stop: the error does not name the node and its message"; }
+  [ "$(py -c "import json; print(json.load(open('stop.json'))['ok'])")" = False ] || fail "stop.json does not say the run failed"
+  echo "on_error: stop: exit $rc, $(grep -m1 'fault injected' stop.log | sed 's/^.*\] //')"
+  echo PASS
+  ;;
+hang)
+  faulty_graph "$repo/graphs/collision_avoidance.yaml" hang.yaml "fault: hang, after: 3, hang_s: 6.0"
+  "$dfg" run hang.yaml --clock wall --duration 24 --metrics hang.json > hang.log 2>&1
+  rc=$?
+  [ $rc = 0 ] || { tail -30 hang.log; fail "a hanging node: the run exited with $rc"; }
+  grep -q "watchdog: node 'fault' (fault_relay_map) has been in process(in)" hang.log ||
+    { grep -i watchdog hang.log; tail -20 hang.log; fail "the watchdog did not report node 'fault' by name"; }
+  expired=$(metric hang.json fault counters.watchdog_expired)
+  [ "$expired" -ge 1 ] || fail "watchdog_expired not counted on 'fault'"
+  map_age=$(metric hang.json controller counters.failsafe_map_age)
+  [ "$map_age" -ge 1 ] || { grep -E "controller|hover" hang.log | tail -20; fail "the controller did not hold the drone while the map node hung"; }
+  passed=$(metric hang.json fault counters.passed)
+  [ "$passed" -gt 4 ] || fail "no map passed after the hang ($passed in all)"
+  echo "hang: watchdog reported 'fault' ($expired), $map_age map-age fail-safes, $passed maps passed; PASS"
+  ;;
+segfault)
+  "$dfg" bag --help > /dev/null 2>&1 || { echo "SKIP: dfg without MCAP recording"; exit 77; }
+  faulty_graph "$repo/graphs/collision_avoidance_split.yaml" split.yaml \
+    "fault: segfault, after: 3, once_file: $work/segfaulted" ground
+  "$dfg" launch split.yaml --restart ground --set source.duration=26 --record rec > launch.log 2>&1
+  rc=$?
+  [ $rc = 0 ] || { tail -40 launch.log; fail "dfg launch --restart ground exited with $rc"; }
+  [ -f segfaulted ] || fail "the relay never reached its fault"
+  grep -q "segfaulting on purpose" launch.log || { tail -40 launch.log; fail "no segfault in the log"; }
+  grep -q "host ground: killed by signal 11" launch.log || { grep "host ground" launch.log; fail "dfg launch did not report the ground's SIGSEGV"; }
+  grep -q "restarting host ground (1 of" launch.log || { tail -40 launch.log; fail "ground was not restarted"; }
+  [ "$(grep -c 'host drone: pid' launch.log)" = 1 ] || fail "the drone was restarted"
+  grep -q "hover_failsafe" launch.log || { grep '^\[drone\]' launch.log | tail -20; fail "the controller did not go to its fail-safe hover"; }
+  # the drone flew on once the new ground answered: commands that move after the restart
+  restarted=$(grep -m1 -n "restarting host ground" launch.log | cut -d: -f1)
+  [ -f rec-drone.mcap ] || fail "no drone recording"
+  moving=$("$dfg" bag echo rec-drone.mcap controller/cmd | tail -60 | grep -vc hover)
+  [ "$moving" -gt 5 ] || fail "the drone did not fly on after the ground came back ($moving moving commands at the end)"
+  echo "segfault: ground restarted (log line $restarted), the drone hovered, then $moving of the last 60 commands move; PASS"
+  ;;
+*) fail "unknown case '$case'" ;;
+esac
