@@ -6,8 +6,8 @@
 # Step by step (nodes/ar_drone2/README.md, "Fly it", says more):
 #   1. Calibrate the camera once: record a chessboard video with graphs/ar_drone2_teleop.yaml
 #      (--set drone.record_video=chessboard.h264), then
-#        dfg-calibrate chessboard.h264 -o graphs/ardrone2_front.yaml --board 9x6 --square 0.025
-#      This graph reads graphs/ardrone2_front.yaml (drone.calibration) and refuses to start
+#        dfg-calibrate chessboard.h264 -o graphs/calibration/ardrone2_front.yaml --board 9x6 --square 0.025
+#      This graph reads graphs/calibration/ardrone2_front.yaml (drone.calibration) and refuses to start
 #      without it.
 #   2. Switch the drone on, join its Wi-Fi (ardrone2_xxxxxx); the drone is 192.168.1.1.
 #   3. Run in a terminal (the keyboard is read from it):  dfg run graphs/ar_drone2_assisted.yaml
@@ -32,7 +32,7 @@ nodes:
     type: ar_drone2
     params:
       drone_ip: 192.168.1.1
-      calibration: ardrone2_front.yaml   # relative to this folder (dfg-calibrate's output)
+      calibration: calibration/ardrone2_front.yaml   # relative to this folder (dfg-calibrate's output)
       encoding: gray                     # SIFT works on gray; a third of the bytes
       video_fps: 10                      # the thesis' rate (6.1)
       navdata_demo: true                 # the demo option at 15 Hz (false: all options, ~200 Hz)

@@ -3,7 +3,7 @@
 #
 #   dfg run graphs/ar_drone2_teleop.yaml --set drone.record_video=chessboard.h264
 #   (drone on the ground or in the hand, motors off; move the board in front of the camera)
-#   dfg-calibrate chessboard.h264 -o graphs/ardrone2_front.yaml --board 9x6 --square 0.025
+#   dfg-calibrate chessboard.h264 -o graphs/calibration/ardrone2_front.yaml --board 9x6 --square 0.025
 #
 # Keys: t take-off, w/s forward/back, a/d left/right, r/f up/down, q/e yaw, space hover, l land,
 # x EMERGENCY (motors off). The drone node hovers when no command came for cmd_timeout_s, lands

@@ -100,6 +100,11 @@ void ArDrone2::declare(Contract& c) {
   c.param<double>("at_period_s", 0.03,
                   "AT*REF + AT*PCMD are sent this often (the SDK asks for 30 ms; at most 50 ms)")
       .range(0.005, 0.05);
+  c.param("at_sender", "thread",
+          "thread: a thread of the node sends the AT commands at absolute deadlines of "
+          "CLOCK_MONOTONIC, whatever the executor's load (for flying); timer: the executor's "
+          "timer on the graph's clock (deterministic or manual-clock runs, e.g. the tests)")
+      .one_of({"thread", "timer"});
   c.param<double>("poll_rate_hz", 200.0,
                   "how often the sockets are read (sets the stamp resolution)")
       .range(1.0, 10000.0);
@@ -177,6 +182,7 @@ ArDrone2::ArDrone2(const Params& p)
       video_enabled_(p.get<bool>("video")),
       gray_(p.get<std::string>("encoding") == "gray"),
       record_path_(p.get<std::string>("record_video")),
+      at_thread_(p.get<std::string>("at_sender") == "thread"),
       config_(config_items(p), from_seconds(p.get<double>("config_retry_s"))) {
   lim_.max_speed_xy = p.get<double>("max_speed_xy");
   lim_.max_speed_z = p.get<double>("max_speed_z");
@@ -191,7 +197,34 @@ ArDrone2::ArDrone2(const Params& p)
   }
 }
 
-ArDrone2::~ArDrone2() = default;
+ArDrone2::~ArDrone2() { sender_.stop(); }  // before any member it uses goes
+
+Nanos ArDrone2::link_now(Context& ctx) const {
+  return at_thread_ ? drivers::PeriodicThread::now() : ctx.now();
+}
+
+void ArDrone2::report(Context& ctx, Reports& r) {
+  for (const auto& [name, n] : r.counts) ctx.count(name, n);
+  for (const auto& st : r.statuses) status(ctx, st.level, st.state, st.reason);
+  r = Reports{};
+}
+
+void ArDrone2::drain_sender(Context& ctx) {
+  if (!at_thread_) return;
+  Reports r;
+  {
+    std::lock_guard<std::mutex> lock(link_mu_);
+    std::swap(r, pending_);
+  }
+  report(ctx, r);
+  // deadlines the thread did not get the CPU for (or a send blocked through): none under the
+  // loads measured (README), kept visible in the metrics
+  const std::uint64_t missed = sender_.missed();
+  if (missed > reported_missed_) {
+    ctx.count("at_deadline_missed", static_cast<std::int64_t>(missed - reported_missed_));
+    reported_missed_ = missed;
+  }
+}
 
 void ArDrone2::status(Context& ctx, msg::ControllerState::Level level, const std::string& state,
                       const std::string& reason) {
@@ -217,18 +250,28 @@ void ArDrone2::start(Context& ctx) {
         "ar_drone2: no calibration file: frames carry no camera model (the vision chain drops "
         "them); calibrate with dfg-calibrate (nodes/ar_drone2/README.md)");
   }
-  seq_.restart();
-  next_wakeup_ = ctx.now();
+  {
+    std::lock_guard<std::mutex> lock(link_mu_);
+    seq_.restart();
+  }
+  next_wakeup_ = link_now(ctx);
   next_video_try_ = ctx.now();
   ctx.every("poll", poll_period_);
-  ctx.every("at", at_period_);
   poll(ctx);  // the wake-up goes out at once
-  send_at(ctx);
+  if (!at_thread_) {
+    ctx.every("at", at_period_);
+    send_at(ctx);
+  } else if (at_sock_.is_open()) {  // its first datagram at once, then every at_period_s
+    sender_.start(at_period_, [this](Nanos, Nanos now) { sender_tick(now); });
+  }
 }
 
 void ArDrone2::stop(Context& ctx) {
+  sender_.stop();  // joined: the datagrams below are numbered after its last one
+  drain_sender(ctx);
   if (at_sock_.is_open()) {
     // Never leave the drone on its last command. UDP may lose a datagram: three, each numbered.
+    std::lock_guard<std::mutex> lock(link_mu_);
     want_emergency_ = false;
     if (land_on_stop_) want_fly_ = false;
     for (int i = 0; i < 3; ++i) {
@@ -263,26 +306,35 @@ void ArDrone2::on_navdata(Context& ctx, const std::string& d) {
     return;
   }
   const Nanos t = ctx.now();
-  if (bootstrap && config_.done()) {
-    // the drone restarted its navdata (reboot, other client): configure it again
-    config_.restart();
-    ctx.count("navdata_bootstrap_again");
+  const bool emergency = (n->state & state_bit::kEmergency) != 0;
+  const bool battery_low = n->demo && battery_land_ > 0 &&
+                           n->demo->battery_percent < static_cast<std::uint32_t>(battery_land_) &&
+                           !battery_landed_;
+  bool configure_again = false, restored = false, emergency_began = false;
+  {
+    std::lock_guard<std::mutex> lock(link_mu_);
+    if (bootstrap && config_.done()) {
+      // the drone restarted its navdata (reboot, other client): configure it again
+      config_.restart();
+      configure_again = true;
+    }
+    last_nav_ = link_now(ctx);
+    state_ = n->state;
+    restored = link_lost_;
+    link_lost_ = false;
+    emergency_began = emergency && !drone_emergency_;
+    drone_emergency_ = emergency;
+    if (battery_low) want_fly_ = false;
   }
   last_nav_seq_ = n->sequence;
-  last_nav_ = t;
-  state_ = n->state;
+  if (configure_again) ctx.count("navdata_bootstrap_again");
   ctx.count("navdata_received");
-  if (link_lost_) {
-    link_lost_ = false;
-    status(ctx, L::kInfo, "link_restored", "navdata arrives again");
-  }
-  const bool emergency = (n->state & state_bit::kEmergency) != 0;
-  if (emergency && !drone_emergency_) {
+  if (restored) status(ctx, L::kInfo, "link_restored", "navdata arrives again");
+  if (emergency_began) {
     ctx.count("drone_emergency");
     status(ctx, L::kAlert, "drone_emergency",
            "the drone reports emergency (motors cut); take-off resets it");
   }
-  drone_emergency_ = emergency;
   if (!n->demo) return;  // bootstrap: header and checksum only
   if (!connected_) {
     connected_ = true;
@@ -309,10 +361,8 @@ void ArDrone2::on_navdata(Context& ctx, const std::string& d) {
   h.stamp = t;
   h.value = demo.altitude * altitude_unit_;
   ctx.publish("height", h);
-  if (battery_land_ > 0 && demo.battery_percent < static_cast<std::uint32_t>(battery_land_) &&
-      !battery_landed_) {
+  if (battery_low) {  // want_fly_ was cleared above
     battery_landed_ = true;
-    want_fly_ = false;
     ctx.count("battery_land");
     ctx.log().warn("ar_drone2: battery {}% below {}%: landing", demo.battery_percent,
                    battery_land_);
@@ -323,8 +373,9 @@ void ArDrone2::on_navdata(Context& ctx, const std::string& d) {
 
 void ArDrone2::poll(Context& ctx) {
   using L = msg::ControllerState::Level;
-  const Nanos now = ctx.now();
+  drain_sender(ctx);
   while (auto d = nav_sock_.receive()) on_navdata(ctx, *d);
+  const Nanos now = link_now(ctx);  // last_nav_ is link time (written by on_navdata only)
   const bool streaming = last_nav_ >= 0 && now - last_nav_ <= wakeup_retry_;
   if (!streaming && nav_sock_.is_open() && now >= next_wakeup_) {
     if (!nav_sock_.send_to(drone_ip_, navdata_port_, kWakeUp, sizeof kWakeUp))
@@ -333,16 +384,20 @@ void ArDrone2::poll(Context& ctx) {
     next_wakeup_ = now + wakeup_retry_;
   }
   if (last_nav_ >= 0 && !link_lost_ && now - last_nav_ > link_timeout_) {
-    link_lost_ = true;
+    {
+      // The drone may reboot or drop its AT counter (2 s without commands): number from 1
+      // again, accept its navdata sequence from anywhere, and configure it again when it
+      // answers.
+      std::lock_guard<std::mutex> lock(link_mu_);
+      link_lost_ = true;
+      seq_.restart();
+      config_.restart();
+    }
+    last_nav_seq_ = -1;
     ctx.count("link_lost");
     ctx.log().warn("ar_drone2: no navdata for {:.2f} s: link lost", to_seconds(now - last_nav_));
     status(ctx, L::kAlert, "link_lost",
            fmt::format("no navdata for more than {:.2f} s", to_seconds(link_timeout_)));
-    // The drone may reboot or drop its AT counter (2 s without commands): number from 1 again,
-    // accept its navdata sequence from anywhere, and configure it again when it answers.
-    seq_.restart();
-    last_nav_seq_ = -1;
-    config_.restart();
   }
   poll_video(ctx);
 }
@@ -466,10 +521,9 @@ void ArDrone2::publish_frames(Context& ctx) {
   }
 }
 
-std::uint32_t ArDrone2::ref_bits(Context& ctx) {
-  const Nanos now = ctx.now();
+std::uint32_t ArDrone2::ref_bits(Nanos now, Reports& r) {
   if (want_emergency_ && (drone_emergency_ || now - emergency_since_ > emergency_max_)) {
-    ctx.count(drone_emergency_ ? "emergency_confirmed" : "emergency_unconfirmed");
+    ++r.counts[drone_emergency_ ? "emergency_confirmed" : "emergency_unconfirmed"];
     want_emergency_ = false;
   }
   std::uint32_t bits = kRefBase;
@@ -483,35 +537,55 @@ std::uint32_t ArDrone2::ref_bits(Context& ctx) {
   return bits;
 }
 
-void ArDrone2::send_at(Context& ctx) {
+std::string ArDrone2::compose_at(Nanos now, Reports& r) {
   using L = msg::ControllerState::Level;
-  if (!at_sock_.is_open()) return;
-  const Nanos now = ctx.now();
   std::string d;
   if (state_ & state_bit::kComWatchdog) {
     d += at_comwdg(seq_);
-    ctx.count("watchdog_resets");
+    ++r.counts["watchdog_resets"];
   }
   if (ftrim_pending_) {
     d += at_ftrim(seq_);  // on the ground before take-off (SDK 6.6: flat trim when landed)
     ftrim_pending_ = false;
-    ctx.count("sent_ftrim");
+    ++r.counts["sent_ftrim"];
   }
-  d += at_ref(seq_, ref_bits(ctx));
+  d += at_ref(seq_, ref_bits(now, r));
+  // The command's age is judged here, by the sender, so that the drone hovers on time even
+  // when the callbacks that would bring a new command are held up.
   const bool fresh = have_cmd_ && now - last_cmd_time_ <= cmd_timeout_;
   if (!fresh && !cmd_timed_out_) {
     cmd_timed_out_ = true;
-    ctx.count("hover_timeouts");
-    status(ctx, L::kWarning, "hover_no_command",
-           "no velocity command within the timeout: hovering");
+    ++r.counts["hover_timeouts"];
+    r.statuses.push_back(
+        {L::kWarning, "hover_no_command", "no velocity command within the timeout: hovering"});
   }
   const Pcmd p = fresh && !link_lost_ ? to_pcmd(last_cmd_, lim_) : Pcmd{};
   d += at_pcmd(seq_, p);
   d += config_.step(seq_, now, state_, last_nav_);
-  if (at_sock_.send_to(drone_ip_, at_port_, d))
-    ctx.count("at_sent");
-  else
-    ctx.count("send_failed");
+  return d;
+}
+
+void ArDrone2::send_at(Context& ctx) {
+  if (!at_sock_.is_open()) return;
+  Reports r;
+  std::string d;
+  {
+    std::lock_guard<std::mutex> lock(link_mu_);
+    d = compose_at(link_now(ctx), r);
+  }
+  ++r.counts[at_sock_.send_to(drone_ip_, at_port_, d) ? "at_sent" : "send_failed"];
+  report(ctx, r);
+}
+
+void ArDrone2::sender_tick(Nanos now) {
+  // One datagram per tick, composed from the newest state under the lock and sent after it:
+  // the thread is the only sender while it runs, so send order is numbering order.
+  std::unique_lock<std::mutex> lock(link_mu_);
+  const std::string d = compose_at(now, pending_);
+  lock.unlock();
+  const bool sent = at_sock_.send_to(drone_ip_, at_port_, d);
+  lock.lock();
+  ++pending_.counts[sent ? "at_sent" : "send_failed"];
 }
 
 void ArDrone2::on_command(Context& ctx, const msg::VelocityCommand& c) {
@@ -522,38 +596,47 @@ void ArDrone2::on_command(Context& ctx, const msg::VelocityCommand& c) {
     ctx.log().warn("ar_drone2: command with NaN/inf dropped");
     return;
   }
-  switch (c.action) {
-    case A::kNone:
-      break;
-    case A::kEmergency:
-      want_emergency_ = !drone_emergency_;  // already in emergency: the bit would leave it
-      emergency_since_ = ctx.now();
-      want_fly_ = false;
-      ctx.count("sent_emergency");
-      break;
-    case A::kTakeOff:
-      if (battery_landed_) {
-        ctx.count("takeoff_refused_battery");
-        ctx.log().warn("ar_drone2: take-off refused, battery low");
-      } else if (!connected_ || link_lost_) {
-        ctx.count("dropped_not_connected");
-        ctx.log().warn("ar_drone2: take-off dropped, no navdata from the drone");
-      } else {
-        if (!want_fly_ && !(state_ & state_bit::kFlying)) ftrim_pending_ = true;
-        want_fly_ = true;
-        want_emergency_ = false;
-        ctx.count("sent_takeoff");
-      }
-      break;
-    case A::kLand:
-      want_fly_ = false;
-      ctx.count("sent_land");
-      break;
+  const Nanos now = link_now(ctx);
+  const char* outcome = nullptr;  // the counter of what became of the action
+  {
+    std::lock_guard<std::mutex> lock(link_mu_);
+    switch (c.action) {
+      case A::kNone:
+        break;
+      case A::kEmergency:
+        want_emergency_ = !drone_emergency_;  // already in emergency: the bit would leave it
+        emergency_since_ = now;
+        want_fly_ = false;
+        outcome = "sent_emergency";
+        break;
+      case A::kTakeOff:
+        if (battery_landed_) {
+          outcome = "takeoff_refused_battery";
+        } else if (!connected_ || link_lost_) {
+          outcome = "dropped_not_connected";
+        } else {
+          if (!want_fly_ && !(state_ & state_bit::kFlying)) ftrim_pending_ = true;
+          want_fly_ = true;
+          want_emergency_ = false;
+          outcome = "sent_takeoff";
+        }
+        break;
+      case A::kLand:
+        want_fly_ = false;
+        outcome = "sent_land";
+        break;
+    }
+    last_cmd_ = c;
+    last_cmd_time_ = now;
+    have_cmd_ = true;
+    cmd_timed_out_ = false;
   }
-  last_cmd_ = c;
-  last_cmd_time_ = ctx.now();
-  have_cmd_ = true;
-  cmd_timed_out_ = false;
+  if (!outcome) return;
+  ctx.count(outcome);
+  if (std::string_view(outcome) == "takeoff_refused_battery")
+    ctx.log().warn("ar_drone2: take-off refused, battery low");
+  else if (std::string_view(outcome) == "dropped_not_connected")
+    ctx.log().warn("ar_drone2: take-off dropped, no navdata from the drone");
 }
 
 void ArDrone2::process(Context& ctx) {

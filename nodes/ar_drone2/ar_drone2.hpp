@@ -2,9 +2,12 @@
 // ar_drone2: the Parrot AR.Drone 2.0 (the thesis' drone, 6.1) as a dfg node: navdata in (UDP
 // 5554), AT commands out (UDP 5556), H.264 video in (TCP 5555, PaVE framing).
 #include <fstream>
+#include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "at_commands.hpp"
@@ -12,6 +15,7 @@
 #include "dfg/msg/control.hpp"
 #include "dfg/msg/image.hpp"
 #include "dfg/node.hpp"
+#include "dfg_drivers/periodic_thread.hpp"
 #include "dfg_drivers/sockets.hpp"
 #include "navdata.hpp"
 #include "pave.hpp"
@@ -34,10 +38,29 @@ class ArDrone2 final : public Node {
   void stop(Context& ctx) override;
 
  private:
+  /// What composing an AT datagram asks the node to report. The sender thread has no Context:
+  /// it collects these and the next poll() counts and publishes them.
+  struct Reports {
+    struct Status {
+      msg::ControllerState::Level level;
+      std::string state, reason;
+    };
+    std::map<std::string, std::int64_t> counts;
+    std::vector<Status> statuses;
+  };
+
   void poll(Context& ctx);
   void poll_video(Context& ctx);
-  void send_at(Context& ctx);
-  std::uint32_t ref_bits(Context& ctx);
+  /// The time of the AT link (command and navdata ages, timeouts, the ACK handshake): the
+  /// sender thread's CLOCK_MONOTONIC with at_sender: thread, the graph's clock with timer.
+  Nanos link_now(Context& ctx) const;
+  void send_at(Context& ctx);   ///< at_sender: timer, the "at" timer's callback
+  void sender_tick(Nanos now);  ///< at_sender: thread, on the sender thread
+  /// The next AT datagram (COMWDG, FTRIM, REF, PCMD, CONFIG step), numbered. Holds link_mu_.
+  std::string compose_at(Nanos now, Reports& r);
+  std::uint32_t ref_bits(Nanos now, Reports& r);  ///< holds link_mu_
+  void report(Context& ctx, Reports& r);
+  void drain_sender(Context& ctx);  ///< reports what the sender thread left in pending_
   void on_command(Context& ctx, const msg::VelocityCommand& c);
   void on_navdata(Context& ctx, const std::string& d);
   void on_video_frame(Context& ctx, const PaveFrame& f, Nanos stamp);
@@ -57,22 +80,35 @@ class ArDrone2 final : public Node {
   std::string record_path_;
   std::optional<drivers::CameraCalibration> calibration_;  ///< from the calibration file
 
-  // link
-  drivers::UdpSocket nav_sock_, at_sock_;
+  bool at_thread_;  ///< at_sender: thread
+
+  // The AT link and the flight wishes, shared by the callbacks and the AT sender (the sender
+  // thread, or the "at" timer). Everything from link_mu_ to sender_ is guarded by link_mu_,
+  // with one relaxation: a field only the callbacks write (state_, last_nav_, link_lost_,
+  // drone_emergency_, want_fly_, have_cmd_, last_cmd_, last_cmd_time_) is written under the lock
+  // but may be read by a callback without it. The lock is never held while publishing (a
+  // blocking edge would stall the sender).
+  std::mutex link_mu_;
+  drivers::UdpSocket at_sock_;  ///< opened before the sender starts, closed after it stopped
   AtSequence seq_;
   ConfigSession config_;
-  Nanos next_wakeup_ = 0;
-  Nanos last_nav_ = -1;      ///< receive time of the newest valid navdata (-1: none yet)
+  Nanos last_nav_ = -1;      ///< link time of the newest valid navdata (-1: none yet)
   std::uint32_t state_ = 0;  ///< its state word
-  std::int64_t last_nav_seq_ = -1;
-  bool connected_ = false, link_lost_ = false, drone_emergency_ = false;
-
-  // flight
+  bool link_lost_ = false, drone_emergency_ = false;
   bool want_fly_ = false, want_emergency_ = false, ftrim_pending_ = false;
   Nanos emergency_since_ = 0;
-  bool have_cmd_ = false, cmd_timed_out_ = true, battery_landed_ = false;
+  bool have_cmd_ = false, cmd_timed_out_ = true;
   msg::VelocityCommand last_cmd_;
-  Nanos last_cmd_time_ = 0;
+  Nanos last_cmd_time_ = 0;  ///< link time
+  Reports pending_;          ///< from the sender thread, for the next poll()
+  drivers::PeriodicThread sender_;
+
+  // navdata (callbacks only)
+  drivers::UdpSocket nav_sock_;
+  Nanos next_wakeup_ = 0;  ///< link time
+  std::int64_t last_nav_seq_ = -1;
+  bool connected_ = false, battery_landed_ = false;
+  std::uint64_t reported_missed_ = 0;  ///< sender_.missed() already counted
 
   // video
   drivers::TcpClient video_;

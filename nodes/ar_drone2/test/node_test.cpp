@@ -3,6 +3,8 @@
 // hover on timeout, take-off/land/emergency, low battery, link loss, stop.
 #include <gtest/gtest.h>
 
+#include <chrono>
+
 #include <unistd.h>
 #include <cmath>
 
@@ -39,9 +41,16 @@ struct Rig {
   explicit Rig(dfg::Value::Map extra = {}) : r(NodeRunner::of<ArDrone2>(params(drone, extra))) {}
   static dfg::Value::Map params(const fake::FakeDrone& d, const dfg::Value::Map& extra) {
     dfg::Value::Map m{
-        {"drone_ip", "127.0.0.1"}, {"bind_ip", "127.0.0.1"}, {"navdata_port", d.navdata_port()},
-        {"at_port", d.at_port()},  {"video", false},         {"configure_limits", false},
-        {"at_period_s", 0.03},     {"poll_rate_hz", 200.0}};
+        {"drone_ip", "127.0.0.1"},
+        {"bind_ip", "127.0.0.1"},
+        {"navdata_port", d.navdata_port()},
+        {"at_port", d.at_port()},
+        {"video", false},
+        {"configure_limits", false},
+        {"at_period_s", 0.03},
+        {"poll_rate_hz", 200.0},
+        // the runner's manual clock drives the AT timer; ThreadSender* test the thread
+        {"at_sender", "timer"}};
     for (auto& [k, v] : extra) m[k] = v;
     return m;
   }
@@ -253,6 +262,45 @@ TEST(ArDrone2At, NumbersStrictlyIncreaseAndCommandsComeEvery30ms) {
     EXPECT_GT(s, last) << l;
     last = s;
   }
+}
+
+// at_sender: thread (the default, for flying): the AT datagrams keep coming on the thread's own
+// CLOCK_MONOTONIC deadlines while the executor runs no callback at all (here the runner is not
+// stepped for a second of wall time; the timer sender would send nothing), numbered strictly
+// upwards; a velocity command older than cmd_timeout_s is judged by the sender itself and
+// becomes a hover (zero PCMD) without any callback running.
+TEST(ArDrone2At, ThreadSenderKeepsSendingWhileNoCallbackRuns) {
+  Rig g({{"link_timeout_s", 30.0}, {"at_sender", "thread"}, {"cmd_timeout_s", 0.3}});
+  g.r.start();
+  ASSERT_GE(g.drone.wakeups(), 1);
+  g.navdata(kDemoState, nullptr);
+  VelocityCommand c;
+  c.stamp = g.r.now();
+  c.vx = 0.5;
+  g.r.push("cmd", c);
+  g.step(0.01);
+  g.drone.at_lines(5);
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<std::string> all;
+  while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(1))
+    for (auto& l : g.drone.at_lines(20)) all.push_back(l);
+  const auto refs = Rig::only(all, "AT*REF"), pcmds = Rig::only(all, "AT*PCMD");
+  // 33 at 30 ms; the bound leaves room for a loaded (sanitizer) machine, and 0 is what the
+  // executor's timer would give
+  EXPECT_GE(refs.size(), 10u);
+  EXPECT_EQ(pcmds.size(), refs.size());
+  long long last = 0;
+  for (auto& l : all) {
+    const long long s = args(l)[0];
+    EXPECT_GT(s, last) << l;
+    last = s;
+  }
+  ASSERT_FALSE(pcmds.empty());
+  EXPECT_EQ(args(pcmds.back())[1], 0) << "after cmd_timeout_s the sender hovers: " << pcmds.back();
+  g.step(0.01);  // a callback reports what the thread counted
+  EXPECT_GE(g.r.counter("at_sent"), static_cast<std::int64_t>(refs.size()));
+  EXPECT_EQ(g.r.counter("hover_timeouts"), 1);
+  g.r.stop();
 }
 
 TEST(ArDrone2At, WatchdogBitGetsComwdg) {
