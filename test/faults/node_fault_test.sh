@@ -102,7 +102,12 @@ segfault)
   [ $rc = 0 ] || { tail -40 launch.log; fail "dfg launch --restart ground exited with $rc"; }
   [ -f segfaulted ] || fail "the relay never reached its fault"
   grep -q "segfaulting on purpose" launch.log || { tail -40 launch.log; fail "no segfault in the log"; }
-  grep -q "host ground: killed by signal 11" launch.log || { grep "host ground" launch.log; fail "dfg launch did not report the ground's SIGSEGV"; }
+  # SIGSEGV kills the process; under AddressSanitizer (the sanitize stage) ASan reports the SEGV
+  # first and then aborts (abort_on_error=1) or exits with status 1
+  grep -q "host ground: killed by signal 11" launch.log ||
+    { grep -q "AddressSanitizer: SEGV" launch.log &&
+      grep -Eq "host ground: (killed by signal 6|exited with status)" launch.log; } ||
+    { grep "host ground" launch.log; fail "dfg launch did not report the ground's SIGSEGV"; }
   grep -q "restarting host ground (1 of" launch.log || { tail -40 launch.log; fail "ground was not restarted"; }
   [ "$(grep -c 'host drone: pid' launch.log)" = 1 ] || fail "the drone was restarted"
   grep -q "hover_failsafe" launch.log || { grep '^\[drone\]' launch.log | tail -20; fail "the controller did not go to its fail-safe hover"; }

@@ -1,0 +1,238 @@
+#include "map_quality.hpp"
+
+#include <octomap/OcTree.h>
+#include <spdlog/logger.h>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core.hpp>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+namespace dfg::map_quality {
+
+namespace {
+
+// The map's bytes come from the map node of the same evaluation graph, so the header is only
+// parsed for its resolution (the query server validates every bit of maps from elsewhere).
+bool read_map(const msg::OccupancyMap& m, octomap::OcTree& tree, std::string& error) {
+  const std::string bytes(m.data.begin(), m.data.end());
+  const std::size_t res_at = bytes.find("\nres "), data_at = bytes.find("\ndata\n");
+  if (bytes.rfind("# Octomap OcTree binary file", 0) != 0 || res_at == std::string::npos ||
+      data_at == std::string::npos) {
+    error = "not an OctoMap binary tree";
+    return false;
+  }
+  const double res = std::strtod(bytes.c_str() + res_at + 5, nullptr);
+  if (!(res > 0) || std::abs(res - tree.getResolution()) > 1e-9) {
+    error = "map resolution " + std::to_string(res) + " m, the truth's " +
+            std::to_string(tree.getResolution()) + " m";
+    return false;
+  }
+  std::istringstream s(bytes.substr(data_at + 6), std::ios::binary);
+  if (!tree.readBinaryData(s)) {
+    error = "unreadable tree data";
+    return false;
+  }
+  return true;
+}
+
+// -1 unknown, 0 free, 1 occupied
+int state(const octomap::OcTree& t, const octomap::point3d& p) {
+  const octomap::OcTreeNode* n = t.search(p);
+  if (!n) return -1;
+  return t.isNodeOccupied(n) ? 1 : 0;
+}
+
+bool occupied_near(const octomap::OcTree& t, const octomap::point3d& p, double r) {
+  for (int dx = -1; dx <= 1; ++dx)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dz = -1; dz <= 1; ++dz)
+        if (state(t, p + octomap::point3d(static_cast<float>(dx * r), static_cast<float>(dy * r),
+                                          static_cast<float>(dz * r))) == 1)
+          return true;
+  return false;
+}
+
+}  // namespace
+
+void MapQuality::declare(Contract& c) {
+  c.doc("Evaluation: the map against an OctoMap of the simulator's true depth images at the true "
+        "poses (recall of truly occupied cells, share of map-occupied cells that are truly free)");
+  c.input<msg::OccupancyMap>("map", "the maps to score (map/map)").default_queue(16);
+  c.input<msg::Image>("depth", "true depth images (drone_source/depth, publish_depth: true)")
+      .default_queue(8);
+  c.input<msg::Pose>("truth", "true camera poses (drone_source/ground_truth)").default_queue(256);
+  c.sync(Sync::kExactStamp, {"depth", "truth"});
+  c.param<double>("resolution", 0.1, "cell edge (m): the map's").range(0.01, 10.0);
+  c.param<double>("max_range", 5.0, "true depth beyond this is not inserted (m): the map's max ray")
+      .range(0.1, 100.0);
+  c.param<int>("stride", 4, "every stride-th pixel of a depth image in x and y").range(1, 64);
+  c.param<int>("every", 2, "every n-th depth image is inserted").range(1, 1000);
+  c.param<std::string>("file", "",
+                       "CSV, one row per map: stamp_s, truth_occupied, recalled, recalled_tolerant, "
+                       "map_occupied, truly_free, truly_free_tolerant, unobserved");
+}
+
+MapQuality::MapQuality(const Params& p)
+    : max_range_(p.get<double>("max_range")),
+      stride_(p.get<int>("stride")),
+      every_(p.get<int>("every")),
+      path_(p.get<std::string>("file")),
+      truth_(std::make_unique<octomap::OcTree>(p.get<double>("resolution"))) {}
+
+MapQuality::~MapQuality() {
+  if (file_) std::fclose(file_);
+}
+
+void MapQuality::start(Context&) {
+  if (path_.empty()) return;
+  file_ = std::fopen(path_.c_str(), "w");
+  if (!file_) throw std::runtime_error("cannot write '" + path_ + "': " + std::strerror(errno));
+  std::fprintf(file_,
+               "stamp_s,truth_occupied,recalled,recalled_tolerant,map_occupied,truly_free,"
+               "truly_free_tolerant,unobserved\n");
+}
+
+void MapQuality::insert_truth(const msg::Image& d, const msg::Pose& pose) {
+  const auto& cam = d.camera;
+  // Pixel -> normalized ray: the simulator renders through the distortion, so undistort.
+  std::vector<cv::Point2f> px;
+  std::vector<float> z;
+  for (int v = stride_ / 2; v < d.height; v += stride_) {
+    const auto* row = reinterpret_cast<const float*>(d.data.data() + static_cast<std::size_t>(v) * d.step);
+    for (int u = stride_ / 2; u < d.width; u += stride_) {
+      px.emplace_back(static_cast<float>(u), static_cast<float>(v));
+      z.push_back(row[u]);
+    }
+  }
+  std::vector<cv::Point2f> n;
+  const cv::Matx33d K(cam.fx, 0, cam.cx, 0, cam.fy, cam.cy, 0, 0, 1);
+  const cv::Vec<double, 5> dist(cam.k1, cam.k2, cam.p1, cam.p2, cam.k3);
+  cv::undistortPoints(px, n, K, dist);
+  const auto& R = pose.T.R;
+  const auto& t = pose.T.t;
+  const double tw[3] = {t.x, t.y, t.z};
+  const octomap::point3d origin(static_cast<float>(t.x), static_cast<float>(t.y),
+                                static_cast<float>(t.z));
+  octomap::Pointcloud hits;
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    // nothing hit: the ray is free up to max_range (the sky, or beyond the scene)
+    const double zi = z[i] > 0 && std::isfinite(z[i]) ? z[i] : 1e3;
+    const double c[3] = {n[i].x * zi, n[i].y * zi, zi};
+    double w[3];
+    for (int r = 0; r < 3; ++r) w[r] = R[3 * r] * c[0] + R[3 * r + 1] * c[1] + R[3 * r + 2] * c[2] + tw[r];
+    hits.push_back(static_cast<float>(w[0]), static_cast<float>(w[1]), static_cast<float>(w[2]));
+  }
+  // maxrange: endpoints beyond it are not occupied, the ray is free up to it
+  truth_->insertPointCloud(hits, origin, max_range_, /*lazy_eval=*/false, /*discretize=*/true);
+}
+
+bool MapQuality::score(const msg::OccupancyMap& m, Score& s, std::string& error) const {
+  s = Score{};
+  octomap::OcTree map(truth_->getResolution());
+  if (!m.data.empty() && !read_map(m, map, error)) return false;
+  const double r = truth_->getResolution();
+  const octomap::point3d lo(static_cast<float>(m.voi_center.x - m.voi_size.x / 2),
+                            static_cast<float>(m.voi_center.y - m.voi_size.y / 2),
+                            static_cast<float>(m.voi_center.z - m.voi_size.z / 2));
+  const octomap::point3d hi(static_cast<float>(m.voi_center.x + m.voi_size.x / 2),
+                            static_cast<float>(m.voi_center.y + m.voi_size.y / 2),
+                            static_cast<float>(m.voi_center.z + m.voi_size.z / 2));
+  if (!(m.voi_size.x > 0)) {
+    error = "the map has no volume of interest yet";
+    return false;
+  }
+  // Leaves are expanded to the finest level so that every count is in cells of `r`.
+  auto each_cell = [&](const octomap::OcTree& t, auto&& f) {
+    for (auto it = t.begin_leafs_bbx(lo, hi), end = t.end_leafs_bbx(); it != end; ++it) {
+      if (!t.isNodeOccupied(*it)) continue;
+      const int n = 1 << (t.getTreeDepth() - it.getDepth());  // cells per edge
+      const double size = it.getSize();
+      const octomap::point3d c0 = it.getCoordinate() -
+                                  octomap::point3d(static_cast<float>(size / 2 - r / 2),
+                                                   static_cast<float>(size / 2 - r / 2),
+                                                   static_cast<float>(size / 2 - r / 2));
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j)
+          for (int k = 0; k < n; ++k)
+            f(c0 + octomap::point3d(static_cast<float>(i * r), static_cast<float>(j * r),
+                                    static_cast<float>(k * r)));
+    }
+  };
+  each_cell(*truth_, [&](const octomap::point3d& p) {
+    ++s.truth_occupied;
+    if (state(map, p) == 1) ++s.recalled;
+    if (occupied_near(map, p, r)) ++s.recalled_tolerant;
+  });
+  each_cell(map, [&](const octomap::point3d& p) {
+    ++s.map_occupied;
+    const int st = state(*truth_, p);
+    if (st < 0) ++s.unobserved;
+    if (st == 0) {
+      ++s.truly_free;
+      if (!occupied_near(*truth_, p, r)) ++s.truly_free_tolerant;
+    }
+  });
+  return true;
+}
+
+void MapQuality::process(Context& ctx) {
+  if (auto m = ctx.input<msg::OccupancyMap>("map")) {
+    Score s;
+    std::string error;
+    if (!score(*m, s, error)) {
+      ctx.count("unscored_maps");
+      ctx.log().debug("map at {:.3f} s not scored: {}", to_seconds(m->stamp), error);
+      return;
+    }
+    ++maps_;
+    ctx.count("scored_maps");
+    sum_.truth_occupied += s.truth_occupied;
+    sum_.recalled += s.recalled;
+    sum_.recalled_tolerant += s.recalled_tolerant;
+    sum_.map_occupied += s.map_occupied;
+    sum_.truly_free += s.truly_free;
+    sum_.truly_free_tolerant += s.truly_free_tolerant;
+    sum_.unobserved += s.unobserved;
+    if (file_)
+      std::fprintf(file_, "%.6f,%lld,%lld,%lld,%lld,%lld,%lld,%lld\n", to_seconds(ctx.now()),
+                   s.truth_occupied, s.recalled, s.recalled_tolerant, s.map_occupied, s.truly_free,
+                   s.truly_free_tolerant, s.unobserved);
+  }
+  auto d = ctx.input<msg::Image>("depth");
+  auto p = ctx.input<msg::Pose>("truth");
+  if (d && p && d->stamp == p->stamp) {
+    if (d->encoding != msg::Image::Encoding::kDepth32F || !d->consistent()) {
+      ctx.count("dropped_bad_depth");
+      return;
+    }
+    if (depth_frames_++ % every_ == 0) {
+      insert_truth(*d, *p);
+      ctx.count("depth_inserted");
+    }
+  }
+}
+
+void MapQuality::stop(Context& ctx) {
+  if (file_) {
+    std::fclose(file_);
+    file_ = nullptr;
+  }
+  auto pct = [](long long a, long long b) { return b > 0 ? 100.0 * static_cast<double>(a) / static_cast<double>(b) : NAN; };
+  ctx.log().info(
+      "map quality over {} maps: recall {:.1f}% ({:.1f}% within one cell) of {} truly occupied "
+      "cells; {:.1f}% of {} map-occupied cells truly free ({:.1f}% with no true surface within "
+      "one cell), {:.1f}% unobserved by the truth",
+      maps_, pct(sum_.recalled, sum_.truth_occupied), pct(sum_.recalled_tolerant, sum_.truth_occupied),
+      sum_.truth_occupied, pct(sum_.truly_free, sum_.map_occupied), sum_.map_occupied,
+      pct(sum_.truly_free_tolerant, sum_.map_occupied), pct(sum_.unobserved, sum_.map_occupied));
+}
+
+}  // namespace dfg::map_quality
+
+DFG_NODE(dfg::map_quality::MapQuality, "map_quality")

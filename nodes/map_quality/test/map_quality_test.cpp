@@ -1,0 +1,123 @@
+// map_quality against hand-made truths and maps: a wall 3 m ahead seen by a true depth image;
+// a map holding that wall scores full recall and no truly free cells, a map holding cells in
+// the free space before it scores every cell as truly free, a map of cells the truth never saw
+// counts them as unobserved; a bad map is not scored.
+#include <gtest/gtest.h>
+
+#include <octomap/OcTree.h>
+
+#include <cstring>
+#include <sstream>
+
+#include "dfg/testing.hpp"
+#include "map_quality.hpp"
+
+using dfg::map_quality::MapQuality;
+using dfg::map_quality::Score;
+
+namespace {
+
+dfg::msg::Image wall_depth(float z) {
+  dfg::msg::Image d;
+  d.width = d.camera.width = 64;
+  d.height = d.camera.height = 48;
+  d.camera.fx = d.camera.fy = 50;
+  d.camera.cx = 32;
+  d.camera.cy = 24;
+  d.encoding = dfg::msg::Image::Encoding::kDepth32F;
+  d.step = d.width * 4;
+  d.data.resize(static_cast<std::size_t>(d.step) * d.height);
+  for (int i = 0; i < d.width * d.height; ++i) std::memcpy(d.data.data() + 4 * i, &z, 4);
+  return d;
+}
+
+dfg::msg::Pose identity() {
+  dfg::msg::Pose p;
+  p.T.R = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  p.T.t = {0, 0, 0};  // Vec3
+  return p;
+}
+
+/// A map whose occupied cells are the wall's points at depth z (same rays as the depth image).
+dfg::msg::OccupancyMap map_at(float z, double res = 0.1) {
+  octomap::OcTree t(res);
+  for (float x = -1.5f; x <= 1.5f; x += 0.05f)
+    for (float y = -1.0f; y <= 1.0f; y += 0.05f) t.updateNode(octomap::point3d(x, y, z), true);
+  std::ostringstream s(std::ios::binary);
+  t.writeBinaryConst(s);
+  const std::string b = s.str();
+  dfg::msg::OccupancyMap m;
+  m.resolution = res;
+  m.data.assign(b.begin(), b.end());
+  m.voi_center = {0, 0, 2.5};
+  m.voi_size = {5, 5, 5};
+  return m;
+}
+
+}  // namespace
+
+TEST(MapQuality, TheTrueWallIsRecalledAndCellsBeforeItAreTrulyFree) {
+  auto r = dfg::testing::NodeRunner::of<MapQuality>({{"stride", 1}});
+  auto& node = r.node_as<MapQuality>();
+  node.insert_truth(wall_depth(3.0f), identity());
+  Score s;
+  std::string error;
+  ASSERT_TRUE(node.score(map_at(3.0f), s, error)) << error;
+  ASSERT_GT(s.truth_occupied, 500);  // the wall's cells in view (about 3.8 x 2.9 m at 3 m)
+  EXPECT_GT(s.recalled_tolerant, 0.2 * s.truth_occupied);  // the map's wall is 3 x 2 m
+  EXPECT_GE(s.recalled_tolerant, s.recalled);
+  EXPECT_GT(s.map_occupied, 500);
+  EXPECT_LT(s.truly_free, s.map_occupied / 10);  // the wall's own cells; a few at cell edges
+  EXPECT_EQ(s.truly_free_tolerant, 0);
+
+  ASSERT_TRUE(node.score(map_at(1.5f), s, error)) << error;
+  EXPECT_EQ(s.recalled, 0);
+  EXPECT_GT(s.map_occupied, 500);
+  // cells 1.5 m before a wall at 3 m are free where the camera saw them (its view is 1.9 x 1.4 m
+  // there, the map's square 3 x 2 m: the rest was never observed)
+  EXPECT_GT(s.truly_free, s.map_occupied / 2);
+  EXPECT_EQ(s.truly_free + s.unobserved, s.map_occupied);
+  EXPECT_EQ(s.truly_free_tolerant, s.truly_free);
+
+  ASSERT_TRUE(node.score(map_at(-1.0f), s, error)) << error;  // behind the camera
+  EXPECT_EQ(s.truly_free, 0);
+  EXPECT_EQ(s.unobserved, s.map_occupied);
+}
+
+TEST(MapQuality, BadMapsAreNotScored) {
+  auto r = dfg::testing::NodeRunner::of<MapQuality>({});
+  auto& node = r.node_as<MapQuality>();
+  Score s;
+  std::string error;
+  auto m = map_at(3.0f);
+  m.data.assign(10, 'x');
+  EXPECT_FALSE(node.score(m, s, error));
+  EXPECT_NE(error.find("not an OctoMap"), std::string::npos);
+  EXPECT_FALSE(node.score(map_at(3.0f, 0.2), s, error));
+  EXPECT_NE(error.find("resolution"), std::string::npos);
+  auto no_voi = map_at(3.0f);
+  no_voi.voi_size = {0, 0, 0};
+  EXPECT_FALSE(node.score(no_voi, s, error));
+}
+
+TEST(MapQuality, ScoresEveryMapThroughTheGraphInputs) {
+  const std::string path = testing::TempDir() + "/map_quality_test.csv";
+  auto r = dfg::testing::NodeRunner::of<MapQuality>({{"file", path}, {"every", 1}});
+  auto d = wall_depth(3.0f);
+  auto p = identity();
+  d.stamp = p.stamp = dfg::from_seconds(0.1);
+  r.push("depth", d);
+  r.push("truth", p);
+  r.step();
+  EXPECT_EQ(r.counter("depth_inserted"), 1);
+  r.push("map", map_at(3.0f));
+  r.step();
+  auto bad = map_at(3.0f);
+  bad.data.assign(3, 'x');
+  r.push("map", bad);
+  r.step();
+  r.stop();
+  EXPECT_EQ(r.counter("scored_maps"), 1);
+  EXPECT_EQ(r.counter("unscored_maps"), 1);
+  std::remove(path.c_str());
+}
