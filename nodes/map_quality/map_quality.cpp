@@ -67,12 +67,19 @@ void MapQuality::declare(Contract& c) {
   c.input<msg::Image>("depth", "true depth images (drone_source/depth, publish_depth: true)")
       .default_queue(8);
   c.input<msg::Pose>("truth", "true camera poses (drone_source/ground_truth)").default_queue(256);
-  c.sync(Sync::kExactStamp, {"depth", "truth"});
+  // Paired by stamp here, not by an exact-stamp sync group: the truth comes at every IMU stamp
+  // too, and the unmatched ones would stay queued at the end of a flight.
   c.param<double>("resolution", 0.1, "cell edge (m): the map's").range(0.01, 10.0);
   c.param<double>("max_range", 5.0, "true depth beyond this is not inserted (m): the map's max ray")
       .range(0.1, 100.0);
-  c.param<int>("stride", 4, "every stride-th pixel of a depth image in x and y").range(1, 64);
-  c.param<int>("every", 2, "every n-th depth image is inserted").range(1, 1000);
+  c.param<double>("ground_y", 1e9,
+                  "W y (down) of the ground plane: its cells (within one cell) are not obstacles "
+                  "and are left out of both shares; 1e9: no ground")
+      .range(-1e9, 1e9);
+  c.param<int>("stride", 8, "every stride-th pixel of a depth image in x and y").range(1, 64);
+  c.param<int>("every", 5, "every n-th depth image is inserted").range(1, 1000);
+  c.param<int>("score_every", 5, "every n-th map is scored (scoring walks every cell of the volume)")
+      .range(1, 1000);
   c.param<std::string>("file", "",
                        "CSV, one row per map: stamp_s, truth_occupied, recalled, recalled_tolerant, "
                        "map_occupied, truly_free, truly_free_tolerant, unobserved");
@@ -80,8 +87,10 @@ void MapQuality::declare(Contract& c) {
 
 MapQuality::MapQuality(const Params& p)
     : max_range_(p.get<double>("max_range")),
+      ground_y_(p.get<double>("ground_y")),
       stride_(p.get<int>("stride")),
       every_(p.get<int>("every")),
+      score_every_(p.get<int>("score_every")),
       path_(p.get<std::string>("file")),
       truth_(std::make_unique<octomap::OcTree>(p.get<double>("resolution"))) {}
 
@@ -164,12 +173,15 @@ bool MapQuality::score(const msg::OccupancyMap& m, Score& s, std::string& error)
                                     static_cast<float>(k * r)));
     }
   };
+  auto ground = [&](const octomap::point3d& p) { return std::abs(p.y() - ground_y_) <= r; };
   each_cell(*truth_, [&](const octomap::point3d& p) {
+    if (ground(p)) return;
     ++s.truth_occupied;
     if (state(map, p) == 1) ++s.recalled;
     if (occupied_near(map, p, r)) ++s.recalled_tolerant;
   });
   each_cell(map, [&](const octomap::point3d& p) {
+    if (ground(p)) return;
     ++s.map_occupied;
     const int st = state(*truth_, p);
     if (st < 0) ++s.unobserved;
@@ -183,6 +195,7 @@ bool MapQuality::score(const msg::OccupancyMap& m, Score& s, std::string& error)
 
 void MapQuality::process(Context& ctx) {
   if (auto m = ctx.input<msg::OccupancyMap>("map")) {
+    if (maps_seen_++ % score_every_ != 0) return;
     Score s;
     std::string error;
     if (!score(*m, s, error)) {
@@ -204,17 +217,30 @@ void MapQuality::process(Context& ctx) {
                    s.truth_occupied, s.recalled, s.recalled_tolerant, s.map_occupied, s.truly_free,
                    s.truly_free_tolerant, s.unobserved);
   }
-  auto d = ctx.input<msg::Image>("depth");
-  auto p = ctx.input<msg::Pose>("truth");
-  if (d && p && d->stamp == p->stamp) {
+  if (auto d = ctx.input<msg::Image>("depth")) {
     if (d->encoding != msg::Image::Encoding::kDepth32F || !d->consistent()) {
       ctx.count("dropped_bad_depth");
-      return;
+    } else if (depth_frames_++ % every_ == 0) {
+      pending_.push_back(d);
+      if (pending_.size() > 8) {  // its truth never came
+        pending_.pop_front();
+        ctx.count("dropped_depth_without_truth");
+      }
     }
-    if (depth_frames_++ % every_ == 0) {
-      insert_truth(*d, *p);
-      ctx.count("depth_inserted");
+  }
+  if (auto p = ctx.input<msg::Pose>("truth")) {
+    truths_[p->stamp] = p;
+    while (truths_.size() > 512) truths_.erase(truths_.begin());
+  }
+  for (auto it = pending_.begin(); it != pending_.end();) {
+    auto t = truths_.find((*it)->stamp);
+    if (t == truths_.end()) {
+      ++it;
+      continue;
     }
+    insert_truth(**it, *t->second);
+    ctx.count("depth_inserted");
+    it = pending_.erase(it);
   }
 }
 

@@ -12,6 +12,8 @@
 // IMU-estimated frame and the truth in the true one, compared cell by cell: the IMU drift is part
 // of the measured quality, as it is of what the controller sees.
 #include <cstdio>
+#include <deque>
+#include <map>
 #include <memory>
 #include <string>
 
@@ -46,14 +48,16 @@ class MapQuality final : public Node {
   bool score(const msg::OccupancyMap& map, Score& s, std::string& error) const;
 
  private:
-  double max_range_;
+  double max_range_, ground_y_;
   int stride_;
-  int every_;
+  int every_, score_every_;
   std::string path_;
   std::FILE* file_ = nullptr;
   std::unique_ptr<octomap::OcTree> truth_;
-  long long depth_frames_ = 0, maps_ = 0;
+  long long depth_frames_ = 0, maps_ = 0, maps_seen_ = 0;
   Score sum_;
+  std::deque<std::shared_ptr<const msg::Image>> pending_;          ///< depth waiting for its truth
+  std::map<Nanos, std::shared_ptr<const msg::Pose>> truths_;       ///< the latest true poses by stamp
 };
 
 }  // namespace dfg::map_quality

@@ -44,9 +44,9 @@ class Progress:
             sys.stderr.write("\n")
 
 
-def run_dfg(graph, sets=(), trace=None, clock=None, workers=None, duration=None, log=None):
-    """Runs one graph; returns (stdout+stderr text, wall seconds)."""
-    cmd = [DFG, "run", graph]
+def run_dfg(graph, sets=(), trace=None, clock=None, workers=None, duration=None, log=None, extra=()):
+    """Runs one graph (`extra`: more dfg run arguments); returns (stdout+stderr text, wall seconds)."""
+    cmd = [DFG, "run", graph] + list(extra)
     for s in sets:
         cmd += ["--set", s]
     if trace:

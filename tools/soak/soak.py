@@ -14,8 +14,8 @@ asks for:
     older than max_map_age_s the command of that tick is a hover.
 
     python3 tools/soak/soak.py                          # soak: 30 min of flight (~15-25 min here)
-    python3 tools/soak/soak.py --name overload --minutes 3 --clock wall \\
-        --set gate.min_baseline=0.05                    # key images faster than the pipeline
+    python3 tools/soak/soak.py --name overload --minutes 3 --warmup 30 --period 5 --clock wall \\
+        --set source.fps=30 --set gate.min_baseline=0.02  # key images faster than the pipeline
 
 Writes docs/<name>.png, tools/soak/results/<name>.json and <name>.md (the table of
 docs/reliability.md); exits 1 when a check fails.
@@ -246,6 +246,11 @@ def main():
     os.makedirs(work, exist_ok=True)
     os.makedirs(RESULTS, exist_ok=True)
     cmd, wall, mon, flight, metrics = run(a, work)
+    # Flight time from the first sample (the monitor's start()): on the wall clock the stamps are
+    # epoch times, on the deterministic clock they start at 0.
+    t0 = mon[0][0] if mon else 0.0
+    mon = [[r[0] - t0] + r[1:] for r in mon]
+    flight = [(r[0] - t0,) + tuple(r[1:]) for r in flight]
     c, occ = analyse(a, cmd, wall, mon, flight, metrics)
     plot(a, mon, occ, flight, os.path.join(common.OUT, f"{a.name}.png"))
     with open(os.path.join(RESULTS, f"{a.name}.json"), "w") as f:

@@ -1,0 +1,75 @@
+#!/usr/bin/env python3
+"""Experiment 7: map quality in the simulator (docs/evaluation.md).
+
+graphs/eval_map_quality.yaml flies the assisted flight of experiment 5 with the simulator's true
+depth images and a map_quality node (nodes/map_quality): the truth is the same OctoMap filled
+from the true depth at the true poses. For every map, inside the map's volume of interest and
+without the ground: the share of the truly occupied cells the map marks occupied (recall) and
+the share of the map's occupied cells that are truly free, each also with a one-cell tolerance.
+Summed over every map of every flight, per obstacle and variant (the thesis configuration and
+the five_point variants of "Beyond the thesis").
+
+    python3 tools/eval/map_quality.py                   # 2 obstacles x 5 seeds x 3 variants
+
+Writes tools/eval/results/map_quality.md (+ .json).
+"""
+import argparse
+import csv
+import json
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import common  # noqa: E402
+
+OBSTACLES = [("textured pylon", "assisted_textured_pylon.yaml"), ("person", "assisted_person.yaml"),
+             ("weakly textured pylon", "assisted_weak_pylon.yaml")]
+VARIANTS = [("thesis", "five_point"), ("imu", "none"), ("anchored", "imu_anchored")]
+FIELDS = ["truth_occupied", "recalled", "recalled_tolerant", "map_occupied", "truly_free",
+          "truly_free_tolerant", "unobserved"]
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3, 4, 5])
+    a = ap.parse_args()
+    bar = common.Progress(len(OBSTACLES) * len(a.seeds) * len(VARIANTS), "map quality")
+    res = {}
+    for label, scene in OBSTACLES:
+        for vname, refinement in VARIANTS:
+            tot = dict.fromkeys(FIELDS, 0)
+            maps = 0
+            for s in a.seeds:
+                path = os.path.join(common.WORK, f"mq_{scene}_{vname}_{s}.csv")
+                common.run_dfg("graphs/eval_map_quality.yaml",
+                               sets=[f"source.scene=scenes/{scene}", f"source.seed={s}",
+                                     f"five_point.refinement={refinement}", f"quality.file={path}"])
+                with open(path) as f:
+                    for row in csv.DictReader(f):
+                        maps += 1
+                        for k in FIELDS:
+                            tot[k] += int(row[k])
+                bar.step(f"{label}, {vname}, seed {s}")
+            res.setdefault(label, {})[vname] = dict(tot, maps=maps)
+    pct = lambda a, b: "-" if b == 0 else f"{100 * a / b:.0f}%"  # noqa: E731
+    lines = ["| obstacle | variant | maps | truly occupied cells (sum) | recall (within one cell) | "
+             "map-occupied cells (sum) | truly free (no true surface within one cell) | unobserved |",
+             "|---|---|---|---|---|---|---|---|"]
+    for label, by in res.items():
+        for vname, t in by.items():
+            lines.append(f"| {label} | {vname} | {t['maps']} | {t['truth_occupied']} | "
+                         f"{pct(t['recalled'], t['truth_occupied'])} ({pct(t['recalled_tolerant'], t['truth_occupied'])}) | "
+                         f"{t['map_occupied']} | {pct(t['truly_free'], t['map_occupied'])} "
+                         f"({pct(t['truly_free_tolerant'], t['map_occupied'])}) | {pct(t['unobserved'], t['map_occupied'])} |")
+    lines += ["", f"Seeds {', '.join(map(str, a.seeds))}; every map of each assisted flight, inside its 5 m volume of "
+              "interest (centred on the drone), the ground left out; cells of 0.1 m. Truth: the simulator's depth "
+              "at the true poses, every 5th frame, every 8th pixel, up to 5 m (the map's max ray)."]
+    with open(os.path.join(common.TABLES, "map_quality.json"), "w") as f:
+        json.dump(res, f, indent=1)
+    with open(os.path.join(common.TABLES, "map_quality.md"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()
