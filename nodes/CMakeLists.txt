@@ -44,6 +44,9 @@ endforeach()
 dfg_validate_graphs(
   GRAPHS collision_avoidance collision_avoidance_split thesis thesis_imu eval_response
          eval_response_imu eval_assisted eval_assisted_imu
-         thesis_anchored eval_response_anchored eval_assisted_anchored soak
+         thesis_anchored eval_response_anchored eval_assisted_anchored soak eval_localization
   NEEDS bpa controller drone_source five_point flight_log key_image_gate map matcher
         pose_integrator query_server resource_monitor sift triangulator)
+dfg_validate_graphs(GRAPHS eval_map_quality
+  NEEDS bpa controller drone_source five_point flight_log key_image_gate map map_quality matcher
+        pose_integrator query_server sift triangulator)

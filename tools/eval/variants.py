@@ -8,7 +8,7 @@ flights); the thesis' own configuration has the empty suffix.  This command runs
 writes one comparison table per experiment, a column per variant, the thesis' figures first:
 results/variants_assisted.md, variants_response.md, variants_autonomous.md.
 
-    python3 tools/eval/variants.py                 # every variant, every experiment (~15 min)
+    python3 tools/eval/variants.py                 # every variant, every experiment (~15 min each)
     python3 tools/eval/variants.py --only imu --experiments assisted
     python3 tools/eval/variants.py --tables        # only rebuild the tables from the results
 """
@@ -26,6 +26,8 @@ VARIANTS = [
     ("thesis", "", "table 6.2 as in the thesis: five-point refinement of the IMU prior"),
     ("imu", "_imu", "the IMU relative pose between key images, no five-point refinement "
                     "(five_point refinement: none)"),
+    ("anchored", "_anchored", "the five-point refinement started from the IMU relative pose and held "
+                              "to it as a soft constraint (five_point refinement: imu_anchored)"),
 ]
 
 EXPERIMENTS = {
