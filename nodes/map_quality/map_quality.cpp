@@ -61,8 +61,9 @@ bool occupied_near(const octomap::OcTree& t, const octomap::point3d& p, double r
 }  // namespace
 
 void MapQuality::declare(Contract& c) {
-  c.doc("Evaluation: the map against an OctoMap of the simulator's true depth images at the true "
-        "poses (recall of truly occupied cells, share of map-occupied cells that are truly free)");
+  c.doc(
+      "Evaluation: the map against an OctoMap of the simulator's true depth images at the true "
+      "poses (recall of truly occupied cells, share of map-occupied cells that are truly free)");
   c.input<msg::OccupancyMap>("map", "the maps to score (map/map)").default_queue(16);
   c.input<msg::Image>("depth", "true depth images (drone_source/depth, publish_depth: true)")
       .default_queue(8);
@@ -78,11 +79,13 @@ void MapQuality::declare(Contract& c) {
       .range(-1e9, 1e9);
   c.param<int>("stride", 8, "every stride-th pixel of a depth image in x and y").range(1, 64);
   c.param<int>("every", 5, "every n-th depth image is inserted").range(1, 1000);
-  c.param<int>("score_every", 5, "every n-th map is scored (scoring walks every cell of the volume)")
+  c.param<int>("score_every", 5,
+               "every n-th map is scored (scoring walks every cell of the volume)")
       .range(1, 1000);
-  c.param<std::string>("file", "",
-                       "CSV, one row per map: stamp_s, truth_occupied, recalled, recalled_tolerant, "
-                       "map_occupied, truly_free, truly_free_tolerant, unobserved");
+  c.param<std::string>(
+      "file", "",
+      "CSV, one row per map: stamp_s, truth_occupied, recalled, recalled_tolerant, "
+      "map_occupied, truly_free, truly_free_tolerant, unobserved");
 }
 
 MapQuality::MapQuality(const Params& p)
@@ -113,7 +116,8 @@ void MapQuality::insert_truth(const msg::Image& d, const msg::Pose& pose) {
   std::vector<cv::Point2f> px;
   std::vector<float> z;
   for (int v = stride_ / 2; v < d.height; v += stride_) {
-    const auto* row = reinterpret_cast<const float*>(d.data.data() + static_cast<std::size_t>(v) * d.step);
+    const auto* row =
+        reinterpret_cast<const float*>(d.data.data() + static_cast<std::size_t>(v) * d.step);
     for (int u = stride_ / 2; u < d.width; u += stride_) {
       px.emplace_back(static_cast<float>(u), static_cast<float>(v));
       z.push_back(row[u]);
@@ -134,7 +138,8 @@ void MapQuality::insert_truth(const msg::Image& d, const msg::Pose& pose) {
     const double zi = z[i] > 0 && std::isfinite(z[i]) ? z[i] : 1e3;
     const double c[3] = {n[i].x * zi, n[i].y * zi, zi};
     double w[3];
-    for (int r = 0; r < 3; ++r) w[r] = R[3 * r] * c[0] + R[3 * r + 1] * c[1] + R[3 * r + 2] * c[2] + tw[r];
+    for (int r = 0; r < 3; ++r)
+      w[r] = R[3 * r] * c[0] + R[3 * r + 1] * c[1] + R[3 * r + 2] * c[2] + tw[r];
     hits.push_back(static_cast<float>(w[0]), static_cast<float>(w[1]), static_cast<float>(w[2]));
   }
   // maxrange: endpoints beyond it are not occupied, the ray is free up to it
@@ -162,10 +167,10 @@ bool MapQuality::score(const msg::OccupancyMap& m, Score& s, std::string& error)
       if (!t.isNodeOccupied(*it)) continue;
       const int n = 1 << (t.getTreeDepth() - it.getDepth());  // cells per edge
       const double size = it.getSize();
-      const octomap::point3d c0 = it.getCoordinate() -
-                                  octomap::point3d(static_cast<float>(size / 2 - r / 2),
-                                                   static_cast<float>(size / 2 - r / 2),
-                                                   static_cast<float>(size / 2 - r / 2));
+      const octomap::point3d c0 =
+          it.getCoordinate() - octomap::point3d(static_cast<float>(size / 2 - r / 2),
+                                                static_cast<float>(size / 2 - r / 2),
+                                                static_cast<float>(size / 2 - r / 2));
       for (int i = 0; i < n; ++i)
         for (int j = 0; j < n; ++j)
           for (int k = 0; k < n; ++k)
@@ -249,13 +254,16 @@ void MapQuality::stop(Context& ctx) {
     std::fclose(file_);
     file_ = nullptr;
   }
-  auto pct = [](long long a, long long b) { return b > 0 ? 100.0 * static_cast<double>(a) / static_cast<double>(b) : NAN; };
+  auto pct = [](long long a, long long b) {
+    return b > 0 ? 100.0 * static_cast<double>(a) / static_cast<double>(b) : NAN;
+  };
   ctx.log().info(
       "map quality over {} maps: recall {:.1f}% ({:.1f}% within one cell) of {} truly occupied "
       "cells; {:.1f}% of {} map-occupied cells truly free ({:.1f}% with no true surface within "
       "one cell), {:.1f}% unobserved by the truth",
-      maps_, pct(sum_.recalled, sum_.truth_occupied), pct(sum_.recalled_tolerant, sum_.truth_occupied),
-      sum_.truth_occupied, pct(sum_.truly_free, sum_.map_occupied), sum_.map_occupied,
+      maps_, pct(sum_.recalled, sum_.truth_occupied),
+      pct(sum_.recalled_tolerant, sum_.truth_occupied), sum_.truth_occupied,
+      pct(sum_.truly_free, sum_.map_occupied), sum_.map_occupied,
       pct(sum_.truly_free_tolerant, sum_.map_occupied), pct(sum_.unobserved, sum_.map_occupied));
 }
 

@@ -56,8 +56,8 @@ class MapQuality final : public Node {
   std::unique_ptr<octomap::OcTree> truth_;
   long long depth_frames_ = 0, maps_ = 0, maps_seen_ = 0;
   Score sum_;
-  std::deque<std::shared_ptr<const msg::Image>> pending_;          ///< depth waiting for its truth
-  std::map<Nanos, std::shared_ptr<const msg::Pose>> truths_;       ///< the latest true poses by stamp
+  std::deque<std::shared_ptr<const msg::Image>> pending_;     ///< depth waiting for its truth
+  std::map<Nanos, std::shared_ptr<const msg::Pose>> truths_;  ///< the latest true poses by stamp
 };
 
 }  // namespace dfg::map_quality

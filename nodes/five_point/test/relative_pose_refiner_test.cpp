@@ -3,6 +3,8 @@
 // truth), always from a deliberately wrong prior; and on bad input.
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include <cstdlib>
 
 #include <Eigen/Geometry>
@@ -140,6 +142,19 @@ Synthetic synthetic(int n, double outliers, double noise_px, const RigidPose& pr
   m->second = f2;
   s.matches = m;
   return s;
+}
+
+/// The inlier mask against the truth: true inliers kept, outliers kept, true inliers, marked.
+std::array<int, 4> mask_counts(const std::vector<bool>& truth,
+                               const std::vector<std::uint8_t>& mask) {
+  std::array<int, 4> c{};
+  for (std::size_t k = 0; k < truth.size(); ++k) {
+    c[0] += truth[k] && mask[k];
+    c[1] += !truth[k] && mask[k];
+    c[2] += truth[k];
+    c[3] += mask[k] != 0;
+  }
+  return c;
 }
 
 std::shared_ptr<const RelativePose> run(NodeRunner& r, std::shared_ptr<const Matches> m) {
@@ -282,13 +297,7 @@ TEST(FivePoint, ExactSyntheticGeometryIsRecoveredFromAWrongPrior) {
     EXPECT_LT(e.dir_deg, 0.05);
     EXPECT_NEAR((dfg::five_point::from_msg(out->second).t - s.p1.t).norm(),
                 (prior.t - s.p1.t).norm(), 1e-12);
-    int true_kept = 0, false_kept = 0, n_true = 0, marked = 0;
-    for (std::size_t k = 0; k < s.inlier.size(); ++k) {
-      n_true += s.inlier[k];
-      marked += out->inlier_mask[k];
-      true_kept += s.inlier[k] && out->inlier_mask[k];
-      false_kept += !s.inlier[k] && out->inlier_mask[k];
-    }
+    const auto [true_kept, false_kept, n_true, marked] = mask_counts(s.inlier, out->inlier_mask);
     EXPECT_EQ(marked, out->inliers);
     EXPECT_GE(true_kept, 0.95 * n_true);
     EXPECT_LE(false_kept, 2);
@@ -422,13 +431,7 @@ TEST(FivePoint, RefinementNonePassesTheImuPriorWithTheMatchesWithinTheGate) {
   EXPECT_FALSE(out->refined);
   EXPECT_EQ(r.counter("unrefined_by_choice"), 1);
   EXPECT_EQ(out->second.T, out->second_prior.T);
-  int true_kept = 0, false_kept = 0, n_true = 0, marked = 0;
-  for (std::size_t k = 0; k < s.inlier.size(); ++k) {
-    n_true += s.inlier[k];
-    marked += out->inlier_mask[k];
-    true_kept += s.inlier[k] && out->inlier_mask[k];
-    false_kept += !s.inlier[k] && out->inlier_mask[k];
-  }
+  const auto [true_kept, false_kept, n_true, marked] = mask_counts(s.inlier, out->inlier_mask);
   EXPECT_EQ(out->inliers, marked);
   EXPECT_GE(true_kept, 0.9 * n_true);
   EXPECT_LE(false_kept, 6);

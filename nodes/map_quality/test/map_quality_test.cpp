@@ -102,7 +102,8 @@ TEST(MapQuality, BadMapsAreNotScored) {
 
 TEST(MapQuality, ScoresEveryMapThroughTheGraphInputs) {
   const std::string path = testing::TempDir() + "/map_quality_test.csv";
-  auto r = dfg::testing::NodeRunner::of<MapQuality>({{"file", path}, {"every", 1}, {"score_every", 1}});
+  auto r =
+      dfg::testing::NodeRunner::of<MapQuality>({{"file", path}, {"every", 1}, {"score_every", 1}});
   auto d = wall_depth(3.0f);
   auto p = identity();
   d.stamp = p.stamp = dfg::from_seconds(0.1);
