@@ -35,6 +35,13 @@ set_tests_properties(cli_validate_error_text PROPERTIES LABELS "cli"
   PASS_REGULAR_EXPRESSION "bad_port.yaml:9:11: node .counter. \\(counter\\) has no output .missing.; its outputs are: out")
 add_test(NAME cli_run_demo COMMAND ${DFG_BIN} run ${PROJECT_SOURCE_DIR}/graphs/examples/demo.yaml --set counter.count=20)
 set_tests_properties(cli_run_demo PROPERTIES LABELS "cli" PASS_REGULAR_EXPRESSION "sources finished.*counter +counter +0 +20")
+# dfg run --metrics: the JSON has the outcome and the per-input queue figures; a path that cannot
+# be written is an error before the run
+add_test(NAME cli_run_metrics_json COMMAND bash -c
+  "${DFG_BIN} run ${PROJECT_SOURCE_DIR}/graphs/examples/demo.yaml --set counter.count=20 --quiet --metrics ${CMAKE_CURRENT_BINARY_DIR}/metrics.json && grep -q '\"ok\": true' ${CMAKE_CURRENT_BINARY_DIR}/metrics.json && grep -q '\"max_queued\"' ${CMAKE_CURRENT_BINARY_DIR}/metrics.json && grep -q '\"policy\"' ${CMAKE_CURRENT_BINARY_DIR}/metrics.json && echo metrics-ok")
+set_tests_properties(cli_run_metrics_json PROPERTIES LABELS "cli" PASS_REGULAR_EXPRESSION "metrics-ok")
+add_test(NAME cli_run_metrics_unwritable COMMAND ${DFG_BIN} run ${PROJECT_SOURCE_DIR}/graphs/examples/demo.yaml --metrics /nonexistent-dir/m.json)
+set_tests_properties(cli_run_metrics_unwritable PROPERTIES LABELS "cli" PASS_REGULAR_EXPRESSION "cannot write the metrics to '/nonexistent-dir/m.json'")
 add_test(NAME cli_graph_dot COMMAND ${DFG_BIN} graph ${PROJECT_SOURCE_DIR}/graphs/examples/demo.yaml --format dot)
 set_tests_properties(cli_graph_dot PROPERTIES LABELS "cli" PASS_REGULAR_EXPRESSION "\"counter\" -> \"double\" \\[label=\"out -> in.ndfg.msg.Scalar\"\\]")
 add_test(NAME cli_sigint_drains COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/sigint_test.sh ${DFG_BIN} ${PROJECT_SOURCE_DIR})
