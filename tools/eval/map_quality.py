@@ -11,7 +11,8 @@ the five_point variants of "Beyond the thesis").
 
     python3 tools/eval/map_quality.py                   # 2 obstacles x 5 seeds x 3 variants
 
-Writes tools/eval/results/map_quality.md (+ .json).
+Writes tools/eval/results/map_quality.md (+ .json) and docs/map_quality.png; --plot-only redraws
+the plot and the table from the .json.
 """
 import argparse
 import csv
@@ -29,13 +30,42 @@ FIELDS = ["truth_occupied", "recalled", "recalled_tolerant", "map_occupied", "tr
           "truly_free_tolerant", "unobserved"]
 
 
+def plot(res, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(1, 2, figsize=(10, 3.8))
+    labels = list(res)
+    variants = [v for v, _ in VARIANTS]
+    w = 0.8 / len(variants)
+    for j, v in enumerate(variants):
+        x = [i + (j - (len(variants) - 1) / 2) * w for i in range(len(labels))]
+        share = lambda a, b: 100.0 * a / b if b else 0.0  # noqa: E731
+        ax[0].bar(x, [share(res[l][v]["truly_free"], res[l][v]["map_occupied"]) for l in labels], w, label=v)
+        ax[1].bar(x, [share(res[l][v]["recalled_tolerant"], res[l][v]["truth_occupied"]) for l in labels], w, label=v)
+    ax[0].set_ylabel("map-occupied cells truly free [%]")
+    ax[1].set_ylabel("truly occupied cells recalled, within one cell [%]")
+    for a in ax:
+        a.set_xticks(range(len(labels)))
+        a.set_xticklabels(labels, fontsize=8)
+        a.set_ylim(0, 100)
+        a.grid(axis="y", alpha=0.3)
+    ax[0].legend(fontsize=8, loc="lower right", framealpha=0.95)
+    fig.suptitle("map quality over the assisted flights (volume of interest, ground left out)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3, 4, 5])
+    ap.add_argument("--plot-only", action="store_true")
     a = ap.parse_args()
-    bar = common.Progress(len(OBSTACLES) * len(a.seeds) * len(VARIANTS), "map quality")
     res = {}
-    for label, scene in OBSTACLES:
+    if a.plot_only:
+        res = json.load(open(os.path.join(common.TABLES, "map_quality.json")))
+    bar = common.Progress(0 if a.plot_only else len(OBSTACLES) * len(a.seeds) * len(VARIANTS), "map quality")
+    for label, scene in ([] if a.plot_only else OBSTACLES):
         for vname, refinement in VARIANTS:
             tot = dict.fromkeys(FIELDS, 0)
             maps = 0
@@ -64,6 +94,7 @@ def main():
     lines += ["", f"Seeds {', '.join(map(str, a.seeds))}; every map of each assisted flight, inside its 5 m volume of "
               "interest (centred on the drone), the ground left out; cells of 0.1 m. Truth: the simulator's depth "
               "at the true poses, every 5th frame, every 8th pixel, up to 5 m (the map's max ray)."]
+    plot(res, os.path.join(common.OUT, "map_quality.png"))
     with open(os.path.join(common.TABLES, "map_quality.json"), "w") as f:
         json.dump(res, f, indent=1)
     with open(os.path.join(common.TABLES, "map_quality.md"), "w") as f:
