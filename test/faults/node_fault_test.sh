@@ -102,10 +102,10 @@ segfault)
   [ $rc = 0 ] || { tail -40 launch.log; fail "dfg launch --restart ground exited with $rc"; }
   [ -f segfaulted ] || fail "the relay never reached its fault"
   grep -q "segfaulting on purpose" launch.log || { tail -40 launch.log; fail "no segfault in the log"; }
-  # SIGSEGV kills the process; under AddressSanitizer (the sanitize stage) ASan reports the SEGV
-  # first and then aborts (abort_on_error=1) or exits with status 1
+  # SIGSEGV kills the process; in the sanitize stage UBSan (halt_on_error) reports the store
+  # through a null pointer first, or ASan the SEGV, and the process aborts or exits with status 1
   grep -q "host ground: killed by signal 11" launch.log ||
-    { grep -q "AddressSanitizer: SEGV" launch.log &&
+    { grep -Eq "AddressSanitizer: SEGV|runtime error: store to null pointer" launch.log &&
       grep -Eq "host ground: (killed by signal 6|exited with status)" launch.log; } ||
     { grep "host ground" launch.log; fail "dfg launch did not report the ground's SIGSEGV"; }
   grep -q "restarting host ground (1 of" launch.log || { tail -40 launch.log; fail "ground was not restarted"; }
