@@ -776,7 +776,10 @@ void ExecutorCore::request_stop(const std::string& reason) {
 bool ExecutorCore::idle() {
   for (auto& n : nodes) {
     std::lock_guard<std::mutex> lock(n->mu);
-    if (n->scheduled || !n->due.empty() || n->inputs->queued() > 0) return false;
+    // Queued messages that cannot be processed (an exact-stamp group waiting for a partner that
+    // finished sources will never send) are no work: counting them kept a deterministic run
+    // with a non-source timer (a monitor, a controller) going forever.
+    if (n->scheduled || !n->due.empty() || n->inputs->ready()) return false;
   }
   return true;
 }
@@ -1159,6 +1162,12 @@ RunResult ExecutorCore::run() {
       result.ok = false;
       result.error = failure;
     }
+  }
+  for (auto& n : nodes) {
+    std::lock_guard<std::mutex> lock(n->mu);
+    if (const std::size_t left = n->inputs->discard_unmatched())
+      n->logger->warn("{} message(s) left in exact-stamp groups without a partner at the end: "
+                      "counted unmatched", left);
   }
   result.metrics = collect_metrics();
   if (tracing) write_trace();

@@ -181,6 +181,17 @@ std::size_t InputSet::queued() const {
   return n;
 }
 
+std::size_t InputSet::discard_unmatched() {
+  std::size_t n = 0;
+  for (auto& in : inputs_) {
+    if (in.group < 0 || groups_[in.group].policy != Sync::kExactStamp || in.queue.empty()) continue;
+    n += in.queue.size();
+    in.unmatched += static_cast<std::int64_t>(in.queue.size());
+    in.queue.clear();
+  }
+  return n;
+}
+
 void InputSet::clear() {
   for (auto& in : inputs_) {
     in.queue.clear();

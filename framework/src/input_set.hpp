@@ -69,6 +69,9 @@ class InputSet {
   /// The most messages the input's queue held at once (its high-water mark).
   std::int64_t max_queued(int input) const { return inputs_[input].max_queued; }
   void clear();
+  /// At the end of a run: the messages still queued in exact-stamp groups (no partner came) are
+  /// counted as unmatched and removed; returns how many.
+  std::size_t discard_unmatched();
 
  private:
   struct Queued {

@@ -68,8 +68,8 @@ void MapQuality::declare(Contract& c) {
   c.input<msg::Image>("depth", "true depth images (drone_source/depth, publish_depth: true)")
       .default_queue(8);
   c.input<msg::Pose>("truth", "true camera poses (drone_source/ground_truth)").default_queue(256);
-  // Paired by stamp here, not by an exact-stamp sync group: the truth comes at every IMU stamp
-  // too, and the unmatched ones would stay queued at the end of a flight.
+  // Paired by stamp here, not by an exact-stamp sync group: the truth also comes at every IMU
+  // stamp (170 Hz), which a group would count as thousands of unmatched drops.
   c.param<double>("resolution", 0.1, "cell edge (m): the map's").range(0.01, 10.0);
   c.param<double>("max_range", 5.0, "true depth beyond this is not inserted (m): the map's max ray")
       .range(0.1, 100.0);

@@ -554,3 +554,32 @@ TEST(Executor, WatchdogMustBePositive) {
     EXPECT_NE(std::string(e.what()).find("watchdog"), std::string::npos) << e.what();
   }
 }
+
+// A message left in an exact-stamp group without a partner (here b's 11th value; a sends 10) is
+// no work: the deterministic run ends when the sources finish, although a non-source timer (the
+// monitor's) would give it events forever, and the leftover is counted as unmatched with a
+// warning. Before, the queued message kept the run alive without end.
+TEST(Executor, AnUnmatchedLeftoverDoesNotKeepADeterministicRunAlive) {
+  auto g = graph(R"(graph: t
+clock: deterministic
+nodes:
+  a: {type: counter, params: {count: 10, rate_hz: 10}}
+  b: {type: counter, params: {count: 11, rate_hz: 10}}
+  add: {type: adder, inputs: {a: a/out, b: b/out}}
+  total: {type: accumulator, inputs: {in: add/sum}}
+  monitor: {type: monitor, clients: {total: total/total}, params: {rate_hz: 20}}
+)");
+  std::ostringstream log;
+  dfg::RunOptions o;
+  o.log_sink = std::make_shared<spdlog::sinks::ostream_sink_mt>(log);
+  auto r = dfg::Executor(g, catalog(), o).run();
+  EXPECT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(r.stop_reason, "sources finished");
+  EXPECT_LT(r.end_time, dfg::from_seconds(5.0)) << "simulated time ran on";
+  const auto& add = metrics_of(r, "add");
+  EXPECT_EQ(add.outputs[0].published, 10);
+  ASSERT_EQ(add.inputs.size(), 2u);
+  EXPECT_EQ(add.inputs[1].unmatched, 1) << "b's 11th value";
+  EXPECT_NE(log.str().find("left in exact-stamp groups without a partner"), std::string::npos)
+      << log.str();
+}
