@@ -93,7 +93,9 @@ void RelativePoseRefiner::declare(Contract& c) {
 }
 
 RelativePoseRefiner::RelativePoseRefiner(const Params& p)
-    : refinement_(p.get<std::string>("refinement")),
+    : refinement_(p.get<std::string>("refinement") == "none"           ? Refinement::kNone
+                  : p.get<std::string>("refinement") == "imu_anchored" ? Refinement::kImuAnchored
+                                                                       : Refinement::kFivePoint),
       prior_rotation_sigma_(p.get<double>("prior_rotation_sigma_deg") * M_PI / 180.0),
       prior_direction_sigma_(p.get<double>("prior_direction_sigma_deg") * M_PI / 180.0),
       pixel_sigma_px_(p.get<double>("pixel_sigma_px")),
@@ -128,7 +130,7 @@ void RelativePoseRefiner::prior_mask(const RigidPose& p1, const RigidPose& p2,
                                      msg::RelativePose& out) const {
   // refinement: none asks for the prior's matches within prior_gate_px (the prior is not
   // corrected, so its own error must fit); otherwise those within the inlier threshold
-  const double px = refinement_ == "none" ? prior_gate_px_ : threshold_px_;
+  const double px = refinement_ == Refinement::kNone ? prior_gate_px_ : threshold_px_;
   // matches consistent with the prior's epipolar geometry (Sampson distance), so the
   // triangulator gets the geometry it is handed and the matches that fit it
   out.inlier_mask.assign(x1_.size(), 0);
@@ -182,8 +184,9 @@ std::string RelativePoseRefiner::refine(const std::shared_ptr<const msg::Matches
   if (n < static_cast<std::size_t>(std::max(5, min_inliers_)))
     return unrefined("unrefined_too_few_matches", std::to_string(n) + " matches");
 
-  if (refinement_ == "none") return unrefined("unrefined_by_choice", "refinement: none");
-  if (refinement_ == "imu_anchored") return anchored(p1, p2, baseline, *m, out, detail, unrefined);
+  if (refinement_ == Refinement::kNone) return unrefined("unrefined_by_choice", "refinement: none");
+  if (refinement_ == Refinement::kImuAnchored)
+    return anchored(p1, p2, baseline, *m, out, unrefined);
 
   const double thr = threshold(*m);
   cv::Mat E, mask, R, t;
@@ -237,15 +240,13 @@ std::string RelativePoseRefiner::refine(const std::shared_ptr<const msg::Matches
     b_[k] = {x2_[k].x, x2_[k].y, 1.0};
   }
   if (refine_iterations_ > 0) refine_relative_pose(Rr, tr, a_, b_, thr, refine_iterations_);
-  return accept(p1, baseline, Rr, tr, thr, out, detail, unrefined);
+  return accept(p1, baseline, Rr, tr, thr, out, unrefined);
 }
 
 template <class Unrefined>
 std::string RelativePoseRefiner::accept(const RigidPose& p1, double baseline,
                                         const Eigen::Matrix3d& Rr, const Eigen::Vector3d& tr,
-                                        double thr, msg::RelativePose& out, std::string& detail,
-                                        Unrefined&& unrefined) {
-  (void)detail;
+                                        double thr, msg::RelativePose& out, Unrefined&& unrefined) {
   const std::size_t n = a_.size();
   const Eigen::Matrix3d Er = cross_matrix(tr) * Rr;
   int inliers = 0;
@@ -274,7 +275,7 @@ std::string RelativePoseRefiner::accept(const RigidPose& p1, double baseline,
 template <class Unrefined>
 std::string RelativePoseRefiner::anchored(const RigidPose& p1, const RigidPose& p2, double baseline,
                                           const msg::Matches& m, msg::RelativePose& out,
-                                          std::string& detail, Unrefined&& unrefined) {
+                                          Unrefined&& unrefined) {
   // Why not the robust estimator here: between key images B_min apart with the obstacle several
   // metres away, the matches hardly separate a small rotation from a translation (the
   // bas-relief ambiguity), and the five-point estimate was measured 2.6-3.2 deg and up to 130
@@ -315,7 +316,7 @@ std::string RelativePoseRefiner::anchored(const RigidPose& p1, const RigidPose& 
   }
   if (!R.allFinite() || !t.allFinite())
     return unrefined("unrefined_degenerate", "non-finite relative pose");
-  return accept(p1, baseline, R, t, thr, out, detail, unrefined);
+  return accept(p1, baseline, R, t, thr, out, unrefined);
 }
 
 void RelativePoseRefiner::process(Context& ctx) {

@@ -35,14 +35,14 @@ class RelativePoseRefiner final : public Node {
   template <class Unrefined>
   std::string accept(const RigidPose& p1, double baseline, const Eigen::Matrix3d& Rr,
                      const Eigen::Vector3d& tr, double thr, msg::RelativePose& out,
-                     std::string& detail, Unrefined&& unrefined);
+                     Unrefined&& unrefined);
   /// refinement: imu_anchored.
   template <class Unrefined>
   std::string anchored(const RigidPose& p1, const RigidPose& p2, double baseline,
-                       const msg::Matches& m, msg::RelativePose& out, std::string& detail,
-                       Unrefined&& unrefined);
+                       const msg::Matches& m, msg::RelativePose& out, Unrefined&& unrefined);
 
-  std::string refinement_;
+  enum class Refinement { kFivePoint, kImuAnchored, kNone };  ///< parameter `refinement`
+  Refinement refinement_;
   double prior_rotation_sigma_, prior_direction_sigma_, pixel_sigma_px_, prior_gate_px_;
   int method_;
   double threshold_px_, confidence_;

@@ -118,6 +118,13 @@ dfg::GraphSpec graph(const std::string& text, std::vector<std::string> set = {})
   return dfg::load_graph_text(text, "test.yaml", catalog(), {std::move(set)});
 }
 
+/// Runs the graph with its log written into `log`.
+dfg::RunResult run_logged(const dfg::GraphSpec& g, std::ostringstream& log) {
+  dfg::RunOptions o;
+  o.log_sink = std::make_shared<spdlog::sinks::ostream_sink_mt>(log);
+  return dfg::Executor(g, catalog(), o).run();
+}
+
 const dfg::NodeMetrics& metrics_of(const dfg::RunResult& r, const std::string& id) {
   for (const auto& m : r.metrics)
     if (m.id == id) return m;
@@ -530,9 +537,7 @@ nodes:
   fine: {type: slow, inputs: {in: c/out}, params: {cost_ms: 300}, watchdog: 2}
 )");
   std::ostringstream log;
-  dfg::RunOptions o;
-  o.log_sink = std::make_shared<spdlog::sinks::ostream_sink_mt>(log);
-  auto r = dfg::Executor(g, catalog(), o).run();
+  auto r = run_logged(g, log);
   EXPECT_TRUE(r.ok) << r.error;
   EXPECT_EQ(metrics_of(r, "hung").outputs[0].published, 3) << "the graph runs on";
   EXPECT_EQ(metrics_of(r, "hung").counters.count("watchdog_expired")
@@ -570,9 +575,7 @@ nodes:
   monitor: {type: monitor, clients: {total: total/total}, params: {rate_hz: 20}}
 )");
   std::ostringstream log;
-  dfg::RunOptions o;
-  o.log_sink = std::make_shared<spdlog::sinks::ostream_sink_mt>(log);
-  auto r = dfg::Executor(g, catalog(), o).run();
+  auto r = run_logged(g, log);
   EXPECT_TRUE(r.ok) << r.error;
   EXPECT_EQ(r.stop_reason, "sources finished");
   EXPECT_LT(r.end_time, dfg::from_seconds(5.0)) << "simulated time ran on";
