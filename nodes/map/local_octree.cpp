@@ -250,9 +250,21 @@ CellCounts LocalOcTree::count_cells() const {
   return c;
 }
 
+bool LocalOcTree::write_bt(std::ostream& s) const {
+  // the header of octomap 1.9's AbstractOccupancyOcTree::writeBinaryConst, line for line
+  s << binaryFileHeader << "\n"
+    << "# (feel free to add / change comments, but leave the first line as it is!)\n#\n"
+    << "id " << getTreeType() << "\n"
+    << "size " << size() << "\n"
+    << "res " << getResolution() << "\n"
+    << "data\n";
+  writeBinaryData(s);
+  return s.good();
+}
+
 std::vector<std::uint8_t> LocalOcTree::to_binary() const {
   std::ostringstream s(std::ios::binary);
-  writeBinaryConst(s);
+  write_bt(s);
   const std::string bytes = s.str();
   return std::vector<std::uint8_t>(bytes.begin(), bytes.end());
 }

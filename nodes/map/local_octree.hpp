@@ -5,6 +5,7 @@
 #include <octomap/OcTree.h>
 
 #include <cstdint>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -42,7 +43,12 @@ class LocalOcTree : public octomap::OcTree {
 
   CellCounts count_cells() const;
 
-  /// The .bt file bytes (header + maximum-likelihood tree); the tree itself is not changed.
+  /// Writes the .bt file (header + maximum-likelihood tree) as octomap's writeBinaryConst() does,
+  /// which cannot be used: Debian's liboctomap is built with its debug output on and prints
+  /// " done." to stderr for every tree written (once per published map). Returns s.good().
+  bool write_bt(std::ostream& s) const;
+
+  /// The .bt file bytes (write_bt); the tree itself is not changed.
   std::vector<std::uint8_t> to_binary() const;
 
  private:

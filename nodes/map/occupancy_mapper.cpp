@@ -229,7 +229,7 @@ bool OccupancyMapper::save(Context& ctx, const std::string& path) {
     ok = tree_->write(path);  // full probabilities
   } else {
     std::ofstream f(path, std::ios::binary);
-    ok = f && tree_->writeBinaryConst(f) && f.good();
+    ok = f && tree_->write_bt(f);
   }
   if (!ok) {
     ctx.count("save_failed");

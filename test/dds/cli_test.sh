@@ -50,6 +50,26 @@ grep -q "restarting host ground (1 of 3)" "$work/restart.out" || { cat "$work/re
 grep -q "^\[ground\] .*value 249" "$work/restart.out" || { cat "$work/restart.out"; fail "the restarted ground did not get the end of the stream"; }
 [ "$(grep -c 'host drone: pid' "$work/restart.out")" = 1 ] || fail "the drone was restarted"
 
+echo "== launch --restart-delay: the ground comes back after the delay; a Ctrl-C while it waits ends all"
+"$dfg" launch "$work/split.yaml" --set counter.count=0 --restart ground --restart-delay 3 >"$work/delay.out" 2>&1 &
+lp=$!; pids+=($lp)
+for i in $(seq 100); do grep -q "host ground: pid" "$work/delay.out" && break; sleep 0.1; done
+gp=$(grep -o "host ground: pid [0-9]*" "$work/delay.out" | head -1 | awk '{print $4}')
+[ -n "$gp" ] || { cat "$work/delay.out"; fail "no ground pid"; }
+kill -9 "$gp"
+sleep 1.5
+grep -q "restarting host ground (1 of 3) in 3 s" "$work/delay.out" || { cat "$work/delay.out"; fail "no delayed restart announced"; }
+[ "$(grep -c 'host ground: pid' "$work/delay.out")" = 1 ] || { cat "$work/delay.out"; fail "ground restarted before its delay"; }
+for i in $(seq 60); do [ "$(grep -c 'host ground: pid' "$work/delay.out")" = 2 ] && break; sleep 0.1; done
+[ "$(grep -c 'host ground: pid' "$work/delay.out")" = 2 ] || { cat "$work/delay.out"; fail "ground not restarted after its delay"; }
+gp=$(grep -o "host ground: pid [0-9]*" "$work/delay.out" | tail -1 | awk '{print $4}')
+kill -9 "$gp"; sleep 0.5
+kill -INT $lp
+for i in $(seq 100); do kill -0 $lp 2>/dev/null || break; sleep 0.1; done
+kill -0 $lp 2>/dev/null && fail "launch still running 10 s after a Ctrl-C while a restart was pending"
+wait $lp
+[ "$(grep -c 'host ground: pid' "$work/delay.out")" = 2 ] || { cat "$work/delay.out"; fail "ground restarted after the Ctrl-C"; }
+
 echo "== topic list / echo / hz on a running graph, with ROS 2 mirrors"
 cat >"$work/ros.yaml" <<YAML
 graph: ros

@@ -12,8 +12,12 @@
 #             drone (fail-safe hover) and flies on once maps come again.
 #   segfault  graphs/collision_avoidance_split.yaml under `dfg launch --restart ground`: the
 #             ground process dies of SIGSEGV in the relay's callback, dfg launch starts it
-#             again, the drone process keeps running and hovers while its queries fail, and
-#             the pipeline resumes with the new ground.
+#             again 6 s later, the drone process keeps running and hovers while its queries
+#             fail, and the pipeline resumes with the new ground. (The autonomous controller
+#             asks the map only at its decisions and while it moves horizontally: after a hold
+#             (1 s) and a baseline cycle (4 x 0.4 m / 0.5 m/s = 3.2 s) it asks again, so a ground
+#             down for 6 s is asked at least once; restarted at once, the ground could be back
+#             before the drone asked, and there would be nothing to see.)
 #
 #   node_fault_test.sh DFG_BINARY FAULT_PLUGIN_DIR REPO WORK_DIR CASE     exit 77: skipped
 set -uo pipefail
@@ -97,7 +101,8 @@ segfault)
   "$dfg" bag --help > /dev/null 2>&1 || { echo "SKIP: dfg without MCAP recording"; exit 77; }
   faulty_graph "$repo/graphs/collision_avoidance_split.yaml" split.yaml \
     "fault: segfault, after: 3, once_file: $work/segfaulted" ground
-  "$dfg" launch split.yaml --restart ground --set source.duration=26 --record rec > launch.log 2>&1
+  "$dfg" launch split.yaml --restart ground --restart-delay 6 --set source.duration=30 --record rec \
+    > launch.log 2>&1
   rc=$?
   [ $rc = 0 ] || { tail -40 launch.log; fail "dfg launch --restart ground exited with $rc"; }
   [ -f segfaulted ] || fail "the relay never reached its fault"
@@ -108,9 +113,11 @@ segfault)
     { grep -Eq "AddressSanitizer: SEGV|runtime error: store to null pointer" launch.log &&
       grep -Eq "host ground: (killed by signal 6|exited with status)" launch.log; } ||
     { grep "host ground" launch.log; fail "dfg launch did not report the ground's SIGSEGV"; }
-  grep -q "restarting host ground (1 of" launch.log || { tail -40 launch.log; fail "ground was not restarted"; }
+  grep -q "restarting host ground (1 of 3) in 6 s" launch.log || { tail -40 launch.log; fail "ground was not restarted"; }
   [ "$(grep -c 'host drone: pid' launch.log)" = 1 ] || fail "the drone was restarted"
-  grep -q "hover_failsafe" launch.log || { grep '^\[drone\]' launch.log | tail -20; fail "the controller did not go to its fail-safe hover"; }
+  # the fail-safe of a query that failed (no reply, or no server), not of an old or empty map
+  grep -Eq "hover_failsafe: map query .*(got no reply|unavailable)" launch.log ||
+    { grep '^\[drone\]' launch.log | tail -20; fail "the controller did not go to its fail-safe hover while its queries failed"; }
   # the drone flew on once the new ground answered: commands that move after the restart
   restarted=$(grep -m1 -n "restarting host ground" launch.log | cut -d: -f1)
   [ -f rec-drone.mcap ] || fail "no drone recording"

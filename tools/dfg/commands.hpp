@@ -27,6 +27,7 @@ struct LaunchArgs {
   std::vector<std::string> hosts;    // default: every host the graph declares
   std::vector<std::string> restart;  // hosts whose process is restarted when it fails
   int max_restarts = 3;
+  double restart_delay = 0;  // seconds between a host's failure and its restart
   std::string record;  // each host records its nodes' outputs into RECORD-<host>.mcap
   std::string clock;   // "", "wall", "deterministic": passed to every host
   bool quiet = false;

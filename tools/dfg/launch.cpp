@@ -4,7 +4,9 @@
 // launcher, which forwards one SIGINT to every child, so they drain and stop cleanly; a second
 // Ctrl-C kills them). Their stdout and stderr lines come out prefixed with "[host] ". When a child
 // fails (non-zero exit or killed), the others are stopped, unless the host was named with
-// --restart: then it is started again (up to --max-restarts times), the other hosts go on.
+// --restart: then it is started again (up to --max-restarts times, --restart-delay seconds after
+// the failure: a host that fails at start does not respawn in a tight loop, and a test can hold
+// a host down long enough to see what the others do without it); the other hosts go on.
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -39,6 +41,8 @@ struct Child {
   int restarts = 0;
   int status = 0;     // exit status (128 + signal when killed)
   bool done = false;  // exited and will not be restarted
+  bool restart_pending = false;  // failed; started again at restart_at
+  Clock::time_point restart_at{};
 };
 
 std::string self_exe(const std::string& fallback) {
@@ -220,7 +224,7 @@ int cmd_launch(const LaunchArgs& a, const std::string& argv0) {
       if (c.out >= 0) fds.push_back({c.out, POLLIN, 0});
       if (c.err >= 0) fds.push_back({c.err, POLLIN, 0});
       any_open = any_open || c.out >= 0 || c.err >= 0;
-      any_running = any_running || c.running;
+      any_running = any_running || c.running || c.restart_pending;
     }
     if (!any_open && !any_running) break;
     poll(fds.data(), fds.size(), 200);
@@ -261,14 +265,31 @@ int cmd_launch(const LaunchArgs& a, const std::string& argv0) {
       bool may_restart = std::find(a.restart.begin(), a.restart.end(), c.host) != a.restart.end();
       if (failed && may_restart && !stopping && c.restarts < a.max_restarts) {
         ++c.restarts;
-        std::fprintf(stderr, "[launch] restarting host %s (%d of %d)\n", c.host.c_str(), c.restarts,
-                     a.max_restarts);
-        if (spawn(c, exe, a, sigs)) continue;
+        std::fprintf(stderr, "[launch] restarting host %s (%d of %d) in %g s\n", c.host.c_str(),
+                     c.restarts, a.max_restarts, a.restart_delay);
+        c.restart_pending = true;
+        c.restart_at = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                          std::chrono::duration<double>(a.restart_delay));
+        continue;
       }
       c.done = true;
       if (failed) {
         if (!first_failure) first_failure = c.status;
         stop_all(("host " + c.host + " failed").c_str());
+      }
+    }
+    for (auto& c : children) {
+      if (!c.restart_pending) continue;
+      if (stopping) {  // stopped while waiting to restart: it stays down
+        c.restart_pending = false;
+        c.done = true;
+      } else if (Clock::now() >= c.restart_at) {
+        c.restart_pending = false;
+        if (!spawn(c, exe, a, sigs)) {
+          c.done = true;
+          if (!first_failure) first_failure = c.status;
+          stop_all(("host " + c.host + " could not be restarted").c_str());
+        }
       }
     }
     if (kill_pending && Clock::now() > kill_at) {

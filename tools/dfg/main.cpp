@@ -63,6 +63,10 @@ int main(int argc, char** argv) {
                       "restart this host's process when it fails (repeatable)");
   launchc->add_option("--max-restarts", launch.max_restarts,
                       "restarts per host before giving up (default 3)");
+  launchc
+      ->add_option("--restart-delay", launch.restart_delay,
+                   "seconds between a host's failure and its restart (default 0)")
+      ->check(CLI::Range(0.0, 3600.0));
   launchc->add_flag("--quiet", launch.quiet, "pass --quiet to every host");
   launchc->add_option("--record", launch.record,
                       "each host records its nodes' outputs into RECORD-<host>.mcap");

@@ -253,6 +253,14 @@ TEST(Map, CropMatchesACellByCellReferenceAndKeepsTheTreeConsistent) {
   octomap::OcTree back(0.1);
   ASSERT_TRUE(back.readBinary(s));
   EXPECT_EQ(back.size(), t.size());
+  // byte for byte what octomap's writeBinaryConst writes, without its " done." on stderr
+  std::ostringstream octomap_bytes(std::ios::binary);
+  ASSERT_TRUE(t.writeBinaryConst(octomap_bytes));
+  EXPECT_EQ(std::string(bytes.begin(), bytes.end()), octomap_bytes.str());
+  testing::internal::CaptureStderr();
+  std::ostringstream ours(std::ios::binary);
+  EXPECT_TRUE(t.write_bt(ours));
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
   // a box beside everything empties the tree
   t.crop(octomap::point3d(50, 50, 50), octomap::point3d(51, 51, 51));
   EXPECT_EQ(t.size(), 0u);
