@@ -7,9 +7,11 @@
 #             node's failing messages are counted and dropped, the graph runs on, and the
 #             controller hovers on its map-age fail-safe while no new map arrives; with
 #             on_error: stop on the node the run ends with an error that names it.
-#   hang      the same graph on the wall clock, the relay blocks 6 s in one callback: its
+#   hang      the same graph on the wall clock, the relay blocks 9 s in one callback: its
 #             watchdog (1 s in the graph file) reports it by name, the controller holds the
-#             drone (fail-safe hover) and flies on once maps come again.
+#             drone (fail-safe hover) and flies on once maps come again. (The map is older than
+#             the controller's 3 s limit for the last 6 s of the hang, longer than the 4.2 s
+#             the autonomous controller may go without a query; see segfault.)
 #   segfault  graphs/collision_avoidance_split.yaml under `dfg launch --restart ground`: the
 #             ground process dies of SIGSEGV in the relay's callback, dfg launch starts it
 #             again 6 s later, the drone process keeps running and hovers while its queries
@@ -83,8 +85,8 @@ throw)
   echo PASS
   ;;
 hang)
-  faulty_graph "$repo/graphs/collision_avoidance.yaml" hang.yaml "fault: hang, after: 3, hang_s: 6.0"
-  "$dfg" run hang.yaml --clock wall --duration 24 --metrics hang.json > hang.log 2>&1
+  faulty_graph "$repo/graphs/collision_avoidance.yaml" hang.yaml "fault: hang, after: 3, hang_s: 9.0"
+  "$dfg" run hang.yaml --clock wall --duration 28 --metrics hang.json > hang.log 2>&1
   rc=$?
   [ $rc = 0 ] || { tail -30 hang.log; fail "a hanging node: the run exited with $rc"; }
   grep -q "watchdog: node 'fault' (fault_relay_map) has been in process(in)" hang.log ||
