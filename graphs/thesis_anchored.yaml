@@ -22,7 +22,10 @@ on_error: drop
 nodes:
   source:
     type: drone_source
-    params: {backend: sim, seed: 1, fps: 10, duration: 40}
+    # altitude_hold_tau: the AR.Drone holds its altitude on its ultrasonic sensors (thesis 3.2);
+    # without it the simulated gusts add up to tens of centimetres of altitude drift in a
+    # flight of a minute of baseline motions (it put the drone on the floor)
+    params: {backend: sim, seed: 1, fps: 10, duration: 40, altitude_hold_tau: 1.0}
     inputs:
       cmd: controller/cmd
   pose:

@@ -1,6 +1,10 @@
 # Thesis 6.5 (autonomous flight): two inflatable pylons covered with newspaper, 2 m in front of
 # the drone's start point, side by side so that the drone cannot pass between them; the
-# controller must guide it sideways past them. Indoors: a floor and the walls of a large room.
+# controller must guide it sideways past them. Indoors: a floor and the walls of a large room,
+# "a cluttered environment" (thesis 6.5): the walls carry print (posters, shelves, the lab's
+# clutter), so that the camera sees texture when it looks past the pylons. With bare walls
+# (a first version: faint noise) the key images beside the pylons had 1-2 SIFT features, no
+# map came for tens of seconds and the controller hovered on its stale-map fail-safe.
 # This is drone_source's built-in default scene (embedded at build time).
 #
 # Frame S: x forward from the start, y left, z up (m). An object's position is its foot point.
@@ -35,12 +39,15 @@ objects:
     position: [9, 0, 0]
     yaw_deg: 90
     size: [12, 4]
+    texture: {kind: rich, scale: 2}
   - name: left_wall
     type: wall
     position: [3, 5, 0]
     yaw_deg: 180
     size: [14, 4]
+    texture: {kind: rich, scale: 2}
   - name: right_wall
     type: wall
     position: [3, -5, 0]
     size: [14, 4]
+    texture: {kind: rich, scale: 2}

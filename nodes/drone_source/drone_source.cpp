@@ -97,6 +97,10 @@ void DroneSource::declare(Contract& c) {
       .range(0, 10);
   c.param<double>("turbulence_time", 1.0, "sim: correlation time of the disturbances (s)")
       .range(0.001, 1000);
+  c.param<double>("altitude_hold_tau", 0.0,
+                  "sim: the drone's altitude loop (AR.Drone: ultrasonic sensors) takes the gusts' "
+                  "vertical drift back with this time constant (s); 0: no hold, the drift adds up")
+      .range(0, 1000);
   c.param<double>("physics_step", 0.001, "sim: integration step (s)").range(1e-5, 0.1);
   c.param<double>("cmd_timeout", 0.5, "sim: hover when no command came for this long (s)")
       .range(0.001, 1e6);

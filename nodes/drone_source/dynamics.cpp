@@ -39,6 +39,13 @@ DroneState Dynamics::propagate(const DynamicsParams& p, const DroneCommand& c, c
   lag(s.v_lag.y, target.y, p.velocity_tau, h, n.v_lag.y, integral.y);
   lag(s.v_lag.z, target.z, p.velocity_tau, h, n.v_lag.z, integral.z);
   n.p = s.p + integral + s.v_turb * h;
+  // altitude hold: the gusts' vertical displacement decays instead of adding up
+  auto hold = [&](double gust_altitude) {
+    return p.altitude_hold_tau > 0 ? -gust_altitude / p.altitude_hold_tau : 0.0;
+  };
+  const double v_hold = hold(s.gust_altitude);
+  n.p.z += v_hold * h;
+  n.gust_altitude = s.gust_altitude + (s.v_turb.z + v_hold) * h;
   double yaw_int;
   lag(s.yaw_rate_lag, c.yaw_rate, p.yaw_rate_tau, h, n.yaw_rate_lag, yaw_int);
   n.yaw = wrap_pi(s.yaw + yaw_int + s.yaw_rate_turb * h);
@@ -52,6 +59,7 @@ DroneState Dynamics::propagate(const DynamicsParams& p, const DroneCommand& c, c
     n.yaw_rate_turb = s.yaw_rate_turb * e + p.turbulence_yaw_rate * q * rng->normal();
   }
   n.v = n.v_lag + n.v_turb;
+  n.v.z += hold(n.gust_altitude);
   n.yaw_rate = n.yaw_rate_lag + n.yaw_rate_turb;
   // tilt from the acceleration the lag demands, in the heading frame
   Vec3 acc = p.velocity_tau > 0 ? (target - n.v_lag) / p.velocity_tau : Vec3{};

@@ -26,6 +26,10 @@ struct DynamicsParams {
   double turbulence_velocity = 0.03;  ///< m/s, standard deviation of the gusts (each axis)
   double turbulence_yaw_rate = 0.01;  ///< rad/s, standard deviation
   double turbulence_time = 1.0;       ///< s, correlation time of the gusts
+  /// s; 0: off. The drone's own altitude loop (the AR.Drone's ultrasonic sensors, thesis 3.2)
+  /// pulls the vertical displacement the gusts caused back with this time constant, so gusts
+  /// do not add up to a drift in altitude; commanded vertical motion is not affected.
+  double altitude_hold_tau = 0.0;
   double step = 0.001;                ///< s, integration step
 };
 
@@ -38,6 +42,7 @@ struct DroneState {
   Vec3 p;        ///< centre of gravity in S
   Vec3 v;        ///< velocity in S (lag + turbulence)
   Vec3 v_lag, v_turb;
+  double gust_altitude = 0;  ///< m, vertical displacement from gusts not yet held back
   double yaw = 0, yaw_rate = 0, yaw_rate_lag = 0, yaw_rate_turb = 0;
   double roll = 0, pitch = 0;
   /// R_SQ = Rz(yaw) Ry(pitch) Rx(roll).

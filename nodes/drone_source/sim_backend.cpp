@@ -296,6 +296,7 @@ std::unique_ptr<SimBackend> SimBackend::from_params(const Params& p) {
   dp.turbulence_velocity = p.get<double>("turbulence_velocity");
   dp.turbulence_yaw_rate = p.get<double>("turbulence_yaw_rate");
   dp.turbulence_time = p.get<double>("turbulence_time");
+  dp.altitude_hold_tau = p.get<double>("altitude_hold_tau");
   dp.step = p.get<double>("physics_step");
 
   const NavdataNoise nav = navdata_noise_from(p);

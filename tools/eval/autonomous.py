@@ -1,7 +1,11 @@
 #!/usr/bin/env python3
 """Experiment 4 (thesis 6.5, figure 6.10): autonomous forward flight past two pylons.
 
-graphs/thesis.yaml (pylons scene, 40 s of simulated time, deterministic clock) for six seeds.
+graphs/thesis.yaml (pylons scene, 60 s of simulated time, deterministic clock) for six seeds.
+The thesis gives no flight time; one decision of the autonomous controller takes about 4.2 s
+(a 3.2 s baseline motion, then a 0.5 m step or a 1 s hold), and passing the pylons takes about
+ten of them (0.5 m steps to 2.6 m, evasions sideways), so 40 s (the graph's own flight) cut
+flights off that were still on their way.
 Success = no collision and the true camera centre ends beyond the pylons (W z > 2.6 m: pylon
 axes at z = 2.3 m, foot radius 0.3 m).  Writes docs/autonomous.md and docs/autonomous_paths.png
 (top and side view; true path solid, IMU-estimated path dashed).
@@ -25,13 +29,15 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3, 4, 5, 6])
     ap.add_argument("--graph", default="graphs/thesis.yaml")
+    ap.add_argument("--duration", type=float, default=60.0, help="simulated seconds per flight")
     ap.add_argument("--tag", default="", help="suffix of the output files (a variant: common.VARIANTS)")
     a = ap.parse_args()
     bar = common.Progress(len(a.seeds), "autonomous flights")
     runs = []
     for s in a.seeds:
         csv = os.path.join(common.WORK, f"autonomous{a.tag}_s{s}.csv")
-        text, _ = common.run_dfg(a.graph, sets=[f"source.seed={s}", f"log.file={csv}"],
+        text, _ = common.run_dfg(a.graph, sets=[f"source.seed={s}", f"source.duration={a.duration:g}",
+                                                f"log.file={csv}"],
                                  log=os.path.join(common.WORK, f"autonomous{a.tag}_s{s}.log"))
         m = re.search(r"flight: ([0-9.]+) s, (\d+) collision\(s\)(.*?), smallest clearance ([-0-9.]+) m, "
                       r"path ([0-9.]+) m.*IMU position RMS error ([0-9.]+) m", text)
@@ -60,7 +66,7 @@ def main():
     with open(os.path.join(common.TABLES, f"autonomous{a.tag}.md"), "w") as fh:
         fh.write(table + "\n")
     with open(os.path.join(common.TABLES, f"autonomous{a.tag}.json"), "w") as fh:
-        json.dump(dict(graph=a.graph, seeds=a.seeds, success=n, n=len(runs),
+        json.dump(dict(graph=a.graph, seeds=a.seeds, duration=a.duration, success=n, n=len(runs),
                        collided=sum(r["coll"] > 0 for r in runs),
                        rms=common.median([r["rms"] for r in runs])), fh, indent=1)
     print(table)

@@ -107,6 +107,57 @@ TEST(Dynamics, YawRateFollowsItsLag) {
   }
 }
 
+// altitude_hold_tau: the gusts' vertical drift is taken back (as the AR.Drone's ultrasonic
+// altitude loop does), the horizontal drift is the same gust for gust, and commanded vertical
+// motion is not changed.
+TEST(Dynamics, AltitudeHoldTakesBackTheGustsVerticalDriftOnly) {
+  const std::string scene = write_temp("open3.yaml", "objects: [{name: ground, type: ground}]\n");
+  auto hover = [&](double hold_tau, std::uint64_t seed) {
+    dfg::Value::Map p{{"fps", 0.0},
+                      {"seed", static_cast<std::int64_t>(seed)},
+                      {"turbulence_velocity", 0.1},
+                      {"scene", scene},
+                      {"altitude_hold_tau", hold_tau}};
+    auto r = NodeRunner::of<dfg::drone_source::DroneSource>(p);
+    r.advance_to(dfg::from_seconds(60.0));
+    return r.outputs<Pose>("ground_truth");
+  };
+  double free_sq = 0, held_sq = 0;
+  int n = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    const auto drift = hover(0.0, seed), held = hover(1.0, seed);
+    ASSERT_EQ(drift.size(), held.size());
+    for (std::size_t i = 0; i < drift.size(); i += 17) {
+      // W: y down; x and z horizontal
+      ASSERT_NEAR(held[i]->T.t.x, drift[i]->T.t.x, 1e-9);
+      ASSERT_NEAR(held[i]->T.t.z, drift[i]->T.t.z, 1e-9);
+      free_sq += drift[i]->T.t.y * drift[i]->T.t.y;
+      held_sq += held[i]->T.t.y * held[i]->T.t.y;
+      ++n;
+    }
+  }
+  const double free_rms = std::sqrt(free_sq / n), held_rms = std::sqrt(held_sq / n);
+  // gusts of 0.1 m/s std, 1 s correlation: a random walk of about 0.14 m/sqrt(s) without the
+  // hold; held with 1 s, a stationary spread of about 0.07 m
+  EXPECT_GT(free_rms, 0.3) << free_rms;
+  EXPECT_LT(held_rms, 0.12) << held_rms;
+
+  // calm air, a commanded climb: the same path with and without the hold
+  auto climb = [&](double hold_tau) {
+    auto r = NodeRunner::of<dfg::drone_source::DroneSource>(
+        calm(scene, {{"altitude_hold_tau", hold_tau}}));
+    r.advance_to(0);
+    VelocityCommand c;
+    c.vz = 0.5;
+    hold(r, c, 2.0);
+    return r.outputs<Pose>("ground_truth");
+  };
+  const auto a = climb(0.0), b = climb(1.0);
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_LT(a.back()->T.t.y, -0.5);  // climbed (W y is down)
+  for (std::size_t i = 0; i < a.size(); ++i) ASSERT_NEAR(a[i]->T.t.y, b[i]->T.t.y, 1e-12);
+}
+
 TEST(Dynamics, FlownIntoABoxTheCollisionFlagRisesOnContact) {
   // box face at x = 2.75 (S); the body sphere (r = 0.25) touches it when the centre is at 2.5
   const char* scene = R"(

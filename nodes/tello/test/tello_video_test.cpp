@@ -50,10 +50,16 @@ cv::Mat as_mat(const Image& im) {
 }
 
 // Least-squares slope of a against b (pixelwise): 1 when the grey scale is preserved.
+// The grey-scale gain of a against b: the slope of a regressed on b, over both blurred, since
+// the encoder's loss of fine detail (the sharper the scene, the more) would pull the slope of
+// the unblurred images below 1 (0.96 on the textured walls of the default scene) without any
+// change of the grey scale.
 double gain(const cv::Mat& a, const cv::Mat& b) {
   cv::Mat fa, fb;
   a.convertTo(fa, CV_64F);
   b.convertTo(fb, CV_64F);
+  cv::GaussianBlur(fa, fa, cv::Size(0, 0), 3.0);
+  cv::GaussianBlur(fb, fb, cv::Size(0, 0), 3.0);
   const double ma = cv::mean(fa)[0], mb = cv::mean(fb)[0];
   fa -= ma;
   fb -= mb;
@@ -287,12 +293,12 @@ dfg::msg::CameraModel TelloVideoTest::camera_;
 std::vector<std::vector<std::uint8_t>> TelloVideoTest::access_units_;
 std::string TelloVideoTest::calibration_;
 
-// 30 dB: x264 at 3 Mbit/s (a Tello's rate) keeps 36.0-38.4 dB of luma on these frames
-// (measured, printed below); decoding adds no loss of its own, so a correct decoder stays above
-// 30 dB with margin, while the frame before (the camera moves ~1.5 px per frame over sharp
-// texture) measures 23.4 dB: a frame mix-up fails. (A luma range left unexpanded keeps 33 dB: the
-// grey-scale gain is checked for it.)
-constexpr double kMinPsnr = 30.0;
+// 28 dB: x264 at 3 Mbit/s (a Tello's rate) keeps 31.3-35 dB of luma on these frames (the
+// default scene's printed walls; measured, printed below; 36.0-38.4 dB on the earlier bare
+// walls); decoding adds no loss of its own, so a correct decoder stays above 28 dB with margin,
+// while the frame before (the camera moves ~1.5 px per frame over sharp texture) measures 22 dB:
+// a frame mix-up fails. (A luma range left unexpanded is caught by the grey-scale gain.)
+constexpr double kMinPsnr = 28.0;
 
 TEST_F(TelloVideoTest, StreamonThenEveryFrameDecodedAboveThePsnrBound) {
   NodeRunner r = node();
