@@ -93,11 +93,30 @@ hang)
     { grep -i watchdog hang.log; tail -20 hang.log; fail "the watchdog did not report node 'fault' by name"; }
   expired=$(metric hang.json fault counters.watchdog_expired)
   [ "$expired" -ge 1 ] || fail "watchdog_expired not counted on 'fault'"
+  # the controller's fail-safe hover while the relay hung (between the start of the hang and
+  # the watchdog's "returned after" line): on the map's age, or, on a machine too loaded to
+  # keep the pose within its deadline (seen under ASan), on the late pose, which it checks first
+  held=$(py - hang.log <<'EOF2'
+import re, sys
+def t(line):
+    m = re.match(r"\[(\d+):(\d+):(\d+\.\d+)\]", line)
+    return int(m[1]) * 3600 + int(m[2]) * 60 + float(m[3]) if m else None
+lines = open(sys.argv[1]).read().splitlines()
+end = next(((t(l), float(re.search(r"returned after ([0-9.]+) s", l)[1])) for l in lines
+            if "watchdog: process(in) returned after" in l), None)
+if end is None:
+    print("none"); sys.exit()
+t_end, hung = end
+causes = [l.split("hover_failsafe: ", 1)[1] for l in lines if "[controller] hover_failsafe:" in l
+          and t(l) is not None and t_end - hung <= t(l) <= t_end]
+print(causes[0] if causes else "none")
+EOF2
+)
+  [ "$held" != none ] || { grep -E "controller|hover|watchdog" hang.log | tail -20; fail "the controller did not hold the drone while the map node hung"; }
   map_age=$(metric hang.json controller counters.failsafe_map_age)
-  [ "$map_age" -ge 1 ] || { grep -E "controller|hover" hang.log | tail -20; fail "the controller did not hold the drone while the map node hung"; }
   passed=$(metric hang.json fault counters.passed)
   [ "$passed" -gt 4 ] || fail "no map passed after the hang ($passed in all)"
-  echo "hang: watchdog reported 'fault' ($expired), $map_age map-age fail-safes, $passed maps passed; PASS"
+  echo "hang: watchdog reported 'fault' ($expired), held during the hang ($held), $map_age map-age fail-safes, $passed maps passed; PASS"
   ;;
 segfault)
   "$dfg" bag --help > /dev/null 2>&1 || { echo "SKIP: dfg without MCAP recording"; exit 77; }
