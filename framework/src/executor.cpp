@@ -109,7 +109,9 @@ struct ExecutorCore {
   std::mutex ready_mu;
   std::condition_variable ready_cv;
   std::deque<NodeRt*> ready;
-  bool workers_stop = false;
+  // Set when the workers must end: after the drain (or its timeout). A worker ends after the
+  // callback it is in; what is still queued then is counted at the end (InputSet::discard_left).
+  std::atomic<bool> workers_stop{false};
   std::vector<std::thread> workers;
   // live: timer thread
   struct TimerEntry {
@@ -821,18 +823,20 @@ void ExecutorCore::worker_loop(int tid) {
     {
       std::unique_lock<std::mutex> lock(ready_mu);
       ready_cv.wait(lock, [&] { return workers_stop || !ready.empty(); });
-      if (ready.empty()) return;  // stopping
+      if (workers_stop || ready.empty()) return;  // stopping
       n = ready.front();
       ready.pop_front();
     }
     // A small budget per turn keeps busy nodes from starving others while amortizing the
     // ready-queue hand-off across bursts.
-    for (int k = 0; k < 32; ++k)
+    // (Stopping ends the turn: a node with a backlog would otherwise hold the run past its drain
+    // timeout, 32 callbacks at a time, until its queue was empty.)
+    for (int k = 0; k < 32 && !workers_stop; ++k)
       if (!run_one(n, tid)) break;
     bool again = false;
     {
       std::lock_guard<std::mutex> lock(n->mu);
-      again = n->has_work_locked();
+      again = !workers_stop && n->has_work_locked();
       if (!again) n->scheduled = false;
     }
     if (again) {
@@ -1168,6 +1172,9 @@ RunResult ExecutorCore::run() {
     if (const std::size_t left = n->inputs->discard_unmatched())
       n->logger->warn("{} message(s) left in exact-stamp groups without a partner at the end: "
                       "counted unmatched", left);
+    if (const std::size_t left = n->inputs->discard_left())
+      n->logger->warn("{} message(s) still queued when the run ended (drain timeout): counted "
+                      "as left at stop", left);
   }
   result.metrics = collect_metrics();
   if (tracing) write_trace();
@@ -1187,6 +1194,7 @@ std::vector<NodeMetrics> ExecutorCore::collect_metrics() {
       p.received = n->inputs->received(static_cast<int>(i));
       p.dropped = n->inputs->dropped(static_cast<int>(i));
       p.unmatched = n->inputs->unmatched(static_cast<int>(i));
+      p.left_at_stop = n->inputs->left_at_stop(static_cast<int>(i));
       p.max_queued = n->inputs->max_queued(static_cast<int>(i));
       p.depth = n->inputs->settings(static_cast<int>(i)).depth;
       p.policy = n->inputs->latest_only(static_cast<int>(i))
@@ -1280,7 +1288,7 @@ std::string format_metrics(const std::vector<NodeMetrics>& metrics) {
     std::int64_t in = 0, out = 0, drops = 0;
     for (const auto& p : m.inputs) {
       in += p.received;
-      drops += p.dropped + p.unmatched;
+      drops += p.dropped + p.unmatched + p.left_at_stop;
     }
     for (const auto& p : m.outputs) out += p.published;
     std::snprintf(line, sizeof line, "%-22s %-18s %10lld %10lld %8lld %7lld %10s %10s %10s\n",
@@ -1290,12 +1298,17 @@ std::string format_metrics(const std::vector<NodeMetrics>& metrics) {
                   fmt_duration(m.p99).c_str(), fmt_duration(m.max).c_str());
     os << line;
     for (const auto& p : m.inputs) {
-      if (p.dropped == 0 && p.unmatched == 0) continue;
+      if (p.dropped == 0 && p.unmatched == 0 && p.left_at_stop == 0) continue;
       std::snprintf(line, sizeof line,
                     "  input %-16s dropped %lld (queue) %lld (unmatched stamp) of %lld\n",
                     p.port.c_str(), static_cast<long long>(p.dropped),
                     static_cast<long long>(p.unmatched), static_cast<long long>(p.received));
       os << line;
+      if (p.left_at_stop > 0) {
+        std::snprintf(line, sizeof line, "  input %-16s left queued at the end %lld\n",
+                      p.port.c_str(), static_cast<long long>(p.left_at_stop));
+        os << line;
+      }
     }
     for (const auto& [k, v] : m.counters) {
       std::snprintf(line, sizeof line, "  %-40s %lld\n", k.c_str(), static_cast<long long>(v));
@@ -1329,6 +1342,7 @@ std::string format_metrics_json(const RunResult& result,
                      {"received", p.received},
                      {"dropped", p.dropped},
                      {"unmatched", p.unmatched},
+                     {"left_at_stop", p.left_at_stop},
                      {"max_queued", p.max_queued},
                      {"depth", p.depth},
                      {"policy", p.policy}});

@@ -192,6 +192,16 @@ std::size_t InputSet::discard_unmatched() {
   return n;
 }
 
+std::size_t InputSet::discard_left() {
+  std::size_t n = 0;
+  for (auto& in : inputs_) {
+    n += in.queue.size();
+    in.left_at_stop += static_cast<std::int64_t>(in.queue.size());
+    in.queue.clear();
+  }
+  return n;
+}
+
 void InputSet::clear() {
   for (auto& in : inputs_) {
     in.queue.clear();

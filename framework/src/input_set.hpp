@@ -63,6 +63,7 @@ class InputSet {
   std::int64_t received(int input) const { return inputs_[input].received; }
   std::int64_t dropped(int input) const { return inputs_[input].dropped; }
   std::int64_t unmatched(int input) const { return inputs_[input].unmatched; }
+  std::int64_t left_at_stop(int input) const { return inputs_[input].left_at_stop; }
   const QueueSettings& settings(int input) const { return inputs_[input].settings; }
   /// A non-trigger member of a kLatest group: keeps only its newest message, never queues.
   bool latest_only(int input) const { return inputs_[input].latest_only; }
@@ -72,6 +73,10 @@ class InputSet {
   /// At the end of a run: the messages still queued in exact-stamp groups (no partner came) are
   /// counted as unmatched and removed; returns how many.
   std::size_t discard_unmatched();
+  /// At the end of a run, after discard_unmatched(): every message still queued (the drain
+  /// timeout ended the run before it was processed) is counted as left at stop and removed, so
+  /// that received = processed + dropped + unmatched + left at stop; returns how many.
+  std::size_t discard_left();
 
  private:
   struct Queued {
@@ -84,7 +89,7 @@ class InputSet {
     MessagePtr latest;  // kLatest groups: non-trigger members
     int group = -1;     // index into groups_, -1: on its own
     bool latest_only = false;
-    std::int64_t received = 0, dropped = 0, unmatched = 0, max_queued = 0;
+    std::int64_t received = 0, dropped = 0, unmatched = 0, left_at_stop = 0, max_queued = 0;
   };
   struct Group {
     Sync policy;

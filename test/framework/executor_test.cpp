@@ -586,3 +586,37 @@ nodes:
   EXPECT_NE(log.str().find("left in exact-stamp groups without a partner"), std::string::npos)
       << log.str();
 }
+
+// The wall clock, a stop (duration) while a slow node's queue is full, and a drain timeout
+// shorter than the queue needs: what is still queued at the end is counted (left_at_stop, in
+// the metrics, the summary's drops and a warning), so that every message received is accounted
+// for. Before, those messages vanished without a count.
+TEST(Executor, MessagesStillQueuedAfterTheDrainTimeoutAreCounted) {
+  auto g = graph(R"(graph: t
+nodes:
+  c: {type: counter, params: {count: 0, rate_hz: 500}}
+  slow:
+    type: slow
+    inputs: {in: {from: c/out, queue: 64, policy: drop_oldest}}
+    params: {cost_ms: 40}
+  sink: {type: printer, inputs: {in: slow/out}, params: {every: 0}}
+)");
+  std::ostringstream log;
+  dfg::RunOptions o;
+  o.clock = dfg::ClockKind::kWall;
+  o.duration = 0.3;
+  o.drain_timeout = 0.1;
+  o.log_sink = std::make_shared<spdlog::sinks::ostream_sink_mt>(log);
+  auto r = dfg::Executor(g, catalog(), o).run();
+  EXPECT_TRUE(r.ok) << r.error;
+  const auto& in = metrics_of(r, "slow").inputs.at(0);
+  EXPECT_GT(in.left_at_stop, 10) << "the queue filled at 500/s against 25/s processed";
+  // 40 ms per message can process at most 10 in 0.4 s: the backlog was not worked off after
+  // the drain timeout (it was, 32 callbacks per turn, before: 72 messages, 3 s)
+  EXPECT_LE(metrics_of(r, "slow").outputs.at(0).published, 15);
+  EXPECT_EQ(in.received, metrics_of(r, "slow").outputs.at(0).published + in.dropped +
+                             in.unmatched + in.left_at_stop);
+  EXPECT_NE(log.str().find("still queued when the run ended (drain timeout)"), std::string::npos)
+      << log.str();
+  EXPECT_NE(dfg::format_metrics_json(r, {}).find("\"left_at_stop\""), std::string::npos);
+}

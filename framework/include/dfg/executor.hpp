@@ -66,6 +66,7 @@ struct PortMetrics {
   std::int64_t received = 0;    ///< inputs: messages offered to the queue
   std::int64_t dropped = 0;     ///< inputs: lost to the queue policy
   std::int64_t unmatched = 0;   ///< inputs: dropped by exact-stamp sync (no partner)
+  std::int64_t left_at_stop = 0;  ///< inputs: still queued when the run ended (drain timeout)
   std::int64_t max_queued = 0;  ///< inputs: the most messages the queue held at once
   int depth = 0;                ///< inputs: the queue's depth (graph file or contract)
   std::string policy;  ///< inputs: drop_oldest, drop_newest, block; "latest" for a kLatest member
