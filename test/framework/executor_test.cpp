@@ -610,6 +610,7 @@ nodes:
   auto r = dfg::Executor(g, catalog(), o).run();
   EXPECT_TRUE(r.ok) << r.error;
   const auto& in = metrics_of(r, "slow").inputs.at(0);
+  RecordProperty("left_at_stop", static_cast<int>(in.left_at_stop));
   EXPECT_GT(in.left_at_stop, 10) << "the queue filled at 500/s against 25/s processed";
   // 40 ms per message can process at most 10 in 0.4 s: the backlog was not worked off after
   // the drain timeout (it was, 32 callbacks per turn, before: 72 messages, 3 s)
