@@ -30,6 +30,8 @@ def main():
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3, 4, 5, 6])
     ap.add_argument("--graph", default="graphs/thesis.yaml")
     ap.add_argument("--duration", type=float, default=60.0, help="simulated seconds per flight")
+    ap.add_argument("--set", action="append", default=[], metavar="NODE.PARAM=VALUE",
+                    help="a parameter override for every flight (repeatable), e.g. a variant's one change")
     ap.add_argument("--tag", default="", help="suffix of the output files (a variant: common.VARIANTS)")
     a = ap.parse_args()
     bar = common.Progress(len(a.seeds), "autonomous flights")
@@ -37,7 +39,7 @@ def main():
     for s in a.seeds:
         csv = os.path.join(common.WORK, f"autonomous{a.tag}_s{s}.csv")
         text, _ = common.run_dfg(a.graph, sets=[f"source.seed={s}", f"source.duration={a.duration:g}",
-                                                f"log.file={csv}"],
+                                                f"log.file={csv}"] + a.set,
                                  log=os.path.join(common.WORK, f"autonomous{a.tag}_s{s}.log"))
         m = re.search(r"flight: ([0-9.]+) s, (\d+) collision\(s\)(.*?), smallest clearance ([-0-9.]+) m, "
                       r"path ([0-9.]+) m.*IMU position RMS error ([0-9.]+) m", text)
@@ -66,7 +68,7 @@ def main():
     with open(os.path.join(common.TABLES, f"autonomous{a.tag}.md"), "w") as fh:
         fh.write(table + "\n")
     with open(os.path.join(common.TABLES, f"autonomous{a.tag}.json"), "w") as fh:
-        json.dump(dict(graph=a.graph, seeds=a.seeds, duration=a.duration, success=n, n=len(runs),
+        json.dump(dict(graph=a.graph, sets=a.set, seeds=a.seeds, duration=a.duration, success=n, n=len(runs),
                        collided=sum(r["coll"] > 0 for r in runs),
                        rms=common.median([r["rms"] for r in runs])), fh, indent=1)
     print(table)
