@@ -22,7 +22,9 @@ nodes:
     # altitude_hold_tau: the AR.Drone holds its altitude on its ultrasonic sensors (thesis 3.2);
     # without it the simulated gusts add up to tens of centimetres of altitude drift in a
     # flight of a minute of baseline motions (it put the drone on the floor)
-    params: {backend: sim, seed: 1, fps: 10, duration: 40, altitude_hold_tau: 1.0}
+    # 60 s: about 14 decisions of the controller (baseline motion, then a step), enough to pass
+    # the pylons (docs/evaluation.md, experiment 4)
+    params: {backend: sim, seed: 1, fps: 10, duration: 60, altitude_hold_tau: 1.0}
     inputs:
       cmd: controller/cmd
   pose:
