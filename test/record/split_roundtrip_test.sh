@@ -6,7 +6,8 @@
 # ground host may stop before the drone's last key image reaches it, so its channels may be a
 # prefix of the replay's (--prefix). The map is compared by the clouds it integrated: it crops
 # around the drone's latest pose when a cloud arrives, which on the wall clock depends on timing
-# (its cell counts differed by a few percent in a sanitizer build).
+# (its cell counts differed by a few percent in a sanitizer build). 20 s of flight: under ASan on
+# 2 cores the simulator falls behind real time and a 12 s run once gave only 2 key images.
 #   split_roundtrip_test.sh DFG_BINARY GRAPH WORK_DIR        exit 77: nodes or DDS missing
 set -uo pipefail
 dfg=$1; graph=$2; work=$3
@@ -14,7 +15,7 @@ rm -rf "$work"; mkdir -p "$work"; cd "$work"
 fail() { echo "FAIL: $*"; exit 1; }
 "$dfg" validate "$graph" > validate.txt 2>&1 || { cat validate.txt; echo "SKIP: the pipeline's nodes are not all built"; exit 77; }
 "$dfg" launch --help > /dev/null 2>&1 || { echo "SKIP: dfg without the DDS transport"; exit 77; }
-timeout 120 "$dfg" launch "$graph" --duration 12 --record flight --quiet > launch.log 2>&1 || { tail -20 launch.log; fail "dfg launch"; }
+timeout 120 "$dfg" launch "$graph" --duration 20 --record flight --quiet > launch.log 2>&1 || { tail -20 launch.log; fail "dfg launch"; }
 [ -f flight-drone.mcap ] && [ -f flight-ground.mcap ] || fail "no per-host recordings: $(ls)"
 "$dfg" bag info flight-drone.mcap | tee drone-info.txt
 "$dfg" bag info flight-ground.mcap | tee ground-info.txt
