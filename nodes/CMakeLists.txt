@@ -47,6 +47,9 @@ dfg_validate_graphs(
          thesis_anchored eval_response_anchored eval_assisted_anchored soak eval_localization
   NEEDS bpa controller drone_source five_point flight_log key_image_gate map matcher
         pose_integrator query_server resource_monitor sift triangulator)
+dfg_validate_graphs(GRAPHS thesis_flow eval_response_flow eval_assisted_flow
+  NEEDS bpa controller drone_source five_point flight_log flow_matcher key_image_gate map
+        pose_integrator query_server triangulator)
 dfg_validate_graphs(GRAPHS eval_map_quality
   NEEDS bpa controller drone_source five_point flight_log key_image_gate map map_quality matcher
         pose_integrator query_server sift triangulator)

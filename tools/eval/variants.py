@@ -28,6 +28,9 @@ VARIANTS = [
                     "(five_point refinement: none)"),
     ("anchored", "_anchored", "the five-point refinement started from the IMU relative pose and held "
                               "to it as a soft constraint (five_point refinement: imu_anchored)"),
+    ("flow", "_flow", "the imu variant with optical-flow tracks between key images (flow_matcher: "
+                      "Shi-Tomasi corners, pyramidal Lucas-Kanade, forward-backward check) instead "
+                      "of SIFT and ratio matching"),
 ]
 
 EXPERIMENTS = {
