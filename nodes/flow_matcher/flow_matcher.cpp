@@ -13,9 +13,9 @@ bool to_gray(const msg::Image& im, cv::Mat& gray) {
   if (!im.consistent() || im.width <= 0 || im.height <= 0) return false;
   if (im.encoding != msg::Image::Encoding::kGray8 && im.encoding != msg::Image::Encoding::kBgr8)
     return false;
-  const cv::Mat wrapped(im.height, im.width,
-                        im.encoding == msg::Image::Encoding::kBgr8 ? CV_8UC3 : CV_8UC1,
-                        const_cast<std::uint8_t*>(im.data.data()), static_cast<std::size_t>(im.step));
+  const cv::Mat wrapped(
+      im.height, im.width, im.encoding == msg::Image::Encoding::kBgr8 ? CV_8UC3 : CV_8UC1,
+      const_cast<std::uint8_t*>(im.data.data()), static_cast<std::size_t>(im.step));
   if (im.encoding == msg::Image::Encoding::kBgr8)
     cv::cvtColor(wrapped, gray, cv::COLOR_BGR2GRAY);
   else
@@ -145,7 +145,8 @@ void FlowMatcher::process(Context& ctx) {
   out.stamp = k->stamp;
   out.matches.reserve(t.fb_error.size());
   for (std::size_t i = 0; i < t.fb_error.size(); ++i)
-    out.matches.push_back({static_cast<std::int32_t>(i), static_cast<std::int32_t>(i), t.fb_error[i]});
+    out.matches.push_back(
+        {static_cast<std::int32_t>(i), static_cast<std::int32_t>(i), t.fb_error[i]});
   if (out.matches.empty()) {
     ctx.count("empty_matches");
     ctx.log().warn("no tracks between key images at {} and {} ({} corners)", previous_->stamp,

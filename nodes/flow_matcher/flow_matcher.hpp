@@ -28,7 +28,8 @@ struct FlowSettings {
   double quality_level = 0.01;  ///< of the strongest corner's min eigenvalue
   double min_distance_px = 7;
   int block_size = 7;
-  int border_margin_px = 4;  ///< corners this close to the undistorted image's black border are skipped
+  int border_margin_px =
+      4;  ///< corners this close to the undistorted image's black border are skipped
   int window_px = 21;
   int max_level = 4;  ///< pyramid levels above the image (4: displacements up to ~250 px)
   double max_fb_error_px = 1.0;

@@ -94,11 +94,13 @@ TEST(FlowMatcher, FollowsAThinFrameAgainstAFlatSky) {
     cv::Mat m(360, 640, CV_8U, cv::Scalar(150));
     for (int i = 0; i < 4; ++i) {
       const double x = 200 + 80 * i + ox;
-      cv::line(m, cv::Point2d(x, 60 + oy), cv::Point2d(x, 300 + oy), cv::Scalar(40), 3, cv::LINE_AA);
+      cv::line(m, cv::Point2d(x, 60 + oy), cv::Point2d(x, 300 + oy), cv::Scalar(40), 3,
+               cv::LINE_AA);
     }
     for (int j = 0; j < 3; ++j) {
       const double y = 80 + 100 * j + oy;
-      cv::line(m, cv::Point2d(180 + ox, y), cv::Point2d(460 + ox, y), cv::Scalar(40), 3, cv::LINE_AA);
+      cv::line(m, cv::Point2d(180 + ox, y), cv::Point2d(460 + ox, y), cv::Scalar(40), 3,
+               cv::LINE_AA);
     }
     cv::line(m, cv::Point2d(200 + ox, 80 + oy), cv::Point2d(440 + ox, 280 + oy), cv::Scalar(40), 3,
              cv::LINE_AA);
@@ -120,8 +122,10 @@ TEST(FlowMatcher, StereoTracksAgreeWithTheCalibratedEpipolarGeometry) {
   if (!euroc::available()) GTEST_SKIP() << "EuRoC data not found under " << euroc::root();
   const char* stamp = "1403715273262142976";
   const euroc::Camera c0 = euroc::load_camera(0), c1 = euroc::load_camera(1);
-  const cv::Mat u0 = euroc::undistort(cv::imread(euroc::cam_image(0, stamp), cv::IMREAD_GRAYSCALE), c0);
-  const cv::Mat u1 = euroc::undistort(cv::imread(euroc::cam_image(1, stamp), cv::IMREAD_GRAYSCALE), c1);
+  const cv::Mat u0 =
+      euroc::undistort(cv::imread(euroc::cam_image(0, stamp), cv::IMREAD_GRAYSCALE), c0);
+  const cv::Mat u1 =
+      euroc::undistort(cv::imread(euroc::cam_image(1, stamp), cv::IMREAD_GRAYSCALE), c1);
   // x1 = R x0 + t; F of the undistorted pair (both keep their K)
   const cv::Matx44d T10 = euroc::T_c0_c1(c0, c1).inv();
   const cv::Matx33d R(T10(0, 0), T10(0, 1), T10(0, 2), T10(1, 0), T10(1, 1), T10(1, 2), T10(2, 0),
