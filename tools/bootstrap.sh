@@ -74,8 +74,25 @@ case "$mode" in
     # Optimized (-O2 -g) so the vision tests on real images stay fast enough for CI.
     build "${BUILD_DIR}-asan" -DDFG_SANITIZE=ON -DDFG_BUILD_BENCHMARKS=OFF
     echo "== running the unit and framework tests under AddressSanitizer + UBSan"
-    (cd "${BUILD_DIR}-asan" && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-       ctest --output-on-failure -j "$JOBS" -LE "slow|netns|install" --timeout 900)
+    # LeakSanitizer's own tracer (the helper that stops the world at exit to scan for leaks)
+    # crashes now and then ("Tracer caught signal 11 ... LeakSanitizer has encountered a fatal
+    # error"; google/sanitizers#1353, open), which fails a test that did nothing wrong: seen once
+    # in a dfg process's exit during the multi-process DDS tests. Only then, and only for the
+    # failed tests, one rerun; a leak report, an ASan or UBSan error, or any other failure fails
+    # the stage at once.
+    (cd "${BUILD_DIR}-asan" && export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 &&
+       log=$(mktemp) &&
+       if ctest --output-on-failure -j "$JOBS" -LE "slow|netns|install" --timeout 900 2>&1 | tee "$log"; [ "${PIPESTATUS[0]}" = 0 ]; then
+         rm -f "$log"
+       elif grep -q "LeakSanitizer has encountered a fatal error" "$log" &&
+            ! grep -Eq "ERROR: (AddressSanitizer|LeakSanitizer): |runtime error: " "$log"; then
+         rm -f "$log"
+         echo "== LeakSanitizer's tracer crashed (no sanitizer report): rerunning the failed tests once"
+         ctest --output-on-failure --rerun-failed --timeout 900
+       else
+         rm -f "$log"
+         exit 1
+       fi)
     ;;
   fuzz)
     install_packages "${FUZZ_PACKAGES[@]}"
