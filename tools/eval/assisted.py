@@ -12,7 +12,6 @@ stopping farther away = false positive; no stop = miss.  Writes tools/eval/resul
     python3 tools/eval/assisted.py [--seeds 1 2 ... 10] [--graph G --tag _T]   # a variant
 """
 import argparse
-import json
 import os
 import re
 import sys
@@ -88,11 +87,8 @@ def main():
                      f"{100 * tol / n:.0f}% ({tol}/{n}) | {fp} | {miss} | "
                      f"{common.median(cl):.2f} m / {common.median(qds):.2f} m |")
     table = "\n".join(lines)
-    with open(os.path.join(common.TABLES, f"assisted{a.tag}.md"), "w") as f:
-        f.write(table + "\n")
-    with open(os.path.join(common.TABLES, f"assisted{a.tag}.json"), "w") as f:
-        json.dump(dict(graph=a.graph, seeds=a.seeds, obstacles=summary), f, indent=1)
-    print(table)
+    common.write_result(f"assisted{a.tag}", table,
+                        dict(graph=a.graph, seeds=a.seeds, obstacles=summary))
 
 
 if __name__ == "__main__":

@@ -13,7 +13,6 @@ axes at z = 2.3 m, foot radius 0.3 m).  Writes docs/autonomous.md and docs/auton
     python3 tools/eval/autonomous.py [--seeds 1 2 3 4 5 6]
 """
 import argparse
-import json
 import os
 import re
 import sys
@@ -65,13 +64,10 @@ def main():
     lines.append("")
     lines.append(f"Success: **{n}/{len(runs)}** (thesis 6.5: the pylons were passed in its flights).")
     table = "\n".join(lines)
-    with open(os.path.join(common.TABLES, f"autonomous{a.tag}.md"), "w") as fh:
-        fh.write(table + "\n")
-    with open(os.path.join(common.TABLES, f"autonomous{a.tag}.json"), "w") as fh:
-        json.dump(dict(graph=a.graph, sets=a.set, seeds=a.seeds, duration=a.duration, success=n, n=len(runs),
-                       collided=sum(r["coll"] > 0 for r in runs),
-                       rms=common.median([r["rms"] for r in runs])), fh, indent=1)
-    print(table)
+    common.write_result(f"autonomous{a.tag}", table,
+                        dict(graph=a.graph, sets=a.set, seeds=a.seeds, duration=a.duration, success=n,
+                             n=len(runs), collided=sum(r["coll"] > 0 for r in runs),
+                             rms=common.median([r["rms"] for r in runs])))
 
     import matplotlib
     matplotlib.use("Agg")

@@ -44,6 +44,16 @@ class Progress:
             sys.stderr.write("\n")
 
 
+def write_result(name, table, data):
+    """Writes an experiment's table (Markdown, included by the report) and its numbers (JSON, read
+    by variants.py) as tools/eval/results/<name>.md and .json, and prints the table."""
+    with open(os.path.join(TABLES, f"{name}.md"), "w") as f:
+        f.write(table.rstrip("\n") + "\n")
+    with open(os.path.join(TABLES, f"{name}.json"), "w") as f:
+        json.dump(data, f, indent=1)
+    print(table)
+
+
 def run_dfg(graph, sets=(), trace=None, clock=None, workers=None, duration=None, log=None, extra=()):
     """Runs one graph (`extra`: more dfg run arguments); returns (stdout+stderr text, wall seconds)."""
     cmd = [DFG, "run", graph] + list(extra)

@@ -17,7 +17,6 @@ IMU-integrated trajectory against the truth gives table 6.1's RMS translation an
 Writes tools/eval/results/localization.md (+ .json) and docs/localization.png.
 """
 import argparse
-import json
 import math
 import os
 import sys
@@ -227,11 +226,7 @@ def main():
                   "so this measures the integrator and the noise model, not a real velocity sensor. "
                   f"Key-image pairs in the 4.7 s of images at B_min 0.1 m: {r['pairs']}."]
     plot(plots, os.path.join(common.OUT, "localization.png"))
-    with open(os.path.join(common.TABLES, "localization.json"), "w") as f:
-        json.dump(out, f, indent=1)
-    with open(os.path.join(common.TABLES, "localization.md"), "w") as f:
-        f.write("\n".join(lines) + "\n")
-    print("\n".join(lines))
+    common.write_result("localization", "\n".join(lines), out)
 
 
 if __name__ == "__main__":

@@ -95,11 +95,7 @@ def main():
               "interest (centred on the drone), the ground left out; cells of 0.1 m. Truth: the simulator's depth "
               "at the true poses, every 5th frame, every 8th pixel, up to 5 m (the map's max ray)."]
     plot(res, os.path.join(common.OUT, "map_quality.png"))
-    with open(os.path.join(common.TABLES, "map_quality.json"), "w") as f:
-        json.dump(res, f, indent=1)
-    with open(os.path.join(common.TABLES, "map_quality.md"), "w") as f:
-        f.write("\n".join(lines) + "\n")
-    print("\n".join(lines))
+    common.write_result("map_quality", "\n".join(lines), res)
 
 
 if __name__ == "__main__":

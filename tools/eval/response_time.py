@@ -10,7 +10,6 @@ Writes docs/response_time.md and docs/response_time.png.
     python3 tools/eval/response_time.py [--seeds 1 2 3 4 5] [--bmin 0.1 0.2 0.3]
 """
 import argparse
-import json
 import os
 import re
 import sys
@@ -120,8 +119,6 @@ def main():
                  " | ".join(f"{t} | {n} ({r} runs)" for t, n, r in fps) + " |")
     lines.append("| key images per 20 s run (median) | " + " | ".join(f"- | {k:.0f}" for k in keys) + " |")
     table = "\n".join(lines)
-    with open(os.path.join(common.TABLES, f"response_time{a.tag}.md"), "w") as f:
-        f.write(table + "\n")
     summary = {}
     for b in a.bmin:
         dts = [res[(b, s)][0] for s in a.seeds if res[(b, s)][0] is not None]
@@ -131,9 +128,8 @@ def main():
                                fp=sum(res[(b, s)][1] for s in a.seeds),
                                fp_runs=sum(1 for s in a.seeds if res[(b, s)][1]),
                                face_median=common.median(face), face_runs=len(face))
-    with open(os.path.join(common.TABLES, f"response_time{a.tag}.json"), "w") as f:
-        json.dump(dict(graph=a.graph, scene=a.scene, seeds=a.seeds, bmin=summary), f, indent=1)
-    print(table)
+    common.write_result(f"response_time{a.tag}", table,
+                        dict(graph=a.graph, scene=a.scene, seeds=a.seeds, bmin=summary))
 
     import matplotlib
     matplotlib.use("Agg")
