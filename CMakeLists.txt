@@ -76,9 +76,10 @@ if(DFG_BUILD_BENCHMARKS)
 endif()
 
 include(cmake/dfg_node.cmake)
+include(cmake/dfg_layers.cmake)
 
 add_subdirectory(framework)
-add_subdirectory(drivers)  # real-drone support (H.264 decoding, camera calibration) for the drone nodes
+add_subdirectory(libs)  # shared code: drivers, simulator, datasets (libs/README.md)
 add_subdirectory(nodes)
 add_subdirectory(tools)
 if(DFG_BUILD_TESTS)
@@ -89,3 +90,5 @@ if(DFG_FUZZ)
 endif()
 
 include(cmake/dfg_install.cmake)
+# framework <- libs <- nodes: stops the configuration when a target breaks the layers.
+dfg_check_layers()
