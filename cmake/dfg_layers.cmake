@@ -49,6 +49,20 @@ function(dfg_add_library_test)
     TIMEOUT ${ARG_TIMEOUT} ENVIRONMENT "DFG_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endfunction()
 
+# dfg_add_library_bench(NAME <name> SOURCES <files...> [LIBS ...]): bench_lib_<name>, a Google
+# Benchmark binary in build/bench/, never run by ctest.
+function(dfg_add_library_bench)
+  cmake_parse_arguments(ARG "" "NAME" "SOURCES;LIBS" ${ARGN})
+  if(NOT DFG_BUILD_BENCHMARKS)
+    return()
+  endif()
+  set(exe bench_lib_${ARG_NAME})
+  add_executable(${exe} ${ARG_SOURCES})
+  target_link_libraries(${exe} PRIVATE dfg_${ARG_NAME} benchmark::benchmark ${ARG_LIBS})
+  target_compile_definitions(${exe} PRIVATE DFG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  set_target_properties(${exe} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
+endfunction()
+
 # The targets a target links, directly (LINK_LIBRARIES and INTERFACE_LINK_LIBRARIES), with
 # generator expressions and link options left out.
 function(_dfg_direct_links target out)

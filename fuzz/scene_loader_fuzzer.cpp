@@ -1,4 +1,4 @@
-// Fuzzes drone_source's scene file loader (nodes/drone_source/scene_loader.cpp) with arbitrary
+// Fuzzes the simulator's scene file loader (libs/sim/src/scene_loader.cpp) with arbitrary
 // bytes as a scene file. Its contract: a validated Scene, or a SceneError saying
 // `file:line:col: what is wrong`. Anything else escaping it is a bug.
 //
@@ -10,18 +10,18 @@
 #include <cstdint>
 #include <string>
 
-#include "scene_loader.hpp"
+#include "dfg_sim/scene_loader.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
-  const auto textures = text.rfind("#textures\n", 0) == 0 ? dfg::drone_source::SceneTextures::kBuild
-                                                          : dfg::drone_source::SceneTextures::kSkip;
+  const auto textures = text.rfind("#textures\n", 0) == 0 ? dfg::sim::SceneTextures::kBuild
+                                                          : dfg::sim::SceneTextures::kSkip;
   try {
-    const dfg::drone_source::Scene s =
-        dfg::drone_source::load_scene_text(text, DFG_SOURCE_DIR "/graphs/scenes/fuzz_input.yaml",
-                                           DFG_SOURCE_DIR "/graphs/scenes", textures);
+    const dfg::sim::Scene s =
+        dfg::sim::load_scene_text(text, DFG_SOURCE_DIR "/graphs/scenes/fuzz_input.yaml",
+                                  DFG_SOURCE_DIR "/graphs/scenes", textures);
     (void)s;
-  } catch (const dfg::drone_source::SceneError& e) {
+  } catch (const dfg::sim::SceneError& e) {
     if (std::string(e.what()).empty()) __builtin_trap();  // an error must say what is wrong
   }
   return 0;

@@ -49,6 +49,7 @@ set_tests_properties(cli_sigint_drains PROPERTIES LABELS "cli" TIMEOUT 60)
 
 add_subdirectory(dds)  # the DDS transport's tests and benchmark (skipped without Cyclone DDS)
 add_subdirectory(record)  # MCAP record/replay (dfg record, dfg replay, dfg bag)
+add_subdirectory(layers)  # the configure-time layer check (cmake/dfg_layers.cmake)
 
 if(DFG_BUILD_BENCHMARKS)
   add_executable(bench_messaging bench/messaging_bench.cpp)

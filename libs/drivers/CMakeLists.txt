@@ -1,6 +1,7 @@
-# dfg_drivers: code shared by the real-drone nodes (tello, ardrone): H.264 decoding with FFmpeg's
-# libavcodec, the camera calibration file, non-blocking sockets and a periodic sender thread. A
-# library, not part of framework/ (the core does not depend on FFmpeg).
+# dfg_drivers: code shared by the real-drone nodes (tello, ar_drone2): the take-off / land / hover
+# policy (FlightPolicy), H.264 decoding with FFmpeg's libavcodec, the camera calibration file,
+# non-blocking sockets and a periodic sender thread. A library, not part of framework/ (the core
+# does not depend on FFmpeg).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(DFG_FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavutil libswscale)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
@@ -8,14 +9,14 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 # dfg::framework for the message types only (dfg/msg/image.hpp).
 dfg_add_library(NAME drivers
   SOURCES src/h264_decoder.cpp src/camera_calibration.cpp src/camera_model.cpp
-          src/image_message.cpp src/sockets.cpp src/periodic_thread.cpp
+          src/image_message.cpp src/sockets.cpp src/periodic_thread.cpp src/flight_policy.cpp
   LIBS dfg::framework opencv_core
   PRIVATE_LIBS PkgConfig::DFG_FFMPEG
   SYSTEM_INCLUDES ${OpenCV_INCLUDE_DIRS})
 
 dfg_add_library_test(NAME drivers TIMEOUT 120
   SOURCES test/h264_decoder_test.cpp test/camera_calibration_test.cpp test/camera_model_test.cpp
-          test/periodic_thread_test.cpp
+          test/periodic_thread_test.cpp test/flight_policy_test.cpp
   LIBS opencv_imgproc PkgConfig::DFG_FFMPEG)
 
 if(DFG_BUILD_BENCHMARKS)

@@ -172,18 +172,17 @@ ArDrone2::ArDrone2(const Params& p)
       at_period_(from_seconds(p.get<double>("at_period_s"))),
       poll_period_(std::max<Nanos>(1, from_seconds(1.0 / p.get<double>("poll_rate_hz")))),
       wakeup_retry_(from_seconds(p.get<double>("wakeup_retry_s"))),
-      cmd_timeout_(from_seconds(p.get<double>("cmd_timeout_s"))),
       link_timeout_(from_seconds(p.get<double>("link_timeout_s"))),
       video_retry_(from_seconds(p.get<double>("video_retry_s"))),
       emergency_max_(from_seconds(p.get<double>("emergency_max_s"))),
-      battery_land_(p.get<int>("battery_land_percent")),
       altitude_unit_(p.get<double>("altitude_unit_m")),
       land_on_stop_(p.get<bool>("land_on_stop")),
       video_enabled_(p.get<bool>("video")),
       gray_(p.get<std::string>("encoding") == "gray"),
       record_path_(p.get<std::string>("record_video")),
       at_thread_(p.get<std::string>("at_sender") == "thread"),
-      config_(config_items(p), from_seconds(p.get<double>("config_retry_s"))) {
+      config_(config_items(p), from_seconds(p.get<double>("config_retry_s"))),
+      policy_({from_seconds(p.get<double>("cmd_timeout_s")), p.get<int>("battery_land_percent")}) {
   lim_.max_speed_xy = p.get<double>("max_speed_xy");
   lim_.max_speed_z = p.get<double>("max_speed_z");
   lim_.max_yaw_rate = p.get<double>("max_yaw_rate_deg") * kDeg;
@@ -307,12 +306,10 @@ void ArDrone2::on_navdata(Context& ctx, const std::string& d) {
   }
   const Nanos t = ctx.now();
   const bool emergency = (n->state & state_bit::kEmergency) != 0;
-  const bool battery_low = n->demo && battery_land_ > 0 &&
-                           n->demo->battery_percent < static_cast<std::uint32_t>(battery_land_) &&
-                           !battery_landed_;
-  bool configure_again = false, restored = false, emergency_began = false;
+  bool configure_again = false, restored = false, emergency_began = false, battery_low = false;
   {
     std::lock_guard<std::mutex> lock(link_mu_);
+    battery_low = n->demo && policy_.battery_says_land(n->demo->battery_percent);
     if (bootstrap && config_.done()) {
       // the drone restarted its navdata (reboot, other client): configure it again
       config_.restart();
@@ -361,13 +358,12 @@ void ArDrone2::on_navdata(Context& ctx, const std::string& d) {
   h.stamp = t;
   h.value = demo.altitude * altitude_unit_;
   ctx.publish("height", h);
-  if (battery_low) {  // want_fly_ was cleared above
-    battery_landed_ = true;
+  if (battery_low) {                                   // want_fly_ was cleared above
+    const int below = policy_.battery_land_percent();  // a setting: read without the lock
     ctx.count("battery_land");
-    ctx.log().warn("ar_drone2: battery {}% below {}%: landing", demo.battery_percent,
-                   battery_land_);
+    ctx.log().warn("ar_drone2: battery {}% below {}%: landing", demo.battery_percent, below);
     status(ctx, L::kAlert, "battery_low",
-           fmt::format("battery {}% below {}%: landing", demo.battery_percent, battery_land_));
+           fmt::format("battery {}% below {}%: landing", demo.battery_percent, below));
   }
 }
 
@@ -552,14 +548,13 @@ std::string ArDrone2::compose_at(Nanos now, Reports& r) {
   d += at_ref(seq_, ref_bits(now, r));
   // The command's age is judged here, by the sender, so that the drone hovers on time even
   // when the callbacks that would bring a new command are held up.
-  const bool fresh = have_cmd_ && now - last_cmd_time_ <= cmd_timeout_;
-  if (!fresh && !cmd_timed_out_) {
-    cmd_timed_out_ = true;
+  const bool fresh = policy_.fresh(now);
+  if (policy_.became_stale(now)) {
     ++r.counts["hover_timeouts"];
     r.statuses.push_back(
         {L::kWarning, "hover_no_command", "no velocity command within the timeout: hovering"});
   }
-  const Pcmd p = fresh && !link_lost_ ? to_pcmd(last_cmd_, lim_) : Pcmd{};
+  const Pcmd p = fresh && !link_lost_ ? to_pcmd(policy_.command(), lim_) : Pcmd{};
   d += at_pcmd(seq_, p);
   d += config_.step(seq_, now, state_, last_nav_);
   return d;
@@ -589,53 +584,40 @@ void ArDrone2::sender_tick(Nanos now) {
 }
 
 void ArDrone2::on_command(Context& ctx, const msg::VelocityCommand& c) {
-  using A = msg::VelocityCommand::Action;
-  if (!std::isfinite(c.vx) || !std::isfinite(c.vy) || !std::isfinite(c.vz) ||
-      !std::isfinite(c.yaw_rate)) {
-    ctx.count("dropped_nan_command");
-    ctx.log().warn("ar_drone2: command with NaN/inf dropped");
-    return;
-  }
+  using O = drivers::FlightPolicy::Outcome;
   const Nanos now = link_now(ctx);
-  const char* outcome = nullptr;  // the counter of what became of the action
+  O o;
   {
     std::lock_guard<std::mutex> lock(link_mu_);
-    switch (c.action) {
-      case A::kNone:
+    o = policy_.on_command(c, now, connected_ && !link_lost_);
+    switch (o) {
+      case O::kNone:
+      case O::kDroppedNan:
+      case O::kTakeOffRefusedBattery:
+      case O::kDroppedNotConnected:
         break;
-      case A::kEmergency:
+      case O::kEmergency:
         want_emergency_ = !drone_emergency_;  // already in emergency: the bit would leave it
         emergency_since_ = now;
         want_fly_ = false;
-        outcome = "sent_emergency";
         break;
-      case A::kTakeOff:
-        if (battery_landed_) {
-          outcome = "takeoff_refused_battery";
-        } else if (!connected_ || link_lost_) {
-          outcome = "dropped_not_connected";
-        } else {
-          if (!want_fly_ && !(state_ & state_bit::kFlying)) ftrim_pending_ = true;
-          want_fly_ = true;
-          want_emergency_ = false;
-          outcome = "sent_takeoff";
-        }
+      case O::kTakeOff:
+        if (!want_fly_ && !(state_ & state_bit::kFlying)) ftrim_pending_ = true;
+        want_fly_ = true;
+        want_emergency_ = false;
         break;
-      case A::kLand:
+      case O::kLand:
         want_fly_ = false;
-        outcome = "sent_land";
         break;
     }
-    last_cmd_ = c;
-    last_cmd_time_ = now;
-    have_cmd_ = true;
-    cmd_timed_out_ = false;
   }
-  if (!outcome) return;
-  ctx.count(outcome);
-  if (std::string_view(outcome) == "takeoff_refused_battery")
+  if (o == O::kNone) return;
+  ctx.count(drivers::FlightPolicy::counter(o));
+  if (o == O::kDroppedNan)
+    ctx.log().warn("ar_drone2: command with NaN/inf dropped");
+  else if (o == O::kTakeOffRefusedBattery)
     ctx.log().warn("ar_drone2: take-off refused, battery low");
-  else if (std::string_view(outcome) == "dropped_not_connected")
+  else if (o == O::kDroppedNotConnected)
     ctx.log().warn("ar_drone2: take-off dropped, no navdata from the drone");
 }
 

@@ -15,6 +15,7 @@
 #include "dfg/msg/control.hpp"
 #include "dfg/msg/image.hpp"
 #include "dfg/node.hpp"
+#include "dfg_drivers/flight_policy.hpp"
 #include "dfg_drivers/periodic_thread.hpp"
 #include "dfg_drivers/sockets.hpp"
 #include "navdata.hpp"
@@ -71,9 +72,7 @@ class ArDrone2 final : public Node {
   // parameters
   std::string drone_ip_, bind_ip_;
   int navdata_port_, at_port_, video_port_, navdata_local_port_, at_local_port_;
-  Nanos at_period_, poll_period_, wakeup_retry_, cmd_timeout_, link_timeout_, video_retry_,
-      emergency_max_;
-  int battery_land_;
+  Nanos at_period_, poll_period_, wakeup_retry_, link_timeout_, video_retry_, emergency_max_;
   double altitude_unit_;
   bool land_on_stop_, video_enabled_, gray_;
   PcmdLimits lim_;
@@ -85,7 +84,7 @@ class ArDrone2 final : public Node {
   // The AT link and the flight wishes, shared by the callbacks and the AT sender (the sender
   // thread, or the "at" timer). Everything from link_mu_ to sender_ is guarded by link_mu_,
   // with one relaxation: a field only the callbacks write (state_, last_nav_, link_lost_,
-  // drone_emergency_, want_fly_, have_cmd_, last_cmd_, last_cmd_time_) is written under the lock
+  // drone_emergency_, want_fly_, policy_'s command) is written under the lock
   // but may be read by a callback without it. The lock is never held while publishing (a
   // blocking edge would stall the sender).
   std::mutex link_mu_;
@@ -97,17 +96,15 @@ class ArDrone2 final : public Node {
   bool link_lost_ = false, drone_emergency_ = false;
   bool want_fly_ = false, want_emergency_ = false, ftrim_pending_ = false;
   Nanos emergency_since_ = 0;
-  bool have_cmd_ = false, cmd_timed_out_ = true;
-  msg::VelocityCommand last_cmd_;
-  Nanos last_cmd_time_ = 0;  ///< link time
-  Reports pending_;          ///< from the sender thread, for the next poll()
+  drivers::FlightPolicy policy_;  ///< command freshness (link time), battery landing, take-off
+  Reports pending_;               ///< from the sender thread, for the next poll()
   drivers::PeriodicThread sender_;
 
   // navdata (callbacks only)
   drivers::UdpSocket nav_sock_;
   Nanos next_wakeup_ = 0;  ///< link time
   std::int64_t last_nav_seq_ = -1;
-  bool connected_ = false, battery_landed_ = false;
+  bool connected_ = false;
   std::uint64_t reported_missed_ = 0;  ///< sender_.missed() already counted
 
   // video

@@ -10,10 +10,10 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
-#include "dataset_euroc.hpp"
-#include "dataset_tum.hpp"
+#include "dfg_datasets/euroc.hpp"
+#include "dfg_datasets/tum.hpp"
 #include "dfg/msg/pose.hpp"
-#include "frames.hpp"
+#include "dfg_sim/frames.hpp"
 #include "paths.hpp"
 
 namespace fs = std::filesystem;

@@ -9,9 +9,9 @@
 
 #include "dfg/msg/control.hpp"
 #include "dfg/msg/pose.hpp"
-#include "frames.hpp"
+#include "dfg_sim/frames.hpp"
+#include "dfg_sim/scene_loader.hpp"
 #include "paths.hpp"
-#include "scene_loader.hpp"
 
 namespace dfg::drone_source {
 
@@ -249,9 +249,9 @@ std::unique_ptr<SimBackend> SimBackend::from_params(const Params& p) {
   std::shared_ptr<Scene> scene;
   const std::string file = p.get<std::string>("scene");
   if (file.empty()) {
-    scene = std::make_shared<Scene>(
-        load_scene_text(default_scene_text(), "(built-in default scene: graphs/scenes/pylons.yaml)",
-                        repo_root() + "/graphs/scenes"));
+    scene = std::make_shared<Scene>(load_scene_text(
+        default_scene_text(), "(built-in default scene: graphs/scenes/pylons.yaml)",
+        repo_root() + "/graphs/scenes", sim::SceneTextures::kBuild, {data_root(), repo_root()}));
   } else {
     std::vector<std::string> bases;
     if (!p.get<std::string>("base_dir").empty()) bases.push_back(p.get<std::string>("base_dir"));
@@ -267,7 +267,7 @@ std::unique_ptr<SimBackend> SimBackend::from_params(const Params& p) {
       throw std::runtime_error("drone_source: scene file '" + file +
                                "' not found; looked at:" + list);
     }
-    scene = std::make_shared<Scene>(load_scene_file(*found));
+    scene = std::make_shared<Scene>(load_scene_file(*found, {data_root(), repo_root()}));
   }
 
   msg::CameraModel cam;

@@ -8,10 +8,10 @@
 
 #include "backend.hpp"
 #include "dfg/value.hpp"
-#include "dynamics.hpp"
-#include "imu_model.hpp"
-#include "renderer.hpp"
-#include "scene.hpp"
+#include "dfg_sim/dynamics.hpp"
+#include "dfg_sim/imu_model.hpp"
+#include "dfg_sim/renderer.hpp"
+#include "dfg_sim/scene.hpp"
 
 namespace dfg::drone_source {
 

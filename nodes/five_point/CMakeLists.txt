@@ -5,5 +5,5 @@ dfg_add_node(NAME five_point SOURCES relative_pose_refiner.cpp pose_refinement.c
              LIBS opencv_core opencv_calib3d Eigen3::Eigen
              SYSTEM_INCLUDES ${OpenCV_INCLUDE_DIRS})
 dfg_add_node_test(NAME five_point SOURCES test/relative_pose_refiner_test.cpp
-                  LIBS opencv_features2d opencv_imgcodecs)
+                  LIBS opencv_features2d opencv_imgcodecs dfg::datasets)
 dfg_add_node_bench(NAME five_point SOURCES bench/five_point_bench.cpp)

@@ -6,4 +6,4 @@ dfg_add_node(NAME flow_matcher SOURCES flow_matcher.cpp
              SYSTEM_INCLUDES ${OpenCV_INCLUDE_DIRS})
 find_package(OpenCV REQUIRED COMPONENTS core imgproc video imgcodecs calib3d)
 dfg_add_node_test(NAME flow_matcher SOURCES test/flow_matcher_test.cpp
-                  LIBS opencv_imgcodecs opencv_calib3d)
+                  LIBS opencv_imgcodecs opencv_calib3d dfg::datasets)

@@ -124,11 +124,10 @@ Tello::Tello(const Params& p)
       rc_rate_hz_(p.get<double>("rc_rate_hz")),
       poll_rate_hz_(p.get<double>("poll_rate_hz")),
       handshake_retry_(from_seconds(p.get<double>("handshake_retry_s"))),
-      cmd_timeout_(from_seconds(p.get<double>("cmd_timeout_s"))),
       link_timeout_(from_seconds(p.get<double>("link_timeout_s"))),
-      battery_land_(p.get<int>("battery_land_percent")),
       velocity_unit_(p.get<double>("velocity_unit_m")),
-      land_on_stop_(p.get<bool>("land_on_stop")) {
+      land_on_stop_(p.get<bool>("land_on_stop")),
+      policy_({from_seconds(p.get<double>("cmd_timeout_s")), p.get<int>("battery_land_percent")}) {
   lim_.max_speed_xy = p.get<double>("max_speed_xy");
   lim_.max_speed_z = p.get<double>("max_speed_z");
   lim_.max_yaw_rate = p.get<double>("max_yaw_rate_deg") * M_PI / 180.0;
@@ -231,14 +230,14 @@ void Tello::on_state(Context& ctx, const std::string& text) {
   h.stamp = t;
   h.value = s->height_cm * 0.01;
   ctx.publish("height", h);
-  if (battery_land_ > 0 && s->battery < battery_land_ && !battery_landed_) {
-    battery_landed_ = true;
+  if (policy_.battery_says_land(s->battery)) {
     ctx.count("battery_land");
-    ctx.log().warn("tello: battery {}% below {}%: landing", s->battery, battery_land_);
+    ctx.log().warn("tello: battery {}% below {}%: landing", s->battery,
+                   policy_.battery_land_percent());
     send(ctx, "land");
     status(ctx, L::kAlert, "battery_low",
-           "battery " + std::to_string(s->battery) + "% below " + std::to_string(battery_land_) +
-               "%: landing");
+           "battery " + std::to_string(s->battery) + "% below " +
+               std::to_string(policy_.battery_land_percent()) + "%: landing");
   }
 }
 
@@ -341,44 +340,47 @@ void Tello::poll_video(Context& ctx) {
 void Tello::send_rc(Context& ctx) {
   using L = msg::ControllerState::Level;
   if (!connected_) return;
-  const bool fresh = have_cmd_ && ctx.now() - last_cmd_time_ <= cmd_timeout_;
-  if (!fresh && !cmd_timed_out_) {
-    cmd_timed_out_ = true;
+  const bool fresh = policy_.fresh(ctx.now());
+  if (policy_.became_stale(ctx.now())) {
     ctx.count("hover_timeouts");
     status(ctx, L::kWarning, "hover_no_command",
            "no velocity command within the timeout: hovering");
   }
-  const Rc rc = fresh ? to_rc(last_cmd_, lim_) : Rc{};
+  const Rc rc = fresh ? to_rc(policy_.command(), lim_) : Rc{};
   if (send(ctx, rc.text())) ctx.count("rc_sent");
 }
 
 void Tello::on_command(Context& ctx, const msg::VelocityCommand& c) {
-  using A = msg::VelocityCommand::Action;
-  if (!std::isfinite(c.vx) || !std::isfinite(c.vy) || !std::isfinite(c.vz) ||
-      !std::isfinite(c.yaw_rate)) {
-    ctx.count("dropped_nan_command");
-    ctx.log().warn("tello: command with NaN/inf dropped");
+  using O = drivers::FlightPolicy::Outcome;
+  const O o = policy_.on_command(c, ctx.now(), connected_);
+  switch (o) {
+    case O::kNone:
+      return;
+    case O::kDroppedNan:
+      ctx.count(drivers::FlightPolicy::counter(o));
+      ctx.log().warn("tello: command with NaN/inf dropped");
+      return;
+    case O::kTakeOffRefusedBattery:
+      ctx.count(drivers::FlightPolicy::counter(o));
+      ctx.log().warn("tello: take-off refused, battery low");
+      return;
+    case O::kDroppedNotConnected:
+      ctx.count(drivers::FlightPolicy::counter(o));
+      ctx.log().warn("tello: 'takeoff' dropped, not connected");
+      return;
+    case O::kTakeOff:
+    case O::kLand:
+    case O::kEmergency:
+      break;
+  }
+  const char* text = o == O::kTakeOff ? "takeoff" : o == O::kLand ? "land" : "emergency";
+  if (o == O::kLand && !connected_) {  // the SDK has no link to send it on; emergency is tried
+    ctx.count("dropped_not_connected");
+    ctx.log().warn("tello: 'land' dropped, not connected");
     return;
   }
-  if (c.action != A::kNone) {
-    const char* text = c.action == A::kTakeOff ? "takeoff"
-                       : c.action == A::kLand  ? "land"
-                                               : "emergency";
-    if (c.action == A::kTakeOff && battery_landed_) {
-      ctx.count("takeoff_refused_battery");
-      ctx.log().warn("tello: take-off refused, battery low");
-    } else if (!connected_ && c.action != A::kEmergency) {
-      ctx.count("dropped_not_connected");
-      ctx.log().warn("tello: '{}' dropped, not connected", text);
-    } else {
-      send(ctx, text);
-      ctx.count(std::string("sent_") + text);
-    }
-  }
-  last_cmd_ = c;
-  last_cmd_time_ = ctx.now();
-  have_cmd_ = true;
-  cmd_timed_out_ = false;
+  send(ctx, text);
+  ctx.count(drivers::FlightPolicy::counter(o));
 }
 
 void Tello::process(Context& ctx) {

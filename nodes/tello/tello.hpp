@@ -5,6 +5,7 @@
 
 #include "dfg/msg/control.hpp"
 #include "dfg/node.hpp"
+#include "dfg_drivers/flight_policy.hpp"
 #include "dfg_drivers/sockets.hpp"
 #include "tello_protocol.hpp"
 #include "tello_video.hpp"
@@ -32,8 +33,7 @@ class Tello final : public Node {
   std::string drone_ip_, bind_ip_;
   int command_port_, local_command_port_, state_port_;
   double rc_rate_hz_, poll_rate_hz_;
-  Nanos handshake_retry_, cmd_timeout_, link_timeout_;
-  int battery_land_;
+  Nanos handshake_retry_, link_timeout_;
   double velocity_unit_;
   bool land_on_stop_;
   RcLimits lim_;
@@ -44,11 +44,7 @@ class Tello final : public Node {
   Nanos connected_at_ = 0;
   Nanos last_state_ = -1;
   bool link_lost_ = false;
-  bool have_cmd_ = false;
-  msg::VelocityCommand last_cmd_;
-  Nanos last_cmd_time_ = 0;
-  bool cmd_timed_out_ = true;
-  bool battery_landed_ = false;
+  drivers::FlightPolicy policy_;  // command freshness, battery landing, take-off rules
 
   // Video (nullptr when the `video` parameter is off).
   std::unique_ptr<TelloVideo> video_;

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "dfg/msg/vision.hpp"
+#include "dfg_datasets/euroc.hpp"
 
 namespace euroc {
 
@@ -34,19 +35,17 @@ struct Camera {
 };
 
 inline Camera load_camera(int index) {
-  cv::FileStorage fs(root() + "/mav0/cam" + std::to_string(index) + "/sensor.yaml",
-                     cv::FileStorage::READ);
+  const dfg::datasets::EurocSensor s = dfg::datasets::read_euroc_sensor(
+      root() + "/mav0/cam" + std::to_string(index) + "/sensor.yaml");
   Camera c;
-  std::vector<double> t, in, d;
-  std::vector<int> res;
-  fs["T_BS"]["data"] >> t;
-  fs["intrinsics"] >> in;
-  fs["distortion_coefficients"] >> c.D;
-  fs["resolution"] >> res;
-  for (int i = 0; i < 16; ++i) c.T_BS(i / 4, i % 4) = t.at(static_cast<std::size_t>(i));
-  c.K = cv::Matx33d(in.at(0), 0, in.at(2), 0, in.at(1), in.at(3), 0, 0, 1);
-  c.width = res.at(0);
-  c.height = res.at(1);
+  c.D = {s.camera.k1, s.camera.k2, s.camera.p1, s.camera.p2};
+  c.T_BS = cv::Matx44d::eye();
+  for (int r = 0; r < 3; ++r)
+    for (int k = 0; k < 3; ++k) c.T_BS(r, k) = s.T_BS.R(r, k);
+  c.T_BS(0, 3) = s.T_BS.t.x, c.T_BS(1, 3) = s.T_BS.t.y, c.T_BS(2, 3) = s.T_BS.t.z;
+  c.K = cv::Matx33d(s.camera.fx, 0, s.camera.cx, 0, s.camera.fy, s.camera.cy, 0, 0, 1);
+  c.width = s.camera.width;
+  c.height = s.camera.height;
   return c;
 }
 

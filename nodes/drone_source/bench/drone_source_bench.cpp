@@ -1,78 +1,12 @@
-// drone_source benchmarks: the renderer at 640x360 on one core for the default scene (the
-// issue's target: >= 30 fps), per encoding and per scene; and a whole simulated second of the
-// node (10 frames, 170 navdata, ground truth) through the harness.
+// drone_source benchmark: a whole simulated second of the node (10 frames, 170 navdata, ground
+// truth) through the harness. The renderer's own benchmarks are libs/sim/bench (bench_lib_sim).
 #include <benchmark/benchmark.h>
 
 #include "dfg/msg/image.hpp"
 #include "dfg/testing.hpp"
 #include "drone_source.hpp"
-#include "dynamics.hpp"
-#include "frames.hpp"
-#include "renderer.hpp"
-#include "scene_loader.hpp"
 
 using namespace dfg::drone_source;
-
-namespace {
-
-dfg::msg::CameraModel default_camera() {
-  dfg::msg::CameraModel c;
-  c.width = 640, c.height = 360, c.fx = 565, c.fy = 565, c.cx = 319.5, c.cy = 179.5;
-  c.k1 = -0.25, c.k2 = 0.06, c.p1 = 0.0005, c.p2 = -0.0003;
-  return c;
-}
-
-std::shared_ptr<const Scene> scene_named(const std::string& name) {
-  if (name == "default")
-    return std::make_shared<Scene>(load_scene_text(default_scene_text(), "default", ""));
-  return std::make_shared<Scene>(
-      load_scene_file(std::string(DFG_SOURCE_DIR) + "/graphs/scenes/" + name + ".yaml"));
-}
-
-// Renders from the start pose, moving 1 cm and turning slightly per frame (no caching between
-// frames).
-void render_loop(benchmark::State& state, const std::string& scene_name,
-                 dfg::msg::Image::Encoding enc) {
-  auto scene = scene_named(scene_name);
-  RenderSettings rs;
-  rs.encoding = enc;
-  Renderer r(scene, default_camera(), rs);
-  dfg::msg::Image img;
-  std::uint64_t k = 0;
-  for (auto _ : state) {
-    DroneState s;
-    s.p = scene->start_position + Vec3{0.01 * static_cast<double>(k % 100), 0, 0};
-    s.yaw = scene->start_yaw + 0.002 * static_cast<double>(k % 100);
-    Rigid T{s.R_SQ() * R_QC(), s.p};
-    r.render(T, 10.0, k++, img, nullptr);
-    benchmark::DoNotOptimize(img.data.data());
-  }
-  state.counters["fps"] =
-      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
-}
-
-}  // namespace
-
-static void BM_RenderDefaultScene_Bgr(benchmark::State& s) {
-  render_loop(s, "default", dfg::msg::Image::Encoding::kBgr8);
-}
-static void BM_RenderDefaultScene_Gray(benchmark::State& s) {
-  render_loop(s, "default", dfg::msg::Image::Encoding::kGray8);
-}
-static void BM_RenderEmergingObstacle_Bgr(benchmark::State& s) {
-  render_loop(s, "emerging_obstacle", dfg::msg::Image::Encoding::kBgr8);
-}
-static void BM_RenderPerson_Bgr(benchmark::State& s) {
-  render_loop(s, "assisted_person", dfg::msg::Image::Encoding::kBgr8);
-}
-static void BM_RenderWiryFrame_Bgr(benchmark::State& s) {
-  render_loop(s, "assisted_wiry_frame", dfg::msg::Image::Encoding::kBgr8);
-}
-BENCHMARK(BM_RenderDefaultScene_Bgr)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_RenderDefaultScene_Gray)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_RenderEmergingObstacle_Bgr)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_RenderPerson_Bgr)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_RenderWiryFrame_Bgr)->Unit(benchmark::kMillisecond);
 
 // One simulated second of the default node: how much faster than real time a flight runs.
 static void BM_SimulatedSecond(benchmark::State& state) {
@@ -88,12 +22,5 @@ static void BM_SimulatedSecond(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_SimulatedSecond)->Unit(benchmark::kMillisecond);
-
-// Scene loading with texture generation (start-up cost).
-static void BM_LoadDefaultScene(benchmark::State& state) {
-  for (auto _ : state)
-    benchmark::DoNotOptimize(load_scene_text(default_scene_text(), "default", "").shapes.size());
-}
-BENCHMARK(BM_LoadDefaultScene)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

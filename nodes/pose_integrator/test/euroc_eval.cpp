@@ -1,15 +1,16 @@
 #include "euroc_eval.hpp"
 
+#include <sys/stat.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
-#include <sys/stat.h>
 
 #include "dfg/msg/pose.hpp"
 #include "dfg/testing.hpp"
+#include "dfg_datasets/euroc.hpp"
 #include "pose_integrator.hpp"
 
 namespace dfg::pose_integrator::eval {
@@ -31,7 +32,8 @@ std::string euroc_dir() {
 }
 
 namespace {
-std::vector<std::vector<double>> read_csv_numbers(const std::string& path, std::vector<Nanos>& stamps) {
+std::vector<std::vector<double>> read_csv_numbers(const std::string& path,
+                                                  std::vector<Nanos>& stamps) {
   std::ifstream f(path);
   if (!f) throw std::runtime_error("cannot open " + path);
   std::vector<std::vector<double>> rows;
@@ -59,7 +61,8 @@ std::vector<ImuRow> load_imu(const std::string& path) {
   out.reserve(rows.size());
   for (std::size_t i = 0; i < rows.size(); ++i) {
     if (rows[i].size() < 6) throw std::runtime_error(path + ": short row");
-    out.push_back({stamps[i], {rows[i][0], rows[i][1], rows[i][2]}, {rows[i][3], rows[i][4], rows[i][5]}});
+    out.push_back(
+        {stamps[i], {rows[i][0], rows[i][1], rows[i][2]}, {rows[i][3], rows[i][4], rows[i][5]}});
   }
   return out;
 }
@@ -106,22 +109,11 @@ std::vector<ImuRow> subtract_biases(std::vector<ImuRow> rows, const std::vector<
 }
 
 Eigen::Matrix4d load_T_BS(const std::string& sensor_yaml) {
-  std::ifstream f(sensor_yaml);
-  if (!f) throw std::runtime_error("cannot open " + sensor_yaml);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  const std::string s = ss.str();
-  const auto k = s.find("T_BS:");
-  const auto a = s.find('[', s.find("data:", k));
-  const auto b = s.find(']', a);
-  if (k == std::string::npos || a == std::string::npos || b == std::string::npos)
-    throw std::runtime_error(sensor_yaml + ": no T_BS data");
-  std::string nums = s.substr(a + 1, b - a - 1);
-  std::replace(nums.begin(), nums.end(), ',', ' ');
-  std::istringstream is(nums);
-  Eigen::Matrix4d T;
-  for (int i = 0; i < 16; ++i)
-    if (!(is >> T(i / 4, i % 4))) throw std::runtime_error(sensor_yaml + ": T_BS needs 16 numbers");
+  const datasets::EurocSensor sensor = datasets::read_euroc_sensor(sensor_yaml);
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) T(r, c) = sensor.T_BS.R(r, c);
+  T(0, 3) = sensor.T_BS.t.x, T(1, 3) = sensor.T_BS.t.y, T(2, 3) = sensor.T_BS.t.z;
   return T;
 }
 
@@ -163,7 +155,8 @@ std::vector<StampedPose> run_node(const std::vector<ImuRow>& rows, const Eigen::
   return out;
 }
 
-std::vector<StampedPose> groundtruth_in_w(const std::vector<StampedPose>& gt, const Eigen::Matrix4d& T_B_C) {
+std::vector<StampedPose> groundtruth_in_w(const std::vector<StampedPose>& gt,
+                                          const Eigen::Matrix4d& T_B_C) {
   std::vector<StampedPose> out;
   if (gt.empty()) return out;
   const Eigen::Matrix3d R_bc = T_B_C.topLeftCorner<3, 3>();
@@ -209,7 +202,8 @@ double rotation_angle(const Eigen::Matrix3d& Ra, const Eigen::Matrix3d& Rb) {
   return Eigen::AngleAxisd(Ra.transpose() * Rb).angle();
 }
 
-Rms rms_error(const std::vector<StampedPose>& est, const std::vector<StampedPose>& gt_w, Nanos t_from, Nanos t_to) {
+Rms rms_error(const std::vector<StampedPose>& est, const std::vector<StampedPose>& gt_w,
+              Nanos t_from, Nanos t_to) {
   Rms r;
   double st = 0, sr = 0;
   for (const auto& g : gt_w) {
@@ -245,8 +239,9 @@ double median(std::vector<double> v) {
 }
 }  // namespace
 
-RelativeError relative_error(const std::vector<StampedPose>& est, const std::vector<StampedPose>& gt_w,
-                             double baseline, Nanos t_from, Nanos t_to) {
+RelativeError relative_error(const std::vector<StampedPose>& est,
+                             const std::vector<StampedPose>& gt_w, double baseline, Nanos t_from,
+                             Nanos t_to) {
   RelativeError out;
   out.baseline = baseline;
   std::vector<double> et, er;

@@ -1,0 +1,144 @@
+// Dataset readers: one parser for EuRoC's sensor.yaml (what the node, the tests and the
+// evaluation tools read), TUM trajectories, and exact stamps.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "dfg_datasets/euroc.hpp"
+#include "dfg_datasets/recording.hpp"
+
+using namespace dfg::datasets;
+
+namespace {
+
+std::string data_dir() {
+  if (const char* d = std::getenv("DFG_DATA"); d && *d) return d;
+  return std::string(DFG_SOURCE_DIR) + "/../shared/data";
+}
+
+std::string write_temp(const std::string& name, const std::string& text) {
+  static const std::filesystem::path dir = [] {
+    auto p = std::filesystem::temp_directory_path() /
+             ("dfg_datasets_test_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(p);
+    return p;
+  }();
+  const auto p = dir / name;
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+const char* kSensor = R"(%YAML:1.0
+sensor_type: camera
+T_BS:
+  cols: 4
+  rows: 4
+  data: [0.0, -1.0, 0.0, 0.5,
+         1.0, 0.0, 0.0, -0.25,
+         0.0, 0.0, 1.0, 0.125,
+         0.0, 0.0, 0.0, 1.0]
+resolution: [752, 480]
+camera_model: pinhole
+intrinsics: [458.654, 457.296, 367.215, 248.375] #fu, fv, cu, cv
+distortion_model: radial-tangential
+distortion_coefficients: [-0.28340811, 0.07395907, 0.00019359, 1.76187114e-05]
+)";
+
+std::string error_of(const std::string& text) {
+  const std::string path = write_temp("bad_sensor.yaml", text);
+  try {
+    read_euroc_sensor(path);
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.rfind(path, 0), 0u) << "the message names the file first: " << m;
+    return m;
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(EurocSensor, ReadsIntrinsicsDistortionAndExtrinsics) {
+  const EurocSensor s = read_euroc_sensor(write_temp("sensor.yaml", kSensor));
+  EXPECT_EQ(s.camera.width, 752);
+  EXPECT_EQ(s.camera.height, 480);
+  EXPECT_DOUBLE_EQ(s.camera.fx, 458.654);
+  EXPECT_DOUBLE_EQ(s.camera.fy, 457.296);
+  EXPECT_DOUBLE_EQ(s.camera.cx, 367.215);
+  EXPECT_DOUBLE_EQ(s.camera.cy, 248.375);
+  EXPECT_DOUBLE_EQ(s.camera.k1, -0.28340811);
+  EXPECT_DOUBLE_EQ(s.camera.p2, 1.76187114e-05);
+  EXPECT_DOUBLE_EQ(s.T_BS.R(0, 1), -1.0);
+  EXPECT_DOUBLE_EQ(s.T_BS.R(1, 0), 1.0);
+  EXPECT_DOUBLE_EQ(s.T_BS.t.x, 0.5);
+  EXPECT_DOUBLE_EQ(s.T_BS.t.y, -0.25);
+  EXPECT_DOUBLE_EQ(s.T_BS.t.z, 0.125);
+}
+
+TEST(EurocSensor, MalformedFilesAreClearErrors) {
+  std::string t = kSensor;
+  EXPECT_NE(error_of(t.replace(t.find("intrinsics: [458.654, "), 22, "intrinsics: ["))
+                .find("'intrinsics' must be a list of 4 numbers"),
+            std::string::npos);
+  t = kSensor;
+  EXPECT_NE(error_of(t.replace(t.find("radial-tangential"), 17, "equidistant"))
+                .find("distortion_model 'equidistant' is not supported"),
+            std::string::npos);
+  EXPECT_NE(error_of("T_BS: {data: [1, 2]\nresolution: [").find(":"), std::string::npos);
+  EXPECT_NE(error_of("sensor_type: camera\n").find("'resolution'"), std::string::npos);
+  try {
+    read_euroc_sensor("/nonexistent/sensor.yaml");
+    FAIL() << "a missing file must throw";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/sensor.yaml: cannot read"),
+              std::string::npos);
+  }
+}
+
+TEST(EurocSensor, TheRealExcerptsCalibration) {
+  const std::string f = data_dir() + "/euroc_v1_01_easy_micro/mav0/cam0/sensor.yaml";
+  if (!std::filesystem::exists(f)) GTEST_SKIP() << "EuRoC excerpt not found at " << f;
+  const EurocSensor s = read_euroc_sensor(f);
+  EXPECT_EQ(s.camera.width, 752);
+  EXPECT_DOUBLE_EQ(s.camera.fx, 458.654);
+  // the published rotation is rounded: orthonormal to about 1e-6
+  const auto& R = s.T_BS.R;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      double d = 0;
+      for (int k = 0; k < 3; ++k) d += R(k, i) * R(k, j);
+      EXPECT_NEAR(d, i == j ? 1.0 : 0.0, 1e-5);
+    }
+}
+
+TEST(Stamps, SecondsParseExactlyToNanoseconds) {
+  EXPECT_EQ(parse_seconds("1403715274.30214"), dfg::Nanos{1403715274302140000});
+  EXPECT_EQ(parse_seconds("12"), dfg::Nanos{12000000000});
+  EXPECT_EQ(parse_seconds("0.000000001"), dfg::Nanos{1});
+  EXPECT_FALSE(parse_seconds("12.3.4"));
+  EXPECT_FALSE(parse_seconds("abc"));
+  EXPECT_FALSE(parse_seconds(""));
+}
+
+TEST(TumTrajectory, ReadsPosesAndInterpolates) {
+  const std::string f = write_temp("traj.txt",
+                                   "# timestamp tx ty tz qx qy qz qw\n"
+                                   "1.0 0 0 0 0 0 0 1\n"
+                                   "2.0 1 2 3 0 0 0.7071067811865476 0.7071067811865476\n"
+                                   "1.5 9 9 9 0 0 0 1\n");  // not after the previous: skipped
+  const Trajectory t = read_tum_trajectory(f);
+  ASSERT_EQ(t.poses.size(), 2u);
+  EXPECT_EQ(t.skipped, 1u);
+  auto mid = t.at(dfg::Nanos{1500000000});
+  ASSERT_TRUE(mid);
+  EXPECT_NEAR(mid->t.x, 0.5, 1e-12);
+  EXPECT_NEAR(mid->t.z, 1.5, 1e-12);
+  EXPECT_NEAR(mid->R(1, 0), std::sin(M_PI / 4), 1e-9);  // halfway to 90 deg about z
+  EXPECT_FALSE(t.at(dfg::Nanos{500000000}));
+  EXPECT_FALSE(t.at(dfg::Nanos{2500000000}));
+}
