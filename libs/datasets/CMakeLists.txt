@@ -7,4 +7,4 @@ dfg_add_library(NAME datasets
   LIBS dfg::framework dfg::geometry
   PRIVATE_LIBS yaml-cpp opencv_core opencv_imgcodecs
   SYSTEM_INCLUDES ${OpenCV_INCLUDE_DIRS})
-dfg_add_library_test(NAME datasets SOURCES test/datasets_test.cpp)
+dfg_add_library_test(NAME datasets SOURCES test/datasets_test.cpp LIBS opencv_core opencv_imgcodecs)

@@ -10,9 +10,9 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "dfg/msg/pose.hpp"
 #include "dfg_datasets/euroc.hpp"
 #include "dfg_datasets/tum.hpp"
-#include "dfg/msg/pose.hpp"
 #include "dfg_sim/frames.hpp"
 #include "paths.hpp"
 
@@ -295,6 +295,15 @@ std::unique_ptr<DatasetBackend> DatasetBackend::from_params(const Params& p) {
   } else {
     auto K = p.get<std::vector<double>>("tum_intrinsics");
     auto D = p.get<std::vector<double>>("tum_distortion");
+    if (K.empty())
+      throw std::runtime_error(
+          "drone_source: '" + *found +
+          "' is a TUM RGB-D folder, which does not say its camera's intrinsics: set "
+          "tum_intrinsics: [fx, fy, cx, cy] (and tum_distortion) for the camera that took it. TUM "
+          "publishes freiburg1 [517.3, 516.5, 318.6, 255.3] with distortion [0.2624, -0.9531, "
+          "-0.0054, 0.0026, 1.1633], freiburg2 [520.9, 521.0, 325.1, 249.7] with [0.2312, "
+          "-0.7849, -0.0033, -0.0001, 0.9172], freiburg3 [535.4, 539.2, 320.1, 247.6] without "
+          "distortion (its images are undistorted)");
     if (K.size() != 4)
       throw std::runtime_error("drone_source: tum_intrinsics must be [fx, fy, cx, cy]");
     if (D.size() != 5)

@@ -127,8 +127,9 @@ void DroneSource::declare(Contract& c) {
   c.param("euroc_camera", "cam0", "dataset: EuRoC camera folder").one_of({"cam0", "cam1"});
   c.param("ground_truth_file", "",
           "dataset: ground-truth file relative to the folder ('' = look for one)");
-  c.param<std::vector<double>>("tum_intrinsics", {535.4, 539.2, 320.1, 247.6},
-                               "dataset: TUM fx, fy, cx, cy (freiburg3)");
+  c.param<std::vector<double>>("tum_intrinsics", {},
+                               "dataset: TUM fx, fy, cx, cy (required for a TUM folder, which "
+                               "does not say them; TUM's freiburg3: [535.4, 539.2, 320.1, 247.6])");
   c.param<std::vector<double>>("tum_distortion", {0, 0, 0, 0, 0},
                                "dataset: TUM k1, k2, p1, p2, k3");
   c.param("replay_span", "all", "dataset: all streams in full, or only [first image, last image]")

@@ -1,6 +1,8 @@
 #include "dfg_datasets/tum.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
@@ -9,6 +11,25 @@
 namespace fs = std::filesystem;
 
 namespace dfg::datasets {
+
+std::string intrinsics_warning(const msg::CameraModel& c) {
+  if (c.width <= 0 || c.height <= 0) return "";
+  // A camera's principal point lies near its image centre (TUM's cameras: within 4 %); one far
+  // off says that the intrinsics belong to another camera or another resolution.
+  const double du = std::abs(c.cx - (c.width - 1) / 2.0) / c.width;
+  const double dv = std::abs(c.cy - (c.height - 1) / 2.0) / c.height;
+  // A focal length outside 0.3..3 image widths is no camera a drone carries.
+  const bool focal_off =
+      c.fx < 0.3 * c.width || c.fx > 3.0 * c.width || c.fy < 0.3 * c.width || c.fy > 3.0 * c.width;
+  if (du <= 0.15 && dv <= 0.15 && !focal_off) return "";
+  char buf[320];
+  std::snprintf(buf, sizeof buf,
+                "the intrinsics (fx %.1f, fy %.1f, cx %.1f, cy %.1f) do not fit the %dx%d images "
+                "(principal point %.0f%%/%.0f%% of the size from the centre, focal %.2f widths): "
+                "are they for this camera and this resolution?",
+                c.fx, c.fy, c.cx, c.cy, c.width, c.height, 100 * du, 100 * dv, c.fx / c.width);
+  return buf;
+}
 
 Recording load_tum(const std::string& folder, const std::array<double, 4>& K,
                    const std::array<double, 5>& D, const std::string& truth_file,
@@ -44,7 +65,9 @@ Recording load_tum(const std::string& folder, const std::array<double, 4>& K,
     notes.push_back(list.string() +
                     " is absent: images taken from rgb/, stamped by their file names");
     for (const auto& e : fs::directory_iterator(root / "rgb")) {
-      if (e.path().extension() != ".png") continue;
+      // the formats rgb.txt lists in TUM's sequences and in sequences converted to TUM's layout
+      const std::string ext = e.path().extension().string();
+      if (ext != ".png" && ext != ".jpg" && ext != ".jpeg") continue;
       auto t = parse_seconds(e.path().stem().string());
       if (!t) {
         notes.push_back(e.path().string() + ": file name is not a timestamp, skipped");
@@ -80,6 +103,7 @@ Recording load_tum(const std::string& folder, const std::array<double, 4>& K,
       break;
     }
   }
+  if (std::string w = intrinsics_warning(rec.camera); !w.empty()) notes.push_back(w);
   fs::path gt = truth_file.empty() ? root / "groundtruth.txt"
                                    : (fs::path(truth_file).is_absolute() ? fs::path(truth_file)
                                                                          : root / truth_file);

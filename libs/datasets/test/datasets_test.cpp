@@ -9,8 +9,12 @@
 #include <fstream>
 #include <string>
 
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
 #include "dfg_datasets/euroc.hpp"
 #include "dfg_datasets/recording.hpp"
+#include "dfg_datasets/tum.hpp"
 
 using namespace dfg::datasets;
 
@@ -141,4 +145,43 @@ TEST(TumTrajectory, ReadsPosesAndInterpolates) {
   EXPECT_NEAR(mid->R(1, 0), std::sin(M_PI / 4), 1e-9);  // halfway to 90 deg about z
   EXPECT_FALSE(t.at(dfg::Nanos{500000000}));
   EXPECT_FALSE(t.at(dfg::Nanos{2500000000}));
+}
+
+TEST(Tum, RgbFolderTakesPngAndJpegAndIntrinsicsAreCheckedAgainstTheImages) {
+  const std::filesystem::path dir =
+      std::filesystem::path(write_temp("tum_marker", "")).parent_path() / "tum";
+  std::filesystem::create_directories(dir / "rgb");
+  const cv::Mat img(48, 64, CV_8UC3, cv::Scalar(10, 20, 30));
+  cv::imwrite((dir / "rgb" / "100.5.png").string(), img);
+  cv::imwrite((dir / "rgb" / "101.25.jpg").string(), img);
+  std::ofstream(dir / "rgb" / "notes.txt") << "not an image\n";
+  std::vector<std::string> notes;
+  // intrinsics of this 64x48 camera: nothing to warn about
+  Recording r = load_tum(dir.string(), {60, 60, 31.5, 23.5}, {0, 0, 0, 0, 0}, "", notes);
+  ASSERT_EQ(r.images.size(), 2u);
+  EXPECT_EQ(r.images[0].stamp, dfg::Nanos{100500000000});
+  EXPECT_EQ(r.images[1].stamp, dfg::Nanos{101250000000});
+  EXPECT_EQ(r.camera.width, 64);
+  EXPECT_EQ(r.camera.height, 48);
+  for (const auto& n : notes) EXPECT_EQ(n.find("do not fit"), std::string::npos) << n;
+  // TUM's 640x480 intrinsics on these 64x48 images: a warning that says so
+  notes.clear();
+  r = load_tum(dir.string(), {535.4, 539.2, 320.1, 247.6}, {0, 0, 0, 0, 0}, "", notes);
+  bool warned = false;
+  for (const auto& n : notes) warned |= n.find("do not fit the 64x48 images") != std::string::npos;
+  EXPECT_TRUE(warned) << "notes: " << ::testing::PrintToString(notes);
+}
+
+TEST(Tum, IntrinsicsWarningCases) {
+  dfg::msg::CameraModel c;
+  c.width = 640, c.height = 480, c.fx = c.fy = 535.4, c.cx = 320.1, c.cy = 247.6;
+  EXPECT_EQ(intrinsics_warning(c), "") << "TUM freiburg3 on its own images";
+  c.fx = c.fy = 585;  // a longer focal length is still a plausible camera: not detectable here
+  EXPECT_EQ(intrinsics_warning(c), "");
+  c.cx = 160, c.cy = 120;  // intrinsics of a 320x240 camera
+  EXPECT_NE(intrinsics_warning(c), "");
+  c.cx = 320, c.cy = 240, c.fx = c.fy = 50;  // no drone camera has a 170 deg pinhole
+  EXPECT_NE(intrinsics_warning(c), "");
+  c.width = 0;
+  EXPECT_EQ(intrinsics_warning(c), "") << "unknown image size: nothing to compare";
 }

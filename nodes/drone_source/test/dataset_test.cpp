@@ -197,8 +197,10 @@ TEST(Dataset, EurocRawImuIsAsRecordedWithTheCalibratedExtrinsic) {
 
 TEST(Dataset, TumFolderWithoutRgbTxtIsStampedByFileNames) {
   REQUIRE_DATA(tum());
-  auto r =
-      NodeRunner::of<dfg::drone_source::DroneSource>({{"backend", "dataset"}, {"dataset", tum()}});
+  auto r = NodeRunner::of<dfg::drone_source::DroneSource>(
+      {{"backend", "dataset"},
+       {"dataset", tum()},
+       {"tum_intrinsics", std::vector<double>{535.4, 539.2, 320.1, 247.6}}});
   r.advance_to(std::numeric_limits<dfg::Nanos>::max() / 2);
   EXPECT_TRUE(r.finished());
   auto images = r.outputs<Image>("image");
@@ -220,6 +222,18 @@ TEST(Dataset, TumFolderWithoutRgbTxtIsStampedByFileNames) {
   EXPECT_DOUBLE_EQ(images[0]->camera.cy, 247.6);
   EXPECT_FALSE(images[0]->camera.distorted());
   EXPECT_TRUE(r.outputs<Imu>("imu").empty());  // no ground truth, so no derived navdata
+}
+
+TEST(Dataset, TumWithoutIntrinsicsIsAnErrorThatSaysWhatToSet) {
+  REQUIRE_DATA(tum());
+  try {
+    NodeRunner::of<dfg::drone_source::DroneSource>({{"backend", "dataset"}, {"dataset", tum()}});
+    FAIL() << "a TUM folder without tum_intrinsics must not replay with made-up intrinsics";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("set tum_intrinsics"), std::string::npos) << m;
+    EXPECT_NE(m.find("freiburg3 [535.4, 539.2, 320.1, 247.6]"), std::string::npos) << m;
+  }
 }
 
 TEST(Dataset, MissingFolderIsAClearErrorNamingThePath) {
