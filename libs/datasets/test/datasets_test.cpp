@@ -15,27 +15,14 @@
 #include "dfg_datasets/euroc.hpp"
 #include "dfg_datasets/recording.hpp"
 #include "dfg_datasets/tum.hpp"
+#include "temp_files.hpp"
 
 using namespace dfg::datasets;
 
 namespace {
 
-std::string data_dir() {
-  if (const char* d = std::getenv("DFG_DATA"); d && *d) return d;
-  return std::string(DFG_SOURCE_DIR) + "/../shared/data";
-}
-
-std::string write_temp(const std::string& name, const std::string& text) {
-  static const std::filesystem::path dir = [] {
-    auto p = std::filesystem::temp_directory_path() /
-             ("dfg_datasets_test_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(p);
-    return p;
-  }();
-  const auto p = dir / name;
-  std::ofstream(p) << text;
-  return p.string();
-}
+using dfg::test_support::data_dir;
+using dfg::test_support::write_temp;
 
 const char* kSensor = R"(%YAML:1.0
 sensor_type: camera

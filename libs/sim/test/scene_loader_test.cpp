@@ -8,8 +8,8 @@
 #include "temp_files.hpp"
 
 using namespace dfg::sim;
-using dfg::sim::test::repo_dir;
-using dfg::sim::test::write_temp;
+using dfg::test_support::repo_dir;
+using dfg::test_support::write_temp;
 
 namespace {
 

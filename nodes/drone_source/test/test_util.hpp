@@ -14,37 +14,14 @@
 
 #include "dfg/msg/imu.hpp"
 #include "dfg/msg/pose.hpp"
+#include "temp_files.hpp"
 
 namespace dfg::drone_source::test {
 
-inline std::string data_dir() {
-  if (const char* d = std::getenv("DFG_DATA"); d && *d) return d;
-  return std::string(DFG_SOURCE_DIR) + "/../shared/data";
-}
-
-inline std::string repo_dir() { return DFG_SOURCE_DIR; }
-
-/// The test binary's temporary folder, removed when the binary exits.
-inline const std::filesystem::path& temp_dir() {
-  struct Dir {
-    std::filesystem::path p = std::filesystem::temp_directory_path() /
-                              ("dfg_drone_source_test_" + std::to_string(::getpid()));
-    Dir() { std::filesystem::create_directories(p); }
-    ~Dir() {
-      std::error_code ec;
-      std::filesystem::remove_all(p, ec);
-    }
-  };
-  static Dir d;
-  return d.p;
-}
-
-/// Writes `text` to a file in the temporary folder; returns its path.
-inline std::string write_temp(const std::string& name, const std::string& text) {
-  auto p = temp_dir() / name;
-  std::ofstream(p) << text;
-  return p.string();
-}
+using test_support::data_dir;
+using test_support::repo_dir;
+using test_support::temp_dir;
+using test_support::write_temp;
 
 /// 3x3 row-major helpers, written here from the textbook definitions (not the node's code).
 struct R3 {
