@@ -2,7 +2,9 @@
 // What drone_source delegates to: the simulator or the dataset replay. Both run on timers of
 // the node's Context (ctx.every / ctx.at), so they follow the deterministic clock and wall time.
 #include "dfg/context.hpp"
+#include "dfg_datasets/euroc.hpp"
 #include "dfg_datasets/recording.hpp"
+#include "dfg_datasets/tum.hpp"
 #include "dfg_sim/dynamics.hpp"
 #include "dfg_sim/frames.hpp"
 #include "dfg_sim/imu_model.hpp"

@@ -177,7 +177,7 @@ Recording load_euroc(const std::string& folder, const std::string& camera,
                                                : read_euroc_groundtruth(gt.string());
     for (auto& p : body.poses) {  // world_T_body -> world_T_camera
       Rigid T_RB{to_matrix(p.q), p.p};
-      Rigid T_RC = T_RB * T_BS;
+      Rigid T_RC = T_RB * sensor.T_BS;
       rec.truth.poses.push_back({p.stamp, T_RC.t, to_quat(T_RC.R)});
     }
     rec.truth_file = gt.string();
