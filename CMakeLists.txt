@@ -79,6 +79,7 @@ include(cmake/dfg_node.cmake)
 
 add_subdirectory(framework)
 add_subdirectory(drivers)  # real-drone support (H.264 decoding, camera calibration) for the drone nodes
+add_subdirectory(libs)     # code shared by nodes (libs/<name>: dfg::<name>)
 add_subdirectory(nodes)
 add_subdirectory(tools)
 if(DFG_BUILD_TESTS)

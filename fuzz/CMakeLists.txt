@@ -1,5 +1,5 @@
 # libFuzzer targets (DFG_FUZZ=ON, clang): bad input for the graph loader, the scene loader, every
-# DDS message decode, and the image/IMU inputs of the first nodes. See README.md.
+# DDS message decode, the occupancy map's bytes, and the image/IMU inputs of the first nodes. See README.md.
 #
 # Each target is built only when the code it fuzzes is part of this build (DFG_NODES, Cyclone DDS).
 # `fuzz_all` builds every one that is.
@@ -40,6 +40,11 @@ if(TARGET dfg_key_image_gate_obj)
 endif()
 if(TARGET dfg_sift_obj)
   dfg_add_fuzzer(fuzz_sift SOURCES sift_fuzzer.cpp LIBS dfg_sift_obj)
+endif()
+
+# The occupancy map's bytes (libs/map_io), read by the query server and the map quality node.
+if(TARGET dfg_map_io)
+  dfg_add_fuzzer(fuzz_map_io SOURCES map_io_fuzzer.cpp LIBS dfg::map_io)
 endif()
 
 # Every DDS codec's decode, from CDR bytes as they arrive on the wire or in an MCAP file.

@@ -15,8 +15,8 @@
 
 #include "dfg/msg/vision.hpp"
 #include "dfg/testing.hpp"
-#include "feature_extractor.hpp"
 #include "image_values.hpp"
+#include "sift.hpp"
 
 // OpenCV single-threaded: its worker threads made LeakSanitizer's stop-the-world fail ("Tracer
 // caught signal 11", a fatal LSan error, not a finding) on a loaded machine, and one thread keeps
@@ -34,7 +34,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   params["max_features"] = in.ConsumeIntegralInRange<int>(1, 200);
   params["mask_black_border"] = in.ConsumeBool();
   params["black_border_margin_px"] = in.ConsumeIntegralInRange<int>(0, 10);
-  auto r = dfg::testing::NodeRunner::of<dfg::features::FeatureExtractor>(params);
+  auto r = dfg::testing::NodeRunner::of<dfg::sift::Sift>(params);
   r.start();
   std::size_t seen = 0;
   dfg::Nanos stamp = 0;

@@ -7,7 +7,7 @@
 #include <cstring>
 #include <stdexcept>
 
-namespace dfg::flight {
+namespace dfg::flight_log {
 
 void FlightLog::declare(Contract& c) {
   c.doc("Flight record: CSV of truth, estimate, clearance, commands and states; a summary at stop");
@@ -156,6 +156,6 @@ void FlightLog::stop(Context& ctx) {
   ctx.count("collisions", s_.collisions);
 }
 
-}  // namespace dfg::flight
+}  // namespace dfg::flight_log
 
-DFG_NODE(dfg::flight::FlightLog, "flight_log")
+DFG_NODE(dfg::flight_log::FlightLog, "flight_log")

@@ -22,7 +22,7 @@
 #include "dfg/msg/pose.hpp"
 #include "dfg/node.hpp"
 
-namespace dfg::flight {
+namespace dfg::flight_log {
 
 class FlightLog final : public Node {
  public:
@@ -58,4 +58,4 @@ class FlightLog final : public Node {
   double sq_error_ = 0;
 };
 
-}  // namespace dfg::flight
+}  // namespace dfg::flight_log

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 namespace dfg::map {
 namespace {
@@ -32,7 +31,8 @@ std::size_t LocalOcTree::destroy(octomap::OcTreeNode* node) {
 }
 
 std::size_t LocalOcTree::crop_node(octomap::OcTreeNode* node, unsigned depth, const unsigned lo[3],
-                                   const unsigned kmin[3], const unsigned kmax[3], bool& now_empty) {
+                                   const unsigned kmin[3], const unsigned kmax[3],
+                                   bool& now_empty) {
   now_empty = false;
   std::size_t removed = 0;
   if (!nodeHasChildren(node)) {
@@ -40,7 +40,7 @@ std::size_t LocalOcTree::crop_node(octomap::OcTreeNode* node, unsigned depth, co
     // full depth is never partly outside, its parent decided on it
     if (depth >= tree_depth) return 0;
     if (node->*kChildren) {  // an empty child array left behind by octomap: free it first
-      delete[] (node->*kChildren);
+      delete[](node->*kChildren);
       node->*kChildren = nullptr;
     }
     expandNode(node);
@@ -185,7 +185,8 @@ void LocalOcTree::insert_grid(const octomap::Pointcloud& points, const octomap::
   if (marks_.size() < cells) marks_.assign(cells, 0);
   auto index = [&](const octomap::OcTreeKey& k) {
     return (static_cast<std::size_t>(static_cast<int>(k[2]) - lo[2]) * dim[1] +
-            static_cast<std::size_t>(static_cast<int>(k[1]) - lo[1])) * dim[0] +
+            static_cast<std::size_t>(static_cast<int>(k[1]) - lo[1])) *
+               dim[0] +
            static_cast<std::size_t>(static_cast<int>(k[0]) - lo[0]);
   };
   constexpr std::uint8_t kFree = 1, kOccupied = 2;
@@ -248,25 +249,6 @@ CellCounts LocalOcTree::count_cells() const {
   CellCounts c;
   if (root) count_node(root, 0, c);
   return c;
-}
-
-bool LocalOcTree::write_bt(std::ostream& s) const {
-  // the header of octomap 1.9's AbstractOccupancyOcTree::writeBinaryConst, line for line
-  s << binaryFileHeader << "\n"
-    << "# (feel free to add / change comments, but leave the first line as it is!)\n#\n"
-    << "id " << getTreeType() << "\n"
-    << "size " << size() << "\n"
-    << "res " << getResolution() << "\n"
-    << "data\n";
-  writeBinaryData(s);
-  return s.good();
-}
-
-std::vector<std::uint8_t> LocalOcTree::to_binary() const {
-  std::ostringstream s(std::ios::binary);
-  write_bt(s);
-  const std::string bytes = s.str();
-  return std::vector<std::uint8_t>(bytes.begin(), bytes.end());
 }
 
 }  // namespace dfg::map

@@ -5,8 +5,6 @@
 #include <octomap/OcTree.h>
 
 #include <cstdint>
-#include <ostream>
-#include <string>
 #include <vector>
 
 namespace dfg::map {
@@ -43,19 +41,12 @@ class LocalOcTree : public octomap::OcTree {
 
   CellCounts count_cells() const;
 
-  /// Writes the .bt file (header + maximum-likelihood tree) as octomap's writeBinaryConst() does,
-  /// which cannot be used: Debian's liboctomap is built with its debug output on and prints
-  /// " done." to stderr for every tree written (once per published map). Returns s.good().
-  bool write_bt(std::ostream& s) const;
-
-  /// The .bt file bytes (write_bt); the tree itself is not changed.
-  std::vector<std::uint8_t> to_binary() const;
-
  private:
   std::size_t crop_node(octomap::OcTreeNode* node, unsigned depth, const unsigned lo[3],
                         const unsigned kmin[3], const unsigned kmax[3], bool& now_empty);
   std::size_t destroy(octomap::OcTreeNode* node);
-  void insert_grid(const octomap::Pointcloud& points, const octomap::point3d& origin, double max_range);
+  void insert_grid(const octomap::Pointcloud& points, const octomap::point3d& origin,
+                   double max_range);
   void update_leaf_lazy(const octomap::OcTreeKey& key, float log_odds_update);
 
   // kGrid scratch, kept between clouds: one mark per cell of the box the rays can reach

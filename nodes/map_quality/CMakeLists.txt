@@ -4,6 +4,6 @@ find_package(octomap REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core calib3d)
 dfg_add_node(NAME map_quality
   SOURCES map_quality.cpp
-  LIBS ${OCTOMAP_LIBRARIES} opencv_core opencv_calib3d
+  LIBS dfg::map_io ${OCTOMAP_LIBRARIES} opencv_core opencv_calib3d
   SYSTEM_INCLUDES ${OCTOMAP_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 dfg_add_node_test(NAME map_quality SOURCES test/map_quality_test.cpp)

@@ -9,37 +9,14 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <sstream>
 #include <stdexcept>
 #include <vector>
+
+#include "dfg_map_io/octree_bytes.hpp"
 
 namespace dfg::map_quality {
 
 namespace {
-
-// The map's bytes come from the map node of the same evaluation graph, so the header is only
-// parsed for its resolution (the query server validates every bit of maps from elsewhere).
-bool read_map(const msg::OccupancyMap& m, octomap::OcTree& tree, std::string& error) {
-  const std::string bytes(m.data.begin(), m.data.end());
-  const std::size_t res_at = bytes.find("\nres "), data_at = bytes.find("\ndata\n");
-  if (bytes.rfind("# Octomap OcTree binary file", 0) != 0 || res_at == std::string::npos ||
-      data_at == std::string::npos) {
-    error = "not an OctoMap binary tree";
-    return false;
-  }
-  const double res = std::strtod(bytes.c_str() + res_at + 5, nullptr);
-  if (!(res > 0) || std::abs(res - tree.getResolution()) > 1e-9) {
-    error = "map resolution " + std::to_string(res) + " m, the truth's " +
-            std::to_string(tree.getResolution()) + " m";
-    return false;
-  }
-  std::istringstream s(bytes.substr(data_at + 6), std::ios::binary);
-  if (!tree.readBinaryData(s)) {
-    error = "unreadable tree data";
-    return false;
-  }
-  return true;
-}
 
 // -1 unknown, 0 free, 1 occupied
 int state(const octomap::OcTree& t, const octomap::point3d& p) {
@@ -148,9 +125,23 @@ void MapQuality::insert_truth(const msg::Image& d, const msg::Pose& pose) {
 
 bool MapQuality::score(const msg::OccupancyMap& m, Score& s, std::string& error) const {
   s = Score{};
-  octomap::OcTree map(truth_->getResolution());
-  if (!m.data.empty() && !read_map(m, map, error)) return false;
   const double r = truth_->getResolution();
+  std::unique_ptr<octomap::OcTree> read;
+  if (!m.data.empty()) {
+    try {
+      read = map_io::tree_from_bytes(m.data);
+    } catch (const map_io::BadTreeBytes& e) {
+      error = e.what();
+      return false;
+    }
+    if (std::abs(read->getResolution() - r) > 1e-9) {
+      error = "map resolution " + std::to_string(read->getResolution()) + " m, the truth's " +
+              std::to_string(r) + " m";
+      return false;
+    }
+  }
+  if (!read) read = std::make_unique<octomap::OcTree>(r);  // no bytes: an empty map
+  const octomap::OcTree& map = *read;
   const octomap::point3d lo(static_cast<float>(m.voi_center.x - m.voi_size.x / 2),
                             static_cast<float>(m.voi_center.y - m.voi_size.y / 2),
                             static_cast<float>(m.voi_center.z - m.voi_size.z / 2));

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace dfg::query {
+namespace dfg::query_server {
 namespace {
 
 Vec add(const Vec& a, const Vec& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
@@ -23,7 +23,8 @@ CheckRectangle check_rectangle(const msg::Transform& T, double alpha, double bet
   if (frame == RectangleFrame::kLevel) {
     const Vec w_down{0, 1, 0};
     const Vec level = add(forward, scale(w_down, -dot(forward, w_down)));
-    if (dot(level, level) > 1e-12) {  // looking straight up or down has no heading: keep the camera's
+    if (dot(level, level) >
+        1e-12) {  // looking straight up or down has no heading: keep the camera's
       forward = normalized(level);
       down = w_down;
       right = cross(down, forward);
@@ -50,4 +51,4 @@ CheckRectangle check_rectangle(const msg::Transform& T, double alpha, double bet
   return r;
 }
 
-}  // namespace dfg::query
+}  // namespace dfg::query_server

@@ -7,7 +7,7 @@
 
 #include "dfg/msg/geometry.hpp"
 
-namespace dfg::query {
+namespace dfg::query_server {
 
 using Vec = std::array<double, 3>;
 
@@ -19,10 +19,10 @@ enum class RectangleFrame {
 };
 
 struct CheckRectangle {
-  Vec centre{};       ///< the camera centre in W
-  Vec direction{};    ///< unit normal: where the rays go
-  Vec width_axis{};   ///< unit, along the rectangle's width (to the right of `direction`)
-  Vec height_axis{};  ///< unit, along its height (up)
+  Vec centre{};             ///< the camera centre in W
+  Vec direction{};          ///< unit normal: where the rays go
+  Vec width_axis{};         ///< unit, along the rectangle's width (to the right of `direction`)
+  Vec height_axis{};        ///< unit, along its height (up)
   std::vector<Vec> starts;  ///< ray start points, row by row
 };
 
@@ -37,4 +37,4 @@ struct CheckRectangle {
 CheckRectangle check_rectangle(const msg::Transform& camera_in_world, double alpha, double beta,
                                double width, double height, double spacing, RectangleFrame frame);
 
-}  // namespace dfg::query
+}  // namespace dfg::query_server

@@ -3,9 +3,10 @@
 #include <cmath>
 #include <limits>
 
-namespace dfg::query {
+namespace dfg::query_server {
 
-RayResult cast_ray(const octomap::OcTree& tree, const Vec& origin, const Vec& direction, double limit) {
+RayResult cast_ray(const octomap::OcTree& tree, const Vec& origin, const Vec& direction,
+                   double limit) {
   RayResult r;
   octomap::OcTreeKey key;
   if (!tree.coordToKeyChecked(origin[0], origin[1], origin[2], key)) {
@@ -16,9 +17,12 @@ RayResult cast_ray(const octomap::OcTree& tree, const Vec& origin, const Vec& di
   int step[3];
   double t_max[3], t_delta[3];
   for (int a = 0; a < 3; ++a) {
-    if (direction[a] > 0) step[a] = 1;
-    else if (direction[a] < 0) step[a] = -1;
-    else step[a] = 0;
+    if (direction[a] > 0)
+      step[a] = 1;
+    else if (direction[a] < 0)
+      step[a] = -1;
+    else
+      step[a] = 0;
     if (step[a] != 0) {
       const double border = tree.keyToCoord(key[a]) + step[a] * res * 0.5;
       t_max[a] = (border - origin[a]) / direction[a];
@@ -56,4 +60,4 @@ RayResult cast_ray(const octomap::OcTree& tree, const Vec& origin, const Vec& di
   }
 }
 
-}  // namespace dfg::query
+}  // namespace dfg::query_server

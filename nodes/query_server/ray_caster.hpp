@@ -5,19 +5,20 @@
 
 #include "check_rectangle.hpp"
 
-namespace dfg::query {
+namespace dfg::query_server {
 
 struct RayResult {
-  bool hit = false;            ///< entered an occupied cell closer than the limit
-  double hit_distance = 0;     ///< m, where it entered that cell (0 when it starts inside one)
-  bool unknown = false;        ///< entered an unknown cell closer than the limit, before any hit
-  double unknown_distance = 0; ///< m, where it entered the first unknown cell
+  bool hit = false;             ///< entered an occupied cell closer than the limit
+  double hit_distance = 0;      ///< m, where it entered that cell (0 when it starts inside one)
+  bool unknown = false;         ///< entered an unknown cell closer than the limit, before any hit
+  double unknown_distance = 0;  ///< m, where it entered the first unknown cell
 };
 
 /// Walks the cells along origin + s * direction (direction of unit length) for s < limit, cell
 /// by cell (3D DDA, the traversal of octomap's castRay), and stops at the first occupied cell.
 /// A cell counts when the ray enters it before `limit`. Leaving the tree's extent counts as
 /// unknown space. The origin must lie inside the extent.
-RayResult cast_ray(const octomap::OcTree& tree, const Vec& origin, const Vec& direction, double limit);
+RayResult cast_ray(const octomap::OcTree& tree, const Vec& origin, const Vec& direction,
+                   double limit);
 
-}  // namespace dfg::query
+}  // namespace dfg::query_server

@@ -8,7 +8,7 @@
 #include <fstream>
 #include <sstream>
 
-namespace dfg::resources {
+namespace dfg::resource_monitor {
 
 namespace {
 
@@ -63,4 +63,4 @@ std::optional<ProcessStats> read_process_stats(std::string* error) {
   return s;
 }
 
-}  // namespace dfg::resources
+}  // namespace dfg::resource_monitor

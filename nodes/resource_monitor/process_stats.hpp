@@ -5,7 +5,7 @@
 #include <optional>
 #include <string>
 
-namespace dfg::resources {
+namespace dfg::resource_monitor {
 
 struct ProcessStats {
   std::int64_t rss_kb = 0;       ///< VmRSS: resident set
@@ -22,4 +22,4 @@ std::optional<ProcessStats> read_process_stats(std::string* error = nullptr);
 /// The fields of a /proc/PID/status text (for tests): nullopt when one is missing.
 std::optional<ProcessStats> parse_status(const std::string& text);
 
-}  // namespace dfg::resources
+}  // namespace dfg::resource_monitor

@@ -7,7 +7,7 @@
 #include <cstring>
 #include <stdexcept>
 
-namespace dfg::resources {
+namespace dfg::resource_monitor {
 
 void ResourceMonitor::declare(Contract& c) {
   c.doc(
@@ -92,6 +92,6 @@ void ResourceMonitor::stop(Context& ctx) {
       last_.threads, max_.threads);
 }
 
-}  // namespace dfg::resources
+}  // namespace dfg::resource_monitor
 
-DFG_NODE(dfg::resources::ResourceMonitor, "resource_monitor")
+DFG_NODE(dfg::resource_monitor::ResourceMonitor, "resource_monitor")

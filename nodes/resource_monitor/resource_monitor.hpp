@@ -11,7 +11,7 @@
 #include "dfg/node.hpp"
 #include "process_stats.hpp"
 
-namespace dfg::resources {
+namespace dfg::resource_monitor {
 
 class ResourceMonitor final : public Node {
  public:
@@ -33,4 +33,4 @@ class ResourceMonitor final : public Node {
   ProcessStats first_, last_, max_;
 };
 
-}  // namespace dfg::resources
+}  // namespace dfg::resource_monitor

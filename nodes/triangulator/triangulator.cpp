@@ -7,7 +7,7 @@
 #include <cmath>
 #include <opencv2/calib3d.hpp>
 
-namespace dfg::triangulation {
+namespace dfg::triangulator {
 namespace {
 
 struct Rigid {
@@ -275,6 +275,6 @@ void Triangulator::process(Context& ctx) {
   ctx.publish("cloud", std::move(cloud));
 }
 
-}  // namespace dfg::triangulation
+}  // namespace dfg::triangulator
 
-DFG_NODE(dfg::triangulation::Triangulator, "triangulator")
+DFG_NODE(dfg::triangulator::Triangulator, "triangulator")

@@ -6,7 +6,7 @@
 #include "dfg/msg/vision.hpp"
 #include "dfg/node.hpp"
 
-namespace dfg::triangulation {
+namespace dfg::triangulator {
 
 /// What happened to one match.
 enum class Verdict : std::uint8_t {
@@ -44,4 +44,4 @@ class Triangulator final : public Node {
   cv::Mat x1_, x2_, X_;
 };
 
-}  // namespace dfg::triangulation
+}  // namespace dfg::triangulator

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <random>
 
-#include "ball_pivoting_densifier.hpp"
 #include "ball_pivoting_mesher.hpp"
+#include "bpa.hpp"
 #include "dfg/testing.hpp"
 #include "surface_sampler.hpp"
 
@@ -61,7 +61,7 @@ BENCHMARK(BM_SampleFaces)->Unit(benchmark::kMillisecond);
 void BM_BpaNode(benchmark::State& state) {
   auto cloud =
       std::make_shared<const dfg::msg::PointCloud>(scene(static_cast<int>(state.range(0))));
-  auto r = dfg::testing::NodeRunner::of<dfg::bpa::BallPivotingDensifier>();
+  auto r = dfg::testing::NodeRunner::of<dfg::bpa::Bpa>();
   std::size_t points = 0;
   for (auto _ : state) {
     r.push("cloud", cloud);

@@ -13,8 +13,8 @@
 #include <set>
 #include <string>
 
-#include "ball_pivoting_densifier.hpp"
 #include "ball_pivoting_mesher.hpp"
+#include "bpa.hpp"
 #include "dfg/testing.hpp"
 #include "surface_sampler.hpp"
 
@@ -75,7 +75,7 @@ PointCloud cylinder_cloud(int n, double noise, unsigned seed = 2) {
 }
 
 NodeRunner run_bpa(const PointCloud& cloud, dfg::Value::Map params = {}) {
-  auto r = NodeRunner::of<dfg::bpa::BallPivotingDensifier>(std::move(params));
+  auto r = NodeRunner::of<dfg::bpa::Bpa>(std::move(params));
   r.push("cloud", cloud);
   r.step();
   return r;

@@ -10,7 +10,7 @@
 #include <random>
 
 #include "dfg/testing.hpp"
-#include "relative_pose_refiner.hpp"
+#include "five_point.hpp"
 
 namespace {
 
@@ -86,7 +86,7 @@ void BM_BareFindEssentialRecoverPose(benchmark::State& state, int method) {
 
 void BM_FivePointNode(benchmark::State& state, const char* method, int lm_iterations) {
   const Scene s = scene(static_cast<int>(state.range(0)));
-  auto r = dfg::testing::NodeRunner::of<dfg::five_point::RelativePoseRefiner>(
+  auto r = dfg::testing::NodeRunner::of<dfg::five_point::FivePoint>(
       {{"method", method}, {"refine_iterations", lm_iterations}});
   int inliers = 0;
   for (auto _ : state) {

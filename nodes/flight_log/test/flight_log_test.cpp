@@ -7,7 +7,7 @@
 #include "dfg/testing.hpp"
 #include "flight_log.hpp"
 
-using dfg::flight::FlightLog;
+using dfg::flight_log::FlightLog;
 using dfg::testing::NodeRunner;
 
 static dfg::msg::Pose pose_at(dfg::Nanos t, double x, double y, double z) {

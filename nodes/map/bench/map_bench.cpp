@@ -8,8 +8,9 @@
 #include <random>
 
 #include "dfg/testing.hpp"
+#include "dfg_map_io/octree_bytes.hpp"
 #include "local_octree.hpp"
-#include "occupancy_mapper.hpp"
+#include "map.hpp"
 
 namespace {
 
@@ -131,7 +132,7 @@ void BM_SerializeAndCount(benchmark::State& state) {
   }
   std::size_t bytes = 0;
   for (auto _ : state) {
-    auto b = t.to_binary();
+    auto b = dfg::map_io::tree_to_bytes(t);
     bytes = b.size();
     benchmark::DoNotOptimize(t.count_cells());
   }
@@ -142,8 +143,8 @@ BENCHMARK(BM_SerializeAndCount)->Unit(benchmark::kMillisecond);
 
 // The whole node callback: crop, insert, serialize, count, publish (through the harness).
 void BM_MapNode(benchmark::State& state) {
-  auto r = dfg::testing::NodeRunner::of<dfg::map::OccupancyMapper>(
-      {{"insert_method", method_name(state.range(0))}});
+  auto r =
+      dfg::testing::NodeRunner::of<dfg::map::Map>({{"insert_method", method_name(state.range(0))}});
   auto c0 = scene(5000, 0.0), c1 = scene(5000, 0.2);
   auto m0 = std::make_shared<const dfg::msg::PointCloud>(c0),
        m1 = std::make_shared<const dfg::msg::PointCloud>(c1);

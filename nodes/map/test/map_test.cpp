@@ -1,19 +1,19 @@
 // map node: walls of known position, clamping, cropping, insert order, bad input.
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <octomap/OcTree.h>
 #include <unistd.h>
+#include <cstdlib>
 
 #include <cmath>
 #include <filesystem>
 #include <memory>
 #include <random>
-#include <sstream>
 
 #include "dfg/testing.hpp"
+#include "dfg_map_io/octree_bytes.hpp"
 #include "local_octree.hpp"
-#include "occupancy_mapper.hpp"
+#include "map.hpp"
 
 using dfg::msg::OccupancyMap;
 using dfg::msg::PointCloud;
@@ -31,8 +31,8 @@ PointCloud wall_z(double z0, dfg::Nanos stamp, dfg::msg::Vec3 centre = {0, 0, 0}
   c.origins = {{centre.x - 0.1, centre.y, centre.z}, {centre.x + 0.1, centre.y, centre.z}};
   for (int i = 0; i < 40; ++i)
     for (int k = 0; k < 40; ++k)
-      c.points.push_back({static_cast<float>(-0.975 + 0.05 * i), static_cast<float>(-0.975 + 0.05 * k),
-                          static_cast<float>(z0)});
+      c.points.push_back({static_cast<float>(-0.975 + 0.05 * i),
+                          static_cast<float>(-0.975 + 0.05 * k), static_cast<float>(z0)});
   return c;
 }
 
@@ -55,12 +55,10 @@ Pose pose_at(double x, double y, double z, dfg::Nanos stamp = 1) {
   return p;
 }
 
+// The published bytes as the query server reads them (every byte checked; throws when bad).
 std::unique_ptr<octomap::OcTree> decode(const OccupancyMap& m) {
-  auto t = std::make_unique<octomap::OcTree>(m.resolution);
-  if (m.data.empty()) return t;
-  std::istringstream s(std::string(m.data.begin(), m.data.end()), std::ios::binary);
-  EXPECT_TRUE(t->readBinary(s));
-  return t;
+  if (m.data.empty()) return std::make_unique<octomap::OcTree>(m.resolution);
+  return dfg::map_io::tree_from_bytes(m.data);
 }
 
 // A .ot file keeps the log-odds (a .bt file only free/occupied).
@@ -75,11 +73,13 @@ std::unique_ptr<octomap::OcTree> saved_tree(NodeRunner& r, const std::string& pa
 }
 
 std::string temp_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("dfg_map_" + std::to_string(::getpid()) + "_" + name)).string();
+  return (std::filesystem::temp_directory_path() /
+          ("dfg_map_" + std::to_string(::getpid()) + "_" + name))
+      .string();
 }
 
 NodeRunner mapper(dfg::Value::Map params = {}) {
-  auto r = NodeRunner::of<dfg::map::OccupancyMapper>(std::move(params));
+  auto r = NodeRunner::of<dfg::map::Map>(std::move(params));
   r.push("pose", pose_at(0, 0, 0));
   return r;
 }
@@ -101,12 +101,13 @@ float log_odds(const octomap::OcTree& t, double x, double y, double z) {
         auto* na = a.search(k);
         auto* nb = b.search(k);
         if (!na != !nb)
-          return ::testing::AssertionFailure() << "cell " << a.keyToCoord(k) << " known in only one tree";
+          return ::testing::AssertionFailure()
+                 << "cell " << a.keyToCoord(k) << " known in only one tree";
         if (!na) continue;
         ++known;
         if (std::abs(na->getLogOdds() - nb->getLogOdds()) > tol)
-          return ::testing::AssertionFailure() << "cell " << a.keyToCoord(k) << ": " << na->getLogOdds()
-                                               << " vs " << nb->getLogOdds();
+          return ::testing::AssertionFailure() << "cell " << a.keyToCoord(k) << ": "
+                                               << na->getLogOdds() << " vs " << nb->getLogOdds();
       }
   if (known == 0) return ::testing::AssertionFailure() << "no known cell in the box";
   return ::testing::AssertionSuccess() << known << " cells equal";
@@ -248,19 +249,7 @@ TEST(Map, CropMatchesACellByCellReferenceAndKeepsTheTreeConsistent) {
     ASSERT_EQ(it->getLogOdds(), mx);
   }
   // the serialized form reads back with the same node count
-  auto bytes = t.to_binary();
-  std::istringstream s(std::string(bytes.begin(), bytes.end()));
-  octomap::OcTree back(0.1);
-  ASSERT_TRUE(back.readBinary(s));
-  EXPECT_EQ(back.size(), t.size());
-  // byte for byte what octomap's writeBinaryConst writes, without its " done." on stderr
-  std::ostringstream octomap_bytes(std::ios::binary);
-  ASSERT_TRUE(t.writeBinaryConst(octomap_bytes));
-  EXPECT_EQ(std::string(bytes.begin(), bytes.end()), octomap_bytes.str());
-  testing::internal::CaptureStderr();
-  std::ostringstream ours(std::ios::binary);
-  EXPECT_TRUE(t.write_bt(ours));
-  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+  EXPECT_EQ(dfg::map_io::tree_from_bytes(dfg::map_io::tree_to_bytes(t))->size(), t.size());
   // a box beside everything empties the tree
   t.crop(octomap::point3d(50, 50, 50), octomap::point3d(51, 51, 51));
   EXPECT_EQ(t.size(), 0u);
@@ -283,7 +272,8 @@ TEST(Map, InsertOrderOfTwoCloudsGivesTheSameMap) {
   EXPECT_TRUE(same_cells(*t1, *t2, {-2.5f, -2.5f, -0.5f}, {2.5f, 2.5f, 2.5f}, 1e-5f));
   EXPECT_EQ(ab.last<OccupancyMap>("map")->stamp, 2);  // the newest cloud's stamp, either way
   EXPECT_EQ(ba.last<OccupancyMap>("map")->stamp, 2);
-  EXPECT_EQ(ab.last<OccupancyMap>("map")->occupied_cells, ba.last<OccupancyMap>("map")->occupied_cells);
+  EXPECT_EQ(ab.last<OccupancyMap>("map")->occupied_cells,
+            ba.last<OccupancyMap>("map")->occupied_cells);
 }
 
 TEST(Map, TheThreeInsertMethodsGiveTheSameMap) {
@@ -302,7 +292,8 @@ TEST(Map, TheThreeInsertMethodsGiveTheSameMap) {
     for (int i = 0; i < 3000; ++i) {
       // a rough surface 2-6 m ahead (some rays beyond max range)
       const double x = 2.5 * u(rng), y = 1.5 * u(rng);
-      pts.push_back(static_cast<float>(x), static_cast<float>(y), static_cast<float>(cz + 4 + 2 * u(rng) * std::abs(x) / 2.5));
+      pts.push_back(static_cast<float>(x), static_cast<float>(y),
+                    static_cast<float>(cz + 4 + 2 * u(rng) * std::abs(x) / 2.5));
     }
     const std::vector<octomap::point3d> origins{{-0.15f, 0, cz}, {0.15f, 0, cz}};
     const octomap::point3d lo(-2.5f, -2.5f, cz - 2.5f), hi(2.5f, 2.5f, cz + 2.5f);
@@ -431,7 +422,7 @@ TEST(Map, BadInputIsCountedNeverACrash) {
 }
 
 TEST(Map, WithoutAPoseTheVolumeOfInterestFollowsTheCameras) {
-  auto r = NodeRunner::of<dfg::map::OccupancyMapper>();
+  auto r = NodeRunner::of<dfg::map::Map>();
   r.push("cloud", wall_z(2.0, 1, {0, 0, 0}));
   r.step();
   auto m = r.last<OccupancyMap>("map");
@@ -441,9 +432,9 @@ TEST(Map, WithoutAPoseTheVolumeOfInterestFollowsTheCameras) {
 }
 
 TEST(Map, RejectsABadVolumeOfInterest) {
-  EXPECT_THROW(NodeRunner::of<dfg::map::OccupancyMapper>({{"voi_size", std::vector<double>{5, 5}}}),
+  EXPECT_THROW(NodeRunner::of<dfg::map::Map>({{"voi_size", std::vector<double>{5, 5}}}),
                dfg::ValueError);
-  EXPECT_THROW(NodeRunner::of<dfg::map::OccupancyMapper>({{"voi_size", std::vector<double>{5, 0, 5}}}),
+  EXPECT_THROW(NodeRunner::of<dfg::map::Map>({{"voi_size", std::vector<double>{5, 0, 5}}}),
                dfg::ValueError);
 }
 

@@ -7,9 +7,10 @@
 #include <octomap/OcTree.h>
 
 #include <cstring>
-#include <sstream>
+#include <string>
 
 #include "dfg/testing.hpp"
+#include "dfg_map_io/octree_bytes.hpp"
 #include "map_quality.hpp"
 
 using dfg::map_quality::MapQuality;
@@ -43,12 +44,9 @@ dfg::msg::OccupancyMap map_at(float z, double res = 0.1) {
   octomap::OcTree t(res);
   for (float x = -1.5f; x <= 1.5f; x += 0.05f)
     for (float y = -1.0f; y <= 1.0f; y += 0.05f) t.updateNode(octomap::point3d(x, y, z), true);
-  std::ostringstream s(std::ios::binary);
-  t.writeBinaryConst(s);
-  const std::string b = s.str();
   dfg::msg::OccupancyMap m;
   m.resolution = res;
-  m.data.assign(b.begin(), b.end());
+  m.data = dfg::map_io::tree_to_bytes(t);
   m.voi_center = {0, 0, 2.5};
   m.voi_size = {5, 5, 5};
   return m;
@@ -98,6 +96,43 @@ TEST(MapQuality, BadMapsAreNotScored) {
   auto no_voi = map_at(3.0f);
   no_voi.voi_size = {0, 0, 0};
   EXPECT_FALSE(node.score(no_voi, s, error));
+}
+
+// Every byte is checked before octomap reads it: a good header over broken tree bits, a node count
+// other than the header's and bytes after the tree were read (or misread) before.
+TEST(MapQuality, MapsWithBrokenTreeBitsAreNotScored) {
+  auto r = dfg::testing::NodeRunner::of<MapQuality>({});
+  auto& node = r.node_as<MapQuality>();
+  node.insert_truth(wall_depth(3.0f), identity());
+  Score s;
+  std::string error;
+  const auto good = map_at(3.0f);
+  ASSERT_TRUE(node.score(good, s, error)) << error;
+  const std::string text(good.data.begin(), good.data.end());
+  const std::size_t bits = text.find("\ndata\n") + 6;
+
+  auto deep = good;  // every child an inner node: deeper than octomap's 16 levels
+  for (std::size_t i = bits; i < deep.data.size(); ++i) deep.data[i] = 0xFF;
+  EXPECT_FALSE(node.score(deep, s, error));
+  EXPECT_NE(error.find("inner node at the leaf level"), std::string::npos) << error;
+
+  auto truncated = good;
+  truncated.data.resize(truncated.data.size() - 3);
+  EXPECT_FALSE(node.score(truncated, s, error));
+  EXPECT_NE(error.find("data ends inside the tree"), std::string::npos) << error;
+
+  auto longer = good;
+  longer.data.push_back(0);
+  EXPECT_FALSE(node.score(longer, s, error));
+  EXPECT_NE(error.find("bytes left after the tree"), std::string::npos) << error;
+
+  auto miscounted = good;  // the header's size one more than the nodes in the data
+  std::string t = text;
+  const std::size_t at = t.find("\nsize ") + 6, end = t.find('\n', at);
+  t.replace(at, end - at, std::to_string(std::stoll(t.substr(at, end - at)) + 1));
+  miscounted.data.assign(t.begin(), t.end());
+  EXPECT_FALSE(node.score(miscounted, s, error));
+  EXPECT_NE(error.find("node count differs"), std::string::npos) << error;
 }
 
 TEST(MapQuality, ScoresEveryMapThroughTheGraphInputs) {

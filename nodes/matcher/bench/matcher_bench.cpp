@@ -11,7 +11,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "dfg/testing.hpp"
-#include "ratio_matcher.hpp"
+#include "matcher.hpp"
 
 namespace {
 
@@ -95,7 +95,7 @@ void BM_BareBFMatcherKnn(benchmark::State& state, bool orb) {
 void BM_EigenL2Core(benchmark::State& state) {
   const Pair& p = pair(static_cast<int>(state.range(0)));
   if (p.a.empty() || p.b.empty()) return state.SkipWithError("no data");
-  dfg::matching::L2Matcher m;
+  dfg::matcher::L2Matcher m;
   std::size_t n = 0;
   for (auto _ : state)
     n = m.match(p.a.ptr<float>(), p.a.rows, p.b.ptr<float>(), p.b.rows, 128, {0.7f, true}).size();
@@ -105,7 +105,7 @@ void BM_EigenL2Core(benchmark::State& state) {
 void BM_MatcherNode(benchmark::State& state, const char* backend, bool orb) {
   const Pair& p = pair(static_cast<int>(state.range(0)), orb);
   if (p.a.empty() || p.b.empty()) return state.SkipWithError("no data");
-  auto r = dfg::testing::NodeRunner::of<dfg::matching::RatioMatcher>({{"backend", backend}});
+  auto r = dfg::testing::NodeRunner::of<dfg::matcher::Matcher>({{"backend", backend}});
   const auto fa = features(p.a, 0), fb = features(p.b, 0);
   dfg::Nanos stamp = 0;
   r.push("features", fa);

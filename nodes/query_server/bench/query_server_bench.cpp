@@ -5,11 +5,11 @@
 
 #include <cmath>
 #include <random>
-#include <sstream>
 
 #include "dfg/testing.hpp"
-#include "map_query_server.hpp"
-#include "octree_bytes.hpp"
+#include "dfg_map_io/bt_check.hpp"
+#include "dfg_map_io/octree_bytes.hpp"
+#include "query_server.hpp"
 
 namespace {
 
@@ -55,38 +55,32 @@ dfg::msg::OccupancyMap map_message() {
   dfg::msg::OccupancyMap m;
   m.stamp = 1;
   m.resolution = 0.1;
-  std::ostringstream s;
-  typical_map().writeBinaryConst(s);
-  const std::string b = s.str();
-  m.data.assign(b.begin(), b.end());
+  m.data = dfg::map_io::tree_to_bytes(typical_map());
   m.voi_size = {5, 5, 5};
   m.voi_center = {0, 0, 0.4};
   return m;
 }
 
+// What the server does with each map message: check every byte, then let octomap read them.
 void BM_Deserialize(benchmark::State& state) {
   const auto m = map_message();
-  octomap::OcTree t(0.1);
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(dfg::query::check_bt_bytes(m.data).ok);
-    std::istringstream s(std::string(m.data.begin(), m.data.end()), std::ios::binary);
-    t.readBinary(s);
-  }
+  std::size_t nodes = 0;
+  for (auto _ : state) nodes = dfg::map_io::tree_from_bytes(m.data)->size();
   state.counters["bytes"] = static_cast<double>(m.data.size());
-  state.counters["nodes"] = static_cast<double>(t.size());
+  state.counters["nodes"] = static_cast<double>(nodes);
 }
 BENCHMARK(BM_Deserialize)->Unit(benchmark::kMillisecond);
 
 void BM_CheckBytesOnly(benchmark::State& state) {
   const auto m = map_message();
-  for (auto _ : state) benchmark::DoNotOptimize(dfg::query::check_bt_bytes(m.data).ok);
+  for (auto _ : state) benchmark::DoNotOptimize(dfg::map_io::check_bt_bytes(m.data).ok);
 }
 BENCHMARK(BM_CheckBytesOnly)->Unit(benchmark::kMicrosecond);
 
 // The service call through the harness; d_crit in m, unknown-aware mode, and the drone in front
 // of the wall (x 0: the wall 4.6 m ahead, nothing closer) or of a pylon (x -1: 1.8 m ahead).
 void BM_CollisionCheck(benchmark::State& state) {
-  auto r = dfg::testing::NodeRunner::of<dfg::query::MapQueryServer>();
+  auto r = dfg::testing::NodeRunner::of<dfg::query_server::QueryServer>();
   r.push("map", map_message());
   dfg::msg::Pose p;
   p.T.t = {state.range(2) == 0 ? 0.0 : -1.0, 0, 0.4};

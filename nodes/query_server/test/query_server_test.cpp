@@ -3,16 +3,15 @@
 // (the bytes of a .bt file), so these tests do not depend on the map node.
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <octomap/OcTree.h>
+#include <cstdlib>
 
 #include <cmath>
-#include <sstream>
 
 #include "check_rectangle.hpp"
 #include "dfg/testing.hpp"
-#include "map_query_server.hpp"
-#include "octree_bytes.hpp"
+#include "dfg_map_io/octree_bytes.hpp"
+#include "query_server.hpp"
 
 using dfg::msg::MapQuery;
 using dfg::msg::MapQueryResult;
@@ -26,7 +25,8 @@ constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 // Cells are addressed by their centres; a box [x0, x1] x [y0, y1] x [z0, z1] marks every cell
 // whose centre lies inside.
-void fill(octomap::OcTree& t, double x0, double x1, double y0, double y1, double z0, double z1, bool occupied) {
+void fill(octomap::OcTree& t, double x0, double x1, double y0, double y1, double z0, double z1,
+          bool occupied) {
   const double r = t.getResolution();
   for (double x = std::floor(x0 / r) * r + r / 2; x <= x1; x += r)
     for (double y = std::floor(y0 / r) * r + r / 2; y <= y1; y += r)
@@ -38,10 +38,7 @@ OccupancyMap to_msg(const octomap::OcTree& t, dfg::Nanos stamp) {
   OccupancyMap m;
   m.stamp = stamp;
   m.resolution = t.getResolution();
-  std::ostringstream s;
-  t.writeBinaryConst(s);
-  const std::string b = s.str();
-  m.data.assign(b.begin(), b.end());
+  m.data = dfg::map_io::tree_to_bytes(t);
   m.voi_center = {0, 0, 0};
   m.voi_size = {5, 5, 5};
   return m;
@@ -49,14 +46,16 @@ OccupancyMap to_msg(const octomap::OcTree& t, dfg::Nanos stamp) {
 
 // Known free space in front of the camera (z from -0.3 to z_wall) and a wall: the cells with
 // z in [z_wall, z_wall + 0.1) over x in [x0, x1], y in [-1, 1].
-OccupancyMap wall_map(double z_wall, double x0 = -1.5, double x1 = 1.5, dfg::Nanos stamp = 1'000'000'000) {
+OccupancyMap wall_map(double z_wall, double x0 = -1.5, double x1 = 1.5,
+                      dfg::Nanos stamp = 1'000'000'000) {
   octomap::OcTree t(0.1);
   fill(t, -1.5, 1.5, -1.0, 1.0, -0.3, z_wall, false);
   fill(t, x0, x1, -1.0, 1.0, z_wall, z_wall + 0.1, true);
   return to_msg(t, stamp);
 }
 
-Pose pose(double x = 0, double y = 0, double z = 0, std::array<double, 9> R = {1, 0, 0, 0, 1, 0, 0, 0, 1}) {
+Pose pose(double x = 0, double y = 0, double z = 0,
+          std::array<double, 9> R = {1, 0, 0, 0, 1, 0, 0, 0, 1}) {
   Pose p;
   p.stamp = 1;
   p.T.R = R;
@@ -64,7 +63,8 @@ Pose pose(double x = 0, double y = 0, double z = 0, std::array<double, 9> R = {1
   return p;
 }
 
-MapQuery query(double alpha_deg = 0, double beta_deg = 0, double d_crit = 2.0, dfg::Nanos stamp = 2'000'000'000) {
+MapQuery query(double alpha_deg = 0, double beta_deg = 0, double d_crit = 2.0,
+               dfg::Nanos stamp = 2'000'000'000) {
   MapQuery q;
   q.stamp = stamp;
   q.alpha = alpha_deg * kDeg;
@@ -74,7 +74,7 @@ MapQuery query(double alpha_deg = 0, double beta_deg = 0, double d_crit = 2.0, d
 }
 
 NodeRunner server(const OccupancyMap* map, const Pose& p = pose(), dfg::Value::Map params = {}) {
-  auto r = NodeRunner::of<dfg::query::MapQueryServer>(std::move(params));
+  auto r = NodeRunner::of<dfg::query_server::QueryServer>(std::move(params));
   if (map) r.push("map", *map);
   r.push("pose", p);
   r.step();
@@ -97,7 +97,8 @@ TEST(QueryServer, WallAheadCoveringTheRectangleIsHitEverywhere) {
   EXPECT_EQ(res.hits, 50);
   EXPECT_DOUBLE_EQ(res.hit_rate, 1.0);
   EXPECT_NEAR(res.median_distance, 1.5, 0.1);
-  EXPECT_NEAR(res.median_distance, 1.5, 1e-9);  // the distance where the rays enter the wall's cells
+  EXPECT_NEAR(res.median_distance, 1.5,
+              1e-9);  // the distance where the rays enter the wall's cells
   EXPECT_EQ(res.stamp, 2'000'000'000);
   EXPECT_EQ(res.query_stamp, 2'000'000'000);
   EXPECT_EQ(res.map_stamp, 1'000'000'000);
@@ -165,15 +166,19 @@ TEST(QueryServer, AlphaNinetyDegreesLooksSidewaysAndBetaUp) {
 
 TEST(QueryServer, RectangleGeometryFollowsTheDefinition) {
   dfg::msg::Transform T;  // identity: looks along +z of W
-  auto rect = dfg::query::check_rectangle(T, 90 * kDeg, 0, 1.0, 0.5, 0.1, dfg::query::RectangleFrame::kCamera);
+  auto rect = dfg::query_server::check_rectangle(T, 90 * kDeg, 0, 1.0, 0.5, 0.1,
+                                                 dfg::query_server::RectangleFrame::kCamera);
   EXPECT_NEAR(rect.direction[0], -1, 1e-12);  // left
   EXPECT_NEAR(rect.width_axis[2], 1, 1e-12);  // the rectangle's width now runs along +z
-  rect = dfg::query::check_rectangle(T, 0, 30 * kDeg, 1.0, 0.5, 0.1, dfg::query::RectangleFrame::kCamera);
+  rect = dfg::query_server::check_rectangle(T, 0, 30 * kDeg, 1.0, 0.5, 0.1,
+                                            dfg::query_server::RectangleFrame::kCamera);
   EXPECT_NEAR(rect.direction[1], -0.5, 1e-12);  // up is -y
   EXPECT_NEAR(rect.direction[2], std::sqrt(3.0) / 2, 1e-12);
   ASSERT_EQ(rect.starts.size(), 50u);
-  for (const auto& s : rect.starts) {  // starts lie in the plane through the centre normal to the rays
-    EXPECT_NEAR(s[0] * rect.direction[0] + s[1] * rect.direction[1] + s[2] * rect.direction[2], 0, 1e-12);
+  for (const auto& s :
+       rect.starts) {  // starts lie in the plane through the centre normal to the rays
+    EXPECT_NEAR(s[0] * rect.direction[0] + s[1] * rect.direction[1] + s[2] * rect.direction[2], 0,
+                1e-12);
     EXPECT_LE(std::abs(s[0]), 0.45 + 1e-12);
   }
 }
@@ -231,6 +236,16 @@ TEST(QueryServer, EmptyMapIsNoHitAndUnexplored) {
   EXPECT_TRUE(res.map_empty);
   EXPECT_EQ(res.map_stamp, 5);
   EXPECT_DOUBLE_EQ(res.unknown_rate, 1.0);
+  // and so are the bytes of a tree without nodes (a header, no tree bits: octomap's own reader
+  // would read a root from nothing)
+  const auto no_nodes = to_msg(octomap::OcTree(0.1), 7);
+  r.push("map", no_nodes);
+  r.step();
+  res = ask(r, q);
+  EXPECT_EQ(r.counter("dropped_bad_map"), 0);
+  EXPECT_TRUE(res.map_empty);
+  EXPECT_EQ(res.map_stamp, 7);
+  EXPECT_DOUBLE_EQ(res.unknown_rate, 1.0);
 }
 
 TEST(QueryServer, UnknownAwareModeTellsExploredFromUnexplored) {
@@ -259,7 +274,7 @@ TEST(QueryServer, UnknownAwareModeTellsExploredFromUnexplored) {
 TEST(QueryServer, BadInputIsCountedNeverACrash) {
   const auto map = wall_map(1.5);
   {  // no pose yet: a fail-safe reply (rays 0, HR 1)
-    auto r = NodeRunner::of<dfg::query::MapQueryServer>();
+    auto r = NodeRunner::of<dfg::query_server::QueryServer>();
     r.push("map", map);
     r.step();
     const auto res = ask(r, query());
@@ -290,7 +305,8 @@ TEST(QueryServer, BadInputIsCountedNeverACrash) {
   auto truncated = map;
   truncated.data.resize(truncated.data.size() - 3);
   auto garbage = map;
-  for (std::size_t i = garbage.data.size() - 40; i < garbage.data.size(); ++i) garbage.data[i] = 0xFF;
+  for (std::size_t i = garbage.data.size() - 40; i < garbage.data.size(); ++i)
+    garbage.data[i] = 0xFF;
   auto header = map;
   header.data[2] = 'X';
   OccupancyMap noise;
@@ -322,28 +338,6 @@ TEST(QueryServer, BadInputIsCountedNeverACrash) {
   res = ask(r, q);
   EXPECT_EQ(res.rays, 50);
   EXPECT_DOUBLE_EQ(res.unknown_rate, 1.0);
-}
-
-TEST(QueryServer, BtCheckAcceptsRealTreesAndRefusesBrokenOnes) {
-  octomap::OcTree t(0.1);
-  fill(t, -1, 1, -1, 1, 0, 2, false);
-  fill(t, -1, 1, -1, 1, 2, 2.1, true);
-  t.prune();
-  const auto m = to_msg(t, 1);
-  const auto ok = dfg::query::check_bt_bytes(m.data);
-  ASSERT_TRUE(ok.ok) << ok.error;
-  EXPECT_EQ(ok.nodes, t.size());
-  EXPECT_DOUBLE_EQ(ok.resolution, 0.1);
-  auto extra = m.data;
-  extra.push_back(0);
-  EXPECT_FALSE(dfg::query::check_bt_bytes(extra).ok);
-  // a subtree deeper than 16 levels: every byte after the header says "inner node"
-  auto deep = m.data;
-  const std::string all(deep.begin(), deep.end());
-  const auto start = all.find("data\n") + 5;
-  for (std::size_t i = start; i < deep.size(); ++i) deep[i] = 0xFF;
-  const auto d = dfg::query::check_bt_bytes(deep);
-  EXPECT_FALSE(d.ok);
 }
 
 TEST(QueryServer, PluginRegistersTheNodeType) {

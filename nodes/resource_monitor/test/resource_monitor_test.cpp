@@ -19,8 +19,8 @@
 #include "resource_monitor.hpp"
 
 using dfg::from_seconds;
-using dfg::resources::ProcessStats;
-using dfg::resources::ResourceMonitor;
+using dfg::resource_monitor::ProcessStats;
+using dfg::resource_monitor::ResourceMonitor;
 using dfg::testing::NodeRunner;
 
 namespace {
@@ -53,14 +53,15 @@ TEST(ProcessStats, ParsesTheKernelsStatusText) {
   const std::string text =
       "Name:\tdfg\nVmPeak:\t  900 kB\nVmSize:\t  812344 kB\nVmHWM:\t   95120 kB\n"
       "VmRSS:\t   90500 kB\nThreads:\t7\n";
-  auto s = dfg::resources::parse_status(text);
+  auto s = dfg::resource_monitor::parse_status(text);
   ASSERT_TRUE(s);
   EXPECT_EQ(s->rss_kb, 90500);
   EXPECT_EQ(s->rss_peak_kb, 95120);
   EXPECT_EQ(s->vm_kb, 812344);
   EXPECT_EQ(s->threads, 7);
-  EXPECT_FALSE(dfg::resources::parse_status("VmRSS:\t1 kB\nThreads:\t1\n")) << "VmHWM missing";
-  EXPECT_FALSE(dfg::resources::parse_status("VmSize:\nVmHWM:\t1\nVmRSS:\t1\nThreads:\t1\n"))
+  EXPECT_FALSE(dfg::resource_monitor::parse_status("VmRSS:\t1 kB\nThreads:\t1\n"))
+      << "VmHWM missing";
+  EXPECT_FALSE(dfg::resource_monitor::parse_status("VmSize:\nVmHWM:\t1\nVmRSS:\t1\nThreads:\t1\n"))
       << "a key without a number";
 }
 
@@ -69,7 +70,7 @@ TEST(ResourceMonitor, SamplesEveryPeriodAndSeesAnOpenedFileAThreadAndTouchedMemo
   auto r = NodeRunner::of<ResourceMonitor>({{"period_s", 0.5}, {"file", path}});
   r.start();                        // sample at 0
   r.advance_to(from_seconds(0.5));  // and at 0.5 s
-  const auto base = dfg::resources::read_process_stats();
+  const auto base = dfg::resource_monitor::read_process_stats();
   ASSERT_TRUE(base);
 
   const int fd = ::open("/dev/null", O_RDONLY);

@@ -9,7 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "dfg/testing.hpp"
-#include "feature_extractor.hpp"
+#include "sift.hpp"
 
 namespace {
 
@@ -48,7 +48,7 @@ void BM_BareOpenCvSift(benchmark::State& state) {
 void BM_SiftNode(benchmark::State& state, const char* descriptor) {
   const cv::Mat img = image_640x360();
   if (img.empty()) return state.SkipWithError("no data");
-  auto r = dfg::testing::NodeRunner::of<dfg::features::FeatureExtractor>(
+  auto r = dfg::testing::NodeRunner::of<dfg::sift::Sift>(
       {{"descriptor", descriptor}, {"max_features", static_cast<int>(state.range(0))}});
   auto in = key_image(img);
   std::size_t n = 0;

@@ -76,7 +76,7 @@ void BM_BareTriangulatePoints(benchmark::State& state) {
 
 void BM_TriangulatorNode(benchmark::State& state) {
   const auto rp = pair(static_cast<int>(state.range(0)));
-  auto r = dfg::testing::NodeRunner::of<dfg::triangulation::Triangulator>();
+  auto r = dfg::testing::NodeRunner::of<dfg::triangulator::Triangulator>();
   std::size_t n = 0;
   for (auto _ : state) {
     r.push("relative_pose", rp);

@@ -19,7 +19,7 @@ using dfg::msg::Matches;
 using dfg::msg::PointCloud;
 using dfg::msg::RelativePose;
 using dfg::testing::NodeRunner;
-using dfg::triangulation::Triangulator;
+using dfg::triangulator::Triangulator;
 using Eigen::Vector3d;
 
 namespace {

@@ -1,8 +1,13 @@
-#include "ratio_matcher.hpp"
+#include "matcher.hpp"
 
 #include <spdlog/logger.h>
 
-namespace dfg::matching {
+#include <algorithm>
+#include <vector>
+
+#include "opencv_match.hpp"
+
+namespace dfg::matcher {
 namespace {
 
 bool consistent(const msg::Features& f) {
@@ -13,9 +18,21 @@ bool consistent(const msg::Features& f) {
              : f.descriptors_f32.size() == want;
 }
 
+// Keeps the `max_matches` matches of smallest distance (all when max_matches <= 0 or fewer),
+// ordered by `first`.
+void keep_best(std::vector<msg::Match>& m, int max_matches) {
+  if (max_matches <= 0 || static_cast<int>(m.size()) <= max_matches) return;
+  std::nth_element(
+      m.begin(), m.begin() + max_matches, m.end(),
+      [](const msg::Match& x, const msg::Match& y) { return x.distance < y.distance; });
+  m.resize(static_cast<std::size_t>(max_matches));
+  std::sort(m.begin(), m.end(),
+            [](const msg::Match& x, const msg::Match& y) { return x.first < y.first; });
+}
+
 }  // namespace
 
-void RatioMatcher::declare(Contract& c) {
+void Matcher::declare(Contract& c) {
   c.doc(
       "Matches each key image's features with the previous key image's: ratio test + back-matching "
       "(thesis 4.2.1)");
@@ -33,13 +50,12 @@ void RatioMatcher::declare(Contract& c) {
       .at_least(0);
 }
 
-RatioMatcher::RatioMatcher(const Params& p)
+Matcher::Matcher(const Params& p)
     : settings_{p.get<float>("ratio"), p.get<bool>("mutual")},
       use_opencv_(p.get<std::string>("backend") == "opencv"),
       max_matches_(p.get<int>("max_matches")) {}
 
-std::vector<msg::Match> RatioMatcher::match(const msg::Features& first,
-                                            const msg::Features& second) {
+std::vector<msg::Match> Matcher::match(const msg::Features& first, const msg::Features& second) {
   const int na = static_cast<int>(first.keypoints.size()),
             nb = static_cast<int>(second.keypoints.size());
   const int dim = first.descriptor_size;
@@ -61,7 +77,7 @@ std::vector<msg::Match> RatioMatcher::match(const msg::Features& first,
   return m;
 }
 
-void RatioMatcher::process(Context& ctx) {
+void Matcher::process(Context& ctx) {
   auto f = ctx.input<msg::Features>("features");
   if (!f) return;
   if (!consistent(*f)) {
@@ -114,6 +130,6 @@ void RatioMatcher::process(Context& ctx) {
   ctx.publish("matches", std::move(out));
 }
 
-}  // namespace dfg::matching
+}  // namespace dfg::matcher
 
-DFG_NODE(dfg::matching::RatioMatcher, "matcher")
+DFG_NODE(dfg::matcher::Matcher, "matcher")

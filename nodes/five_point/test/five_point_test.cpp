@@ -16,9 +16,9 @@
 #include "dfg/plugin.hpp"
 #include "dfg/testing.hpp"
 #include "euroc.hpp"
-#include "relative_pose_refiner.hpp"
+#include "five_point.hpp"
 
-using dfg::five_point::RelativePoseRefiner;
+using dfg::five_point::FivePoint;
 using dfg::five_point::RigidPose;
 using dfg::msg::Features;
 using dfg::msg::KeyImage;
@@ -257,7 +257,7 @@ struct Outcome {
 
 Outcome evaluate(const RealPair& p, const char* method, double rot_deg, double dir_deg) {
   const RigidPose prior = perturbed(p.p1, p.p2, rot_deg, dir_deg);
-  auto r = NodeRunner::of<RelativePoseRefiner>({{"method", method}});
+  auto r = NodeRunner::of<FivePoint>({{"method", method}});
   auto m = real_matches(p, prior);
   auto out = run(r, m);
   Outcome o;
@@ -282,7 +282,7 @@ TEST(FivePoint, ExactSyntheticGeometryIsRecoveredFromAWrongPrior) {
     Synthetic s0 = synthetic(300, 0.2, 0.0, RigidPose{});
     const RigidPose prior = perturbed(s0.p1, s0.p2, 5, 20);
     Synthetic s = synthetic(300, 0.2, 0.0, prior);
-    auto r = NodeRunner::of<RelativePoseRefiner>({{"method", method}});
+    auto r = NodeRunner::of<FivePoint>({{"method", method}});
     auto out = run(r, s.matches);
     ASSERT_TRUE(out);
     ASSERT_TRUE(out->refined);
@@ -319,8 +319,8 @@ TEST(FivePoint, NoisySyntheticGeometryPerMethod) {
         for (unsigned seed = 1; seed <= 5; ++seed) {
           Synthetic s0 = synthetic(500, outliers, 0.5, RigidPose{}, seed);
           Synthetic s = synthetic(500, outliers, 0.5, perturbed(s0.p1, s0.p2, 5, 20), seed);
-          auto r = NodeRunner::of<RelativePoseRefiner>(
-              {{"method", method}, {"refine_iterations", iterations}});
+          auto r =
+              NodeRunner::of<FivePoint>({{"method", method}, {"refine_iterations", iterations}});
           auto out = run(r, s.matches);
           ASSERT_TRUE(out && out->refined) << method;
           const Errors e = errors(s.p1, s.p2, dfg::five_point::from_msg(out->second));
@@ -401,7 +401,7 @@ TEST(FivePoint, UnrefinedPassesThePriorWithTheMatchesThatFitIt) {
   // inlier mask marks the matches consistent with the prior's epipolar geometry
   Synthetic s0 = synthetic(200, 0.25, 0.0, RigidPose{});
   Synthetic s = synthetic(200, 0.25, 0.0, s0.p2);
-  auto r = NodeRunner::of<RelativePoseRefiner>({{"min_inliers", 500}});
+  auto r = NodeRunner::of<FivePoint>({{"min_inliers", 500}});
   auto out = run(r, s.matches);
   ASSERT_TRUE(out);
   EXPECT_FALSE(out->refined);
@@ -425,7 +425,7 @@ TEST(FivePoint, RefinementNonePassesTheImuPriorWithTheMatchesWithinTheGate) {
   Synthetic s0 = synthetic(300, 0.2, 1.0, RigidPose{});
   const RigidPose prior = perturbed(s0.p1, s0.p2, 0.2, 2);
   Synthetic s = synthetic(300, 0.2, 1.0, prior);
-  auto r = NodeRunner::of<RelativePoseRefiner>({{"refinement", "none"}, {"prior_gate_px", 4.0}});
+  auto r = NodeRunner::of<FivePoint>({{"refinement", "none"}, {"prior_gate_px", 4.0}});
   auto out = run(r, s.matches);
   ASSERT_TRUE(out);
   EXPECT_FALSE(out->refined);
@@ -436,8 +436,7 @@ TEST(FivePoint, RefinementNonePassesTheImuPriorWithTheMatchesWithinTheGate) {
   EXPECT_GE(true_kept, 0.9 * n_true);
   EXPECT_LE(false_kept, 6);
   // a tighter gate keeps fewer: the gate is what decides
-  auto tight =
-      NodeRunner::of<RelativePoseRefiner>({{"refinement", "none"}, {"prior_gate_px", 0.3}});
+  auto tight = NodeRunner::of<FivePoint>({{"refinement", "none"}, {"prior_gate_px", 0.3}});
   auto out_tight = run(tight, s.matches);
   ASSERT_TRUE(out_tight);
   EXPECT_LT(out_tight->inliers, out->inliers / 2);
@@ -449,8 +448,7 @@ TEST(FivePoint, ImuAnchoredCorrectsWhatTheMatchesDetermine) {
   Synthetic s0 = synthetic(300, 0.2, 0.5, RigidPose{});
   const RigidPose prior = perturbed(s0.p1, s0.p2, 0.5, 3);
   Synthetic s = synthetic(300, 0.2, 0.5, prior);
-  auto r =
-      NodeRunner::of<RelativePoseRefiner>({{"refinement", "imu_anchored"}, {"prior_gate_px", 8.0}});
+  auto r = NodeRunner::of<FivePoint>({{"refinement", "imu_anchored"}, {"prior_gate_px", 8.0}});
   auto out = run(r, s.matches);
   ASSERT_TRUE(out);
   ASSERT_TRUE(out->refined) << "counters: " << r.counter("unrefined_too_few_inliers");
@@ -472,7 +470,7 @@ TEST(FivePoint, ImuAnchoredHoldsThePriorWhereTheMatchesAreAmbiguous) {
     Synthetic s0 = synthetic(200, 0.2, 2.0, RigidPose{}, seed, 40, 60, true);
     const RigidPose prior = perturbed(s0.p1, s0.p2, 0.3, 3);
     Synthetic s = synthetic(200, 0.2, 2.0, prior, seed, 40, 60, true);
-    auto r = NodeRunner::of<RelativePoseRefiner>(
+    auto r = NodeRunner::of<FivePoint>(
         {{"refinement", "imu_anchored"}, {"pixel_sigma_px", 2.0}, {"prior_gate_px", 6.0}});
     auto out = run(r, s.matches);
     ASSERT_TRUE(out);
@@ -485,7 +483,7 @@ TEST(FivePoint, ImuAnchoredHoldsThePriorWhereTheMatchesAreAmbiguous) {
 
 TEST(FivePoint, BadInputPassesThePriorOrDropsNeverCrashes) {
   Synthetic s0 = synthetic(100, 0.0, 0.3, RigidPose{});
-  auto r = NodeRunner::of<RelativePoseRefiner>();
+  auto r = NodeRunner::of<FivePoint>();
   r.rethrow(true);
   auto variant = [&](auto edit) {
     auto m = std::make_shared<Matches>(*s0.matches);

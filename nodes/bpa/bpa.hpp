@@ -7,10 +7,10 @@
 namespace dfg::bpa {
 
 /// Node "bpa": ball-pivoting densification of a sparse point cloud (thesis 4.2.3).
-class BallPivotingDensifier final : public Node {
+class Bpa final : public Node {
  public:
   static void declare(Contract& c);
-  explicit BallPivotingDensifier(const Params& p);
+  explicit Bpa(const Params& p);
   void process(Context& ctx) override;
 
  private:

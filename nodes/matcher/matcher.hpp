@@ -3,18 +3,20 @@
 #include <memory>
 #include <string>
 
-#include "brute_force.hpp"
 #include "dfg/msg/vision.hpp"
 #include "dfg/node.hpp"
+#include "hamming_matcher.hpp"
+#include "l2_matcher.hpp"
+#include "match_settings.hpp"
 
-namespace dfg::matching {
+namespace dfg::matcher {
 
 /// Matches each key image's features against the previous key image's: Lowe ratio test with
 /// back-matching, brute force (L2 for float descriptors, Hamming for binary ones).
-class RatioMatcher final : public Node {
+class Matcher final : public Node {
  public:
   static void declare(Contract& c);
-  explicit RatioMatcher(const Params& p);
+  explicit Matcher(const Params& p);
   void process(Context& ctx) override;
 
   /// The matches between two feature sets of the same descriptor kind (the node's core).
@@ -29,4 +31,4 @@ class RatioMatcher final : public Node {
   HammingMatcher hamming_;
 };
 
-}  // namespace dfg::matching
+}  // namespace dfg::matcher

@@ -7,14 +7,14 @@
 #include "dfg/msg/vision.hpp"
 #include "dfg/node.hpp"
 
-namespace dfg::features {
+namespace dfg::sift {
 
 /// Detects and describes interest points on every key image: OpenCV SIFT (DoG keypoints,
 /// 128-float descriptors) by default, or AKAZE / ORB (binary descriptors) as cheaper choices.
-class FeatureExtractor final : public Node {
+class Sift final : public Node {
  public:
   static void declare(Contract& c);
-  explicit FeatureExtractor(const Params& p);
+  explicit Sift(const Params& p);
   void process(Context& ctx) override;
 
   /// Builds the message for `key_image` (no publishing): the core of process(), reachable by
@@ -36,4 +36,4 @@ class FeatureExtractor final : public Node {
   cv::Mat descriptors_, gray_, mask_, zero_;
 };
 
-}  // namespace dfg::features
+}  // namespace dfg::sift

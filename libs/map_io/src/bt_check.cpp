@@ -1,13 +1,17 @@
-#include "octree_bytes.hpp"
+#include "dfg_map_io/bt_check.hpp"
 
 #include <cmath>
 #include <cstdlib>
 #include <string_view>
 
-namespace dfg::query {
+namespace dfg::map_io {
 
 BtCheck check_bt_bytes(const std::vector<std::uint8_t>& bytes) {
   BtCheck c;
+  if (bytes.empty()) {
+    c.error = "no bytes";
+    return c;
+  }
   const std::string_view all(reinterpret_cast<const char*>(bytes.data()), bytes.size());
   std::size_t pos = 0;
   auto next_line = [&](std::string_view& line) {
@@ -33,9 +37,12 @@ BtCheck check_bt_bytes(const std::vector<std::uint8_t>& bytes) {
     if (line.empty() || line[0] == '#') continue;
     if (line == "data") break;
     const std::string text(line);
-    if (text.rfind("id ", 0) == 0) id = text.substr(3);
-    else if (text.rfind("size ", 0) == 0) size = std::strtoll(text.c_str() + 5, nullptr, 10);
-    else if (text.rfind("res ", 0) == 0) res = std::strtod(text.c_str() + 4, nullptr);
+    if (text.rfind("id ", 0) == 0)
+      id = text.substr(3);
+    else if (text.rfind("size ", 0) == 0)
+      size = std::strtoll(text.c_str() + 5, nullptr, 10);
+    else if (text.rfind("res ", 0) == 0)
+      res = std::strtod(text.c_str() + 4, nullptr);
     else {
       c.error = "unknown header line '" + text + "'";
       return c;
@@ -50,6 +57,7 @@ BtCheck check_bt_bytes(const std::vector<std::uint8_t>& bytes) {
     return c;
   }
   c.resolution = res;
+  c.data_offset = pos;
   // Pre-order walk: a node is 2 bytes, 2 bits per child (00 unknown, 01 occupied leaf, 10 free
   // leaf, 11 inner node whose own bytes follow, depth first).
   constexpr unsigned kLeafDepth = 16;
@@ -72,7 +80,8 @@ BtCheck check_bt_bytes(const std::vector<std::uint8_t>& bytes) {
         c.error = "data ends inside the tree";
         return c;
       }
-      const auto b0 = static_cast<unsigned char>(all[pos]), b1 = static_cast<unsigned char>(all[pos + 1]);
+      const auto b0 = static_cast<unsigned char>(all[pos]),
+                 b1 = static_cast<unsigned char>(all[pos + 1]);
       pos += 2;
       unsigned char inner = 0;
       for (int i = 0; i < 8; ++i) {
@@ -107,4 +116,4 @@ BtCheck check_bt_bytes(const std::vector<std::uint8_t>& bytes) {
   return c;
 }
 
-}  // namespace dfg::query
+}  // namespace dfg::map_io

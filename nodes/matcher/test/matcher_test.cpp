@@ -11,9 +11,9 @@
 #include "dfg/plugin.hpp"
 #include "dfg/testing.hpp"
 #include "euroc.hpp"
-#include "ratio_matcher.hpp"
+#include "matcher.hpp"
 
-using dfg::matching::RatioMatcher;
+using dfg::matcher::Matcher;
 using dfg::msg::Features;
 using dfg::msg::Matches;
 using dfg::testing::NodeRunner;
@@ -105,7 +105,7 @@ TEST(Matcher, StereoMatchesAgreeWithTheCalibratedEpipolarGeometry) {
   for (int n : {1000, 2000}) {
     for (const char* backend : {"eigen", "opencv"}) {
       SCOPED_TRACE(std::string(backend) + " " + std::to_string(n));
-      auto r = NodeRunner::of<RatioMatcher>({{"backend", backend}});
+      auto r = NodeRunner::of<Matcher>({{"backend", backend}});
       const Features f0 = euroc::features(s.k0, n), f1 = euroc::features(s.k1, n);
       auto m = run_pair(r, f0, f1);
       ASSERT_TRUE(m);
@@ -149,7 +149,7 @@ TEST(Matcher, EigenGivesTheSameMatchesAsBFMatcherOnRealSift) {
       const Features fa = euroc::features(ka, n), fb = euroc::features(kb, n);
       const MatchSet want = reference(fa, fb, 0.7f);
       for (const char* backend : {"eigen", "opencv"}) {
-        auto r = NodeRunner::of<RatioMatcher>({{"backend", backend}});
+        auto r = NodeRunner::of<Matcher>({{"backend", backend}});
         auto m = run_pair(r, fa, fb);
         ASSERT_TRUE(m);
         EXPECT_EQ(as_set(m->matches), want) << backend << " " << n;
@@ -175,7 +175,7 @@ TEST(Matcher, HammingGivesTheSameMatchesAsBFMatcherOnRealOrb) {
   const MatchSet want = reference(fa, fb, 0.7f);
   EXPECT_GT(want.size(), 100u);
   for (const char* backend : {"eigen", "opencv"}) {
-    auto r = NodeRunner::of<RatioMatcher>({{"backend", backend}});
+    auto r = NodeRunner::of<Matcher>({{"backend", backend}});
     auto m = run_pair(r, fa, fb);
     ASSERT_TRUE(m);
     EXPECT_EQ(as_set(m->matches), want) << backend;
@@ -191,18 +191,18 @@ TEST(Matcher, RatioTestAndBackMatchingOnKnownDescriptors) {
   const Features a = one_d({0, 51, 3, 99, 200, 201}, 1), b = one_d({0.1f, 50, 52, 100, 150}, 2);
   for (const char* backend : {"eigen", "opencv"}) {
     SCOPED_TRACE(backend);
-    auto mutual = NodeRunner::of<RatioMatcher>({{"backend", backend}});
+    auto mutual = NodeRunner::of<Matcher>({{"backend", backend}});
     auto m = run_pair(mutual, a, b);
     ASSERT_TRUE(m);
     EXPECT_EQ(as_set(m->matches), (MatchSet{{0, 0}, {3, 3}}));
-    auto one_way = NodeRunner::of<RatioMatcher>({{"backend", backend}, {"mutual", false}});
+    auto one_way = NodeRunner::of<Matcher>({{"backend", backend}, {"mutual", false}});
     m = run_pair(one_way, a, b);
     ASSERT_TRUE(m);
     EXPECT_EQ(as_set(m->matches), (MatchSet{{0, 0}, {2, 0}, {3, 3}, {4, 4}, {5, 4}}));
     ASSERT_EQ(m->matches.size(), 5u);
     EXPECT_NEAR(m->matches[1].distance, 2.9f, 1e-5f);
     // ratio 1: b4 -> a4 (50 vs 51) passes now, a1 (an exact tie) and a2 (not mutual) stay out
-    auto loose = NodeRunner::of<RatioMatcher>({{"backend", backend}, {"ratio", 1.0}});
+    auto loose = NodeRunner::of<Matcher>({{"backend", backend}, {"ratio", 1.0}});
     m = run_pair(loose, a, b);
     EXPECT_EQ(as_set(m->matches), (MatchSet{{0, 0}, {3, 3}, {4, 4}}));
   }
@@ -210,14 +210,14 @@ TEST(Matcher, RatioTestAndBackMatchingOnKnownDescriptors) {
 
 TEST(Matcher, MaxMatchesKeepsTheSmallestDistances) {
   const Features a = one_d({0, 10, 20, 30}, 1), b = one_d({0.5f, 10.1f, 20.3f, 30.2f}, 2);
-  auto r = NodeRunner::of<RatioMatcher>({{"max_matches", 2}});
+  auto r = NodeRunner::of<Matcher>({{"max_matches", 2}});
   auto m = run_pair(r, a, b);
   ASSERT_TRUE(m);
   EXPECT_EQ(as_set(m->matches), (MatchSet{{1, 1}, {3, 3}}));
 }
 
 TEST(Matcher, ConsecutiveKeyImagesAreChained) {
-  auto r = NodeRunner::of<RatioMatcher>();
+  auto r = NodeRunner::of<Matcher>();
   r.push("features", one_d({0, 10, 20}, 1));
   r.step();
   EXPECT_TRUE(r.outputs<Matches>("matches").empty()) << "the first key image is only stored";
@@ -233,7 +233,7 @@ TEST(Matcher, ConsecutiveKeyImagesAreChained) {
 }
 
 TEST(Matcher, BadInputIsCountedNeverACrash) {
-  auto r = NodeRunner::of<RatioMatcher>();
+  auto r = NodeRunner::of<Matcher>();
   r.push("features", one_d({0, 10, 20}, 10));
   r.push("features", one_d({0, 10, 20}, 5));  // older than the previous
   Features broken = one_d({0, 10}, 11);

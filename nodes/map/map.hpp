@@ -15,10 +15,10 @@ namespace dfg::map {
 
 /// Node "map": the probabilistic occupancy map of thesis 5.1 (OctoMap), cropped to the volume of
 /// interest around the drone before each cloud is integrated.
-class OccupancyMapper final : public Node {
+class Map final : public Node {
  public:
   static void declare(Contract& c);
-  explicit OccupancyMapper(const Params& p);
+  explicit Map(const Params& p);
   void process(Context& ctx) override;
   void stop(Context& ctx) override;
 

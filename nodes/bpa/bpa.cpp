@@ -1,4 +1,4 @@
-#include "ball_pivoting_densifier.hpp"
+#include "bpa.hpp"
 
 #include <spdlog/logger.h>
 
@@ -11,37 +11,50 @@
 
 namespace dfg::bpa {
 namespace {
-bool finite(const msg::Point3f& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
-bool finite(const msg::Vec3& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
+bool finite(const msg::Point3f& p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+}
+bool finite(const msg::Vec3& p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+}
 }  // namespace
 
-void BallPivotingDensifier::declare(Contract& c) {
-  c.doc("Ball-pivoting densification (thesis 4.2.3): meshes the sparse cloud where an empty ball "
-        "of radius rho touches three points, samples the faces into a semi-dense cloud");
-  c.input<msg::PointCloud>("cloud", "sparse triangulated points in W and the camera centres that saw them");
-  c.output<msg::PointCloud>("dense_cloud",
-                            "mesh vertices, then area-uniform face samples; the input's stamp and origins");
-  c.output<msg::Mesh>("mesh", "the ball-pivoting mesh: vertices used by a face, faces towards the cameras");
-  c.param<double>("rho", 0.3, "ball radius (m): faces only where points are this dense").range(0.01, 10.0);
-  c.param<double>("spacing", 0.05,
-                  "face sampling: one point per spacing^2 of area (m); about half the map resolution")
+void Bpa::declare(Contract& c) {
+  c.doc(
+      "Ball-pivoting densification (thesis 4.2.3): meshes the sparse cloud where an empty ball "
+      "of radius rho touches three points, samples the faces into a semi-dense cloud");
+  c.input<msg::PointCloud>("cloud",
+                           "sparse triangulated points in W and the camera centres that saw them");
+  c.output<msg::PointCloud>(
+      "dense_cloud",
+      "mesh vertices, then area-uniform face samples; the input's stamp and origins");
+  c.output<msg::Mesh>("mesh",
+                      "the ball-pivoting mesh: vertices used by a face, faces towards the cameras");
+  c.param<double>("rho", 0.3, "ball radius (m): faces only where points are this dense")
+      .range(0.01, 10.0);
+  c.param<double>(
+       "spacing", 0.05,
+       "face sampling: one point per spacing^2 of area (m); about half the map resolution")
       .range(0.005, 1.0);
-  c.param<int>("max_samples", 200000, "upper bound on face samples per cloud (spacing grows beyond it)")
+  c.param<int>("max_samples", 200000,
+               "upper bound on face samples per cloud (spacing grows beyond it)")
       .range(1, 1e8);
-  c.param<bool>("use_viewpoints", true,
-                "keep only the faces whose empty side faces a camera centre (one layer per seen surface)");
-  c.param<std::string>("ply_dir", "",
-                       "folder to write bpa_<stamp>_mesh.ply and bpa_<stamp>_cloud.ply into ('' for none)");
+  c.param<bool>(
+      "use_viewpoints", true,
+      "keep only the faces whose empty side faces a camera centre (one layer per seen surface)");
+  c.param<std::string>(
+      "ply_dir", "",
+      "folder to write bpa_<stamp>_mesh.ply and bpa_<stamp>_cloud.ply into ('' for none)");
 }
 
-BallPivotingDensifier::BallPivotingDensifier(const Params& p)
+Bpa::Bpa(const Params& p)
     : rho_(p.get<double>("rho")),
       spacing_(p.get<double>("spacing")),
       max_samples_(p.get<std::int64_t>("max_samples")),
       use_viewpoints_(p.get<bool>("use_viewpoints")),
       ply_dir_(p.get<std::string>("ply_dir")) {}
 
-void BallPivotingDensifier::process(Context& ctx) {
+void Bpa::process(Context& ctx) {
   auto in = ctx.input<msg::PointCloud>("cloud");
   if (!in) return;
   if (in->points.empty()) {
@@ -56,8 +69,8 @@ void BallPivotingDensifier::process(Context& ctx) {
   if (points.size() < in->points.size()) {
     const auto bad = static_cast<std::int64_t>(in->points.size() - points.size());
     ctx.count("dropped_nan_points", bad);
-    ctx.log().warn("cloud at {:.3f} s: left out {} non-finite points of {}", to_seconds(in->stamp), bad,
-                   in->points.size());
+    ctx.log().warn("cloud at {:.3f} s: left out {} non-finite points of {}", to_seconds(in->stamp),
+                   bad, in->points.size());
   }
   std::vector<msg::Vec3> views;
   for (const auto& o : in->origins)
@@ -68,7 +81,8 @@ void BallPivotingDensifier::process(Context& ctx) {
   }
   if (points.size() < 3) {
     ctx.count("dropped_too_few_points");
-    ctx.log().warn("cloud at {:.3f} s: {} finite points, a face needs 3", to_seconds(in->stamp), points.size());
+    ctx.log().warn("cloud at {:.3f} s: {} finite points, a face needs 3", to_seconds(in->stamp),
+                   points.size());
     return;
   }
 
@@ -110,8 +124,9 @@ void BallPivotingDensifier::process(Context& ctx) {
                                         static_cast<std::size_t>(max_samples_), dense.points);
   if (sampled.capped) {
     ctx.count("samples_capped");
-    ctx.log().warn("cloud at {:.3f} s: {:.1f} m^2 of faces, sampling spacing raised to {:.3f} m (max_samples)",
-                   to_seconds(in->stamp), sampled.area, sampled.spacing);
+    ctx.log().warn(
+        "cloud at {:.3f} s: {:.1f} m^2 of faces, sampling spacing raised to {:.3f} m (max_samples)",
+        to_seconds(in->stamp), sampled.area, sampled.spacing);
   }
 
   if (!ply_dir_.empty()) {
@@ -129,4 +144,4 @@ void BallPivotingDensifier::process(Context& ctx) {
 
 }  // namespace dfg::bpa
 
-DFG_NODE(dfg::bpa::BallPivotingDensifier, "bpa")
+DFG_NODE(dfg::bpa::Bpa, "bpa")

@@ -1,4 +1,4 @@
-#include "feature_extractor.hpp"
+#include "sift.hpp"
 
 #include <spdlog/logger.h>
 
@@ -7,9 +7,9 @@
 #include <numeric>
 #include <opencv2/imgproc.hpp>
 
-namespace dfg::features {
+namespace dfg::sift {
 
-void FeatureExtractor::declare(Contract& c) {
+void Sift::declare(Contract& c) {
   c.doc(
       "Interest points + descriptors of each key image: SIFT (default), AKAZE or ORB (thesis "
       "4.2.1)");
@@ -35,7 +35,7 @@ void FeatureExtractor::declare(Contract& c) {
       .range(0, 100);
 }
 
-FeatureExtractor::FeatureExtractor(const Params& p)
+Sift::Sift(const Params& p)
     : descriptor_(p.get<std::string>("descriptor")),
       max_features_(p.get<int>("max_features")),
       mask_black_border_(p.get<bool>("mask_black_border")),
@@ -51,7 +51,7 @@ FeatureExtractor::FeatureExtractor(const Params& p)
   }
 }
 
-const cv::Mat& FeatureExtractor::black_border_mask(const cv::Mat& gray) {
+const cv::Mat& Sift::black_border_mask(const cv::Mat& gray) {
   cv::compare(gray, 0, zero_, cv::CMP_EQ);  // 255 where the pixel is 0
   if (cv::countNonZero(zero_) == 0) {
     mask_.release();
@@ -65,8 +65,8 @@ const cv::Mat& FeatureExtractor::black_border_mask(const cv::Mat& gray) {
   return mask_;
 }
 
-bool FeatureExtractor::extract(const std::shared_ptr<const msg::KeyImage>& key_image,
-                               msg::Features& out, std::string& why) {
+bool Sift::extract(const std::shared_ptr<const msg::KeyImage>& key_image, msg::Features& out,
+                   std::string& why) {
   const msg::Image& im = key_image->image;
   if (!im.consistent()) {
     why = "bad_image";
@@ -144,7 +144,7 @@ bool FeatureExtractor::extract(const std::shared_ptr<const msg::KeyImage>& key_i
   return true;
 }
 
-void FeatureExtractor::process(Context& ctx) {
+void Sift::process(Context& ctx) {
   auto key_image = ctx.input<msg::KeyImage>("key_image");
   if (!key_image) return;
   msg::Features out;
@@ -160,6 +160,6 @@ void FeatureExtractor::process(Context& ctx) {
   ctx.publish("features", std::move(out));
 }
 
-}  // namespace dfg::features
+}  // namespace dfg::sift
 
-DFG_NODE(dfg::features::FeatureExtractor, "sift")
+DFG_NODE(dfg::sift::Sift, "sift")

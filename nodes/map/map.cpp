@@ -1,39 +1,51 @@
-#include "occupancy_mapper.hpp"
+#include "map.hpp"
 
 #include <spdlog/logger.h>
 
 #include <cmath>
 #include <fstream>
 
+#include "dfg_map_io/octree_bytes.hpp"
+
 namespace dfg::map {
 namespace {
 
-bool finite(const msg::Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+bool finite(const msg::Vec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
 double probability(double log_odds) { return 1.0 / (1.0 + std::exp(-log_odds)); }
 bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 }  // namespace
 
-void OccupancyMapper::declare(Contract& c) {
-  c.doc("Occupancy map (thesis 5.1, OctoMap): crop to the volume of interest around the drone, "
-        "then insert every point as one ray from each camera centre; publishes the serialized tree");
+void Map::declare(Contract& c) {
+  c.doc(
+      "Occupancy map (thesis 5.1, OctoMap): crop to the volume of interest around the drone, "
+      "then insert every point as one ray from each camera centre; publishes the serialized tree");
   c.input<msg::PointCloud>("cloud", "semi-dense points in W and the camera centres that saw them");
-  c.input<msg::Pose>("pose", "the drone's camera pose in W; the latest one centres the volume of interest");
+  c.input<msg::Pose>("pose",
+                     "the drone's camera pose in W; the latest one centres the volume of interest");
   c.input<msg::Trigger>("reset", "clears the map (every cell unknown)").make_optional();
-  c.input<msg::Trigger>("save",
-                        "writes the map to save_path (or to the trigger's reason when it names a .bt/.ot file)")
+  c.input<msg::Trigger>(
+       "save",
+       "writes the map to save_path (or to the trigger's reason when it names a .bt/.ot file)")
       .make_optional();
-  c.output<msg::OccupancyMap>("map", "the map after each insert (and after a reset): an OctoMap .bt stream");
+  c.output<msg::OccupancyMap>(
+      "map", "the map after each insert (and after a reset): an OctoMap .bt stream");
   c.sync(Sync::kLatest, {"cloud", "pose"});
   c.param<double>("resolution", 0.1, "edge of a leaf cell (m)").range(0.01, 10.0);
-  c.param<std::vector<double>>("voi_size", std::vector<double>{5.0, 5.0, 5.0},
-                               "edges x, y, z (m, in W) of the volume of interest kept around the drone")
+  c.param<std::vector<double>>(
+       "voi_size", std::vector<double>{5.0, 5.0, 5.0},
+       "edges x, y, z (m, in W) of the volume of interest kept around the drone")
       .range(0.1, 1000.0);
-  c.param<double>("max_range", 5.0, "rays longer than this are cut and mark no end point (m)").range(0.1, 100.0);
+  c.param<double>("max_range", 5.0, "rays longer than this are cut and mark no end point (m)")
+      .range(0.1, 100.0);
   c.param<double>("l_occ", 0.4, "log-odds added to the cell holding a point").range(0.001, 10.0);
-  c.param<double>("l_free", -0.4, "log-odds added to the other cells along a ray").range(-10.0, -0.001);
+  c.param<double>("l_free", -0.4, "log-odds added to the other cells along a ray")
+      .range(-10.0, -0.001);
   c.param<double>("l_min", -1.4, "clamping: lowest log-odds of a cell").range(-20.0, -0.001);
   c.param<double>("l_max", 1.4, "clamping: highest log-odds of a cell").range(0.001, 20.0);
   c.param<double>("occupancy_threshold", 0.5,
@@ -45,12 +57,13 @@ void OccupancyMapper::declare(Contract& c) {
                        "update), insert_point_cloud (octomap's insertPointCloud per camera centre)")
       .one_of({"grid", "batch", "insert_point_cloud"});
   c.param<bool>("publish_map", true, "publish the map after each insert");
-  c.param<std::string>("save_path", "",
-                       "file (.bt: max-likelihood, .ot: with probabilities) written on 'save' and at "
-                       "shutdown ('' for none)");
+  c.param<std::string>(
+      "save_path", "",
+      "file (.bt: max-likelihood, .ot: with probabilities) written on 'save' and at "
+      "shutdown ('' for none)");
 }
 
-OccupancyMapper::OccupancyMapper(const Params& p)
+Map::Map(const Params& p)
     : resolution_(p.get<double>("resolution")),
       max_range_(p.get<double>("max_range")),
       l_occ_(p.get<double>("l_occ")),
@@ -64,15 +77,17 @@ OccupancyMapper::OccupancyMapper(const Params& p)
       publish_map_(p.get<bool>("publish_map")),
       save_path_(p.get<std::string>("save_path")) {
   const auto voi = p.get<std::vector<double>>("voi_size");
-  if (voi.size() != 3) throw ValueError("parameter 'voi_size': expected 3 edges (x, y, z), got " +
-                                        std::to_string(voi.size()));
+  if (voi.size() != 3)
+    throw ValueError("parameter 'voi_size': expected 3 edges (x, y, z), got " +
+                     std::to_string(voi.size()));
   for (int a = 0; a < 3; ++a) voi_size_[a] = voi[a];
   tree_ = make_tree();
 }
 
-std::unique_ptr<LocalOcTree> OccupancyMapper::make_tree() const {
+std::unique_ptr<LocalOcTree> Map::make_tree() const {
   auto t = std::make_unique<LocalOcTree>(resolution_);
-  // octomap takes the sensor model as probabilities: logodds(p_hit) = l_occ, logodds(p_miss) = l_free
+  // octomap takes the sensor model as probabilities: logodds(p_hit) = l_occ, logodds(p_miss) =
+  // l_free
   t->setProbHit(probability(l_occ_));
   t->setProbMiss(probability(l_free_));
   t->setClampingThresMin(probability(l_min_));
@@ -81,7 +96,7 @@ std::unique_ptr<LocalOcTree> OccupancyMapper::make_tree() const {
   return t;
 }
 
-void OccupancyMapper::process(Context& ctx) {
+void Map::process(Context& ctx) {
   const auto trigger = ctx.trigger();
   if (trigger == "cloud") {
     auto cloud = ctx.input<msg::PointCloud>("cloud");
@@ -101,14 +116,15 @@ void OccupancyMapper::process(Context& ctx) {
     if (t && (ends_with(t->reason, ".bt") || ends_with(t->reason, ".ot"))) path = t->reason;
     if (path.empty()) {
       ctx.count("save_failed");
-      ctx.log().warn("save requested but no save_path is set and the trigger names no .bt/.ot file");
+      ctx.log().warn(
+          "save requested but no save_path is set and the trigger names no .bt/.ot file");
       return;
     }
     save(ctx, path);
   }
 }
 
-void OccupancyMapper::integrate(Context& ctx, const msg::PointCloud& cloud, const msg::Pose* pose) {
+void Map::integrate(Context& ctx, const msg::PointCloud& cloud, const msg::Pose* pose) {
   const double stamp_s = to_seconds(cloud.stamp);
   if (pose) {
     if (finite(pose->T.t)) {
@@ -145,25 +161,32 @@ void OccupancyMapper::integrate(Context& ctx, const msg::PointCloud& cloud, cons
   if (bad_origins > 0) ctx.count("dropped_bad_origins", bad_origins);
   if (origins.empty()) {
     ctx.count("dropped_no_origins");
-    ctx.log().warn("cloud at {:.3f} s has no usable camera centre (non-finite or beyond the map's "
-                   "+-{:.0f} m): no ray to insert", stamp_s, extent);
+    ctx.log().warn(
+        "cloud at {:.3f} s has no usable camera centre (non-finite or beyond the map's "
+        "+-{:.0f} m): no ray to insert",
+        stamp_s, extent);
     return;
   }
   octomap::Pointcloud points;
   points.reserve(cloud.points.size());
   std::int64_t bad = 0, beyond = 0;
   for (const auto& p : cloud.points) {
-    if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))) ++bad;
-    else if (!in_extent(p.x, p.y, p.z)) ++beyond;
-    else points.push_back(p.x, p.y, p.z);
+    if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)))
+      ++bad;
+    else if (!in_extent(p.x, p.y, p.z))
+      ++beyond;
+    else
+      points.push_back(p.x, p.y, p.z);
   }
   if (bad > 0) {
     ctx.count("dropped_nan_points", bad);
-    ctx.log().warn("cloud at {:.3f} s: left out {} non-finite points of {}", stamp_s, bad, cloud.points.size());
+    ctx.log().warn("cloud at {:.3f} s: left out {} non-finite points of {}", stamp_s, bad,
+                   cloud.points.size());
   }
   if (beyond > 0) {
     ctx.count("dropped_out_of_extent_points", beyond);
-    ctx.log().warn("cloud at {:.3f} s: left out {} points beyond the map's +-{:.0f} m", stamp_s, beyond, extent);
+    ctx.log().warn("cloud at {:.3f} s: left out {} points beyond the map's +-{:.0f} m", stamp_s,
+                   beyond, extent);
   }
   if (points.size() == 0) {
     ctx.count("dropped_empty");
@@ -193,9 +216,10 @@ void OccupancyMapper::integrate(Context& ctx, const msg::PointCloud& cloud, cons
                                       o.y() <= hi.y() && o.z() >= lo.z() && o.z() <= hi.z());
   if (!seen_from_voi) {
     ctx.count("dropped_far_from_pose");
-    ctx.log().warn("cloud at {:.3f} s was seen from ({:.2f}, {:.2f}, {:.2f}), outside the volume of "
-                   "interest around the drone at ({:.2f}, {:.2f}, {:.2f}): not inserted",
-                   stamp_s, origins[0].x(), origins[0].y(), origins[0].z(), centre.x, centre.y, centre.z);
+    ctx.log().warn(
+        "cloud at {:.3f} s was seen from ({:.2f}, {:.2f}, {:.2f}), outside the volume of "
+        "interest around the drone at ({:.2f}, {:.2f}, {:.2f}): not inserted",
+        stamp_s, origins[0].x(), origins[0].y(), origins[0].z(), centre.x, centre.y, centre.z);
     return;
   }
 
@@ -208,12 +232,12 @@ void OccupancyMapper::integrate(Context& ctx, const msg::PointCloud& cloud, cons
   publish(ctx, map_stamp_);
 }
 
-void OccupancyMapper::publish(Context& ctx, Nanos stamp) {
+void Map::publish(Context& ctx, Nanos stamp) {
   if (!publish_map_) return;
   msg::OccupancyMap m;
   m.stamp = stamp;
   m.resolution = tree_->getResolution();
-  if (tree_->size() > 0) m.data = tree_->to_binary();
+  if (tree_->size() > 0) m.data = map_io::tree_to_bytes(*tree_);
   const CellCounts counts = tree_->count_cells();
   m.occupied_cells = counts.occupied;
   m.free_cells = counts.free;
@@ -223,13 +247,13 @@ void OccupancyMapper::publish(Context& ctx, Nanos stamp) {
   ctx.publish("map", std::move(m));
 }
 
-bool OccupancyMapper::save(Context& ctx, const std::string& path) {
+bool Map::save(Context& ctx, const std::string& path) {
   bool ok = false;
   if (ends_with(path, ".ot")) {
     ok = tree_->write(path);  // full probabilities
   } else {
     std::ofstream f(path, std::ios::binary);
-    ok = f && tree_->write_bt(f);
+    ok = f && map_io::write_bt(*tree_, f);
   }
   if (!ok) {
     ctx.count("save_failed");
@@ -241,10 +265,10 @@ bool OccupancyMapper::save(Context& ctx, const std::string& path) {
   return true;
 }
 
-void OccupancyMapper::stop(Context& ctx) {
+void Map::stop(Context& ctx) {
   if (!save_path_.empty()) save(ctx, save_path_);
 }
 
 }  // namespace dfg::map
 
-DFG_NODE(dfg::map::OccupancyMapper, "map")
+DFG_NODE(dfg::map::Map, "map")

@@ -14,10 +14,10 @@ namespace dfg::five_point {
 /// Essential matrix by the five-point algorithm inside a robust estimator
 /// (cv::findEssentialMat), relative pose by cv::recoverPose, scale from the prior camera
 /// centres' distance; emits the refined second camera P2' = P1 composed with [R|t].
-class RelativePoseRefiner final : public Node {
+class FivePoint final : public Node {
  public:
   static void declare(Contract& c);
-  explicit RelativePoseRefiner(const Params& p);
+  explicit FivePoint(const Params& p);
   void process(Context& ctx) override;
 
   /// The core of process(): fills `out` (always, the prior when refinement fails) and returns

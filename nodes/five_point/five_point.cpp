@@ -1,4 +1,4 @@
-#include "relative_pose_refiner.hpp"
+#include "five_point.hpp"
 
 #include <spdlog/logger.h>
 
@@ -44,7 +44,7 @@ bool normalized(const msg::Features& f, const std::vector<msg::Match>& m, bool f
 
 }  // namespace
 
-void RelativePoseRefiner::declare(Contract& c) {
+void FivePoint::declare(Contract& c) {
   c.doc(
       "Refines the later key image's pose from the matches: five-point essential matrix + robust "
       "estimator, "
@@ -92,7 +92,7 @@ void RelativePoseRefiner::declare(Contract& c) {
       .range(0.0, 100.0);
 }
 
-RelativePoseRefiner::RelativePoseRefiner(const Params& p)
+FivePoint::FivePoint(const Params& p)
     : refinement_(p.get<std::string>("refinement") == "none"           ? Refinement::kNone
                   : p.get<std::string>("refinement") == "imu_anchored" ? Refinement::kImuAnchored
                                                                        : Refinement::kFivePoint),
@@ -108,14 +108,14 @@ RelativePoseRefiner::RelativePoseRefiner(const Params& p)
       refine_iterations_(p.get<int>("refine_iterations")),
       min_baseline_(p.get<double>("min_baseline")) {}
 
-double RelativePoseRefiner::threshold(const msg::Matches& m) const {
+double FivePoint::threshold(const msg::Matches& m) const {
   const auto& c1 = m.first->key_image->image.camera;
   const auto& c2 = m.second->key_image->image.camera;
   return threshold_px_ / ((c1.fx + c1.fy + c2.fx + c2.fy) / 4.0);
 }
 
-int RelativePoseRefiner::sampson_mask(const Eigen::Matrix3d& E, double thr,
-                                      std::vector<std::uint8_t>& mask) const {
+int FivePoint::sampson_mask(const Eigen::Matrix3d& E, double thr,
+                            std::vector<std::uint8_t>& mask) const {
   mask.assign(x1_.size(), 0);
   int n = 0;
   for (std::size_t k = 0; k < x1_.size(); ++k) {
@@ -126,8 +126,7 @@ int RelativePoseRefiner::sampson_mask(const Eigen::Matrix3d& E, double thr,
   return n;
 }
 
-void RelativePoseRefiner::prior_mask(const RigidPose& p1, const RigidPose& p2,
-                                     msg::RelativePose& out) const {
+void FivePoint::prior_mask(const RigidPose& p1, const RigidPose& p2, msg::RelativePose& out) const {
   // refinement: none asks for the prior's matches within prior_gate_px (the prior is not
   // corrected, so its own error must fit); otherwise those within the inlier threshold
   const double px = refinement_ == Refinement::kNone ? prior_gate_px_ : threshold_px_;
@@ -144,8 +143,8 @@ void RelativePoseRefiner::prior_mask(const RigidPose& p1, const RigidPose& p2,
                              threshold(*out.matches) * px / threshold_px_, out.inlier_mask);
 }
 
-std::string RelativePoseRefiner::refine(const std::shared_ptr<const msg::Matches>& m,
-                                        msg::RelativePose& out, std::string& detail) {
+std::string FivePoint::refine(const std::shared_ptr<const msg::Matches>& m, msg::RelativePose& out,
+                              std::string& detail) {
   auto fail = [&](const char* counter, std::string why) {
     detail = std::move(why);
     return std::string(counter);
@@ -244,9 +243,9 @@ std::string RelativePoseRefiner::refine(const std::shared_ptr<const msg::Matches
 }
 
 template <class Unrefined>
-std::string RelativePoseRefiner::accept(const RigidPose& p1, double baseline,
-                                        const Eigen::Matrix3d& Rr, const Eigen::Vector3d& tr,
-                                        double thr, msg::RelativePose& out, Unrefined&& unrefined) {
+std::string FivePoint::accept(const RigidPose& p1, double baseline, const Eigen::Matrix3d& Rr,
+                              const Eigen::Vector3d& tr, double thr, msg::RelativePose& out,
+                              Unrefined&& unrefined) {
   const std::size_t n = a_.size();
   const Eigen::Matrix3d Er = cross_matrix(tr) * Rr;
   int inliers = 0;
@@ -273,9 +272,9 @@ std::string RelativePoseRefiner::accept(const RigidPose& p1, double baseline,
 }
 
 template <class Unrefined>
-std::string RelativePoseRefiner::anchored(const RigidPose& p1, const RigidPose& p2, double baseline,
-                                          const msg::Matches& m, msg::RelativePose& out,
-                                          Unrefined&& unrefined) {
+std::string FivePoint::anchored(const RigidPose& p1, const RigidPose& p2, double baseline,
+                                const msg::Matches& m, msg::RelativePose& out,
+                                Unrefined&& unrefined) {
   // Why not the robust estimator here: between key images B_min apart with the obstacle several
   // metres away, the matches hardly separate a small rotation from a translation (the
   // bas-relief ambiguity), and the five-point estimate was measured 2.6-3.2 deg and up to 130
@@ -319,7 +318,7 @@ std::string RelativePoseRefiner::anchored(const RigidPose& p1, const RigidPose& 
   return accept(p1, baseline, R, t, thr, out, unrefined);
 }
 
-void RelativePoseRefiner::process(Context& ctx) {
+void FivePoint::process(Context& ctx) {
   auto m = ctx.input<msg::Matches>("matches");
   if (!m) return;
   msg::RelativePose out;
@@ -338,4 +337,4 @@ void RelativePoseRefiner::process(Context& ctx) {
 
 }  // namespace dfg::five_point
 
-DFG_NODE(dfg::five_point::RelativePoseRefiner, "five_point")
+DFG_NODE(dfg::five_point::FivePoint, "five_point")

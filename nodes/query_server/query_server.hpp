@@ -1,6 +1,7 @@
 #pragma once
 #include <octomap/OcTree.h>
 
+#include <memory>
 #include <optional>
 
 #include "check_rectangle.hpp"
@@ -9,18 +10,18 @@
 #include "dfg/msg/pose.hpp"
 #include "dfg/node.hpp"
 
-namespace dfg::query {
+namespace dfg::query_server {
 
 /// Node "query_server": the map-query service of thesis 5.1 (collision check rectangle, hit rate
 /// and median hit distance), on its own copy of the latest occupancy map.
-class MapQueryServer final : public Node {
+class QueryServer final : public Node {
  public:
   static void declare(Contract& c);
-  explicit MapQueryServer(const Params& p);
+  explicit QueryServer(const Params& p);
   void process(Context& ctx) override;
   msg::MapQueryResult check(Context& ctx, const msg::MapQuery& query);
 
-  const octomap::OcTree& tree() const { return tree_; }
+  const octomap::OcTree& tree() const { return *tree_; }
 
  private:
   void load_map(Context& ctx, const msg::OccupancyMap& map);
@@ -30,7 +31,7 @@ class MapQueryServer final : public Node {
   double spacing_;
   RectangleFrame frame_;
   std::int64_t max_rays_;
-  octomap::OcTree tree_{0.1};
+  std::unique_ptr<octomap::OcTree> tree_ = std::make_unique<octomap::OcTree>(0.1);
   bool have_map_ = false;
   Nanos map_stamp_ = 0;
   msg::Vec3 voi_center_, voi_size_;
@@ -38,4 +39,4 @@ class MapQueryServer final : public Node {
   bool outside_map_ = false;  // the last query's pose was outside the map's volume (log on change)
 };
 
-}  // namespace dfg::query
+}  // namespace dfg::query_server

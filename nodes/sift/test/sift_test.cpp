@@ -10,12 +10,12 @@
 
 #include "dfg/plugin.hpp"
 #include "dfg/testing.hpp"
-#include "feature_extractor.hpp"
+#include "sift.hpp"
 
-using dfg::features::FeatureExtractor;
 using dfg::msg::Features;
 using dfg::msg::Image;
 using dfg::msg::KeyImage;
+using dfg::sift::Sift;
 using dfg::testing::NodeRunner;
 
 namespace {
@@ -96,7 +96,7 @@ double shift_agreement(const Features& a, const Features& b, float dx, float dy,
 TEST(Sift, RealImageGivesCappedFeaturesWithTheKeyImageAndItsStamp) {
   const cv::Mat img = load_gray();
   REQUIRE_DATA(img);
-  auto r = NodeRunner::of<FeatureExtractor>({{"max_features", 800}});
+  auto r = NodeRunner::of<Sift>({{"max_features", 800}});
   auto in = std::make_shared<const KeyImage>(key_image(img, 1403715273262142976));
   r.push("key_image", in);
   r.step();
@@ -129,7 +129,7 @@ TEST(Sift, KeypointsFollowAKnownShiftOfTheImage) {
       {"sift", 0.97}, {"akaze", 0.97}, {"orb", 0.85}};
   for (const auto& [d, min_agree] : cases) {
     SCOPED_TRACE(d);
-    auto r = NodeRunner::of<FeatureExtractor>({{"descriptor", d}});
+    auto r = NodeRunner::of<Sift>({{"descriptor", d}});
     auto fa = run_one(r, a, 1);
     auto fb = run_one(r, b, 2);
     ASSERT_TRUE(fa && fb);
@@ -144,14 +144,14 @@ TEST(Sift, KeypointsFollowAKnownShiftOfTheImage) {
 TEST(Sift, BinaryDescriptorsHaveTheirSizes) {
   const cv::Mat img = load_gray();
   REQUIRE_DATA(img);
-  auto orb = NodeRunner::of<FeatureExtractor>({{"descriptor", "orb"}, {"max_features", 500}});
+  auto orb = NodeRunner::of<Sift>({{"descriptor", "orb"}, {"max_features", 500}});
   auto fo = run_one(orb, img);
   ASSERT_TRUE(fo);
   EXPECT_EQ(fo->descriptor_type, Features::DescriptorType::kBinary);
   EXPECT_EQ(fo->descriptor_size, 32);
   EXPECT_LE(fo->keypoints.size(), 500u);
   EXPECT_EQ(fo->descriptors_u8.size(), fo->keypoints.size() * 32);
-  auto akaze = NodeRunner::of<FeatureExtractor>({{"descriptor", "akaze"}, {"max_features", 400}});
+  auto akaze = NodeRunner::of<Sift>({{"descriptor", "akaze"}, {"max_features", 400}});
   auto fa = run_one(akaze, img);
   ASSERT_TRUE(fa);
   EXPECT_EQ(fa->descriptor_size, 61);
@@ -162,7 +162,7 @@ TEST(Sift, BinaryDescriptorsHaveTheirSizes) {
 TEST(Sift, ColourAndPaddedRowsGiveTheSameKeypointsAsGray) {
   const cv::Mat img = load_gray();
   REQUIRE_DATA(img);
-  auto r = NodeRunner::of<FeatureExtractor>();
+  auto r = NodeRunner::of<Sift>();
   auto fg = run_one(r, img, 1);
   cv::Mat bgr;
   cv::cvtColor(img, bgr, cv::COLOR_GRAY2BGR);
@@ -207,8 +207,8 @@ TEST(Sift, BlackBorderOfUndistortionIsMasked) {
       n += near_zero.at<std::uint8_t>(cvRound(k.y), cvRound(k.x)) != 0;
     return n;
   };
-  auto masked = NodeRunner::of<FeatureExtractor>({{"black_border_margin_px", 6}});
-  auto unmasked = NodeRunner::of<FeatureExtractor>({{"mask_black_border", false}});
+  auto masked = NodeRunner::of<Sift>({{"black_border_margin_px", 6}});
+  auto unmasked = NodeRunner::of<Sift>({{"mask_black_border", false}});
   auto fm = run_one(masked, und);
   auto fu = run_one(unmasked, und);
   ASSERT_TRUE(fm && fu);
@@ -220,7 +220,7 @@ TEST(Sift, BlackBorderOfUndistortionIsMasked) {
 }
 
 TEST(Sift, BadInputIsCountedAndNeverPublished) {
-  auto r = NodeRunner::of<FeatureExtractor>();
+  auto r = NodeRunner::of<Sift>();
   KeyImage empty;
   empty.stamp = 1;
   r.push("key_image", empty);
@@ -250,7 +250,7 @@ TEST(Sift, BadInputIsCountedAndNeverPublished) {
 // BGR image 718591188 px wide passed the check (undefined behaviour; in practice a wrapped row
 // size) and was wrapped in a cv::Mat larger than its buffer.
 TEST(Sift, FuzzHugeWidthOverflowingTheRowSizeIsABadImage) {
-  auto r = NodeRunner::of<FeatureExtractor>();
+  auto r = NodeRunner::of<Sift>();
   KeyImage k;
   k.stamp = 1;
   k.image.encoding = Image::Encoding::kBgr8;
@@ -265,8 +265,8 @@ TEST(Sift, FuzzHugeWidthOverflowingTheRowSizeIsABadImage) {
 }
 
 TEST(Sift, ParametersAreCheckedLikeTheGraphLoader) {
-  EXPECT_THROW(NodeRunner::of<FeatureExtractor>({{"descriptor", "surf"}}), dfg::ValueError);
-  EXPECT_THROW(NodeRunner::of<FeatureExtractor>({{"max_features", 0}}), dfg::ValueError);
+  EXPECT_THROW(NodeRunner::of<Sift>({{"descriptor", "surf"}}), dfg::ValueError);
+  EXPECT_THROW(NodeRunner::of<Sift>({{"max_features", 0}}), dfg::ValueError);
 }
 
 TEST(Plugin, LoadsThroughTheCatalogWithItsContract) {

@@ -1,0 +1,46 @@
+#include "dfg_map_io/octree_bytes.hpp"
+
+#include <sstream>
+#include <string>
+
+#include "dfg_map_io/bt_check.hpp"
+
+namespace dfg::map_io {
+
+std::unique_ptr<octomap::OcTree> tree_from_bytes(const std::vector<std::uint8_t>& bytes) {
+  const BtCheck check = check_bt_bytes(bytes);
+  if (!check.ok) throw BadTreeBytes("not a valid OctoMap binary tree: " + check.error);
+  auto tree = std::make_unique<octomap::OcTree>(check.resolution);
+  // An empty tree has no node bytes at all, and readBinaryData() would read a root from them.
+  if (check.nodes == 0) return tree;
+  // The header is read above; readBinaryData() reads the tree bits only (readBinary() would
+  // parse the header again and print "Reading binary octree type ..." to stdout).
+  std::istringstream s(
+      std::string(bytes.begin() + static_cast<std::ptrdiff_t>(check.data_offset), bytes.end()),
+      std::ios::binary);
+  if (!tree->readBinaryData(s) || tree->size() != check.nodes)
+    throw BadTreeBytes("OctoMap could not read the tree bits of a checked binary tree");
+  return tree;
+}
+
+bool write_bt(const octomap::OcTree& tree, std::ostream& out) {
+  // the header of octomap 1.9's AbstractOccupancyOcTree::writeBinaryConst, line for line (its
+  // first line is the protected AbstractOccupancyOcTree::binaryFileHeader)
+  out << "# Octomap OcTree binary file\n"
+      << "# (feel free to add / change comments, but leave the first line as it is!)\n#\n"
+      << "id " << tree.getTreeType() << "\n"
+      << "size " << tree.size() << "\n"
+      << "res " << tree.getResolution() << "\n"
+      << "data\n";
+  tree.writeBinaryData(out);
+  return out.good();
+}
+
+std::vector<std::uint8_t> tree_to_bytes(const octomap::OcTree& tree) {
+  std::ostringstream s(std::ios::binary);
+  write_bt(tree, s);
+  const std::string bytes = s.str();
+  return std::vector<std::uint8_t>(bytes.begin(), bytes.end());
+}
+
+}  // namespace dfg::map_io

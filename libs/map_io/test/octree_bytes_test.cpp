@@ -1,0 +1,129 @@
+// tree_from_bytes / write_bt / tree_to_bytes: a tree comes back cell for cell from its bytes; bad
+// bytes (empty, truncated, garbage) throw BadTreeBytes saying what is wrong; the writer writes
+// what octomap writes, without octomap's output on stderr.
+#include <gtest/gtest.h>
+
+#include <octomap/OcTree.h>
+
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "dfg_map_io/octree_bytes.hpp"
+
+using dfg::map_io::BadTreeBytes;
+using dfg::map_io::tree_from_bytes;
+using dfg::map_io::tree_to_bytes;
+
+namespace {
+
+// Free space, an occupied wall and scattered occupied cells; pruned where blocks agree.
+octomap::OcTree scene(double res) {
+  octomap::OcTree t(res);
+  for (double x = -1; x < 1; x += res)
+    for (double y = -1; y < 1; y += res)
+      for (double z = 0; z < 2.1; z += res) t.updateNode(x, y, z, z >= 2.0);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-3, 3);
+  for (int i = 0; i < 500; ++i) t.updateNode(u(rng), u(rng), u(rng), true);
+  t.updateInnerOccupancy();
+  t.prune();
+  return t;
+}
+
+// The error of tree_from_bytes, "" when it read a tree.
+std::string error_of(const std::vector<std::uint8_t>& bytes) {
+  try {
+    tree_from_bytes(bytes);
+    return "";
+  } catch (const BadTreeBytes& e) {
+    return e.what();
+  }
+}
+
+std::size_t tree_start(const std::vector<std::uint8_t>& b) {
+  return std::string(b.begin(), b.end()).find("\ndata\n") + 6;
+}
+
+}  // namespace
+
+TEST(OctreeBytes, AValidMapComesBackCellForCell) {
+  for (double res : {0.1, 0.2}) {
+    const auto t = scene(res);
+    const auto back = tree_from_bytes(tree_to_bytes(t));
+    ASSERT_NE(back, nullptr);
+    EXPECT_DOUBLE_EQ(back->getResolution(), res);
+    EXPECT_EQ(back->size(), t.size());
+    std::size_t leaves = 0;
+    for (auto it = t.begin_leafs(), end = t.end_leafs(); it != end; ++it, ++leaves) {
+      const auto* n = back->search(it.getKey(), it.getDepth());
+      ASSERT_NE(n, nullptr) << it.getCoordinate();
+      EXPECT_EQ(back->isNodeOccupied(n), t.isNodeOccupied(*it)) << it.getCoordinate();
+    }
+    EXPECT_GT(leaves, 500u);
+  }
+}
+
+TEST(OctreeBytes, AnEmptyTreeComesBackEmpty) {
+  const auto back = tree_from_bytes(tree_to_bytes(octomap::OcTree(0.05)));
+  EXPECT_EQ(back->size(), 0u);
+  EXPECT_EQ(back->getRoot(), nullptr);
+  EXPECT_DOUBLE_EQ(back->getResolution(), 0.05);
+}
+
+TEST(OctreeBytes, EmptyBytesAreNoTree) {
+  EXPECT_THROW(tree_from_bytes({}), BadTreeBytes);
+  EXPECT_EQ(error_of({}), "not a valid OctoMap binary tree: no bytes");
+}
+
+TEST(OctreeBytes, TruncatedBytesSayWhereTheyEnd) {
+  const auto good = tree_to_bytes(scene(0.1));
+  ASSERT_EQ(error_of(good), "");
+  auto cut = good;
+  cut.resize(cut.size() - 5);
+  EXPECT_EQ(error_of(cut), "not a valid OctoMap binary tree: data ends inside the tree");
+  cut.resize(tree_start(good) - 2);
+  EXPECT_EQ(error_of(cut), "not a valid OctoMap binary tree: header ends before 'data'");
+}
+
+TEST(OctreeBytes, GarbageIsRefusedBeforeOctomapReadsIt) {
+  EXPECT_EQ(error_of(std::vector<std::uint8_t>(1000, 0xFF)),
+            "not a valid OctoMap binary tree: not an OctoMap binary tree (first line)");
+  const std::string text = "hello\nworld\n";
+  EXPECT_EQ(error_of({text.begin(), text.end()}),
+            "not a valid OctoMap binary tree: not an OctoMap binary tree (first line)");
+  // a good header over bits that would make octomap recurse past its leaf level
+  auto deep = tree_to_bytes(scene(0.1));
+  for (std::size_t i = tree_start(deep); i < deep.size(); ++i) deep[i] = 0xFF;
+  EXPECT_EQ(error_of(deep), "not a valid OctoMap binary tree: inner node at the leaf level");
+  // random bits under the header: refused or read, never a crash (ASan/UBSan builds check it)
+  std::mt19937 rng(17);
+  const auto good = tree_to_bytes(scene(0.1));
+  int refused = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    auto b = good;
+    for (int k = 0; k < 4; ++k) {
+      const std::size_t i = tree_start(b) + rng() % (b.size() - tree_start(b));
+      b[i] = static_cast<std::uint8_t>(rng());
+    }
+    if (!error_of(b).empty()) ++refused;
+  }
+  EXPECT_GT(refused, 100);
+}
+
+TEST(OctreeBytes, WritesWhatOctomapWritesWithoutItsStderrOutput) {
+  const auto t = scene(0.1);
+  std::ostringstream octomap_out(std::ios::binary);
+  ASSERT_TRUE(t.writeBinaryConst(octomap_out));
+  testing::internal::CaptureStderr();
+  testing::internal::CaptureStdout();
+  std::ostringstream ours(std::ios::binary);
+  EXPECT_TRUE(dfg::map_io::write_bt(t, ours));
+  const auto bytes = tree_to_bytes(t);
+  tree_from_bytes(bytes);  // reading prints nothing either
+  EXPECT_EQ(testing::internal::GetCapturedStdout(), "");
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+  EXPECT_EQ(ours.str(), octomap_out.str());
+  EXPECT_EQ(std::string(bytes.begin(), bytes.end()), octomap_out.str());
+}
