@@ -9,20 +9,13 @@
 #include <vector>
 
 #include "dfg_map_io/bt_check.hpp"
+#include "test_trees.hpp"
 
 using dfg::map_io::check_bt_bytes;
+using dfg::map_io::test::scene;
+using dfg::map_io::test::tree_start;
 
 namespace {
-
-// Free space with a wall behind it, pruned (so some inner nodes stand for whole blocks).
-octomap::OcTree wall_tree(double res) {
-  octomap::OcTree t(res);
-  for (double x = -1; x < 1; x += res)
-    for (double y = -1; y < 1; y += res)
-      for (double z = 0; z < 2.1; z += res) t.updateNode(x, y, z, z >= 2.0);
-  t.prune();
-  return t;
-}
 
 // octomap's own writer (it prints " done." to stderr; fine in a test)
 std::vector<std::uint8_t> octomap_bytes(const octomap::OcTree& t) {
@@ -34,15 +27,11 @@ std::vector<std::uint8_t> octomap_bytes(const octomap::OcTree& t) {
 
 std::vector<std::uint8_t> bytes_of(const std::string& s) { return {s.begin(), s.end()}; }
 
-std::size_t tree_start(const std::vector<std::uint8_t>& b) {
-  return std::string(b.begin(), b.end()).find("\ndata\n") + 6;
-}
-
 }  // namespace
 
 TEST(BtCheck, AcceptsTreesWrittenByOctomap) {
   for (double res : {0.1, 0.25}) {
-    const auto t = wall_tree(res);
+    const auto t = scene(res);
     const auto bytes = octomap_bytes(t);
     const auto c = check_bt_bytes(bytes);
     ASSERT_TRUE(c.ok) << c.error;
@@ -91,7 +80,7 @@ TEST(BtCheck, RefusesBrokenHeaders) {
 }
 
 TEST(BtCheck, RefusesTruncatedTrees) {
-  const auto good = octomap_bytes(wall_tree(0.1));
+  const auto good = octomap_bytes(scene(0.1));
   for (std::size_t cut : {std::size_t{1}, std::size_t{3}, good.size() - tree_start(good)}) {
     auto b = good;
     b.resize(b.size() - cut);
@@ -105,7 +94,7 @@ TEST(BtCheck, RefusesTruncatedTrees) {
 }
 
 TEST(BtCheck, RefusesGarbageTreeBits) {
-  const auto good = octomap_bytes(wall_tree(0.1));
+  const auto good = octomap_bytes(scene(0.1));
   // every byte after the header says "inner node": a subtree deeper than the 16 levels
   auto deep = good;
   for (std::size_t i = tree_start(good); i < deep.size(); ++i) deep[i] = 0xFF;
@@ -120,7 +109,7 @@ TEST(BtCheck, RefusesGarbageTreeBits) {
 }
 
 TEST(BtCheck, RefusesANodeCountOtherThanTheHeaders) {
-  const auto t = wall_tree(0.1);
+  const auto t = scene(0.1);
   auto text = [&](long long size) {
     auto b = octomap_bytes(t);
     std::string s(b.begin(), b.end());

@@ -11,26 +11,15 @@
 #include <vector>
 
 #include "dfg_map_io/octree_bytes.hpp"
+#include "test_trees.hpp"
 
 using dfg::map_io::BadTreeBytes;
 using dfg::map_io::tree_from_bytes;
 using dfg::map_io::tree_to_bytes;
+using dfg::map_io::test::scene;
+using dfg::map_io::test::tree_start;
 
 namespace {
-
-// Free space, an occupied wall and scattered occupied cells; pruned where blocks agree.
-octomap::OcTree scene(double res) {
-  octomap::OcTree t(res);
-  for (double x = -1; x < 1; x += res)
-    for (double y = -1; y < 1; y += res)
-      for (double z = 0; z < 2.1; z += res) t.updateNode(x, y, z, z >= 2.0);
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> u(-3, 3);
-  for (int i = 0; i < 500; ++i) t.updateNode(u(rng), u(rng), u(rng), true);
-  t.updateInnerOccupancy();
-  t.prune();
-  return t;
-}
 
 // The error of tree_from_bytes, "" when it read a tree.
 std::string error_of(const std::vector<std::uint8_t>& bytes) {
@@ -42,15 +31,11 @@ std::string error_of(const std::vector<std::uint8_t>& bytes) {
   }
 }
 
-std::size_t tree_start(const std::vector<std::uint8_t>& b) {
-  return std::string(b.begin(), b.end()).find("\ndata\n") + 6;
-}
-
 }  // namespace
 
 TEST(OctreeBytes, AValidMapComesBackCellForCell) {
   for (double res : {0.1, 0.2}) {
-    const auto t = scene(res);
+    const auto t = scene(res, 500);
     const auto back = tree_from_bytes(tree_to_bytes(t));
     ASSERT_NE(back, nullptr);
     EXPECT_DOUBLE_EQ(back->getResolution(), res);
@@ -78,7 +63,7 @@ TEST(OctreeBytes, EmptyBytesAreNoTree) {
 }
 
 TEST(OctreeBytes, TruncatedBytesSayWhereTheyEnd) {
-  const auto good = tree_to_bytes(scene(0.1));
+  const auto good = tree_to_bytes(scene(0.1, 500));
   ASSERT_EQ(error_of(good), "");
   auto cut = good;
   cut.resize(cut.size() - 5);
@@ -94,12 +79,12 @@ TEST(OctreeBytes, GarbageIsRefusedBeforeOctomapReadsIt) {
   EXPECT_EQ(error_of({text.begin(), text.end()}),
             "not a valid OctoMap binary tree: not an OctoMap binary tree (first line)");
   // a good header over bits that would make octomap recurse past its leaf level
-  auto deep = tree_to_bytes(scene(0.1));
+  auto deep = tree_to_bytes(scene(0.1, 500));
   for (std::size_t i = tree_start(deep); i < deep.size(); ++i) deep[i] = 0xFF;
   EXPECT_EQ(error_of(deep), "not a valid OctoMap binary tree: inner node at the leaf level");
   // random bits under the header: refused or read, never a crash (ASan/UBSan builds check it)
   std::mt19937 rng(17);
-  const auto good = tree_to_bytes(scene(0.1));
+  const auto good = tree_to_bytes(scene(0.1, 500));
   int refused = 0;
   for (int trial = 0; trial < 200; ++trial) {
     auto b = good;
@@ -113,7 +98,7 @@ TEST(OctreeBytes, GarbageIsRefusedBeforeOctomapReadsIt) {
 }
 
 TEST(OctreeBytes, WritesWhatOctomapWritesWithoutItsStderrOutput) {
-  const auto t = scene(0.1);
+  const auto t = scene(0.1, 500);
   std::ostringstream octomap_out(std::ios::binary);
   ASSERT_TRUE(t.writeBinaryConst(octomap_out));
   testing::internal::CaptureStderr();
