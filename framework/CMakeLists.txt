@@ -14,7 +14,12 @@ add_library(dfg_framework SHARED
   src/input_set.cpp
   src/params_resolve.cpp
   src/testing.cpp
-  src/executor.cpp
+  src/executor/executor.cpp
+  src/executor/node_context.cpp
+  src/executor/live_scheduler.cpp
+  src/executor/deterministic_scheduler.cpp
+  src/executor/trace_writer.cpp
+  src/executor/metrics_format.cpp
 )
 add_library(dfg::framework ALIAS dfg_framework)
 set_target_properties(dfg_framework PROPERTIES OUTPUT_NAME dfg VERSION ${PROJECT_VERSION} SOVERSION 0
@@ -22,7 +27,7 @@ set_target_properties(dfg_framework PROPERTIES OUTPUT_NAME dfg VERSION ${PROJECT
 target_include_directories(dfg_framework PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_include_directories(dfg_framework PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_include_directories(dfg_framework PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated src)
 target_link_libraries(dfg_framework
   PUBLIC spdlog::spdlog Threads::Threads
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
