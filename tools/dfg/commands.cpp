@@ -1,26 +1,13 @@
 #include "commands.hpp"
 
-#include <pthread.h>
-#include <signal.h>
-
-#include <cerrno>
 #include <cstdio>
-#include <cstring>
+#include <cstdlib>
 #include <iostream>
-#include <map>
-#include <memory>
-#include <thread>
 
-#include <spdlog/sinks/stdout_color_sinks.h>
-
-#include "dfg/executor.hpp"
 #include "dfg/graph.hpp"
 #include "dfg/plugin.hpp"
 #ifdef DFG_HAVE_DDS
 #include "dfg/dds/host_link.hpp"
-#endif
-#ifdef DFG_HAVE_RECORD
-#include "dfg/record/record.hpp"
 #endif
 
 namespace dfg::cli {
@@ -134,8 +121,10 @@ void print_type_json(const NodeType& t, bool last) {
   std::printf("]}%s\n", last ? "" : ",");
 }
 
-bool load(const std::string& path, const std::vector<std::string>& set, const Catalog& catalog,
-          GraphSpec& out) {
+}  // namespace
+
+bool load_graph_file(const std::string& path, const std::vector<std::string>& set,
+                     const Catalog& catalog, GraphSpec& out) {
   export_graph_dir(path);
   try {
     LoadOptions o;
@@ -149,8 +138,6 @@ bool load(const std::string& path, const std::vector<std::string>& set, const Ca
     return false;
   }
 }
-
-}  // namespace
 
 void export_graph_dir(const std::string& graph_path) {
   // Nodes that take file parameters (scenes, datasets, calibrations) resolve relative paths
@@ -205,7 +192,7 @@ int cmd_nodes(const std::string& type, bool json) {
 int cmd_validate(const std::string& graph, const std::vector<std::string>& set) {
   Catalog catalog = Catalog::from_search_path();
   GraphSpec g;
-  if (!load(graph, set, catalog, g)) return 1;
+  if (!load_graph_file(graph, set, catalog, g)) return 1;
   print_failures(catalog);
 #ifdef DFG_HAVE_DDS
   // The hosts' DDS settings too: a missing security file is reported here, with its line.
@@ -225,182 +212,9 @@ int cmd_graph(const std::string& graph, const std::string& format,
               const std::vector<std::string>& set) {
   Catalog catalog = Catalog::from_search_path();
   GraphSpec g;
-  if (!load(graph, set, catalog, g)) return 1;
+  if (!load_graph_file(graph, set, catalog, g)) return 1;
   std::fputs((format == "mermaid" ? to_mermaid(g) : to_dot(g)).c_str(), stdout);
   return 0;
-}
-
-int cmd_run(const RunArgs& args) {
-  tune_process_allocator();
-  // SIGINT/SIGTERM go to one thread that asks the executor to drain and stop; a second one
-  // ends the process at once. Blocked here so that no worker thread receives them.
-  sigset_t signals;
-  sigemptyset(&signals);
-  sigaddset(&signals, SIGINT);
-  sigaddset(&signals, SIGTERM);
-  sigaddset(&signals, SIGUSR1);  // internal: "the run is over"
-  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
-
-  Catalog catalog = Catalog::from_search_path();
-  GraphSpec g;
-  if (!load(args.graph, args.set, catalog, g)) return 1;
-  // Opened before the run: a path that cannot be written is an error now, not after the flight.
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> metrics_file(nullptr, &std::fclose);
-  if (!args.metrics.empty()) {
-    metrics_file.reset(std::fopen(args.metrics.c_str(), "w"));
-    if (!metrics_file) {
-      std::fprintf(stderr, "error: cannot write the metrics to '%s': %s\n", args.metrics.c_str(),
-                   std::strerror(errno));
-      return 1;
-    }
-  }
-  RunOptions o;
-  if (args.duration > 0) o.duration = args.duration;
-  if (!args.clock.empty())
-    o.clock = args.clock == "deterministic" ? ClockKind::kDeterministic : ClockKind::kWall;
-  o.trace_path = args.trace;
-  o.workers = args.workers;
-  o.host = args.host;
-  // One sink for the executor's and the transport's loggers, so that their lines interleave.
-  auto sink = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
-  sink->set_pattern("[%H:%M:%S.%e] [%^%l%$] [%n] %v");
-  o.log_sink = sink;
-  int status = 0;
-  try {
-#ifdef DFG_HAVE_DDS
-    std::unique_ptr<dds::HostLink> link;
-    if (!args.host.empty()) {
-      dds::LinkOptions lo;
-      lo.log_sink = sink;
-      // Under the deterministic clock the hosts take the same simulated instants together
-      // (framework/dds/src/step_clock.hpp): every host of the graph must run so.
-      lo.lockstep = o.clock.value_or(g.clock) == ClockKind::kDeterministic;
-      link = std::make_unique<dds::HostLink>(g, catalog, args.host, lo);
-      o.step_clock = link->step_clock();  // nullptr unless lockstep and crossing
-    }
-#else
-    if (!args.host.empty()) {
-      std::fprintf(
-          stderr,
-          "error: --host needs the DDS transport, which this dfg was built without (install "
-          "cyclonedds-dev and cyclonedds-tools, then rebuild)\n");
-      return 1;
-    }
-#endif
-#ifdef DFG_HAVE_RECORD
-    std::unique_ptr<record::Recording> recording;
-    if (!args.record.empty()) {
-      record::RecordOptions ro;
-      ro.edges = args.record_edges;
-      ro.mcap.compression = args.record_compression == "none" ? "" : args.record_compression;
-      ro.clock = o.clock.value_or(g.clock) == ClockKind::kDeterministic ? "deterministic" : "wall";
-      ro.host = args.host;
-      recording = std::make_unique<record::Recording>(g, catalog, args.record, ro);
-      for (const auto& s : recording->skipped())
-        std::fprintf(stderr, "note: not recorded (no DDS codec): %s\n", s.c_str());
-    }
-#else
-    if (!args.record.empty()) {
-      std::fprintf(
-          stderr,
-          "error: --record needs MCAP recording, which this dfg was built without (install "
-          "cyclonedds-dev and libzstd-dev, then rebuild)\n");
-      return 1;
-    }
-#endif
-    Executor ex(g, catalog, o);
-#ifdef DFG_HAVE_RECORD
-    if (recording) recording->attach(ex);
-#endif
-#ifdef DFG_HAVE_DDS
-    dds::HostLink* lp = link.get();
-#else
-    void* lp = nullptr;
-#endif
-    std::thread watcher([&ex, lp, signals] {
-      int sig = 0;
-      int count = 0;
-      for (;;) {
-        if (sigwait(&signals, &sig) != 0 || sig == SIGUSR1) return;
-        if (++count == 1) {
-          std::fprintf(stderr,
-                       "\n%s: stopping (draining in-flight messages; again to quit at once)\n",
-                       sig == SIGINT ? "SIGINT" : "SIGTERM");
-#ifdef DFG_HAVE_DDS
-          if (lp) lp->interrupt();  // a wait for peers in attach() ends
-#else
-          (void)lp;
-#endif
-          ex.request_stop(sig == SIGINT ? "SIGINT" : "SIGTERM");
-        } else {
-          std::_Exit(130);
-        }
-      }
-    });
-    struct StopWatcher {
-      std::thread& t;
-      ~StopWatcher() {
-        pthread_kill(t.native_handle(), SIGUSR1);
-        t.join();
-      }
-    } stop_watcher{watcher};
-#ifdef DFG_HAVE_DDS
-    if (link) link->attach(ex);
-#endif
-    RunResult r = ex.run();
-#ifdef DFG_HAVE_DDS
-    if (link) link->close();  // acknowledgements awaited, every DDS entity deleted
-#endif
-#ifdef DFG_HAVE_RECORD
-    if (recording) {
-      recording->close(r.end_time);
-      if (!args.quiet)
-        std::fprintf(stderr, "recorded %llu messages on %zu channels into %s (%.1f MB)\n",
-                     static_cast<unsigned long long>(recording->messages()),
-                     recording->topics().size(), args.record.c_str(),
-                     static_cast<double>(recording->bytes()) / 1e6);
-    }
-#endif
-    if (!args.quiet) {
-      std::fprintf(
-          stderr, "\n%s%s%s: %s after %.2f s (%s clock)\n", g.name.c_str(),
-          args.host.empty() ? "" : " host ", args.host.c_str(), r.stop_reason.c_str(),
-          r.wall_seconds,
-          (o.clock.value_or(g.clock) == ClockKind::kDeterministic ? "deterministic" : "wall"));
-      std::fputs(format_metrics(r.metrics).c_str(), stderr);
-    }
-    if (metrics_file) {
-      const std::map<std::string, std::string> labels{
-          {"graph", g.name},
-          {"host", args.host},
-          {"clock",
-           o.clock.value_or(g.clock) == ClockKind::kDeterministic ? "deterministic" : "wall"}};
-      const std::string text = format_metrics_json(r, labels);
-      const bool written =
-          std::fwrite(text.data(), 1, text.size(), metrics_file.get()) == text.size();
-      if (std::fclose(metrics_file.release()) != 0 || !written) {
-        std::fprintf(stderr, "error: cannot write the metrics to '%s'\n", args.metrics.c_str());
-        status = 1;
-      }
-    }
-    if (!r.ok) {
-      std::fprintf(stderr, "error: %s\n", r.error.c_str());
-      status = 1;
-    }
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    status = 1;
-    if (metrics_file) {  // the run did not start or end normally: say so, with no nodes
-      RunResult failed;
-      failed.ok = false;
-      failed.error = e.what();
-      failed.stop_reason = "error";
-      const std::string text =
-          format_metrics_json(failed, {{"graph", g.name}, {"host", args.host}});
-      std::fwrite(text.data(), 1, text.size(), metrics_file.get());
-    }
-  }
-  return status;
 }
 
 }  // namespace dfg::cli

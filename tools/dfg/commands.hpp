@@ -3,6 +3,11 @@
 #include <string>
 #include <vector>
 
+namespace dfg {
+class Catalog;
+struct GraphSpec;
+}  // namespace dfg
+
 namespace dfg::cli {
 
 struct RunArgs {
@@ -13,9 +18,9 @@ struct RunArgs {
   std::string clock;    // "", "wall", "deterministic"
   int workers = 0;
   bool quiet = false;
-  std::string host;     // "": every node in this process; else only this host's, DDS to the others
-  std::string record;   // MCAP file to record into ("": no recording)
-  std::vector<std::string> record_edges;  // node/port outputs to record (default: every output)
+  std::string host;    // "": every node in this process; else only this host's, DDS to the others
+  std::string record;  // MCAP file to record into ("": no recording)
+  std::vector<std::string> record_edges;    // node/port outputs to record (default: every output)
   std::string record_compression = "zstd";  // or "none"
   std::string metrics;  // write the metrics as JSON into this file at exit ("": none)
 };
@@ -28,8 +33,8 @@ struct LaunchArgs {
   std::vector<std::string> restart;  // hosts whose process is restarted when it fails
   int max_restarts = 3;
   double restart_delay = 0;  // seconds between a host's failure and its restart
-  std::string record;  // each host records its nodes' outputs into RECORD-<host>.mcap
-  std::string clock;   // "", "wall", "deterministic": passed to every host
+  std::string record;        // each host records its nodes' outputs into RECORD-<host>.mcap
+  std::string clock;         // "", "wall", "deterministic": passed to every host
   bool quiet = false;
   std::string metrics;  // each host writes its metrics JSON into METRICS-<host>.json
 };
@@ -37,22 +42,27 @@ struct LaunchArgs {
 struct TopicArgs {
   std::string action;  // list, echo, hz
   std::string topic;
-  std::string graph;   // join with this graph's host settings (optional)
-  std::string host;    // which host's settings (default: the first declared)
-  int domain = -1;     // overrides
-  double wait = 1.5;   // list: discovery time
-  int count = 0;       // echo
+  std::string graph;  // join with this graph's host settings (optional)
+  std::string host;   // which host's settings (default: the first declared)
+  int domain = -1;    // overrides
+  double wait = 1.5;  // list: discovery time
+  int count = 0;      // echo
   double duration = 0;
-  double window = 1.0;  // hz
+  double window = 1.0;    // hz
   std::string partition;  // join this DDS partition (default: the graph host's, else none)
 };
 
+/// Loads a graph file with its --set overrides; prints every diagnostic (file:line:col) and
+/// returns false when it has errors.
+bool load_graph_file(const std::string& path, const std::vector<std::string>& set,
+                     const Catalog& catalog, GraphSpec& out);
 /// Sets DFG_GRAPH_DIR to the graph file's folder (unless already set) for nodes' relative paths.
 void export_graph_dir(const std::string& graph_path);
 
 int cmd_nodes(const std::string& type, bool json);
 int cmd_validate(const std::string& graph, const std::vector<std::string>& set);
-int cmd_graph(const std::string& graph, const std::string& format, const std::vector<std::string>& set);
+int cmd_graph(const std::string& graph, const std::string& format,
+              const std::vector<std::string>& set);
 int cmd_run(const RunArgs& args);
 int cmd_launch(const LaunchArgs& args, const std::string& self_exe);
 int cmd_topic(const TopicArgs& args);

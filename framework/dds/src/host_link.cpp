@@ -115,6 +115,21 @@ struct HostLink::Impl {
     return any;
   }
   void close();
+
+  // attach(), step by step
+  using PortEdges = std::map<std::pair<std::string, std::string>, std::vector<const EdgeSpec*>>;
+  struct CrossEdges {
+    PortEdges out, in;  // by producing node/port: edges leaving this host, edges entering it
+  };
+  DdsStepClock* make_step_clock();
+  CrossEdges cross_edges() const;
+  void add_writers(Executor& ex, const PortEdges& out_edges, DdsStepClock* clock);
+  void add_readers(Executor& ex, const PortEdges& in_edges, DdsStepClock* clock,
+                   std::map<int, const Subscriber*>& clock_readers);
+  void add_ros2_mirrors(Executor& ex);
+  void add_services(Executor& ex, DdsStepClock* clock);
+  void wait_for_peers();
+  void log_endpoints() const;
 };
 
 namespace {
@@ -365,56 +380,78 @@ HostLink::~HostLink() {
   links().erase(impl_->token);
 }
 
+// attach(): the DDS entities of this host, in the order they must exist. The executor is built
+// (its nodes constructed) but not running; every reader and server starts paused until the link
+// node's start().
 void HostLink::attach(Executor& ex) {
   Impl& I = *impl_;
   if (I.attached) throw std::logic_error("HostLink::attach() twice");
   I.attached = true;
-  const GraphSpec& g = *I.graph;
-  I.participant = std::make_unique<Participant>(I.settings, "dfg:" + g.name + ":" + I.host);
-  Stats* stats = I.stats.get();
-  DdsStepClock* clock = nullptr;
-  if (I.lockstep) {
-    std::set<std::string> hosts;
-    std::map<std::string, std::string> topics;  // every cross-host topic of the graph -> writer
-    // the hosts that exchange anything take part (each of them runs with lockstep)
-    for (const auto& e : g.edges) {
-      const NodeSpec* from = g.find(e.from_node);
-      const NodeSpec* to = g.find(e.to_node);
-      if (!from || !to || from->host == to->host) continue;
-      topics[topic_name(e.from_node, e.from_port)] = from->host;
-      hosts.insert(from->host);
-      hosts.insert(to->host);
-    }
-    for (const auto& c : g.clients) {
-      const NodeSpec* cl = g.find(c.client_node);
-      const NodeSpec* sv = g.find(c.server_node);
-      if (!cl || !sv || cl->host == sv->host) continue;
-      hosts.insert(cl->host);
-      hosts.insert(sv->host);
-    }
-    I.clock.real = std::make_unique<DdsStepClock>(
-        *I.participant, g.name, I.host, std::vector<std::string>(hosts.begin(), hosts.end()),
-        std::vector<std::pair<std::string, std::string>>(topics.begin(), topics.end()), I.log);
-    clock = I.clock.real.get();
+  I.participant = std::make_unique<Participant>(I.settings, "dfg:" + I.graph->name + ":" + I.host);
+  DdsStepClock* clock = I.lockstep ? I.make_step_clock() : nullptr;
+  const Impl::CrossEdges cross = I.cross_edges();
+  std::map<int, const Subscriber*> clock_readers;  // the step clock's topic index -> reader
+  I.add_writers(ex, cross.out, clock);
+  I.add_readers(ex, cross.in, clock, clock_readers);
+  if (I.settings.ros2_compatible) I.add_ros2_mirrors(ex);
+  I.add_services(ex, clock);
+  I.wait_for_peers();
+  if (clock) {
+    clock->attach(ex, clock_readers);
+    I.log->info("step clock: waiting for every host of the graph");
+    if (clock->wait_for_peers(I.interrupted)) I.log->info("step clock: every host is there");
   }
-  std::map<int, const Subscriber*> clock_readers;
+  I.log_endpoints();
+}
 
-  // Writers: one per local output port that feeds another host.
-  std::map<std::pair<std::string, std::string>, std::vector<const EdgeSpec*>> out_edges, in_edges;
+// The step clock among the hosts that exchange anything (each of them runs with lockstep).
+DdsStepClock* HostLink::Impl::make_step_clock() {
+  const GraphSpec& g = *graph;
+  std::set<std::string> hosts;
+  std::map<std::string, std::string> topics;  // every cross-host topic of the graph -> writer
+  // the hosts that exchange anything take part (each of them runs with lockstep)
   for (const auto& e : g.edges) {
-    bool from_here = I.local(e.from_node), to_here = I.local(e.to_node);
-    if (from_here && !to_here) out_edges[{e.from_node, e.from_port}].push_back(&e);
-    if (to_here && !from_here) in_edges[{e.from_node, e.from_port}].push_back(&e);
+    const NodeSpec* from = g.find(e.from_node);
+    const NodeSpec* to = g.find(e.to_node);
+    if (!from || !to || from->host == to->host) continue;
+    topics[topic_name(e.from_node, e.from_port)] = from->host;
+    hosts.insert(from->host);
+    hosts.insert(to->host);
   }
+  for (const auto& c : g.clients) {
+    const NodeSpec* cl = g.find(c.client_node);
+    const NodeSpec* sv = g.find(c.server_node);
+    if (!cl || !sv || cl->host == sv->host) continue;
+    hosts.insert(cl->host);
+    hosts.insert(sv->host);
+  }
+  clock.real = std::make_unique<DdsStepClock>(
+      *participant, g.name, host, std::vector<std::string>(hosts.begin(), hosts.end()),
+      std::vector<std::pair<std::string, std::string>>(topics.begin(), topics.end()), log);
+  return clock.real.get();
+}
+
+HostLink::Impl::CrossEdges HostLink::Impl::cross_edges() const {
+  CrossEdges c;
+  for (const auto& e : graph->edges) {
+    bool from_here = local(e.from_node), to_here = local(e.to_node);
+    if (from_here && !to_here) c.out[{e.from_node, e.from_port}].push_back(&e);
+    if (to_here && !from_here) c.in[{e.from_node, e.from_port}].push_back(&e);
+  }
+  return c;
+}
+
+// Writers: one per local output port that feeds another host.
+void HostLink::Impl::add_writers(Executor& ex, const PortEdges& out_edges, DdsStepClock* clock) {
   for (const auto& [port, edges] : out_edges) {
     const Codec& codec = *find_codec(edges.front()->type);
     std::string topic = topic_name(port.first, port.second);
-    TopicQos q = qos_of(edges, I.settings);
+    TopicQos q = qos_of(edges, settings);
     if (clock) {  // the step clock counts every message: none may be lost or overwritten
       q.reliable = true;
       q.keep_all = true;
     }
-    auto pub = std::make_unique<Publisher>(*I.participant, topic, codec, q, stats);
+    auto pub = std::make_unique<Publisher>(*participant, topic, codec, q, stats.get());
     Publisher* p = pub.get();
     const int index = clock ? clock->topic_index(topic) : -1;
     ex.tap(port.first, port.second, [p, clock, index](const MessagePtr& m) {
@@ -423,25 +460,29 @@ void HostLink::attach(Executor& ex) {
     std::string peers;
     for (const EdgeSpec* e : edges)
       peers += (peers.empty() ? "" : ", ") + e->to_node + "/" + e->to_port;
-    I.endpoints.push_back(
+    endpoints.push_back(
         {LinkEndpoint::Kind::kWriter, topic, edges.front()->type, peers, q.reliable});
-    I.writers.push_back(std::move(pub));
+    writers.push_back(std::move(pub));
   }
-  // Readers: one per remote output port feeding nodes here; each sample goes to all of them.
+}
+
+// Readers: one per remote output port feeding nodes here; each sample goes to all of them.
+void HostLink::Impl::add_readers(Executor& ex, const PortEdges& in_edges, DdsStepClock* clock,
+                                 std::map<int, const Subscriber*>& clock_readers) {
   for (const auto& [port, edges] : in_edges) {
     const Codec& codec = *find_codec(edges.front()->type);
     std::string topic = topic_name(port.first, port.second);
-    TopicQos q = qos_of(edges, I.settings);
+    TopicQos q = qos_of(edges, settings);
     if (clock) {
       q.reliable = true;
       q.keep_all = true;
     }
     std::vector<std::pair<std::string, std::string>> targets;
     for (const EdgeSpec* e : edges) targets.emplace_back(e->to_node, e->to_port);
-    Impl* ip = &I;
+    Impl* ip = this;
     Executor* exp = &ex;
     auto sub = std::make_unique<Subscriber>(
-        *I.participant, topic, codec, q,
+        *participant, topic, codec, q,
         [ip, exp, targets, clock](MessagePtr m) {
           if (clock) {  // delivered at the next round, at the instant it was sent
             clock->receive(targets, std::move(m));
@@ -450,52 +491,59 @@ void HostLink::attach(Executor& ex) {
           if (!ip->running.load()) return;
           for (const auto& [node, input] : targets) exp->inject(node, input, m);
         },
-        stats, /*paused=*/true);
+        stats.get(), /*paused=*/true);
     if (clock) clock_readers[clock->topic_index(topic)] = sub.get();
-    I.endpoints.push_back({LinkEndpoint::Kind::kReader, topic, edges.front()->type,
-                           port.first + "/" + port.second, q.reliable});
-    I.readers.push_back(std::move(sub));
+    endpoints.push_back({LinkEndpoint::Kind::kReader, topic, edges.front()->type,
+                         port.first + "/" + port.second, q.reliable});
+    readers.push_back(std::move(sub));
   }
-  // ROS 2 mirrors of the local outputs whose types have a ROS 2 message.
-  if (I.settings.ros2_compatible) {
-    for (const auto& n : g.nodes) {
-      if (n.host != I.host) continue;
-      const NodeType* t = I.catalog->find(n.type);
-      if (!t) continue;
-      for (const auto& o : t->contract.outputs()) {
-        const Codec* rc = find_ros2_codec(o.type);
-        if (!rc) continue;
-        TopicQos q;
-        q.reliable = true;
-        q.depth = (o.type == "dfg.msg.Image" || o.type == "dfg.msg.PointCloud") ? 1 : 10;
-        q.max_blocking = from_seconds(I.settings.max_blocking_time);
-        std::string topic = topic_name(n.id, o.name, /*ros2=*/true);
-        auto pub = std::make_unique<Publisher>(*I.participant, topic, *rc, q, stats);
-        Publisher* p = pub.get();
-        ex.tap(n.id, o.name, [p](const MessagePtr& m) {
-          if (p->matched() > 0) p->publish(*m);  // no serialization while nobody listens
-        });
-        I.endpoints.push_back(
-            {LinkEndpoint::Kind::kRos2Mirror, topic, rc->descriptor()->m_typename, "ROS 2", true});
-        I.writers.push_back(std::move(pub));
-      }
+}
+
+// ROS 2 mirrors of the local outputs whose types have a ROS 2 message.
+void HostLink::Impl::add_ros2_mirrors(Executor& ex) {
+  const GraphSpec& g = *graph;
+  for (const auto& n : g.nodes) {
+    if (n.host != host) continue;
+    const NodeType* t = catalog->find(n.type);
+    if (!t) continue;
+    for (const auto& o : t->contract.outputs()) {
+      const Codec* rc = find_ros2_codec(o.type);
+      if (!rc) continue;
+      TopicQos q;
+      q.reliable = true;
+      q.depth = (o.type == "dfg.msg.Image" || o.type == "dfg.msg.PointCloud") ? 1 : 10;
+      q.max_blocking = from_seconds(settings.max_blocking_time);
+      std::string topic = topic_name(n.id, o.name, /*ros2=*/true);
+      auto pub = std::make_unique<Publisher>(*participant, topic, *rc, q, stats.get());
+      Publisher* p = pub.get();
+      ex.tap(n.id, o.name, [p](const MessagePtr& m) {
+        if (p->matched() > 0) p->publish(*m);  // no serialization while nobody listens
+      });
+      endpoints.push_back(
+          {LinkEndpoint::Kind::kRos2Mirror, topic, rc->descriptor()->m_typename, "ROS 2", true});
+      writers.push_back(std::move(pub));
     }
   }
-  // Services.
+}
+
+// Services: a client proxy per remote server a local client calls, a server per local service
+// that a remote client calls.
+void HostLink::Impl::add_services(Executor& ex, DdsStepClock* clock) {
+  const GraphSpec& g = *graph;
   std::set<std::pair<std::string, std::string>> served;
   for (const auto& c : g.clients) {
-    bool client_here = I.local(c.client_node), server_here = I.local(c.server_node);
+    bool client_here = local(c.client_node), server_here = local(c.server_node);
     if (client_here == server_here) continue;
     const NodeSpec* cl = g.find(c.client_node);
-    const NodeType* t = I.catalog->find(cl->type);
+    const NodeType* t = catalog->find(cl->type);
     const ServiceSpec* s = t ? t->contract.find_client(c.client_port) : nullptr;
     if (!s) continue;
     const Codec& req = *find_codec(s->request_type);
     const Codec& rep = *find_codec(s->reply_type);
     std::string topic = service_topic(c.server_node, c.service, "request");
     if (client_here) {
-      auto client = std::make_unique<ServiceClient>(*I.participant, c.server_node, c.service, req,
-                                                    rep, stats);
+      auto client = std::make_unique<ServiceClient>(*participant, c.server_node, c.service, req,
+                                                    rep, stats.get());
       ServiceClient* cp = client.get();
       const bool lockstep = clock != nullptr;
       ex.bind_remote_client(
@@ -505,74 +553,74 @@ void HostLink::attach(Executor& ex) {
             return cp->call(request,
                             lockstep ? std::max<Nanos>(timeout, from_seconds(90)) : timeout);
           });
-      I.endpoints.push_back({LinkEndpoint::Kind::kClient, topic,
-                             s->request_type + " -> " + s->reply_type,
-                             c.server_node + "/" + c.service, true});
-      I.clients.push_back(std::move(client));
+      endpoints.push_back({LinkEndpoint::Kind::kClient, topic,
+                           s->request_type + " -> " + s->reply_type,
+                           c.server_node + "/" + c.service, true});
+      clients.push_back(std::move(client));
     } else if (served.insert({c.server_node, c.service}).second) {
       Executor* exp = &ex;
       std::string node = c.server_node, service = c.service;
       auto server = std::make_unique<ServiceServer>(
-          *I.participant, c.server_node, c.service, req, rep,
+          *participant, c.server_node, c.service, req, rep,
           [exp, node, service, clock](MessagePtr request, Nanos timeout) {
             if (clock)  // served on the executor's thread between two instants
               return clock->serve(
                   [=] { return exp->call_service(node, service, request, timeout); });
             return exp->call_service(node, service, request, timeout);
           },
-          stats, /*paused=*/true);
-      I.endpoints.push_back({LinkEndpoint::Kind::kServer, topic,
-                             s->request_type + " -> " + s->reply_type,
-                             c.client_node + "/" + c.client_port, true});
-      I.servers.push_back(std::move(server));
+          stats.get(), /*paused=*/true);
+      endpoints.push_back({LinkEndpoint::Kind::kServer, topic,
+                           s->request_type + " -> " + s->reply_type,
+                           c.client_node + "/" + c.client_port, true});
+      servers.push_back(std::move(server));
     }
   }
-  // Before anything runs: give the other hosts' readers and servers time to appear, so that the
-  // first messages are not written to nobody (a volatile topic keeps nothing for late joiners).
-  if (I.settings.wait_for_peers > 0 && (!I.writers.empty() || !I.clients.empty())) {
+}
+
+// Before anything runs: give the other hosts' readers and servers time to appear, so that the
+// first messages are not written to nobody (a volatile topic keeps nothing for late joiners).
+void HostLink::Impl::wait_for_peers() {
+  if (settings.wait_for_peers > 0 && (!writers.empty() || !clients.empty())) {
     auto end =
-        std::chrono::steady_clock::now() + std::chrono::duration<double>(I.settings.wait_for_peers);
+        std::chrono::steady_clock::now() + std::chrono::duration<double>(settings.wait_for_peers);
     auto all_there = [&] {
-      for (const auto& w : I.writers)
+      for (const auto& w : writers)
         if (w->matched() == 0 && !w->codec().ros2()) return false;
-      for (const auto& c : I.clients)
+      for (const auto& c : clients)
         if (c->servers() == 0) return false;
       return true;
     };
-    while (!all_there() && !I.interrupted.load() && std::chrono::steady_clock::now() < end)
+    while (!all_there() && !interrupted.load() && std::chrono::steady_clock::now() < end)
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    if (I.interrupted.load())
-      I.log->info("interrupted while waiting for peers");
+    if (interrupted.load())
+      log->info("interrupted while waiting for peers");
     else if (!all_there())
-      I.log->warn(
+      log->warn(
           "not every remote reader or server appeared within {} s (wait_for_peers): starting "
           "anyway",
-          I.settings.wait_for_peers);
+          settings.wait_for_peers);
     else
       std::this_thread::sleep_for(
           std::chrono::milliseconds(20));  // the readers' side of the match settles
   }
-  if (clock) {
-    clock->attach(ex, clock_readers);
-    I.log->info("step clock: waiting for every host of the graph");
-    if (clock->wait_for_peers(I.interrupted)) I.log->info("step clock: every host is there");
-  }
+}
+
+void HostLink::Impl::log_endpoints() const {
   static const char* kKind[] = {"writes", "reads", "mirrors", "calls", "serves"};
-  for (const auto& e : I.endpoints)
-    I.log->info("{} {} ({}{}) {} {}", kKind[static_cast<int>(e.kind)], e.topic, e.type,
-                e.reliable ? "" : ", best effort",
-                e.kind == LinkEndpoint::Kind::kReader ? "from" : "for", e.peer);
+  for (const auto& e : endpoints)
+    log->info("{} {} ({}{}) {} {}", kKind[static_cast<int>(e.kind)], e.topic, e.type,
+              e.reliable ? "" : ", best effort",
+              e.kind == LinkEndpoint::Kind::kReader ? "from" : "for", e.peer);
   auto join = [](const std::vector<std::string>& v, const char* none) {
     std::string p;
     for (const auto& x : v) p += (p.empty() ? "" : " ") + x;
     return p.empty() ? std::string(none) : p;
   };
-  I.log->info(
-      "host '{}' on DDS domain {}, partition {} (interface {}, peers {}), security {}", I.host,
-      I.settings.domain, join(I.settings.partitions, "default"),
-      I.settings.interface.empty() ? "auto" : I.settings.interface, join(I.settings.peers, "none"),
-      I.settings.security.enabled() ? "on (" + I.settings.security.identity_certificate + ")"
-                                    : std::string("off"));
+  log->info("host '{}' on DDS domain {}, partition {} (interface {}, peers {}), security {}", host,
+            settings.domain, join(settings.partitions, "default"),
+            settings.interface.empty() ? "auto" : settings.interface, join(settings.peers, "none"),
+            settings.security.enabled() ? "on (" + settings.security.identity_certificate + ")"
+                                        : std::string("off"));
 }
 
 void HostLink::Impl::close() {

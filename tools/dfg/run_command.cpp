@@ -1,0 +1,282 @@
+// `dfg run`: one graph (or one host's part of it) in this process, until its sources finish,
+// --duration passes, or SIGINT/SIGTERM.
+#include <pthread.h>
+#include <signal.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <thread>
+
+#include <spdlog/sinks/stdout_color_sinks.h>
+
+#include "commands.hpp"
+#include "dfg/executor.hpp"
+#include "dfg/graph.hpp"
+#include "dfg/plugin.hpp"
+
+// The optional parts of a run, each compiled in only when dfg was built with it: every
+// #ifdef of `dfg run` is in this block.
+#ifdef DFG_HAVE_DDS
+#include "dfg/dds/host_link.hpp"
+#endif
+#ifdef DFG_HAVE_RECORD
+#include "dfg/record/record.hpp"
+#endif
+
+namespace dfg::cli {
+
+namespace {
+
+const char* clock_name(const RunOptions& o, const GraphSpec& g) {
+  return o.clock.value_or(g.clock) == ClockKind::kDeterministic ? "deterministic" : "wall";
+}
+
+/// The DDS host link (--host) and the MCAP recording (--record) of a run, in the order the run
+/// needs them. An option this dfg was built without is an error (std::runtime_error) at
+/// construction, before anything runs.
+class RunExtensions {
+ public:
+  /// Adds the link's bookkeeping node to `g` and sets `o.step_clock` (--host, lockstep).
+  RunExtensions(const RunArgs& args, GraphSpec& g, Catalog& catalog, RunOptions& o,
+                const std::shared_ptr<spdlog::sinks::sink>& sink) {
+#ifdef DFG_HAVE_DDS
+    if (!args.host.empty()) {
+      dds::LinkOptions lo;
+      lo.log_sink = sink;
+      // Under the deterministic clock the hosts take the same simulated instants together
+      // (framework/dds/src/step_clock.hpp): every host of the graph must run so.
+      lo.lockstep = o.clock.value_or(g.clock) == ClockKind::kDeterministic;
+      link_ = std::make_unique<dds::HostLink>(g, catalog, args.host, lo);
+      o.step_clock = link_->step_clock();  // nullptr unless lockstep and crossing
+    }
+#else
+    (void)sink;
+    if (!args.host.empty())
+      throw std::runtime_error(
+          "--host needs the DDS transport, which this dfg was built without (install "
+          "cyclonedds-dev and cyclonedds-tools, then rebuild)");
+#endif
+#ifdef DFG_HAVE_RECORD
+    if (!args.record.empty()) {
+      record::RecordOptions ro;
+      ro.edges = args.record_edges;
+      ro.mcap.compression = args.record_compression == "none" ? "" : args.record_compression;
+      ro.clock = clock_name(o, g);
+      ro.host = args.host;
+      recording_ = std::make_unique<record::Recording>(g, catalog, args.record, ro);
+      for (const auto& s : recording_->skipped())
+        std::fprintf(stderr, "note: not recorded (no DDS codec): %s\n", s.c_str());
+    }
+#else
+    (void)catalog;
+    if (!args.record.empty())
+      throw std::runtime_error(
+          "--record needs MCAP recording, which this dfg was built without (install "
+          "cyclonedds-dev and libzstd-dev, then rebuild)");
+#endif
+  }
+
+  /// The recorder's taps, on the built executor.
+  void attach_recording(Executor& ex) {
+#ifdef DFG_HAVE_RECORD
+    if (recording_) recording_->attach(ex);
+#else
+    (void)ex;
+#endif
+  }
+  /// The DDS entities; waits for the peers (interrupt() ends the wait).
+  void attach_link(Executor& ex) {
+#ifdef DFG_HAVE_DDS
+    if (link_) link_->attach(ex);
+#else
+    (void)ex;
+#endif
+  }
+  /// From the signal thread: a wait for peers in attach_link() ends.
+  void interrupt() {
+#ifdef DFG_HAVE_DDS
+    if (link_) link_->interrupt();
+#endif
+  }
+  /// After the run: the link closed (acknowledgements awaited, every DDS entity deleted), the
+  /// recording finished at the run's end time.
+  void close(const RunResult& r, const RunArgs& args) {
+#ifdef DFG_HAVE_DDS
+    if (link_) link_->close();
+#endif
+#ifdef DFG_HAVE_RECORD
+    if (recording_) {
+      recording_->close(r.end_time);
+      if (!args.quiet)
+        std::fprintf(stderr, "recorded %llu messages on %zu channels into %s (%.1f MB)\n",
+                     static_cast<unsigned long long>(recording_->messages()),
+                     recording_->topics().size(), args.record.c_str(),
+                     static_cast<double>(recording_->bytes()) / 1e6);
+    }
+#else
+    (void)r;
+    (void)args;
+#endif
+  }
+
+ private:
+#ifdef DFG_HAVE_DDS
+  std::unique_ptr<dds::HostLink> link_;
+#endif
+#ifdef DFG_HAVE_RECORD
+  std::unique_ptr<record::Recording> recording_;
+#endif
+};
+
+/// SIGINT/SIGTERM (and the internal SIGUSR1, "the run is over"), blocked in the calling thread
+/// before any other thread exists, so that every thread inherits the mask and only the
+/// SignalWatcher receives them.
+sigset_t block_stop_signals() {
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGUSR1);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  return signals;
+}
+
+/// A thread that turns the first SIGINT/SIGTERM into a drain-and-stop of the executor (and an
+/// interrupted wait for DDS peers); a second one ends the process at once.
+class SignalWatcher {
+ public:
+  SignalWatcher(sigset_t signals, Executor& ex, RunExtensions& extensions)
+      : thread_([signals, &ex, &extensions] {
+          int sig = 0;
+          int count = 0;
+          for (;;) {
+            if (sigwait(&signals, &sig) != 0 || sig == SIGUSR1) return;
+            if (++count == 1) {
+              std::fprintf(stderr,
+                           "\n%s: stopping (draining in-flight messages; again to quit at once)\n",
+                           sig == SIGINT ? "SIGINT" : "SIGTERM");
+              extensions.interrupt();
+              ex.request_stop(sig == SIGINT ? "SIGINT" : "SIGTERM");
+            } else {
+              std::_Exit(130);
+            }
+          }
+        }) {}
+  ~SignalWatcher() {
+    pthread_kill(thread_.native_handle(), SIGUSR1);
+    thread_.join();
+  }
+  SignalWatcher(const SignalWatcher&) = delete;
+  SignalWatcher& operator=(const SignalWatcher&) = delete;
+
+ private:
+  std::thread thread_;
+};
+
+/// --metrics FILE: opened before the run, so that a path that cannot be written is an error
+/// now, not after the flight.
+class MetricsFile {
+ public:
+  /// Throws std::runtime_error naming the path when it cannot be written.
+  explicit MetricsFile(std::string path) : path_(std::move(path)), file_(nullptr, &std::fclose) {
+    file_.reset(std::fopen(path_.c_str(), "w"));
+    if (!file_)
+      throw std::runtime_error("cannot write the metrics to '" + path_ +
+                               "': " + std::strerror(errno));
+  }
+  /// Returns false (and says so) when the text could not be written.
+  bool write(const RunResult& r, const std::map<std::string, std::string>& labels) {
+    if (!file_) return false;
+    const std::string text = format_metrics_json(r, labels);
+    const bool written = std::fwrite(text.data(), 1, text.size(), file_.get()) == text.size();
+    if (std::fclose(file_.release()) != 0 || !written) {
+      std::fprintf(stderr, "error: cannot write the metrics to '%s'\n", path_.c_str());
+      return false;
+    }
+    return true;
+  }
+
+ private:
+  std::string path_;
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file_;
+};
+
+RunOptions run_options(const RunArgs& args, const std::shared_ptr<spdlog::sinks::sink>& sink) {
+  RunOptions o;
+  if (args.duration > 0) o.duration = args.duration;
+  if (!args.clock.empty())
+    o.clock = args.clock == "deterministic" ? ClockKind::kDeterministic : ClockKind::kWall;
+  o.trace_path = args.trace;
+  o.workers = args.workers;
+  o.host = args.host;
+  o.log_sink = sink;
+  return o;
+}
+
+void print_summary(const GraphSpec& g, const RunArgs& args, const RunOptions& o,
+                   const RunResult& r) {
+  std::fprintf(stderr, "\n%s%s%s: %s after %.2f s (%s clock)\n", g.name.c_str(),
+               args.host.empty() ? "" : " host ", args.host.c_str(), r.stop_reason.c_str(),
+               r.wall_seconds, clock_name(o, g));
+  std::fputs(format_metrics(r.metrics).c_str(), stderr);
+}
+
+}  // namespace
+
+int cmd_run(const RunArgs& args) {
+  tune_process_allocator();
+  const sigset_t signals = block_stop_signals();
+
+  Catalog catalog = Catalog::from_search_path();
+  GraphSpec g;
+  if (!load_graph_file(args.graph, args.set, catalog, g)) return 1;
+  std::unique_ptr<MetricsFile> metrics;
+  try {
+    if (!args.metrics.empty()) metrics = std::make_unique<MetricsFile>(args.metrics);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+  // One sink for the executor's and the transport's loggers, so that their lines interleave.
+  auto sink = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
+  sink->set_pattern("[%H:%M:%S.%e] [%^%l%$] [%n] %v");
+  RunOptions o = run_options(args, sink);
+  int status = 0;
+  try {
+    RunExtensions extensions(args, g, catalog, o, sink);
+    Executor ex(g, catalog, o);
+    extensions.attach_recording(ex);
+    RunResult r;
+    {
+      SignalWatcher watcher(signals, ex, extensions);
+      extensions.attach_link(ex);
+      r = ex.run();
+      extensions.close(r, args);
+    }
+    if (!args.quiet) print_summary(g, args, o, r);
+    if (metrics &&
+        !metrics->write(r, {{"graph", g.name}, {"host", args.host}, {"clock", clock_name(o, g)}}))
+      status = 1;
+    if (!r.ok) {
+      std::fprintf(stderr, "error: %s\n", r.error.c_str());
+      status = 1;
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    status = 1;
+    if (metrics) {  // the run did not start or end normally: say so, with no nodes
+      RunResult failed;
+      failed.ok = false;
+      failed.error = e.what();
+      failed.stop_reason = "error";
+      metrics->write(failed, {{"graph", g.name}, {"host", args.host}});
+    }
+  }
+  return status;
+}
+
+}  // namespace dfg::cli
