@@ -26,6 +26,8 @@ set_tests_properties(test_framework PROPERTIES LABELS "unit;framework" TIMEOUT 3
 set(DFG_BIN $<TARGET_FILE:dfg_cli>)
 add_test(NAME cli_nodes_lists_demo COMMAND ${DFG_BIN} nodes counter)
 set_tests_properties(cli_nodes_lists_demo PROPERTIES LABELS "cli" PASS_REGULAR_EXPRESSION "outputs:.*out.*dfg.msg.Scalar.*rate_hz")
+add_test(NAME cli_version COMMAND ${DFG_BIN} --version)  # the project's version (CMakeLists.txt)
+set_tests_properties(cli_version PROPERTIES LABELS "cli" PASS_REGULAR_EXPRESSION "^dfg ${PROJECT_VERSION}\n$")
 add_test(NAME cli_validate_ok COMMAND ${DFG_BIN} validate ${PROJECT_SOURCE_DIR}/graphs/examples/demo.yaml)
 set_tests_properties(cli_validate_ok PROPERTIES LABELS "cli" PASS_REGULAR_EXPRESSION "ok \\(7 nodes")
 add_test(NAME cli_validate_reports_errors COMMAND ${DFG_BIN} validate ${CMAKE_CURRENT_SOURCE_DIR}/graphs/bad_port.yaml)

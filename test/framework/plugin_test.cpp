@@ -27,8 +27,8 @@ TEST(Plugins, BadPluginsAreRecordedWithTheReason) {
   ASSERT_TRUE(abi);
   EXPECT_NE(
       abi->reason.find(
-          "built for dfg plugin ABI version 999, but this framework (dfg 0.1.0) has ABI version " +
-          std::to_string(DFG_ABI_VERSION)),
+          std::string("built for dfg plugin ABI version 999, but this framework (dfg ") +
+          DFG_VERSION_STRING + ") has ABI version " + std::to_string(DFG_ABI_VERSION)),
       std::string::npos)
       << abi->reason;
   const auto* notp = failure_for(c, "libdfg_not_a_plugin.so");

@@ -1,13 +1,16 @@
 // dfg: list node types, validate, draw and run graph files.
 #include <CLI/CLI.hpp>
 
+#include <string>
+
 #include "commands.hpp"
+#include "dfg/version.hpp"
 #include "record_commands.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"dfg: typed dataflow graphs (validate, inspect and run YAML graph files)"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "dfg 0.1.0");
+  app.set_version_flag("--version", std::string("dfg ") + dfg::kVersion);
 
   std::string type, graph, format = "dot";
   bool json = false;
