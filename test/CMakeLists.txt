@@ -44,6 +44,9 @@ add_test(NAME cli_run_metrics_json COMMAND bash -c
 set_tests_properties(cli_run_metrics_json PROPERTIES LABELS "cli" PASS_REGULAR_EXPRESSION "metrics-ok")
 add_test(NAME cli_run_metrics_unwritable COMMAND ${DFG_BIN} run ${PROJECT_SOURCE_DIR}/graphs/examples/demo.yaml --metrics /nonexistent-dir/m.json)
 set_tests_properties(cli_run_metrics_unwritable PROPERTIES LABELS "cli" PASS_REGULAR_EXPRESSION "cannot write the metrics to '/nonexistent-dir/m.json'")
+# --metrics is rewritten atomically during the run: a SIGKILLed run leaves its last complete figures
+add_test(NAME cli_run_metrics_killed COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/metrics_kill_test.sh ${DFG_BIN} ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_run_metrics_killed PROPERTIES LABELS "cli" TIMEOUT 60)
 add_test(NAME cli_graph_dot COMMAND ${DFG_BIN} graph ${PROJECT_SOURCE_DIR}/graphs/examples/demo.yaml --format dot)
 set_tests_properties(cli_graph_dot PROPERTIES LABELS "cli" PASS_REGULAR_EXPRESSION "\"counter\" -> \"double\" \\[label=\"out -> in.ndfg.msg.Scalar\"\\]")
 add_test(NAME cli_sigint_drains COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/sigint_test.sh ${DFG_BIN} ${PROJECT_SOURCE_DIR})

@@ -491,6 +491,40 @@ TEST(Executor, TraceIsChromeTraceEventJson) {
   std::remove(path.c_str());
 }
 
+TEST(Executor, MetricsNowIsReadableWhileTheGraphRuns) {
+  // what `dfg run --metrics` writes periodically: figures that grow while the graph runs, read
+  // from another thread (the TSan build checks that this reads each node on its strand)
+  auto g = graph(
+      "graph: t\nnodes:\n  c: {type: counter, params: {count: 0, rate_hz: 1000}}\n  s: {type: "
+      "scale, inputs: {in: c/out}}\n");
+  dfg::RunOptions o;
+  o.duration = 30.0;  // ended by request_stop() below, long before
+  dfg::Executor ex(g, catalog(), o);
+  EXPECT_TRUE(ex.metrics_now().empty());  // not built yet
+  std::int64_t seen_published = 0, seen_received = 0;
+  std::thread reader([&] {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (std::chrono::steady_clock::now() < until) {
+      for (const auto& m : ex.metrics_now()) {
+        if (m.id == "c") seen_published = m.outputs.at(0).published;
+        if (m.id == "s") seen_received = m.inputs.at(0).received;
+      }
+      if (seen_published >= 50 && seen_received >= 50) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    ex.request_stop("enough seen");
+  });
+  auto r = ex.run();
+  reader.join();
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(r.stop_reason, "enough seen");
+  EXPECT_GE(seen_published, 50);
+  EXPECT_GE(seen_received, 50);
+  // never more than the final figures
+  EXPECT_LE(seen_published, metrics_of(r, "c").outputs[0].published);
+  EXPECT_LE(seen_received, metrics_of(r, "s").inputs[0].received);
+}
+
 TEST(Executor, FeedbackLoopsAreAllowed) {
   // counter -> probe -> scale -> back into probe (the controller -> drone source loop's shape)
   auto g = graph(R"(graph: loop

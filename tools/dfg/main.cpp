@@ -53,7 +53,11 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"zstd", "none"}));
   runc->add_option("--metrics", run.metrics,
                    "write the metrics (per node and port, counters, the outcome) as JSON into this "
-                   "file at exit");
+                   "file at exit, and every --metrics-every seconds during the run (replaced "
+                   "atomically: a killed run leaves its last complete figures)");
+  runc->add_option("--metrics-every", run.metrics_every,
+                   "seconds between two writes of --metrics during the run (default 2; 0: only "
+                   "at exit)");
 
   dfg::cli::LaunchArgs launch;
   auto* launchc = app.add_subcommand(

@@ -2,12 +2,16 @@
 // --duration passes, or SIGINT/SIGTERM.
 #include <pthread.h>
 #include <signal.h>
+#include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
+#include <condition_variable>
 #include <cstdio>
 #include <cstring>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <stdexcept>
 #include <thread>
 
@@ -177,32 +181,91 @@ class SignalWatcher {
   std::thread thread_;
 };
 
-/// --metrics FILE: opened before the run, so that a path that cannot be written is an error
-/// now, not after the flight.
+/// --metrics FILE, written atomically: the text goes into a temporary file in the same folder,
+/// which then replaces FILE (rename), so that FILE is at every instant either absent or a
+/// complete JSON document, never a truncated one, whenever the process is killed.
 class MetricsFile {
  public:
-  /// Throws std::runtime_error naming the path when it cannot be written.
-  explicit MetricsFile(std::string path) : path_(std::move(path)), file_(nullptr, &std::fclose) {
-    file_.reset(std::fopen(path_.c_str(), "w"));
-    if (!file_)
+  /// Tries the folder at once, so that a path that cannot be written is an error before the
+  /// run, not after the flight. Throws std::runtime_error naming the path.
+  explicit MetricsFile(std::string path)
+      : path_(std::move(path)), tmp_(path_ + ".tmp-" + std::to_string(getpid())) {
+    std::FILE* f = std::fopen(tmp_.c_str(), "w");
+    if (!f)
       throw std::runtime_error("cannot write the metrics to '" + path_ +
                                "': " + std::strerror(errno));
+    std::fclose(f);
+    std::remove(tmp_.c_str());
   }
-  /// Returns false (and says so) when the text could not be written.
+  /// Thread-safe. Returns false (and says so) when the file could not be written.
   bool write(const RunResult& r, const std::map<std::string, std::string>& labels) {
-    if (!file_) return false;
     const std::string text = format_metrics_json(r, labels);
-    const bool written = std::fwrite(text.data(), 1, text.size(), file_.get()) == text.size();
-    if (std::fclose(file_.release()) != 0 || !written) {
-      std::fprintf(stderr, "error: cannot write the metrics to '%s'\n", path_.c_str());
-      return false;
+    std::lock_guard<std::mutex> lock(mu_);
+    // No fsync: the rename is atomic for every reader and against the process being killed;
+    // only a crash of the whole machine could leave the new name on unwritten data.
+    std::FILE* f = std::fopen(tmp_.c_str(), "w");
+    bool ok = f && std::fwrite(text.data(), 1, text.size(), f) == text.size();
+    if (f && std::fclose(f) != 0) ok = false;
+    if (ok && std::rename(tmp_.c_str(), path_.c_str()) != 0) ok = false;
+    if (!ok) {
+      std::fprintf(stderr, "error: cannot write the metrics to '%s': %s\n", path_.c_str(),
+                   std::strerror(errno));
+      std::remove(tmp_.c_str());
     }
-    return true;
+    return ok;
   }
 
  private:
-  std::string path_;
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file_;
+  std::string path_, tmp_;
+  std::mutex mu_;
+};
+
+/// Rewrites the metrics file every `period` seconds while the graph runs (stop_reason
+/// "running", end_time_ns 0), so that a host killed without the chance to finish (SIGKILL, the
+/// OOM killer, a watchdog of its own) leaves its last figures instead of nothing. Stops at the
+/// first failed write (which is reported); the final write after the run comes regardless.
+class PeriodicMetrics {
+ public:
+  PeriodicMetrics(MetricsFile* file, Executor& ex, std::map<std::string, std::string> labels,
+                  double period) {
+    if (!file || !(period > 0)) return;
+    thread_ = std::thread([this, file, &ex, labels = std::move(labels), period] {
+      const auto t0 = std::chrono::steady_clock::now();
+      const auto step = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+          std::chrono::duration<double>(period));
+      auto next = t0 + step;
+      std::unique_lock<std::mutex> lock(mu_);
+      while (!stop_cv_.wait_until(lock, next, [this] { return stop_; })) {
+        lock.unlock();
+        RunResult r;
+        r.stop_reason = "running";
+        r.metrics = ex.metrics_now();
+        r.wall_seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const bool ok = r.metrics.empty() || file->write(r, labels);
+        lock.lock();
+        if (!ok) return;
+        next += step;
+      }
+    });
+  }
+  ~PeriodicMetrics() {
+    if (!thread_.joinable()) return;
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      stop_ = true;
+    }
+    stop_cv_.notify_all();
+    thread_.join();
+  }
+  PeriodicMetrics(const PeriodicMetrics&) = delete;
+  PeriodicMetrics& operator=(const PeriodicMetrics&) = delete;
+
+ private:
+  std::mutex mu_;
+  std::condition_variable stop_cv_;
+  bool stop_ = false;
+  std::thread thread_;
 };
 
 RunOptions run_options(const RunArgs& args, const std::shared_ptr<spdlog::sinks::sink>& sink) {
@@ -250,17 +313,18 @@ int cmd_run(const RunArgs& args) {
     RunExtensions extensions(args, g, catalog, o, sink);
     Executor ex(g, catalog, o);
     extensions.attach_recording(ex);
+    const std::map<std::string, std::string> labels{
+        {"graph", g.name}, {"host", args.host}, {"clock", clock_name(o, g)}};
     RunResult r;
     {
       SignalWatcher watcher(signals, ex, extensions);
+      PeriodicMetrics periodic(metrics.get(), ex, labels, args.metrics_every);
       extensions.attach_link(ex);
       r = ex.run();
       extensions.close(r, args);
     }
     if (!args.quiet) print_summary(g, args, o, r);
-    if (metrics &&
-        !metrics->write(r, {{"graph", g.name}, {"host", args.host}, {"clock", clock_name(o, g)}}))
-      status = 1;
+    if (metrics && !metrics->write(r, labels)) status = 1;
     if (!r.ok) {
       std::fprintf(stderr, "error: %s\n", r.error.c_str());
       status = 1;

@@ -63,12 +63,12 @@ struct RunOptions {
 
 struct PortMetrics {
   std::string port;
-  std::int64_t received = 0;    ///< inputs: messages offered to the queue
-  std::int64_t dropped = 0;     ///< inputs: lost to the queue policy
-  std::int64_t unmatched = 0;   ///< inputs: dropped by exact-stamp sync (no partner)
+  std::int64_t received = 0;      ///< inputs: messages offered to the queue
+  std::int64_t dropped = 0;       ///< inputs: lost to the queue policy
+  std::int64_t unmatched = 0;     ///< inputs: dropped by exact-stamp sync (no partner)
   std::int64_t left_at_stop = 0;  ///< inputs: still queued when the run ended (drain timeout)
-  std::int64_t max_queued = 0;  ///< inputs: the most messages the queue held at once
-  int depth = 0;                ///< inputs: the queue's depth (graph file or contract)
+  std::int64_t max_queued = 0;    ///< inputs: the most messages the queue held at once
+  int depth = 0;                  ///< inputs: the queue's depth (graph file or contract)
   std::string policy;  ///< inputs: drop_oldest, drop_newest, block; "latest" for a kLatest member
   std::int64_t published = 0;  ///< outputs
 };
@@ -145,6 +145,14 @@ class Executor {
   /// The executor's clock: simulated time under the deterministic clock (the instant of the
   /// event being handled, so a tap sees the time its message is delivered), else wall time.
   Nanos now() const;
+
+  /// The metrics so far, from any thread while run() runs (empty before it has built the
+  /// nodes; after it returns, the figures at its end). Each node is read on its strand between
+  /// two of its callbacks, so that the figures are consistent; a node that stays inside one
+  /// callback for more than 20 ms keeps the figures of the previous call (zero at first), so
+  /// that a slow or hung node never blocks the caller. `dfg run --metrics` writes them
+  /// periodically.
+  std::vector<NodeMetrics> metrics_now();
 
  private:
   struct Impl;

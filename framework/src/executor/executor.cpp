@@ -399,6 +399,7 @@ RunResult ExecutorCore::run() {
   auto wall0 = SteadyClock::now();
   run_start_steady = steady_now();
   build();
+  nodes_built.store(true, std::memory_order_release);  // metrics_now() may read them from now on
   // start() in graph order; a node that cannot start stops the graph before anything flows,
   // and the nodes started before it are stopped again.
   std::size_t started = 0;
@@ -474,46 +475,70 @@ RunResult ExecutorCore::run() {
   return result;
 }
 
-std::vector<NodeMetrics> ExecutorCore::collect_metrics() {
-  std::vector<NodeMetrics> out;
-  for (auto& n : nodes) {
-    NodeMetrics m;
-    m.id = n->spec->id;
-    m.type = n->spec->type;
-    const auto& ins = n->type->contract.inputs();
+// The caller holds n.exec, or the run is over (every thread that runs callbacks has ended).
+NodeMetrics ExecutorCore::node_metrics(NodeRt& n) {
+  NodeMetrics m;
+  m.id = n.spec->id;
+  m.type = n.spec->type;
+  {
+    std::lock_guard<std::mutex> lock(n.mu);  // the input queues' figures
+    const auto& ins = n.type->contract.inputs();
     for (std::size_t i = 0; i < ins.size(); ++i) {
+      const int k = static_cast<int>(i);
       PortMetrics p;
       p.port = ins[i].name;
-      p.received = n->inputs->received(static_cast<int>(i));
-      p.dropped = n->inputs->dropped(static_cast<int>(i));
-      p.unmatched = n->inputs->unmatched(static_cast<int>(i));
-      p.left_at_stop = n->inputs->left_at_stop(static_cast<int>(i));
-      p.max_queued = n->inputs->max_queued(static_cast<int>(i));
-      p.depth = n->inputs->settings(static_cast<int>(i)).depth;
-      p.policy = n->inputs->latest_only(static_cast<int>(i))
-                     ? "latest"
-                     : to_string(n->inputs->settings(static_cast<int>(i)).policy);
+      p.received = n.inputs->received(k);
+      p.dropped = n.inputs->dropped(k);
+      p.unmatched = n.inputs->unmatched(k);
+      p.left_at_stop = n.inputs->left_at_stop(k);
+      p.max_queued = n.inputs->max_queued(k);
+      p.depth = n.inputs->settings(k).depth;
+      p.policy = n.inputs->latest_only(k) ? "latest" : to_string(n.inputs->settings(k).policy);
       m.inputs.push_back(p);
     }
-    for (std::size_t o = 0; o < n->output_names.size(); ++o) {
-      PortMetrics p;
-      p.port = n->output_names[o];
-      p.published = n->published[o];
-      m.outputs.push_back(p);
-    }
-    m.callbacks = n->hist.count();
-    m.errors = n->errors;
-    m.p50 = n->hist.quantile(0.5);
-    m.p90 = n->hist.quantile(0.9);
-    m.p99 = n->hist.quantile(0.99);
-    m.max = n->hist.max();
-    m.total = n->hist.total();
-    for (const auto& [k, v] : n->counters) m.counters[k] = v;
-    if (const std::int64_t o = n->timer_overruns.load()) m.counters["timer_overrun"] += o;
-    if (const std::int64_t w = n->watchdog_expired.load()) m.counters["watchdog_expired"] += w;
-    out.push_back(std::move(m));
   }
+  for (std::size_t o = 0; o < n.output_names.size(); ++o) {
+    PortMetrics p;
+    p.port = n.output_names[o];
+    p.published = n.published[o];
+    m.outputs.push_back(p);
+  }
+  m.callbacks = n.hist.count();
+  m.errors = n.errors;
+  m.p50 = n.hist.quantile(0.5);
+  m.p90 = n.hist.quantile(0.9);
+  m.p99 = n.hist.quantile(0.99);
+  m.max = n.hist.max();
+  m.total = n.hist.total();
+  for (const auto& [k, v] : n.counters) m.counters[k] = v;
+  if (const std::int64_t o = n.timer_overruns.load()) m.counters["timer_overrun"] += o;
+  if (const std::int64_t w = n.watchdog_expired.load()) m.counters["watchdog_expired"] += w;
+  return m;
+}
+
+std::vector<NodeMetrics> ExecutorCore::collect_metrics() {
+  std::vector<NodeMetrics> out;
+  for (auto& n : nodes) out.push_back(node_metrics(*n));
   return out;
+}
+
+std::vector<NodeMetrics> ExecutorCore::metrics_now() {
+  if (!nodes_built.load(std::memory_order_acquire)) return {};
+  std::lock_guard<std::mutex> lock(snapshot_mu);
+  snapshot.resize(nodes.size());
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    NodeRt& n = *nodes[i];
+    // On the node's strand, between two of its callbacks. A node inside a long callback (a slow
+    // or hung one) keeps its previous figures rather than blocking the caller.
+    std::unique_lock<Strand> exec(n.exec, std::defer_lock);
+    if (exec.try_lock_for(std::chrono::milliseconds(20))) {
+      snapshot[i] = node_metrics(n);
+    } else if (snapshot[i].id.empty()) {
+      snapshot[i].id = n.spec->id;
+      snapshot[i].type = n.spec->type;
+    }
+  }
+  return snapshot;
 }
 
 void ExecutorCore::write_trace() {
@@ -587,6 +612,8 @@ bool Executor::has_node(const std::string& node) const {
 }
 
 Nanos Executor::now() const { return impl_->now(); }
+
+std::vector<NodeMetrics> Executor::metrics_now() { return impl_->metrics_now(); }
 
 void Executor::inject(const std::string& node, const std::string& input, MessagePtr msg) {
   impl_->build();

@@ -162,7 +162,14 @@ struct ExecutorCore {
   void worker_loop(int tid);
   void timer_loop();
   void write_trace();
-  std::vector<NodeMetrics> collect_metrics();
+  NodeMetrics node_metrics(NodeRt& n);
+  std::vector<NodeMetrics> collect_metrics();  // at the end of the run
+  std::vector<NodeMetrics> metrics_now();      // during it (Executor::metrics_now)
+
+  // metrics_now(): the nodes exist once run() has built them; each node's last figures
+  std::atomic<bool> nodes_built{false};
+  std::mutex snapshot_mu;
+  std::vector<NodeMetrics> snapshot;
 };
 
 }  // namespace dfg::detail
