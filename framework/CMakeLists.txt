@@ -17,6 +17,7 @@ add_library(dfg_framework SHARED
   src/catalog.cpp
   src/input_set.cpp
   src/params_resolve.cpp
+  src/node_env.cpp
   src/testing.cpp
   src/executor/executor.cpp
   src/executor/node_context.cpp

@@ -186,16 +186,16 @@ struct NodeRunner::Impl final : Context {
   }
 };
 
-NodeRunner::NodeRunner(const NodeTypeEntry& entry, Value::Map params, std::string id)
+NodeRunner::NodeRunner(const NodeTypeEntry& entry, Value::Map params, std::string id,
+                       const NodeEnv& env)
     : impl_(std::make_unique<Impl>()) {
   Contract contract;
   entry.declare(contract);
-  init(entry.name, std::move(contract), entry.create, params, std::move(id));
+  init(entry.name, std::move(contract), entry.create, params, std::move(id), env);
 }
 
-void NodeRunner::init(std::string type, Contract contract,
-                      std::unique_ptr<Node> (*create)(const Params&), const Value::Map& params,
-                      std::string id) {
+void NodeRunner::init(std::string type, Contract contract, NodeFactory create,
+                      const Value::Map& params, std::string id, const NodeEnv& env) {
   impl_->id = std::move(id);
   impl_->type = std::move(type);
   impl_->contract = std::move(contract);
@@ -209,15 +209,15 @@ void NodeRunner::init(std::string type, Contract contract,
   impl_->inputs = std::make_unique<detail::InputSet>(impl_->contract, std::move(queues));
   impl_->deadlines.resize(impl_->contract.inputs().size());
   impl_->logger = detail::make_logger(impl_->id, detail::make_stderr_sink());
-  impl_->node = create(p);
+  impl_->node = create(p, NodeEnv(env.graph_dir(), env.host(), impl_->logger));
 }
 
 NodeRunner NodeRunner::create(const Catalog& catalog, const std::string& type, Value::Map params,
-                              std::string id) {
+                              std::string id, const NodeEnv& env) {
   const NodeType* t = catalog.find(type);
   if (!t) throw std::invalid_argument("no node type '" + type + "' in the catalog");
   NodeRunner r;
-  r.init(t->name, t->contract, t->create, params, std::move(id));
+  r.init(t->name, t->contract, t->create, params, std::move(id), env);
   return r;
 }
 

@@ -346,15 +346,11 @@ HostLink::HostLink(GraphSpec& graph, Catalog& catalog, const std::string& host, 
   // The bookkeeping node.
   if (!catalog.find(kSourceType))
     catalog.add(NodeTypeEntry{kSourceType, &LinkNode::declare_source,
-                              [](const Params& p) -> std::unique_ptr<Node> {
-                                return std::make_unique<LinkNode>(p);
-                              }},
+                              &::dfg::detail::construct_node<LinkNode>},
                 "dfg_dds");
   if (!catalog.find(kPassiveType))
     catalog.add(NodeTypeEntry{kPassiveType, &LinkNode::declare_passive,
-                              [](const Params& p) -> std::unique_ptr<Node> {
-                                return std::make_unique<LinkNode>(p);
-                              }},
+                              &::dfg::detail::construct_node<LinkNode>},
                 "dfg_dds");
   {
     std::lock_guard<std::mutex> lock(g_links_mu);

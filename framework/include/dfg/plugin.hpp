@@ -14,9 +14,11 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "dfg/contract.hpp"
+#include "dfg/node_env.hpp"
 #include "dfg/value.hpp"
 #include "dfg/version.hpp"
 
@@ -24,10 +26,13 @@ namespace dfg {
 
 class Node;
 
+/// Makes a node instance from its checked parameters and its environment.
+using NodeFactory = std::unique_ptr<Node> (*)(const Params&, const NodeEnv&);
+
 struct NodeTypeEntry {
   const char* name;
   void (*declare)(Contract&);
-  std::unique_ptr<Node> (*create)(const Params&);
+  NodeFactory create;
 };
 
 struct PluginManifest {
@@ -42,7 +47,7 @@ struct NodeType {
   std::string name;
   std::string plugin;  ///< path of the library it came from ("" when registered in-process)
   Contract contract;
-  std::unique_ptr<Node> (*create)(const Params&) = nullptr;
+  NodeFactory create = nullptr;
 };
 
 /// A plugin that could not be used, and why.
@@ -85,14 +90,28 @@ class Catalog {
   std::vector<PluginFailure> failures_;
 };
 
+namespace detail {
+
+/// The factory of node class N: N(const Params&, const NodeEnv&) when N has that constructor,
+/// else N(const Params&) (every node written before NodeEnv existed), chosen at compile time.
+template <class N>
+std::unique_ptr<Node> construct_node(const Params& p, const NodeEnv& env) {
+  if constexpr (std::is_constructible_v<N, const Params&, const NodeEnv&>) {
+    return std::make_unique<N>(p, env);
+  } else {
+    static_assert(std::is_constructible_v<N, const Params&>,
+                  "a node class needs a constructor N(const dfg::Params&) or "
+                  "N(const dfg::Params&, const dfg::NodeEnv&)");
+    return std::make_unique<N>(p);
+  }
+}
+
+}  // namespace detail
+
 }  // namespace dfg
 
-#define DFG_TYPE(CLASS, NAME)                                                           \
-  ::dfg::NodeTypeEntry {                                                                \
-    NAME, &CLASS::declare, [](const ::dfg::Params& p) -> std::unique_ptr<::dfg::Node> { \
-      return std::make_unique<CLASS>(p);                                                \
-    }                                                                                   \
-  }
+#define DFG_TYPE(CLASS, NAME) \
+  ::dfg::NodeTypeEntry { NAME, &CLASS::declare, &::dfg::detail::construct_node<CLASS> }
 
 #define DFG_PLUGIN(...)                                                                       \
   extern "C" __attribute__((visibility("default"))) const std::uint32_t dfg_plugin_abi =      \

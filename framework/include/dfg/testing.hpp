@@ -31,17 +31,17 @@ class NodeRunner {
  public:
   /// Constructs node type N (linked into the test) with `params` over its declared defaults.
   /// Throws dfg::ValueError when a parameter is unknown, of the wrong type or out of range.
+  /// `env`: what the node's constructor sees of where it runs (graph folder, host; the logger
+  /// is always the runner's own, named `id`).
   template <class N>
-  static NodeRunner of(Value::Map params = {}, std::string id = "under_test") {
-    return NodeRunner(NodeTypeEntry{"(test)", &N::declare,
-                                    [](const Params& p) -> std::unique_ptr<Node> {
-                                      return std::make_unique<N>(p);
-                                    }},
-                      std::move(params), std::move(id));
+  static NodeRunner of(Value::Map params = {}, std::string id = "under_test",
+                       const NodeEnv& env = NodeEnv()) {
+    return NodeRunner(NodeTypeEntry{"(test)", &N::declare, &::dfg::detail::construct_node<N>},
+                      std::move(params), std::move(id), env);
   }
   /// Constructs a node type found in a catalog (i.e. through its plugin).
   static NodeRunner create(const Catalog& catalog, const std::string& type, Value::Map params = {},
-                           std::string id = "under_test");
+                           std::string id = "under_test", const NodeEnv& env = NodeEnv());
 
   NodeRunner(NodeRunner&&) noexcept;
   NodeRunner& operator=(NodeRunner&&) noexcept;
@@ -132,9 +132,9 @@ class NodeRunner {
  private:
   struct Impl;
   NodeRunner();
-  NodeRunner(const NodeTypeEntry& entry, Value::Map params, std::string id);
-  void init(std::string type, Contract contract, std::unique_ptr<Node> (*create)(const Params&),
-            const Value::Map& params, std::string id);
+  NodeRunner(const NodeTypeEntry& entry, Value::Map params, std::string id, const NodeEnv& env);
+  void init(std::string type, Contract contract, NodeFactory create, const Value::Map& params,
+            std::string id, const NodeEnv& env);
   void push_erased(std::string_view port, std::string_view type, MessagePtr msg);
   std::vector<MessagePtr> outputs_erased(std::string_view port, std::string_view type) const;
   void answer_erased(std::string_view client, std::string_view req_type, std::string_view rep_type,

@@ -295,9 +295,8 @@ class ReplayNode final : public Node {
 template <int I>
 NodeTypeEntry replay_entry() {
   static const std::string name = "dfg.replay." + std::to_string(I);
-  return NodeTypeEntry{
-      name.c_str(), &ReplayNode<I>::declare,
-      [](const Params& p) -> std::unique_ptr<Node> { return std::make_unique<ReplayNode<I>>(p); }};
+  return NodeTypeEntry{name.c_str(), &ReplayNode<I>::declare,
+                       &::dfg::detail::construct_node<ReplayNode<I>>};
 }
 
 template <int... I>

@@ -8,10 +8,12 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <filesystem>
 #include <mutex>
 #include <thread>
 
 #include "dfg/node.hpp"
+#include "dfg/node_env.hpp"
 #include "executor/executor_core.hpp"
 #include "executor/node_context.hpp"
 #include "executor/node_rt.hpp"
@@ -27,6 +29,18 @@ void tune_process_allocator() {
 }
 
 namespace detail {
+
+namespace {
+
+// The folder of the graph file as NodeEnv::graph_dir() gives it: "." for a file named without
+// one, "" when the graph has no file.
+std::string graph_folder(const std::string& file) {
+  if (file.empty()) return "";
+  const std::string dir = std::filesystem::path(file).parent_path().string();
+  return dir.empty() ? "." : dir;
+}
+
+}  // namespace
 
 ExecutorCore::ExecutorCore(const GraphSpec& g, const Catalog& c, RunOptions o)
     : graph(g), catalog(c), options(std::move(o)), clock_kind(options.clock.value_or(g.clock)) {
@@ -108,10 +122,11 @@ void ExecutorCore::build() {
     it->second->taps[o].push_back(std::move(fn));
   }
   pending_taps.clear();
-  // Construct the nodes (parameters were checked by the loader).
+  // Construct the nodes (parameters were checked by the loader), each with its environment.
+  const std::string graph_dir = graph_folder(graph.file);
   for (auto& n : nodes) {
     try {
-      n->node = n->type->create(n->spec->params);
+      n->node = n->type->create(n->spec->params, NodeEnv(graph_dir, n->spec->host, n->logger));
     } catch (const std::exception& e) {
       throw std::runtime_error("node '" + n->spec->id + "' (" + n->spec->type +
                                ") failed to construct: " + e.what());
