@@ -47,15 +47,15 @@ std::vector<ConfigSession::Item> config_items(const Params& p) {
   return v;
 }
 
-// Relative: the graph file's folder first (DFG_GRAPH_DIR, set by `dfg run`), then the working
-// directory; when neither has it, the graph folder's path, so that the error names where the
-// graph expects the file.
-std::string resolve(const std::string& file) {
+// Relative: the graph file's folder first (NodeEnv::graph_dir()), then the working directory;
+// when neither has it, the graph folder's path, so that the error names where the graph expects
+// the file.
+std::string resolve(const std::string& file, const NodeEnv& env) {
   namespace fs = std::filesystem;
   if (file.empty() || fs::path(file).is_absolute()) return file;
-  const char* g = std::getenv("DFG_GRAPH_DIR");
-  if (g && *g && fs::exists(fs::path(g) / file)) return (fs::path(g) / file).string();
-  if (fs::exists(file) || !(g && *g)) return file;
+  const std::string& g = env.graph_dir();
+  if (!g.empty() && fs::exists(fs::path(g) / file)) return (fs::path(g) / file).string();
+  if (fs::exists(file) || g.empty()) return file;
   return (fs::path(g) / file).string();
 }
 
@@ -161,7 +161,7 @@ void ArDrone2::declare(Contract& c) {
                        "e.g. a chessboard video for dfg-calibrate; empty: off");
 }
 
-ArDrone2::ArDrone2(const Params& p)
+ArDrone2::ArDrone2(const Params& p, const NodeEnv& env)
     : drone_ip_(p.get<std::string>("drone_ip")),
       bind_ip_(p.get<std::string>("bind_ip")),
       navdata_port_(p.get<int>("navdata_port")),
@@ -188,7 +188,8 @@ ArDrone2::ArDrone2(const Params& p)
   lim_.max_speed_z = p.get<double>("max_speed_z");
   lim_.max_yaw_rate = p.get<double>("max_yaw_rate_deg") * kDeg;
   const std::string cal = p.get<std::string>("calibration");
-  if (!cal.empty()) calibration_ = load_calibration(resolve(cal));  // throws with the file named
+  if (!cal.empty())
+    calibration_ = load_calibration(resolve(cal, env));  // throws with the file named
   if (video_enabled_) decoder_ = std::make_unique<drivers::H264Decoder>(gray_);
   if (!record_path_.empty()) {
     record_.open(record_path_, std::ios::binary | std::ios::app);

@@ -15,6 +15,7 @@
 #include "dfg/msg/control.hpp"
 #include "dfg/msg/image.hpp"
 #include "dfg/node.hpp"
+#include "dfg/node_env.hpp"
 #include "dfg_drivers/periodic_thread.hpp"
 #include "dfg_drivers/sockets.hpp"
 #include "navdata.hpp"
@@ -31,7 +32,7 @@ namespace dfg::ar_drone2 {
 class ArDrone2 final : public Node {
  public:
   static void declare(Contract& c);
-  explicit ArDrone2(const Params& p);
+  ArDrone2(const Params& p, const NodeEnv& env);
   ~ArDrone2() override;
   void start(Context& ctx) override;
   void process(Context& ctx) override;

@@ -17,17 +17,16 @@
 namespace dfg::tello {
 namespace {
 
-// A relative calibration path is looked up next to the graph file (DFG_GRAPH_DIR, set by `dfg
-// run`), then in the working directory.
-std::string find_calibration(const std::string& path) {
+// A relative calibration path is looked up next to the graph file (NodeEnv::graph_dir()), then
+// in the working directory.
+std::string find_calibration(const std::string& path, const NodeEnv& env) {
   namespace fs = std::filesystem;
   std::vector<std::string> tried;
   std::vector<fs::path> candidates;
   if (fs::path(path).is_absolute()) {
     candidates.emplace_back(path);
   } else {
-    if (const char* g = std::getenv("DFG_GRAPH_DIR"); g && *g)
-      candidates.push_back(fs::path(g) / path);
+    if (!env.graph_dir().empty()) candidates.push_back(fs::path(env.graph_dir()) / path);
     candidates.emplace_back(path);
   }
   std::error_code ec;
@@ -115,7 +114,7 @@ void Tello::declare(Contract& c) {
           "dfg-calibrate); empty: no recording");
 }
 
-Tello::Tello(const Params& p)
+Tello::Tello(const Params& p, const NodeEnv& env)
     : drone_ip_(p.get<std::string>("drone_ip")),
       bind_ip_(p.get<std::string>("bind_ip")),
       command_port_(p.get<int>("command_port")),
@@ -143,7 +142,7 @@ Tello::Tello(const Params& p)
     v.scale = p.get<double>("image_scale");
     const std::string calibration = p.get<std::string>("calibration");
     if (!calibration.empty()) {
-      v.calibration = drivers::read_camera_calibration(find_calibration(calibration));
+      v.calibration = drivers::read_camera_calibration(find_calibration(calibration, env));
     }
     video_ = std::make_unique<TelloVideo>(std::move(v));
     video_timeout_ = from_seconds(p.get<double>("video_timeout_s"));

@@ -5,6 +5,7 @@
 
 #include "dfg/msg/control.hpp"
 #include "dfg/node.hpp"
+#include "dfg/node_env.hpp"
 #include "dfg_drivers/sockets.hpp"
 #include "tello_protocol.hpp"
 #include "tello_video.hpp"
@@ -14,7 +15,7 @@ namespace dfg::tello {
 class Tello final : public Node {
  public:
   static void declare(Contract& c);
-  explicit Tello(const Params& p);
+  Tello(const Params& p, const NodeEnv& env);
   void start(Context& ctx) override;
   void process(Context& ctx) override;
   void stop(Context& ctx) override;

@@ -602,6 +602,18 @@ TEST(ArDrone2Calibration, FileBecomesTheImagesCameraModel) {
   EXPECT_EQ(c.k3, 0.125);
   // the rational model (8 terms) does not fit dfg.msg.Image's camera: refused at start, with
   // the file named
+  // a relative path is the graph folder's (NodeEnv), and the node reads it
+  const std::string name = path.substr(path.rfind('/') + 1);
+  EXPECT_NO_THROW(NodeRunner::of<ArDrone2>({{"calibration", name}, {"video", false}}, "under_test",
+                                           dfg::NodeEnv("/tmp", "", nullptr)));
+  try {  // not in the working directory: the error names the graph folder's path
+    NodeRunner::of<ArDrone2>({{"calibration", name}, {"video", false}}, "under_test",
+                             dfg::NodeEnv("/nonexistent-graph-dir", "", nullptr));
+    ADD_FAILURE() << "no error";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent-graph-dir/" + name), std::string::npos)
+        << e.what();
+  }
   cal.distortion = {-0.5, 0.25, 0.01, -0.005, 0.125, 0.1, 0, 0};
   dfg::drivers::write_camera_calibration(path, cal);
   try {

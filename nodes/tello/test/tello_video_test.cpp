@@ -584,10 +584,13 @@ TEST(TelloCalibration, TheShippedExampleIsFoundNextToTheGraphAndReads) {
   EXPECT_EQ(c.height, 720);
   EXPECT_DOUBLE_EQ(c.K(0, 0), 921.170702);
   EXPECT_EQ(c.distortion.size(), 5u);
-  // `calibration: calibration/tello_example.yaml` in a graph of graphs/ (dfg run sets
-  // DFG_GRAPH_DIR to the graph file's folder).
-  setenv("DFG_GRAPH_DIR", graphs.c_str(), 1);
+  // `calibration: calibration/tello_example.yaml` in a graph of graphs/ (the executor gives the
+  // node the graph file's folder in its NodeEnv)
   EXPECT_NO_THROW(NodeRunner::of<dfg::tello::Tello>(
-      {{"calibration", "calibration/tello_example.yaml"}, {"video_port", free_udp_port()}}));
-  unsetenv("DFG_GRAPH_DIR");
+      {{"calibration", "calibration/tello_example.yaml"}, {"video_port", free_udp_port()}},
+      "under_test", dfg::NodeEnv(graphs, "", nullptr)));
+  // without that folder the relative path is the working directory's, where it is not
+  EXPECT_THROW(NodeRunner::of<dfg::tello::Tello>({{"calibration", "calibration/tello_example.yaml"},
+                                                  {"video_port", free_udp_port()}}),
+               std::runtime_error);
 }
