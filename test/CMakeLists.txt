@@ -11,7 +11,8 @@ add_executable(test_framework
   framework/value_test.cpp
   framework/graph_validation_test.cpp
   framework/executor_test.cpp
-  framework/plugin_test.cpp)
+  framework/plugin_test.cpp
+  framework/node_env_test.cpp)
 target_link_libraries(test_framework PRIVATE dfg::framework GTest::gtest GTest::gtest_main)
 target_compile_definitions(test_framework PRIVATE
   DFG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -26,6 +27,8 @@ set_tests_properties(test_framework PROPERTIES LABELS "unit;framework" TIMEOUT 3
 set(DFG_BIN $<TARGET_FILE:dfg_cli>)
 add_test(NAME cli_nodes_lists_demo COMMAND ${DFG_BIN} nodes counter)
 set_tests_properties(cli_nodes_lists_demo PROPERTIES LABELS "cli" PASS_REGULAR_EXPRESSION "outputs:.*out.*dfg.msg.Scalar.*rate_hz")
+add_test(NAME cli_version COMMAND ${DFG_BIN} --version)  # the project's version (CMakeLists.txt)
+set_tests_properties(cli_version PROPERTIES LABELS "cli" PASS_REGULAR_EXPRESSION "^dfg ${PROJECT_VERSION}\n$")
 add_test(NAME cli_validate_ok COMMAND ${DFG_BIN} validate ${PROJECT_SOURCE_DIR}/graphs/examples/demo.yaml)
 set_tests_properties(cli_validate_ok PROPERTIES LABELS "cli" PASS_REGULAR_EXPRESSION "ok \\(7 nodes")
 add_test(NAME cli_validate_reports_errors COMMAND ${DFG_BIN} validate ${CMAKE_CURRENT_SOURCE_DIR}/graphs/bad_port.yaml)
@@ -42,6 +45,9 @@ add_test(NAME cli_run_metrics_json COMMAND bash -c
 set_tests_properties(cli_run_metrics_json PROPERTIES LABELS "cli" PASS_REGULAR_EXPRESSION "metrics-ok")
 add_test(NAME cli_run_metrics_unwritable COMMAND ${DFG_BIN} run ${PROJECT_SOURCE_DIR}/graphs/examples/demo.yaml --metrics /nonexistent-dir/m.json)
 set_tests_properties(cli_run_metrics_unwritable PROPERTIES LABELS "cli" PASS_REGULAR_EXPRESSION "cannot write the metrics to '/nonexistent-dir/m.json'")
+# --metrics is rewritten atomically during the run: a SIGKILLed run leaves its last complete figures
+add_test(NAME cli_run_metrics_killed COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/metrics_kill_test.sh ${DFG_BIN} ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_run_metrics_killed PROPERTIES LABELS "cli" TIMEOUT 60)
 add_test(NAME cli_graph_dot COMMAND ${DFG_BIN} graph ${PROJECT_SOURCE_DIR}/graphs/examples/demo.yaml --format dot)
 set_tests_properties(cli_graph_dot PROPERTIES LABELS "cli" PASS_REGULAR_EXPRESSION "\"counter\" -> \"double\" \\[label=\"out -> in.ndfg.msg.Scalar\"\\]")
 add_test(NAME cli_sigint_drains COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/sigint_test.sh ${DFG_BIN} ${PROJECT_SOURCE_DIR})

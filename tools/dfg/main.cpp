@@ -1,13 +1,16 @@
 // dfg: list node types, validate, draw and run graph files.
 #include <CLI/CLI.hpp>
 
+#include <string>
+
 #include "commands.hpp"
+#include "dfg/version.hpp"
 #include "record_commands.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"dfg: typed dataflow graphs (validate, inspect and run YAML graph files)"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "dfg 0.1.0");
+  app.set_version_flag("--version", std::string("dfg ") + dfg::kVersion);
 
   std::string type, graph, format = "dot";
   bool json = false;
@@ -50,7 +53,11 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"zstd", "none"}));
   runc->add_option("--metrics", run.metrics,
                    "write the metrics (per node and port, counters, the outcome) as JSON into this "
-                   "file at exit");
+                   "file at exit, and every --metrics-every seconds during the run (replaced "
+                   "atomically: a killed run leaves its last complete figures)");
+  runc->add_option("--metrics-every", run.metrics_every,
+                   "seconds between two writes of --metrics during the run (default 2; 0: only "
+                   "at exit)");
 
   dfg::cli::LaunchArgs launch;
   auto* launchc = app.add_subcommand(
