@@ -24,7 +24,7 @@ PACKAGES=(
   libyaml-cpp-dev libvalijson-dev libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev libzstd-dev
   libavcodec-dev libavutil-dev libswscale-dev ffmpeg
-  python3 python3-matplotlib iproute2
+  python3 python3-matplotlib python3-numpy python3-zstandard python3-pytest iproute2
 )
 # Only for `fuzz`: clang with libFuzzer and the sanitizer runtimes; llvm-symbolizer (llvm-14)
 # for readable stack traces.
@@ -67,6 +67,16 @@ case "$mode" in
     build "$BUILD_DIR"
     echo "== running the tests (ctest; slow evaluations are in the 'slow' label and benchmarks)"
     (cd "$BUILD_DIR" && ctest --output-on-failure -j "$JOBS" -LE "slow|netns")
+    # Debian's interpreter: the python3-* packages above are installed for it (python3 on PATH
+    # may be another, e.g. pyenv's). Exit code 5 is pytest's "no tests collected": a fail here.
+    echo "== running the evaluation tools' tests (pytest)"
+    rc=0
+    DFG_BIN="$(realpath "$BUILD_DIR")/bin/dfg" /usr/bin/python3 -m pytest -q -p no:cacheprovider tools/eval/tests || rc=$?
+    if [ "$rc" -eq 5 ]; then
+      echo "error: pytest collected no tests in tools/eval/tests" >&2
+      exit 1
+    fi
+    [ "$rc" -eq 0 ] || exit "$rc"
     ;;
   sanitize)
     install_packages

@@ -18,11 +18,13 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import common  # noqa: E402
+import names  # noqa: E402
 
-SCENES = [("textured pylon", "assisted_textured_pylon.yaml", 100),
-          ("weakly textured pylon", "assisted_weak_pylon.yaml", 50),
-          ("person", "assisted_person.yaml", 80),
-          ("wiry frame", "assisted_wiry_frame.yaml", 30)]
+# label, scene file, the thesis' success rate (%)
+SCENES = [("textured pylon", names.TEXTURED_PYLON, 100),
+          ("weakly textured pylon", names.WEAK_PYLON, 50),
+          ("person", names.PERSON, 80),
+          ("wiry frame", names.WIRY_FRAME, 30)]
 TARGET = {"textured pylon": 95, "weakly textured pylon": 80, "person": 95, "wiry frame": 70}
 D_CRIT = 2.0
 TOL = 0.5
@@ -48,7 +50,7 @@ def analyse(csv):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, nargs="+", default=list(range(1, 11)))
-    ap.add_argument("--graph", default="graphs/eval_assisted.yaml")
+    ap.add_argument("--graph", default=names.ASSISTED)
     ap.add_argument("--tag", default="", help="suffix of the output files (a variant: common.VARIANTS)")
     ap.add_argument("--reuse", action="store_true", help="analyse the flight logs of the last run again")
     a = ap.parse_args()
@@ -61,11 +63,12 @@ def main():
         strict = tol = fp = miss = 0
         cl, qds = [], []
         for s in a.seeds:
-            csv = os.path.join(common.WORK, f"assisted{a.tag}_{scene[:-5]}_s{s}.csv")
+            stem = f"assisted{a.tag}_{os.path.basename(scene)[:-5]}_s{s}"
+            csv = common.work(f"{stem}.csv")
             if not (a.reuse and os.path.exists(csv)):
-                common.run_dfg(a.graph, sets=[f"source.scene=scenes/{scene}", f"source.seed={s}",
-                                              f"log.file={csv}"],
-                               log=os.path.join(common.WORK, f"assisted{a.tag}_{scene[:-5]}_s{s}.log"))
+                common.run_dfg(a.graph, sets=[names.param(names.SOURCE, "scene", scene),
+                                              names.param(names.SOURCE, "seed", s), names.param(names.LOG, "file", csv)],
+                               log=common.work(f"{stem}.log"))
             t, c, coll, q = analyse(csv)
             if q is not None and not coll and t is not None:
                 qds.append(q)

@@ -19,15 +19,28 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import common  # noqa: E402
+import names  # noqa: E402
 
 PYLONS = [(-0.32, 2.3), (0.32, 2.3)]  # (W x, W z); S y left = -W x
 PAST_Z = 2.6
+_SUMMARY = re.compile(r"flight: ([0-9.]+) s, (\d+) collision\(s\)(.*?), smallest clearance ([-0-9.]+) m, "
+                      r"path ([0-9.]+) m.*IMU position RMS error ([0-9.]+) m")
+
+
+def flight_summary(text):
+    """The flight_log node's summary line in a run's output (its collisions, first collision,
+    smallest clearance, path length, IMU RMS error: not in the metrics); None when missing."""
+    m = _SUMMARY.search(text)
+    if not m:
+        return None
+    return dict(seconds=float(m.group(1)), collisions=int(m.group(2)), what=m.group(3),
+                clearance=float(m.group(4)), path=float(m.group(5)), rms=float(m.group(6)))
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3, 4, 5, 6])
-    ap.add_argument("--graph", default="graphs/thesis.yaml")
+    ap.add_argument("--graph", default=names.THESIS)
     ap.add_argument("--duration", type=float, default=60.0, help="simulated seconds per flight")
     ap.add_argument("--set", action="append", default=[], metavar="NODE.PARAM=VALUE",
                     help="a parameter override for every flight (repeatable), e.g. a variant's one change")
@@ -36,23 +49,22 @@ def main():
     bar = common.Progress(len(a.seeds), "autonomous flights")
     runs = []
     for s in a.seeds:
-        csv = os.path.join(common.WORK, f"autonomous{a.tag}_s{s}.csv")
-        text, _ = common.run_dfg(a.graph, sets=[f"source.seed={s}", f"source.duration={a.duration:g}",
-                                                f"log.file={csv}"] + a.set,
-                                 log=os.path.join(common.WORK, f"autonomous{a.tag}_s{s}.log"))
-        m = re.search(r"flight: ([0-9.]+) s, (\d+) collision\(s\)(.*?), smallest clearance ([-0-9.]+) m, "
-                      r"path ([0-9.]+) m.*IMU position RMS error ([0-9.]+) m", text)
+        csv = common.work(f"autonomous{a.tag}_s{s}.csv")
+        run = common.run_dfg(a.graph, sets=[names.param(names.SOURCE, "seed", s),
+                                            names.param(names.SOURCE, "duration", f"{a.duration:g}"),
+                                            names.param(names.LOG, "file", csv)] + a.set,
+                             log=common.work(f"autonomous{a.tag}_s{s}.log"))
+        m = flight_summary(run.text)
         rows = common.read_flight_csv(csv)
         truth = [r[2][:3] for r in rows if r[1] == "truth"]
         est = [r[2][:3] for r in rows if r[1] == "estimate"]
-        coll = int(m.group(2)) if m else -1
+        coll = m["collisions"] if m else -1
         zmax_end = truth[-1][2] if truth else float("nan")
         ok = coll == 0 and zmax_end > PAST_Z
-        runs.append(dict(seed=s, truth=truth, est=est, coll=coll, what=(m.group(3) if m else ""),
-                         clear=float(m.group(4)) if m else float("nan"),
-                         path=float(m.group(5)) if m else float("nan"),
-                         rms=float(m.group(6)) if m else float("nan"), final=truth[-1] if truth else None,
-                         ok=ok))
+        nan = float("nan")
+        runs.append(dict(seed=s, truth=truth, est=est, coll=coll, what=(m["what"] if m else ""),
+                         clear=m["clearance"] if m else nan, path=m["path"] if m else nan,
+                         rms=m["rms"] if m else nan, final=truth[-1] if truth else None, ok=ok))
         bar.step(f"seed {s}: {'success' if ok else 'fail'}")
     lines = ["| seed | success | collisions | smallest clearance | final position W (x, y, z) | path | IMU RMS error |",
              "|---|---|---|---|---|---|---|"]
@@ -98,7 +110,7 @@ def main():
     side.set_title("side view (pylons grey; floor at -1 m)")
     fig.suptitle("Autonomous flights past two pylons (cf. thesis figure 6.10)")
     fig.tight_layout()
-    fig.savefig(os.path.join(common.OUT, f"autonomous_paths{a.tag}.png"), dpi=110)
+    fig.savefig(common.out(f"autonomous_paths{a.tag}.png"), dpi=110)
 
 
 if __name__ == "__main__":

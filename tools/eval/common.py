@@ -1,14 +1,16 @@
-"""Shared helpers for the evaluation commands: run `dfg run`, parse its metrics table and trace."""
+"""Shared helpers for the evaluation commands: run `dfg run`, read its metrics JSON, trace and
+flight log, write the results.  Importing it does nothing but define these (the folders are made
+when something is written into them)."""
+import dataclasses
 import json
 import os
-import re
 import statistics
 import subprocess
 import sys
 import time
 
-try:  # Debian's python3-matplotlib, also when python3 is another interpreter (pyenv)
-    import matplotlib  # noqa: F401
+try:  # Debian's python3-matplotlib, numpy, zstandard, also when python3 is another interpreter (pyenv)
+    import numpy  # noqa: F401
 except ImportError:
     sys.path.append("/usr/lib/python3/dist-packages")
 
@@ -17,9 +19,18 @@ DFG = os.environ.get("DFG_BIN", os.path.join(REPO, "build", "bin", "dfg"))
 OUT = os.path.join(REPO, "docs")  # the report and its plots
 TABLES = os.path.join(REPO, "tools", "eval", "results")  # tables the report includes
 WORK = os.environ.get("DFG_EVAL_WORK", "/tmp/dfg_eval")
-os.makedirs(WORK, exist_ok=True)
-os.makedirs(OUT, exist_ok=True)
-os.makedirs(TABLES, exist_ok=True)
+
+
+def work(name):
+    """The path of an intermediate file (trace, log, flight CSV, recording) in WORK."""
+    os.makedirs(WORK, exist_ok=True)
+    return os.path.join(WORK, name)
+
+
+def out(name):
+    """The path of a plot in docs/."""
+    os.makedirs(OUT, exist_ok=True)
+    return os.path.join(OUT, name)
 
 
 class Progress:
@@ -44,19 +55,93 @@ class Progress:
             sys.stderr.write("\n")
 
 
-def write_result(name, table, data):
+def write_result(name, table, data, directory=None):
     """Writes an experiment's table (Markdown, included by the report) and its numbers (JSON, read
-    by variants.py) as tools/eval/results/<name>.md and .json, and prints the table."""
-    with open(os.path.join(TABLES, f"{name}.md"), "w") as f:
+    by variants.py) as <directory>/<name>.md and .json (default: tools/eval/results), and prints
+    the table."""
+    directory = directory or TABLES
+    os.makedirs(directory, exist_ok=True)
+    with open(os.path.join(directory, f"{name}.md"), "w") as f:
         f.write(table.rstrip("\n") + "\n")
-    with open(os.path.join(TABLES, f"{name}.json"), "w") as f:
+    with open(os.path.join(directory, f"{name}.json"), "w") as f:
         json.dump(data, f, indent=1)
     print(table)
 
 
+@dataclasses.dataclass
+class NodeMetrics:
+    """One node of `dfg run --metrics`; received, published and drops summed over its ports as in
+    the table dfg prints at exit (drops: dropped by the queue, unmatched stamps, left at stop)."""
+    id: str
+    type: str
+    received: int
+    published: int
+    drops: int
+    errors: int
+    callbacks: int
+    counters: dict
+    inputs: list  # per input: port, received, dropped, unmatched, left_at_stop, max_queued, depth, policy
+    outputs: list  # per output: port, published
+
+
+@dataclasses.dataclass
+class Metrics:
+    """The file `dfg run --metrics FILE` writes at exit (framework/src/executor.cpp)."""
+    ok: bool
+    error: str
+    stop_reason: str
+    wall_seconds: float
+    end_time_ns: int
+    nodes: dict  # node id -> NodeMetrics, in the graph's order
+
+    def node(self, node_id):
+        try:
+            return self.nodes[node_id]
+        except KeyError:
+            raise KeyError(f"the metrics have no node '{node_id}' (nodes: {', '.join(self.nodes)})") from None
+
+
+def parse_metrics(path):
+    """Reads the metrics JSON of one run; a file that is not one raises ValueError naming it."""
+    try:
+        with open(path) as f:
+            d = json.load(f)
+        nodes = {}
+        for n in d["nodes"]:
+            ins, outs = n["inputs"], n["outputs"]
+            nodes[n["id"]] = NodeMetrics(
+                id=n["id"], type=n["type"], received=sum(int(p["received"]) for p in ins),
+                published=sum(int(p["published"]) for p in outs),
+                drops=sum(int(p["dropped"]) + int(p["unmatched"]) + int(p["left_at_stop"]) for p in ins),
+                errors=int(n["errors"]), callbacks=int(n["callbacks"]),
+                counters={k: int(v) for k, v in n["counters"].items()}, inputs=ins, outputs=outs)
+        return Metrics(ok=bool(d["ok"]), error=d["error"], stop_reason=d["stop_reason"],
+                       wall_seconds=float(d["wall_seconds"]), end_time_ns=int(d["end_time_ns"]),
+                       nodes=nodes)
+    except (json.JSONDecodeError, KeyError, TypeError, ValueError, AttributeError) as e:
+        raise ValueError(f"{path}: not the metrics of a dfg run ({type(e).__name__}: {e})") from None
+
+
+@dataclasses.dataclass
+class Run:
+    """One `dfg run`: its output (stdout and stderr), wall seconds as timed here, and metrics."""
+    text: str
+    wall: float
+    metrics: Metrics
+
+
+def metrics_path(log):
+    """Where run_dfg keeps the metrics of the run that writes `log`."""
+    return (log[:-len(".log")] if log.endswith(".log") else log) + ".metrics.json"
+
+
 def run_dfg(graph, sets=(), trace=None, clock=None, workers=None, duration=None, log=None, extra=()):
-    """Runs one graph (`extra`: more dfg run arguments); returns (stdout+stderr text, wall seconds)."""
-    cmd = [DFG, "run", graph] + list(extra)
+    """Runs one graph (`extra`: more dfg run arguments) with `--metrics` next to `log` (default:
+    WORK/run.log, which is written only when `log` is given); returns a Run."""
+    met = metrics_path(log or work("run.log"))
+    if os.path.exists(met):
+        os.remove(met)
+    cmd = [DFG, "run", graph, "--metrics", met] + list(extra)
     for s in sets:
         cmd += ["--set", s]
     if trace:
@@ -75,36 +160,7 @@ def run_dfg(graph, sets=(), trace=None, clock=None, workers=None, duration=None,
             f.write(" ".join(cmd) + "\n" + p.stdout)
     if p.returncode != 0:
         raise RuntimeError(f"{' '.join(cmd)} failed ({p.returncode}):\n{p.stdout[-3000:]}")
-    return p.stdout, wall
-
-
-_ROW = re.compile(r"^(\S+)\s+(\S+)\s+(\d+)\s+(\d+)\s+(\d+)\s+(\d+)\s+")
-
-
-def parse_metrics(text):
-    """The metrics table printed at exit: {node: {type,in,out,drops,errors,counters{}}}, run seconds."""
-    nodes, cur = {}, None
-    secs = None
-    m = re.search(r"sources finished after ([0-9.]+) s|after ([0-9.]+) s", text)
-    if m:
-        secs = float(m.group(1) or m.group(2))
-    started = False
-    for line in text.splitlines():
-        if line.startswith("node ") and " type " in line:
-            started = True
-            continue
-        if not started:
-            continue
-        r = _ROW.match(line)
-        if r:
-            cur = r.group(1)
-            nodes[cur] = dict(type=r.group(2), inp=int(r.group(3)), out=int(r.group(4)),
-                              drops=int(r.group(5)), errors=int(r.group(6)), counters={})
-            continue
-        c = re.match(r"^\s+(\S+)\s+(\d+)\s*$", line)
-        if c and cur:
-            nodes[cur]["counters"][c.group(1)] = int(c.group(2))
-    return nodes, secs
+    return Run(text=p.stdout, wall=wall, metrics=parse_metrics(met))
 
 
 def load_trace(path):

@@ -3,7 +3,7 @@
 
 For each B_min the graph runs once per seed with a recording of the five-point step's relative
 poses (the IMU prior of both key images and, where refined, the five-point estimate), the ground
-truth and the IMU-integrated pose stream (`dfg run --record --compression none`, decoded by
+truth and the IMU-integrated pose stream (`dfg run --record`, zstd-compressed, decoded by
 mcap_lite.py). Per key-image pair, camera 2's motion in camera 1 (R_1^T R_2, R_1^T (c_2 - c_1))
 is compared with the truth: rotation error (deg), translation error (m, and % of the true
 baseline), baseline-direction error (deg). The five-point estimate keeps the IMU baseline length
@@ -17,62 +17,48 @@ IMU-integrated trajectory against the truth gives table 6.1's RMS translation an
 Writes tools/eval/results/localization.md (+ .json) and docs/localization.png.
 """
 import argparse
+import bisect
 import math
 import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import common  # noqa: E402
+import common  # noqa: E402  (also: the path to Debian's numpy under another python3)
 import mcap_lite  # noqa: E402
+import names  # noqa: E402
+import numpy as np  # noqa: E402
 
 BMINS = [0.1, 0.2, 0.3, 0.5, 0.7, 1.0]
-EDGES = "five_point/relative_pose,source/ground_truth,pose/pose"
+EDGES = ",".join((names.RELATIVE_POSE, names.GROUND_TRUTH, names.INTEGRATED_POSE))
 
 
 def mat(R):
-    return [R[0:3], R[3:6], R[6:9]]
-
-
-def mul(A, B):
-    return [[sum(A[i][k] * B[k][j] for k in range(3)) for j in range(3)] for i in range(3)]
-
-
-def tr(A):
-    return [[A[j][i] for j in range(3)] for i in range(3)]
-
-
-def apply(A, v):
-    return [sum(A[i][k] * v[k] for k in range(3)) for i in range(3)]
+    """A pose message's row-major rotation as a 3x3 matrix."""
+    return np.asarray(R, dtype=float).reshape(3, 3)
 
 
 def angle(R):
-    c = max(-1.0, min(1.0, (R[0][0] + R[1][1] + R[2][2] - 1) / 2))
-    return math.degrees(math.acos(c))
-
-
-def norm(v):
-    return math.sqrt(sum(x * x for x in v))
+    """The rotation angle of R (deg)."""
+    return math.degrees(math.acos(float(np.clip((np.trace(R) - 1) / 2, -1.0, 1.0))))
 
 
 def relative(p1, p2):
     """Camera 2's rotation and centre in camera 1's frame."""
-    R1, R2 = mat(p1["R"]), mat(p2["R"])
-    d = [p2["t"][i] - p1["t"][i] for i in range(3)]
-    return mul(tr(R1), R2), apply(tr(R1), d)
+    R1 = mat(p1["R"])
+    return R1.T @ mat(p2["R"]), R1.T @ (np.asarray(p2["t"], dtype=float) - np.asarray(p1["t"], dtype=float))
 
 
 def errors(est, truth):
     (Re, te), (Rt, tt) = est, truth
-    rot = angle(mul(tr(Rt), Re))
-    dt = norm([te[i] - tt[i] for i in range(3)])
-    b = norm(tt)
-    cosd = sum(te[i] * tt[i] for i in range(3)) / max(1e-12, norm(te) * b)
+    rot = angle(Rt.T @ Re)
+    dt = float(np.linalg.norm(te - tt))
+    b = float(np.linalg.norm(tt))
+    cosd = float(te @ tt) / max(1e-12, float(np.linalg.norm(te)) * b)
     return dict(rot=rot, trans=dt, trans_pct=100 * dt / max(1e-9, b),
                 dir=math.degrees(math.acos(max(-1.0, min(1.0, cosd)))), baseline=b)
 
 
 def nearest(stamps, table, s, tol):
-    import bisect
     i = bisect.bisect_left(stamps, s)
     best = None
     for j in (i - 1, i):
@@ -82,14 +68,27 @@ def nearest(stamps, table, s, tol):
     return table[best] if best is not None else None
 
 
+def trajectory(est, truth, tol):
+    """RMS position (m) and rotation (deg) error of the IMU-integrated poses `est` against the
+    truth at the same stamps (table 6.1); both dicts stamp -> pose message."""
+    ts = sorted(truth)
+    pairs = [(e, g) for s, e in est.items() if (g := nearest(ts, truth, s, tol)) is not None]
+    if not pairs:
+        return dict(rms_trans=float("nan"), rms_rot=float("nan"), samples=0)
+    d = np.array([e["t"] for e, _ in pairs], dtype=float) - np.array([g["t"] for _, g in pairs], dtype=float)
+    rot = np.array([angle(mat(g["R"]).T @ mat(e["R"])) for e, g in pairs])
+    return dict(rms_trans=math.sqrt(float(np.sum(d * d)) / len(pairs)),
+                rms_rot=math.sqrt(float(np.sum(rot * rot)) / len(pairs)), samples=len(pairs))
+
+
 def analyse(path, tol):
     truth, est, pairs = {}, {}, []
     for topic, _, m in mcap_lite.messages(path):
-        if topic == "source/ground_truth":
+        if topic == names.GROUND_TRUTH:
             truth[round(m["stamp"], 6)] = m
-        elif topic == "pose/pose":
+        elif topic == names.INTEGRATED_POSE:
             est[round(m["stamp"], 6)] = m
-        elif topic == "five_point/relative_pose":
+        elif topic == names.RELATIVE_POSE:
             pairs.append(m)
     ts = sorted(truth)
     out = []
@@ -104,18 +103,7 @@ def analyse(path, tol):
         if p["refined"]:
             row["five_point"] = errors(relative(p["first"], p["second"]), t_rel)
         out.append(row)
-    # the IMU-integrated trajectory against the truth (table 6.1): same stamps
-    sq_t, sq_r, n = 0.0, 0.0, 0
-    for s, e in est.items():
-        g = nearest(ts, truth, s, tol)
-        if g is None:
-            continue
-        sq_t += sum((e["t"][i] - g["t"][i]) ** 2 for i in range(3))
-        sq_r += angle(mul(tr(mat(g["R"])), mat(e["R"]))) ** 2
-        n += 1
-    traj = dict(rms_trans=math.sqrt(sq_t / n) if n else float("nan"),
-                rms_rot=math.sqrt(sq_r / n) if n else float("nan"), samples=n)
-    return out, traj
+    return out, trajectory(est, truth, tol)
 
 
 def summary(rows, key, field):
@@ -128,12 +116,11 @@ def experiment(name, graph, seeds, bmins, sets, tol, bar):
     for b in bmins:
         rows, trajs = [], []
         for s in seeds:
-            rec = os.path.join(common.WORK, f"loc_{name}_{b}_{s}.mcap")
+            rec = common.work(f"loc_{name}_{b}_{s}.mcap")
             if os.path.exists(rec):
                 os.remove(rec)
-            cmd_sets = [f"gate.min_baseline={b}"] + [x.format(seed=s) for x in sets]
-            common.run_dfg(graph, sets=cmd_sets, log=rec + ".log",
-                           extra=["--record", rec, "--compression", "none", "--edges", EDGES])
+            cmd_sets = [names.param(names.GATE, "min_baseline", b)] + [x.format(seed=s) for x in sets]
+            common.run_dfg(graph, sets=cmd_sets, log=rec + ".log", extra=["--record", rec, "--edges", EDGES])
             r, t = analyse(rec, tol)
             rows += r
             trajs.append(t)
@@ -194,8 +181,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
     ap.add_argument("--bmin", type=float, nargs="+", default=BMINS)
-    ap.add_argument("--graph", default="graphs/eval_localization.yaml")
-    ap.add_argument("--euroc", action="store_true", help="also graphs/vision_euroc.yaml on DFG_DATA")
+    ap.add_argument("--graph", default=names.LOCALIZATION)
+    ap.add_argument("--euroc", action="store_true", help=f"also {names.EUROC} on DFG_DATA")
     a = ap.parse_args()
     data = os.environ.get("DFG_DATA", os.path.join(common.REPO, "..", "shared", "data"))
     euroc_dir = os.path.join(data, "euroc_v1_01_easy_micro")
@@ -203,7 +190,7 @@ def main():
     if a.euroc and not euroc:
         print(f"EuRoC skipped: {euroc_dir} not found (set DFG_DATA)", file=sys.stderr)
     bar = common.Progress(len(a.bmin) * len(a.seeds) + (1 if euroc else 0), "relative motion")
-    sim = experiment("simulator", a.graph, a.seeds, a.bmin, ["source.seed={seed}"], 1e-6, bar)
+    sim = experiment("simulator", a.graph, a.seeds, a.bmin, [names.param(names.SOURCE, "seed", "{seed}")], 1e-6, bar)
     out = dict(simulator=sim)
     lines = table("Simulator", sim, f"`{a.graph}` (sway track, 40 s, seeds {', '.join(map(str, a.seeds))})")
     lines += ["", "IMU-integrated trajectory against the truth over the whole flight (table 6.1 form; median over "
@@ -215,17 +202,18 @@ def main():
         # image at B_min 0.1 m): its relative motion is measured on the lcd_frames pairs by the
         # five_point tests (nodes/five_point/README.md). Here: the IMU-integrated trajectory over
         # the whole 145.6 s flight (replay_span: all).
-        eu = experiment("EuRoC", "graphs/vision_euroc.yaml", [0], [0.1],
-                        [f"source.dataset={euroc_dir}", "source.replay_span=all"], 0.006, bar)
+        eu = experiment("EuRoC", names.EUROC, [0], [0.1],
+                        [names.param(names.SOURCE, "dataset", euroc_dir), names.param(names.SOURCE, "replay_span", "all")],
+                        0.006, bar)
         out["euroc"] = eu
         r = eu["0.1"]
-        lines += ["", f"**EuRoC V1_01_easy excerpt** (`graphs/vision_euroc.yaml`, `replay_span: all`): the "
+        lines += ["", f"**EuRoC V1_01_easy excerpt** (`{names.EUROC}`, `replay_span: all`): the "
                   f"IMU-integrated trajectory over the whole 145.6 s flight against the motion-capture truth: "
                   f"RMS position {r['rms_trans']:.2f} m, RMS rotation {r['rms_rot']:.2f} deg. The navdata "
                   "there is derived from the ground truth plus the configured noise (nodes/drone_source/README.md), "
                   "so this measures the integrator and the noise model, not a real velocity sensor. "
                   f"Key-image pairs in the 4.7 s of images at B_min 0.1 m: {r['pairs']}."]
-    plot(plots, os.path.join(common.OUT, "localization.png"))
+    plot(plots, common.out("localization.png"))
     common.write_result("localization", "\n".join(lines), out)
 
 

@@ -22,9 +22,10 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import common  # noqa: E402
+import names  # noqa: E402
 
-OBSTACLES = [("textured pylon", "assisted_textured_pylon.yaml"), ("person", "assisted_person.yaml"),
-             ("weakly textured pylon", "assisted_weak_pylon.yaml")]
+OBSTACLES = [("textured pylon", names.TEXTURED_PYLON), ("person", names.PERSON),
+             ("weakly textured pylon", names.WEAK_PYLON)]
 VARIANTS = [("thesis", "five_point"), ("imu", "none"), ("anchored", "imu_anchored")]
 FIELDS = ["truth_occupied", "recalled", "recalled_tolerant", "map_occupied", "truly_free",
           "truly_free_tolerant", "unobserved"]
@@ -70,10 +71,11 @@ def main():
             tot = dict.fromkeys(FIELDS, 0)
             maps = 0
             for s in a.seeds:
-                path = os.path.join(common.WORK, f"mq_{scene}_{vname}_{s}.csv")
-                common.run_dfg("graphs/eval_map_quality.yaml",
-                               sets=[f"source.scene=scenes/{scene}", f"source.seed={s}",
-                                     f"five_point.refinement={refinement}", f"quality.file={path}"])
+                path = common.work(f"mq_{os.path.basename(scene)}_{vname}_{s}.csv")
+                common.run_dfg(names.MAP_QUALITY,
+                               sets=[names.param(names.SOURCE, "scene", scene), names.param(names.SOURCE, "seed", s),
+                                     names.param(names.FIVE_POINT, "refinement", refinement),
+                                     names.param(names.QUALITY, "file", path)])
                 with open(path) as f:
                     for row in csv.DictReader(f):
                         maps += 1
@@ -94,7 +96,7 @@ def main():
     lines += ["", f"Seeds {', '.join(map(str, a.seeds))}; every map of each assisted flight, inside its 5 m volume of "
               "interest (centred on the drone), the ground left out; cells of 0.1 m. Truth: the simulator's depth "
               "at the true poses, every 5th frame, every 8th pixel, up to 5 m (the map's max ray)."]
-    plot(res, os.path.join(common.OUT, "map_quality.png"))
+    plot(res, common.out("map_quality.png"))
     common.write_result("map_quality", "\n".join(lines), res)
 
 

@@ -23,9 +23,10 @@ def main():
         return open(p).read().rstrip("\n")
 
     text = re.sub(r"\{\{([a-z_]+\.md)\}\}", table, text)
-    with open(os.path.join(common.OUT, "evaluation.md"), "w") as f:
+    path = common.out("evaluation.md")
+    with open(path, "w") as f:
         f.write(text)
-    print(os.path.join(common.OUT, "evaluation.md"))
+    print(path)
 
 
 if __name__ == "__main__":

@@ -16,6 +16,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import common  # noqa: E402
+import names  # noqa: E402
 
 T0 = 8.0          # appear_at of graphs/scenes/emerging_obstacle.yaml
 HR_MAX = 0.1      # table 6.2
@@ -54,8 +55,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3, 4, 5])
     ap.add_argument("--bmin", type=float, nargs="+", default=[0.1, 0.2, 0.3])
-    ap.add_argument("--graph", default="graphs/eval_response.yaml")
-    ap.add_argument("--scene", default="", help="scene file instead of the graph's (e.g. eval_emerging_obstacle_wide.yaml)")
+    ap.add_argument("--graph", default=names.RESPONSE)
+    ap.add_argument("--scene", default="", help=f"scene file instead of the graph's (e.g. {names.WIDE_RESPONSE_SCENE})")
     ap.add_argument("--tag", default="", help="suffix of the output files")
     ap.add_argument("--reuse", action="store_true", help="analyse the flight logs of the last run again")
     a = ap.parse_args()
@@ -63,17 +64,19 @@ def main():
     bar = common.Progress(len(a.seeds) * len(a.bmin), "response time")
     for b in a.bmin:
         for s in a.seeds:
-            csv = os.path.join(common.WORK, f"response{a.tag}_b{b}_s{s}.csv")
-            lg = os.path.join(common.WORK, f"response{a.tag}_b{b}_s{s}.log")
-            if a.reuse and os.path.exists(lg) and os.path.exists(csv):
-                text = open(lg).read()
+            csv = common.work(f"response{a.tag}_b{b}_s{s}.csv")
+            lg = common.work(f"response{a.tag}_b{b}_s{s}.log")
+            met = common.metrics_path(lg)
+            if a.reuse and os.path.exists(met) and os.path.exists(csv):
+                m = common.parse_metrics(met)
             else:
-                text, _ = common.run_dfg(a.graph, sets=[f"gate.min_baseline={b}", f"source.seed={s}",
-                                                    f"log.file={csv}"] + ([f"source.scene={a.scene}"] if a.scene else []),
-                                         log=lg)
-            m, _ = common.parse_metrics(text)
+                sets = [names.param(names.GATE, "min_baseline", b), names.param(names.SOURCE, "seed", s),
+                        names.param(names.LOG, "file", csv)]
+                if a.scene:
+                    sets.append(names.param(names.SOURCE, "scene", a.scene))
+                m = common.run_dfg(a.graph, sets=sets, log=lg).metrics
             t1, fp, d1, t1o = analyse(csv)
-            res[(b, s)] = (None if t1 is None else t1 - T0, fp, m["gate"]["out"], d1,
+            res[(b, s)] = (None if t1 is None else t1 - T0, fp, m.node(names.GATE).published, d1,
                            None if t1o is None else t1o - T0)
             bar.step(f"B_min {b}, seed {s}")
     lines = ["| | " + " | ".join(f"thesis B_min={b} m | dfg B_min={b} m" for b in a.bmin) + " |",
@@ -147,7 +150,7 @@ def main():
     ax.set_title("Response to an emerging obstacle (table 6.3)")
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(os.path.join(common.OUT, f"response_time{a.tag}.png"), dpi=110)
+    fig.savefig(common.out(f"response_time{a.tag}.png"), dpi=110)
 
 
 if __name__ == "__main__":

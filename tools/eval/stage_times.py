@@ -3,27 +3,32 @@
 
 Runs graphs/thesis.yaml on the wall clock (real time, 640x360 at 10 fps, B_min 0.2 m) with one
 and with two worker threads, takes every callback's duration from the Chrome trace and reports
-median and p90 per stage.  Writes docs/stage_times.png and docs/stage_times.md.
+median and p90 per stage.  Writes docs/stage_times.png and tools/eval/results/stage_times.md
+(+ .json).
 
     python3 tools/eval/stage_times.py [--duration 30] [--runs 1]
 """
 import argparse
+import bisect
 import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import common  # noqa: E402
+import names  # noqa: E402
 
 # stage label, trace span name
+GATE_IMAGE, GATE_POSE = names.span(names.GATE, "image"), names.span(names.GATE, "pose")
+SIFT_KEY_IMAGE = names.span(names.SIFT, "key_image")
 STAGES = [
-    ("baseline check + undistortion (gate)", "gate:image"),
-    ("SIFT extraction", "sift:key_image"),
-    ("matching", "matcher:features"),
-    ("five-point", "five_point:matches"),
-    ("triangulation", "triangulator:relative_pose"),
-    ("BPA densification", "bpa:cloud"),
-    ("map crop + ray insertion", "map:cloud"),
-    ("collision check", "query:collision_check"),
+    ("baseline check + undistortion (gate)", GATE_IMAGE),
+    ("SIFT extraction", SIFT_KEY_IMAGE),
+    ("matching", names.span(names.MATCHER, "features")),
+    ("five-point", names.span(names.FIVE_POINT, "matches")),
+    ("triangulation", names.span(names.TRIANGULATOR, "relative_pose")),
+    ("BPA densification", names.span(names.BPA, "cloud")),
+    ("map crop + ray insertion", names.span(names.MAP, "cloud")),
+    ("collision check", names.span(names.QUERY, "collision_check")),
 ]
 THESIS_CPU = {"SIFT extraction": 0.46, "matching": 0.025, "cycle": 0.55}
 THESIS_GPU = {"SIFT extraction": 0.08, "matching": 0.012, "cycle": 0.15}
@@ -39,21 +44,20 @@ def stage_durations(trace):
     # holds a frame until a pose at or after its stamp arrives, so the emitting callback is a
     # gate:image or a gate:pose span; take the longest gate span that ended within 20 ms before (2 ms
     # after) each sift:key_image span started (all other gate callbacks only check the baseline)
-    gates = sorted(by.get("gate:image", []) + by.get("gate:pose", []), key=lambda e: e["ts"] + e["dur"])
+    gates = sorted(by.get(GATE_IMAGE, []) + by.get(GATE_POSE, []), key=lambda e: e["ts"] + e["dur"])
     ends = [g["ts"] + g["dur"] for g in gates]
-    import bisect
     key_gate = []
-    for s in by.get("sift:key_image", []):
+    for s in by.get(SIFT_KEY_IMAGE, []):
         hi = bisect.bisect_right(ends, s["ts"] + 2000.0)  # 2 workers: sift may start first
         lo = bisect.bisect_left(ends, s["ts"] - 20000.0)
         if hi > lo:
             key_gate.append(max(g["dur"] for g in gates[lo:hi]) * 1e-6)
     for label, name in STAGES:
-        if name == "gate:image":
+        if name == GATE_IMAGE:
             out[label] = key_gate
         else:
             out[label] = [e["dur"] * 1e-6 for e in by.get(name, [])]
-    out["_non_key_gate"] = [e["dur"] * 1e-6 for e in by.get("gate:image", [])]
+    out["_non_key_gate"] = [e["dur"] * 1e-6 for e in by.get(GATE_IMAGE, [])]
     return out
 
 
@@ -61,7 +65,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--duration", type=float, default=30.0, help="wall seconds per run")
     ap.add_argument("--runs", type=int, default=1, help="runs per worker count")
-    ap.add_argument("--graph", default="graphs/thesis.yaml")
+    ap.add_argument("--graph", default=names.THESIS)
     ap.add_argument("--reuse", action="store_true", help="analyse the traces of the last run again")
     a = ap.parse_args()
     cols = {}
@@ -70,11 +74,11 @@ def main():
     for w in (1, 2):
         acc = {}
         for r in range(a.runs):
-            tr = os.path.join(common.WORK, f"stage_w{w}_r{r}.json")
+            tr = common.work(f"stage_w{w}_r{r}.json")
             if not (a.reuse and os.path.exists(tr)):
-                common.run_dfg(a.graph, sets=[f"source.seed={r + 1}"], trace=tr,
+                common.run_dfg(a.graph, sets=[names.param(names.SOURCE, "seed", r + 1)], trace=tr,
                                clock="wall", workers=w, duration=a.duration,
-                               log=os.path.join(common.WORK, f"stage_w{w}_r{r}.log"))
+                               log=common.work(f"stage_w{w}_r{r}.log"))
             for k, v in stage_durations(tr).items():
                 acc.setdefault(k, []).extend(v)
             bar.step(f"{w} worker(s), run {r + 1}")
@@ -104,40 +108,40 @@ def main():
     lines.append(f"Gate callbacks on non-key frames (baseline check only): median "
                  f"{ng[1] * 1e6:.1f} us (1 worker), {ng[2] * 1e6:.1f} us (2 workers). "
                  f"Key images per run: {counts[1] // a.runs} / {counts[2] // a.runs}.")
-    lf = os.path.join(common.WORK, "stage_load.txt")
+    lf = common.work("stage_load.txt")
     if not a.reuse or not os.path.exists(lf):
         with open(lf, "w") as fh:
             fh.write(f"{os.getloadavg()[0]:.1f}")
     lines.append(f"Load average (1 min) at the end of the runs: {open(lf).read()} on {os.cpu_count()} "
                  "cores (other users of the machine included).")
-    table = "\n".join(lines)
-    with open(os.path.join(common.TABLES, "stage_times.md"), "w") as f:
-        f.write(table + "\n")
-    print(table)
+    common.write_result("stage_times", "\n".join(lines), dict(
+        graph=a.graph, duration=a.duration, runs=a.runs, key_images={str(w): counts[w] for w in (1, 2)},
+        stages={label: {str(w): dict(median=common.median(cols[w][label]), p90=common.pct(cols[w][label], 0.9),
+                                     n=len(cols[w][label])) for w in (1, 2)} for label, _ in STAGES}))
 
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(8, 4.5))
-    names = ["thesis CPU", "thesis GPU", "dfg 1 worker", "dfg 2 workers"]
+    bars = ["thesis CPU", "thesis GPU", "dfg 1 worker", "dfg 2 workers"]
     colors = plt.cm.tab10.colors
     bottoms = [0.0] * 4
     for i, (label, _) in enumerate(STAGES):
         vals = [THESIS_CPU.get(label, 0.0), THESIS_GPU.get(label, 0.0),
                 common.median(cols[1][label]), common.median(cols[2][label])]
         vals = [0.0 if v != v else v for v in vals]
-        ax.bar(names, vals, bottom=bottoms, color=colors[i % 10], label=label)
+        ax.bar(bars, vals, bottom=bottoms, color=colors[i % 10], label=label)
         bottoms = [b + v for b, v in zip(bottoms, vals)]
     # the thesis' remaining (unbroken-down) share of its cycle
     rest = [THESIS_CPU["cycle"] - bottoms[0], THESIS_GPU["cycle"] - bottoms[1], 0, 0]
-    ax.bar(names, rest, bottom=bottoms, color="lightgray", label="thesis: other stages (not broken down here)")
+    ax.bar(bars, rest, bottom=bottoms, color="lightgray", label="thesis: other stages (not broken down here)")
     for k, v in enumerate([THESIS_CPU["cycle"], THESIS_GPU["cycle"], bottoms[2], bottoms[3]]):
         ax.text(k, v + 0.005, f"{v * 1e3:.0f} ms", ha="center")
     ax.set_ylabel("time per key-image cycle [s]")
     ax.set_title("Per-stage time of one key-image cycle (medians; thesis: means, fig. 6.6/6.7)")
     ax.legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(os.path.join(common.OUT, "stage_times.png"), dpi=110)
+    fig.savefig(common.out("stage_times.png"), dpi=110)
 
 
 if __name__ == "__main__":

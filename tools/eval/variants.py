@@ -20,6 +20,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import common  # noqa: E402
+import names  # noqa: E402
 
 # (name, file suffix, what differs from the thesis configuration)
 VARIANTS = [
@@ -33,11 +34,11 @@ VARIANTS = [
                       "of SIFT and ratio matching"),
 ]
 
+# experiment: (tool, the thesis configuration's graph, more arguments, tag of the result files)
 EXPERIMENTS = {
-    "response": ("response_time.py", "eval_response", ["--scene", "eval_emerging_obstacle_wide.yaml"],
-                 "_wide"),
-    "autonomous": ("autonomous.py", "thesis", [], ""),
-    "assisted": ("assisted.py", "eval_assisted", [], ""),
+    "response": ("response_time.py", names.RESPONSE, ["--scene", names.WIDE_RESPONSE_SCENE], "_wide"),
+    "autonomous": ("autonomous.py", names.THESIS, [], ""),
+    "assisted": ("assisted.py", names.ASSISTED, [], ""),
 }
 
 
@@ -50,7 +51,7 @@ def result(exp, suffix):
 def run(exp, suffix):
     tool, graph, extra, tag = EXPERIMENTS[exp]
     cmd = [sys.executable, os.path.join(os.path.dirname(os.path.abspath(__file__)), tool),
-           "--graph", f"graphs/{graph}{suffix}.yaml", "--tag", suffix + tag] + extra
+           "--graph", names.variant(graph, suffix), "--tag", suffix + tag] + extra
     subprocess.run(cmd, cwd=common.REPO, check=True, stdout=subprocess.DEVNULL)
 
 
@@ -88,7 +89,8 @@ def response_table(found):
                          f"first hit on the face: {o['face_median']:.2f} s ({o['face_runs']} runs)")
         lines.append(f"| B_min {b} m | average {sum(th) / len(th):.2f} s; 5/5; FP {THESIS_FP[b]} | "
                      + " | ".join(cells) + " |")
-    return lines + ["", "Wide up-and-down motion (graphs/eval_emerging_obstacle_wide.yaml), five seeds "
+    return lines + ["", "Wide up-and-down motion "
+                    f"({os.path.join(os.path.dirname(names.RESPONSE), names.WIDE_RESPONSE_SCENE)}), five seeds "
                     "per B_min; target: below 1.0 s at B_min 0.2 m."]
 
 

@@ -29,6 +29,7 @@ import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "eval"))
 import common  # noqa: E402
+import names  # noqa: E402
 
 RESULTS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "results")
 MAX_MAP_AGE_S = 3.0  # the controller's max_map_age_s default (nodes/controller/README.md)
@@ -63,8 +64,8 @@ def run(a, work):
             os.remove(f)
     duration = a.minutes * 60
     cmd = [common.DFG, "run", a.graph, "--quiet", "--metrics", met,
-           "--set", f"source.duration={duration}", "--set", f"monitor.file={mon}",
-           "--set", f"log.file={log}", "--set", f"monitor.period_s={a.period}"]
+           "--set", names.param(names.SOURCE, "duration", duration), "--set", names.param(names.MONITOR, "file", mon),
+           "--set", names.param(names.LOG, "file", log), "--set", names.param(names.MONITOR, "period_s", a.period)]
     if a.clock:
         cmd += ["--clock", a.clock]
     for s in a.set:
@@ -84,7 +85,7 @@ def run(a, work):
     wall = time.time() - t0
     if p.returncode != 0:
         sys.exit(f"{' '.join(cmd)} failed ({p.returncode}); see {work}/run.log")
-    return cmd, wall, read_monitor(mon), common.read_flight_csv(log), json.load(open(met))
+    return cmd, wall, read_monitor(mon), common.read_flight_csv(log), common.parse_metrics(met)
 
 
 def analyse(a, cmd, wall, mon, flight, metrics):
@@ -117,15 +118,15 @@ def analyse(a, cmd, wall, mon, flight, metrics):
 
     # queues
     edges = []
-    for n in metrics["nodes"]:
-        for p in n["inputs"]:
-            edges.append(dict(node=n["id"], port=p["port"], received=p["received"],
+    for n in metrics.nodes.values():
+        for p in n.inputs:
+            edges.append(dict(node=n.id, port=p["port"], received=p["received"],
                               dropped=p["dropped"], unmatched=p["unmatched"],
                               max_queued=p["max_queued"], depth=p["depth"], policy=p["policy"]))
             if p["policy"] != "latest" and p["depth"] > 0 and p["max_queued"] > p["depth"]:
-                failures.append(f"{n['id']}.{p['port']}: {p['max_queued']} queued, depth {p['depth']}")
+                failures.append(f"{n.id}.{p['port']}: {p['max_queued']} queued, depth {p['depth']}")
     checks["edges"] = edges
-    checks["node_errors"] = {n["id"]: n["errors"] for n in metrics["nodes"] if n["errors"]}
+    checks["node_errors"] = {n.id: n.errors for n in metrics.nodes.values() if n.errors}
 
     # map size and age
     maps = [r for r in flight if r[1] == "map"]
@@ -157,12 +158,13 @@ def analyse(a, cmd, wall, mon, flight, metrics):
     if acted:
         failures.append(f"{len(acted)} commands moved on a map older than {MAX_MAP_AGE_S} s "
                         f"(first at {acted[0][0]:.2f} s)")
-    ctl = next((n for n in metrics["nodes"] if n["id"] == "controller"), {"counters": {}})
-    checks["controller_counters"] = {k: v for k, v in ctl["counters"].items() if k.startswith("failsafe")}
+    ctl = metrics.nodes.get(names.CONTROLLER)
+    checks["controller_counters"] = {k: v for k, v in (ctl.counters if ctl else {}).items()
+                                     if k.startswith("failsafe")}
     checks.update(name=a.name, graph=a.graph, command=" ".join(
         os.path.relpath(c, common.REPO) if c.startswith(common.REPO) else c for c in cmd),
         flight_s=duration, wall_s=wall, warmup_s=warm, failures=failures,
-        stop_reason=metrics.get("stop_reason"))
+        stop_reason=metrics.stop_reason)
     return checks, occ
 
 
@@ -233,7 +235,7 @@ def table(c):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--name", default="soak")
-    ap.add_argument("--graph", default="graphs/soak.yaml")
+    ap.add_argument("--graph", default=names.SOAK)
     ap.add_argument("--minutes", type=float, default=30.0, help="flight time")
     ap.add_argument("--warmup", type=float, default=300.0, help="warm-up (s of flight; at most a third)")
     ap.add_argument("--period", type=float, default=10.0, help="resource sampling period (s of flight)")
@@ -242,7 +244,7 @@ def main():
     ap.add_argument("--rss-tolerance-mb", type=float, default=8.0,
                     help="growth after warm-up allowed (or 5%% of the memory then, the larger)")
     a = ap.parse_args()
-    work = os.path.join(common.WORK, a.name)
+    work = common.work(a.name)
     os.makedirs(work, exist_ok=True)
     os.makedirs(RESULTS, exist_ok=True)
     cmd, wall, mon, flight, metrics = run(a, work)
@@ -252,7 +254,7 @@ def main():
     mon = [[r[0] - t0] + r[1:] for r in mon]
     flight = [(r[0] - t0,) + tuple(r[1:]) for r in flight]
     c, occ = analyse(a, cmd, wall, mon, flight, metrics)
-    plot(a, mon, occ, flight, os.path.join(common.OUT, f"{a.name}.png"))
+    plot(a, mon, occ, flight, common.out(f"{a.name}.png"))
     with open(os.path.join(RESULTS, f"{a.name}.json"), "w") as f:
         json.dump(c, f, indent=1)
     with open(os.path.join(RESULTS, f"{a.name}.md"), "w") as f:

@@ -1,0 +1,61 @@
+"""Every graph file, scene file, node id and port that the evaluation and soak tools name.
+
+The graph files may be reorganised (composed from includes, nodes renamed): then this file is the
+one place to change.  Paths are relative to the repository root, where the tools run `dfg`;
+scene paths are as the simulator source's `scene` parameter takes them (relative to the graph
+file).
+"""
+
+# graph files
+THESIS = "graphs/thesis.yaml"  # experiments 1, 2, 4: the thesis' pipeline, autonomous flight
+RESPONSE = "graphs/eval_response.yaml"  # experiment 3
+ASSISTED = "graphs/eval_assisted.yaml"  # experiment 5
+LOCALIZATION = "graphs/eval_localization.yaml"  # experiment 6, simulator
+EUROC = "graphs/vision_euroc.yaml"  # experiment 6, EuRoC excerpt
+MAP_QUALITY = "graphs/eval_map_quality.yaml"  # experiment 7
+SOAK = "graphs/soak.yaml"  # tools/soak
+
+# scene files
+WIDE_RESPONSE_SCENE = "eval_emerging_obstacle_wide.yaml"  # experiment 3, wide up-and-down motion
+TEXTURED_PYLON = "scenes/assisted_textured_pylon.yaml"
+WEAK_PYLON = "scenes/assisted_weak_pylon.yaml"
+PERSON = "scenes/assisted_person.yaml"
+WIRY_FRAME = "scenes/assisted_wiry_frame.yaml"
+
+# node ids
+SOURCE = "source"  # drone_source: simulator or dataset
+GATE = "gate"  # key_image_gate
+SIFT = "sift"
+MATCHER = "matcher"
+FIVE_POINT = "five_point"
+TRIANGULATOR = "triangulator"
+BPA = "bpa"
+MAP = "map"
+QUERY = "query"  # the collision check
+POSE = "pose"  # pose_integrator: the IMU-integrated pose
+LOG = "log"  # flight_log
+QUALITY = "quality"  # map_quality
+MONITOR = "monitor"  # resource_monitor
+CONTROLLER = "controller"
+
+# the outputs experiment 6 records
+RELATIVE_POSE = f"{FIVE_POINT}/relative_pose"
+GROUND_TRUTH = f"{SOURCE}/ground_truth"
+INTEGRATED_POSE = f"{POSE}/pose"
+
+
+def variant(graph, suffix):
+    """A variant's graph file: graphs/thesis.yaml with suffix "_imu" is graphs/thesis_imu.yaml."""
+    if not graph.endswith(".yaml"):
+        raise ValueError(f"not a graph file: {graph}")
+    return graph[:-len(".yaml")] + suffix + ".yaml"
+
+
+def param(node, name, value):
+    """A `dfg run --set` argument."""
+    return f"{node}.{name}={value}"
+
+
+def span(node, trigger):
+    """The name of a node's callbacks in the Chrome trace: node id and the input that fired."""
+    return f"{node}:{trigger}"
