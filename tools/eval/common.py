@@ -2,6 +2,7 @@
 flight log, write the results.  Importing it does nothing but define these (the folders are made
 when something is written into them)."""
 import dataclasses
+import importlib.util
 import json
 import os
 import statistics
@@ -9,9 +10,9 @@ import subprocess
 import sys
 import time
 
-try:  # Debian's python3-matplotlib, numpy, zstandard, also when python3 is another interpreter (pyenv)
-    import numpy  # noqa: F401
-except ImportError:
+# Debian's python3-matplotlib, -numpy and -zstandard also when python3 is another interpreter
+# (pyenv's): its own packages first, Debian's after them.
+if not all(importlib.util.find_spec(m) for m in ("matplotlib", "numpy", "zstandard")):
     sys.path.append("/usr/lib/python3/dist-packages")
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
