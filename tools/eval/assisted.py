@@ -67,7 +67,8 @@ def main():
             csv = common.work(f"{stem}.csv")
             if not (a.reuse and os.path.exists(csv)):
                 common.run_dfg(a.graph, sets=[names.param(names.SOURCE, "scene", scene),
-                                              names.param(names.SOURCE, "seed", s), names.param(names.LOG, "file", csv)],
+                                              names.param(names.SOURCE, "seed", s),
+                                              names.param(names.LOG, "file", csv)],
                                log=common.work(f"{stem}.log"))
             t, c, coll, q = analyse(csv)
             if q is not None and not coll and t is not None:

@@ -203,7 +203,8 @@ def main():
         # five_point tests (nodes/five_point/README.md). Here: the IMU-integrated trajectory over
         # the whole 145.6 s flight (replay_span: all).
         eu = experiment("EuRoC", names.EUROC, [0], [0.1],
-                        [names.param(names.SOURCE, "dataset", euroc_dir), names.param(names.SOURCE, "replay_span", "all")],
+                        [names.param(names.SOURCE, "dataset", euroc_dir),
+                         names.param(names.SOURCE, "replay_span", "all")],
                         0.006, bar)
         out["euroc"] = eu
         r = eu["0.1"]

@@ -53,7 +53,8 @@ def row(workers, metrics):
 def table(a, r1, r2, load):
     lines = [f"B_min = {a.bmin} m, camera {a.fps:.0f} fps, wall clock, {a.duration:.0f} s per run.", "",
              "| | thesis CPU | thesis GPU | dfg 1 worker | dfg 2 workers |", "|---|---|---|---|---|"]
-    lines.append(f"| key images offered by the gate / s | - | - | {r1.rate(r1.offered):.1f} | {r2.rate(r2.offered):.1f} |")
+    lines.append(f"| key images offered by the gate / s | - | - | {r1.rate(r1.offered):.1f} | "
+                 f"{r2.rate(r2.offered):.1f} |")
     lines.append(f"| key images processed by SIFT / s | ~2 | >6 | **{r1.rate(r1.processed):.1f}** | "
                  f"**{r2.rate(r2.processed):.1f}** |")
     lines.append(f"| SIFT outputs (features) / s | - | - | {r1.rate(r1.features):.1f} | {r2.rate(r2.features):.1f} |")

@@ -121,7 +121,8 @@ def test_run_dfg_raises_on_failure(tmp_path, monkeypatch):
 
 
 def test_write_result(tmp_path, capsys):
-    common.write_result("exp_tag", "| a |\n|---|\n\n\n", {"x": [1, 2.5], "nan": float("nan")}, directory=str(tmp_path / "r"))
+    common.write_result("exp_tag", "| a |\n|---|\n\n\n", {"x": [1, 2.5], "nan": float("nan")},
+                        directory=str(tmp_path / "r"))
     assert (tmp_path / "r" / "exp_tag.md").read_text() == "| a |\n|---|\n"
     d = json.loads((tmp_path / "r" / "exp_tag.json").read_text())
     assert d["x"] == [1, 2.5] and math.isnan(d["nan"])

@@ -16,6 +16,7 @@ import response_time
 import soak
 import stage_times
 import throughput
+from test_mcap_lite import chunk_compressions
 
 
 def rot_z(deg):
@@ -88,6 +89,7 @@ def test_localization_analyse_on_a_recording(tmp_path):
 def test_localization_on_a_fresh_zstd_recording(dfg, tmp_path):
     rec = str(tmp_path / "loc.mcap")
     dfg("run", names.LOCALIZATION, "--quiet", "--duration", "3", "--record", rec, "--edges", localization.EDGES)
+    assert set(chunk_compressions(rec)) == {"zstd"}  # as localization.py records
     rows, traj = localization.analyse(rec, 1e-6)
     assert traj["samples"] > 10
     assert 0 <= traj["rms_trans"] < 0.5 and 0 <= traj["rms_rot"] < 5.0  # 3 s of IMU integration
