@@ -38,4 +38,4 @@ def test_import_has_no_side_effects(module, tmp_path):
     assert p.stdout == "" and p.stderr == ""
     assert not marker.exists() and not work.exists()
     assert snapshot(*watched) == before
-    assert os.listdir(tmp_path) == ["dfg"] or sorted(os.listdir(tmp_path)) == ["dfg"]
+    assert os.listdir(tmp_path) == ["dfg"]  # nothing written in the working directory either
