@@ -570,7 +570,7 @@ class Loader {
                   "', which the graph does not declare (hosts: " + join_names(known) + ")");
       }
       if (n["include"]) {
-        children[id] = include(n, id, file, prefix, host, stack);
+        children[id] = include(n, id, file, prefix, host, args, stack);
         continue;
       }
       RawNode raw;
@@ -764,12 +764,18 @@ class Loader {
     return "";
   }
 
+  // `args_here`: the parameters of the file that holds the include node. Its `include:` may name
+  // one (`${name}`), so that a subgraph's parameter chooses which subgraph fills a place in it
+  // (one pipeline file, with a parameter for the stage its variants swap).
   Scope include(const YAML::Node& n, const std::string& id, const std::string& file,
-                const std::string& prefix, const std::string& host,
+                const std::string& prefix, const std::string& host, const Value::Map& args_here,
                 std::vector<std::string>& stack) {
     const YAML::Node inc = n["include"];
     SourceLocation where = at(file, inc.Mark());
-    std::string path = inc.Scalar();
+    const Value chosen = substitute(Value(inc.Scalar()), args_here);
+    const std::string named =
+        chosen.kind() == Value::Kind::kString ? chosen.as_string() : chosen.to_string();
+    std::string path = named;
     if (path.empty() || path[0] != '/') path = dirname_of(file) + path;
     if (std::find(stack.begin(), stack.end(), path) != stack.end()) {
       error(where,
@@ -778,7 +784,7 @@ class Loader {
     }
     std::ifstream in(path);
     if (!in) {
-      error(where, "cannot read included graph '" + inc.Scalar() + "' (looked for " + path + ")");
+      error(where, "cannot read included graph '" + named + "' (looked for " + path + ")");
       return {};
     }
     std::stringstream ss;
@@ -798,7 +804,7 @@ class Loader {
         if (!args.count(name)) {
           std::vector<std::string> known;
           for (const auto& [k, _] : args) known.push_back(k);
-          error(at(file, p.first.Mark()), "subgraph '" + prefix + id + "' (" + inc.Scalar() +
+          error(at(file, p.first.Mark()), "subgraph '" + prefix + id + "' (" + named +
                                               ") has no parameter '" + name +
                                               "' (its parameters: " + join_names(known) + ")");
           continue;

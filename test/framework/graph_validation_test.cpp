@@ -239,6 +239,51 @@ TEST(GraphValidation, SubgraphsWithTheirOwnParameters) {
   }
 }
 
+// A subgraph's parameter may name the subgraph one of its include nodes takes (a pipeline
+// with a parameter for the stage its variants swap): nodes and wiring as with a fixed name.
+TEST(GraphValidation, SubgraphChosenByAParameter) {
+  const std::string dir = DFG_TEST_GRAPHS;
+  auto with = [](const std::string& stage) {
+    return "graph: t\nnodes:\n  c: {type: counter, params: {count: 3}}\n  sub:\n"
+           "    include: chosen_stage.yaml\n    params: {stage: " +
+           stage +
+           ", factor: 4.0}\n    inputs: {in: c/out}\n  p:\n    type: printer\n"
+           "    inputs: {in: sub/out}\n";
+  };
+  auto g = dfg::load_graph_text(with("scale_stage.yaml"), dir + "/t.yaml", catalog());
+  const auto* first = g.find("sub.first");
+  const auto* inner = g.find("sub.inner.scale");
+  ASSERT_TRUE(first && inner) << "the chosen subgraph's nodes are named <include id>.<node id>";
+  EXPECT_EQ(first->params.get<double>("factor"), 4.0);
+  EXPECT_EQ(inner->params.get<double>("factor"), 2.0);  // scale_stage.yaml's own default
+  std::vector<std::string> order;
+  for (const auto& n : g.nodes) order.push_back(n.id);
+  EXPECT_EQ(order, (std::vector<std::string>{"c", "sub.first", "sub.inner.scale", "p"}))
+      << "an included subgraph's nodes take the include node's place";
+  int wired = 0;
+  for (const auto& e : g.edges) {
+    if (e.from_node == "c" && e.to_node == "sub.first") ++wired;
+    if (e.from_node == "sub.first" && e.to_node == "sub.inner.scale") ++wired;
+    if (e.from_node == "sub.inner.scale" && e.to_node == "p") ++wired;
+  }
+  EXPECT_EQ(wired, 3);
+  // A chosen file that is not there: the error names the file chosen, at the include line.
+  try {
+    dfg::load_graph_text(with("no_such_stage.yaml"), dir + "/t.yaml", catalog());
+    FAIL() << "a missing chosen subgraph was accepted";
+  } catch (const GraphError& e) {
+    bool named = false;
+    std::string all;
+    for (const auto& d : e.diagnostics()) {
+      all += "\n  " + d.str();
+      named |=
+          d.where.file.find("chosen_stage.yaml") != std::string::npos && d.where.line == 13 &&
+          d.message.find("cannot read included graph 'no_such_stage.yaml'") != std::string::npos;
+    }
+    EXPECT_TRUE(named) << all;
+  }
+}
+
 TEST(GraphValidation, CommandLineOverrides) {
   const std::string text = "graph: t\nnodes:\n  c: {type: counter, params: {count: 5}}\n";
   auto g = dfg::load_graph_text(text, "g.yaml", catalog(), {{"c.count=7", "c.rate_hz=2.5"}});
