@@ -1,17 +1,17 @@
 # The main job: monocular collision avoidance (the thesis' pipeline) on a simulated flight.
 #
 # The simulated AR.Drone (10 fps camera at 640x360, 170 Hz navdata) starts 2 m in front of two
-# textured pylons (thesis 6.5). IMU poses select key images; SIFT features of consecutive key
-# images are matched, the relative pose refined by the five-point algorithm, points triangulated,
-# densified by ball pivoting and inserted into an OctoMap; the autonomous controller queries the
-# map and steers past the pylons. Its velocity commands go back to the simulator (a feedback loop).
+# textured pylons (thesis 6.5). The pipeline (graphs/pipeline/collision_avoidance.yaml): IMU
+# poses select key images; SIFT features of consecutive key images are matched, the relative pose
+# refined by the five-point algorithm, points triangulated, densified by ball pivoting and
+# inserted into an OctoMap. The autonomous controller queries the map and steers past the
+# pylons; its velocity commands go back to the simulator (a feedback loop).
 #
-# Deterministic clock: simulated time, faster than real time, identical on every run. Each
-# vision/map node's outputs are delayed by a fixed cost (`latency`, seconds) close to what it
-# measures on one core of a 2-core EPYC VM (node READMEs), so that response times stay honest.
+# Deterministic clock: simulated time, faster than real time, identical on every run; the
+# pipeline's nodes carry fixed per-node costs (`latency`) so that response times stay honest.
 #
 #   dfg run graphs/collision_avoidance.yaml
-#   dfg run graphs/collision_avoidance.yaml --set gate.min_baseline=0.3 --trace trace.json
+#   dfg run graphs/collision_avoidance.yaml --set pipeline.gate.min_baseline=0.3 --trace trace.json
 graph: collision_avoidance
 description: thesis pipeline, autonomous forward flight past two pylons, simulated
 clock: deterministic
@@ -27,51 +27,12 @@ nodes:
     params: {backend: sim, seed: 1, fps: 10, duration: 60, altitude_hold_tau: 1.0}
     inputs:
       cmd: controller/cmd
-  pose:
-    type: pose_integrator
-    inputs: {imu: {from: source/imu, queue: 64}}
-  gate:
-    type: key_image_gate
+  pipeline:
+    include: pipeline/collision_avoidance.yaml
     inputs:
+      imu: {from: source/imu, queue: 64}
       image: {from: source/image, queue: 4, policy: drop_oldest}
-      pose: {from: pose/pose, queue: 256}
-    params: {min_baseline: 0.2}
-    latency: 0.002
-  sift:
-    type: sift
-    inputs:
-      key_image: {from: gate/key_image, queue: 2, policy: drop_oldest}
-    params: {max_features: 1000}
-    latency: 0.045
-  matcher:
-    type: matcher
-    inputs: {features: sift/features}
-    latency: 0.003
-  five_point:
-    type: five_point
-    inputs: {matches: matcher/matches}
-    latency: 0.006
-  triangulator:
-    type: triangulator
-    inputs: {relative_pose: five_point/relative_pose}
-    latency: 0.001
-  bpa:
-    type: bpa
-    inputs: {cloud: triangulator/cloud}
-    params: {rho: 0.3}
-    latency: 0.010
-  map:
-    type: map
-    inputs:
-      cloud: bpa/dense_cloud
-      pose: {from: pose/pose, queue: 4, policy: drop_oldest}
-      reset: controller/map_reset
-    latency: 0.020
-  query:
-    type: query_server
-    inputs:
-      map: {from: map/map, queue: 1, policy: drop_oldest}
-      pose: {from: pose/pose, queue: 4, policy: drop_oldest}
+      map_reset: controller/map_reset
   controller:
     type: controller
     # baseline_amplitude: the commanded +-0.4 m becomes about +-0.2 m of motion through the
@@ -79,13 +40,13 @@ nodes:
     params: {mode: autonomous, hr_max: 0.1, d_crit: 2.0, baseline_amplitude: 0.4}
     inputs:
       # no pose for 0.2 s (IMU at 170 Hz): the controller hovers (Context::input_late)
-      pose: {from: pose/pose, queue: 4, policy: drop_oldest, deadline: 0.2}
-    clients: {map: query/collision_check}
+      pose: {from: pipeline/pose, queue: 4, policy: drop_oldest, deadline: 0.2}
+    clients: {map: pipeline/collision_check}
   log:
     type: flight_log
     inputs:
       truth: source/ground_truth
-      estimate: pose/pose
+      estimate: pipeline/pose
       truth_state: source/truth_state
       cmd: controller/cmd
       state: controller/state

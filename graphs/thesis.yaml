@@ -1,9 +1,10 @@
-# The thesis' configuration (table 6.2), reproduced faithfully for the evaluation (issue 7):
-# IMU-based localization, B_min 0.2 m (0.1 / 0.3 via --set gate.min_baseline=...), OctoMap
-# resolution 0.1 m, BPA radius rho 0.3 m, maximum ray length 5 m, volume of interest 5x5x5 m,
-# collision-check rectangle 1.0 x 0.5 m, d_crit 2 m, HR_max 0.1. Otherwise identical to
-# graphs/collision_avoidance.yaml (autonomous flight past two pylons, deterministic clock with
-# fixed per-node latencies). Every evaluation table has a row/column for this graph.
+# The thesis' configuration (table 6.2), reproduced faithfully for the evaluation: IMU-based
+# localization, B_min 0.2 m (0.1 / 0.3 via --set pipeline.gate.min_baseline=...), OctoMap
+# resolution 0.1 m, BPA radius rho 0.3 m, maximum ray length 5 m, volume of interest 5x5x5 m
+# (graphs/pipeline/collision_avoidance.yaml), collision-check rectangle 1.0 x 0.5 m, d_crit 2 m,
+# HR_max 0.1. Otherwise as graphs/collision_avoidance.yaml (autonomous flight past two pylons,
+# deterministic clock with fixed per-node latencies), with a 40 s flight and no pose deadline on
+# the controller. Every evaluation table has a row/column for this graph.
 #
 #   dfg run graphs/thesis.yaml
 #   dfg run graphs/thesis.yaml --clock wall --workers 1 --trace trace.json
@@ -20,52 +21,12 @@ nodes:
     params: {backend: sim, seed: 1, fps: 10, duration: 40, altitude_hold_tau: 1.0}
     inputs:
       cmd: controller/cmd
-  pose:
-    type: pose_integrator
-    inputs: {imu: {from: source/imu, queue: 64}}
-  gate:
-    type: key_image_gate
+  pipeline:
+    include: pipeline/collision_avoidance.yaml
     inputs:
+      imu: {from: source/imu, queue: 64}
       image: {from: source/image, queue: 4, policy: drop_oldest}
-      pose: {from: pose/pose, queue: 256}
-    params: {min_baseline: 0.2}   # B_min
-    latency: 0.002
-  sift:
-    type: sift
-    inputs:
-      key_image: {from: gate/key_image, queue: 2, policy: drop_oldest}
-    params: {max_features: 1000}
-    latency: 0.045
-  matcher:
-    type: matcher
-    inputs: {features: sift/features}
-    latency: 0.003
-  five_point:
-    type: five_point
-    inputs: {matches: matcher/matches}
-    latency: 0.006
-  triangulator:
-    type: triangulator
-    inputs: {relative_pose: five_point/relative_pose}
-    latency: 0.001
-  bpa:
-    type: bpa
-    inputs: {cloud: triangulator/cloud}
-    params: {rho: 0.3}
-    latency: 0.010
-  map:
-    type: map
-    inputs:
-      cloud: bpa/dense_cloud
-      pose: {from: pose/pose, queue: 4, policy: drop_oldest}
-      reset: controller/map_reset
-    params: {resolution: 0.1, max_range: 5.0, voi_size: [5, 5, 5]}
-    latency: 0.020
-  query:
-    type: query_server
-    inputs:
-      map: {from: map/map, queue: 1, policy: drop_oldest}
-      pose: {from: pose/pose, queue: 4, policy: drop_oldest}
+      map_reset: controller/map_reset
   controller:
     type: controller
     # baseline_amplitude: the commanded +-0.4 m becomes about +-0.2 m of motion through the
@@ -73,13 +34,13 @@ nodes:
     params: {mode: autonomous, hr_max: 0.1, d_crit: 2.0, rect_width: 1.0, rect_height: 0.5,
              baseline_amplitude: 0.4}
     inputs:
-      pose: {from: pose/pose, queue: 4, policy: drop_oldest}
-    clients: {map: query/collision_check}
+      pose: {from: pipeline/pose, queue: 4, policy: drop_oldest}
+    clients: {map: pipeline/collision_check}
   log:
     type: flight_log
     inputs:
       truth: source/ground_truth
-      estimate: pose/pose
+      estimate: pipeline/pose
       truth_state: source/truth_state
       cmd: controller/cmd
       state: controller/state

@@ -1,9 +1,11 @@
-# Improvement "flow" of the evaluation (issue 7, docs/evaluation.md, "Beyond the thesis"):
-# graphs/thesis_imu.yaml (the IMU relative pose, no five-point refinement) with SIFT and the ratio
-# matcher replaced by flow_matcher: Shi-Tomasi corners of the previous key image tracked into the
-# current one by pyramidal Lucas-Kanade with a forward-backward check. Why: on the wiry frame and
-# the weakly textured pylon descriptors give too few matches between key images 0.2 m apart
-# (0% and 10-80% assisted success); a corner at a beam crossing is tracked without one.
+# Improvement "flow" of the evaluation (docs/evaluation.md, "Beyond the thesis"):
+# graphs/thesis.yaml with other parameters for the pipeline (the `params:` of its include):
+# the matching stage flow_matching.yaml (optical-flow tracks: Shi-Tomasi corners of the previous
+# key image tracked into the current one by pyramidal Lucas-Kanade with a forward-backward check)
+# in place of SIFT and the ratio matcher, and five_point's refinement: none (the imu variant).
+# Why: on the wiry frame and the weakly textured pylon descriptors give too few matches between
+# key images 0.2 m apart (0% and 10-80% assisted success); a corner at a beam crossing is
+# tracked without one.
 #
 #   dfg run graphs/thesis_flow.yaml
 graph: thesis_flow
@@ -19,49 +21,14 @@ nodes:
     params: {backend: sim, seed: 1, fps: 10, duration: 40, altitude_hold_tau: 1.0}
     inputs:
       cmd: controller/cmd
-  pose:
-    type: pose_integrator
-    inputs: {imu: {from: source/imu, queue: 64}}
-  gate:
-    type: key_image_gate
+  pipeline:
+    include: pipeline/collision_avoidance.yaml
+    # the changes against graphs/thesis.yaml
+    params: {matching: flow_matching.yaml, refinement: none}
     inputs:
+      imu: {from: source/imu, queue: 64}
       image: {from: source/image, queue: 4, policy: drop_oldest}
-      pose: {from: pose/pose, queue: 256}
-    params: {min_baseline: 0.2}   # B_min
-    latency: 0.002
-  flow:
-    type: flow_matcher   # the second change: optical-flow tracks instead of SIFT + ratio matching
-    inputs:
-      key_image: {from: gate/key_image, queue: 2, policy: drop_oldest}
-    params: {max_corners: 1000}
-    latency: 0.060   # measured: p50 59.8 ms (wall clock, 2-core VM, 1000 corners)
-  five_point:
-    type: five_point
-    inputs: {matches: flow/matches}
-    params: {refinement: none}   # the first change (as in the imu variant) against graphs/thesis.yaml
-    latency: 0.006
-  triangulator:
-    type: triangulator
-    inputs: {relative_pose: five_point/relative_pose}
-    latency: 0.001
-  bpa:
-    type: bpa
-    inputs: {cloud: triangulator/cloud}
-    params: {rho: 0.3}
-    latency: 0.010
-  map:
-    type: map
-    inputs:
-      cloud: bpa/dense_cloud
-      pose: {from: pose/pose, queue: 4, policy: drop_oldest}
-      reset: controller/map_reset
-    params: {resolution: 0.1, max_range: 5.0, voi_size: [5, 5, 5]}
-    latency: 0.020
-  query:
-    type: query_server
-    inputs:
-      map: {from: map/map, queue: 1, policy: drop_oldest}
-      pose: {from: pose/pose, queue: 4, policy: drop_oldest}
+      map_reset: controller/map_reset
   controller:
     type: controller
     # baseline_amplitude: the commanded +-0.4 m becomes about +-0.2 m of motion through the
@@ -69,13 +36,13 @@ nodes:
     params: {mode: autonomous, hr_max: 0.1, d_crit: 2.0, rect_width: 1.0, rect_height: 0.5,
              baseline_amplitude: 0.4}
     inputs:
-      pose: {from: pose/pose, queue: 4, policy: drop_oldest}
-    clients: {map: query/collision_check}
+      pose: {from: pipeline/pose, queue: 4, policy: drop_oldest}
+    clients: {map: pipeline/collision_check}
   log:
     type: flight_log
     inputs:
       truth: source/ground_truth
-      estimate: pose/pose
+      estimate: pipeline/pose
       truth_state: source/truth_state
       cmd: controller/cmd
       state: controller/state

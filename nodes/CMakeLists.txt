@@ -40,7 +40,9 @@ foreach(child ${children})
 endforeach()
 
 # The pipeline's graph files (the main job, the split deployment, the evaluations and their
-# variants beyond the thesis) must validate against the nodes as built.
+# variants beyond the thesis) must validate against the nodes as built. The subgraphs of
+# graphs/pipeline/ are validated through the graphs that include them (alone, their exported
+# inputs are unwired); the real-drone graphs are listed in nodes/ar_drone2 and nodes/tello.
 dfg_validate_graphs(
   GRAPHS collision_avoidance collision_avoidance_split thesis thesis_imu eval_response
          eval_response_imu eval_assisted eval_assisted_imu
@@ -53,3 +55,5 @@ dfg_validate_graphs(GRAPHS thesis_flow eval_response_flow eval_assisted_flow
 dfg_validate_graphs(GRAPHS eval_map_quality
   NEEDS bpa controller drone_source five_point flight_log key_image_gate map map_quality matcher
         pose_integrator query_server sift triangulator)
+dfg_validate_graphs(GRAPHS vision_euroc
+  NEEDS drone_source five_point key_image_gate matcher pose_integrator sift triangulator)

@@ -3,7 +3,7 @@
 # +-0.375 m) instead of 2 s (+-0.25 m commanded, about 0.32 m peak to peak flown after the drone's
 # velocity lag), so that B_min 0.2 and 0.3 m produce key images regularly, as in the thesis
 # (table 6.3 needs several key images per second of flight at B_min 0.3 m).
-scene: eval_emerging_obstacle_wide
+scene: emerging_obstacle_wide
 description: obstacle appearing 1.75 m ahead of a drone moving up and down (thesis 6.4.2, figure 6.8)
 duration: 20
 drone:

@@ -826,7 +826,7 @@ operator:
   mode: direct
   rate_hz: 20
   start: 1.0
-  repeat_period: 3.0          # as graphs/scenes/eval_emerging_obstacle_wide.yaml: B_min 0.2 m
+  repeat_period: 3.0          # as graphs/scenes/emerging_obstacle_wide.yaml: B_min 0.2 m
   commands:                   # is reached about once per half period
     - {t: 0.0, vx: 0.5, vz: 0.5}
     - {t: 1.5, vx: 0.5, vz: -0.5}

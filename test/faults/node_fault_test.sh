@@ -29,11 +29,26 @@ export DFG_PLUGIN_PATH="$plugins${DFG_PLUGIN_PATH:+:$DFG_PLUGIN_PATH}"
 fail() { echo "FAIL: $*"; exit 1; }
 py() { /usr/bin/python3 "$@"; }
 
-# faulty_graph SOURCE OUT FAULT_PARAMS [HOST]: SOURCE with the relay on the map -> query edge
+# faulty_graph SOURCE DIR FAULT_PARAMS [HOST] [LINE]: DIR/graph.yaml, SOURCE with the relay on the
+# map -> query edge (LINE: one more setting of the relay). Where SOURCE includes the pipeline
+# subgraph (graphs/pipeline/, include id `pipeline`), that edge is in DIR's copy of the subgraph,
+# and the relay is named pipeline.fault there. Sets $fault to the relay's node id.
 faulty_graph() {
-  local src=$1 out=$2 params=$3 host=${4:-}
-  grep -q "map: {from: map/map, queue: 1, policy: drop_oldest}" "$src" || fail "$src: no map -> query edge to splice into"
-  sed 's|map: {from: map/map, queue: 1, policy: drop_oldest}|map: {from: fault/out, queue: 1, policy: drop_oldest}|' "$src" > "$out"
+  local src=$1 dir=$2 params=$3 host=${4:-} line=${5:-}
+  local edge="map: {from: map/map, queue: 1, policy: drop_oldest}"
+  mkdir -p "$dir"
+  cp "$src" "$dir/graph.yaml"
+  local into="$dir/graph.yaml"
+  fault=fault
+  if ! grep -q "$edge" "$src"; then
+    grep -q "^  pipeline:$" "$src" && grep -q "include: pipeline/collision_avoidance.yaml" "$src" ||
+      fail "$src: no map -> query edge to splice into"
+    cp -r "$repo/graphs/pipeline" "$dir/pipeline"
+    into="$dir/pipeline/collision_avoidance.yaml"
+    fault=pipeline.fault
+    grep -q "$edge" "$into" || fail "$into: no map -> query edge to splice into"
+  fi
+  sed -i "s|$edge|map: {from: fault/out, queue: 1, policy: drop_oldest}|" "$into"
   {
     echo "  fault:"
     [ -n "$host" ] && echo "    host: $host"
@@ -41,10 +56,11 @@ faulty_graph() {
     echo "    inputs: {in: {from: map/map, queue: 4, policy: drop_oldest}}"
     echo "    params: {$params}"
     echo "    watchdog: 1.0"
-  } >> "$out"
+    [ -n "$line" ] && echo "    $line"
+  } >> "$into"
   # scenes are found relative to the graph file's folder
-  ln -sfn "$repo/graphs/scenes" scenes
-  "$dfg" validate "$out" > validate.txt 2>&1 || { cat validate.txt; echo "SKIP: the pipeline's nodes or the fault plugin are not built"; exit 77; }
+  ln -sfn "$repo/graphs/scenes" "$dir/scenes"
+  "$dfg" validate "$dir/graph.yaml" > validate.txt 2>&1 || { cat validate.txt; echo "SKIP: the pipeline's nodes or the fault plugin are not built"; exit 77; }
 }
 
 # metric FILE NODE FIELD|counters.NAME: one number from `dfg run --metrics` JSON (0 if absent)
@@ -62,20 +78,20 @@ EOF
 
 case "$case" in
 throw)
-  faulty_graph "$repo/graphs/collision_avoidance.yaml" throw.yaml "fault: throw, after: 3, count: 8"
-  "$dfg" run throw.yaml --quiet --duration 30 --metrics throw.json > throw.log 2>&1
+  faulty_graph "$repo/graphs/collision_avoidance.yaml" throw "fault: throw, after: 3, count: 8"
+  "$dfg" run throw/graph.yaml --quiet --duration 30 --metrics throw.json > throw.log 2>&1
   rc=$?
   [ $rc = 0 ] || { tail -30 throw.log; fail "on_error: drop, a throwing node: the run exited with $rc"; }
-  errors=$(metric throw.json fault errors)
-  [ "$errors" = 8 ] || { tail -30 throw.log; fail "expected 8 errors counted on node 'fault', got $errors"; }
-  passed=$(metric throw.json fault counters.passed)
+  errors=$(metric throw.json "$fault" errors)
+  [ "$errors" = 8 ] || { tail -30 throw.log; fail "expected 8 errors counted on node '$fault', got $errors"; }
+  passed=$(metric throw.json "$fault" counters.passed)
   [ "$passed" -gt 3 ] || fail "the relay passed $passed maps: it did not recover after its 8 failures"
   map_age=$(metric throw.json controller counters.failsafe_map_age)
   [ "$map_age" -ge 1 ] || { tail -30 throw.log; fail "the controller never hovered on an old map while the relay failed"; }
-  echo "on_error: drop: 8 errors counted on 'fault', $passed maps passed, $map_age map-age fail-safes"
+  echo "on_error: drop: 8 errors counted on '$fault', $passed maps passed, $map_age map-age fail-safes"
   # the same fault with on_error: stop on the node: the run ends, the error names the node
-  sed 's|^    watchdog: 1.0|    watchdog: 1.0\n    on_error: stop|' throw.yaml > throw_stop.yaml
-  "$dfg" run throw_stop.yaml --quiet --duration 30 --metrics stop.json > stop.log 2>&1
+  faulty_graph "$repo/graphs/collision_avoidance.yaml" throw_stop "fault: throw, after: 3, count: 8" "" "on_error: stop"
+  "$dfg" run throw_stop/graph.yaml --quiet --duration 30 --metrics stop.json > stop.log 2>&1
   rc=$?
   [ $rc != 0 ] || fail "on_error: stop: a throwing node did not end the run"
   grep -q "fault" stop.log && grep -q "fault injected on message 4" stop.log ||
@@ -85,14 +101,14 @@ throw)
   echo PASS
   ;;
 hang)
-  faulty_graph "$repo/graphs/collision_avoidance.yaml" hang.yaml "fault: hang, after: 3, hang_s: 9.0"
-  "$dfg" run hang.yaml --clock wall --duration 28 --metrics hang.json > hang.log 2>&1
+  faulty_graph "$repo/graphs/collision_avoidance.yaml" hang "fault: hang, after: 3, hang_s: 9.0"
+  "$dfg" run hang/graph.yaml --clock wall --duration 28 --metrics hang.json > hang.log 2>&1
   rc=$?
   [ $rc = 0 ] || { tail -30 hang.log; fail "a hanging node: the run exited with $rc"; }
-  grep -q "watchdog: node 'fault' (fault_relay_map) has been in process(in)" hang.log ||
-    { grep -i watchdog hang.log; tail -20 hang.log; fail "the watchdog did not report node 'fault' by name"; }
-  expired=$(metric hang.json fault counters.watchdog_expired)
-  [ "$expired" -ge 1 ] || fail "watchdog_expired not counted on 'fault'"
+  grep -q "watchdog: node '$fault' (fault_relay_map) has been in process(in)" hang.log ||
+    { grep -i watchdog hang.log; tail -20 hang.log; fail "the watchdog did not report node '$fault' by name"; }
+  expired=$(metric hang.json "$fault" counters.watchdog_expired)
+  [ "$expired" -ge 1 ] || fail "watchdog_expired not counted on '$fault'"
   # the controller's fail-safe hover while the relay hung (between the start of the hang and
   # the watchdog's "returned after" line): on the map's age, or, on a machine too loaded to
   # keep the pose within its deadline (seen under ASan), on the late pose, which it checks first
@@ -114,15 +130,15 @@ EOF2
 )
   [ "$held" != none ] || { grep -E "controller|hover|watchdog" hang.log | tail -20; fail "the controller did not hold the drone while the map node hung"; }
   map_age=$(metric hang.json controller counters.failsafe_map_age)
-  passed=$(metric hang.json fault counters.passed)
+  passed=$(metric hang.json "$fault" counters.passed)
   [ "$passed" -gt 4 ] || fail "no map passed after the hang ($passed in all)"
-  echo "hang: watchdog reported 'fault' ($expired), held during the hang ($held), $map_age map-age fail-safes, $passed maps passed; PASS"
+  echo "hang: watchdog reported '$fault' ($expired), held during the hang ($held), $map_age map-age fail-safes, $passed maps passed; PASS"
   ;;
 segfault)
   "$dfg" bag --help > /dev/null 2>&1 || { echo "SKIP: dfg without MCAP recording"; exit 77; }
-  faulty_graph "$repo/graphs/collision_avoidance_split.yaml" split.yaml \
+  faulty_graph "$repo/graphs/collision_avoidance_split.yaml" split \
     "fault: segfault, after: 3, once_file: $work/segfaulted" ground
-  "$dfg" launch split.yaml --restart ground --restart-delay 6 --set source.duration=30 --record rec \
+  "$dfg" launch split/graph.yaml --restart ground --restart-delay 6 --set source.duration=30 --record rec \
     > launch.log 2>&1
   rc=$?
   [ $rc = 0 ] || { tail -40 launch.log; fail "dfg launch --restart ground exited with $rc"; }

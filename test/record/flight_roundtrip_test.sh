@@ -17,7 +17,9 @@ for k in 1 2; do
   "$dfg" replay "$work/live.mcap" "$graph" --replace source --record "$work/replay$k.mcap" --quiet 2> "$work/replay$k.log" ||
     { tail "$work/replay$k.log"; fail "replay $k"; }
 done
-topics=gate/key_image,sift/features,matcher/matches,five_point/relative_pose,triangulator/cloud,bpa/dense_cloud,bpa/mesh,map/map,pose/pose,controller/cmd,controller/state
+# the main graph's pipeline nodes are those of its include `pipeline` (graphs/pipeline/)
+p=pipeline.
+topics=${p}gate/key_image,${p}matching.sift/features,${p}matching.matcher/matches,${p}five_point/relative_pose,${p}triangulator/cloud,${p}bpa/dense_cloud,${p}bpa/mesh,${p}map/map,${p}pose/pose,controller/cmd,controller/state
 "$dfg" bag diff "$work/live.mcap" "$work/replay1.mcap" --topics $topics || fail "the replay differs from the live run"
 "$dfg" bag diff "$work/live.mcap" "$work/replay1.mcap" > "$work/all.txt" || { cat "$work/all.txt"; fail "some channel differs"; }
 "$dfg" bag diff "$work/replay1.mcap" "$work/replay2.mcap" > "$work/two.txt" || { cat "$work/two.txt"; fail "two replays differ"; }
@@ -27,10 +29,10 @@ for t in ${topics//,/ }; do
   [ "${n:-0}" -gt 0 ] || fail "nothing recorded on $t"
 done
 # the comparison can fail: a replay with another ball radius changes the meshes onwards
-"$dfg" replay "$work/live.mcap" "$graph" --replace source --set bpa.rho=0.25 --record "$work/other.mcap" --quiet 2> /dev/null || fail "replay with rho 0.25"
-"$dfg" bag diff "$work/live.mcap" "$work/other.mcap" --topics triangulator/cloud,bpa/mesh > "$work/other.txt"; rc=$?
+"$dfg" replay "$work/live.mcap" "$graph" --replace source --set ${p}bpa.rho=0.25 --record "$work/other.mcap" --quiet 2> /dev/null || fail "replay with rho 0.25"
+"$dfg" bag diff "$work/live.mcap" "$work/other.mcap" --topics ${p}triangulator/cloud,${p}bpa/mesh > "$work/other.txt"; rc=$?
 cat "$work/other.txt"
 [ $rc = 1 ] || fail "bag diff did not report the changed meshes (exit $rc)"
-grep -Eq "triangulator/cloud +same" "$work/other.txt" || fail "the unchanged stage was reported as changed"
-grep -Eq "bpa/mesh +DIFFERS" "$work/other.txt" || fail "the changed stage was not reported"
+grep -Eq "${p}triangulator/cloud +same" "$work/other.txt" || fail "the unchanged stage was reported as changed"
+grep -Eq "${p}bpa/mesh +DIFFERS" "$work/other.txt" || fail "the changed stage was not reported"
 echo "PASS"

@@ -26,7 +26,9 @@ import common  # noqa: E402
 import mcap_lite  # noqa: E402
 
 BMINS = [0.1, 0.2, 0.3, 0.5, 0.7, 1.0]
-EDGES = "five_point/relative_pose,source/ground_truth,pose/pose"
+# the recorded outputs; `prefix` is the include id of the pipeline's nodes ("pipeline." in the
+# simulated graphs, none in graphs/vision_euroc.yaml)
+EDGES = "{prefix}five_point/relative_pose,source/ground_truth,{prefix}pose/pose"
 
 
 def mat(R):
@@ -82,14 +84,14 @@ def nearest(stamps, table, s, tol):
     return table[best] if best is not None else None
 
 
-def analyse(path, tol):
+def analyse(path, tol, prefix):
     truth, est, pairs = {}, {}, []
     for topic, _, m in mcap_lite.messages(path):
         if topic == "source/ground_truth":
             truth[round(m["stamp"], 6)] = m
-        elif topic == "pose/pose":
+        elif topic == prefix + "pose/pose":
             est[round(m["stamp"], 6)] = m
-        elif topic == "five_point/relative_pose":
+        elif topic == prefix + "five_point/relative_pose":
             pairs.append(m)
     ts = sorted(truth)
     out = []
@@ -123,7 +125,7 @@ def summary(rows, key, field):
     return dict(median=common.median(xs), p25=common.pct(xs, 0.25), p75=common.pct(xs, 0.75), n=len(xs))
 
 
-def experiment(name, graph, seeds, bmins, sets, tol, bar):
+def experiment(name, graph, seeds, bmins, sets, tol, bar, prefix="pipeline."):
     res = {}
     for b in bmins:
         rows, trajs = [], []
@@ -131,10 +133,10 @@ def experiment(name, graph, seeds, bmins, sets, tol, bar):
             rec = os.path.join(common.WORK, f"loc_{name}_{b}_{s}.mcap")
             if os.path.exists(rec):
                 os.remove(rec)
-            cmd_sets = [f"gate.min_baseline={b}"] + [x.format(seed=s) for x in sets]
+            cmd_sets = [f"{prefix}gate.min_baseline={b}"] + [x.format(seed=s) for x in sets]
             common.run_dfg(graph, sets=cmd_sets, log=rec + ".log",
-                           extra=["--record", rec, "--compression", "none", "--edges", EDGES])
-            r, t = analyse(rec, tol)
+                           extra=["--record", rec, "--compression", "none", "--edges", EDGES.format(prefix=prefix)])
+            r, t = analyse(rec, tol, prefix)
             rows += r
             trajs.append(t)
             os.remove(rec)
@@ -216,7 +218,7 @@ def main():
         # five_point tests (nodes/five_point/README.md). Here: the IMU-integrated trajectory over
         # the whole 145.6 s flight (replay_span: all).
         eu = experiment("EuRoC", "graphs/vision_euroc.yaml", [0], [0.1],
-                        [f"source.dataset={euroc_dir}", "source.replay_span=all"], 0.006, bar)
+                        [f"source.dataset={euroc_dir}", "source.replay_span=all"], 0.006, bar, prefix="")
         out["euroc"] = eu
         r = eu["0.1"]
         lines += ["", f"**EuRoC V1_01_easy excerpt** (`graphs/vision_euroc.yaml`, `replay_span: all`): the "

@@ -73,7 +73,7 @@ def main():
                 path = os.path.join(common.WORK, f"mq_{scene}_{vname}_{s}.csv")
                 common.run_dfg("graphs/eval_map_quality.yaml",
                                sets=[f"source.scene=scenes/{scene}", f"source.seed={s}",
-                                     f"five_point.refinement={refinement}", f"quality.file={path}"])
+                                     f"pipeline.five_point.refinement={refinement}", f"quality.file={path}"])
                 with open(path) as f:
                     for row in csv.DictReader(f):
                         maps += 1

@@ -55,7 +55,7 @@ def main():
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3, 4, 5])
     ap.add_argument("--bmin", type=float, nargs="+", default=[0.1, 0.2, 0.3])
     ap.add_argument("--graph", default="graphs/eval_response.yaml")
-    ap.add_argument("--scene", default="", help="scene file instead of the graph's (e.g. eval_emerging_obstacle_wide.yaml)")
+    ap.add_argument("--scene", default="", help="scene file instead of the graph's (e.g. scenes/emerging_obstacle_wide.yaml)")
     ap.add_argument("--tag", default="", help="suffix of the output files")
     ap.add_argument("--reuse", action="store_true", help="analyse the flight logs of the last run again")
     a = ap.parse_args()
@@ -68,12 +68,12 @@ def main():
             if a.reuse and os.path.exists(lg) and os.path.exists(csv):
                 text = open(lg).read()
             else:
-                text, _ = common.run_dfg(a.graph, sets=[f"gate.min_baseline={b}", f"source.seed={s}",
+                text, _ = common.run_dfg(a.graph, sets=[f"pipeline.gate.min_baseline={b}", f"source.seed={s}",
                                                     f"log.file={csv}"] + ([f"source.scene={a.scene}"] if a.scene else []),
                                          log=lg)
             m, _ = common.parse_metrics(text)
             t1, fp, d1, t1o = analyse(csv)
-            res[(b, s)] = (None if t1 is None else t1 - T0, fp, m["gate"]["out"], d1,
+            res[(b, s)] = (None if t1 is None else t1 - T0, fp, m["pipeline.gate"]["out"], d1,
                            None if t1o is None else t1o - T0)
             bar.step(f"B_min {b}, seed {s}")
     lines = ["| | " + " | ".join(f"thesis B_min={b} m | dfg B_min={b} m" for b in a.bmin) + " |",

@@ -16,14 +16,14 @@ import common  # noqa: E402
 
 # stage label, trace span name
 STAGES = [
-    ("baseline check + undistortion (gate)", "gate:image"),
-    ("SIFT extraction", "sift:key_image"),
-    ("matching", "matcher:features"),
-    ("five-point", "five_point:matches"),
-    ("triangulation", "triangulator:relative_pose"),
-    ("BPA densification", "bpa:cloud"),
-    ("map crop + ray insertion", "map:cloud"),
-    ("collision check", "query:collision_check"),
+    ("baseline check + undistortion (gate)", "pipeline.gate:image"),
+    ("SIFT extraction", "pipeline.matching.sift:key_image"),
+    ("matching", "pipeline.matching.matcher:features"),
+    ("five-point", "pipeline.five_point:matches"),
+    ("triangulation", "pipeline.triangulator:relative_pose"),
+    ("BPA densification", "pipeline.bpa:cloud"),
+    ("map crop + ray insertion", "pipeline.map:cloud"),
+    ("collision check", "pipeline.query:collision_check"),
 ]
 THESIS_CPU = {"SIFT extraction": 0.46, "matching": 0.025, "cycle": 0.55}
 THESIS_GPU = {"SIFT extraction": 0.08, "matching": 0.012, "cycle": 0.15}
@@ -39,21 +39,21 @@ def stage_durations(trace):
     # holds a frame until a pose at or after its stamp arrives, so the emitting callback is a
     # gate:image or a gate:pose span; take the longest gate span that ended within 20 ms before (2 ms
     # after) each sift:key_image span started (all other gate callbacks only check the baseline)
-    gates = sorted(by.get("gate:image", []) + by.get("gate:pose", []), key=lambda e: e["ts"] + e["dur"])
+    gates = sorted(by.get("pipeline.gate:image", []) + by.get("pipeline.gate:pose", []), key=lambda e: e["ts"] + e["dur"])
     ends = [g["ts"] + g["dur"] for g in gates]
     import bisect
     key_gate = []
-    for s in by.get("sift:key_image", []):
+    for s in by.get("pipeline.matching.sift:key_image", []):
         hi = bisect.bisect_right(ends, s["ts"] + 2000.0)  # 2 workers: sift may start first
         lo = bisect.bisect_left(ends, s["ts"] - 20000.0)
         if hi > lo:
             key_gate.append(max(g["dur"] for g in gates[lo:hi]) * 1e-6)
     for label, name in STAGES:
-        if name == "gate:image":
+        if name == "pipeline.gate:image":
             out[label] = key_gate
         else:
             out[label] = [e["dur"] * 1e-6 for e in by.get(name, [])]
-    out["_non_key_gate"] = [e["dur"] * 1e-6 for e in by.get("gate:image", [])]
+    out["_non_key_gate"] = [e["dur"] * 1e-6 for e in by.get("pipeline.gate:image", [])]
     return out
 
 

@@ -27,13 +27,13 @@ def main():
     rows = []
     for w in (1, 2):
         log = os.path.join(common.WORK, f"throughput_w{w}.log")
-        text, wall = common.run_dfg(a.graph, sets=[f"gate.min_baseline={a.bmin}", f"source.fps={a.fps}"], clock="wall",
+        text, wall = common.run_dfg(a.graph, sets=[f"pipeline.gate.min_baseline={a.bmin}", f"source.fps={a.fps}"], clock="wall",
                                     workers=w, duration=a.duration, log=log)
         m, secs = common.parse_metrics(text)
         secs = secs or wall
-        g, s, mp = m["gate"], m["sift"], m["map"]
+        g, s, mp = m["pipeline.gate"], m["pipeline.matching.sift"], m["pipeline.map"]
         drops = ", ".join(f"{k} {v['drops']}" for k, v in m.items() if v["drops"])
-        rows.append((w, secs, g["out"], s["inp"] - s["drops"], s["out"], m["matcher"]["out"], m["bpa"]["inp"],
+        rows.append((w, secs, g["out"], s["inp"] - s["drops"], s["out"], m["pipeline.matching.matcher"]["out"], m["pipeline.bpa"]["inp"],
                      mp["out"], drops or "none", m["source"]["out"], m["source"]["counters"].get("timer_overrun", 0)))
         bar.step(f"{w} worker(s)")
     lines = [f"B_min = {a.bmin} m, camera {a.fps:.0f} fps, wall clock, {a.duration:.0f} s per run.", "",

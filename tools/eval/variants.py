@@ -34,7 +34,7 @@ VARIANTS = [
 ]
 
 EXPERIMENTS = {
-    "response": ("response_time.py", "eval_response", ["--scene", "eval_emerging_obstacle_wide.yaml"],
+    "response": ("response_time.py", "eval_response", ["--scene", "scenes/emerging_obstacle_wide.yaml"],
                  "_wide"),
     "autonomous": ("autonomous.py", "thesis", [], ""),
     "assisted": ("assisted.py", "eval_assisted", [], ""),
@@ -88,7 +88,7 @@ def response_table(found):
                          f"first hit on the face: {o['face_median']:.2f} s ({o['face_runs']} runs)")
         lines.append(f"| B_min {b} m | average {sum(th) / len(th):.2f} s; 5/5; FP {THESIS_FP[b]} | "
                      + " | ".join(cells) + " |")
-    return lines + ["", "Wide up-and-down motion (graphs/eval_emerging_obstacle_wide.yaml), five seeds "
+    return lines + ["", "Wide up-and-down motion (graphs/scenes/emerging_obstacle_wide.yaml), five seeds "
                     "per B_min; target: below 1.0 s at B_min 0.2 m."]
 
 

@@ -15,7 +15,7 @@ asks for:
 
     python3 tools/soak/soak.py                          # soak: 30 min of flight (~15-25 min here)
     python3 tools/soak/soak.py --name overload --minutes 3 --warmup 30 --period 5 --clock wall \\
-        --set source.fps=30 --set gate.min_baseline=0.02  # key images faster than the pipeline
+        --set source.fps=30 --set pipeline.gate.min_baseline=0.02  # key images faster than the pipeline
 
 Writes docs/<name>.png, tools/soak/results/<name>.json and <name>.md (the table of
 docs/reliability.md); exits 1 when a check fails.
