@@ -29,7 +29,12 @@ import names  # noqa: E402
 import numpy as np  # noqa: E402
 
 BMINS = [0.1, 0.2, 0.3, 0.5, 0.7, 1.0]
-EDGES = ",".join((names.RELATIVE_POSE, names.GROUND_TRUTH, names.INTEGRATED_POSE))
+OUTPUTS = (names.RELATIVE_POSE, names.GROUND_TRUTH, names.INTEGRATED_POSE)
+
+
+def outputs(flat):
+    """The recorded outputs: as the pipeline's include names them, or as a flat graph does."""
+    return tuple(names.flat(o) for o in OUTPUTS) if flat else OUTPUTS
 
 
 def mat(R):
@@ -81,14 +86,15 @@ def trajectory(est, truth, tol):
                 rms_rot=math.sqrt(float(np.sum(rot * rot)) / len(pairs)), samples=len(pairs))
 
 
-def analyse(path, tol):
+def analyse(path, tol, flat=False):
+    relative_pose, ground_truth, integrated_pose = outputs(flat)
     truth, est, pairs = {}, {}, []
     for topic, _, m in mcap_lite.messages(path):
-        if topic == names.GROUND_TRUTH:
+        if topic == ground_truth:
             truth[round(m["stamp"], 6)] = m
-        elif topic == names.INTEGRATED_POSE:
+        elif topic == integrated_pose:
             est[round(m["stamp"], 6)] = m
-        elif topic == names.RELATIVE_POSE:
+        elif topic == relative_pose:
             pairs.append(m)
     ts = sorted(truth)
     out = []
@@ -111,7 +117,7 @@ def summary(rows, key, field):
     return dict(median=common.median(xs), p25=common.pct(xs, 0.25), p75=common.pct(xs, 0.75), n=len(xs))
 
 
-def experiment(name, graph, seeds, bmins, sets, tol, bar):
+def experiment(name, graph, seeds, bmins, sets, tol, bar, flat=False):
     res = {}
     for b in bmins:
         rows, trajs = [], []
@@ -119,9 +125,11 @@ def experiment(name, graph, seeds, bmins, sets, tol, bar):
             rec = common.work(f"loc_{name}_{b}_{s}.mcap")
             if os.path.exists(rec):
                 os.remove(rec)
-            cmd_sets = [names.param(names.GATE, "min_baseline", b)] + [x.format(seed=s) for x in sets]
-            common.run_dfg(graph, sets=cmd_sets, log=rec + ".log", extra=["--record", rec, "--edges", EDGES])
-            r, t = analyse(rec, tol)
+            gate = names.flat(names.GATE) if flat else names.GATE
+            cmd_sets = [names.param(gate, "min_baseline", b)] + [x.format(seed=s) for x in sets]
+            common.run_dfg(graph, sets=cmd_sets, log=rec + ".log",
+                           extra=["--record", rec, "--edges", ",".join(outputs(flat))])
+            r, t = analyse(rec, tol, flat)
             rows += r
             trajs.append(t)
             os.remove(rec)
@@ -205,7 +213,7 @@ def main():
         eu = experiment("EuRoC", names.EUROC, [0], [0.1],
                         [names.param(names.SOURCE, "dataset", euroc_dir),
                          names.param(names.SOURCE, "replay_span", "all")],
-                        0.006, bar)
+                        0.006, bar, flat=True)
         out["euroc"] = eu
         r = eu["0.1"]
         lines += ["", f"**EuRoC V1_01_easy excerpt** (`{names.EUROC}`, `replay_span: all`): the "

@@ -16,23 +16,27 @@ MAP_QUALITY = "graphs/eval_map_quality.yaml"  # experiment 7
 SOAK = "graphs/soak.yaml"  # tools/soak
 
 # scene files
-WIDE_RESPONSE_SCENE = "eval_emerging_obstacle_wide.yaml"  # experiment 3, wide up-and-down motion
+WIDE_RESPONSE_SCENE = "scenes/emerging_obstacle_wide.yaml"  # experiment 3, wide up-and-down motion
 TEXTURED_PYLON = "scenes/assisted_textured_pylon.yaml"
 WEAK_PYLON = "scenes/assisted_weak_pylon.yaml"
 PERSON = "scenes/assisted_person.yaml"
 WIRY_FRAME = "scenes/assisted_wiry_frame.yaml"
 
-# node ids
+# node ids: the graphs include the pipeline (graphs/pipeline/collision_avoidance.yaml) as
+# `pipeline`, so its nodes are `pipeline.<id>`; the source, the controller, the flight log and the
+# evaluation nodes stand at the top level. graphs/vision_euroc.yaml is flat (flat() gives its ids).
+PIPELINE = "pipeline."
 SOURCE = "source"  # drone_source: simulator or dataset
-GATE = "gate"  # key_image_gate
-SIFT = "sift"
-MATCHER = "matcher"
-FIVE_POINT = "five_point"
-TRIANGULATOR = "triangulator"
-BPA = "bpa"
-MAP = "map"
-QUERY = "query"  # the collision check
-POSE = "pose"  # pose_integrator: the IMU-integrated pose
+GATE = PIPELINE + "gate"  # key_image_gate
+SIFT = PIPELINE + "matching.sift"  # graphs/pipeline/sift_matching.yaml
+MATCHER = PIPELINE + "matching.matcher"
+FLOW = PIPELINE + "matching.flow"  # graphs/pipeline/flow_matching.yaml (the flow variant)
+FIVE_POINT = PIPELINE + "five_point"
+TRIANGULATOR = PIPELINE + "triangulator"
+BPA = PIPELINE + "bpa"
+MAP = PIPELINE + "map"
+QUERY = PIPELINE + "query"  # the collision check
+POSE = PIPELINE + "pose"  # pose_integrator: the IMU-integrated pose
 LOG = "log"  # flight_log
 QUALITY = "quality"  # map_quality
 MONITOR = "monitor"  # resource_monitor
@@ -42,6 +46,11 @@ CONTROLLER = "controller"
 RELATIVE_POSE = f"{FIVE_POINT}/relative_pose"
 GROUND_TRUTH = f"{SOURCE}/ground_truth"
 INTEGRATED_POSE = f"{POSE}/pose"
+
+
+def flat(name):
+    """A node id or output of the pipeline as a graph without the include names it."""
+    return name[len(PIPELINE):] if name.startswith(PIPELINE) else name
 
 
 def variant(graph, suffix):

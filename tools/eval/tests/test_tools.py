@@ -88,7 +88,7 @@ def test_localization_analyse_on_a_recording(tmp_path):
 
 def test_localization_on_a_fresh_zstd_recording(dfg, tmp_path):
     rec = str(tmp_path / "loc.mcap")
-    dfg("run", names.LOCALIZATION, "--quiet", "--duration", "3", "--record", rec, "--edges", localization.EDGES)
+    dfg("run", names.LOCALIZATION, "--quiet", "--duration", "3", "--record", rec, "--edges", ",".join(localization.outputs(False)))
     assert set(chunk_compressions(rec)) == {"zstd"}  # as localization.py records
     rows, traj = localization.analyse(rec, 1e-6)
     assert traj["samples"] > 10
