@@ -53,6 +53,10 @@ set_tests_properties(cli_graph_dot PROPERTIES LABELS "cli" PASS_REGULAR_EXPRESSI
 add_test(NAME cli_sigint_drains COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/sigint_test.sh ${DFG_BIN} ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_sigint_drains PROPERTIES LABELS "cli" TIMEOUT 60)
 
+# Every tracked C++ file as .clang-format says (100 columns): tools/check_format.sh --fix mends.
+add_test(NAME format COMMAND ${PROJECT_SOURCE_DIR}/tools/check_format.sh)
+set_tests_properties(format PROPERTIES LABELS "lint" PASS_REGULAR_EXPRESSION "format: [0-9]+ files clean")
+
 add_subdirectory(dds)  # the DDS transport's tests and benchmark (skipped without Cyclone DDS)
 add_subdirectory(record)  # MCAP record/replay (dfg record, dfg replay, dfg bag)
 add_subdirectory(layers)  # the configure-time layer check (cmake/dfg_layers.cmake)

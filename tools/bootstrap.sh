@@ -18,7 +18,7 @@ BUILD_DIR=${BUILD_DIR:-build}
 JOBS=${JOBS:-$(nproc)}
 
 PACKAGES=(
-  build-essential cmake ninja-build pkg-config git
+  build-essential cmake ninja-build pkg-config git clang-format
   libopencv-dev libeigen3-dev liboctomap-dev libcgal-dev libgmp-dev libmpfr-dev
   cyclonedds-dev cyclonedds-tools libddsc0debian openssl
   libyaml-cpp-dev libvalijson-dev libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev

@@ -17,10 +17,10 @@ struct BallPivotingResult {
   /// cell inside the alpha solid (points within the noise band of a surface, under its top
   /// layer). The other points are isolated.
   std::vector<std::int32_t> connected;
-  int dimension = -1;                  ///< affine dimension of the input (3 for a generic cloud)
-  std::size_t interior_cells = 0;      ///< Delaunay cells with circumradius <= rho
-  std::size_t regular_facets = 0;      ///< alpha-shape facets between an interior and an exterior cell
-  std::size_t singular_facets = 0;     ///< alpha-complex facets with no interior cell on either side
+  int dimension = -1;               ///< affine dimension of the input (3 for a generic cloud)
+  std::size_t interior_cells = 0;   ///< Delaunay cells with circumradius <= rho
+  std::size_t regular_facets = 0;   ///< alpha-shape facets between an interior and an exterior cell
+  std::size_t singular_facets = 0;  ///< alpha-complex facets with no interior cell on either side
   std::size_t back_facing_facets = 0;  ///< regular facets left out: their empty side faces away
                                        ///< from every viewpoint
 };

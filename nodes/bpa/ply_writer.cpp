@@ -16,12 +16,15 @@ std::string write_ply(const std::string& path, const std::vector<msg::Point3f>& 
                "ply\nformat binary_little_endian 1.0\ncomment dfg bpa node\n"
                "element vertex %zu\nproperty float x\nproperty float y\nproperty float z\n",
                vertices.size());
-  if (faces > 0) std::fprintf(f, "element face %zu\nproperty list uchar int vertex_indices\n", faces);
+  if (faces > 0)
+    std::fprintf(f, "element face %zu\nproperty list uchar int vertex_indices\n", faces);
   std::fprintf(f, "end_header\n");
-  bool ok = std::fwrite(vertices.data(), sizeof(msg::Point3f), vertices.size(), f) == vertices.size();
+  bool ok =
+      std::fwrite(vertices.data(), sizeof(msg::Point3f), vertices.size(), f) == vertices.size();
   const unsigned char three = 3;
   for (std::size_t t = 0; ok && t < faces; ++t)
-    ok = std::fwrite(&three, 1, 1, f) == 1 && std::fwrite(&triangles[3 * t], sizeof(std::int32_t), 3, f) == 3;
+    ok = std::fwrite(&three, 1, 1, f) == 1 &&
+         std::fwrite(&triangles[3 * t], sizeof(std::int32_t), 3, f) == 3;
   ok = (std::fclose(f) == 0) && ok;
   return ok ? std::string() : "write error on '" + path + "'";
 }

@@ -26,10 +26,12 @@ double face_area(const msg::Point3f& a, const msg::Point3f& b, const msg::Point3
 
 }  // namespace
 
-double mesh_area(const std::vector<msg::Point3f>& vertices, const std::vector<std::int32_t>& triangles) {
+double mesh_area(const std::vector<msg::Point3f>& vertices,
+                 const std::vector<std::int32_t>& triangles) {
   double area = 0;
   for (std::size_t t = 0; t + 2 < triangles.size(); t += 3)
-    area += face_area(vertices[triangles[t]], vertices[triangles[t + 1]], vertices[triangles[t + 2]]);
+    area +=
+        face_area(vertices[triangles[t]], vertices[triangles[t + 1]], vertices[triangles[t + 2]]);
   return area;
 }
 

@@ -9,10 +9,10 @@
 namespace dfg::bpa {
 
 struct SamplingResult {
-  double area = 0;            ///< m^2, total area of the faces
-  std::size_t samples = 0;    ///< points appended
-  double spacing = 0;         ///< m, the spacing used (larger than asked when capped)
-  bool capped = false;        ///< max_samples forced a coarser spacing
+  double area = 0;          ///< m^2, total area of the faces
+  std::size_t samples = 0;  ///< points appended
+  double spacing = 0;       ///< m, the spacing used (larger than asked when capped)
+  bool capped = false;      ///< max_samples forced a coarser spacing
 };
 
 /// Appends samples of the triangles (3 vertex indices each) to `out`: a face of area A gets
@@ -25,6 +25,7 @@ SamplingResult sample_triangles(const std::vector<msg::Point3f>& vertices,
                                 std::vector<msg::Point3f>& out);
 
 /// Area of a triangle mesh (m^2).
-double mesh_area(const std::vector<msg::Point3f>& vertices, const std::vector<std::int32_t>& triangles);
+double mesh_area(const std::vector<msg::Point3f>& vertices,
+                 const std::vector<std::int32_t>& triangles);
 
 }  // namespace dfg::bpa

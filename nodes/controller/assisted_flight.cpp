@@ -11,7 +11,9 @@ using Level = msg::ControllerState::Level;
 }
 
 double AssistedFlight::alpha_of(const msg::VelocityCommand& c) { return std::atan2(c.vy, c.vx); }
-double AssistedFlight::beta_of(const msg::VelocityCommand& c) { return std::atan2(c.vz, std::hypot(c.vx, c.vy)); }
+double AssistedFlight::beta_of(const msg::VelocityCommand& c) {
+  return std::atan2(c.vz, std::hypot(c.vx, c.vy));
+}
 
 void AssistedFlight::command(const msg::VelocityCommand& c, Nanos now) {
   latest_ = Received{c, now};
@@ -37,11 +39,13 @@ ControlOutput AssistedFlight::tick(Context& ctx, MapCheck& map) {
   }
   if (bad_) {
     out.cmd = hover_command();
-    out.state = {"hover_bad_input", Level::kWarning, "bad_input", "invalid operator command: hovering until a valid one", 0};
+    out.state = {"hover_bad_input", Level::kWarning, "bad_input",
+                 "invalid operator command: hovering until a valid one", 0};
     return out;
   }
   const Nanos now = ctx.now();
-  const bool fresh = latest_ && (s_.operator_timeout <= 0 || now - latest_->at <= s_.operator_timeout);
+  const bool fresh =
+      latest_ && (s_.operator_timeout <= 0 || now - latest_->at <= s_.operator_timeout);
   if (fresh && latest_->cmd.hover) {
     out.cmd = hover_command();
     out.state = {"hover", Level::kInfo, "operator", "operator commands hover", 0};
@@ -59,7 +63,9 @@ ControlOutput AssistedFlight::tick(Context& ctx, MapCheck& map) {
       out.state = {"idle", Level::kInfo, "no_command", "no operator command", 0};
     else if (!fresh)
       out.state = {"idle", Level::kWarning, "operator_timeout",
-                   fmt::format("operator command older than {:.2f} s: holding position", to_seconds(s_.operator_timeout)), 0};
+                   fmt::format("operator command older than {:.2f} s: holding position",
+                               to_seconds(s_.operator_timeout)),
+                   0};
     else
       out.state = {"idle", Level::kInfo, "zero_command", "operator commands no motion", 0};
     return out;
@@ -80,7 +86,8 @@ ControlOutput AssistedFlight::tick(Context& ctx, MapCheck& map) {
   }
   if (!r.safe()) {
     ctx.count("alerts");
-    hold_ = StateReport{"hold_obstacle", Level::kAlert, r.cause, r.reason + ": hovering until reset", r.hit_rate};
+    hold_ = StateReport{"hold_obstacle", Level::kAlert, r.cause,
+                        r.reason + ": hovering until reset", r.hit_rate};
     out.cmd = hover_command();
     out.state = *hold_;
     return out;

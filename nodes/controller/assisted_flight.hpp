@@ -19,7 +19,7 @@
 namespace dfg::controller {
 
 struct AssistedSettings {
-  double min_speed = 0.05;                    ///< m/s, slower commands are "no motion"
+  double min_speed = 0.05;                     ///< m/s, slower commands are "no motion"
   Nanos operator_timeout = from_seconds(0.5);  ///< 0: an operator command never expires
 };
 

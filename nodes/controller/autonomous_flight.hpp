@@ -33,9 +33,9 @@ struct AutonomousSettings {
   bool check_sidestep = true;
   bool check_during_motion = true;
   Side first_side = Side::kLeft;
-  Nanos hold = from_seconds(1.0);   ///< hover after a fail-safe or when trapped
-  Nanos settle = 0;                 ///< hover between baseline motion and the decision
-  double goal_distance = 0;         ///< m forward, 0: fly on forever
+  Nanos hold = from_seconds(1.0);  ///< hover after a fail-safe or when trapped
+  Nanos settle = 0;                ///< hover between baseline motion and the decision
+  double goal_distance = 0;        ///< m forward, 0: fly on forever
 };
 
 class AutonomousFlight {
@@ -67,8 +67,8 @@ class AutonomousFlight {
   };
   Segment next_segment(Context& ctx, MapCheck& map);
   Segment decide(Context& ctx, MapCheck& map);
-  Segment motion(std::string name, double vx, double vy, double alpha, double distance, double speed,
-                 StateReport state) const;
+  Segment motion(std::string name, double vx, double vy, double alpha, double distance,
+                 double speed, StateReport state) const;
   Segment hold(StateReport state, Nanos duration) const;
   int ticks(double seconds) const;
 

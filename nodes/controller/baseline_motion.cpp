@@ -5,14 +5,16 @@
 
 namespace dfg::controller {
 
-BaselineMotion::BaselineMotion(double amplitude, double speed, Nanos control_period) : speed_(speed) {
+BaselineMotion::BaselineMotion(double amplitude, double speed, Nanos control_period)
+    : speed_(speed) {
   if (amplitude <= 0 || speed <= 0 || control_period <= 0) {
     quarter_ticks_ = 0;
     return;
   }
   // a quarter cycle moves the altitude by one amplitude
   const double quarter_s = amplitude / speed;
-  quarter_ticks_ = std::max(1, static_cast<int>(std::lround(quarter_s / to_seconds(control_period))));
+  quarter_ticks_ =
+      std::max(1, static_cast<int>(std::lround(quarter_s / to_seconds(control_period))));
 }
 
 double BaselineMotion::next() {

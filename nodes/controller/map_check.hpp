@@ -13,12 +13,12 @@
 namespace dfg::controller {
 
 struct QuerySettings {
-  double hr_max = 0.1;            ///< safe iff hit_rate < hr_max (thesis table 6.2)
-  double d_crit = 2.0;            ///< m
-  double width = 1.0, height = 0.5;  ///< m, collision-check rectangle
-  bool unknown_is_unsafe = false;    ///< ask the server to count unexplored rays...
-  double unknown_rate_max = 0.1;     ///< ...and call it unsafe when unknown_rate >= this
-  Nanos timeout = from_millis(50);   ///< call deadline
+  double hr_max = 0.1;                    ///< safe iff hit_rate < hr_max (thesis table 6.2)
+  double d_crit = 2.0;                    ///< m
+  double width = 1.0, height = 0.5;       ///< m, collision-check rectangle
+  bool unknown_is_unsafe = false;         ///< ask the server to count unexplored rays...
+  double unknown_rate_max = 0.1;          ///< ...and call it unsafe when unknown_rate >= this
+  Nanos timeout = from_millis(50);        ///< call deadline
   Nanos max_map_age = from_seconds(3.0);  ///< older (non-empty) map: fail-safe
   Nanos max_empty = from_seconds(5.0);    ///< map empty longer than this: fail-safe
 };
@@ -29,7 +29,8 @@ struct CheckResult {
   Verdict verdict = Verdict::kFailsafe;
   double alpha = 0, beta = 0;  ///< rad, the direction that was checked
   double hit_rate = 0, unknown_rate = 0, median_distance = 0;
-  std::string cause;   ///< short code: "" when safe, "obstacle", "unknown", "timeout", "map_age", ...
+  std::string
+      cause;  ///< short code: "" when safe, "obstacle", "unknown", "timeout", "map_age", ...
   std::string reason;  ///< human-readable, names the numbers
 
   bool safe() const { return verdict == Verdict::kSafe; }

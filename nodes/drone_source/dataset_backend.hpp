@@ -10,8 +10,8 @@
 #include "backend.hpp"
 #include "dfg/msg/imu.hpp"
 #include "dfg/value.hpp"
-#include "dfg_sim/imu_model.hpp"
 #include "dfg_datasets/recording.hpp"
+#include "dfg_sim/imu_model.hpp"
 
 namespace dfg::drone_source {
 

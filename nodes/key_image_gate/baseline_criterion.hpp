@@ -10,7 +10,8 @@
 
 namespace dfg::key_image_gate {
 
-inline Eigen::Vector3d motion_in_key_frame(const Eigen::Quaterniond& R_key, const Eigen::Vector3d& t_key,
+inline Eigen::Vector3d motion_in_key_frame(const Eigen::Quaterniond& R_key,
+                                           const Eigen::Vector3d& t_key,
                                            const Eigen::Vector3d& t_cam) {
   return R_key.conjugate() * (t_cam - t_key);
 }

@@ -15,8 +15,10 @@ bool pose_valid(const msg::Pose& p, Eigen::Quaterniond& q, Eigen::Vector3d& t) {
     if (!std::isfinite(v)) return false;
   t = {p.T.t.x, p.T.t.y, p.T.t.z};
   if (!t.allFinite()) return false;
-  const Eigen::Matrix3d R = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(p.T.R.data());
-  if ((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-3 || R.determinant() <= 0)
+  const Eigen::Matrix3d R =
+      Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(p.T.R.data());
+  if ((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-3 ||
+      R.determinant() <= 0)
     return false;
   q = Eigen::Quaterniond(R).normalized();
   return true;
@@ -37,27 +39,38 @@ msg::Pose to_message(const StampedPose& p, Nanos stamp) {
 }  // namespace
 
 void KeyImageGate::declare(Contract& c) {
-  c.doc("Selects key images by the sideways/vertical baseline to the last key image (thesis 4.1, "
-        "eq. 4.1), pairs each frame with the interpolated camera pose, undistorts the key images");
-  c.input<msg::Image>("image", "camera frames (gray, BGR or depth) with their camera model").default_queue(8);
-  c.input<msg::Pose>("pose", "camera poses in W, stamps strictly increasing (e.g. pose_integrator at IMU rate)")
+  c.doc(
+      "Selects key images by the sideways/vertical baseline to the last key image (thesis 4.1, "
+      "eq. 4.1), pairs each frame with the interpolated camera pose, undistorts the key images");
+  c.input<msg::Image>("image", "camera frames (gray, BGR or depth) with their camera model")
+      .default_queue(8);
+  c.input<msg::Pose>(
+       "pose", "camera poses in W, stamps strictly increasing (e.g. pose_integrator at IMU rate)")
       .default_queue(1024);
-  c.output<msg::KeyImage>("key_image",
-                          "undistorted key image (camera without distortion), its pose at the frame's stamp, index");
-  c.param<double>("min_baseline", 0.2,
-                  "B_min (m): a frame becomes a key image when |t_x| or |t_y| of the motion in the last key "
-                  "image's camera frame exceeds it")
+  c.output<msg::KeyImage>(
+      "key_image",
+      "undistorted key image (camera without distortion), its pose at the frame's stamp, index");
+  c.param<double>(
+       "min_baseline", 0.2,
+       "B_min (m): a frame becomes a key image when |t_x| or |t_y| of the motion in the last key "
+       "image's camera frame exceeds it")
       .range(1e-4, 100.0);
-  c.param<int>("max_held_frames", 8, "frames held while waiting for a pose after their stamp; beyond, the oldest is dropped")
+  c.param<int>(
+       "max_held_frames", 8,
+       "frames held while waiting for a pose after their stamp; beyond, the oldest is dropped")
       .range(0, 1000);
-  c.param<double>("max_pose_gap_s", 0.1, "largest stamp difference of the two poses a frame's pose is interpolated between")
+  c.param<double>(
+       "max_pose_gap_s", 0.1,
+       "largest stamp difference of the two poses a frame's pose is interpolated between")
       .range(1e-6, 60.0);
   c.param<double>("pose_history_s", 5.0, "how far back poses are kept for frames that arrive late")
       .range(0.01, 3600.0);
   c.param("output_intrinsics", "same",
-          "'same': the undistorted image keeps fx fy cx cy; 'optimal': cv::getOptimalNewCameraMatrix(alpha)")
+          "'same': the undistorted image keeps fx fy cx cy; 'optimal': "
+          "cv::getOptimalNewCameraMatrix(alpha)")
       .one_of({"same", "optimal"});
-  c.param<double>("optimal_alpha", 0.0, "for output_intrinsics 'optimal': 0 keeps only valid pixels, 1 keeps all")
+  c.param<double>("optimal_alpha", 0.0,
+                  "for output_intrinsics 'optimal': 0 keeps only valid pixels, 1 keeps all")
       .range(0.0, 1.0);
 }
 
@@ -67,7 +80,7 @@ KeyImageGate::KeyImageGate(const Params& p)
       max_gap_(from_seconds(p.get<double>("max_pose_gap_s"))),
       history_(from_seconds(p.get<double>("pose_history_s"))),
       undistorter_(p.get<std::string>("output_intrinsics") == "optimal" ? OutputIntrinsics::kOptimal
-                                                                          : OutputIntrinsics::kSame,
+                                                                        : OutputIntrinsics::kSame,
                    p.get<double>("optimal_alpha")) {}
 
 void KeyImageGate::process(Context& ctx) {
@@ -84,7 +97,8 @@ void KeyImageGate::on_pose(Context& ctx, const std::shared_ptr<const msg::Pose>&
   }
   if (last_pose_stamp_ && pose->stamp <= *last_pose_stamp_) {
     ctx.count("dropped_pose_out_of_order");
-    ctx.log().warn("pose at {} is not newer than the last one ({}): dropped", pose->stamp, *last_pose_stamp_);
+    ctx.log().warn("pose at {} is not newer than the last one ({}): dropped", pose->stamp,
+                   *last_pose_stamp_);
     return;
   }
   last_pose_stamp_ = pose->stamp;
@@ -98,20 +112,22 @@ void KeyImageGate::on_pose(Context& ctx, const std::shared_ptr<const msg::Pose>&
 void KeyImageGate::on_image(Context& ctx, const std::shared_ptr<const msg::Image>& image) {
   if (!image->consistent()) {
     ctx.count("dropped_corrupt_image");
-    ctx.log().warn("image at {} is corrupt ({}x{}, step {}, {} bytes): dropped", image->stamp, image->width,
-                   image->height, image->step, image->data.size());
+    ctx.log().warn("image at {} is corrupt ({}x{}, step {}, {} bytes): dropped", image->stamp,
+                   image->width, image->height, image->step, image->data.size());
     return;
   }
   if (!camera_valid(image->camera, image->width, image->height)) {
     ctx.count("dropped_bad_camera");
-    ctx.log().warn("image at {} has an unusable camera model (fx {}, fy {}, {}x{} for a {}x{} image): dropped",
-                   image->stamp, image->camera.fx, image->camera.fy, image->camera.width, image->camera.height,
-                   image->width, image->height);
+    ctx.log().warn(
+        "image at {} has an unusable camera model (fx {}, fy {}, {}x{} for a {}x{} image): dropped",
+        image->stamp, image->camera.fx, image->camera.fy, image->camera.width, image->camera.height,
+        image->width, image->height);
     return;
   }
   if (last_image_stamp_ && image->stamp <= *last_image_stamp_) {
     ctx.count("dropped_image_out_of_order");
-    ctx.log().warn("image at {} is not newer than the last one ({}): dropped", image->stamp, *last_image_stamp_);
+    ctx.log().warn("image at {} is not newer than the last one ({}): dropped", image->stamp,
+                   *last_image_stamp_);
     return;
   }
   last_image_stamp_ = image->stamp;
@@ -133,12 +149,12 @@ void KeyImageGate::resolve_held(Context& ctx) {
     if (r == PoseBuffer::Lookup::kWait) return;  // and so do all later frames
     if (r == PoseBuffer::Lookup::kTooOld) {
       ctx.count("dropped_no_pose_before");
-      ctx.log().warn("image at {} is older than every buffered pose (oldest {}): dropped", image->stamp,
-                     poses_.oldest());
+      ctx.log().warn("image at {} is older than every buffered pose (oldest {}): dropped",
+                     image->stamp, poses_.oldest());
     } else if (r == PoseBuffer::Lookup::kGap) {
       ctx.count("dropped_pose_gap");
-      ctx.log().warn("image at {} falls into a gap of more than {} s between poses: dropped", image->stamp,
-                     to_seconds(max_gap_));
+      ctx.log().warn("image at {} falls into a gap of more than {} s between poses: dropped",
+                     image->stamp, to_seconds(max_gap_));
     } else {
       decide(ctx, *image, pose);
       poses_.forget_before(image->stamp);
@@ -164,8 +180,8 @@ void KeyImageGate::decide(Context& ctx, const msg::Image& image, const StampedPo
   try {
     if (undistorter_.undistort(image, out.image)) {
       ctx.count("undistort_maps_built");
-      ctx.log().info("undistortion maps built for a {}x{} camera (fx {:.2f}, k1 {:.4f})", image.width, image.height,
-                     image.camera.fx, image.camera.k1);
+      ctx.log().info("undistortion maps built for a {}x{} camera (fx {:.2f}, k1 {:.4f})",
+                     image.width, image.height, image.camera.fx, image.camera.k1);
     }
   } catch (const std::exception& e) {
     ctx.count("dropped_undistort_failed");

@@ -15,17 +15,17 @@ namespace dfg::key_image_gate {
 struct StampedPose {
   Nanos stamp = 0;
   Eigen::Quaterniond q = Eigen::Quaterniond::Identity();  ///< R_WC
-  Eigen::Vector3d t = Eigen::Vector3d::Zero();           ///< camera centre in W
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();            ///< camera centre in W
   std::shared_ptr<const msg::Pose> msg;                   ///< the message it came from
 };
 
 class PoseBuffer {
  public:
   enum class Lookup {
-    kOk,       ///< `out` holds the pose at the stamp
-    kWait,     ///< no pose at or after the stamp yet
-    kTooOld,   ///< the stamp is older than every buffered pose
-    kGap,      ///< the poses around the stamp are further apart than the allowed gap
+    kOk,      ///< `out` holds the pose at the stamp
+    kWait,    ///< no pose at or after the stamp yet
+    kTooOld,  ///< the stamp is older than every buffered pose
+    kGap,     ///< the poses around the stamp are further apart than the allowed gap
   };
 
   /// Appends a pose; the caller guarantees strictly increasing stamps.

@@ -9,14 +9,18 @@ namespace dfg::key_image_gate {
 
 namespace {
 bool same_model(const msg::CameraModel& a, const msg::CameraModel& b) {
-  return a.width == b.width && a.height == b.height && a.fx == b.fx && a.fy == b.fy && a.cx == b.cx &&
-         a.cy == b.cy && a.k1 == b.k1 && a.k2 == b.k2 && a.p1 == b.p1 && a.p2 == b.p2 && a.k3 == b.k3;
+  return a.width == b.width && a.height == b.height && a.fx == b.fx && a.fy == b.fy &&
+         a.cx == b.cx && a.cy == b.cy && a.k1 == b.k1 && a.k2 == b.k2 && a.p1 == b.p1 &&
+         a.p2 == b.p2 && a.k3 == b.k3;
 }
 int cv_type(msg::Image::Encoding e) {
   switch (e) {
-    case msg::Image::Encoding::kBgr8: return CV_8UC3;
-    case msg::Image::Encoding::kDepth32F: return CV_32FC1;
-    default: return CV_8UC1;
+    case msg::Image::Encoding::kBgr8:
+      return CV_8UC3;
+    case msg::Image::Encoding::kDepth32F:
+      return CV_32FC1;
+    default:
+      return CV_8UC1;
   }
 }
 }  // namespace
@@ -51,7 +55,8 @@ Undistorter::Entry& Undistorter::maps_for(const msg::CameraModel& cam, bool& bui
   const cv::Matx33d K(cam.fx, 0, cam.cx, 0, cam.fy, cam.cy, 0, 0, 1);
   const cv::Mat D = (cv::Mat_<double>(1, 5) << cam.k1, cam.k2, cam.p1, cam.p2, cam.k3);
   cv::Mat newK = cv::Mat(K).clone();
-  if (mode_ == OutputIntrinsics::kOptimal) newK = cv::getOptimalNewCameraMatrix(K, D, size, alpha_, size);
+  if (mode_ == OutputIntrinsics::kOptimal)
+    newK = cv::getOptimalNewCameraMatrix(K, D, size, alpha_, size);
   cv::initUndistortRectifyMap(K, D, cv::noArray(), newK, size, CV_16SC2, e.map1, e.map2);
   e.out = msg::CameraModel{};
   e.out.width = cam.width;
@@ -88,7 +93,8 @@ bool Undistorter::undistort(const msg::Image& in, msg::Image& out) {
   }
   bool built = false;
   Entry& e = maps_for(cam, built);
-  const int interp = in.encoding == msg::Image::Encoding::kDepth32F ? cv::INTER_NEAREST : cv::INTER_LINEAR;
+  const int interp =
+      in.encoding == msg::Image::Encoding::kDepth32F ? cv::INTER_NEAREST : cv::INTER_LINEAR;
   cv::remap(src, dst, e.map1, e.map2, interp, cv::BORDER_CONSTANT, cv::Scalar::all(0));
   out.camera = e.out;
   return built;

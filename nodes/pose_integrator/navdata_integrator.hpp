@@ -46,8 +46,8 @@ class NavdataIntegrator {
   void add(const NavdataSample& s);
 
   bool initialized() const { return initialized_; }
-  const Eigen::Matrix3d& R() const { return R_; }         ///< R_WC
-  const Eigen::Vector3d& t() const { return x_; }         ///< camera centre in W
+  const Eigen::Matrix3d& R() const { return R_; }  ///< R_WC
+  const Eigen::Vector3d& t() const { return x_; }  ///< camera centre in W
 
  private:
   InitialOffset offset_;

@@ -7,7 +7,9 @@
 namespace dfg::pose_integrator {
 
 namespace {
-bool finite(const msg::Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+bool finite(const msg::Vec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
 
 bool rotation_valid(const Eigen::Matrix3d& R) {
   return (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-4 &&
@@ -46,8 +48,9 @@ bool imu_finite(const msg::Imu& m) {
 }
 
 void PoseIntegrator::declare(Contract& c) {
-  c.doc("Integrates IMU messages (navdata angles+velocities, or raw gyro+accel) to the camera "
-        "pose in the world frame W = camera frame at start-up (thesis 3.2)");
+  c.doc(
+      "Integrates IMU messages (navdata angles+velocities, or raw gyro+accel) to the camera "
+      "pose in the world frame W = camera frame at start-up (thesis 3.2)");
   c.input<msg::Imu>("imu", "navdata (thesis kind) or raw IMU messages, stamps strictly increasing")
       .default_queue(1024);
   c.output<msg::Pose>("pose", "camera pose in W at every accepted IMU message, stamp = IMU stamp");
@@ -58,25 +61,30 @@ void PoseIntegrator::declare(Contract& c) {
   c.param<double>("static_duration_s", 2.0,
                   "raw: the first seconds the IMU is assumed still (gyro bias, gravity direction)")
       .range(0.01, 600.0);
-  c.param<double>("gravity_norm", 9.81,
-                  "raw: local gravity in m/s^2; 0 takes the measured norm of the static specific force")
+  c.param<double>(
+       "gravity_norm", 9.81,
+       "raw: local gravity in m/s^2; 0 takes the measured norm of the static specific force")
       .range(0.0, 20.0);
-  c.param<bool>("estimate_bias", true,
-                "raw: take the gyro bias (and the accelerometer bias along gravity) from the static "
-                "window; false when the IMU data is already bias-compensated");
-  c.param<double>("max_dt_s", 1.0, "a gap between messages above this is counted and logged (still integrated)")
+  c.param<bool>(
+      "estimate_bias", true,
+      "raw: take the gyro bias (and the accelerometer bias along gravity) from the static "
+      "window; false when the IMU data is already bias-compensated");
+  c.param<double>("max_dt_s", 1.0,
+                  "a gap between messages above this is counted and logged (still integrated)")
       .range(1e-6, 3600.0);
-  c.param<double>("static_gyro_std_max", 0.1,
-                  "raw: gyro standard deviation (rad/s) above which the static start is reported as moving")
+  c.param<double>(
+       "static_gyro_std_max", 0.1,
+       "raw: gyro standard deviation (rad/s) above which the static start is reported as moving")
       .range(0.0, 100.0);
-  c.param<double>("static_accel_std_max", 1.0,
-                  "raw: accel standard deviation (m/s^2) above which the static start is reported as moving")
+  c.param<double>(
+       "static_accel_std_max", 1.0,
+       "raw: accel standard deviation (m/s^2) above which the static start is reported as moving")
       .range(0.0, 1000.0);
 }
 
 PoseIntegrator::PoseIntegrator(const Params& p)
     : offset_(p.get<std::string>("initial_offset") == "rotation" ? InitialOffset::kRotation
-                                                                  : InitialOffset::kAngles),
+                                                                 : InitialOffset::kAngles),
       static_duration_(p.get<double>("static_duration_s")),
       gravity_norm_(p.get<double>("gravity_norm")),
       estimate_bias_(p.get<bool>("estimate_bias")),
@@ -88,7 +96,8 @@ PoseIntegrator::PoseIntegrator(const Params& p)
 bool PoseIntegrator::accept(Context& ctx, const msg::Imu& imu) {
   if (imu.kind != msg::Imu::Kind::kNavdata && imu.kind != msg::Imu::Kind::kRaw) {
     ctx.count("dropped_unknown_kind");
-    ctx.log().warn("IMU message at {} has unknown kind {}: dropped", imu.stamp, static_cast<int>(imu.kind));
+    ctx.log().warn("IMU message at {} has unknown kind {}: dropped", imu.stamp,
+                   static_cast<int>(imu.kind));
     return false;
   }
   if (!imu_finite(imu)) {
@@ -108,7 +117,8 @@ bool PoseIntegrator::accept(Context& ctx, const msg::Imu& imu) {
   }
   if (have_last_ && imu.stamp < last_stamp_) {
     ctx.count("dropped_out_of_order");
-    ctx.log().warn("IMU message at {} is older than the last one ({}): dropped", imu.stamp, last_stamp_);
+    ctx.log().warn("IMU message at {} is older than the last one ({}): dropped", imu.stamp,
+                   last_stamp_);
     return false;
   }
   if (kind_ && imu.kind != *kind_) {
@@ -117,7 +127,8 @@ bool PoseIntegrator::accept(Context& ctx, const msg::Imu& imu) {
     return false;
   }
   if (imu.kind == msg::Imu::Kind::kRaw) {
-    const Eigen::Matrix3d R = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(imu.imu_to_camera.R.data());
+    const Eigen::Matrix3d R =
+        Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(imu.imu_to_camera.R.data());
     if (!rotation_valid(R)) {
       ctx.count("dropped_bad_extrinsic");
       ctx.log().warn("IMU message at {}: imu_to_camera.R is not a rotation: dropped", imu.stamp);
@@ -125,8 +136,9 @@ bool PoseIntegrator::accept(Context& ctx, const msg::Imu& imu) {
     }
     if (strapdown_ && !(imu.imu_to_camera == extrinsic_)) {
       ctx.count("extrinsic_changed");
-      ctx.log().warn("IMU message at {}: imu_to_camera differs from the first message's; the first is kept",
-                     imu.stamp);
+      ctx.log().warn(
+          "IMU message at {}: imu_to_camera differs from the first message's; the first is kept",
+          imu.stamp);
     }
   }
   return true;
@@ -158,7 +170,8 @@ void PoseIntegrator::process(Context& ctx) {
     const Eigen::Matrix3d R_ci =
         Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(imu.imu_to_camera.R.data());
     const Eigen::Vector3d t_ci(imu.imu_to_camera.t.x, imu.imu_to_camera.t.y, imu.imu_to_camera.t.z);
-    strapdown_ = std::make_unique<StrapdownIntegrator>(static_duration_, gravity_norm_, R_ci, t_ci, estimate_bias_);
+    strapdown_ = std::make_unique<StrapdownIntegrator>(static_duration_, gravity_norm_, R_ci, t_ci,
+                                                       estimate_bias_);
   }
   RawSample s;
   s.stamp = imu.stamp;
@@ -168,22 +181,25 @@ void PoseIntegrator::process(Context& ctx) {
   if (strapdown_->add(s)) {
     const StaticStartStats& st = strapdown_->static_stats();
     ctx.log().info(
-        "static start: {} samples over {:.2f} s, gyro bias ({:.5f} {:.5f} {:.5f}) rad/s, accel bias "
+        "static start: {} samples over {:.2f} s, gyro bias ({:.5f} {:.5f} {:.5f}) rad/s, accel "
+        "bias "
         "along gravity {:.4f} m/s^2, gravity in W ({:.3f} {:.3f} {:.3f})",
-        st.samples, st.duration, st.gyro_bias.x(), st.gyro_bias.y(), st.gyro_bias.z(), st.accel_bias.norm(),
-        st.gravity_w.x(), st.gravity_w.y(), st.gravity_w.z());
+        st.samples, st.duration, st.gyro_bias.x(), st.gyro_bias.y(), st.gyro_bias.z(),
+        st.accel_bias.norm(), st.gravity_w.x(), st.gravity_w.y(), st.gravity_w.z());
     if (st.gyro_std > static_gyro_std_max_ || st.accel_std > static_accel_std_max_) {
       ctx.count("static_start_moving");
-      ctx.log().warn("the static start was not still (gyro std {:.4f} rad/s, accel std {:.4f} m/s^2): "
-                     "bias and gravity are unreliable",
-                     st.gyro_std, st.accel_std);
+      ctx.log().warn(
+          "the static start was not still (gyro std {:.4f} rad/s, accel std {:.4f} m/s^2): "
+          "bias and gravity are unreliable",
+          st.gyro_std, st.accel_std);
     }
   }
   // While the static window is collected the camera is by assumption at the origin of W.
   publish(ctx, imu.stamp, strapdown_->R_wc(), strapdown_->t_wc());
 }
 
-void PoseIntegrator::publish(Context& ctx, Nanos stamp, const Eigen::Matrix3d& R, const Eigen::Vector3d& t) {
+void PoseIntegrator::publish(Context& ctx, Nanos stamp, const Eigen::Matrix3d& R,
+                             const Eigen::Vector3d& t) {
   msg::Pose out;
   out.stamp = stamp;
   Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(out.T.R.data()) = R;

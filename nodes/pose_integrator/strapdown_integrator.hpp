@@ -29,9 +29,9 @@ struct RawSample {
 
 struct StaticStartStats {
   int samples = 0;
-  double duration = 0;        ///< s, first to last sample of the static window
-  double gyro_std = 0;        ///< rad/s, RMS over the axes of the per-axis standard deviation
-  double accel_std = 0;       ///< m/s^2, same
+  double duration = 0;   ///< s, first to last sample of the static window
+  double gyro_std = 0;   ///< rad/s, RMS over the axes of the per-axis standard deviation
+  double accel_std = 0;  ///< m/s^2, same
   Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero();
   Eigen::Vector3d accel_bias = Eigen::Vector3d::Zero();
   Eigen::Vector3d gravity_w = Eigen::Vector3d::Zero();
@@ -51,8 +51,8 @@ class StrapdownIntegrator {
   bool initialized() const { return initialized_; }
   const StaticStartStats& static_stats() const { return stats_; }
 
-  Eigen::Matrix3d R_wc() const;   ///< camera orientation in W
-  Eigen::Vector3d t_wc() const;   ///< camera centre in W
+  Eigen::Matrix3d R_wc() const;                           ///< camera orientation in W
+  Eigen::Vector3d t_wc() const;                           ///< camera centre in W
   const Eigen::Vector3d& velocity() const { return v_; }  ///< IMU velocity in W
 
  private:

@@ -362,7 +362,8 @@ nodes:
   # the counter runs 0.5 s: the graph must outlive the monitor's 5 calls (0.1 s at 50 Hz)
   c: {type: counter, params: {count: 50, rate_hz: 100}}
   total: {type: accumulator, inputs: {in: c/out}, params: {service_cost_ms: COST}}
-  monitor: {type: monitor, clients: {total: total/total}, params: {rate_hz: 50, timeout_ms: TIMEOUT, count: 5}}
+  monitor: {type: monitor, clients: {total: total/total},
+            params: {rate_hz: 50, timeout_ms: TIMEOUT, count: 5}}
 )";
   // Wall clock: the fast case gets a timeout no scheduling hiccup on a loaded machine reaches;
   // the slow case's replies take 60 ms of sleep, always past its 20 ms timeout.
@@ -649,8 +650,8 @@ nodes:
   // 40 ms per message can process at most 10 in 0.4 s: the backlog was not worked off after
   // the drain timeout (it was, 32 callbacks per turn, before: 72 messages, 3 s)
   EXPECT_LE(metrics_of(r, "slow").outputs.at(0).published, 15);
-  EXPECT_EQ(in.received, metrics_of(r, "slow").outputs.at(0).published + in.dropped +
-                             in.unmatched + in.left_at_stop);
+  EXPECT_EQ(in.received, metrics_of(r, "slow").outputs.at(0).published + in.dropped + in.unmatched +
+                             in.left_at_stop);
   EXPECT_NE(log.str().find("still queued when the run ended (drain timeout)"), std::string::npos)
       << log.str();
   EXPECT_NE(dfg::format_metrics_json(r, {}).find("\"left_at_stop\""), std::string::npos);

@@ -25,11 +25,10 @@ TEST(Plugins, BadPluginsAreRecordedWithTheReason) {
   EXPECT_TRUE(c.types().empty());
   const auto* abi = failure_for(c, "libdfg_bad_abi.so");
   ASSERT_TRUE(abi);
-  EXPECT_NE(
-      abi->reason.find(
-          std::string("built for dfg plugin ABI version 999, but this framework (dfg ") +
-          DFG_VERSION_STRING + ") has ABI version " + std::to_string(DFG_ABI_VERSION)),
-      std::string::npos)
+  EXPECT_NE(abi->reason.find(
+                std::string("built for dfg plugin ABI version 999, but this framework (dfg ") +
+                DFG_VERSION_STRING + ") has ABI version " + std::to_string(DFG_ABI_VERSION)),
+            std::string::npos)
       << abi->reason;
   const auto* notp = failure_for(c, "libdfg_not_a_plugin.so");
   ASSERT_TRUE(notp);

@@ -13,3 +13,8 @@ dfg_layers_case(node_includes_node "node a \\(dfg_a_obj\\) includes another node
 dfg_layers_case(library_links_node "library dfg_shared links node target dfg_b_obj")
 dfg_layers_case(library_includes_node "library dfg_shared includes node folder")
 dfg_layers_case(framework_links_library "framework target dfg_framework links dfg_shared")
+
+# What CMake cannot see: a source that includes another folder's file by a relative path.
+add_test(NAME layers_sources COMMAND bash -c
+  "cd ${PROJECT_SOURCE_DIR} && if git grep -nE '#include *\"(\\.\\./|nodes/)' -- framework libs nodes; then echo 'a source includes a file outside its folder by path: use the library target'; exit 1; else echo 'layers: sources clean'; fi")
+set_tests_properties(layers_sources PROPERTIES LABELS "unit;layers" PASS_REGULAR_EXPRESSION "layers: sources clean")

@@ -34,7 +34,8 @@ void spit(const std::string& p, const std::vector<std::uint8_t>& b) {
 }
 
 // n Scalar messages (value = i) on channel "a", every third also on "b"; small chunks.
-std::string write_scalars(const std::string& name, int n, const std::string& compression, bool finish = true) {
+std::string write_scalars(const std::string& name, int n, const std::string& compression,
+                          bool finish = true) {
   const std::string path = tmp(name);
   McapWriterOptions o;
   o.compression = compression;
@@ -52,8 +53,11 @@ std::string write_scalars(const std::string& name, int n, const std::string& com
     s.value = i;
     buf.clear();
     to_cdr(*c, s, buf);
-    w->write(a, static_cast<std::uint32_t>(i + 1), 10'000'000ULL * i, s.stamp, buf.data(), buf.size());
-    if (i % 3 == 0) w->write(b, static_cast<std::uint32_t>(i + 1), 10'000'000ULL * i, s.stamp, buf.data(), buf.size());
+    w->write(a, static_cast<std::uint32_t>(i + 1), 10'000'000ULL * i, s.stamp, buf.data(),
+             buf.size());
+    if (i % 3 == 0)
+      w->write(b, static_cast<std::uint32_t>(i + 1), 10'000'000ULL * i, s.stamp, buf.data(),
+               buf.size());
   }
   if (finish) {
     w->close();
@@ -74,7 +78,8 @@ std::vector<double> values(const McapReader& r, std::uint16_t channel) {
   McapCursor cur = r.messages();
   McapMessage m;
   while (cur.next(m))
-    if (m.channel == channel) out.push_back(static_cast<const msg::Scalar&>(*from_cdr(*c, m.data, m.size)).value);
+    if (m.channel == channel)
+      out.push_back(static_cast<const msg::Scalar&>(*from_cdr(*c, m.data, m.size)).value);
   return out;
 }
 
@@ -90,7 +95,8 @@ TEST(Mcap, RoundTripWithSummary) {
     EXPECT_EQ(r.find_channel("src/a")->metadata.at("dfg_type"), "dfg.msg.Scalar");
     EXPECT_EQ(r.schemas().at(1).name, "dfg::msg::Scalar");
     EXPECT_NE(r.schemas().at(1).data.find("struct Scalar"), std::string::npos);
-    EXPECT_NE(r.schemas().at(1).data.find("struct Header"), std::string::npos);  // the include resolved
+    EXPECT_NE(r.schemas().at(1).data.find("struct Header"),
+              std::string::npos);  // the include resolved
     EXPECT_EQ(r.schemas().at(1).data.find("#include"), std::string::npos);
     McapStatistics s = r.statistics();
     EXPECT_EQ(s.message_count, 400u);
@@ -148,7 +154,8 @@ TEST(Mcap, MalformedCdrIsADecodeError) {
   // a huge sequence length
   std::vector<std::uint8_t> bad = b;
   for (std::size_t i = 4; i + 4 <= bad.size(); ++i)
-    if (bad[i] == 8 && bad[i + 1] == 0 && bad[i + 2] == 0 && bad[i + 3] == 0 && i + 12 <= bad.size() && bad[i + 4] == 7) {
+    if (bad[i] == 8 && bad[i + 1] == 0 && bad[i + 2] == 0 && bad[i + 3] == 0 &&
+        i + 12 <= bad.size() && bad[i + 4] == 7) {
       bad[i + 3] = 0x7f;
       break;
     }
@@ -191,7 +198,8 @@ TEST(Mcap, TruncatedFileReadsUpToTheLastCompleteChunk) {
       ++truncated_seen;
       auto v = values(r, 0);
       EXPECT_LE(v.size(), all);
-      for (std::size_t i = 0; i < v.size(); ++i) ASSERT_EQ(v[i], static_cast<double>(i)) << "cut at " << cut;
+      for (std::size_t i = 0; i < v.size(); ++i)
+        ASSERT_EQ(v[i], static_cast<double>(i)) << "cut at " << cut;
       EXPECT_GE(v.size() + 40, last) << "a longer prefix gives (nearly) as many messages";
       last = std::max(last, v.size());
     } catch (const McapError& e) {

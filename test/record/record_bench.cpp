@@ -34,7 +34,8 @@ static void BM_RecordOneSecond(benchmark::State& state, const char* compression)
   // a textured frame (rendered scenes compress about like this; pure noise would not compress)
   std::mt19937 rng(3);
   for (std::size_t i = 0; i < im.data.size(); ++i)
-    im.data[i] = static_cast<std::uint8_t>(((i / 3) % 640) / 5 + ((i / 1920) % 360) / 3 + (rng() % 16));
+    im.data[i] =
+        static_cast<std::uint8_t>(((i / 3) % 640) / 5 + ((i / 1920) % 360) / 3 + (rng() % 16));
   msg::Imu imu;
   std::vector<std::uint8_t> buf;
   Nanos t = 0;
@@ -56,7 +57,8 @@ static void BM_RecordOneSecond(benchmark::State& state, const char* compression)
     t += 1'000'000'000LL;
   }
   w.close();
-  state.counters["MB_per_s_of_data"] = static_cast<double>(w.bytes_written()) / 1e6 / static_cast<double>(state.iterations());
+  state.counters["MB_per_s_of_data"] =
+      static_cast<double>(w.bytes_written()) / 1e6 / static_cast<double>(state.iterations());
   std::remove(path.c_str());
 }
 BENCHMARK_CAPTURE(BM_RecordOneSecond, zstd, "zstd")->Unit(benchmark::kMillisecond)->MinTime(2.0);

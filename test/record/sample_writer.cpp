@@ -26,8 +26,8 @@ int main(int argc, char** argv) {
   std::map<std::string, std::uint16_t> schemas;
   std::string json = "{\n";
   std::vector<std::uint8_t> buf;
-  auto add = [&](const std::string& topic, const Message& m, std::string_view type, const std::string& fields,
-                 std::int64_t log_time) {
+  auto add = [&](const std::string& topic, const Message& m, std::string_view type,
+                 const std::string& fields, std::int64_t log_time) {
     const dds::Codec* c = dds::find_codec(type);
     if (!c) {
       std::fprintf(stderr, "no codec for %s\n", std::string(type).c_str());
@@ -37,15 +37,19 @@ int main(int argc, char** argv) {
     if (!schemas.count(wire)) schemas[wire] = w.add_schema(wire, "omgidl", record::idl_schema(*c));
     static std::map<std::string, std::uint16_t> channels;
     if (!channels.count(topic)) {
-      channels[topic] = w.add_channel(schemas[wire], topic, "cdr", {{"dfg_type", std::string(type)}});
-      json += std::string(json.size() > 2 ? ",\n" : "") + "\"" + topic + "\": {\"schema\": \"" + wire + "\", \"messages\": [";
+      channels[topic] =
+          w.add_channel(schemas[wire], topic, "cdr", {{"dfg_type", std::string(type)}});
+      json += std::string(json.size() > 2 ? ",\n" : "") + "\"" + topic + "\": {\"schema\": \"" +
+              wire + "\", \"messages\": [";
     } else {
       json += ", ";
     }
-    json += "{\"stamp\": " + std::to_string(m.stamp) + ", \"seq\": " + std::to_string(m.seq) + fields + "}";
+    json += "{\"stamp\": " + std::to_string(m.stamp) + ", \"seq\": " + std::to_string(m.seq) +
+            fields + "}";
     buf.clear();
     record::to_cdr(*c, m, buf);
-    w.write(channels[topic], static_cast<std::uint32_t>(m.seq), log_time, m.stamp, buf.data(), buf.size());
+    w.write(channels[topic], static_cast<std::uint32_t>(m.seq), log_time, m.stamp, buf.data(),
+            buf.size());
   };
   auto close_topic = [&] { json += "]}"; };
   for (int k = 1; k <= 2; ++k) {
@@ -53,7 +57,8 @@ int main(int argc, char** argv) {
     s.stamp = k * 1'000'000'000LL;
     s.seq = k;
     s.value = 2.5 * k;
-    add("src/scalar", s, msg::Scalar::kTypeName, ", \"value\": " + std::to_string(s.value), s.stamp);
+    add("src/scalar", s, msg::Scalar::kTypeName, ", \"value\": " + std::to_string(s.value),
+        s.stamp);
   }
   close_topic();
   for (int k = 1; k <= 2; ++k) {
@@ -67,14 +72,17 @@ int main(int argc, char** argv) {
     im.encoding = msg::Image::Encoding::kBgr8;
     im.data.resize(static_cast<std::size_t>(im.step) * im.height);
     long sum = 0;
-    for (std::size_t i = 0; i < im.data.size(); ++i) sum += im.data[i] = static_cast<std::uint8_t>((i * 7 + k) % 251);
+    for (std::size_t i = 0; i < im.data.size(); ++i)
+      sum += im.data[i] = static_cast<std::uint8_t>((i * 7 + k) % 251);
     im.camera.width = 64;
     im.camera.height = 36;
     im.camera.fx = 500.5;
     im.camera.k1 = -0.125;
     add("src/image", im, msg::Image::kTypeName,
-        ", \"width\": 64, \"height\": 36, \"step\": 192, \"encoding\": 1, \"frame_id\": \"cam\", \"data_size\": " +
-            std::to_string(im.data.size()) + ", \"data_sum\": " + std::to_string(sum) + ", \"fx\": 500.5, \"k1\": -0.125",
+        ", \"width\": 64, \"height\": 36, \"step\": 192, \"encoding\": 1, \"frame_id\": \"cam\", "
+        "\"data_size\": " +
+            std::to_string(im.data.size()) + ", \"data_sum\": " + std::to_string(sum) +
+            ", \"fx\": 500.5, \"k1\": -0.125",
         im.stamp);
   }
   close_topic();
@@ -89,7 +97,8 @@ int main(int argc, char** argv) {
     p.covariance[35] = 0.75;
     add("src/pose", p, msg::Pose::kTypeName,
         ", \"R\": [0,-1,0,1,0,0,0,0,1], \"t\": [" + std::to_string(1.5 * k) +
-            ", -2.0, 3.25], \"has_covariance\": true, \"cov0\": 0.5, \"cov35\": 0.75, \"frame_id\": \"world\"",
+            ", -2.0, 3.25], \"has_covariance\": true, \"cov0\": 0.5, \"cov35\": 0.75, "
+            "\"frame_id\": \"world\"",
         p.stamp);
   }
   close_topic();
@@ -104,7 +113,8 @@ int main(int argc, char** argv) {
     v.hover = k == 2;
     v.action = msg::VelocityCommand::Action::kLand;
     add("src/cmd", v, msg::VelocityCommand::kTypeName,
-        ", \"vx\": " + std::to_string(v.vx) + ", \"vy\": -0.25, \"vz\": 0.125, \"yaw_rate\": -0.0625, \"hover\": " +
+        ", \"vx\": " + std::to_string(v.vx) +
+            ", \"vy\": -0.25, \"vz\": 0.125, \"yaw_rate\": -0.0625, \"hover\": " +
             (v.hover ? "true" : "false") + ", \"action\": 2",
         v.stamp);
   }
@@ -116,7 +126,8 @@ int main(int argc, char** argv) {
     pc.points = {{1.0f, 2.0f, 3.0f}, {-1.5f, 0.25f, 8.0f * k}, {0.0f, 0.0f, 1.0f}};
     pc.origins = {{0.5, 0.5, -0.5}};
     add("src/cloud", pc, msg::PointCloud::kTypeName,
-        ", \"points\": [[1,2,3],[-1.5,0.25," + std::to_string(8 * k) + "],[0,0,1]], \"origins\": [[0.5,0.5,-0.5]]",
+        ", \"points\": [[1,2,3],[-1.5,0.25," + std::to_string(8 * k) +
+            "],[0,0,1]], \"origins\": [[0.5,0.5,-0.5]]",
         pc.stamp);
   }
   close_topic();
@@ -128,7 +139,8 @@ int main(int argc, char** argv) {
     u.gyro = {0.01, -0.02, 0.03 * k};
     u.accel = {0.0, 0.0, 9.81};
     add("src/imu", u, msg::Imu::kTypeName,
-        ", \"gyro\": [0.01, -0.02, " + std::to_string(0.03 * k) + "], \"accel\": [0, 0, 9.81]", u.stamp);
+        ", \"gyro\": [0.01, -0.02, " + std::to_string(0.03 * k) + "], \"accel\": [0, 0, 9.81]",
+        u.stamp);
   }
   close_topic();
   json += "\n}\n";

@@ -1,7 +1,8 @@
 // dfg-calibrate: a camera's intrinsics and distortion from a chessboard video or image folder,
 // written as the calibration file the drone nodes read (`calibration` parameter).
 //
-//   dfg-calibrate chessboard.h264 -o graphs/calibration/ardrone2_front.yaml --board 9x6 --square 0.025
+//   dfg-calibrate chessboard.h264 -o graphs/calibration/ardrone2_front.yaml --board 9x6 --square
+//   0.025
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>

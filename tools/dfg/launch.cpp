@@ -39,8 +39,8 @@ struct Child {
   std::string out_buf, err_buf;
   bool running = false;
   int restarts = 0;
-  int status = 0;     // exit status (128 + signal when killed)
-  bool done = false;  // exited and will not be restarted
+  int status = 0;                // exit status (128 + signal when killed)
+  bool done = false;             // exited and will not be restarted
   bool restart_pending = false;  // failed; started again at restart_at
   Clock::time_point restart_at{};
 };

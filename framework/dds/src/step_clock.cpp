@@ -36,7 +36,8 @@ DdsStepClock::DdsStepClock(Participant& p, std::string graph, std::string host,
   q.max_blocking = from_seconds(10);
   dds_qos_t* qos = make_qos(q);
   topic_ = p.topic("dfg/__step_clock", &dfg_dds_StepStatus_desc);
-  writer_ = check(dds_create_writer(p.publisher(), topic_, qos, nullptr), "step clock writer");  // in the host's partition
+  writer_ = check(dds_create_writer(p.publisher(), topic_, qos, nullptr),
+                  "step clock writer");  // in the host's partition
   reader_ = check(dds_create_reader(p.subscriber(), topic_, qos, nullptr), "step clock reader");
   dds_delete_qos(qos);
   waitset_ = check(dds_create_waitset(DDS_CYCLONEDDS_HANDLE), "step clock waitset");

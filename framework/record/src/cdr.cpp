@@ -44,7 +44,8 @@ void to_cdr(const dds::Codec& codec, const Message& m, std::vector<std::uint8_t>
   dds_ostream_init(&os, 0, kXcdr1);
   dds_stream_write(&os, static_cast<const char*>(sample), d->m_ops);
   const std::size_t start = out.size();
-  const std::uint8_t hdr[4] = {0x00, static_cast<std::uint8_t>(little_endian() ? 0x01 : 0x00), 0x00, 0x00};
+  const std::uint8_t hdr[4] = {0x00, static_cast<std::uint8_t>(little_endian() ? 0x01 : 0x00), 0x00,
+                               0x00};
   out.insert(out.end(), hdr, hdr + 4);
   out.insert(out.end(), os.m_buffer, os.m_buffer + os.m_index);
   while ((out.size() - start) % 4 != 0) out.push_back(0);
@@ -54,8 +55,9 @@ void to_cdr(const dds::Codec& codec, const Message& m, std::vector<std::uint8_t>
 MessagePtr from_cdr(const dds::Codec& codec, const std::uint8_t* data, std::size_t size) {
   if (size < 4) throw dds::DecodeError("malformed", "CDR message shorter than its 4-byte header");
   if (data[0] != 0 || data[1] > 1)
-    throw dds::DecodeError("malformed", "unsupported CDR encapsulation " + std::to_string(data[0]) + " " +
-                                            std::to_string(data[1]) + " (expected XCDR1 plain CDR)");
+    throw dds::DecodeError("malformed", "unsupported CDR encapsulation " + std::to_string(data[0]) +
+                                            " " + std::to_string(data[1]) +
+                                            " (expected XCDR1 plain CDR)");
   if (size - 4 > 0xFFFFFFFFu) throw dds::DecodeError("oversize", "CDR message over 4 GiB");
   const bool bswap = (data[1] == 1) != little_endian();
   const auto n = static_cast<std::uint32_t>(size - 4);
@@ -67,7 +69,8 @@ MessagePtr from_cdr(const dds::Codec& codec, const std::uint8_t* data, std::size
   const dds_topic_descriptor_t* d = codec.descriptor();
   std::uint32_t off = 0;
   if (!dds_stream_normalize_data(buf.data(), &off, n, bswap, kXcdr1, d->m_ops))
-    throw dds::DecodeError("malformed", std::string("bytes are not a valid ") + d->m_typename + " sample");
+    throw dds::DecodeError("malformed",
+                           std::string("bytes are not a valid ") + d->m_typename + " sample");
   dds_istream_t is;
   dds_istream_init(&is, n, buf.data(), kXcdr1);
   Sample s{std::calloc(1, d->m_size ? d->m_size : 1), d->m_ops};
@@ -100,7 +103,9 @@ void flatten(const std::string& name, std::set<std::string>& done, std::ostrings
       flatten(m[1].str(), done, out);
       continue;
     }
-    if (line.find_first_not_of(" \t") != std::string::npos && line[line.find_first_not_of(" \t")] == '#') continue;
+    if (line.find_first_not_of(" \t") != std::string::npos &&
+        line[line.find_first_not_of(" \t")] == '#')
+      continue;
     body << line << "\n";
   }
   out << body.str();

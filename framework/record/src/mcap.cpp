@@ -91,7 +91,8 @@ struct In {
   std::uint64_t i = 0;
   const char* what;
   void need(std::uint64_t k) const {
-    if (k > n - i) throw McapError(std::string("corrupt ") + what + " record: field runs past its end");
+    if (k > n - i)
+      throw McapError(std::string("corrupt ") + what + " record: field runs past its end");
   }
   template <class T>
   T get() {
@@ -151,14 +152,15 @@ std::uint32_t crc32(const void* data, std::size_t size, std::uint32_t crc) {
   static const auto t = make_crc_tables();
   auto* p = static_cast<const std::uint8_t*>(data);
   std::uint32_t c = crc ^ 0xFFFFFFFFu;
-  static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the slicing-by-8 CRC reads little-endian words");
+  static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__,
+                "the slicing-by-8 CRC reads little-endian words");
   while (size >= 8) {
     std::uint32_t lo, hi;
     std::memcpy(&lo, p, 4);
     std::memcpy(&hi, p + 4, 4);
     lo ^= c;
-    c = t[7][lo & 0xFF] ^ t[6][(lo >> 8) & 0xFF] ^ t[5][(lo >> 16) & 0xFF] ^ t[4][lo >> 24] ^ t[3][hi & 0xFF] ^
-        t[2][(hi >> 8) & 0xFF] ^ t[1][(hi >> 16) & 0xFF] ^ t[0][hi >> 24];
+    c = t[7][lo & 0xFF] ^ t[6][(lo >> 8) & 0xFF] ^ t[5][(lo >> 16) & 0xFF] ^ t[4][lo >> 24] ^
+        t[3][hi & 0xFF] ^ t[2][(hi >> 8) & 0xFF] ^ t[1][(hi >> 16) & 0xFF] ^ t[0][hi >> 24];
     p += 8;
     size -= 8;
   }
@@ -219,8 +221,8 @@ struct McapWriter::Impl {
     std::string compression;
     if (opt.compression == "zstd") {
       compressed.resize(ZSTD_compressBound(records.b.size()));
-      std::size_t z = ZSTD_compressCCtx(zctx, compressed.data(), compressed.size(), records.b.data(),
-                                        records.b.size(), opt.zstd_level);
+      std::size_t z = ZSTD_compressCCtx(zctx, compressed.data(), compressed.size(),
+                                        records.b.data(), records.b.size(), opt.zstd_level);
       if (ZSTD_isError(z)) throw McapError(std::string("zstd: ") + ZSTD_getErrorName(z));
       payload = compressed.data();
       payload_size = z;
@@ -282,7 +284,8 @@ struct McapWriter::Impl {
   }
 };
 
-McapWriter::McapWriter(const std::string& path, McapWriterOptions options) : impl_(std::make_unique<Impl>()) {
+McapWriter::McapWriter(const std::string& path, McapWriterOptions options)
+    : impl_(std::make_unique<Impl>()) {
   if (options.compression != "" && options.compression != "zstd")
     throw McapError("unknown MCAP compression '" + options.compression + "' (zstd or none)");
   impl_->path = path;
@@ -310,7 +313,8 @@ McapWriter::~McapWriter() {
   if (impl_->fd >= 0) ::close(impl_->fd);
 }
 
-std::uint16_t McapWriter::add_schema(const std::string& name, const std::string& encoding, const std::string& data) {
+std::uint16_t McapWriter::add_schema(const std::string& name, const std::string& encoding,
+                                     const std::string& data) {
   auto& I = *impl_;
   McapSchema s{static_cast<std::uint16_t>(I.schemas.size() + 1), name, encoding, data};
   Buf b;
@@ -330,7 +334,8 @@ std::uint16_t McapWriter::add_channel(std::uint16_t schema_id, const std::string
                                       const std::string& message_encoding,
                                       const std::map<std::string, std::string>& metadata) {
   auto& I = *impl_;
-  McapChannel c{static_cast<std::uint16_t>(I.channels.size()), schema_id, topic, message_encoding, metadata};
+  McapChannel c{static_cast<std::uint16_t>(I.channels.size()), schema_id, topic, message_encoding,
+                metadata};
   Buf b;
   std::size_t at = b.open(kChannel);
   b.u16(c.id);
@@ -345,7 +350,8 @@ std::uint16_t McapWriter::add_channel(std::uint16_t schema_id, const std::string
   return c.id;
 }
 
-void McapWriter::add_metadata(const std::string& name, const std::map<std::string, std::string>& values) {
+void McapWriter::add_metadata(const std::string& name,
+                              const std::map<std::string, std::string>& values) {
   auto& I = *impl_;
   I.flush_chunk();
   Buf b;
@@ -536,7 +542,8 @@ McapReader::McapReader(const std::string& path) : path_(path) {
     if (flen != 20) fail("corrupt footer (length " + std::to_string(flen) + ", expected 20)");
     if (summary_start != 0) {
       if (summary_start < data_begin_ || summary_start > size_ - 37)
-        fail("corrupt footer (summary start " + std::to_string(summary_start) + " outside the file)");
+        fail("corrupt footer (summary start " + std::to_string(summary_start) +
+             " outside the file)");
       if (crc != 0) {
         std::uint32_t got = crc32(base_ + summary_start, size_ - 37 + 25 - summary_start);
         if (got != crc) fail("corrupt summary (CRC mismatch)");
@@ -575,14 +582,17 @@ const McapChannel* McapReader::find_channel(const std::string& topic) const {
 
 void McapReader::read_summary(std::uint64_t start, std::uint64_t summary_offset_start) {
   std::uint64_t end = summary_offset_start ? summary_offset_start : size_ - 37;
-  if (end < start || end > size_ - 37) throw McapError("corrupt footer (summary offsets outside the file)");
+  if (end < start || end > size_ - 37)
+    throw McapError("corrupt footer (summary offsets outside the file)");
   std::uint64_t i = start;
   while (i < end) {
-    if (end - i < 9) throw McapError("corrupt summary (record header cut off at " + hex_offset(i) + ")");
+    if (end - i < 9)
+      throw McapError("corrupt summary (record header cut off at " + hex_offset(i) + ")");
     std::uint8_t op = base_[i];
     std::uint64_t len;
     std::memcpy(&len, base_ + i + 1, 8);
-    if (len > end - i - 9) throw McapError("corrupt summary (record length past its end at " + hex_offset(i) + ")");
+    if (len > end - i - 9)
+      throw McapError("corrupt summary (record length past its end at " + hex_offset(i) + ")");
     const std::uint8_t* p = base_ + i + 9;
     if (op == kSchema) {
       auto s = parse_schema(p, len);
@@ -623,7 +633,8 @@ void McapReader::scan_data() {
   const std::uint64_t end = data_end_;
   while (i < end) {
     if (end - i < 9) {
-      if (!truncated_) throw McapError("corrupt data section (record header cut off at " + hex_offset(i) + ")");
+      if (!truncated_)
+        throw McapError("corrupt data section (record header cut off at " + hex_offset(i) + ")");
       truncation_ += "; the last record is cut off at " + hex_offset(i);
       data_end_ = i;
       return;
@@ -632,10 +643,12 @@ void McapReader::scan_data() {
     std::uint64_t len;
     std::memcpy(&len, base_ + i + 1, 8);
     if (op == 0 || (op > kDataEnd && op < 0x80))
-      throw McapError("corrupt data section (unknown record opcode " + std::to_string(op) + " at " + hex_offset(i) + ")");
+      throw McapError("corrupt data section (unknown record opcode " + std::to_string(op) + " at " +
+                      hex_offset(i) + ")");
     if (len > end - i - 9) {
       if (!truncated_)
-        throw McapError("corrupt data section (record length past the end at " + hex_offset(i) + ")");
+        throw McapError("corrupt data section (record length past the end at " + hex_offset(i) +
+                        ")");
       truncation_ += "; the last record is cut off at " + hex_offset(i);
       data_end_ = i;
       return;
@@ -679,7 +692,7 @@ McapStatistics McapReader::statistics() const {
 
 struct McapCursor::Impl {
   const McapReader* r;
-  std::uint64_t pos;          // next top-level record
+  std::uint64_t pos;                // next top-level record
   std::vector<std::uint8_t> chunk;  // decompressed records of the current chunk
   const std::uint8_t* recs = nullptr;
   std::uint64_t recs_size = 0, recs_pos = 0;
@@ -704,7 +717,8 @@ struct McapCursor::Impl {
       if (rlen != usize) throw McapError("corrupt " + where + " (size fields disagree)");
       recs = data;
     } else if (comp == "zstd") {
-      if (usize > (std::uint64_t(1) << 34)) throw McapError("corrupt " + where + " (implausible size)");
+      if (usize > (std::uint64_t(1) << 34))
+        throw McapError("corrupt " + where + " (implausible size)");
       chunk.resize(usize);
       if (!dctx) dctx = ZSTD_createDCtx();
       std::size_t z = ZSTD_decompressDCtx(dctx, chunk.data(), chunk.size(), data, rlen);
@@ -713,9 +727,11 @@ struct McapCursor::Impl {
                         std::string(ZSTD_isError(z) ? ZSTD_getErrorName(z) : "wrong size") + ")");
       recs = chunk.data();
     } else {
-      throw McapError(where + " uses compression '" + comp + "' (only zstd and none are supported)");
+      throw McapError(where + " uses compression '" + comp +
+                      "' (only zstd and none are supported)");
     }
-    if (ucrc != 0 && crc32(recs, usize) != ucrc) throw McapError("corrupt " + where + " (CRC mismatch)");
+    if (ucrc != 0 && crc32(recs, usize) != ucrc)
+      throw McapError("corrupt " + where + " (CRC mismatch)");
     recs_size = usize;
     recs_pos = 0;
     chunk_at = at;
@@ -741,7 +757,8 @@ bool McapCursor::next(McapMessage& out) {
       std::uint8_t op = I.recs[I.recs_pos];
       std::uint64_t len;
       std::memcpy(&len, I.recs + I.recs_pos + 1, 8);
-      if (len > left - 9) throw McapError("corrupt " + where + " (record length past the chunk's end)");
+      if (len > left - 9)
+        throw McapError("corrupt " + where + " (record length past the chunk's end)");
       const std::uint8_t* p = I.recs + I.recs_pos + 9;
       I.recs_pos += 9 + len;
       if (op == kMessage) {

@@ -76,7 +76,8 @@ scene: marker
 drone: {position: [0, 0, 1.0], yaw_deg: 0}
 light: {ambient: 1.0}
 objects:
-  - {name: board, type: wall, position: [3, 0, 0], yaw_deg: 90, size: [2, 2], texture: {kind: flat, color: [200, 200, 200]}}
+  - {name: board, type: wall, position: [3, 0, 0], yaw_deg: 90, size: [2, 2],
+     texture: {kind: flat, color: [200, 200, 200]}}
   - name: marker
     type: wall
     position: [2.99, 1.0, 1.4]
@@ -272,7 +273,8 @@ TEST(Render, ColourChannelsAreBgrAndSensorNoiseHasTheConfiguredSpread) {
 drone: {position: [0, 0, 1.0]}
 light: {ambient: 1.0}
 objects:
-  - {name: board, type: wall, position: [2, 0, -1], yaw_deg: 90, size: [8, 4], texture: {kind: flat, color: [220, 40, 10]}}
+  - {name: board, type: wall, position: [2, 0, -1], yaw_deg: 90, size: [8, 4],
+     texture: {kind: flat, color: [220, 40, 10]}}
 )";
   auto rc = runner(scene, "red.yaml", {{"encoding", "bgr"}});
   rc.advance_to(0);

@@ -3,12 +3,12 @@
 // static EuRoC excerpt, and bad input.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <limits>
 #include <sstream>
-#include <sys/stat.h>
 
 #include <Eigen/Geometry>
 #include <opencv2/imgcodecs.hpp>
@@ -19,8 +19,8 @@
 #include "dfg/testing.hpp"
 #include "key_image_gate.hpp"
 
-using dfg::Nanos;
 using dfg::from_seconds;
+using dfg::Nanos;
 using dfg::key_image_gate::KeyImageGate;
 using dfg::msg::CameraModel;
 using dfg::msg::Image;
@@ -30,7 +30,8 @@ using dfg::testing::NodeRunner;
 
 namespace {
 
-Pose pose_at(Nanos stamp, const Eigen::Vector3d& t, const Eigen::Matrix3d& R = Eigen::Matrix3d::Identity()) {
+Pose pose_at(Nanos stamp, const Eigen::Vector3d& t,
+             const Eigen::Matrix3d& R = Eigen::Matrix3d::Identity()) {
   Pose p;
   p.stamp = stamp;
   Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(p.T.R.data()) = R;
@@ -67,8 +68,9 @@ Eigen::Vector3d t_of(const Pose& p) { return {p.T.t.x, p.T.t.y, p.T.t.z}; }
 
 // A constant-velocity flight: poses at 200 Hz, frames at 10 Hz, interleaved by stamp (a frame
 // is pushed before the pose of the same stamp, so it waits for it). Returns the key images.
-std::vector<std::shared_ptr<const KeyImage>> fly(NodeRunner& r, const Eigen::Vector3d& velocity, double seconds,
-                                                  const Eigen::Matrix3d& R = Eigen::Matrix3d::Identity()) {
+std::vector<std::shared_ptr<const KeyImage>> fly(
+    NodeRunner& r, const Eigen::Vector3d& velocity, double seconds,
+    const Eigen::Matrix3d& R = Eigen::Matrix3d::Identity()) {
   const Nanos pose_dt = from_seconds(0.005), frame_dt = from_seconds(0.1);
   for (Nanos t = 0; t <= from_seconds(seconds); t += pose_dt) {
     if (t % frame_dt == 0) r.push("image", gray_image(t));
@@ -103,7 +105,8 @@ TEST(Baseline, SidewaysFlightGivesAKeyImageEveryMinBaseline) {
 }
 
 TEST(Baseline, LeftAndUpAndDownTriggerToo) {
-  for (const Eigen::Vector3d& v : {Eigen::Vector3d(-0.3, 0, 0), Eigen::Vector3d(0, -0.3, 0), Eigen::Vector3d(0, 0.3, 0)}) {
+  for (const Eigen::Vector3d& v :
+       {Eigen::Vector3d(-0.3, 0, 0), Eigen::Vector3d(0, -0.3, 0), Eigen::Vector3d(0, 0.3, 0)}) {
     auto r = NodeRunner::of<KeyImageGate>();
     EXPECT_EQ(fly(r, v, 3.0).size(), 5u) << v.transpose();
   }
@@ -121,7 +124,8 @@ TEST(Baseline, PureForwardOrBackwardFlightNeverTriggers) {
 TEST(Baseline, TheMotionIsMeasuredInTheKeyImagesCameraFrame) {
   // The camera looks along -x_W (turned 90 degrees left): flying along -x_W is forward (no key
   // image), flying along +z_W is to the camera's right (key images).
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
   ASSERT_NEAR((R * Eigen::Vector3d::UnitZ() - Eigen::Vector3d(-1, 0, 0)).norm(), 0, 1e-12);
   auto fwd = NodeRunner::of<KeyImageGate>();
   EXPECT_EQ(fly(fwd, {-1.0, 0, 0}, 3.0, R).size(), 1u);
@@ -258,7 +262,7 @@ Eigen::Vector2d centroid(const Image& img, double u, double v, int half, double 
 TEST(Undistortion, KnownPointsLandOnTheirPinholePixelsWithinHalfAPixel) {
   const CameraModel cam = euroc_like_640x360();
   // ideal (undistorted) pixels across the image, corners included
-  const std::vector<Eigen::Vector2d> ideal = {{320, 180}, {100, 60},  {540, 60}, {100, 300},
+  const std::vector<Eigen::Vector2d> ideal = {{320, 180}, {100, 60}, {540, 60},  {100, 300},
                                               {540, 300}, {40, 180}, {600, 180}, {320, 25}};
   std::vector<Eigen::Vector2d> distorted;
   for (const auto& p : ideal) distorted.push_back(distort_pixel(cam, p.x(), p.y()));
@@ -278,7 +282,8 @@ TEST(Undistortion, KnownPointsLandOnTheirPinholePixelsWithinHalfAPixel) {
         const double r2 = (x - d.x()) * (x - d.x()) + (y - d.y()) * (y - d.y());
         val += 240 * std::exp(-r2 / (2 * 1.5 * 1.5));
       }
-      img->data[static_cast<std::size_t>(y * cam.width + x)] = static_cast<std::uint8_t>(std::min(255.0, val));
+      img->data[static_cast<std::size_t>(y * cam.width + x)] =
+          static_cast<std::uint8_t>(std::min(255.0, val));
     }
   auto r = NodeRunner::of<KeyImageGate>();
   img->stamp = 5;
@@ -296,12 +301,14 @@ TEST(Undistortion, KnownPointsLandOnTheirPinholePixelsWithinHalfAPixel) {
   double worst = 0, worst_raw = 0;
   for (std::size_t i = 0; i < ideal.size(); ++i) {
     const Eigen::Vector2d c = centroid(k->image, ideal[i].x(), ideal[i].y(), 6, 40);
-    EXPECT_LT((c - ideal[i]).norm(), 0.5) << "ideal " << ideal[i].transpose() << " found " << c.transpose();
+    EXPECT_LT((c - ideal[i]).norm(), 0.5)
+        << "ideal " << ideal[i].transpose() << " found " << c.transpose();
     worst = std::max(worst, (c - ideal[i]).norm());
     worst_raw = std::max(worst_raw, (distorted[i] - ideal[i]).norm());
   }
-  std::printf("undistortion: largest error %.3f px (the lens displaces these points by up to %.1f px)\n", worst,
-              worst_raw);
+  std::printf(
+      "undistortion: largest error %.3f px (the lens displaces these points by up to %.1f px)\n",
+      worst, worst_raw);
   // the maps are reused for the next key image of the same camera
   auto img2 = std::make_shared<Image>(*img);
   img2->stamp = from_seconds(1.0);
@@ -327,11 +334,13 @@ TEST(Undistortion, OptimalIntrinsicsAndBgrWithPaddedRows) {
   auto black_share = [](const Image& k) {
     std::size_t black = 0;
     for (int y = 0; y < k.height; ++y)
-      for (int x = 0; x < k.width; ++x) black += k.data[static_cast<std::size_t>(y * k.step + 3 * x + 1)] == 0;
+      for (int x = 0; x < k.width; ++x)
+        black += k.data[static_cast<std::size_t>(y * k.step + 3 * x + 1)] == 0;
     return static_cast<double>(black) / (k.width * k.height);
   };
   std::vector<double> fx, black;
-  for (const auto& [mode, alpha] : std::vector<std::pair<std::string, double>>{{"same", 0.0}, {"optimal", 0.0}, {"optimal", 1.0}}) {
+  for (const auto& [mode, alpha] : std::vector<std::pair<std::string, double>>{
+           {"same", 0.0}, {"optimal", 0.0}, {"optimal", 1.0}}) {
     auto r = NodeRunner::of<KeyImageGate>({{"output_intrinsics", mode}, {"optimal_alpha", alpha}});
     r.push("pose", pose_at(1, {0, 0, 0}));
     r.push("image", std::shared_ptr<const Image>(img));
@@ -351,8 +360,8 @@ TEST(Undistortion, OptimalIntrinsicsAndBgrWithPaddedRows) {
   EXPECT_LT(fx[2], fx[1]);
   EXPECT_LT(black[1], 0.005);
   EXPECT_GT(black[2], 0.02);
-  std::printf("fx same/optimal0/optimal1: %.1f %.1f %.1f; black share %.4f %.4f %.4f\n", fx[0], fx[1], fx[2],
-              black[0], black[1], black[2]);
+  std::printf("fx same/optimal0/optimal1: %.1f %.1f %.1f; black share %.4f %.4f %.4f\n", fx[0],
+              fx[1], fx[2], black[0], black[1], black[2]);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -405,9 +414,9 @@ TEST(EuRoC, StaticExcerptGivesExactlyOneKeyImage) {
   cam.p1 = 0.00019359;
   cam.p2 = 1.76187114e-05;
   Eigen::Matrix4d T_BC;
-  T_BC << 0.0148655429818, -0.999880929698, 0.00414029679422, -0.0216401454975, 0.999557249008, 0.0149672133247,
-      0.025715529948, -0.064676986768, -0.0257744366974, 0.00375618835797, 0.999660727178, 0.00981073058949, 0, 0,
-      0, 1;
+  T_BC << 0.0148655429818, -0.999880929698, 0.00414029679422, -0.0216401454975, 0.999557249008,
+      0.0149672133247, 0.025715529948, -0.064676986768, -0.0257744366974, 0.00375618835797,
+      0.999660727178, 0.00981073058949, 0, 0, 0, 1;
   // ground-truth body poses (20 Hz), to camera poses in W = the camera frame at the first row,
   // then interpolated to the IMU stamps (200 Hz) as the pose integrator would deliver them
   auto gt = read_rows(dir + "/groundtruth/V1_01_easy.csv");
@@ -419,7 +428,8 @@ TEST(EuRoC, StaticExcerptGivesExactlyOneKeyImage) {
   };
   std::vector<P> cams;
   for (const auto& [t, v] : gt) {
-    const Eigen::Matrix3d R_rb = Eigen::Quaterniond(v[3], v[4], v[5], v[6]).normalized().toRotationMatrix();
+    const Eigen::Matrix3d R_rb =
+        Eigen::Quaterniond(v[3], v[4], v[5], v[6]).normalized().toRotationMatrix();
     const Eigen::Vector3d p_rb(v[0], v[1], v[2]);
     cams.push_back({t, Eigen::Quaterniond(R_rb * T_BC.topLeftCorner<3, 3>()),
                     p_rb + R_rb * T_BC.topRightCorner<3, 1>()});
@@ -436,7 +446,8 @@ TEST(EuRoC, StaticExcerptGivesExactlyOneKeyImage) {
     const Nanos t = row.first;
     if (t > last_frame + from_seconds(0.1)) break;
     while (fi < frames.size() && frames[fi].first <= t) {  // frames that are due come first
-      cv::Mat m = cv::imread(dir + "/mav0/cam0/data/" + std::to_string(frames[fi].first) + ".png", cv::IMREAD_GRAYSCALE);
+      cv::Mat m = cv::imread(dir + "/mav0/cam0/data/" + std::to_string(frames[fi].first) + ".png",
+                             cv::IMREAD_GRAYSCALE);
       ASSERT_FALSE(m.empty());
       Image img;
       img.stamp = frames[fi].first;
@@ -468,8 +479,8 @@ TEST(EuRoC, StaticExcerptGivesExactlyOneKeyImage) {
   EXPECT_EQ(keys[0]->image.frame_id, "cam0");
   EXPECT_FALSE(keys[0]->image.camera.distorted());
   EXPECT_EQ(r.counter("not_key"), 94);
-  EXPECT_EQ(r.counter("dropped_no_pose_before") + r.counter("dropped_pose_gap") + r.counter("dropped_held_overflow") +
-                r.counter("held_at_stop"),
+  EXPECT_EQ(r.counter("dropped_no_pose_before") + r.counter("dropped_pose_gap") +
+                r.counter("dropped_held_overflow") + r.counter("held_at_stop"),
             0);
 }
 
@@ -573,7 +584,8 @@ TEST(Plugin, LoadsThroughTheCatalogAndRuns) {
   struct stat st {};
   if (stat(path.c_str(), &st) != 0) GTEST_SKIP() << path << " not built";
   dfg::Catalog catalog;
-  ASSERT_TRUE(catalog.load_plugin(path)) << (catalog.failures().empty() ? "" : catalog.failures()[0].reason);
+  ASSERT_TRUE(catalog.load_plugin(path))
+      << (catalog.failures().empty() ? "" : catalog.failures()[0].reason);
   const dfg::NodeType* t = catalog.find("key_image_gate");
   ASSERT_NE(t, nullptr);
   EXPECT_TRUE(t->contract.self_check().empty());

@@ -55,7 +55,8 @@ std::vector<StampedPose> run_node(const std::vector<ImuRow>& rows, const Eigen::
 
 /// Ground-truth camera poses in W (the camera frame at gt[0]'s stamp):
 /// T_WC(t) = (T_RB(t0) T_BC)^-1 T_RB(t) T_BC.
-std::vector<StampedPose> groundtruth_in_w(const std::vector<StampedPose>& gt_body, const Eigen::Matrix4d& T_B_C);
+std::vector<StampedPose> groundtruth_in_w(const std::vector<StampedPose>& gt_body,
+                                          const Eigen::Matrix4d& T_B_C);
 
 /// Pose of `track` (sorted by stamp) at `t`: linear in position, slerp in rotation; false when
 /// t is outside the track.
@@ -66,12 +67,13 @@ double rotation_angle(const Eigen::Matrix3d& Ra, const Eigen::Matrix3d& Rb);
 
 struct Rms {
   int n = 0;
-  double trans = 0;   ///< m, eq. 6.1 + 6.3
-  double rot = 0;     ///< rad, eq. 6.2 + 6.3
+  double trans = 0;  ///< m, eq. 6.1 + 6.3
+  double rot = 0;    ///< rad, eq. 6.2 + 6.3
   double max_trans = 0, final_trans = 0;
 };
 /// RMS over the ground-truth stamps in [t_from, t_to].
-Rms rms_error(const std::vector<StampedPose>& est, const std::vector<StampedPose>& gt_w, Nanos t_from, Nanos t_to);
+Rms rms_error(const std::vector<StampedPose>& est, const std::vector<StampedPose>& gt_w,
+              Nanos t_from, Nanos t_to);
 
 /// First ground-truth stamp whose camera centre is more than `dist` from the start.
 Nanos motion_start(const std::vector<StampedPose>& gt_w, double dist = 0.02);
@@ -82,11 +84,12 @@ Nanos motion_start(const std::vector<StampedPose>& gt_w, double dist = 0.02);
 struct RelativeError {
   double baseline = 0;
   int pairs = 0;
-  double rms_trans = 0, rms_rot = 0;      ///< m, rad
+  double rms_trans = 0, rms_rot = 0;  ///< m, rad
   double median_trans = 0, median_rot = 0;
-  double mean_length = 0;                 ///< m, mean true distance between the key images
+  double mean_length = 0;  ///< m, mean true distance between the key images
 };
-RelativeError relative_error(const std::vector<StampedPose>& est, const std::vector<StampedPose>& gt_w,
-                             double baseline, Nanos t_from, Nanos t_to);
+RelativeError relative_error(const std::vector<StampedPose>& est,
+                             const std::vector<StampedPose>& gt_w, double baseline, Nanos t_from,
+                             Nanos t_to);
 
 }  // namespace dfg::pose_integrator::eval

@@ -3,11 +3,11 @@
 // the first seconds of the real EuRoC V1_01_easy flight, and bad input.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
 #include <cmath>
 #include <cstdlib>
 #include <functional>
 #include <limits>
-#include <sys/stat.h>
 
 #include <Eigen/Geometry>
 
@@ -17,8 +17,8 @@
 #include "euroc_eval.hpp"
 #include "pose_integrator.hpp"
 
-using dfg::Nanos;
 using dfg::from_seconds;
+using dfg::Nanos;
 using dfg::msg::Imu;
 using dfg::msg::Pose;
 using dfg::pose_integrator::PoseIntegrator;
@@ -28,7 +28,8 @@ namespace {
 
 constexpr double kExact = 1e-12;
 
-Imu navdata(Nanos stamp, double rx, double ry, double rz, double vx = 0, double vy = 0, double vz = 0) {
+Imu navdata(Nanos stamp, double rx, double ry, double rz, double vx = 0, double vy = 0,
+            double vz = 0) {
   Imu m;
   m.kind = Imu::Kind::kNavdata;
   m.stamp = stamp;
@@ -46,17 +47,21 @@ Eigen::Matrix3d R_of(const Pose& p) {
 }
 Eigen::Vector3d t_of(const Pose& p) { return {p.T.t.x, p.T.t.y, p.T.t.z}; }
 
-void expect_vec(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double tol, const std::string& what = "") {
+void expect_vec(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double tol,
+                const std::string& what = "") {
   EXPECT_NEAR(a.x(), b.x(), tol) << what;
   EXPECT_NEAR(a.y(), b.y(), tol) << what;
   EXPECT_NEAR(a.z(), b.z(), tol) << what;
 }
-void expect_mat(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b, double tol, const std::string& what = "") {
+void expect_mat(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b, double tol,
+                const std::string& what = "") {
   EXPECT_LT((a - b).cwiseAbs().maxCoeff(), tol) << what << "\n" << a << "\nvs\n" << b;
 }
 
 // Camera-axis rotations written out (the test's own, not the node's).
-Eigen::Matrix3d Ry(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY()).toRotationMatrix(); }
+Eigen::Matrix3d Ry(double a) {
+  return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY()).toRotationMatrix();
+}
 
 // The independent route to R_WC: build the attitude in Q with Eigen (z, then y, then x,
 // intrinsic) and conjugate with the fixed axis swap Q -> C (x_C = -y_Q, y_C = -z_Q, z_C = x_Q).
@@ -108,7 +113,8 @@ TEST(Navdata, PureYawLeftTurnsTheOpticalAxisToMinusX) {
   ASSERT_TRUE(p);
   EXPECT_EQ(p->stamp, from_seconds(0.1));
   const Eigen::Matrix3d R = R_of(*p);
-  expect_vec(R * Eigen::Vector3d::UnitZ(), {-std::sin(0.5), 0, std::cos(0.5)}, kExact, "optical axis");
+  expect_vec(R * Eigen::Vector3d::UnitZ(), {-std::sin(0.5), 0, std::cos(0.5)}, kExact,
+             "optical axis");
   expect_vec(R * Eigen::Vector3d::UnitY(), {0, 1, 0}, kExact, "down stays down");
   expect_mat(R, Ry(-0.5), kExact);
   expect_vec(t_of(*p), Eigen::Vector3d::Zero(), kExact);
@@ -127,9 +133,11 @@ TEST(Navdata, ClimbMovesAlongMinusY) {
 TEST(Navdata, SidewaysLeftMovesAlongMinusXForwardAlongZ) {
   auto r = NodeRunner::of<PoseIntegrator>();
   r.push("imu", navdata(0, 0, 0, 0));
-  fly(r, 0, from_seconds(1.5), from_seconds(0.005), navdata(0, 0, 0, 0, 0, 0.4, 0));  // 0.4 m/s left
+  fly(r, 0, from_seconds(1.5), from_seconds(0.005),
+      navdata(0, 0, 0, 0, 0, 0.4, 0));  // 0.4 m/s left
   expect_vec(t_of(*r.last<Pose>("pose")), {-0.6, 0, 0}, 1e-12);
-  fly(r, from_seconds(1.5), from_seconds(2.5), from_seconds(0.005), navdata(0, 0, 0, 0, 1.0, 0, 0));  // forward
+  fly(r, from_seconds(1.5), from_seconds(2.5), from_seconds(0.005),
+      navdata(0, 0, 0, 0, 1.0, 0, 0));  // forward
   expect_vec(t_of(*r.last<Pose>("pose")), {-0.6, 0, 1.0}, 1e-12);
 }
 
@@ -196,8 +204,9 @@ TEST(Navdata, InitialOffsetAnglesVersusRotationOnATiltedStart) {
     if (std::string(mode) == "angles")  // the thesis: only the yaw difference is left
       expect_mat(R_of(*out[2]), Ry(-dy), kExact, mode);
     else  // R0^T R: the rotation between the two attitudes, seen from the first camera
-      expect_mat(R_of(*out[2]), expected_R_wc(r0, p0, y0).transpose() * expected_R_wc(r0, p0, y0 + dy),
-                 kExact, mode);
+      expect_mat(R_of(*out[2]),
+                 expected_R_wc(r0, p0, y0).transpose() * expected_R_wc(r0, p0, y0 + dy), kExact,
+                 mode);
   }
 }
 
@@ -208,9 +217,11 @@ TEST(BadInput, NanDuplicateAndOutOfOrderAreCountedAndNeverIntegrated) {
   auto r = NodeRunner::of<PoseIntegrator>();
   r.push("imu", navdata(0, 0, 0, 0));
   r.push("imu", navdata(from_seconds(1.0), 0, 0, 0, 1.0, 0, 0));
-  r.push("imu", navdata(from_seconds(2.0), 0, 0, 0, std::numeric_limits<double>::quiet_NaN(), 0, 0));
+  r.push("imu",
+         navdata(from_seconds(2.0), 0, 0, 0, std::numeric_limits<double>::quiet_NaN(), 0, 0));
   r.push("imu", navdata(from_seconds(2.0), 0, 0, std::numeric_limits<double>::infinity(), 0, 0, 0));
-  r.push("imu", navdata(from_seconds(1.0), 0, 0, 0, 100.0, 0, 0));  // duplicate of an accepted stamp
+  r.push("imu",
+         navdata(from_seconds(1.0), 0, 0, 0, 100.0, 0, 0));  // duplicate of an accepted stamp
   r.push("imu", navdata(from_seconds(0.5), 0, 0, 0, 100.0, 0, 0));  // older
   r.push("imu", navdata(from_seconds(3.0), 0, 0, 0, 1.0, 0, 0));
   EXPECT_NO_THROW(r.step());
@@ -325,10 +336,10 @@ TEST(BadInput, LargeGapIsCountedButIntegrated) {
 namespace {
 
 struct Truth {
-  Eigen::Matrix3d R_wi;   // IMU attitude in W
-  Eigen::Vector3d p_wi;   // IMU origin in W
-  Eigen::Vector3d a_w;    // IMU acceleration in W
-  Eigen::Vector3d w_i;    // angular rate in the IMU frame
+  Eigen::Matrix3d R_wi;  // IMU attitude in W
+  Eigen::Vector3d p_wi;  // IMU origin in W
+  Eigen::Vector3d a_w;   // IMU acceleration in W
+  Eigen::Vector3d w_i;   // angular rate in the IMU frame
 };
 
 struct RawScenario {
@@ -341,13 +352,14 @@ struct RawScenario {
   std::function<Truth(double /*s since motion start, may be <0*/)> truth;
 };
 
-// IMU axes as Q (x front, y left, z up) at a small mounting tilt, 10 cm behind and 5 cm above the camera.
+// IMU axes as Q (x front, y left, z up) at a small mounting tilt, 10 cm behind and 5 cm above the
+// camera.
 RawScenario base_scenario() {
   RawScenario s;
   Eigen::Matrix3d M;
   M << 0, -1, 0, 0, 0, -1, 1, 0, 0;
   s.R_ci = Eigen::AngleAxisd(0.03, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix() * M;
-  s.t_ci = {0.0, 0.05, -0.10};  // IMU origin in camera coordinates
+  s.t_ci = {0.0, 0.05, -0.10};                                   // IMU origin in camera coordinates
   s.g_w = 9.81 * Eigen::Vector3d(0.05, 1.0, -0.1).normalized();  // W is not level
   s.gyro_bias = {0.01, -0.02, 0.005};
   s.accel_bias_along_g = 0.12;
@@ -361,8 +373,10 @@ void camera_of(const RawScenario& s, const Truth& tr, Eigen::Matrix3d& R_wc, Eig
 }
 
 // Runs the scenario; returns the largest position and rotation errors over all messages.
-void run_raw(const RawScenario& s, double& max_pos_err, double& max_rot_err, Eigen::Vector3d& final_c) {
-  auto r = NodeRunner::of<PoseIntegrator>({{"static_duration_s", s.static_s}, {"gravity_norm", 9.81}});
+void run_raw(const RawScenario& s, double& max_pos_err, double& max_rot_err,
+             Eigen::Vector3d& final_c) {
+  auto r =
+      NodeRunner::of<PoseIntegrator>({{"static_duration_s", s.static_s}, {"gravity_norm", 9.81}});
   const Truth at_rest = s.truth(-1.0);
   const Eigen::Vector3d f0 = at_rest.R_wi.transpose() * (-s.g_w);
   const Eigen::Vector3d accel_bias = s.accel_bias_along_g * f0.normalized();
@@ -395,18 +409,22 @@ void run_raw(const RawScenario& s, double& max_pos_err, double& max_rot_err, Eig
     Eigen::Vector3d c;
     camera_of(s, truths[i], R_wc, c);
     max_pos_err = std::max(max_pos_err, (t_of(*out[i]) - c).norm());
-    max_rot_err = std::max(max_rot_err, Eigen::AngleAxisd(R_of(*out[i]).transpose() * R_wc).angle());
+    max_rot_err =
+        std::max(max_rot_err, Eigen::AngleAxisd(R_of(*out[i]).transpose() * R_wc).angle());
     final_c = t_of(*out[i]);
   }
   std::printf("%s: max position error %.3g m, max rotation error %.3g rad\n",
-              ::testing::UnitTest::GetInstance()->current_test_info()->name(), max_pos_err, max_rot_err);
+              ::testing::UnitTest::GetInstance()->current_test_info()->name(), max_pos_err,
+              max_rot_err);
 }
 
 }  // namespace
 
 TEST(Raw, StaticStartGivesTheIdentityAndStaysPut) {
   RawScenario s = base_scenario();
-  s.truth = [&](double) { return Truth{s.R_ci, s.t_ci, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()}; };
+  s.truth = [&](double) {
+    return Truth{s.R_ci, s.t_ci, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  };
   double ep, er;
   Eigen::Vector3d c;
   run_raw(s, ep, er, c);
@@ -419,7 +437,9 @@ TEST(Raw, StaticStartGivesTheIdentityAndStaysPut) {
 //   bump: a(t) = A sin^2(pi t / T) on [0, T], 0 elsewhere; v and p in closed form.
 struct Bump {
   double A, T;
-  double a(double t) const { return t <= 0 || t >= T ? 0.0 : A * std::pow(std::sin(M_PI * t / T), 2); }
+  double a(double t) const {
+    return t <= 0 || t >= T ? 0.0 : A * std::pow(std::sin(M_PI * t / T), 2);
+  }
   double v(double t) const {
     if (t <= 0) return 0;
     if (t >= T) return A * T / 2;
@@ -492,7 +512,8 @@ TEST(Raw, PureYawAboutTheImuSwingsTheCameraOnACircle) {
   const Ramp yaw{0.8, 0.5};
   s.truth = [&, up_i](double t) {
     Truth tr;
-    tr.R_wi = Eigen::AngleAxisd(yaw.angle(t), Eigen::Vector3d(0, -1, 0)).toRotationMatrix() * s.R_ci;
+    tr.R_wi =
+        Eigen::AngleAxisd(yaw.angle(t), Eigen::Vector3d(0, -1, 0)).toRotationMatrix() * s.R_ci;
     tr.p_wi = s.t_ci;
     tr.a_w.setZero();
     tr.w_i = yaw.rate(t) * up_i;  // a fixed axis: body rate = world rate
@@ -517,7 +538,8 @@ TEST(Raw, CombinationYawClimbAndSideways) {
   const Bump side{-1.2, 1.5}, climb{-0.6, 2.5};
   s.truth = [&, up_i](double t) {
     Truth tr;
-    tr.R_wi = Eigen::AngleAxisd(yaw.angle(t), Eigen::Vector3d(0, -1, 0)).toRotationMatrix() * s.R_ci;
+    tr.R_wi =
+        Eigen::AngleAxisd(yaw.angle(t), Eigen::Vector3d(0, -1, 0)).toRotationMatrix() * s.R_ci;
     tr.p_wi = s.t_ci + Eigen::Vector3d(side.p(t), climb.p(t), 0);
     tr.a_w = {side.a(t), climb.a(t), 0};
     tr.w_i = yaw.rate(t) * up_i;
@@ -567,9 +589,10 @@ TEST(EuRoC, FirstSecondsOfFlightAgainstGroundTruth) {
   const ev::Rms still = ev::rms_error(est, gt_w, t0, tm);
   const ev::Rms r = ev::rms_error(est, gt_w, t0, t_end);
   const ev::RelativeError rel = ev::relative_error(est, gt_w, 0.1, tm - from_seconds(0.5), t_end);
-  std::printf("EuRoC until motion start + 5 s: RMS %.4f m, %.4f rad (max %.4f m); static part %.5f m; "
-              "relative @0.1 m: %d pairs, RMS %.4f m, %.4f rad\n",
-              r.trans, r.rot, r.max_trans, still.trans, rel.pairs, rel.rms_trans, rel.rms_rot);
+  std::printf(
+      "EuRoC until motion start + 5 s: RMS %.4f m, %.4f rad (max %.4f m); static part %.5f m; "
+      "relative @0.1 m: %d pairs, RMS %.4f m, %.4f rad\n",
+      r.trans, r.rot, r.max_trans, still.trans, rel.pairs, rel.rms_trans, rel.rms_rot);
   EXPECT_LT(still.trans, 0.01);
   EXPECT_LT(still.rot, 0.01);
   // measured 0.130 m, 0.0070 rad, relative 0.056 m (8 pairs): bounds with a margin of 2
@@ -590,7 +613,8 @@ TEST(Plugin, LoadsThroughTheCatalogAndRuns) {
   struct stat st {};
   if (stat(path.c_str(), &st) != 0) GTEST_SKIP() << path << " not built";
   dfg::Catalog catalog;
-  ASSERT_TRUE(catalog.load_plugin(path)) << (catalog.failures().empty() ? "" : catalog.failures()[0].reason);
+  ASSERT_TRUE(catalog.load_plugin(path))
+      << (catalog.failures().empty() ? "" : catalog.failures()[0].reason);
   const dfg::NodeType* t = catalog.find("pose_integrator");
   ASSERT_NE(t, nullptr);
   EXPECT_TRUE(t->contract.self_check().empty());

@@ -43,12 +43,13 @@ class OccupancyMapCodec final : public TypedCodec<msg::OccupancyMap, dfg_msg_Occ
   }
   std::string text(const msg::OccupancyMap& m) const override {
     char buf[300];
-    std::snprintf(buf, sizeof buf,
-                  "  %zu bytes, res %.3f m, %lld occupied / %lld free cells, %llu clouds, volume of interest "
-                  "%.2f x %.2f x %.2f m at (%.3f %.3f %.3f)",
-                  m.data.size(), m.resolution, static_cast<long long>(m.occupied_cells),
-                  static_cast<long long>(m.free_cells), static_cast<unsigned long long>(m.clouds), m.voi_size.x,
-                  m.voi_size.y, m.voi_size.z, m.voi_center.x, m.voi_center.y, m.voi_center.z);
+    std::snprintf(
+        buf, sizeof buf,
+        "  %zu bytes, res %.3f m, %lld occupied / %lld free cells, %llu clouds, volume of interest "
+        "%.2f x %.2f x %.2f m at (%.3f %.3f %.3f)",
+        m.data.size(), m.resolution, static_cast<long long>(m.occupied_cells),
+        static_cast<long long>(m.free_cells), static_cast<unsigned long long>(m.clouds),
+        m.voi_size.x, m.voi_size.y, m.voi_size.z, m.voi_center.x, m.voi_center.y, m.voi_center.z);
     return stamp_text(m) + buf;
   }
 };

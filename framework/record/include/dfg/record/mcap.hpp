@@ -43,13 +43,15 @@ class McapWriter {
   McapWriter& operator=(const McapWriter&) = delete;
 
   /// Returns the schema id (>= 1).
-  std::uint16_t add_schema(const std::string& name, const std::string& encoding, const std::string& data);
+  std::uint16_t add_schema(const std::string& name, const std::string& encoding,
+                           const std::string& data);
   /// Returns the channel id.
-  std::uint16_t add_channel(std::uint16_t schema_id, const std::string& topic, const std::string& message_encoding,
+  std::uint16_t add_channel(std::uint16_t schema_id, const std::string& topic,
+                            const std::string& message_encoding,
                             const std::map<std::string, std::string>& metadata = {});
   void add_metadata(const std::string& name, const std::map<std::string, std::string>& values);
-  void write(std::uint16_t channel, std::uint32_t sequence, std::uint64_t log_time, std::uint64_t publish_time,
-             const std::uint8_t* data, std::size_t size);
+  void write(std::uint16_t channel, std::uint32_t sequence, std::uint64_t log_time,
+             std::uint64_t publish_time, const std::uint8_t* data, std::size_t size);
   /// Flushes the open chunk, writes data end, summary and footer. Idempotent.
   void close();
   bool closed() const;
@@ -117,9 +119,12 @@ class McapReader {
 
   const std::map<std::uint16_t, McapSchema>& schemas() const { return schemas_; }
   const std::map<std::uint16_t, McapChannel>& channels() const { return channels_; }
-  const std::map<std::string, std::map<std::string, std::string>>& metadata() const { return metadata_; }
+  const std::map<std::string, std::map<std::string, std::string>>& metadata() const {
+    return metadata_;
+  }
   const McapChannel* find_channel(const std::string& topic) const;
-  /// True when footer and summary are missing or unreadable: the data was read as far as it is complete.
+  /// True when footer and summary are missing or unreadable: the data was read as far as it is
+  /// complete.
   bool truncated() const { return truncated_; }
   /// Why the file counts as truncated ("" when it is complete).
   const std::string& truncation() const { return truncation_; }
