@@ -46,7 +46,7 @@ if(DFG_NATIVE)
   add_compile_options(-march=native)
 else()
   # Debian 12's baseline is x86-64; AVX2+FMA is on every machine this project targets and makes
-  # the Eigen matcher ~2.5x faster (MEASURED.md). Guarded so other architectures still build.
+  # the Eigen matcher ~2.5x faster (docs/platform.md). Guarded so other architectures still build.
   include(CheckCXXCompilerFlag)
   check_cxx_compiler_flag("-mavx2 -mfma" DFG_HAVE_AVX2)
   if(DFG_HAVE_AVX2 AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")

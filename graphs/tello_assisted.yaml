@@ -1,4 +1,4 @@
-# Assisted flight with a real DJI/Ryze Tello (thesis 5.2.2 and 6.6, issue 9): the operator flies
+# Assisted flight with a real DJI/Ryze Tello (thesis 5.2.2 and 6.6): the operator flies
 # with the keyboard (or a joystick); the Tello's video feeds the thesis' vision chain (key images,
 # SIFT, matching, five-point, triangulation, ball pivoting) into the OctoMap; the assisted
 # controller checks every commanded direction against the map and stops with an alert before an

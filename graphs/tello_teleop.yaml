@@ -1,4 +1,4 @@
-# Manual flight of a real DJI/Ryze Tello over SDK 2.0 (issue 9), keyboard or joystick.
+# Manual flight of a real DJI/Ryze Tello over SDK 2.0, keyboard or joystick.
 #
 # NO COLLISION AVOIDANCE here: graphs/tello_assisted.yaml adds the vision chain on the Tello's
 # video and the assisted controller. This graph is for flying by hand and for recording a

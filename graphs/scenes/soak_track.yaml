@@ -1,4 +1,4 @@
-# Soak test scene (issue 8, docs/reliability.md "Soak"): a 1 km straight track past printed posts,
+# Soak test scene (docs/reliability.md "Soak"): a 1 km straight track past printed posts,
 # flown at 0.5 m/s by the simulator itself (direct operator; the controller's commands are
 # ignored), with the thesis' up-and-down baseline motion so that key images keep coming. A post
 # every 7.5 m, alternately 1.3 m left and right of the track (in view for about 10 m ahead): the

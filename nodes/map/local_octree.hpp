@@ -29,7 +29,7 @@ class LocalOcTree : public octomap::OcTree {
   /// deleting whole subtrees outside it (and splitting pruned nodes that straddle its border).
   /// Inner nodes on the way keep the maximum occupancy of their children. Returns the number of
   /// tree nodes removed. (octomap's deleteNode cannot do this: deleting the last child of a node
-  /// leaves an empty child array that aborts later, MEASURED.md trap 1.)
+  /// leaves an empty child array that aborts later, docs/platform.md trap 1.)
   std::size_t crop(const octomap::point3d& lo, const octomap::point3d& hi);
 
   /// Integrates one cloud: every point as one ray from each origin, at most max_range long

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Node faults in the real pipeline (issue 8, docs/reliability.md "Node faults"). A test node,
+# Node faults in the real pipeline (docs/reliability.md "Node faults"). A test node,
 # fault_relay_map (test/plugins/fault_nodes.cpp), is spliced between the map and the query
 # server, where a fault starves the collision checks of new maps, and fails on purpose:
 #

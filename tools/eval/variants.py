@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The improvements beyond the thesis, side by side with its configuration (issue 7).
+"""The improvements beyond the thesis, side by side with its configuration.
 
 A variant is a set of graph files: graphs/thesis<suffix>.yaml (autonomous flight),
 graphs/eval_response<suffix>.yaml (response time) and graphs/eval_assisted<suffix>.yaml (assisted

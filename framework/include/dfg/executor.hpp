@@ -102,7 +102,7 @@ std::string format_metrics_json(const RunResult& result,
                                 const std::map<std::string, std::string>& labels = {});
 
 /// Keeps glibc malloc from returning large blocks to the kernel after every message
-/// (MEASURED.md trap 3: ~25 ms per key-image cycle). Called by `dfg run`; call it in your own
+/// (docs/platform.md trap 3: ~25 ms per key-image cycle). Called by `dfg run`; call it in your own
 /// program's main() when you embed the executor.
 void tune_process_allocator();
 

@@ -140,8 +140,8 @@ BENCHMARK_CAPTURE(BM_FivePointNode, lmeds_lm10, "lmeds", 10)
     ->Arg(500)
     ->Unit(benchmark::kMillisecond);
 
-// DFG_BENCH_MALLOPT=1 applies MEASURED.md's malloc setting (trap 3) before running, to show
-// what a process that sets it at start-up gets.
+// DFG_BENCH_MALLOPT=1 applies the malloc setting of docs/platform.md (trap 3) before running, to
+// show what a process that sets it at start-up gets.
 int main(int argc, char** argv) {
   if (const char* m = std::getenv("DFG_BENCH_MALLOPT"); m && *m == '1') {
     mallopt(M_MMAP_THRESHOLD, 256 << 20);

@@ -305,9 +305,9 @@ TEST(FivePoint, ExactSyntheticGeometryIsRecoveredFromAWrongPrior) {
 }
 
 TEST(FivePoint, NoisySyntheticGeometryPerMethod) {
-  // 500 correspondences, 0.5 px noise, 20% outliers (MEASURED.md's setting) and 50%, 5 scenes
-  // each, with and without the Levenberg-Marquardt step. Bounds (refined): the largest error
-  // measured over all methods (README) with a margin.
+  // 500 correspondences, 0.5 px noise, 20% outliers (docs/platform.md's reference setting) and 50%,
+  // 5 scenes each, with and without the Levenberg-Marquardt step. Bounds (refined): the largest
+  // error measured over all methods (README) with a margin.
   const char* methods[] = {"ransac",    "lmeds",         "usac_default",
                            "usac_fast", "usac_accurate", "usac_magsac"};
   for (double outliers : {0.2, 0.5}) {

@@ -7,7 +7,7 @@
 //     true}
 //
 // Every key is optional; the defaults run every host on this machine over loopback without
-// multicast (MEASURED.md trap 5). The Cyclone DDS XML configuration is generated from them and
+// multicast (docs/platform.md trap 5). The Cyclone DDS XML configuration is generated from them and
 // passed to dds_create_domain (CYCLONEDDS_URI is not used).
 #include <functional>
 #include <optional>
