@@ -257,13 +257,15 @@ void DatasetBackend::finish_if_done(Context& ctx) {
   ctx.finish();
 }
 
-std::unique_ptr<DatasetBackend> DatasetBackend::from_params(const Params& p) {
+std::unique_ptr<DatasetBackend> DatasetBackend::from_params(const Params& p,
+                                                            const std::string& graph_dir) {
   const std::string path = p.get<std::string>("dataset");
   if (path.empty())
     throw std::runtime_error(
         "drone_source: backend 'dataset' needs the parameter 'dataset' (a folder)");
   std::vector<std::string> bases;
   if (!p.get<std::string>("base_dir").empty()) bases.push_back(p.get<std::string>("base_dir"));
+  if (!graph_dir.empty()) bases.push_back(graph_dir);
   bases.push_back(".");
   bases.push_back(data_root());
   bases.push_back(repo_root());

@@ -30,7 +30,9 @@ class DatasetBackend final : public Backend {
   DatasetBackend(Recording rec, const NavdataNoise& nav, const RawNoise& raw,
                  const ReplaySettings& s, std::vector<std::string> notes);
   /// From the node's parameters; throws std::runtime_error (naming the path) on a missing folder.
-  static std::unique_ptr<DatasetBackend> from_params(const Params& p);
+  /// `graph_dir`: the graph file's folder (NodeEnv), where a relative dataset folder is looked up
+  /// after `base_dir`.
+  static std::unique_ptr<DatasetBackend> from_params(const Params& p, const std::string& graph_dir);
 
   void start(Context& ctx) override;
   void process(Context& ctx) override;

@@ -146,11 +146,11 @@ void DroneSource::declare(Contract& c) {
       .one_of({"auto", "on", "off"});
 }
 
-DroneSource::DroneSource(const Params& p) {
+DroneSource::DroneSource(const Params& p, const NodeEnv& env) {
   if (p.get<std::string>("backend") == "dataset")
-    backend_ = DatasetBackend::from_params(p);
+    backend_ = DatasetBackend::from_params(p, env.graph_dir());
   else
-    backend_ = SimBackend::from_params(p);
+    backend_ = SimBackend::from_params(p, env.graph_dir());
 }
 
 void DroneSource::start(Context& ctx) { backend_->start(ctx); }

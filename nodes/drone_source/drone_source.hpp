@@ -7,13 +7,14 @@
 
 #include "backend.hpp"
 #include "dfg/node.hpp"
+#include "dfg/node_env.hpp"
 
 namespace dfg::drone_source {
 
 class DroneSource final : public Node {
  public:
   static void declare(Contract& c);
-  explicit DroneSource(const Params& p);
+  DroneSource(const Params& p, const NodeEnv& env);
   void start(Context& ctx) override;
   void process(Context& ctx) override;
 

@@ -245,7 +245,7 @@ void SimBackend::publish_image(Context& ctx, const DroneState& st) {
   if (s_.publish_depth) ctx.publish("depth", std::move(depth));
 }
 
-std::unique_ptr<SimBackend> SimBackend::from_params(const Params& p) {
+std::unique_ptr<SimBackend> SimBackend::from_params(const Params& p, const std::string& graph_dir) {
   std::shared_ptr<Scene> scene;
   const std::string file = p.get<std::string>("scene");
   if (file.empty()) {
@@ -255,7 +255,7 @@ std::unique_ptr<SimBackend> SimBackend::from_params(const Params& p) {
   } else {
     std::vector<std::string> bases;
     if (!p.get<std::string>("base_dir").empty()) bases.push_back(p.get<std::string>("base_dir"));
-    if (const char* g = std::getenv("DFG_GRAPH_DIR"); g && *g) bases.push_back(g);
+    if (!graph_dir.empty()) bases.push_back(graph_dir);
     bases.push_back(".");
     bases.push_back(repo_root() + "/graphs");
     bases.push_back(repo_root());

@@ -34,7 +34,9 @@ class SimBackend final : public Backend {
              const RenderSettings& render, const DynamicsParams& dyn, const NavdataNoise& nav,
              const RawNoise& raw, const SimSettings& s);
   /// From the node's parameters (resolves and loads the scene file; throws on errors).
-  static std::unique_ptr<SimBackend> from_params(const Params& p);
+  /// `graph_dir`: the graph file's folder (NodeEnv), where a relative scene file is looked up
+  /// after `base_dir`.
+  static std::unique_ptr<SimBackend> from_params(const Params& p, const std::string& graph_dir);
 
   void start(Context& ctx) override;
   void process(Context& ctx) override;

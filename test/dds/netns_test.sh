@@ -80,13 +80,13 @@ if "$dfg" validate "$graphs/collision_avoidance_split.yaml" >/dev/null 2>&1 && "
       -e "s|^  ground: {}|  ground: {domain: 171, interface: vg$tag, peers: [10.231.7.1], wait_for_peers: 20}|" \
       "$graphs/collision_avoidance_split.yaml" > "$work/split.yaml"
   grep -q "interface: vd$tag" "$work/split.yaml" || fail "could not set the hosts of the split graph"
-  export DFG_GRAPH_DIR=$graphs  # the scene file is relative to the graphs folder
-  "$dfg" run "$work/split.yaml" --clock deterministic --duration 8 --record "$work/inproc.mcap" --quiet 2>"$work/inproc.log" ||
+  base="--set source.base_dir=$graphs"  # the copy lives in $work: its scene is relative to graphs/
+  "$dfg" run "$work/split.yaml" $base --clock deterministic --duration 8 --record "$work/inproc.mcap" --quiet 2>"$work/inproc.log" ||
     fail "in-process run of the split pipeline"
-  ip netns exec "$g" "$dfg" run "$work/split.yaml" --host ground --clock deterministic --duration 8 \
+  ip netns exec "$g" "$dfg" run "$work/split.yaml" $base --host ground --clock deterministic --duration 8 \
     --record "$work/ground.mcap" >"$work/pground.log" 2>&1 &
   gpid=$!
-  ip netns exec "$d" "$dfg" run "$work/split.yaml" --host drone --clock deterministic --duration 8 \
+  ip netns exec "$d" "$dfg" run "$work/split.yaml" $base --host drone --clock deterministic --duration 8 \
     --record "$work/drone.mcap" >"$work/pdrone.log" 2>&1 &
   dpid=$!
   wait $dpid; drc=$?; dpid=

@@ -125,7 +125,6 @@ void print_type_json(const NodeType& t, bool last) {
 
 bool load_graph_file(const std::string& path, const std::vector<std::string>& set,
                      const Catalog& catalog, GraphSpec& out) {
-  export_graph_dir(path);
   try {
     LoadOptions o;
     o.overrides = set;
@@ -137,15 +136,6 @@ bool load_graph_file(const std::string& path, const std::vector<std::string>& se
                  e.diagnostics().size() == 1 ? "" : "s", path.c_str());
     return false;
   }
-}
-
-void export_graph_dir(const std::string& graph_path) {
-  // Nodes that take file parameters (scenes, datasets, calibrations) resolve relative paths
-  // against the graph file's folder first; the command tells them where that is. An explicit
-  // DFG_GRAPH_DIR from the user wins.
-  auto slash = graph_path.rfind('/');
-  std::string dir = slash == std::string::npos ? std::string(".") : graph_path.substr(0, slash);
-  setenv("DFG_GRAPH_DIR", dir.c_str(), 0);
 }
 
 int cmd_nodes(const std::string& type, bool json) {

@@ -57,8 +57,6 @@ struct TopicArgs {
 /// returns false when it has errors.
 bool load_graph_file(const std::string& path, const std::vector<std::string>& set,
                      const Catalog& catalog, GraphSpec& out);
-/// Sets DFG_GRAPH_DIR to the graph file's folder (unless already set) for nodes' relative paths.
-void export_graph_dir(const std::string& graph_path);
 
 int cmd_nodes(const std::string& type, bool json);
 int cmd_validate(const std::string& graph, const std::vector<std::string>& set);

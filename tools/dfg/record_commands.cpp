@@ -60,7 +60,6 @@ std::vector<std::string> split_commas(const std::vector<std::string>& in) {
 
 bool load(const std::string& path, const std::vector<std::string>& set, const Catalog& catalog,
           GraphSpec& g) {
-  dfg::cli::export_graph_dir(path);
   try {
     LoadOptions lo;
     lo.overrides = set;
