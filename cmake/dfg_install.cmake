@@ -9,3 +9,6 @@ write_basic_package_version_file(${CMAKE_BINARY_DIR}/dfgConfigVersion.cmake COMP
 install(FILES ${CMAKE_BINARY_DIR}/dfgConfig.cmake ${CMAKE_BINARY_DIR}/dfgConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dfg)
 install(FILES schemas/graph.schema.json DESTINATION ${CMAKE_INSTALL_DATADIR}/dfg/schemas)
+# The node functions (dfg_add_node, dfg_add_node_test, dfg_add_node_bench) and the warning set
+# they apply, shared with this tree: dfgConfig.cmake includes them.
+install(FILES cmake/dfg_node.cmake cmake/dfg_warnings.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dfg)

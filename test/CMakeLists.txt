@@ -11,6 +11,7 @@ add_executable(test_framework
   framework/value_test.cpp
   framework/graph_validation_test.cpp
   framework/executor_test.cpp
+  framework/harness_test.cpp
   framework/plugin_test.cpp)
 target_link_libraries(test_framework PRIVATE dfg::framework GTest::gtest GTest::gtest_main)
 target_compile_definitions(test_framework PRIVATE

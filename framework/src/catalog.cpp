@@ -75,6 +75,7 @@ Catalog Catalog::from_search_path() {
 }
 
 void Catalog::load_folder(const std::string& dir) {
+  searched_.push_back(dir);
   DIR* d = opendir(dir.c_str());
   if (!d) return;
   std::vector<std::string> files;
@@ -144,8 +145,12 @@ void Catalog::add(const NodeTypeEntry& entry, const std::string& origin) {
   }
   auto problems = t.contract.self_check();
   if (!problems.empty()) {
-    failures_.push_back(
-        {origin, "node type '" + t.name + "' has an inconsistent contract: " + problems.front()});
+    // Every problem, as graph validation reports every error: one fix per rebuild is slow.
+    std::string all;
+    for (const auto& p : problems) all += (all.empty() ? "" : "; ") + p;
+    failures_.push_back({origin, "node type '" + t.name + "' has an inconsistent contract (" +
+                                     std::to_string(problems.size()) + " problem" +
+                                     (problems.size() == 1 ? "" : "s") + "): " + all});
     return;
   }
   auto existing = types_.find(t.name);

@@ -187,6 +187,12 @@ std::vector<std::string> Contract::self_check() const {
     std::string err = p.check(p.default_value);
     if (!err.empty()) errors.push_back("default of parameter '" + p.name + "' " + err);
   }
+  std::set<std::string> counters;
+  for (const auto& c : counters_) {
+    if (c.name.empty()) errors.push_back("a counter without a name");
+    if (!counters.insert(c.name).second)
+      errors.push_back("counter '" + c.name + "' declared twice");
+  }
   std::set<std::string> grouped;
   for (const auto& g : sync_) {
     if (g.inputs.empty()) errors.push_back("empty sync group");

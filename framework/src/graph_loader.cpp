@@ -156,6 +156,9 @@ const valijson::Schema& graph_schema() {
   return *schema;
 }
 
+// The largest queue depth of an edge: the schema's "maximum" of `queue` (graph.schema.json).
+constexpr int kMaxQueue = 1000000;
+
 class Loader {
  public:
   Loader(const Catalog& catalog, const LoadOptions& options)
@@ -189,7 +192,11 @@ class Loader {
     try {
       out = YAML::Load(text);
     } catch (const YAML::ParserException& e) {
-      error(at(file, e.mark), "YAML syntax error: " + e.msg);
+      SourceLocation where = at(file, e.mark);
+      std::string msg = "YAML syntax error: " + e.msg;
+      if (e.msg == "illegal map value" || e.msg == "end of map not found")
+        explain_indentation(text, e.mark.line, where, msg);
+      error(where, msg);
       return false;
     }
     if (!out.IsMap()) {
@@ -197,6 +204,58 @@ class Loader {
       return false;
     }
     return true;
+  }
+
+  // yaml-cpp words a line indented wrongly by what it then fails to parse ("illegal map
+  // value" at a ':' of the line, "end of map not found"). When the line's indentation shows why,
+  // say so and point at the line's start: deeper than a line above that has a value already
+  // (YAML reads it as more of that value), or matching none of the maps it could belong to.
+  static void explain_indentation(const std::string& text, int line0, SourceLocation& where,
+                                  std::string& msg) {
+    std::vector<std::string> lines;
+    std::stringstream ss(text);
+    for (std::string l; std::getline(ss, l);) lines.push_back(l);
+    if (line0 < 0 || line0 >= static_cast<int>(lines.size())) return;
+    auto indent = [](const std::string& l) {
+      return static_cast<int>(
+          l.find_first_not_of(' ') == std::string::npos ? l.size() : l.find_first_not_of(' '));
+    };
+    auto blank = [&](const std::string& l) {
+      std::size_t k = l.find_first_not_of(' ');
+      return k == std::string::npos || l[k] == '#';
+    };
+    const int x = indent(lines[line0]);
+    // The lines above that could be its siblings or parents: each less indented than the last.
+    std::vector<int> above;  // line indices
+    for (int i = line0 - 1; i >= 0; --i) {
+      if (blank(lines[i])) continue;
+      if (above.empty() || indent(lines[i]) < indent(lines[above.back()])) above.push_back(i);
+    }
+    if (above.empty()) return;
+    const int p = above.front(), y = indent(lines[p]);
+    const std::string l = std::to_string(line0 + 1), pl = std::to_string(p + 1);
+    if (x > y) {
+      const std::string& prev = lines[p];
+      const std::size_t colon = prev.find(": ");
+      if (colon == std::string::npos || prev.find_first_not_of(' ', colon + 1) == std::string::npos)
+        return;  // line p opens a map or list: a deeper line is right there
+      msg += ": bad indentation: line " + l + " is indented deeper (" + std::to_string(x) +
+             " spaces) than line " + pl + " above it (" + std::to_string(y) +
+             "), which has its value already, so YAML reads line " + l +
+             " as more of that value; a key of the same map takes " + std::to_string(y) + " spaces";
+    } else {
+      std::string levels;
+      for (int i : above) {
+        if (indent(lines[i]) == x) return;  // a sibling of some map: not an indentation slip
+        levels += (levels.empty() ? "" : ", ") + std::to_string(indent(lines[i])) + " (line " +
+                  std::to_string(i + 1) + ")";
+      }
+      msg += ": bad indentation: line " + l + " is indented by " + std::to_string(x) +
+             " spaces, but the keys it could belong with are at " + levels +
+             "; indent it like the keys of its map";
+    }
+    where.line = line0 + 1;
+    where.column = x + 1;
   }
 
   // Numbers are read with the typing the schema stage checked (yaml_to_value), not yaml-cpp's
@@ -260,6 +319,9 @@ class Loader {
     valijson::ValidationResults results;
     valijson::adapters::NlohmannJsonAdapter target(doc);
     if (validator.validate(schema, target, &results)) return true;
+    // Names (node ids, host names) are checked by `propertyNames`, which valijson reports only
+    // as "property name 'nodes'" at the top level: check them here, at each name's place.
+    const std::size_t bad_names = check_names(root, file);
     // valijson reports a problem and then every enclosing constraint that failed because of
     // it; keep the deepest message of each path and word it for a graph-file author.
     std::map<std::vector<std::string>, std::string> deepest;
@@ -281,6 +343,10 @@ class Loader {
     std::map<std::vector<std::string>, std::vector<std::string>> by_path;
     std::vector<std::vector<std::string>> order;
     for (const auto& err : all) {
+      // The wrapper of a bad name, reported above at the name itself.
+      if (bad_names > 0 && err.context.size() <= 1 &&
+          err.description.find("associated with property name") != std::string::npos)
+        continue;
       bool specific =
           err.description.find("could not be validated using 'properties'") != std::string::npos ||
           err.description.find("Missing required property") != std::string::npos;
@@ -315,12 +381,46 @@ class Loader {
         if (seen.insert(key).second) error(where, msg);
       }
     }
-    if (diags_.size() == before) {  // only wrappers: report the outermost one
+    if (diags_.size() == before && !all.empty()) {  // only wrappers: report the outermost one
       std::string msg;
       SourceLocation where = locate(root, all.front().context, file, msg, all.front().description);
       error(where, msg);
     }
     return false;
+  }
+
+  // Node ids and host names: letters, digits and '_', not starting with a digit (the schema's
+  // propertyNames pattern); '.' joins a subgraph's ids and '/' a port, so neither may appear.
+  static bool valid_name(const std::string& s) {
+    if (s.empty() || std::isdigit(static_cast<unsigned char>(s[0]))) return false;
+    return std::all_of(s.begin(), s.end(), [](char ch) {
+      return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_';
+    });
+  }
+  std::size_t check_names(const YAML::Node& root, const std::string& file) {
+    std::size_t bad = 0;
+    for (const char* section : {"nodes", "hosts"}) {
+      const YAML::Node m = root[section];
+      if (!m.IsMap()) continue;
+      const std::string what = section == std::string("nodes") ? "node id" : "host name";
+      for (const auto& kv : m) {
+        const std::string name = kv.first.IsScalar() ? kv.first.Scalar() : std::string();
+        if (valid_name(name)) continue;
+        ++bad;
+        error(at(file, kv.first.Mark()),
+              what + " '" + name +
+                  "' may contain only letters, digits and '_' and must not start with a digit "
+                  "(e.g. " +
+                  suggest_name(name) + ")");
+      }
+    }
+    return bad;
+  }
+  static std::string suggest_name(const std::string& s) {
+    std::string out;
+    for (char ch : s) out += std::isalnum(static_cast<unsigned char>(ch)) ? ch : '_';
+    if (out.empty() || std::isdigit(static_cast<unsigned char>(out[0]))) out = "n_" + out;
+    return "'" + out + "'";
   }
 
   // The keys the schema allows in the map at `context` (walking properties,
@@ -446,6 +546,13 @@ class Loader {
       msg = prefix + description;
       return where;
     }
+    if (path.size() > 6 && path.compare(path.size() - 6, 6, ".queue") == 0 &&
+        path.find(".inputs.") != std::string::npos) {
+      // A queue depth that is no integer (1.5, 1e20, 99999999999999999999) or out of range.
+      msg = prefix + "queue must be an integer from 1 to " + std::to_string(kMaxQueue) + ", got '" +
+            (cur.IsScalar() ? cur.Scalar() : std::string("a non-scalar")) + "'";
+      return where;
+    }
     if (description.find("regex") != std::string::npos ||
         description.find("anyOf") != std::string::npos) {
       msg = prefix +
@@ -562,7 +669,13 @@ class Loader {
         continue;
       }
       std::string host = n["host"] ? n["host"].Scalar() : host_default;
-      if (n["host"] && !hosts_.empty() && hosts_.find(host) == hosts_.end()) {
+      if (n["host"] && hosts_.empty()) {
+        error(at(file, n["host"].Mark()),
+              "node '" + prefix + id + "' names host '" + host +
+                  "', but the graph declares no hosts (add a top-level 'hosts:' map, e.g. "
+                  "hosts: {" +
+                  host + ": {}}, or drop the node's 'host:')");
+      } else if (n["host"] && hosts_.find(host) == hosts_.end()) {
         std::vector<std::string> known;
         for (const auto& [h, _] : hosts_) known.push_back(h);
         error(at(file, n["host"].Mark()),
@@ -857,6 +970,12 @@ class Loader {
           msg += "; no node types were found on the plugin search path (DFG_PLUGIN_PATH)";
         for (const auto& f : catalog_.failures())
           msg += "; plugin " + f.path + " was not loaded: " + f.reason;
+        // Where it was looked for: a node built out of tree and installed elsewhere is found
+        // only through DFG_PLUGIN_PATH.
+        const auto& dirs = catalog_.searched_folders();
+        if (!dirs.empty())
+          msg += "; plugin folders searched: " + join_names(dirs) +
+                 " (more with DFG_PLUGIN_PATH=dir[:dir...])";
         error(raw.type_where, msg);
         continue;
       }
@@ -864,6 +983,7 @@ class Loader {
       std::vector<detail::ParamProblem> problems;
       NodeSpec spec;
       spec.params = detail::resolve_params(t->contract, raw.params, raw.id, raw.type, problems);
+      if (replaced(raw.id)) problems.clear();  // the caller drops them with the node
       for (const auto& p : problems) {
         auto w = raw.param_where.find(p.name);
         error(w != raw.param_where.end() ? w->second : raw.where, p.message);
@@ -878,6 +998,9 @@ class Loader {
       g.nodes.push_back(std::move(spec));
     }
     std::map<std::pair<std::string, std::string>, int> producers;
+    // Nodes with an edge to an input they lack: their required inputs are not reported as
+    // unconnected too (the misspelt name is most likely the missing input: one error, not two).
+    std::set<std::string> misnamed_inputs;
     for (const auto& e : edges_) {
       auto from_t = types.find(e.from.node);
       auto to_t = types.find(e.to.node);
@@ -906,6 +1029,7 @@ class Loader {
       if (!in) {
         error(e.where, "node '" + e.to.node + "' (" + to_t->second->name + ") has no input '" +
                            e.to.port + "'; its inputs are: " + port_names(tc.inputs()));
+        misnamed_inputs.insert(e.to.node);
         bad = true;
       }
       if (!out) {
@@ -939,7 +1063,7 @@ class Loader {
     // Required inputs left unconnected.
     for (const auto& raw : nodes_) {
       auto t = types.find(raw.id);
-      if (t == types.end()) continue;
+      if (t == types.end() || misnamed_inputs.count(raw.id) || replaced(raw.id)) continue;
       for (const auto& in : t->second->contract.inputs()) {
         if (in.optional || producers.count({raw.id, in.name})) continue;
         error(raw.where,
@@ -992,6 +1116,11 @@ class Loader {
       }
       g.clients.push_back({c.client.node, c.client.port, c.server.node, c.server.port, c.where});
     }
+  }
+
+  bool replaced(const std::string& id) const {
+    return std::find(options_.replaced.begin(), options_.replaced.end(), id) !=
+           options_.replaced.end();
   }
 
   const Catalog& catalog_;

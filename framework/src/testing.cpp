@@ -1,5 +1,6 @@
 #include "dfg/testing.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <map>
 #include <stdexcept>
@@ -199,11 +200,20 @@ void NodeRunner::init(std::string type, Contract contract,
   impl_->id = std::move(id);
   impl_->type = std::move(type);
   impl_->contract = std::move(contract);
+  // Every problem at once, as graph validation reports them, one per line.
   auto problems = impl_->contract.self_check();
-  if (!problems.empty()) throw std::logic_error("inconsistent contract: " + problems.front());
+  if (!problems.empty()) {
+    std::string all = "inconsistent contract of node type '" + impl_->type + "':";
+    for (const auto& m : problems) all += "\n  " + m;
+    throw std::logic_error(all);
+  }
   std::vector<detail::ParamProblem> bad;
   Params p = detail::resolve_params(impl_->contract, params, impl_->id, impl_->type, bad);
-  if (!bad.empty()) throw ValueError(bad.front().message);
+  if (!bad.empty()) {
+    std::string all = bad.front().message;
+    for (std::size_t i = 1; i < bad.size(); ++i) all += "\n" + bad[i].message;
+    throw ValueError(all);
+  }
   std::vector<QueueSettings> queues;
   for (const auto& in : impl_->contract.inputs()) queues.push_back(in.queue);
   impl_->inputs = std::make_unique<detail::InputSet>(impl_->contract, std::move(queues));
@@ -264,6 +274,10 @@ std::size_t NodeRunner::step() {
 }
 
 void NodeRunner::advance_to(Nanos t) {
+  if (t < impl_->clock)
+    throw std::invalid_argument("advance_to(" + std::to_string(to_seconds(t)) +
+                                " s): the clock is at " + std::to_string(to_seconds(impl_->clock)) +
+                                " s already and never goes back");
   impl_->ensure_started();
   step();
   for (;;) {
@@ -331,16 +345,35 @@ CallResult<Message> NodeRunner::call_erased(std::string_view service, std::strin
 }
 
 std::int64_t NodeRunner::counter(std::string_view name) const {
+  const auto& ins = impl_->contract.inputs();
   if (name.rfind("drops.", 0) == 0) {
-    int i = index_of(impl_->contract.inputs(), name.substr(6));
+    int i = index_of(ins, name.substr(6));
     if (i >= 0) return impl_->inputs->dropped(i);
   }
   if (name.rfind("unmatched.", 0) == 0) {
-    int i = index_of(impl_->contract.inputs(), name.substr(10));
+    int i = index_of(ins, name.substr(10));
     if (i >= 0) return impl_->inputs->unmatched(i);
   }
   auto it = impl_->counters.find(name);
-  return it == impl_->counters.end() ? 0 : it->second;
+  if (it != impl_->counters.end()) return it->second;
+  // Not raised (yet): 0 only for a name that exists, so that a misspelt one fails the test.
+  const std::string_view late = "deadline_missed_";
+  const bool known =
+      name == "errors" ||
+      (name.rfind(late, 0) == 0 && index_of(ins, name.substr(late.size())) >= 0) ||
+      std::any_of(impl_->contract.counters().begin(), impl_->contract.counters().end(),
+                  [&](const CounterSpec& c) { return c.name == name; });
+  if (known) return 0;
+  std::string raised, declared;
+  for (const auto& [k, _] : impl_->counters) raised += (raised.empty() ? "" : ", ") + k;
+  for (const auto& c : impl_->contract.counters())
+    declared += (declared.empty() ? "" : ", ") + c.name;
+  throw std::invalid_argument(
+      "counter '" + std::string(name) + "': node '" + impl_->id +
+      "' has not raised it and does not declare it (Contract::counter); raised so far: " +
+      (raised.empty() ? "(none)" : raised) +
+      "; declared: " + (declared.empty() ? "(none)" : declared) +
+      "; from the harness: errors, drops.<input>, unmatched.<input>, deadline_missed_<input>");
 }
 
 bool NodeRunner::finished() const { return impl_->is_finished; }

@@ -159,6 +159,43 @@ void ArDrone2::declare(Contract& c) {
   c.param<std::string>("record_video", "",
                        "append the H.264 stream (Annex-B, without PaVE headers) to this file, "
                        "e.g. a chessboard video for dfg-calibrate; empty: off");
+  // The counters it raises with ctx.count (the README explains them): declared, so that a
+  // test may read one that was not raised (yet) as 0, and a misspelt one fails.
+  for (const char* name : {"at_deadline_missed",
+                           "at_sent",
+                           "battery_land",
+                           "drone_emergency",
+                           "dropped_bad_navdata",
+                           "dropped_calibration_size",
+                           "dropped_nan_command",
+                           "dropped_not_connected",
+                           "dropped_old_navdata",
+                           "dropped_video_codec",
+                           "dropped_video_stamp",
+                           "emergency_confirmed",
+                           "emergency_unconfirmed",
+                           "hover_timeouts",
+                           "images",
+                           "link_lost",
+                           "navdata_bootstrap_again",
+                           "navdata_received",
+                           "record_failed",
+                           "send_failed",
+                           "sent_ftrim",
+                           "sent_land",
+                           "socket_failed",
+                           "takeoff_refused_battery",
+                           "video_connect_failed",
+                           "video_connected",
+                           "video_connects",
+                           "video_decode_errors",
+                           "video_disconnected",
+                           "video_frames",
+                           "video_resyncs",
+                           "video_skipped_bytes",
+                           "wakeups_sent",
+                           "watchdog_resets"})
+    c.counter(name);
 }
 
 ArDrone2::ArDrone2(const Params& p)

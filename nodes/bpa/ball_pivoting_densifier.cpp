@@ -32,6 +32,12 @@ void BallPivotingDensifier::declare(Contract& c) {
                 "keep only the faces whose empty side faces a camera centre (one layer per seen surface)");
   c.param<std::string>("ply_dir", "",
                        "folder to write bpa_<stamp>_mesh.ply and bpa_<stamp>_cloud.ply into ('' for none)");
+  // The counters it raises with ctx.count (the README explains them): declared, so that a
+  // test may read one that was not raised (yet) as 0, and a misspelt one fails.
+  for (const char* name :
+       {"dropped_empty", "dropped_nan_origins", "dropped_nan_points", "dropped_no_faces",
+        "dropped_too_few_points", "isolated_points", "ply_write_failed", "samples_capped"})
+    c.counter(name);
 }
 
 BallPivotingDensifier::BallPivotingDensifier(const Params& p)

@@ -116,6 +116,13 @@ void Controller::declare(Contract& c) {
       .range(0.0, 600.0);
   c.param<double>("min_speed", 0.05, "assisted: commands slower than this are no motion (m/s)")
       .range(0.0, 10.0);
+  // The counters it raises with ctx.count (the README explains them): declared, so that a
+  // test may read one that was not raised (yet) as 0, and a misspelt one fails.
+  for (const char* name :
+       {"alerts", "dropped_nan", "dropped_nan_pose", "dropped_out_of_order", "failsafe_bad_reply",
+        "failsafe_map_age", "failsafe_map_empty", "failsafe_pose_late", "failsafe_timeout",
+        "failsafe_unavailable", "forwarded_actions", "ignored_operator_cmd", "queries", "resets"})
+    c.counter(name);
 }
 
 Controller::Controller(const Params& p)

@@ -11,6 +11,9 @@ void Monitor::declare(Contract& c) {
   c.param<double>("rate_hz", 2.0, "call rate").range(1e-3, 1e6);
   c.param<double>("timeout_ms", 100.0, "call timeout").range(0, 3.6e6);
   c.param<int>("count", 0, "stop calling after this many calls (0: never stop)").at_least(0);
+  c.counter("call_timeout", "calls that got no reply in timeout_ms");
+  c.counter("call_unavailable", "calls that found no server");
+  c.counter("call_server error", "calls whose server threw");
 }
 
 Monitor::Monitor(const Params& p)

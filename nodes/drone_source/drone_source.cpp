@@ -143,6 +143,13 @@ void DroneSource::declare(Contract& c) {
       .range(0.001, 1000);
   c.param("progress", "auto", "dataset: progress bar on stderr (auto: when it is a terminal)")
       .one_of({"auto", "on", "off"});
+  // The counters it raises with ctx.count (the README explains them): declared, so that a
+  // test may read one that was not raised (yet) as 0, and a misspelt one fails.
+  for (const char* name : {"cmd_ignored_direct_operator", "collisions", "dropped_nan_command",
+                           "dropped_out_of_order_rows", "dropped_unreadable_image",
+                           "image_size_differs_from_calibration", "missing_images",
+                           "navdata_outside_ground_truth", "unsupported_action"})
+    c.counter(name);
 }
 
 DroneSource::DroneSource(const Params& p) {

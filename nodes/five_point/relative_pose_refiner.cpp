@@ -90,6 +90,13 @@ void RelativePoseRefiner::declare(Contract& c) {
   c.param<double>("min_baseline", 1e-3,
                   "prior camera centres closer than this (m) carry no scale: unrefined")
       .range(0.0, 100.0);
+  // The counters it raises with ctx.count (the README explains them): declared, so that a
+  // test may read one that was not raised (yet) as 0, and a misspelt one fails.
+  for (const char* name :
+       {"dropped_bad_input", "refined", "unrefined_bad_camera", "unrefined_bad_pose",
+        "unrefined_by_choice", "unrefined_degenerate", "unrefined_no_baseline",
+        "unrefined_opencv_error", "unrefined_too_few_inliers", "unrefined_too_few_matches"})
+    c.counter(name);
 }
 
 RelativePoseRefiner::RelativePoseRefiner(const Params& p)

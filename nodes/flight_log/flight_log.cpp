@@ -37,6 +37,9 @@ void FlightLog::declare(Contract& c) {
       .make_optional()
       .default_queue(1024);
   c.param<std::string>("file", "", "CSV file to write ('' for the summary only)");
+  // The counters it raises with ctx.count (the README explains them): declared, so that a
+  // test may read one that was not raised (yet) as 0, and a misspelt one fails.
+  for (const char* name : {"collisions"}) c.counter(name);
 }
 
 FlightLog::FlightLog(const Params& p) : path_(p.get<std::string>("file")) {}

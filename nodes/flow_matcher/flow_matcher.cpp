@@ -92,6 +92,11 @@ void FlowMatcher::declare(Contract& c) {
                   "forward-backward check: a track whose back-track misses its start by more is "
                   "dropped")
       .range(0.01, 100.0);
+  // The counters it raises with ctx.count (the README explains them): declared, so that a
+  // test may read one that was not raised (yet) as 0, and a misspelt one fails.
+  for (const char* name : {"corners", "dropped_bad_image", "dropped_out_of_order", "empty_matches",
+                           "reset_size_change", "tracks"})
+    c.counter(name);
 }
 
 FlowMatcher::FlowMatcher(const Params& p) {

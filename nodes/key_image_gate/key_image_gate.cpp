@@ -59,6 +59,14 @@ void KeyImageGate::declare(Contract& c) {
       .one_of({"same", "optimal"});
   c.param<double>("optimal_alpha", 0.0, "for output_intrinsics 'optimal': 0 keeps only valid pixels, 1 keeps all")
       .range(0.0, 1.0);
+  // The counters it raises with ctx.count (the README explains them): declared, so that a
+  // test may read one that was not raised (yet) as 0, and a misspelt one fails.
+  for (const char* name :
+       {"dropped_bad_camera", "dropped_bad_pose", "dropped_corrupt_image", "dropped_held_overflow",
+        "dropped_image_out_of_order", "dropped_no_pose_before", "dropped_pose_gap",
+        "dropped_pose_out_of_order", "dropped_undistort_failed", "held_at_stop", "not_key",
+        "undistort_maps_built"})
+    c.counter(name);
 }
 
 KeyImageGate::KeyImageGate(const Params& p)

@@ -48,6 +48,13 @@ void OccupancyMapper::declare(Contract& c) {
   c.param<std::string>("save_path", "",
                        "file (.bt: max-likelihood, .ot: with probabilities) written on 'save' and at "
                        "shutdown ('' for none)");
+  // The counters it raises with ctx.count (the README explains them): declared, so that a
+  // test may read one that was not raised (yet) as 0, and a misspelt one fails.
+  for (const char* name :
+       {"dropped_bad_origins", "dropped_bad_pose", "dropped_empty", "dropped_far_from_pose",
+        "dropped_nan_points", "dropped_no_origins", "dropped_out_of_extent_points", "resets",
+        "save_failed", "saved", "voi_from_cloud"})
+    c.counter(name);
 }
 
 OccupancyMapper::OccupancyMapper(const Params& p)

@@ -86,6 +86,11 @@ void MapQuality::declare(Contract& c) {
       "file", "",
       "CSV, one row per map: stamp_s, truth_occupied, recalled, recalled_tolerant, "
       "map_occupied, truly_free, truly_free_tolerant, unobserved");
+  // The counters it raises with ctx.count (the README explains them): declared, so that a
+  // test may read one that was not raised (yet) as 0, and a misspelt one fails.
+  for (const char* name : {"depth_inserted", "dropped_bad_depth", "dropped_depth_without_truth",
+                           "scored_maps", "unscored_maps"})
+    c.counter(name);
 }
 
 MapQuality::MapQuality(const Params& p)

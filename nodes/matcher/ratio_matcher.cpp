@@ -31,6 +31,11 @@ void RatioMatcher::declare(Contract& c) {
       .one_of({"eigen", "opencv"});
   c.param<int>("max_matches", 0, "keep at most this many matches, smallest distance first (0: all)")
       .at_least(0);
+  // The counters it raises with ctx.count (the README explains them): declared, so that a
+  // test may read one that was not raised (yet) as 0, and a misspelt one fails.
+  for (const char* name : {"dropped_inconsistent", "dropped_no_features", "dropped_out_of_order",
+                           "empty_matches", "reset_descriptor_change"})
+    c.counter(name);
 }
 
 RatioMatcher::RatioMatcher(const Params& p)

@@ -72,6 +72,13 @@ void PoseIntegrator::declare(Contract& c) {
   c.param<double>("static_accel_std_max", 1.0,
                   "raw: accel standard deviation (m/s^2) above which the static start is reported as moving")
       .range(0.0, 1000.0);
+  // The counters it raises with ctx.count (the README explains them): declared, so that a
+  // test may read one that was not raised (yet) as 0, and a misspelt one fails.
+  for (const char* name :
+       {"dropped_bad_extrinsic", "dropped_duplicate_stamp", "dropped_implausible",
+        "dropped_kind_mismatch", "dropped_nan", "dropped_out_of_order", "dropped_unknown_kind",
+        "extrinsic_changed", "large_gap", "static_init_samples", "static_start_moving"})
+    c.counter(name);
 }
 
 PoseIntegrator::PoseIntegrator(const Params& p)

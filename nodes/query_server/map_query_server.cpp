@@ -40,6 +40,12 @@ void MapQueryServer::declare(Contract& c) {
                        "with W's -y as up (ignores the drone's pitch and roll)")
       .one_of({"camera", "level"});
   c.param<int>("max_rays", 100000, "queries needing more rays are refused (fail-safe reply)").range(1, 1e7);
+  // The counters it raises with ctx.count (the README explains them): declared, so that a
+  // test may read one that was not raised (yet) as 0, and a misspelt one fails.
+  for (const char* name :
+       {"dropped_bad_map", "dropped_bad_pose", "failsafe_bad_request", "failsafe_no_pose",
+        "failsafe_out_of_extent", "pose_outside_map", "queries"})
+    c.counter(name);
 }
 
 MapQueryServer::MapQueryServer(const Params& p)

@@ -17,6 +17,11 @@ void ResourceMonitor::declare(Contract& c) {
   c.param<std::string>("file", "",
                        "CSV file: clock_s, wall_s, rss_kb, rss_peak_kb, vm_kb, fds, threads ('' "
                        "for the counters only)");
+  // The counters it raises with ctx.count (the README explains them): declared, so that a
+  // test may read one that was not raised (yet) as 0, and a misspelt one fails.
+  for (const char* name : {"fds_first", "fds_max", "rss_first_kb", "rss_last_kb", "rss_max_kb",
+                           "samples", "threads_first", "threads_max", "unreadable"})
+    c.counter(name);
 }
 
 ResourceMonitor::ResourceMonitor(const Params& p)

@@ -33,6 +33,10 @@ void FeatureExtractor::declare(Contract& c) {
       "ignore keypoints on or near pixels that are exactly 0 (the border undistortion leaves)");
   c.param<int>("black_border_margin_px", 6, "how far from a 0 pixel a keypoint must lie")
       .range(0, 100);
+  // The counters it raises with ctx.count (the README explains them): declared, so that a
+  // test may read one that was not raised (yet) as 0, and a misspelt one fails.
+  for (const char* name : {"dropped_bad_encoding", "dropped_bad_image", "dropped_no_features"})
+    c.counter(name);
 }
 
 FeatureExtractor::FeatureExtractor(const Params& p)

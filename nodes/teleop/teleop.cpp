@@ -67,6 +67,12 @@ void Teleop::declare(Contract& c) {
   c.param<int>("button_hover", 4, "joystick button: hover").range(-1, 255);
   c.param<double>("reopen_s", 1.0, "joystick: retry opening a lost device this often (s)")
       .range(0.01, 60.0);
+  // The counters it raises with ctx.count (the README explains them): declared, so that a
+  // test may read one that was not raised (yet) as 0, and a misspelt one fails.
+  for (const char* name :
+       {"actions", "alert_write_failed", "alerts", "ignored_keys", "joystick_lost",
+        "joystick_open_failed", "no_terminal", "resets", "sound_failed", "sound_skipped", "sounds"})
+    c.counter(name);
 }
 
 static Limits limits(const Params& p) {

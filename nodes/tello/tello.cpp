@@ -113,6 +113,31 @@ void Tello::declare(Contract& c) {
   c.param("record_video", "",
           "also write the raw H.264 stream to this file (e.g. a chessboard video for "
           "dfg-calibrate); empty: no recording");
+  // The counters it raises with ctx.count (the README explains them): declared, so that a
+  // test may read one that was not raised (yet) as 0, and a misspelt one fails.
+  for (const char* name : {"battery_land",
+                           "dropped_calibration_size",
+                           "dropped_malformed_state",
+                           "dropped_nan_command",
+                           "dropped_not_connected",
+                           "handshakes_sent",
+                           "hover_timeouts",
+                           "link_lost",
+                           "rc_sent",
+                           "replies_ok",
+                           "replies_other",
+                           "send_failed",
+                           "sent_land",
+                           "socket_failed",
+                           "streamon_sent",
+                           "takeoff_refused_battery",
+                           "video_datagrams",
+                           "video_decode_errors",
+                           "video_frames",
+                           "video_frames_same_poll",
+                           "video_frames_skipped",
+                           "video_lost"})
+    c.counter(name);
 }
 
 Tello::Tello(const Params& p)

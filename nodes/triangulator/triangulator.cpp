@@ -95,6 +95,12 @@ void Triangulator::declare(Contract& c) {
   c.param<double>("min_baseline", 1e-3,
                   "camera centres closer than this (m): nothing to triangulate, dropped")
       .range(0.0, 100.0);
+  // The counters it raises with ctx.count (the README explains them): declared, so that a
+  // test may read one that was not raised (yet) as 0, and a misspelt one fails.
+  for (const char* name : {"dropped_bad_input", "dropped_bad_pose", "dropped_no_baseline",
+                           "dropped_no_points", "points", "rejected_angle", "rejected_behind",
+                           "rejected_outside", "rejected_range", "rejected_reprojection"})
+    c.counter(name);
 }
 
 Triangulator::Triangulator(const Params& p)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The command line of the DDS transport: `dfg launch` (host prefixes, clean end, a failing host
-# stops the others, --restart), `dfg topic list|echo|hz` on a running split graph, and the ROS 2
-# mirror topics of a ros2_compatible host.
+# leaves the others running or, with --stop-on-failure, stops them, --restart), `dfg topic
+# list|echo|hz` on a running split graph, and the ROS 2 mirror topics of a ros2_compatible host.
 set -u
 dfg=$1
 work=$(mktemp -d /tmp/dfg_cli_dds_XXXXXX)
@@ -27,8 +27,39 @@ grep -q "^\[ground\] .*\[print\] received 100 values" "$work/launch.out" || { ca
 grep -q "^\[drone\] split host drone: sources finished" "$work/launch.out" || fail "no prefixed drone summary"
 grep -q "^\[launch\] host ground: exited with status 0" "$work/launch.out" || fail "no exit report"
 
-echo "== launch: a host that fails stops the others"
-"$dfg" launch "$work/split.yaml" --set counter.count=0 --set print.file=/nonexistent/dir/x.txt >"$work/fail.out" 2>&1 &
+echo "== launch: a ground killed for good leaves the drone running, which says so; Ctrl-C ends it"
+cat >"$work/loop.yaml" <<YAML
+graph: loop
+hosts:
+  drone: {domain: 183, wait_for_peers: 20}
+  ground: {domain: 183}
+nodes:
+  counter: {type: counter, host: drone, params: {count: 0, rate_hz: 50}}
+  scale: {type: scale, host: ground, inputs: {in: counter/out}, params: {factor: 2}}
+  print: {type: printer, host: drone, inputs: {in: scale/out}, params: {every: 25}}
+YAML
+"$dfg" launch "$work/loop.yaml" >"$work/gone.out" 2>&1 &
+lp=$!; pids+=($lp)
+for i in $(seq 150); do grep -q "^\[drone\] .*\[print\] stamp" "$work/gone.out" && break; sleep 0.1; done
+grep -q "^\[drone\] .*\[print\] stamp" "$work/gone.out" || { cat "$work/gone.out"; fail "the drone got nothing back from the ground"; }
+gp=$(grep -o "host ground: pid [0-9]*" "$work/gone.out" | head -1 | awk '{print $4}')
+[ -n "$gp" ] || fail "no ground pid"
+kill -9 "$gp"
+for i in $(seq 150); do grep -q "^\[drone\] .*the remote producers have gone" "$work/gone.out" && break; sleep 0.1; done
+grep -q "^\[drone\] .*the remote producers have gone: this host runs on with its own sources" "$work/gone.out" || { cat "$work/gone.out"; fail "the drone did not report that it runs on without the ground"; }
+grep -q "host ground failed: the other hosts run on" "$work/gone.out" || { cat "$work/gone.out"; fail "no report that the other hosts run on"; }
+sleep 1
+kill -0 $lp 2>/dev/null || { cat "$work/gone.out"; fail "launch ended after the ground failed"; }
+grep -q "stopping every host\|host drone: exited\|this host is done" "$work/gone.out" && { cat "$work/gone.out"; fail "the drone was stopped because the ground failed"; }
+kill -INT $lp
+for i in $(seq 150); do kill -0 $lp 2>/dev/null || break; sleep 0.1; done
+kill -0 $lp 2>/dev/null && fail "launch still running 15 s after a Ctrl-C"
+wait $lp; rc=$?
+[ $rc -eq 137 ] || { cat "$work/gone.out"; fail "launch exited with $rc, not the ground's 137"; }
+grep -q "^\[drone\] loop host drone: SIGINT" "$work/gone.out" || { cat "$work/gone.out"; fail "the drone did not run until the Ctrl-C"; }
+
+echo "== launch --stop-on-failure: a host that fails stops the others"
+"$dfg" launch "$work/split.yaml" --stop-on-failure --set counter.count=0 --set print.file=/nonexistent/dir/x.txt >"$work/fail.out" 2>&1 &
 lp=$!; pids+=($lp)
 for i in $(seq 150); do kill -0 $lp 2>/dev/null || break; sleep 0.1; done
 kill -0 $lp 2>/dev/null && fail "launch still running 15 s after a host failed"

@@ -85,6 +85,9 @@ TEST(GraphValidation, UnknownPorts) {
       "  p:\n    type: printer\n    inputs: {in: c/outt}\n");
   expect_error(d, 6, 19, "node 's' (scale) has no input 'inn'; its inputs are: in");
   expect_error(d, 9, 18, "node 'c' (counter) has no output 'outt'; its outputs are: out");
+  // the misspelt input is the one missing: no second error that 'in' is not connected
+  EXPECT_EQ(d.size(), 2u) << d.front().str();
+  for (const auto& x : d) EXPECT_EQ(x.message.find("not connected"), std::string::npos) << x.str();
 }
 
 TEST(GraphValidation, TypeMismatchNamesBothEndsAndTypes) {
@@ -260,6 +263,99 @@ TEST(GraphValidation, HostsMustBeDeclared) {
       d, 4, 28,
       "node 'c' names host 'air', which the graph does not declare (hosts: drone, ground)");
   expect_error(d, 5, 3, "node 'p' has no 'host:' but the graph declares hosts (drone, ground)");
+}
+
+TEST(GraphValidation, HostWithoutAHostsSection) {
+  auto d = errors_of(
+      "graph: t\nnodes:\n  c: {type: counter, host: drone}\n  p: {type: printer, inputs: {in: "
+      "c/out}}\n");
+  ASSERT_EQ(d.size(), 1u) << d.front().str();
+  expect_error(d, 3, 28,
+               "node 'c' names host 'drone', but the graph declares no hosts (add a top-level "
+               "'hosts:' map, e.g. hosts: {drone: {}}, or drop the node's 'host:')");
+}
+
+TEST(GraphValidation, BadIndentationIsNamed) {
+  // deeper than the line above, which has its value: YAML reads it as more of that value
+  auto d = errors_of("graph: t\nnodes:\n  c:\n    type: counter\n      params: {count: 3}\n");
+  ASSERT_EQ(d.size(), 1u);
+  expect_error(d, 5, 7,
+               "YAML syntax error: illegal map value: bad indentation: line 5 is indented deeper "
+               "(6 spaces) than line 4 above it (4), which has its value already");
+  auto top = errors_of("graph: t\n  nodes:\n  c: {type: counter}\n");
+  expect_error(top, 2, 3, "bad indentation: line 2 is indented deeper (2 spaces) than line 1");
+  // between two levels
+  auto e = errors_of("graph: t\nnodes:\n  c:\n    type: counter\n   params: {count: 3}\n");
+  ASSERT_EQ(e.size(), 1u);
+  expect_error(e, 5, 4,
+               "YAML syntax error: end of map not found: bad indentation: line 5 is indented by 3 "
+               "spaces, but the keys it could belong with are at 4 (line 4), 2 (line 3), 0 (line "
+               "2)");
+  // not an indentation slip: yaml-cpp's own words, where it said them
+  auto f = errors_of("graph: t\nnodes:\n  c: {type: counter}\n  p: type: printer\n");
+  ASSERT_EQ(f.size(), 1u);
+  EXPECT_EQ(f[0].message.find("indentation"), std::string::npos) << f[0].str();
+}
+
+TEST(GraphValidation, NodeIdCharactersPointAtTheId) {
+  auto d = errors_of(
+      "graph: t\nnodes:\n  c: {type: counter}\n  my-printer: {type: printer, inputs: {in: "
+      "c/out}}\n  2nd: {type: counter}\n");
+  ASSERT_EQ(d.size(), 2u) << d.front().str();
+  expect_error(d, 4, 3,
+               "node id 'my-printer' may contain only letters, digits and '_' and must not start "
+               "with a digit (e.g. 'my_printer')");
+  expect_error(d, 5, 3, "node id '2nd' may contain only letters");
+  for (const auto& x : d) EXPECT_EQ(x.message.find("property name"), std::string::npos) << x.str();
+  auto h = errors_of("graph: t\nhosts: {drone.1: {}}\nnodes:\n  c: {type: counter, host: a}\n");
+  expect_error(h, 2, 9, "host name 'drone.1' may contain only letters, digits and '_'");
+}
+
+TEST(GraphValidation, QueueDepthIsAnIntegerInRange) {
+  const std::string head = "graph: t\nnodes:\n  c: {type: counter}\n  p:\n    type: printer\n";
+  for (const std::string q : {"99999999999999999999", "1000001", "0", "2.5", "many"}) {
+    auto d = errors_of(head + "    inputs: {in: {from: c/out, queue: " + q + "}}\n");
+    ASSERT_EQ(d.size(), 1u) << q << ": " << d.front().str();
+    expect_error(
+        d, 6, 39,
+        "'nodes.p.inputs.in.queue': queue must be an integer from 1 to 1000000, got '" + q + "'");
+  }
+  EXPECT_TRUE(errors_of(head + "    inputs: {in: {from: c/out, queue: 1000000}}\n").empty());
+}
+
+TEST(GraphValidation, ReplacedNodesNeedNoInputsOrValidParameters) {
+  const std::string text =
+      "graph: t\nnodes:\n  s: {type: scale, params: {factor: x}}\n  p: {type: printer, inputs: "
+      "{in: s/out}}\n";
+  auto d = errors_of(text);
+  expect_error(d, 3, 3, "input 'in' (dfg.msg.Scalar) of node 's' (scale) is not connected");
+  dfg::LoadOptions o;
+  o.replaced = {"s"};
+  auto g = dfg::load_graph_text(text, "g.yaml", catalog(), o);
+  ASSERT_EQ(g.edges.size(), 1u);
+  EXPECT_EQ(g.edges[0].from_node, "s");
+  EXPECT_EQ(g.edges[0].type, "dfg.msg.Scalar");
+  // the other nodes are checked as usual
+  o.replaced = {"p"};
+  EXPECT_THROW(dfg::load_graph_text(text, "g.yaml", catalog(), o), GraphError);
+}
+
+TEST(GraphValidation, UnknownTypeNamesTheFoldersSearched) {
+  dfg::Catalog c;
+  c.load_folder("/nonexistent/plugins");
+  c.load_folder(DFG_TEST_PLUGIN_DIR);
+  try {
+    dfg::load_graph_text("graph: t\nnodes:\n  x: {type: offset}\n", "g.yaml", c);
+    FAIL();
+  } catch (const GraphError& e) {
+    ASSERT_EQ(e.diagnostics().size(), 1u);
+    const auto& m = e.diagnostics()[0].message;
+    EXPECT_NE(
+        m.find("plugin folders searched: /nonexistent/plugins, " +
+               std::string(DFG_TEST_PLUGIN_DIR) + " (more with DFG_PLUGIN_PATH=dir[:dir...])"),
+        std::string::npos)
+        << m;
+  }
 }
 
 TEST(GraphValidation, ReportsEveryErrorSortedByLine) {

@@ -1,17 +1,39 @@
 #!/usr/bin/env bash
 # Installs dfg into a temporary prefix, builds a node in a project of its own against the
-# installed CMake package, and runs it in a graph with the installed `dfg` command.
+# installed CMake package (plugin, an include folder of its own, a unit test with
+# dfg_add_node_test), runs its test, runs it in a graph with the installed `dfg` command from the
+# build tree (DFG_PLUGIN_PATH), then installs it with a plain `cmake --install` and runs it again
+# with no DFG_PLUGIN_PATH: the default destination is the installed dfg's plugin folder.
 set -euo pipefail
 build=$1; src=$(cd "$(dirname "$0")" && pwd)
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
 cmake --install "$build" --prefix "$work/prefix" >/dev/null
+dfg="$work/prefix/bin/dfg"
+sed "s|\${OUT}|$work/out.txt|" "$src/node/graph.yaml" > "$work/graph.yaml"
+# before the node exists: the error names the folders searched and DFG_PLUGIN_PATH
+unset DFG_PLUGIN_PATH
+"$dfg" validate "$work/graph.yaml" > "$work/unknown.txt" 2>&1 && fail "validated a graph with an unknown node type"
+grep -q "unknown node type 'offset'" "$work/unknown.txt" || fail "no unknown-type error: $(cat "$work/unknown.txt")"
+grep -qF "plugin folders searched: $(realpath "$work/prefix")/lib/dfg/plugins" "$work/unknown.txt" \
+  || fail "the error does not name the installed plugin folder: $(cat "$work/unknown.txt")"
+grep -q "DFG_PLUGIN_PATH" "$work/unknown.txt" || fail "the error does not name DFG_PLUGIN_PATH"
+
 cmake -S "$src/node" -B "$work/node-build" -G Ninja -DCMAKE_PREFIX_PATH="$work/prefix" >/dev/null
 cmake --build "$work/node-build" >/dev/null
-sed "s|\${OUT}|$work/out.txt|" "$src/node/graph.yaml" > "$work/graph.yaml"
-# the installed dfg must find its own plugins (counter, printer) and the new one
-DFG_PLUGIN_PATH="$work/node-build/plugins" "$work/prefix/bin/dfg" nodes offset | grep -q "Adds .offset. to every value"
-DFG_PLUGIN_PATH="$work/node-build/plugins" "$work/prefix/bin/dfg" run "$work/graph.yaml" --quiet
+ctest --test-dir "$work/node-build" --output-on-failure > "$work/ctest.txt" 2>&1 || { cat "$work/ctest.txt"; fail "the node's own test failed"; }
+grep -q "100% tests passed, 0 tests failed out of 1" "$work/ctest.txt" || { cat "$work/ctest.txt"; fail "the node's test did not run"; }
+"$work/node-build/test_offset" --gtest_brief=1 | grep -q "2 tests" || fail "test_offset does not run 2 tests"
+
 expected=$'100000000 1 100\n200000000 2 101\n300000000 3 102'
-actual=$(cat "$work/out.txt")
-if [ "$actual" != "$expected" ]; then echo "FAIL: got"; echo "$actual"; exit 1; fi
+# the installed dfg must find its own plugins (counter, printer) and the new one
+DFG_PLUGIN_PATH="$work/node-build/plugins" "$dfg" nodes offset | grep -q "Adds .offset. to every value"
+DFG_PLUGIN_PATH="$work/node-build/plugins" "$dfg" run "$work/graph.yaml" --quiet
+[ "$(cat "$work/out.txt")" = "$expected" ] || { echo "got:"; cat "$work/out.txt"; fail "wrong output from the build tree's plugin"; }
+
+rm -f "$work/out.txt"
+cmake --install "$work/node-build" > "$work/install.txt"
+[ -f "$work/prefix/lib/dfg/plugins/libdfg_offset.so" ] || { cat "$work/install.txt"; fail "the plugin was not installed into dfg's plugin folder"; }
+"$dfg" run "$work/graph.yaml" --quiet
+[ "$(cat "$work/out.txt")" = "$expected" ] || { echo "got:"; cat "$work/out.txt"; fail "wrong output from the installed plugin"; }
 echo PASS

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # dfg record / replay / bag with the demo nodes (counter -> scale -> printer):
 #  1. record a run; replay it with the counter replaced: the printer writes the same file, twice;
+#     into a graph whose replaced node is a placeholder with no inputs; --edges records exactly
+#     the outputs it names;
 #  2. a recorder killed with SIGKILL leaves a file that `dfg bag info` calls truncated and that
 #     replays up to its last complete chunk;
 #  3. a corrupt file gives a clear error (exit 1), never a crash.
@@ -36,6 +38,35 @@ cmp live.txt replay3.txt || fail "replay of scale/out differs"
 # unknown node, missing channel: clear errors
 "$dfg" replay run.mcap g.yaml --replace nobody --quiet 2> err.txt && fail "replaced an unknown node"
 grep -q "no node 'nobody'" err.txt || fail "error text: $(cat err.txt)"
+# a placeholder for the replaced node needs no inputs: the graph is checked after the replacement
+cat > placeholder.yaml <<'YAML'
+graph: placeholder
+clock: deterministic
+nodes:
+  scale: {type: scale}
+  print: {type: printer, inputs: {in: scale/out}, params: {every: 0, file: placeholder.txt}}
+YAML
+"$dfg" replay run.mcap placeholder.yaml --replace scale --quiet 2> perr.txt || fail "replay into a placeholder: $(cat perr.txt)"
+cmp live.txt placeholder.txt || fail "the placeholder's replay differs from the live run"
+"$dfg" validate placeholder.yaml > pval.txt 2>&1 && fail "a placeholder validated without --replace"
+grep -q "input 'in' .* of node 'scale' (scale) is not connected" pval.txt || fail "placeholder error: $(cat pval.txt)"
+
+# 1b. --edges records exactly the outputs named, in whatever order they are named
+cat > three.yaml <<'YAML'
+graph: three
+clock: deterministic
+nodes:
+  counter: {type: counter, params: {count: 20, rate_hz: 50}}
+  scale: {type: scale, inputs: {in: counter/out}, params: {factor: 3}}
+  again: {type: scale, inputs: {in: scale/out}, params: {factor: 2}}
+  print: {type: printer, inputs: {in: again/out}, params: {every: 0}}
+YAML
+for edges in counter/out scale/out scale/out,counter/out counter/out,scale/out again/out,counter/out; do
+  "$dfg" record three.yaml edges.mcap --edges "$edges" --quiet || fail "record --edges $edges"
+  got=$("$dfg" bag info edges.mcap | grep -oE "(counter|scale|again)/out" | sort -u | paste -sd,)
+  want=$(echo "$edges" | tr ',' '\n' | sort | paste -sd,)
+  [ "$got" = "$want" ] || fail "--edges $edges recorded $got"
+done
 
 # 2. SIGKILL mid-run (wall clock, slow counter, large images would be better; scalars suffice
 #    with small chunks: the writer flushes a chunk every 1 MiB, so run long enough)

@@ -28,6 +28,7 @@ struct LaunchArgs {
   std::vector<std::string> restart;  // hosts whose process is restarted when it fails
   int max_restarts = 3;
   double restart_delay = 0;  // seconds between a host's failure and its restart
+  bool stop_on_failure = false;  // a host that fails for good stops the others (default: go on)
   std::string record;  // each host records its nodes' outputs into RECORD-<host>.mcap
   std::string clock;   // "", "wall", "deterministic": passed to every host
   bool quiet = false;

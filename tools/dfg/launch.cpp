@@ -3,10 +3,13 @@
 // Each child runs in a process group of its own (a Ctrl-C in the terminal reaches only the
 // launcher, which forwards one SIGINT to every child, so they drain and stop cleanly; a second
 // Ctrl-C kills them). Their stdout and stderr lines come out prefixed with "[host] ". When a child
-// fails (non-zero exit or killed), the others are stopped, unless the host was named with
-// --restart: then it is started again (up to --max-restarts times, --restart-delay seconds after
-// the failure: a host that fails at start does not respawn in a tight loop, and a test can hold
-// a host down long enough to see what the others do without it); the other hosts go on.
+// fails (non-zero exit or killed) and the host was named with --restart, it is started again (up
+// to --max-restarts times, --restart-delay seconds after the failure: a host that fails at start
+// does not respawn in a tight loop, and a test can hold a host down long enough to see what the
+// others do without it). A host that fails for good leaves the others running: a drone must not
+// stop flying because its ground station crashed, and its fail-safes are made for exactly that.
+// --stop-on-failure stops every host instead (a test rig that wants one verdict for the whole).
+// Either way the launcher's exit status is the first failure's.
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -216,6 +219,15 @@ int cmd_launch(const LaunchArgs& a, const std::string& argv0) {
     kill_pending = true;
     kill_at = Clock::now() + std::chrono::seconds(15);
   };
+  auto on_failure = [&](const std::string& host, const char* what) {
+    if (a.stop_on_failure) {
+      stop_all(("host " + host + " " + what).c_str());
+    } else if (!stopping) {
+      std::fprintf(stderr,
+                   "[launch] host %s %s: the other hosts run on (--stop-on-failure stops them)\n",
+                   host.c_str(), what);
+    }
+  };
 
   for (;;) {
     bool any_open = false, any_running = false;
@@ -275,7 +287,7 @@ int cmd_launch(const LaunchArgs& a, const std::string& argv0) {
       c.done = true;
       if (failed) {
         if (!first_failure) first_failure = c.status;
-        stop_all(("host " + c.host + " failed").c_str());
+        on_failure(c.host, "failed");
       }
     }
     for (auto& c : children) {
@@ -288,7 +300,7 @@ int cmd_launch(const LaunchArgs& a, const std::string& argv0) {
         if (!spawn(c, exe, a, sigs)) {
           c.done = true;
           if (!first_failure) first_failure = c.status;
-          stop_all(("host " + c.host + " could not be restarted").c_str());
+          on_failure(c.host, "could not be restarted");
         }
       }
     }

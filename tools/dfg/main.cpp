@@ -67,6 +67,9 @@ int main(int argc, char** argv) {
       ->add_option("--restart-delay", launch.restart_delay,
                    "seconds between a host's failure and its restart (default 0)")
       ->check(CLI::Range(0.0, 3600.0));
+  launchc->add_flag("--stop-on-failure", launch.stop_on_failure,
+                    "a host that fails (and is not restarted) stops every other host; by default "
+                    "they run on");
   launchc->add_flag("--quiet", launch.quiet, "pass --quiet to every host");
   launchc->add_option("--record", launch.record,
                       "each host records its nodes' outputs into RECORD-<host>.mcap");

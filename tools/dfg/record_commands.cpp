@@ -59,11 +59,12 @@ std::vector<std::string> split_commas(const std::vector<std::string>& in) {
 #ifdef DFG_HAVE_RECORD
 
 bool load(const std::string& path, const std::vector<std::string>& set, const Catalog& catalog,
-          GraphSpec& g) {
+          GraphSpec& g, const std::vector<std::string>& replaced = {}) {
   dfg::cli::export_graph_dir(path);
   try {
     LoadOptions lo;
     lo.overrides = set;
+    lo.replaced = replaced;
     g = load_graph(path, catalog, lo);
     return true;
   } catch (const GraphError& e) {
@@ -163,10 +164,13 @@ int cmd_replay() {
   sigset_t signals = block_signals();
   Catalog catalog = Catalog::from_search_path();
   GraphSpec g;
-  if (!load(args.graph, args.set, catalog, g)) return 1;
+  // The replaced nodes' inputs, clients and parameters are dropped by the replacement, so the
+  // graph is checked as it will run: a placeholder for a replaced node needs nothing wired.
+  const std::vector<std::string> replaced = split_commas(args.replace);
+  if (!load(args.graph, args.set, catalog, g, replaced)) return 1;
   try {
     record::ReplayOptions ro;
-    ro.replace = split_commas(args.replace);
+    ro.replace = replaced;
     ro.loop = args.loop;
     if (args.speed != "max") {
       try {

@@ -170,11 +170,18 @@ class LinkNode final : public Node {
     report(ctx);
     if (!ctx.finished() && impl_->remote_done()) {
       // Let the last samples through before ending.
-      if (++done_polls_ >= 3) {
-        ctx.log().info("the remote producers have gone: this host is done");
-        ctx.finish();
+      if (done_polls_ < 3 && ++done_polls_ == 3) {
+        if (impl_->local_sources) {
+          // A host with sources of its own (the drone) never ends because the others went
+          // away: its sources decide, and this node goes on polling (counters, their return).
+          ctx.log().warn("the remote producers have gone: this host runs on with its own sources");
+        } else {
+          ctx.log().info("the remote producers have gone: this host is done");
+          ctx.finish();
+        }
       }
     } else {
+      if (done_polls_ >= 3 && impl_->local_sources) ctx.log().info("the remote producers are back");
       done_polls_ = 0;
     }
   }

@@ -1,8 +1,8 @@
 #pragma once
 // Contract: what a node type declares about itself, statically, before any instance exists:
 // typed inputs and outputs, service servers and clients, parameters (type, default, range,
-// doc), input synchronization groups. `dfg nodes` prints it; the graph validator checks every
-// graph file against it; the executor wires ports by it.
+// doc), input synchronization groups, counters. `dfg nodes` prints it; the graph validator checks
+// every graph file against it; the executor wires ports by it.
 #include <functional>
 #include <memory>
 #include <optional>
@@ -94,6 +94,12 @@ struct ParamSpec {
   /// An integer is accepted where a double is declared.
   std::string check(const Value& v) const;
   static const char* type_name(Type t);
+};
+
+/// A counter the node raises with Context::count.
+struct CounterSpec {
+  std::string name;
+  std::string doc;
 };
 
 struct SyncGroup {
@@ -207,6 +213,14 @@ class Contract {
     return param<std::string>(std::move(name), std::string(default_value), std::move(doc));
   }
 
+  /// Declares a counter the node raises with Context::count(name): what it counts, and that
+  /// it exists before it is first raised (a test reads a counter the node did not raise as 0
+  /// only when it is declared: dfg::testing::NodeRunner::counter).
+  Contract& counter(std::string name, std::string doc = {}) {
+    counters_.push_back(CounterSpec{std::move(name), std::move(doc)});
+    return *this;
+  }
+
   /// Presents the named inputs to process() together, by the given policy.
   Contract& sync(Sync policy, std::vector<std::string> inputs) {
     sync_.push_back(SyncGroup{policy, std::move(inputs)});
@@ -221,6 +235,7 @@ class Contract {
   const std::vector<ServiceSpec>& clients() const { return clients_; }
   const std::vector<ParamSpec>& params() const { return params_; }
   const std::vector<SyncGroup>& sync_groups() const { return sync_; }
+  const std::vector<CounterSpec>& counters() const { return counters_; }
 
   const PortSpec* find_input(std::string_view name) const;
   const PortSpec* find_output(std::string_view name) const;
@@ -239,6 +254,7 @@ class Contract {
   std::vector<ServiceSpec> services_, clients_;
   std::vector<ParamSpec> params_;
   std::vector<SyncGroup> sync_;
+  std::vector<CounterSpec> counters_;
 };
 
 }  // namespace dfg

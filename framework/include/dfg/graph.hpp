@@ -103,6 +103,11 @@ struct GraphSpec {
 struct LoadOptions {
   /// "node.param=value" (value in YAML syntax); the last '.' separates node id and parameter.
   std::vector<std::string> overrides;
+  /// Nodes that the caller replaces after loading (`dfg replay --replace`: their outputs come
+  /// from a recording, their inputs, clients and parameters are dropped). Their required inputs
+  /// may stay unwired and their parameters are not checked, so that a placeholder such as
+  /// `camera: {type: drone_source}` validates; everything else is checked as usual.
+  std::vector<std::string> replaced;
 };
 
 /// Loads, flattens (includes), validates. Throws GraphError listing every problem.

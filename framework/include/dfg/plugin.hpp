@@ -75,6 +75,9 @@ class Catalog {
   const NodeType* find(const std::string& type) const;
   const std::map<std::string, NodeType>& types() const { return types_; }
   const std::vector<PluginFailure>& failures() const { return failures_; }
+  /// The folders load_folder() was given, in order (whether or not they exist), so that an
+  /// unknown node type can say where it was looked for.
+  const std::vector<std::string>& searched_folders() const { return searched_; }
   /// Known type names closest to `type` (edit distance), best first, at most `n`.
   std::vector<std::string> nearest(const std::string& type, std::size_t n = 3) const;
 
@@ -83,6 +86,7 @@ class Catalog {
   std::vector<std::unique_ptr<Library>> libraries_;  // destroyed after types_ (declared first)
   std::map<std::string, NodeType> types_;
   std::vector<PluginFailure> failures_;
+  std::vector<std::string> searched_;
 };
 
 }  // namespace dfg

@@ -68,7 +68,9 @@ class NodeRunner {
 
   /// Runs every callback that is due now (queued inputs, timers due); returns how many ran.
   std::size_t step();
-  /// Moves the manual clock to t, firing every timer due on the way, in time order.
+  /// Moves the manual clock to t, firing every timer due on the way, in time order. The clock
+  /// never goes back: a t before now() throws std::invalid_argument (a test that computed a
+  /// time wrongly fails instead of running nothing).
   void advance_to(Nanos t);
   void advance(Nanos dt) { advance_to(now() + dt); }
   Nanos now() const;
@@ -115,7 +117,10 @@ class NodeRunner {
   }
 
   /// A counter the node raised with Context::count, or a framework counter:
-  /// "drops.<input>" (queue overflow), "errors" (callbacks that threw).
+  /// "drops.<input>" (queue overflow), "unmatched.<input>" (sync), "deadline_missed_<input>",
+  /// "errors" (callbacks that threw). A counter not raised yet reads 0 when the node's contract
+  /// declares it (Contract::counter); any other name throws std::invalid_argument naming the
+  /// counters there are, so a misspelt name fails the test instead of reading 0.
   std::int64_t counter(std::string_view name) const;
   bool finished() const;
   const Contract& contract() const;

@@ -7,7 +7,7 @@
 #include <cstdint>
 
 #define DFG_VERSION_STRING "0.1.0"
-#define DFG_ABI_VERSION 2u  // 2: Context::input_late
+#define DFG_ABI_VERSION 3u  // 2: Context::input_late; 3: Contract::counter
 
 namespace dfg {
 inline constexpr std::uint32_t kAbiVersion = DFG_ABI_VERSION;

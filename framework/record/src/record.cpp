@@ -58,15 +58,18 @@ Recording::Recording(const GraphSpec& g, const Catalog& catalog, const std::stri
                      RecordOptions opt)
     : state_(std::make_shared<State>()) {
   std::vector<State::Channel> outs;
-  std::set<std::string> explicit_edges(opt.edges.begin(), opt.edges.end());
+  // `requested` says what to record (empty: everything); `missing` only tracks which of the
+  // requested outputs the graph lacks, so finding them all must not widen the selection.
+  const std::set<std::string> requested(opt.edges.begin(), opt.edges.end());
+  std::set<std::string> missing = requested;
   for (const auto& n : g.nodes) {
     const NodeType* t = catalog.find(n.type);
     if (!t) continue;
     const bool local = opt.host.empty() || n.host.empty() || n.host == opt.host;
     for (const auto& o : t->contract.outputs()) {
       const std::string topic = n.id + "/" + o.name;
-      if (!explicit_edges.empty() && !explicit_edges.count(topic)) continue;
-      explicit_edges.erase(topic);
+      if (!requested.empty() && !requested.count(topic)) continue;
+      missing.erase(topic);
       if (!local) {
         if (!opt.edges.empty())
           throw std::runtime_error("cannot record " + topic + " on host '" + opt.host +
@@ -84,8 +87,8 @@ Recording::Recording(const GraphSpec& g, const Catalog& catalog, const std::stri
       outs.push_back({n.id, o.name, o.type, nullptr, 0});
     }
   }
-  if (!explicit_edges.empty())
-    throw std::runtime_error("cannot record " + *explicit_edges.begin() +
+  if (!missing.empty())
+    throw std::runtime_error("cannot record " + *missing.begin() +
                              ": no such node output in the graph (give node/port)");
   if (outs.empty()) throw std::runtime_error("nothing to record: no output of a serializable type");
 

@@ -1,25 +1,4 @@
-// Adds a constant to every value: the smallest useful node, built out of tree.
-#include <dfg/msg/scalar.hpp>
-#include <dfg/node.hpp>
+// The plugin's one export: the node type "offset".
+#include "offset.hpp"
 
-class Offset final : public dfg::Node {
- public:
-  static void declare(dfg::Contract& c) {
-    c.doc("Adds `offset` to every value");
-    c.input<dfg::msg::Scalar>("in");
-    c.output<dfg::msg::Scalar>("out");
-    c.param<double>("offset", 1.0, "added to each value");
-  }
-  explicit Offset(const dfg::Params& p) : offset_(p.get<double>("offset")) {}
-  void process(dfg::Context& ctx) override {
-    auto in = ctx.input<dfg::msg::Scalar>("in");
-    dfg::msg::Scalar out;
-    out.stamp = in->stamp;
-    out.value = in->value + offset_;
-    ctx.publish("out", out);
-  }
-
- private:
-  double offset_;
-};
 DFG_NODE(Offset, "offset")
