@@ -381,7 +381,8 @@ class Loader {
         if (seen.insert(key).second) error(where, msg);
       }
     }
-    if (diags_.size() == before && !all.empty()) {  // only wrappers: report the outermost one
+    if (diags_.size() == before && bad_names == 0 &&
+        !all.empty()) {  // only wrappers: the outermost
       std::string msg;
       SourceLocation where = locate(root, all.front().context, file, msg, all.front().description);
       error(where, msg);
@@ -400,6 +401,7 @@ class Loader {
   std::size_t check_names(const YAML::Node& root, const std::string& file) {
     std::size_t bad = 0;
     for (const char* section : {"nodes", "hosts"}) {
+      if (!root[section]) continue;  // (IsMap() of a missing key throws)
       const YAML::Node m = root[section];
       if (!m.IsMap()) continue;
       const std::string what = section == std::string("nodes") ? "node id" : "host name";
