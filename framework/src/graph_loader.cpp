@@ -788,7 +788,11 @@ class Loader {
           }
           bool ok = false;
           e.from = resolve(from, e.where, ok);
-          if (!ok) continue;
+          if (!ok) {
+            // The input is wired, to something wrong (reported): not "not connected" as well.
+            if (!is_include) unresolved_inputs_.insert({prefix + id, port});
+            continue;
+          }
           if (is_include) {
             auto& child = children[id];
             auto target = child.exported_inputs.find(port);
@@ -1067,7 +1071,9 @@ class Loader {
       auto t = types.find(raw.id);
       if (t == types.end() || misnamed_inputs.count(raw.id) || replaced(raw.id)) continue;
       for (const auto& in : t->second->contract.inputs()) {
-        if (in.optional || producers.count({raw.id, in.name})) continue;
+        if (in.optional || producers.count({raw.id, in.name}) ||
+            unresolved_inputs_.count({raw.id, in.name}))
+          continue;
         error(raw.where,
               "input '" + in.name + "' (" + in.type + ") of node '" + raw.id + "' (" + raw.type +
                   ") is not connected; wire it under inputs: or use a node that does not need it");
@@ -1136,6 +1142,7 @@ class Loader {
   std::vector<RawEdge> edges_;
   std::vector<RawClient> clients_;
   std::set<std::string> flat_ids_;
+  std::set<std::pair<std::string, std::string>> unresolved_inputs_;  // node, input
 };
 
 }  // namespace

@@ -197,6 +197,7 @@ TEST(GraphValidation, UnknownNodeInReference) {
   expect_error(
       d, 6, 18,
       "'countr/out' names node 'countr', which is not in the graph (did you mean 'counter'?)");
+  EXPECT_EQ(d.size(), 1u) << "the input is wired (wrongly), not unconnected: " << d.back().str();
 }
 
 TEST(GraphValidation, QueuePolicyAndNodeShape) {
