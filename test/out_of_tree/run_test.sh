@@ -32,6 +32,9 @@ DFG_PLUGIN_PATH="$work/node-build/plugins" "$dfg" run "$work/graph.yaml" --quiet
 [ "$(cat "$work/out.txt")" = "$expected" ] || { echo "got:"; cat "$work/out.txt"; fail "wrong output from the build tree's plugin"; }
 
 rm -f "$work/out.txt"
+# the default destination, checked before installing anything (never outside $work)
+dest=$(sed -n 's/^DFG_NODE_INSTALL_DIR:PATH=//p' "$work/node-build/CMakeCache.txt")
+[ "$dest" = "$work/prefix/lib/dfg/plugins" ] || fail "DFG_NODE_INSTALL_DIR is '$dest', not the installed dfg's plugin folder"
 cmake --install "$work/node-build" > "$work/install.txt"
 [ -f "$work/prefix/lib/dfg/plugins/libdfg_offset.so" ] || { cat "$work/install.txt"; fail "the plugin was not installed into dfg's plugin folder"; }
 "$dfg" run "$work/graph.yaml" --quiet
