@@ -381,8 +381,8 @@ class Loader {
         if (seen.insert(key).second) error(where, msg);
       }
     }
-    if (diags_.size() == before && bad_names == 0 &&
-        !all.empty()) {  // only wrappers: the outermost
+    // Only wrappers: report the outermost one.
+    if (diags_.size() == before && bad_names == 0 && !all.empty()) {
       std::string msg;
       SourceLocation where = locate(root, all.front().context, file, msg, all.front().description);
       error(where, msg);
