@@ -139,10 +139,11 @@ def test_autonomous_flight_summary():
 
 def test_stage_durations(tmp_path):
     ev = lambda name, ts, dur: {"ph": "X", "name": name, "ts": ts, "dur": dur}  # noqa: E731
-    trace = [ev("gate:image", 0, 100), ev("gate:pose", 1000, 5000), ev("gate:image", 7000, 50),
-             ev("sift:key_image", 7000, 300000),  # the gate:pose span ended 1 ms before: 5 ms
-             ev("sift:key_image", 900000, 1000),  # no gate span within 20 ms before: none
-             ev("map:cloud", 0, 2000), {"ph": "M", "name": "x"}]
+    gate, sift, mp = names.GATE, names.SIFT, names.MAP
+    trace = [ev(f"{gate}:image", 0, 100), ev(f"{gate}:pose", 1000, 5000), ev(f"{gate}:image", 7000, 50),
+             ev(f"{sift}:key_image", 7000, 300000),  # the gate:pose span ended 1 ms before: 5 ms
+             ev(f"{sift}:key_image", 900000, 1000),  # no gate span within 20 ms before: none
+             ev(f"{mp}:cloud", 0, 2000), {"ph": "M", "name": "x"}]
     p = tmp_path / "t.json"
     p.write_text(json.dumps({"traceEvents": trace}))
     d = stage_times.stage_durations(str(p))
@@ -159,18 +160,19 @@ def test_throughput_rows_and_table(tmp_path):
                     "max_queued": 1, "depth": 2, "policy": "drop_oldest"} for r, d in ins],
         "outputs": [{"port": "out", "published": o} for o in outs]}
     doc = {"ok": True, "error": "", "stop_reason": "duration reached", "wall_seconds": 10.0, "end_time_ns": 0,
-           "nodes": [node("source", outs=[300], counters={"timer_overrun": 7}), node("gate", [(300, 0)], [50]),
-                     node("sift", [(50, 10)], [40]), node("matcher", [(40, 0)], [39]), node("bpa", [(30, 0)], [30]),
-                     node("map", [(30, 0)], [20])]}
+           "nodes": [node(names.SOURCE, outs=[300], counters={"timer_overrun": 7}),
+                     node(names.GATE, [(300, 0)], [50]), node(names.SIFT, [(50, 10)], [40]),
+                     node(names.MATCHER, [(40, 0)], [39]), node(names.BPA, [(30, 0)], [30]),
+                     node(names.MAP, [(30, 0)], [20])]}
     p = tmp_path / "m.json"
     p.write_text(json.dumps(doc))
     r = throughput.row(1, common.parse_metrics(str(p)))
     assert (r.seconds, r.offered, r.processed, r.features, r.matches, r.clouds_in, r.maps, r.frames,
-            r.timer_overruns, r.drops) == (10.0, 50, 40, 40, 39, 30, 20, 300, 7, "sift 10")
+            r.timer_overruns, r.drops) == (10.0, 50, 40, 40, 39, 30, 20, 300, 7, f"{names.SIFT} 10")
     args = type("A", (), dict(bmin=0.02, fps=30.0, duration=10.0))
     table = throughput.table(args, r, r, 1.5)
     assert "| key images processed by SIFT / s | ~2 | >6 | **4.0** | **4.0** |" in table
-    assert "| drops (node: count) | - | - | sift 10 | sift 10 |" in table
+    assert f"| drops (node: count) | - | - | {names.SIFT} 10 | {names.SIFT} 10 |" in table
     assert "| simulator timer overruns (frames late) | - | - | 7 | 7 |" in table
 
 
