@@ -23,13 +23,14 @@ dfg::msg::CameraModel pinhole(int w, int h, double f) {
   return c;
 }
 
-// A textured wall 4 m in front of a camera at the origin of S looking along +x (Q's front).
+// A textured wall 4 m in front of a camera at (0, 0, 1) in S looking along +x (Q's front), large
+// enough (40 x 40 m, from z = -10 m) to fill the whole view.
 std::shared_ptr<const Scene> wall_scene() {
   return std::make_shared<Scene>(load_scene_text(R"(
 drone: {position: [0, 0, 1]}
 objects:
-  - {name: w, type: wall, position: [4, 0, 0], yaw_deg: 90, size: [20, 20],
-     texture: {kind: noise, scale: 0.2}}
+  - {name: w, type: wall, position: [4, 0, -10], yaw_deg: 90, size: [40, 40],
+     texture: {kind: checker, scale: 4}}
 )",
                                                  "inline", ""));
 }
@@ -56,7 +57,7 @@ TEST(Renderer, DepthIsTheTrueDistanceAlongTheOpticalAxis) {
   for (int v = 0; v < 90; v += 11)
     for (int u = 0; u < 160; u += 13)
       EXPECT_NEAR(depth_at(depth, u, v), 4.0f, 1e-4f) << u << "," << v;
-  // a textured image: not one flat grey level
+  // the checker (0.5 m cells, 12 px at 4 m): its two colours, not one flat grey level
   int lo = 255, hi = 0;
   for (auto p : img.data) lo = std::min<int>(lo, p), hi = std::max<int>(hi, p);
   EXPECT_GT(hi - lo, 20);
