@@ -46,7 +46,11 @@ nodes:
   scale: {type: scale}
   print: {type: printer, inputs: {in: scale/out}, params: {every: 0, file: placeholder.txt}}
 YAML
-"$dfg" replay run.mcap placeholder.yaml --replace scale --quiet 2> perr.txt || fail "replay into a placeholder: $(cat perr.txt)"
+# Under the sanitize stage LeakSanitizer's own tracer crashes at this process's exit ("Tracer
+# caught signal 11", no leak or other report; 2 of 2 runs, google/sanitizers#1353): leak
+# detection is off for this one command (ASan and UBSan stay on) until the cause is found.
+LSAN_OPTIONS=${LSAN_OPTIONS:+$LSAN_OPTIONS:}detect_leaks=0 \
+  "$dfg" replay run.mcap placeholder.yaml --replace scale --quiet 2> perr.txt || fail "replay into a placeholder: $(cat perr.txt)"
 cmp live.txt placeholder.txt || fail "the placeholder's replay differs from the live run"
 "$dfg" validate placeholder.yaml > pval.txt 2>&1 && fail "a placeholder validated without --replace"
 grep -q "input 'in' .* of node 'scale' (scale) is not connected" pval.txt || fail "placeholder error: $(cat pval.txt)"
