@@ -19,11 +19,13 @@ if [ "${1:-}" = "--fix" ]; then
   exit 0
 fi
 bad=0
-for f in "${files[@]}"; do
-  if ! "$fmt" --dry-run -Werror "$f" >/dev/null 2>&1; then
-    echo "not formatted: $f (tools/check_format.sh --fix)"
-    bad=1
-  fi
+# one clang-format for all files (a process per file took 45 s): it names each violation
+# `file:line:col: error: code should be clang-formatted`
+unformatted=$({ "$fmt" --dry-run -Werror "${files[@]}" 2>&1 || true; } |
+              sed -n 's/^\([^:]*\):[0-9]*:[0-9]*: error: code should be clang-formatted.*/\1/p' | sort -u)
+for f in $unformatted; do
+  echo "not formatted: $f (tools/check_format.sh --fix)"
+  bad=1
 done
 long=$(awk 'length > 100 { print FILENAME ":" FNR ": " length " columns" }' "${files[@]}")
 if [ -n "$long" ]; then
