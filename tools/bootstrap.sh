@@ -43,6 +43,11 @@ install_packages() {  # install_packages [extra packages...]
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
 }
 
+# The sanitizer and fuzz builds are CI's, not a user's: line tables only (-g1) keep the stack
+# traces' function names and lines and halve their compile time (an ASan compile of the ball
+# pivoting mesher: 81 s with -g, 42 s with -g1, on the project's 2-core VM).
+SANITIZER_FLAGS=(-DCMAKE_C_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG")
+
 build() {  # build <dir> [cmake args...]
   local dir=$1; shift
   cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "$@"
@@ -81,8 +86,8 @@ case "$mode" in
   sanitize)
     install_packages
     # Benchmarks are not needed under the sanitizers; plugins and tests are built with them.
-    # Optimized (-O2 -g) so the vision tests on real images stay fast enough for CI.
-    build "${BUILD_DIR}-asan" -DDFG_SANITIZE=ON -DDFG_BUILD_BENCHMARKS=OFF
+    # Optimized (-O2) so the vision tests on real images stay fast enough for CI.
+    build "${BUILD_DIR}-asan" -DDFG_SANITIZE=ON -DDFG_BUILD_BENCHMARKS=OFF "${SANITIZER_FLAGS[@]}"
     echo "== running the unit and framework tests under AddressSanitizer + UBSan"
     # LeakSanitizer's own tracer (the helper that stops the world at exit to scan for leaks)
     # crashes now and then ("Tracer caught signal 11 ... LeakSanitizer has encountered a fatal
@@ -108,7 +113,7 @@ case "$mode" in
     install_packages "${FUZZ_PACKAGES[@]}"
     # Only what the fuzzers reach: the framework, DDS codecs, record, and the nodes they feed.
     cmake -S . -B "${BUILD_DIR}-fuzz" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-      -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DDFG_FUZZ=ON \
+      -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DDFG_FUZZ=ON "${SANITIZER_FLAGS[@]}" \
       -DDFG_BUILD_TESTS=OFF -DDFG_BUILD_BENCHMARKS=OFF \
       -DDFG_NODES="demo;drone_source;pose_integrator;key_image_gate;sift"
     cmake --build "${BUILD_DIR}-fuzz" -j "$JOBS" --target fuzz_all
@@ -119,7 +124,7 @@ case "$mode" in
     install_packages
     # The framework (executor), the DDS transport, the demo nodes and their tests only.
     cmake -S . -B "${BUILD_DIR}-tsan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDFG_TSAN=ON \
-      -DDFG_BUILD_BENCHMARKS=OFF -DDFG_NODES=demo
+      -DDFG_BUILD_BENCHMARKS=OFF -DDFG_NODES=demo "${SANITIZER_FLAGS[@]}"
     cmake --build "${BUILD_DIR}-tsan" -j "$JOBS" --target test_framework test_dds_codec \
       test_dds_transport dfg_cli dfg_ddstest dfg_demo dfg_bad_abi dfg_not_a_plugin
     # One test at a time: the multi-process DDS tests have timing expectations that the 5-15x
