@@ -24,6 +24,7 @@ add_library(dfg_dds SHARED
   src/endpoint.cpp
   src/service.cpp
   src/host_link.cpp
+  src/exposure.cpp
   src/step_clock.cpp
   src/inspect.cpp
   ${DFG_DDS_CODECS}

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <climits>
 #include <cstdlib>
 #include <string>
@@ -74,8 +75,32 @@ Catalog Catalog::from_search_path() {
   return c;
 }
 
+Catalog Catalog::on_demand(std::vector<std::string> folders) {
+  Catalog c;
+  c.searched_ = std::move(folders);
+  c.deferred_ = c.searched_;
+  return c;
+}
+
 void Catalog::load_folder(const std::string& dir) {
   searched_.push_back(dir);
+  load_folder_now(dir);
+}
+
+void Catalog::load_deferred() const {
+  if (deferred_.empty()) return;
+  std::vector<std::string> dirs;
+  dirs.swap(deferred_);
+  for (const auto& dir : dirs) load_folder_now(dir);
+}
+
+std::vector<std::string> Catalog::loaded_plugins() const {
+  std::vector<std::string> out;
+  for (const auto& lib : libraries_) out.push_back(lib->path);
+  return out;
+}
+
+void Catalog::load_folder_now(const std::string& dir) const {
   DIR* d = opendir(dir.c_str());
   if (!d) return;
   std::vector<std::string> files;
@@ -87,12 +112,16 @@ void Catalog::load_folder(const std::string& dir) {
   }
   closedir(d);
   std::sort(files.begin(), files.end());
-  for (const auto& f : files) load_plugin(f);
+  for (const auto& f : files) load_plugin_now(f);
 }
 
-bool Catalog::load_plugin(const std::string& path) {
+bool Catalog::load_plugin(const std::string& path) { return load_plugin_now(path); }
+
+bool Catalog::load_plugin_now(const std::string& path) const {
   for (const auto& lib : libraries_)
     if (lib->path == path) return true;
+  for (const auto& f : failures_)  // tried already (on demand: by name, then with its folder)
+    if (f.path == path) return false;
   // RTLD_LOCAL: plugins do not see each other's symbols (no node includes another node).
   void* h = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (!h) {
@@ -127,12 +156,14 @@ bool Catalog::load_plugin(const std::string& path) {
     libraries_.push_back(std::move(lib));
     return false;
   }
-  for (std::size_t i = 0; i < m->count; ++i) add(m->types[i], path);
+  for (std::size_t i = 0; i < m->count; ++i) add_now(m->types[i], path);
   libraries_.push_back(std::move(lib));
   return true;
 }
 
-void Catalog::add(const NodeTypeEntry& entry, const std::string& origin) {
+void Catalog::add(const NodeTypeEntry& entry, const std::string& origin) { add_now(entry, origin); }
+
+void Catalog::add_now(const NodeTypeEntry& entry, const std::string& origin) const {
   NodeType t;
   t.name = entry.name;
   t.plugin = origin;
@@ -162,8 +193,29 @@ void Catalog::add(const NodeTypeEntry& entry, const std::string& origin) {
   types_.emplace(t.name, std::move(t));
 }
 
+const NodeType* Catalog::find_loaded(const std::string& type) const {
+  auto it = types_.find(type);
+  return it == types_.end() ? nullptr : &it->second;
+}
+
 const NodeType* Catalog::find(const std::string& type) const {
   auto it = types_.find(type);
+  if (it != types_.end() || deferred_.empty()) return it == types_.end() ? nullptr : &it->second;
+  // On demand: the plugin named after the type first (only a plain name makes a file name).
+  const bool plain = !type.empty() && std::all_of(type.begin(), type.end(), [](char ch) {
+    return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_';
+  });
+  if (plain) {
+    for (const auto& dir : deferred_) {
+      const std::string path = dir + "/libdfg_" + type + ".so";
+      if (access(path.c_str(), F_OK) != 0) continue;
+      load_plugin_now(path);
+      it = types_.find(type);
+      if (it != types_.end()) return &it->second;
+    }
+  }
+  load_deferred();
+  it = types_.find(type);
   return it == types_.end() ? nullptr : &it->second;
 }
 
@@ -181,6 +233,7 @@ static std::size_t edit_distance(const std::string& a, const std::string& b) {
 }
 
 std::vector<std::string> Catalog::nearest(const std::string& type, std::size_t n) const {
+  load_deferred();
   std::vector<std::pair<std::size_t, std::string>> scored;
   for (const auto& [name, t] : types_) {
     std::size_t d = edit_distance(type, name);

@@ -100,6 +100,12 @@ struct RawClient {
   SourceLocation where;
 };
 
+struct RawExpose {
+  PortRef output;  // flat ids
+  SourceLocation where;
+  bool command_line = false;  // --expose (not the graph file's `expose:`)
+};
+
 // What a (sub)graph file exposes to the file that includes it.
 struct Scope {
   std::map<std::string, std::vector<PortRef>> exported_inputs;
@@ -830,6 +836,16 @@ class Loader {
         }
       }
     }
+    // Outputs exposed on DDS (any file; a subgraph's output may be named through its include).
+    if (root["expose"] && root["expose"].IsSequence()) {
+      for (const auto& x : root["expose"]) {
+        RawExpose r;
+        r.where = at(file, x.Mark());
+        bool ok = false;
+        r.output = resolve(x.Scalar(), r.where, ok);
+        if (ok) expose_.push_back(r);
+      }
+    }
     // Exports (subgraph files).
     if (root["inputs"]) {
       for (const auto& kv : root["inputs"]) {
@@ -972,7 +988,23 @@ class Loader {
   // --- contract checks --------------------------------------------------------------------
   void check_contracts(GraphSpec& g) {
     std::map<std::string, const NodeType*> types;
+    std::map<std::string, const RawNode*> remote;  // LoadOptions::host: other hosts' nodes
     for (auto& raw : nodes_) {
+      if (!options_.host.empty() && raw.host != options_.host) {
+        // Only named here: its host loads and checks it (LoadOptions::host).
+        remote[raw.id] = &raw;
+        NodeSpec spec;
+        spec.id = raw.id;
+        spec.type = raw.type;
+        spec.host = raw.host;
+        spec.params = Params(raw.params);
+        spec.latency = raw.latency;
+        spec.on_error = raw.on_error.value_or(default_policy_);
+        spec.watchdog = raw.watchdog;
+        spec.where = raw.where;
+        g.nodes.push_back(std::move(spec));
+        continue;
+      }
       const NodeType* t = catalog_.find(raw.type);
       if (!t) {
         std::string msg = "node '" + raw.id + "': unknown node type '" + raw.type + "'";
@@ -1021,6 +1053,11 @@ class Loader {
         error(e.where, "'" + ref + "': no node '" + e.from.node + "'");
         continue;
       }
+      if (remote.count(e.from.node) || remote.count(e.to.node)) {
+        crossing_edge(e, from_t == types.end() ? nullptr : from_t->second,
+                      to_t == types.end() ? nullptr : to_t->second, remote, producers, g);
+        continue;
+      }
       if (from_t == types.end() || to_t == types.end()) {  // unknown type reported already
         if (to_t != types.end() && to_t->second->contract.find_input(e.to.port))
           ++producers[{e.to.node, e.to.port}];
@@ -1059,18 +1096,7 @@ class Loader {
                            "' emits " + out->type);
         continue;
       }
-      EdgeSpec spec;
-      spec.from_node = e.from.node;
-      spec.from_port = e.from.port;
-      spec.to_node = e.to.node;
-      spec.to_port = e.to.port;
-      spec.type = out->type;
-      spec.queue = in->queue;
-      if (e.queue) spec.queue.depth = *e.queue;
-      if (e.policy) spec.queue.policy = *e.policy;
-      spec.deadline = e.deadline;
-      spec.where = e.where;
-      g.edges.push_back(spec);
+      g.edges.push_back(edge_spec(e, out->type, in->queue));
     }
     // Required inputs left unconnected.
     for (const auto& raw : nodes_) {
@@ -1090,6 +1116,11 @@ class Loader {
     for (const auto& c : clients_) {
       auto ct = types.find(c.client.node);
       auto st = types.find(c.server.node);
+      if (remote.count(c.client.node) || remote.count(c.server.node)) {
+        crossing_client(c, ct == types.end() ? nullptr : ct->second,
+                        st == types.end() ? nullptr : st->second, wired, g);
+        continue;
+      }
       if (ct == types.end() || st == types.end()) continue;
       const ServiceSpec* client = ct->second->contract.find_client(c.client.port);
       const std::string ref = c.server.node + "/" + c.server.port;
@@ -1128,7 +1159,149 @@ class Loader {
                            service->reply_type);
         continue;
       }
-      g.clients.push_back({c.client.node, c.client.port, c.server.node, c.server.port, c.where});
+      g.clients.push_back({c.client.node, c.client.port, c.server.node, c.server.port,
+                           client->request_type, client->reply_type, c.where});
+    }
+    check_expose(types, remote, g);
+  }
+
+  EdgeSpec edge_spec(const RawEdge& e, const std::string& type, const QueueSettings& queue) const {
+    EdgeSpec spec;
+    spec.from_node = e.from.node;
+    spec.from_port = e.from.port;
+    spec.to_node = e.to.node;
+    spec.to_port = e.to.port;
+    spec.type = type;
+    spec.queue = queue;
+    if (e.queue) spec.queue.depth = *e.queue;
+    if (e.policy) spec.queue.policy = *e.policy;
+    spec.deadline = e.deadline;
+    spec.where = e.where;
+    return spec;
+  }
+
+  // LoadOptions::host: an edge with at least one end on another host. This host's end is checked
+  // and gives the edge its type (and, for an input here, its queue); the other end is its own
+  // host's to check. Between two other hosts nothing is known: the edge keeps an empty type and
+  // the queue the graph file gives (the step clock and the topic names need only the ends).
+  template <class Remote, class Producers>
+  void crossing_edge(const RawEdge& e, const NodeType* from_t, const NodeType* to_t,
+                     const Remote& remote, Producers& producers, GraphSpec& g) {
+    const std::string ref = e.from.node + "/" + e.from.port;
+    if (!from_t && !remote.count(e.from.node)) return;  // unknown type here, reported already
+    if (!to_t && !remote.count(e.to.node)) return;
+    if (from_t) {
+      const PortSpec* out = from_t->contract.find_output(e.from.port);
+      if (!out) {
+        error(e.where, "node '" + e.from.node + "' (" + from_t->name + ") has no output '" +
+                           e.from.port + "'; its outputs are: " +
+                           port_names(from_t->contract.outputs()));
+        return;
+      }
+      g.edges.push_back(edge_spec(e, out->type, QueueSettings{}));
+      return;
+    }
+    if (to_t) {
+      const PortSpec* in = to_t->contract.find_input(e.to.port);
+      if (!in) {
+        error(e.where, "node '" + e.to.node + "' (" + to_t->name + ") has no input '" + e.to.port +
+                           "'; its inputs are: " + port_names(to_t->contract.inputs()));
+        return;
+      }
+      if (++producers[{e.to.node, e.to.port}] > 1) {
+        error(e.where, "input '" + e.to.port + "' of node '" + e.to.node +
+                           "' has more than one producer ('" + ref +
+                           "' is the second); merge them in a node instead");
+        return;
+      }
+      g.edges.push_back(edge_spec(e, in->type, in->queue));
+      return;
+    }
+    g.edges.push_back(edge_spec(e, "", QueueSettings{}));
+  }
+
+  // LoadOptions::host: a client binding with an end on another host; this host's end is checked.
+  template <class Wired>
+  void crossing_client(const RawClient& c, const NodeType* ct, const NodeType* st, Wired& wired,
+                       GraphSpec& g) {
+    ClientBinding b{c.client.node, c.client.port, c.server.node, c.server.port, "", "", c.where};
+    if (ct) {
+      const ServiceSpec* client = ct->contract.find_client(c.client.port);
+      if (!client) {
+        error(c.where, "node '" + c.client.node + "' (" + ct->name + ") has no client port '" +
+                           c.client.port +
+                           "'; its clients are: " + port_names(ct->contract.clients()));
+        return;
+      }
+      if (!wired.insert({c.client.node, c.client.port}).second) {
+        error(c.where,
+              "client '" + c.client.port + "' of node '" + c.client.node + "' is wired twice");
+        return;
+      }
+      b.request_type = client->request_type;
+      b.reply_type = client->reply_type;
+    } else if (st) {
+      const ServiceSpec* service = st->contract.find_service(c.server.port);
+      if (!service) {
+        error(c.where, "client '" + c.client.port + "' of node '" + c.client.node +
+                           "' is wired to '" + c.server.node + "/" + c.server.port +
+                           "', which is not a service; services of '" + c.server.node + "' (" +
+                           st->name + "): " + port_names(st->contract.services()));
+        return;
+      }
+      b.request_type = service->request_type;
+      b.reply_type = service->reply_type;
+    }
+    g.clients.push_back(b);
+  }
+
+  // `expose:` of the graph files and LoadOptions::expose (--expose): outputs of known nodes, each
+  // once. Another host's output stays in the list with an empty type (that host exposes it);
+  // named on this host's command line it is an error, since this process cannot publish it.
+  template <class Types, class Remote>
+  void check_expose(const Types& types, const Remote& remote, GraphSpec& g) {
+    std::vector<RawExpose> all = expose_;
+    for (const auto& ref : options_.expose) {
+      RawExpose r;
+      r.where = {"<command line>", 0, 0};
+      r.command_line = true;
+      if (ref.find('/') == std::string::npos) {
+        error(r.where, "--expose '" + ref + "': name an output as node/port");
+        continue;
+      }
+      r.output = split_ref(ref);
+      if (!flat_ids_.count(r.output.node)) {
+        error(r.where, "--expose '" + ref + "': no node '" + r.output.node + "' in the graph" +
+                           nearest_node(r.output.node, flat_ids_));
+        continue;
+      }
+      all.push_back(r);
+    }
+    std::set<std::pair<std::string, std::string>> seen;
+    for (const auto& r : all) {
+      const std::string ref = r.output.node + "/" + r.output.port;
+      const std::string what = r.command_line ? "--expose '" + ref + "'" : "expose '" + ref + "'";
+      auto rn = remote.find(r.output.node);
+      if (rn != remote.end()) {
+        if (r.command_line)
+          error(r.where, what + ": node '" + r.output.node + "' runs on host '" +
+                             rn->second->host + "', not on '" + options_.host +
+                             "' (expose it in that host's process)");
+        else if (seen.insert({r.output.node, r.output.port}).second)
+          g.expose.push_back({r.output.node, r.output.port, "", r.where});
+        continue;
+      }
+      auto t = types.find(r.output.node);
+      if (t == types.end()) continue;  // unknown type, reported already
+      const PortSpec* out = t->second->contract.find_output(r.output.port);
+      if (!out) {
+        error(r.where, what + ": node '" + r.output.node + "' (" + t->second->name +
+                           ") has no output '" + r.output.port + "'; its outputs are: " +
+                           port_names(t->second->contract.outputs()));
+        continue;
+      }
+      if (seen.insert({r.output.node, r.output.port}).second)
+        g.expose.push_back({r.output.node, r.output.port, out->type, r.where});
     }
   }
 
@@ -1147,6 +1320,7 @@ class Loader {
   std::vector<RawNode> nodes_;
   std::vector<RawEdge> edges_;
   std::vector<RawClient> clients_;
+  std::vector<RawExpose> expose_;
   std::set<std::string> flat_ids_;
   std::set<std::pair<std::string, std::string>> unresolved_inputs_;  // node, input
 };

@@ -52,6 +52,13 @@ set_tests_properties(dds_netns PROPERTIES LABELS "dds;netns" TIMEOUT 240 SKIP_RE
 add_test(NAME dds_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:dfg_cli> ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(dds_cli PROPERTIES LABELS "dds;cli" TIMEOUT 120 ENVIRONMENT "${DFG_DDS_TEST_ENV}")
 
+# Inspection of host-local outputs (--expose, expose:); a host loads its own nodes' plugins only.
+add_test(NAME dds_expose COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expose_test.sh $<TARGET_FILE:dfg_cli>)
+set_tests_properties(dds_expose PROPERTIES LABELS "dds;cli" TIMEOUT 120 ENVIRONMENT "${DFG_DDS_TEST_ENV}")
+add_test(NAME dds_host_plugins COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/host_plugins_test.sh $<TARGET_FILE:dfg_cli>
+         $<TARGET_FILE:dfg_demo>)
+set_tests_properties(dds_host_plugins PROPERTIES LABELS "dds;cli" TIMEOUT 120 ENVIRONMENT "${DFG_DDS_TEST_ENV}")
+
 if(DFG_BUILD_BENCHMARKS)
   add_executable(bench_dds bench/dds_bench.cpp)
   target_link_libraries(bench_dds PRIVATE dfg::dds benchmark::benchmark)

@@ -412,3 +412,111 @@ TEST(GraphValidation, ReportsEveryErrorSortedByLine) {
   EXPECT_LT(d[0].where.line, d[1].where.line);
   EXPECT_LT(d[1].where.line, d[2].where.line);
 }
+
+// `dfg run --host ground` needs the plugins of the ground's nodes only: the other hosts' nodes
+// are named, not looked up, and an edge that crosses takes its type from this host's end.
+TEST(GraphValidation, AHostChecksItsOwnNodesAndItsEndOfEachCrossingEdge) {
+  const std::string text =
+      "graph: t\nhosts: {drone: {}, ground: {}}\nnodes:\n"
+      "  c: {type: counter, host: drone}\n"
+      "  alarm: {type: obstacle_alarm, host: drone, params: {range: x}, inputs: {in: c/out}}\n"
+      "  p: {type: printer, host: ground, inputs: {in: alarm/alarm}}\n"
+      "  m: {type: monitor, host: ground, clients: {total: acc/total}}\n"
+      "  acc: {type: accumulator, host: drone, inputs: {in: c/out}}\n";
+  // The whole graph (dfg check, dfg launch): every node's type is needed.
+  expect_error(errors_of(text), 5, 17, "unknown node type 'obstacle_alarm'");
+  dfg::LoadOptions o;
+  o.host = "ground";
+  auto g = dfg::load_graph_text(text, "g.yaml", catalog(), o);
+  EXPECT_EQ(g.nodes.size(), 5u);
+  const auto* alarm = g.find("alarm");
+  ASSERT_TRUE(alarm);
+  EXPECT_EQ(alarm->params.value("range").as_string(), "x") << "as written, unchecked";
+  int crossing = 0, remote = 0;
+  for (const auto& e : g.edges) {
+    if (e.to_node == "p") {
+      ++crossing;
+      EXPECT_EQ(e.type, "dfg.msg.Scalar") << "the type of the printer's input, on this host";
+    } else {
+      ++remote;
+      EXPECT_EQ(e.type, "") << e.from_node << " -> " << e.to_node << ": both ends elsewhere";
+    }
+  }
+  EXPECT_EQ(crossing, 1);
+  EXPECT_EQ(remote, 2);
+  ASSERT_EQ(g.clients.size(), 1u);
+  EXPECT_EQ(g.clients[0].request_type, "dfg.msg.Scalar") << "from the monitor's client port";
+  EXPECT_EQ(g.clients[0].reply_type, "dfg.msg.Scalar");
+  // The drone runs obstacle_alarm: there its type must be known.
+  o.host = "drone";
+  try {
+    dfg::load_graph_text(text, "g.yaml", catalog(), o);
+    ADD_FAILURE() << "the drone loaded a node type it does not have";
+  } catch (const GraphError& e) {
+    expect_error(e.diagnostics(), 5, 17, "unknown node type 'obstacle_alarm'");
+  }
+  // This host's end of a crossing edge and of a crossing client is still checked.
+  o.host = "ground";
+  std::string wrong = text;
+  wrong.replace(wrong.find("{in: alarm/alarm}"), 17, "{inn: alarm/alarm}");
+  wrong.replace(wrong.find("{total: acc/total}"), 18, "{totl: acc/total}");
+  try {
+    dfg::load_graph_text(wrong, "g.yaml", catalog(), o);
+    ADD_FAILURE() << "a wrong input name on this host's end was accepted";
+  } catch (const GraphError& e) {
+    expect_error(e.diagnostics(), 6, 50,
+                 "node 'p' (printer) has no input 'inn'; its inputs are: in");
+    expect_error(e.diagnostics(), 7, 52, "node 'm' (monitor) has no client port 'totl'");
+  }
+}
+
+TEST(GraphValidation, ExposedOutputsAreCheckedAndNamedThroughSubgraphs) {
+  const std::string dir = DFG_TEST_GRAPHS;
+  const std::string text =
+      "graph: t\nexpose: [c/out, twice/out, c/out]\nnodes:\n"
+      "  c: {type: counter, params: {count: 3}}\n"
+      "  twice:\n    include: scale_stage.yaml\n    inputs: {in: c/out}\n"
+      "  p: {type: printer, inputs: {in: twice/out}}\n";
+  dfg::LoadOptions o;
+  o.expose = {"p/nothing_here", "c/out"};
+  try {
+    dfg::load_graph_text(text, dir + "/t.yaml", catalog(), o);
+    ADD_FAILURE() << "an exposed output that does not exist was accepted";
+  } catch (const GraphError& e) {
+    ASSERT_EQ(e.diagnostics().size(), 1u) << e.diagnostics()[0].str();
+    EXPECT_EQ(e.diagnostics()[0].str(),
+              "<command line>: --expose 'p/nothing_here': node 'p' (printer) has no output "
+              "'nothing_here'; its outputs are: (none)");
+  }
+  o.expose = {"c/out"};
+  auto g = dfg::load_graph_text(text, dir + "/t.yaml", catalog(), o);
+  ASSERT_EQ(g.expose.size(), 2u) << "each output once";
+  EXPECT_EQ(g.expose[0].node + "/" + g.expose[0].port, "c/out");
+  EXPECT_EQ(g.expose[0].type, "dfg.msg.Scalar");
+  EXPECT_EQ(g.expose[0].where.line, 2);
+  EXPECT_EQ(g.expose[1].node + "/" + g.expose[1].port, "twice.scale/out")
+      << "a subgraph's exported output, by its include";
+  auto d = errors_of("graph: t\nexpose: [c/nope, x/out]\nnodes:\n  c: {type: counter}\n");
+  expect_error(d, 2, 10, "expose 'c/nope': node 'c' (counter) has no output 'nope'");
+  expect_error(d, 2, 18, "'x/out' names node 'x', which is not in the graph");
+  auto e = errors_of("graph: t\nexpose: c/out\nnodes:\n  c: {type: counter}\n");
+  expect_error(e, 2, 9, "'expose'");
+  // Under --host, another host's output on the command line cannot be published here.
+  dfg::LoadOptions h;
+  h.host = "ground";
+  h.expose = {"c/out"};
+  try {
+    dfg::load_graph_text(
+        "graph: t\nhosts: {drone: {}, ground: {}}\nnodes:\n  c: {type: counter, host: drone}\n"
+        "  p: {type: printer, host: ground, inputs: {in: c/out}}\n",
+        "g.yaml", catalog(), h);
+    ADD_FAILURE() << "--expose of another host's output was accepted";
+  } catch (const GraphError& ex) {
+    ASSERT_EQ(ex.diagnostics().size(), 1u);
+    EXPECT_NE(ex.diagnostics()[0].message.find(
+                  "node 'c' runs on host 'drone', not on 'ground' (expose it in that host's "
+                  "process)"),
+              std::string::npos)
+        << ex.diagnostics()[0].str();
+  }
+}

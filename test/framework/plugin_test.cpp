@@ -1,5 +1,8 @@
 // Plugin loading failures are recorded with a reason, never thrown, and validation names them.
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
 
 #include "dfg/graph.hpp"
 #include "dfg/plugin.hpp"
@@ -52,4 +55,41 @@ TEST(Plugins, ValidationOfAnUnknownTypeNamesThePluginsThatFailed) {
               std::string::npos)
         << m;
   }
+}
+
+// On demand, a type is looked up in the plugin named after it before any other is loaded: a
+// host loads the code of its own nodes only. The folder holds the demo plugin under the name
+// of one of its types and a file that is no plugin at all.
+TEST(Plugins, OnDemandLoadsThePluginNamedAfterTheTypeAndNoOther) {
+  const auto all = dfg::Catalog::from_search_path();
+  const auto* demo = all.find("printer");
+  ASSERT_TRUE(demo);
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("dfg_on_demand_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  fs::copy_file(demo->plugin, dir / "libdfg_printer.so", fs::copy_options::overwrite_existing);
+  fs::copy_file(std::string(DFG_TEST_PLUGIN_DIR) + "/libdfg_garbage.so", dir / "libdfg_a.so",
+                fs::copy_options::overwrite_existing);
+  {
+    auto c = dfg::Catalog::on_demand({dir.string()});
+    EXPECT_TRUE(c.loaded_plugins().empty()) << "nothing is loaded before a lookup";
+    ASSERT_TRUE(c.find("printer"));
+    EXPECT_EQ(c.loaded_plugins(), std::vector<std::string>{(dir / "libdfg_printer.so").string()});
+    EXPECT_TRUE(c.find("scale")) << "the other types of a loaded plugin are known at once";
+    EXPECT_EQ(c.loaded_plugins().size(), 1u);
+    EXPECT_TRUE(c.find_loaded("counter"));
+    EXPECT_FALSE(c.find_loaded("no_such_type"));
+    EXPECT_EQ(c.loaded_plugins().size(), 1u);
+    // A type no file is named after: every plugin is tried, and the failures are known.
+    EXPECT_FALSE(c.find("no_such_type"));
+    EXPECT_EQ(c.loaded_plugins().size(), 1u);
+    EXPECT_TRUE(failure_for(c, "libdfg_a.so"));
+  }
+  {
+    auto c = dfg::Catalog::on_demand({dir.string()});
+    EXPECT_FALSE(c.types().empty()) << "types() loads every plugin";
+    EXPECT_TRUE(failure_for(c, "libdfg_a.so"));
+  }
+  std::error_code ec;
+  fs::remove_all(dir, ec);
 }

@@ -125,10 +125,15 @@ void print_type_json(const NodeType& t, bool last) {
 
 bool load_graph_file(const std::string& path, const std::vector<std::string>& set,
                      const Catalog& catalog, GraphSpec& out) {
+  LoadOptions o;
+  o.overrides = set;
+  return load_graph_file(path, o, catalog, out);
+}
+
+bool load_graph_file(const std::string& path, const LoadOptions& options, const Catalog& catalog,
+                     GraphSpec& out) {
   try {
-    LoadOptions o;
-    o.overrides = set;
-    out = load_graph(path, catalog, o);
+    out = load_graph(path, catalog, options);
     return true;
   } catch (const GraphError& e) {
     for (const auto& d : e.diagnostics()) std::fprintf(stderr, "%s\n", d.str().c_str());
@@ -179,11 +184,19 @@ int cmd_nodes(const std::string& type, bool json) {
   return 0;
 }
 
-int cmd_validate(const std::string& graph, const std::vector<std::string>& set) {
-  Catalog catalog = Catalog::from_search_path();
+int cmd_validate(const std::string& graph, const std::vector<std::string>& set,
+                 const std::string& host) {
+  Catalog catalog = host.empty() ? Catalog::from_search_path() : Catalog::on_demand();
   GraphSpec g;
-  if (!load_graph_file(graph, set, catalog, g)) return 1;
-  print_failures(catalog);
+  LoadOptions o;
+  o.overrides = set;
+  o.host = host;
+  if (!load_graph_file(graph, o, catalog, g)) return 1;
+  if (host.empty()) print_failures(catalog);  // on demand, only what it opened is known
+  if (!host.empty() && !g.hosts.count(host)) {
+    std::fprintf(stderr, "%s declares no host '%s'\n", graph.c_str(), host.c_str());
+    return 1;
+  }
 #ifdef DFG_HAVE_DDS
   // The hosts' DDS settings too: a missing security file is reported here, with its line.
   try {

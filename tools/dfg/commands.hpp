@@ -6,6 +6,7 @@
 namespace dfg {
 class Catalog;
 struct GraphSpec;
+struct LoadOptions;
 }  // namespace dfg
 
 namespace dfg::cli {
@@ -24,6 +25,7 @@ struct RunArgs {
   std::string record_compression = "zstd";  // or "none"
   std::string metrics;       // write the metrics as JSON into this file at exit ("": none)
   double metrics_every = 2;  // and every so many seconds during the run (<= 0: only at exit)
+  std::vector<std::string> expose;  // node/port outputs published on DDS for `dfg topic`
 };
 
 struct LaunchArgs {
@@ -58,9 +60,14 @@ struct TopicArgs {
 /// returns false when it has errors.
 bool load_graph_file(const std::string& path, const std::vector<std::string>& set,
                      const Catalog& catalog, GraphSpec& out);
+/// The same with every load option (`dfg run`: --host, --expose).
+bool load_graph_file(const std::string& path, const LoadOptions& options, const Catalog& catalog,
+                     GraphSpec& out);
 
 int cmd_nodes(const std::string& type, bool json);
-int cmd_validate(const std::string& graph, const std::vector<std::string>& set);
+/// `host` non-empty: what that host runs only (LoadOptions::host), with on-demand plugins.
+int cmd_validate(const std::string& graph, const std::vector<std::string>& set,
+                 const std::string& host = "");
 int cmd_graph(const std::string& graph, const std::string& format,
               const std::vector<std::string>& set);
 int cmd_run(const RunArgs& args);

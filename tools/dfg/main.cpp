@@ -26,6 +26,10 @@ int main(int argc, char** argv) {
       app.add_subcommand("validate", "check a graph file; prints every error as file:line:col");
   validate->add_option("graph", graph, "graph file")->required();
   validate->add_option("--set", set, "override a parameter: node.param=value (repeatable)");
+  std::string validate_host;
+  validate->add_option("--host", validate_host,
+                       "only what this host runs: its nodes, and its end of the edges that cross "
+                       "to it (the other hosts' plugins need not be installed)");
 
   auto* draw = app.add_subcommand("graph", "print the wiring with port types");
   draw->add_option("graph", graph, "graph file")->required();
@@ -55,6 +59,10 @@ int main(int argc, char** argv) {
                    "write the metrics (per node and port, counters, the outcome) as JSON into this "
                    "file at exit, and every --metrics-every seconds during the run (replaced "
                    "atomically: a killed run leaves its last complete figures)");
+  runc->add_option("--expose", run.expose,
+                   "publish these outputs (node/port,...) on DDS for `dfg topic echo|hz`, as the "
+                   "graph file's expose: does (only edges that cross hosts are on DDS otherwise)")
+      ->delimiter(',');
   runc->add_option("--metrics-every", run.metrics_every,
                    "seconds between two writes of --metrics during the run (default 2; 0: only "
                    "at exit)");
@@ -89,7 +97,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"wall", "deterministic"}));
 
   dfg::cli::TopicArgs topic;
-  auto* topicc = app.add_subcommand("topic", "look at the DDS topics of a running split graph");
+  auto* topicc = app.add_subcommand(
+      "topic", "look at the DDS topics of a running graph (crossing edges, exposed outputs)");
   topicc->require_subcommand(1);
   auto* tlist = topicc->add_subcommand("list", "topics with their types, writers and readers");
   auto* techo = topicc->add_subcommand("echo", "print the samples of one topic");
@@ -123,7 +132,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   if (int rc = dfg::cli::run_record_commands(); rc >= 0) return rc;
   if (*nodes) return dfg::cli::cmd_nodes(type, json);
-  if (*validate) return dfg::cli::cmd_validate(graph, set);
+  if (*validate) return dfg::cli::cmd_validate(graph, set, validate_host);
   if (*draw) return dfg::cli::cmd_graph(graph, format, set);
   if (*runc) return dfg::cli::cmd_run(run);
   if (*launchc) return dfg::cli::cmd_launch(launch, argv[0]);

@@ -25,6 +25,7 @@
 // The optional parts of a run, each compiled in only when dfg was built with it: every
 // #ifdef of `dfg run` is in this block.
 #ifdef DFG_HAVE_DDS
+#include "dfg/dds/exposure.hpp"
 #include "dfg/dds/host_link.hpp"
 #endif
 #ifdef DFG_HAVE_RECORD
@@ -57,12 +58,17 @@ class RunExtensions {
       link_ = std::make_unique<dds::HostLink>(g, catalog, args.host, lo);
       o.step_clock = link_->step_clock();  // nullptr unless lockstep and crossing
     }
+    if (!g.expose.empty()) exposure_ = std::make_unique<dds::Exposure>(g, args.host, sink);
 #else
     (void)sink;
     if (!args.host.empty())
       throw std::runtime_error(
           "--host needs the DDS transport, which this dfg was built without (install "
           "cyclonedds-dev and cyclonedds-tools, then rebuild)");
+    if (!g.expose.empty())
+      throw std::runtime_error(
+          "exposing outputs (--expose, the graph's expose:) needs the DDS transport, which this "
+          "dfg was built without (install cyclonedds-dev and cyclonedds-tools, then rebuild)");
 #endif
 #ifdef DFG_HAVE_RECORD
     if (!args.record.empty()) {
@@ -95,6 +101,7 @@ class RunExtensions {
   /// The DDS entities; waits for the peers (interrupt() ends the wait).
   void attach_link(Executor& ex) {
 #ifdef DFG_HAVE_DDS
+    if (exposure_) exposure_->attach(ex);
     if (link_) link_->attach(ex);
 #else
     (void)ex;
@@ -111,6 +118,7 @@ class RunExtensions {
   void close(const RunResult& r, const RunArgs& args) {
 #ifdef DFG_HAVE_DDS
     if (link_) link_->close();
+    if (exposure_) exposure_->close();
 #endif
 #ifdef DFG_HAVE_RECORD
     if (recording_) {
@@ -130,6 +138,7 @@ class RunExtensions {
  private:
 #ifdef DFG_HAVE_DDS
   std::unique_ptr<dds::HostLink> link_;
+  std::unique_ptr<dds::Exposure> exposure_;
 #endif
 #ifdef DFG_HAVE_RECORD
   std::unique_ptr<record::Recording> recording_;
@@ -294,9 +303,15 @@ int cmd_run(const RunArgs& args) {
   tune_process_allocator();
   const sigset_t signals = block_stop_signals();
 
-  Catalog catalog = Catalog::from_search_path();
+  // On demand: a host loads the plugins of its own nodes only (Catalog::on_demand), and the
+  // loader checks the other hosts' nodes only where their edges cross to this one.
+  Catalog catalog = Catalog::on_demand();
   GraphSpec g;
-  if (!load_graph_file(args.graph, args.set, catalog, g)) return 1;
+  LoadOptions lo;
+  lo.overrides = args.set;
+  lo.expose = args.expose;
+  lo.host = args.host;
+  if (!load_graph_file(args.graph, lo, catalog, g)) return 1;
   std::unique_ptr<MetricsFile> metrics;
   try {
     if (!args.metrics.empty()) metrics = std::make_unique<MetricsFile>(args.metrics);

@@ -335,10 +335,7 @@ HostLink::HostLink(GraphSpec& graph, Catalog& catalog, const std::string& host, 
     I.crosses = true;
     if (sv->host == host) I.remote_inputs = true;
     peer_domain(cl->host == host ? sv->host : cl->host, c.where);
-    const NodeType* t = catalog.find(cl->type);
-    const ServiceSpec* s = t ? t->contract.find_client(c.client_port) : nullptr;
-    if (!s) continue;  // the loader checked it
-    for (const auto& ty : {s->request_type, s->reply_type})
+    for (const auto& ty : {c.request_type, c.reply_type})
       if (!find_codec(ty))
         throw std::invalid_argument(where(c.where) + "service " + c.server_node + "/" + c.service +
                                     " crosses hosts but " + ty + " has no DDS codec");
@@ -351,11 +348,11 @@ HostLink::HostLink(GraphSpec& graph, Catalog& catalog, const std::string& host, 
   I.lockstep = I.lockstep && I.crosses;  // a host on its own needs no common clock
 
   // The bookkeeping node.
-  if (!catalog.find(kSourceType))
+  if (!catalog.find_loaded(kSourceType))
     catalog.add(NodeTypeEntry{kSourceType, &LinkNode::declare_source,
                               &::dfg::detail::construct_node<LinkNode>},
                 "dfg_dds");
-  if (!catalog.find(kPassiveType))
+  if (!catalog.find_loaded(kPassiveType))
     catalog.add(NodeTypeEntry{kPassiveType, &LinkNode::declare_passive,
                               &::dfg::detail::construct_node<LinkNode>},
                 "dfg_dds");
@@ -537,12 +534,9 @@ void HostLink::Impl::add_services(Executor& ex, DdsStepClock* clock) {
   for (const auto& c : g.clients) {
     bool client_here = local(c.client_node), server_here = local(c.server_node);
     if (client_here == server_here) continue;
-    const NodeSpec* cl = g.find(c.client_node);
-    const NodeType* t = catalog->find(cl->type);
-    const ServiceSpec* s = t ? t->contract.find_client(c.client_port) : nullptr;
-    if (!s) continue;
-    const Codec& req = *find_codec(s->request_type);
-    const Codec& rep = *find_codec(s->reply_type);
+    // The binding's types: the loader took them from this host's end (LoadOptions::host).
+    const Codec& req = *find_codec(c.request_type);
+    const Codec& rep = *find_codec(c.reply_type);
     std::string topic = service_topic(c.server_node, c.service, "request");
     if (client_here) {
       auto client = std::make_unique<ServiceClient>(*participant, c.server_node, c.service, req,
@@ -557,7 +551,7 @@ void HostLink::Impl::add_services(Executor& ex, DdsStepClock* clock) {
                             lockstep ? std::max<Nanos>(timeout, from_seconds(90)) : timeout);
           });
       endpoints.push_back({LinkEndpoint::Kind::kClient, topic,
-                           s->request_type + " -> " + s->reply_type,
+                           c.request_type + " -> " + c.reply_type,
                            c.server_node + "/" + c.service, true});
       clients.push_back(std::move(client));
     } else if (served.insert({c.server_node, c.service}).second) {
@@ -573,7 +567,7 @@ void HostLink::Impl::add_services(Executor& ex, DdsStepClock* clock) {
           },
           stats.get(), /*paused=*/true);
       endpoints.push_back({LinkEndpoint::Kind::kServer, topic,
-                           s->request_type + " -> " + s->reply_type,
+                           c.request_type + " -> " + c.reply_type,
                            c.client_node + "/" + c.client_port, true});
       servers.push_back(std::move(server));
     }

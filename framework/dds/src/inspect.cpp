@@ -130,7 +130,10 @@ const Codec* find_topic_codec(Observer& obs, const std::string& topic, const Wat
     }
     if (std::chrono::duration<double>(Clock::now() - t0).count() >= o.discovery ||
         (o.stop && o.stop->load())) {
-      std::fprintf(out, "no writer of topic '%s' found within %.1f s (see `dfg topic list`)\n",
+      std::fprintf(out,
+                   "no writer of topic '%s' found within %.1f s (see `dfg topic list`); only the "
+                   "edges that cross hosts and the outputs exposed with `dfg run --expose "
+                   "node/port` or the graph's `expose:` are on DDS\n",
                    topic.c_str(), o.discovery);
       return nullptr;
     }

@@ -58,7 +58,9 @@ struct NodeSpec {
   std::string id;  ///< unique; nodes of a subgraph get "<include id>.<id>"
   std::string type;
   std::string host;  ///< "" when the graph declares no hosts
-  Params params;     ///< resolved: defaults filled in, every value checked
+  /// Resolved: defaults filled in, every value checked (another host's node under
+  /// LoadOptions::host: as written, unchecked).
+  Params params;
   LatencyModel latency;
   ErrorPolicy on_error = ErrorPolicy::kStop;
   /// Graph file `watchdog: S`: a callback (process) running longer than this (wall time) is
@@ -76,9 +78,19 @@ struct EdgeSpec {
   SourceLocation where;
 };
 
+/// An output published on DDS for inspection (`dfg topic echo|hz`) although it need not cross
+/// hosts: the graph file's `expose:` and `dfg run --expose`.
+struct ExposedOutput {
+  std::string node, port;
+  std::string type;  ///< message type name
+  SourceLocation where;
+};
+
 struct ClientBinding {
   std::string client_node, client_port;
   std::string server_node, service;
+  /// The service's message types ("" only between two other hosts under LoadOptions::host).
+  std::string request_type, reply_type;
   SourceLocation where;
 };
 
@@ -93,6 +105,7 @@ struct GraphSpec {
   std::vector<NodeSpec> nodes;
   std::vector<EdgeSpec> edges;
   std::vector<ClientBinding> clients;
+  std::vector<ExposedOutput> expose;  ///< each output once, in the order given
   ClockKind clock = ClockKind::kWall;
   ErrorPolicy on_error = ErrorPolicy::kStop;
   std::optional<double> duration;  ///< seconds, from the file (the command line may override)
@@ -108,6 +121,16 @@ struct LoadOptions {
   /// may stay unwired and their parameters are not checked, so that a placeholder such as
   /// `camera: {type: drone_source}` validates; everything else is checked as usual.
   std::vector<std::string> replaced;
+  /// Outputs to expose (`dfg run --expose`), "node/port" with flat node ids, added to the graph
+  /// file's `expose:` list and checked as it is.
+  std::vector<std::string> expose;
+  /// Load the part of the graph that host `host` runs (`dfg run --host`): the nodes of other
+  /// hosts are only named, their types are not looked up in the catalog (so a host needs the
+  /// plugins of its own nodes only, and loads no others) and their parameters are not checked;
+  /// an edge that crosses to or from this host takes its type and queue from this host's end,
+  /// the other host checks its own end. Edges between two other hosts keep an empty type. ""
+  /// (the default): every node is checked.
+  std::string host;
 };
 
 /// Loads, flattens (includes), validates. Throws GraphError listing every problem.

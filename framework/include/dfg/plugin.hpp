@@ -10,6 +10,11 @@
 // Catalog loads every libdfg_*.so on the search path and knows each node type's contract
 // without constructing a node. The search path is, in order: the folders in DFG_PLUGIN_PATH
 // (colon-separated), the build tree's plugin folder, the installed plugin folder.
+//
+// On demand (Catalog::on_demand(), what `dfg run` uses), a plugin is loaded only when a type is
+// looked up: first the file named after the type, libdfg_<type>.so, in the search path's order,
+// then (a plugin named otherwise, or with several types) every plugin. So a process loads the
+// code of the nodes it runs and no other (a ground station needs no drone driver installed).
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -67,6 +72,10 @@ class Catalog {
 
   /// Loads every plugin on the default search path (see above).
   static Catalog from_search_path();
+  /// Loads the plugins on the default search path only when find() asks for their types (see
+  /// above); types(), nearest() and failures() load every plugin first. Not thread-safe (no
+  /// more than loading ever was): look types up before the graph runs.
+  static Catalog on_demand(std::vector<std::string> folders = default_search_path());
   /// The default search path, in order.
   static std::vector<std::string> default_search_path();
 
@@ -78,8 +87,18 @@ class Catalog {
   void add(const NodeTypeEntry& entry, const std::string& origin = "");
 
   const NodeType* find(const std::string& type) const;
-  const std::map<std::string, NodeType>& types() const { return types_; }
-  const std::vector<PluginFailure>& failures() const { return failures_; }
+  /// find() without loading anything: a type registered or loaded already, else nullptr.
+  const NodeType* find_loaded(const std::string& type) const;
+  const std::map<std::string, NodeType>& types() const {
+    load_deferred();
+    return types_;
+  }
+  const std::vector<PluginFailure>& failures() const {
+    load_deferred();
+    return failures_;
+  }
+  /// The files opened so far, in order (one that could not be opened is only in failures()).
+  std::vector<std::string> loaded_plugins() const;
   /// The folders load_folder() was given, in order (whether or not they exist), so that an
   /// unknown node type can say where it was looked for.
   const std::vector<std::string>& searched_folders() const { return searched_; }
@@ -88,10 +107,17 @@ class Catalog {
 
  private:
   struct Library;
-  std::vector<std::unique_ptr<Library>> libraries_;  // destroyed after types_ (declared first)
-  std::map<std::string, NodeType> types_;
-  std::vector<PluginFailure> failures_;
+  // What a plugin file holds is known only once it is loaded, so an on-demand catalog loads from
+  // lookups that are const to the caller: the loaded state is mutable.
+  void load_deferred() const;
+  void load_folder_now(const std::string& dir) const;
+  bool load_plugin_now(const std::string& path) const;
+  void add_now(const NodeTypeEntry& entry, const std::string& origin) const;
+  mutable std::vector<std::unique_ptr<Library>> libraries_;  // destroyed after types_
+  mutable std::map<std::string, NodeType> types_;
+  mutable std::vector<PluginFailure> failures_;
   std::vector<std::string> searched_;
+  mutable std::vector<std::string> deferred_;  // folders of an on-demand catalog not yet loaded
 };
 
 namespace detail {

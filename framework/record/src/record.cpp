@@ -63,20 +63,22 @@ Recording::Recording(const GraphSpec& g, const Catalog& catalog, const std::stri
   const std::set<std::string> requested(opt.edges.begin(), opt.edges.end());
   std::set<std::string> missing = requested;
   for (const auto& n : g.nodes) {
+    const bool local = opt.host.empty() || n.host.empty() || n.host == opt.host;
+    if (!local) {
+      // Another host's node: its type is not looked up (its plugin need not be here).
+      for (const auto& topic : requested)
+        if (topic.rfind(n.id + "/", 0) == 0 && topic.find('/', n.id.size() + 1) == std::string::npos)
+          throw std::runtime_error("cannot record " + topic + " on host '" + opt.host +
+                                   "': node '" + n.id + "' runs on host '" + n.host +
+                                   "' (record it there)");
+      continue;
+    }
     const NodeType* t = catalog.find(n.type);
     if (!t) continue;
-    const bool local = opt.host.empty() || n.host.empty() || n.host == opt.host;
     for (const auto& o : t->contract.outputs()) {
       const std::string topic = n.id + "/" + o.name;
       if (!requested.empty() && !requested.count(topic)) continue;
       missing.erase(topic);
-      if (!local) {
-        if (!opt.edges.empty())
-          throw std::runtime_error("cannot record " + topic + " on host '" + opt.host +
-                                   "': node '" + n.id + "' runs on host '" + n.host +
-                                   "' (record it there)");
-        continue;
-      }
       if (!dds::find_codec(o.type)) {
         if (!opt.edges.empty())
           throw std::runtime_error("cannot record " + topic + ": type " + o.type +
