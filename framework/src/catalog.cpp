@@ -168,6 +168,7 @@ void Catalog::add_now(const NodeTypeEntry& entry, const std::string& origin) con
   t.name = entry.name;
   t.plugin = origin;
   t.create = entry.create;
+  t.make = entry.create;
   try {
     entry.declare(t.contract);
   } catch (const std::exception& e) {
@@ -191,6 +192,30 @@ void Catalog::add_now(const NodeTypeEntry& entry, const std::string& origin) con
     return;
   }
   types_.emplace(t.name, std::move(t));
+}
+
+bool Catalog::add_in_process(const std::string& name, Contract contract, NodeMaker make,
+                             const std::string& origin) {
+  auto problems = contract.self_check();
+  if (!problems.empty() || !make) {
+    std::string all = make ? "" : "no maker";
+    for (const auto& p : problems) all += (all.empty() ? "" : "; ") + p;
+    failures_.push_back({origin, "node type '" + name + "' cannot be registered: " + all});
+    return false;
+  }
+  auto existing = types_.find(name);
+  if (existing != types_.end() && existing->second.create) {
+    failures_.push_back({origin, "node type '" + name + "' is already provided by " +
+                                     existing->second.plugin + "; this one is ignored"});
+    return false;
+  }
+  NodeType t;
+  t.name = name;
+  t.plugin = origin;
+  t.contract = std::move(contract);
+  t.make = std::move(make);
+  types_[name] = std::move(t);
+  return true;
 }
 
 const NodeType* Catalog::find_loaded(const std::string& type) const {

@@ -1194,8 +1194,8 @@ class Loader {
       const PortSpec* out = from_t->contract.find_output(e.from.port);
       if (!out) {
         error(e.where, "node '" + e.from.node + "' (" + from_t->name + ") has no output '" +
-                           e.from.port + "'; its outputs are: " +
-                           port_names(from_t->contract.outputs()));
+                           e.from.port +
+                           "'; its outputs are: " + port_names(from_t->contract.outputs()));
         return;
       }
       g.edges.push_back(edge_spec(e, out->type, QueueSettings{}));
@@ -1284,8 +1284,8 @@ class Loader {
       auto rn = remote.find(r.output.node);
       if (rn != remote.end()) {
         if (r.command_line)
-          error(r.where, what + ": node '" + r.output.node + "' runs on host '" +
-                             rn->second->host + "', not on '" + options_.host +
+          error(r.where, what + ": node '" + r.output.node + "' runs on host '" + rn->second->host +
+                             "', not on '" + options_.host +
                              "' (expose it in that host's process)");
         else if (seen.insert({r.output.node, r.output.port}).second)
           g.expose.push_back({r.output.node, r.output.port, "", r.where});
@@ -1296,8 +1296,8 @@ class Loader {
       const PortSpec* out = t->second->contract.find_output(r.output.port);
       if (!out) {
         error(r.where, what + ": node '" + r.output.node + "' (" + t->second->name +
-                           ") has no output '" + r.output.port + "'; its outputs are: " +
-                           port_names(t->second->contract.outputs()));
+                           ") has no output '" + r.output.port +
+                           "'; its outputs are: " + port_names(t->second->contract.outputs()));
         continue;
       }
       if (seen.insert({r.output.node, r.output.port}).second)

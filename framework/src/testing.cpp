@@ -195,7 +195,7 @@ NodeRunner::NodeRunner(const NodeTypeEntry& entry, Value::Map params, std::strin
   init(entry.name, std::move(contract), entry.create, params, std::move(id), env);
 }
 
-void NodeRunner::init(std::string type, Contract contract, NodeFactory create,
+void NodeRunner::init(std::string type, Contract contract, const NodeMaker& make,
                       const Value::Map& params, std::string id, const NodeEnv& env) {
   impl_->id = std::move(id);
   impl_->type = std::move(type);
@@ -219,7 +219,7 @@ void NodeRunner::init(std::string type, Contract contract, NodeFactory create,
   impl_->inputs = std::make_unique<detail::InputSet>(impl_->contract, std::move(queues));
   impl_->deadlines.resize(impl_->contract.inputs().size());
   impl_->logger = detail::make_logger(impl_->id, detail::make_stderr_sink());
-  impl_->node = create(p, NodeEnv(env.graph_dir(), env.host(), impl_->logger));
+  impl_->node = make(p, NodeEnv(env.graph_dir(), env.host(), impl_->logger));
 }
 
 NodeRunner NodeRunner::create(const Catalog& catalog, const std::string& type, Value::Map params,
@@ -227,7 +227,7 @@ NodeRunner NodeRunner::create(const Catalog& catalog, const std::string& type, V
   const NodeType* t = catalog.find(type);
   if (!t) throw std::invalid_argument("no node type '" + type + "' in the catalog");
   NodeRunner r;
-  r.init(t->name, t->contract, t->create, params, std::move(id), env);
+  r.init(t->name, t->contract, t->make, params, std::move(id), env);
   return r;
 }
 

@@ -164,3 +164,79 @@ TEST(NodeEnv, TheExecutorGivesEachNodeItsGraphFolderAndHost) {
 }
 
 }  // namespace
+
+namespace {
+
+// A node of an in-process type: what it needs comes from its owner through the type's maker
+// (the DDS link and dfg replay register theirs so), with an output named at run time.
+class Owned final : public dfg::Node {
+ public:
+  Owned(std::shared_ptr<std::vector<std::string>> seen, std::string port)
+      : seen_(std::move(seen)), port_(std::move(port)) {}
+  void start(dfg::Context& ctx) override {
+    seen_->push_back("start");
+    dfg::msg::Scalar s;
+    s.value = 7;
+    ctx.publish_untyped(port_, dfg::msg::Scalar::kTypeName,
+                        std::make_shared<const dfg::msg::Scalar>(s));
+    ctx.finish();
+  }
+  void process(dfg::Context&) override {}
+
+ private:
+  std::shared_ptr<std::vector<std::string>> seen_;
+  std::string port_;
+};
+
+dfg::Contract owned_contract(const std::string& port) {
+  dfg::Contract c;
+  c.doc("a source whose output is named at run time").source();
+  c.output<dfg::msg::Scalar>(port);
+  return c;
+}
+
+dfg::NodeMaker owned_maker(std::shared_ptr<std::vector<std::string>> seen, std::string port) {
+  return [seen, port](const dfg::Params&, const dfg::NodeEnv&) -> std::unique_ptr<dfg::Node> {
+    return std::make_unique<Owned>(seen, port);
+  };
+}
+
+}  // namespace
+
+TEST(NodeEnv, InProcessTypesCarryTheirOwnersStateWithoutAGlobalRegistry) {
+  dfg::Catalog c = dfg::Catalog::from_search_path();  // the demo printer
+  auto seen = std::make_shared<std::vector<std::string>>();
+  ASSERT_TRUE(
+      c.add_in_process("owned", owned_contract("value_7"), owned_maker(seen, "value_7"), "test"));
+  auto g = dfg::load_graph_text(
+      "graph: t\nclock: deterministic\nnodes:\n  o: {type: owned}\n"
+      "  p: {type: printer, inputs: {in: o/value_7}}\n",
+      "g.yaml", c);
+  dfg::Executor ex(g, c);
+  auto r = ex.run();
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(*seen, std::vector<std::string>{"start"});
+  std::int64_t printed = -1;
+  for (const auto& m : r.metrics)
+    if (m.id == "p") printed = m.inputs.at(0).received;
+  EXPECT_EQ(printed, 1) << "the untyped publish reached the typed input";
+
+  // Registered again (another owner): replaced; NodeRunner makes it with the new maker.
+  auto again = std::make_shared<std::vector<std::string>>();
+  ASSERT_TRUE(
+      c.add_in_process("owned", owned_contract("other"), owned_maker(again, "other"), "test"));
+  auto runner = dfg::testing::NodeRunner::create(c, "owned", {});
+  runner.start();
+  EXPECT_EQ(again->size(), 1u);
+  EXPECT_EQ(seen->size(), 1u);
+  EXPECT_EQ(runner.outputs<dfg::msg::Scalar>("other").size(), 1u);
+
+  // A plugin's type is not shadowed; an inconsistent contract is refused; both say why.
+  EXPECT_FALSE(c.add_in_process("printer", owned_contract("x"), owned_maker(seen, "x"), "test"));
+  EXPECT_NE(c.failures().back().reason.find("already provided by"), std::string::npos);
+  dfg::Contract twice = owned_contract("x");
+  twice.output<dfg::msg::Scalar>("x");
+  EXPECT_FALSE(c.add_in_process("twice", twice, owned_maker(seen, "x"), "test"));
+  EXPECT_NE(c.failures().back().reason.find("cannot be registered"), std::string::npos);
+  EXPECT_FALSE(c.find("twice"));
+}

@@ -23,8 +23,8 @@ struct RunArgs {
   std::string record;  // MCAP file to record into ("": no recording)
   std::vector<std::string> record_edges;    // node/port outputs to record (default: every output)
   std::string record_compression = "zstd";  // or "none"
-  std::string metrics;       // write the metrics as JSON into this file at exit ("": none)
-  double metrics_every = 2;  // and every so many seconds during the run (<= 0: only at exit)
+  std::string metrics;              // write the metrics as JSON into this file at exit ("": none)
+  double metrics_every = 2;         // and every so many seconds during the run (<= 0: only at exit)
   std::vector<std::string> expose;  // node/port outputs published on DDS for `dfg topic`
 };
 

@@ -57,8 +57,7 @@ Exposure::Exposure(const GraphSpec& graph, const std::string& host,
   I.log = std::make_shared<spdlog::logger>("dds", log_sink);
   I.stats = std::make_unique<Stats>(I.log);
   const bool split = !host.empty() && !graph.hosts.empty();
-  I.settings =
-      split ? graph_host_settings(graph).at(host) : parse_host_settings("local", Value());
+  I.settings = split ? graph_host_settings(graph).at(host) : parse_host_settings("local", Value());
   I.participant_name = "dfg:" + graph.name + ":" + (host.empty() ? "local" : host) + ":expose";
   for (const auto& x : graph.expose) {
     const std::string ref = x.node + "/" + x.port;

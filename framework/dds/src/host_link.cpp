@@ -83,7 +83,6 @@ struct HostLink::Impl {
   std::atomic<bool> running{false}, interrupted{false};
   bool local_sources = false, remote_inputs = false, crosses = false;
   bool attached = false, closed = false;
-  std::int64_t token = 0;
   std::mutex mu;
 
   bool local(const std::string& node) const {
@@ -134,44 +133,28 @@ struct HostLink::Impl {
 
 namespace {
 
-std::mutex g_links_mu;
-std::map<std::int64_t, std::weak_ptr<HostLink::Impl>>& links() {
-  static std::map<std::int64_t, std::weak_ptr<HostLink::Impl>> m;
-  return m;
-}
-std::int64_t g_next_token = 0;
-
-/// The bookkeeping node "dds.link" (see host_link.hpp).
+/// The bookkeeping node "dds.link" (see host_link.hpp). Its type is registered by its HostLink
+/// (Catalog::add_in_process), whose maker hands each node the link it belongs to.
 class LinkNode final : public Node {
  public:
-  static void declare_common(Contract& c) {
-    c.param<std::int64_t>("token", 0, "internal: which HostLink this node belongs to");
+  static Contract contract(bool source) {
+    Contract c;
+    if (source)
+      c.doc("DDS host link: ends once the remote producers have gone; reports transport counters")
+          .source();
+    else
+      c.doc("DDS host link: reports transport counters");
     c.param<bool>("poll", true, "internal: poll the link (counters, remote producers)");
     c.param<bool>("lockstep", false,
                   "internal: the step clock ends the run, not the remote producers");
+    return c;
   }
-  static void declare_source(Contract& c) {
-    c.doc("DDS host link: ends once the remote producers have gone; reports transport counters")
-        .source();
-    declare_common(c);
+  LinkNode(const Params& p, std::shared_ptr<HostLink::Impl> impl)
+      : poll_(p.get<bool>("poll")), lockstep_(p.get<bool>("lockstep")), impl_(std::move(impl)) {
+    if (!impl_) throw std::runtime_error("the DDS host link of this node has been destroyed");
   }
-  static void declare_passive(Contract& c) {
-    c.doc("DDS host link: reports transport counters");
-    declare_common(c);
-  }
-  explicit LinkNode(const Params& p)
-      : token_(p.get<std::int64_t>("token")),
-        poll_(p.get<bool>("poll")),
-        lockstep_(p.get<bool>("lockstep")) {}
 
   void start(Context& ctx) override {
-    {
-      std::lock_guard<std::mutex> lock(g_links_mu);
-      auto it = links().find(token_);
-      if (it != links().end()) impl_ = it->second.lock();
-    }
-    if (!impl_)
-      throw std::runtime_error("no DDS host link for this node (it is added by HostLink only)");
     impl_->on_start();
     if (lockstep_) {
       // Under the step clock the run ends when every host has finished; polling would only
@@ -201,7 +184,6 @@ class LinkNode final : public Node {
     }
   }
   void stop(Context& ctx) override {
-    if (!impl_) return;
     impl_->on_stop();
     report(ctx);
   }
@@ -214,15 +196,11 @@ class LinkNode final : public Node {
       last = v;
     }
   }
-  std::int64_t token_;
   bool poll_, lockstep_;
   std::shared_ptr<HostLink::Impl> impl_;
   std::map<std::string, std::int64_t> last_;
   int done_polls_ = 0;
 };
-
-const char* kSourceType = "dds_link";
-const char* kPassiveType = "dds_link_passive";
 
 }  // namespace
 
@@ -347,38 +325,32 @@ HostLink::HostLink(GraphSpec& graph, Catalog& catalog, const std::string& host, 
   }
   I.lockstep = I.lockstep && I.crosses;  // a host on its own needs no common clock
 
-  // The bookkeeping node.
-  if (!catalog.find_loaded(kSourceType))
-    catalog.add(NodeTypeEntry{kSourceType, &LinkNode::declare_source,
-                              &::dfg::detail::construct_node<LinkNode>},
-                "dfg_dds");
-  if (!catalog.find_loaded(kPassiveType))
-    catalog.add(NodeTypeEntry{kPassiveType, &LinkNode::declare_passive,
-                              &::dfg::detail::construct_node<LinkNode>},
-                "dfg_dds");
-  {
-    std::lock_guard<std::mutex> lock(g_links_mu);
-    I.token = ++g_next_token;
-    links()[I.token] = impl_;
-  }
+  // The bookkeeping node, of a type of this link's own: its maker hands the node this link
+  // (weakly held, so that the catalog does not keep the link alive). One type name per host, so
+  // that links of different hosts can share a catalog (tests run several in one process).
+  bool source = !I.local_sources && I.remote_inputs;
+  const std::string type = std::string(source ? "dds_link" : "dds_link_passive") + "." + host;
+  std::weak_ptr<Impl> weak = impl_;
+  if (!catalog.add_in_process(
+          type, LinkNode::contract(source),
+          [weak](const Params& p, const NodeEnv&) -> std::unique_ptr<Node> {
+            return std::make_unique<LinkNode>(p, weak.lock());
+          },
+          "dfg_dds"))
+    throw std::invalid_argument("cannot register the DDS link's node type '" + type +
+                                "': " + catalog.failures().back().reason);
   NodeSpec spec;
   spec.id = kNodeId;
   spec.host = host;
-  bool source = !I.local_sources && I.remote_inputs;
-  spec.type = source ? kSourceType : kPassiveType;
+  spec.type = type;
   // A host without sources or remote producers ends when its own timers stop: no polling timer.
   bool poll = source || I.local_sources;
-  spec.params =
-      Params{{"token", Value(I.token)}, {"poll", Value(poll)}, {"lockstep", Value(I.lockstep)}};
+  spec.params = Params{{"poll", Value(poll)}, {"lockstep", Value(I.lockstep)}};
   spec.where = SourceLocation{"<dds>", 0, 0};
   graph.nodes.push_back(std::move(spec));
 }
 
-HostLink::~HostLink() {
-  close();
-  std::lock_guard<std::mutex> lock(g_links_mu);
-  links().erase(impl_->token);
-}
+HostLink::~HostLink() { close(); }
 
 // attach(): the DDS entities of this host, in the order they must exist. The executor is built
 // (its nodes constructed) but not running; every reader and server starts paused until the link
@@ -551,8 +523,8 @@ void HostLink::Impl::add_services(Executor& ex, DdsStepClock* clock) {
                             lockstep ? std::max<Nanos>(timeout, from_seconds(90)) : timeout);
           });
       endpoints.push_back({LinkEndpoint::Kind::kClient, topic,
-                           c.request_type + " -> " + c.reply_type,
-                           c.server_node + "/" + c.service, true});
+                           c.request_type + " -> " + c.reply_type, c.server_node + "/" + c.service,
+                           true});
       clients.push_back(std::move(client));
     } else if (served.insert({c.server_node, c.service}).second) {
       Executor* exp = &ex;

@@ -55,6 +55,13 @@ class Context {
     publish_erased(port, type_name<T>(), std::move(msg), &m);
   }
 
+  /// Publishes a message whose type is known at run time only (a replay node's outputs are the
+  /// recording's): `type` is the port's message type name (Message::kTypeName); a type that is
+  /// not the port's is an error, as with publish(). The message keeps its sequence number.
+  void publish_untyped(std::string_view port, std::string_view type, MessagePtr msg) {
+    publish_erased(port, type, std::move(msg), nullptr);
+  }
+
   /// Calls a service wired to the client port `client`. Blocks until the reply, the timeout,
   /// or an error. In-process the server's handler runs on the server's serialized context.
   template <class Reply, class Request>

@@ -16,6 +16,7 @@
 // then (a plugin named otherwise, or with several types) every plugin. So a process loads the
 // code of the nodes it runs and no other (a ground station needs no drone driver installed).
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -47,12 +48,17 @@ struct PluginManifest {
   const NodeTypeEntry* types;
 };
 
+/// Makes a node of a type registered in this program with state of its own
+/// (Catalog::add_in_process): e.g. the DDS link or a replay, whose nodes need their owner.
+using NodeMaker = std::function<std::unique_ptr<Node>(const Params&, const NodeEnv&)>;
+
 /// A node type as the catalog knows it.
 struct NodeType {
   std::string name;
   std::string plugin;  ///< path of the library it came from ("" when registered in-process)
   Contract contract;
-  NodeFactory create = nullptr;
+  NodeFactory create = nullptr;  ///< a plugin's (or add()'s) factory; null for add_in_process
+  NodeMaker make;                ///< what the executor calls: `create`, or add_in_process's maker
 };
 
 /// A plugin that could not be used, and why.
@@ -85,6 +91,14 @@ class Catalog {
   bool load_plugin(const std::string& path);
   /// Registers a node type compiled into this program (tests, tools).
   void add(const NodeTypeEntry& entry, const std::string& origin = "");
+  /// Registers a node type of this program whose contract is known only at run time (a replay
+  /// node has the recording's outputs) and whose nodes need state that `make` holds (so no
+  /// global registry is needed). A type of that name registered this way before is replaced;
+  /// one of a plugin is not (false, with the reason in failures()), nor an inconsistent
+  /// contract. Use a name per owner: nodes already made keep their own objects, but an executor
+  /// built from the old type would find the new one's maker.
+  bool add_in_process(const std::string& name, Contract contract, NodeMaker make,
+                      const std::string& origin);
 
   const NodeType* find(const std::string& type) const;
   /// find() without loading anything: a type registered or loaded already, else nullptr.

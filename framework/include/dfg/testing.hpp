@@ -138,7 +138,7 @@ class NodeRunner {
   struct Impl;
   NodeRunner();
   NodeRunner(const NodeTypeEntry& entry, Value::Map params, std::string id, const NodeEnv& env);
-  void init(std::string type, Contract contract, NodeFactory create, const Value::Map& params,
+  void init(std::string type, Contract contract, const NodeMaker& make, const Value::Map& params,
             std::string id, const NodeEnv& env);
   void push_erased(std::string_view port, std::string_view type, MessagePtr msg);
   std::vector<MessagePtr> outputs_erased(std::string_view port, std::string_view type) const;

@@ -3,7 +3,6 @@
 #include <spdlog/logger.h>
 
 #include <algorithm>
-#include <array>
 #include <mutex>
 #include <set>
 #include <stdexcept>
@@ -16,16 +15,6 @@
 namespace dfg::record {
 
 namespace {
-
-// Replay nodes carry ports whose types are known only at run time. Contract's typed port
-// helpers return the PortSpec, whose type is then set; messages are published through
-// Context's type-erased entry point (protected; reached through a pointer to member taken in
-// a derived class).
-struct ContextAccess : Context {
-  static void publish(Context& c, std::string_view port, std::string_view type, MessagePtr m) {
-    (c.*(&ContextAccess::publish_erased))(port, type, std::move(m), nullptr);
-  }
-};
 
 struct Port {
   std::string name, type;
@@ -67,7 +56,8 @@ Recording::Recording(const GraphSpec& g, const Catalog& catalog, const std::stri
     if (!local) {
       // Another host's node: its type is not looked up (its plugin need not be here).
       for (const auto& topic : requested)
-        if (topic.rfind(n.id + "/", 0) == 0 && topic.find('/', n.id.size() + 1) == std::string::npos)
+        if (topic.rfind(n.id + "/", 0) == 0 &&
+            topic.find('/', n.id.size() + 1) == std::string::npos)
           throw std::runtime_error("cannot record " + topic + " on host '" + opt.host +
                                    "': node '" + n.id + "' runs on host '" + n.host +
                                    "' (record it there)");
@@ -162,10 +152,6 @@ std::uint64_t Recording::bytes() const {
 // =============================================================================================
 // Replay
 
-namespace {
-constexpr int kSlots = 8;
-}
-
 struct Replay::State {
   std::unique_ptr<McapReader> reader;
   ReplayOptions opt;
@@ -188,22 +174,21 @@ struct Replay::State {
 
 namespace {
 
-std::array<std::shared_ptr<Replay::State>, kSlots>& replay_slots() {
-  static std::array<std::shared_ptr<Replay::State>, kSlots> s;
-  return s;
-}
-
-template <int I>
+// A replaced node: one type per replaced node id (Catalog::add_in_process), whose contract has
+// the recording's channels of that node as outputs and whose maker hands the node its slot.
 class ReplayNode final : public Node {
  public:
-  static void declare(Contract& c) {
+  /// Its ports' types are known only at run time: Contract's typed helper makes each output,
+  /// whose type is then set to the recorded one (published with Context::publish_untyped).
+  static Contract contract(const Replay::State::Slot& slot) {
+    Contract c;
     c.doc("Publishes recorded messages from an MCAP file (added by `dfg replay`)");
     c.source();
-    auto s = replay_slots()[I];
-    if (!s) return;
-    for (const auto& p : s->slots[I].ports) c.output<msg::Scalar>(p.name).type = p.type;
+    for (const auto& p : slot.ports) c.output<msg::Scalar>(p.name).type = p.type;
+    return c;
   }
-  explicit ReplayNode(const Params&) : s_(replay_slots()[I]), slot_(s_->slots[I]) {}
+  ReplayNode(std::shared_ptr<Replay::State> s, std::size_t slot)
+      : s_(std::move(s)), slot_(s_->slots.at(slot)) {}
 
   void start(Context& ctx) override {
     {
@@ -238,7 +223,7 @@ class ReplayNode final : public Node {
     const std::size_t k = slot_.by_channel.at(msg_.channel);
     try {
       MessagePtr m = from_cdr(*slot_.codecs[k], msg_.data, msg_.size);
-      ContextAccess::publish(ctx, slot_.ports[k].name, slot_.ports[k].type, std::move(m));
+      ctx.publish_untyped(slot_.ports[k].name, slot_.ports[k].type, std::move(m));
     } catch (const dds::DecodeError& e) {
       ctx.count("dropped_" + e.reason());
       ctx.log().warn("recorded message {} on {}/{} dropped: {}", msg_.sequence, slot_.node,
@@ -297,20 +282,6 @@ class ReplayNode final : public Node {
   std::int64_t offset_ = 0;
 };
 
-template <int I>
-NodeTypeEntry replay_entry() {
-  static const std::string name = "dfg.replay." + std::to_string(I);
-  return NodeTypeEntry{name.c_str(), &ReplayNode<I>::declare,
-                       &::dfg::detail::construct_node<ReplayNode<I>>};
-}
-
-template <int... I>
-NodeTypeEntry entry_of(int k, std::integer_sequence<int, I...>) {
-  NodeTypeEntry out{};
-  ((k == I ? (void)(out = replay_entry<I>()) : (void)0), ...);
-  return out;
-}
-
 }  // namespace
 
 Replay::Replay(const std::string& path, GraphSpec& g, Catalog& catalog, ReplayOptions opt)
@@ -320,10 +291,6 @@ Replay::Replay(const std::string& path, GraphSpec& g, Catalog& catalog, ReplayOp
   S.opt = opt;
   if (opt.replace.empty())
     throw std::runtime_error("replay: name the nodes to replace (--replace node,...)");
-  if (static_cast<int>(opt.replace.size()) > kSlots)
-    throw std::runtime_error("replay: at most " + std::to_string(kSlots) + " replaced nodes");
-  for (auto& s : replay_slots())
-    if (s) throw std::runtime_error("one replay per process at a time");
 
   const McapStatistics stats = S.reader->statistics();
   S.first = static_cast<std::int64_t>(stats.message_start_time);
@@ -397,22 +364,28 @@ Replay::Replay(const std::string& path, GraphSpec& g, Catalog& catalog, ReplayOp
                      [&](const ClientBinding& c) { return replaced.count(c.client_node) > 0; }),
       g.clients.end());
   for (std::size_t k = 0; k < S.slots.size(); ++k) {
-    replay_slots()[k] = state_;
-    NodeTypeEntry entry = entry_of(static_cast<int>(k), std::make_integer_sequence<int, kSlots>{});
-    catalog.add(entry, "dfg_record");
+    const std::string type = "dfg.replay." + S.slots[k].node;
+    std::weak_ptr<State> weak = state_;  // the catalog does not keep the replay alive
+    if (!catalog.add_in_process(
+            type, ReplayNode::contract(S.slots[k]),
+            [weak, k](const Params&, const NodeEnv&) -> std::unique_ptr<Node> {
+              auto s = weak.lock();
+              if (!s) throw std::runtime_error("the replay of this node has been destroyed");
+              return std::make_unique<ReplayNode>(std::move(s), k);
+            },
+            "dfg_record"))
+      throw std::runtime_error("replay: cannot register node type '" + type +
+                               "': " + catalog.failures().back().reason);
     for (auto& n : g.nodes)
       if (n.id == S.slots[k].node) {
-        n.type = entry.name;
+        n.type = type;
         n.params = Params{};
         n.latency = LatencyModel{};
       }
   }
 }
 
-Replay::~Replay() {
-  for (auto& s : replay_slots())
-    if (s == state_) s.reset();
-}
+Replay::~Replay() = default;
 
 ClockKind Replay::clock() const {
   return state_->opt.speed > 0 ? ClockKind::kWall : ClockKind::kDeterministic;

@@ -126,7 +126,7 @@ void ExecutorCore::build() {
   const std::string graph_dir = graph_folder(graph.file);
   for (auto& n : nodes) {
     try {
-      n->node = n->type->create(n->spec->params, NodeEnv(graph_dir, n->spec->host, n->logger));
+      n->node = n->type->make(n->spec->params, NodeEnv(graph_dir, n->spec->host, n->logger));
     } catch (const std::exception& e) {
       throw std::runtime_error("node '" + n->spec->id + "' (" + n->spec->type +
                                ") failed to construct: " + e.what());
