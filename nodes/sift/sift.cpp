@@ -93,15 +93,11 @@ bool Sift::extract(const std::shared_ptr<const msg::KeyImage>& key_image, msg::F
   const cv::Mat& mask = mask_black_border_ ? black_border_mask(*gray) : no_mask;
 
   try {
-    if (descriptor_ == "akaze") {
-      // AKAZE has no keypoint cap: detect, keep the strongest, then describe only those.
-      detector_->detect(*gray, keypoints_, mask);
-      if (static_cast<int>(keypoints_.size()) > max_features_)
-        cv::KeyPointsFilter::retainBest(keypoints_, max_features_);
-      detector_->compute(*gray, keypoints_, descriptors_);
-    } else {
-      detector_->detectAndCompute(*gray, mask, keypoints_, descriptors_);
-    }
+    // One call for every descriptor: AKAZE has no keypoint cap, so it describes them all and
+    // the cap below keeps the strongest. Detecting, capping, then describing only the kept
+    // ones builds AKAZE's nonlinear scale space twice (detect and compute each build it),
+    // which cost more than describing the surplus (nodes/sift/README.md, Speed).
+    detector_->detectAndCompute(*gray, mask, keypoints_, descriptors_);
   } catch (const cv::Exception& e) {
     why = std::string("opencv_error: ") + e.what();
     return false;

@@ -77,6 +77,17 @@ void BM_OpenCvOrb(benchmark::State& state) {
   state.counters["features"] = static_cast<double>(kp.size());
 }
 
+// The same work as the node's akaze path: one detectAndCompute (one scale space), every
+// keypoint described; the node then keeps the strongest.
+void BM_OpenCvAkaze(benchmark::State& state) {
+  const cv::Mat img = image_640x360();
+  auto akaze = cv::AKAZE::create();
+  std::vector<cv::KeyPoint> kp;
+  cv::Mat desc;
+  for (auto _ : state) akaze->detectAndCompute(img, cv::noArray(), kp, desc);
+  state.counters["features"] = static_cast<double>(kp.size());
+}
+
 }  // namespace
 
 BENCHMARK(BM_BareOpenCvSift)->Arg(1000)->Arg(1500)->Arg(2000)->Unit(benchmark::kMillisecond);
@@ -86,6 +97,7 @@ BENCHMARK_CAPTURE(BM_SiftNode, sift, "sift")
     ->Arg(2000)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_SiftNode, akaze, "akaze")->Arg(1000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OpenCvAkaze)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_SiftNode, orb, "orb")->Arg(1000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OpenCvOrb)->Arg(1000)->Unit(benchmark::kMillisecond);
 // DFG_BENCH_MALLOPT=1 applies the malloc setting of docs/platform.md (trap 3) before running, to
