@@ -53,7 +53,22 @@ def main():
     ap.add_argument("--graph", default=names.ASSISTED)
     ap.add_argument("--tag", default="", help="suffix of the output files (a variant: common.VARIANTS)")
     ap.add_argument("--reuse", action="store_true", help="analyse the flight logs of the last run again")
+    common.add_jobs_argument(ap)
     a = ap.parse_args()
+    with common.FlightPool(a.jobs) as pool:
+        run(a, pool)
+
+
+def run(a, pool):
+    stem = lambda scene, s: f"assisted{a.tag}_{os.path.basename(scene)[:-5]}_s{s}"  # noqa: E731
+    for _, scene, _ in SCENES:
+        for s in a.seeds:
+            csv = common.work(f"{stem(scene, s)}.csv")
+            if not (a.reuse and os.path.exists(csv)):
+                pool.submit((scene, s), a.graph, sets=[names.param(names.SOURCE, "scene", scene),
+                                                       names.param(names.SOURCE, "seed", s),
+                                                       names.param(names.LOG, "file", csv)],
+                            log=common.work(f"{stem(scene, s)}.log"))
     bar = common.Progress(len(SCENES) * len(a.seeds), f"assisted flights {a.graph}")
     summary = {}
     lines = ["| obstacle | thesis success | target | dfg success (strict: stop at <= 2.0 m) | "
@@ -63,13 +78,9 @@ def main():
         strict = tol = fp = miss = 0
         cl, qds = [], []
         for s in a.seeds:
-            stem = f"assisted{a.tag}_{os.path.basename(scene)[:-5]}_s{s}"
-            csv = common.work(f"{stem}.csv")
+            csv = common.work(f"{stem(scene, s)}.csv")
             if not (a.reuse and os.path.exists(csv)):
-                common.run_dfg(a.graph, sets=[names.param(names.SOURCE, "scene", scene),
-                                              names.param(names.SOURCE, "seed", s),
-                                              names.param(names.LOG, "file", csv)],
-                               log=common.work(f"{stem}.log"))
+                pool.result((scene, s))
             t, c, coll, q = analyse(csv)
             if q is not None and not coll and t is not None:
                 qds.append(q)

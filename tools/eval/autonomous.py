@@ -45,15 +45,23 @@ def main():
     ap.add_argument("--set", action="append", default=[], metavar="NODE.PARAM=VALUE",
                     help="a parameter override for every flight (repeatable), e.g. a variant's one change")
     ap.add_argument("--tag", default="", help="suffix of the output files (a variant: common.VARIANTS)")
+    common.add_jobs_argument(ap)
     a = ap.parse_args()
+    with common.FlightPool(a.jobs) as pool:
+        fly(a, pool)
+
+
+def fly(a, pool):
+    for s in a.seeds:
+        pool.submit(s, a.graph, sets=[names.param(names.SOURCE, "seed", s),
+                                      names.param(names.SOURCE, "duration", f"{a.duration:g}"),
+                                      names.param(names.LOG, "file", common.work(f"autonomous{a.tag}_s{s}.csv"))]
+                    + a.set, log=common.work(f"autonomous{a.tag}_s{s}.log"))
     bar = common.Progress(len(a.seeds), "autonomous flights")
     runs = []
     for s in a.seeds:
         csv = common.work(f"autonomous{a.tag}_s{s}.csv")
-        run = common.run_dfg(a.graph, sets=[names.param(names.SOURCE, "seed", s),
-                                            names.param(names.SOURCE, "duration", f"{a.duration:g}"),
-                                            names.param(names.LOG, "file", csv)] + a.set,
-                             log=common.work(f"autonomous{a.tag}_s{s}.log"))
+        run = pool.result(s)
         m = flight_summary(run.text)
         rows = common.read_flight_csv(csv)
         truth = [r[2][:3] for r in rows if r[1] == "truth"]

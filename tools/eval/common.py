@@ -1,6 +1,7 @@
 """Shared helpers for the evaluation commands: run `dfg run`, read its metrics JSON, trace and
 flight log, write the results.  Importing it does nothing but define these (the folders are made
 when something is written into them)."""
+import concurrent.futures
 import dataclasses
 import importlib.util
 import json
@@ -162,6 +163,47 @@ def run_dfg(graph, sets=(), trace=None, clock=None, workers=None, duration=None,
     if p.returncode != 0:
         raise RuntimeError(f"{' '.join(cmd)} failed ({p.returncode}):\n{p.stdout[-3000:]}")
     return Run(text=p.stdout, wall=wall, metrics=parse_metrics(met))
+
+
+def add_jobs_argument(ap):
+    """--jobs: how many flights run at once (FlightPool)."""
+    ap.add_argument("--jobs", type=int, default=1,
+                    help="flights run in parallel processes (default 1; up to the cores there are: a flight "
+                         "is deterministic and writes files of its own, so the results do not depend on it)")
+
+
+class FlightPool:
+    """Runs independent flights (run_dfg calls) in up to `jobs` processes at once.  submit(key, ...)
+    starts one (run_dfg's arguments); result(key) waits for it and returns its Run, or raises its
+    error.  A tool submits every flight first and reads the results in its own order, so its tables
+    are the same for every `jobs` (each flight is deterministic and writes files of its own)."""
+
+    def __init__(self, jobs, run=None):
+        if jobs < 1:
+            raise ValueError(f"--jobs must be at least 1, not {jobs}")
+        self._run = run or run_dfg
+        self._pool = concurrent.futures.ThreadPoolExecutor(max_workers=jobs)  # each waits for a process
+        self._futures = {}
+
+    def submit(self, key, *args, **kwargs):
+        if key in self._futures:
+            raise KeyError(f"flight {key!r} submitted twice")
+        self._futures[key] = self._pool.submit(self._run, *args, **kwargs)
+
+    def result(self, key):
+        return self._futures[key].result()
+
+    def close(self):
+        """Waits for every flight (after an error: lets the started ones end, starts no more)."""
+        for f in self._futures.values():
+            f.cancel()
+        self._pool.shutdown(wait=True)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
 
 
 def load_trace(path):

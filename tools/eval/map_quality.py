@@ -61,7 +61,21 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3, 4, 5])
     ap.add_argument("--plot-only", action="store_true")
+    common.add_jobs_argument(ap)
     a = ap.parse_args()
+    with common.FlightPool(a.jobs) as pool:
+        evaluate(a, pool)
+
+
+def evaluate(a, pool):
+    flights = [] if a.plot_only else [(label, scene, vname, refinement, s) for label, scene in OBSTACLES
+                                      for vname, refinement in VARIANTS for s in a.seeds]
+    path = lambda scene, vname, s: common.work(f"mq_{os.path.basename(scene)}_{vname}_{s}.csv")  # noqa: E731
+    for label, scene, vname, refinement, s in flights:
+        pool.submit((scene, vname, s), names.MAP_QUALITY,
+                    sets=[names.param(names.SOURCE, "scene", scene), names.param(names.SOURCE, "seed", s),
+                          names.param(names.FIVE_POINT, "refinement", refinement),
+                          names.param(names.QUALITY, "file", path(scene, vname, s))])
     res = {}
     if a.plot_only:
         res = json.load(open(os.path.join(common.TABLES, "map_quality.json")))
@@ -71,12 +85,8 @@ def main():
             tot = dict.fromkeys(FIELDS, 0)
             maps = 0
             for s in a.seeds:
-                path = common.work(f"mq_{os.path.basename(scene)}_{vname}_{s}.csv")
-                common.run_dfg(names.MAP_QUALITY,
-                               sets=[names.param(names.SOURCE, "scene", scene), names.param(names.SOURCE, "seed", s),
-                                     names.param(names.FIVE_POINT, "refinement", refinement),
-                                     names.param(names.QUALITY, "file", path)])
-                with open(path) as f:
+                pool.result((scene, vname, s))
+                with open(path(scene, vname, s)) as f:
                     for row in csv.DictReader(f):
                         maps += 1
                         for k in FIELDS:

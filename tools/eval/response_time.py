@@ -59,22 +59,32 @@ def main():
     ap.add_argument("--scene", default="", help=f"scene file instead of the graph's (e.g. {names.WIDE_RESPONSE_SCENE})")
     ap.add_argument("--tag", default="", help="suffix of the output files")
     ap.add_argument("--reuse", action="store_true", help="analyse the flight logs of the last run again")
+    common.add_jobs_argument(ap)
     a = ap.parse_args()
-    res = {}
-    bar = common.Progress(len(a.seeds) * len(a.bmin), "response time")
+    with common.FlightPool(a.jobs) as pool:
+        measure(a, pool)
+
+
+def measure(a, pool):
+    files = lambda b, s: (common.work(f"response{a.tag}_b{b}_s{s}.csv"),  # noqa: E731
+                          common.work(f"response{a.tag}_b{b}_s{s}.log"))
+    reused = lambda b, s: (a.reuse and os.path.exists(common.metrics_path(files(b, s)[1]))  # noqa: E731
+                           and os.path.exists(files(b, s)[0]))
     for b in a.bmin:
         for s in a.seeds:
-            csv = common.work(f"response{a.tag}_b{b}_s{s}.csv")
-            lg = common.work(f"response{a.tag}_b{b}_s{s}.log")
-            met = common.metrics_path(lg)
-            if a.reuse and os.path.exists(met) and os.path.exists(csv):
-                m = common.parse_metrics(met)
-            else:
+            if not reused(b, s):
+                csv, lg = files(b, s)
                 sets = [names.param(names.GATE, "min_baseline", b), names.param(names.SOURCE, "seed", s),
                         names.param(names.LOG, "file", csv)]
                 if a.scene:
                     sets.append(names.param(names.SOURCE, "scene", a.scene))
-                m = common.run_dfg(a.graph, sets=sets, log=lg).metrics
+                pool.submit((b, s), a.graph, sets=sets, log=lg)
+    res = {}
+    bar = common.Progress(len(a.seeds) * len(a.bmin), "response time")
+    for b in a.bmin:
+        for s in a.seeds:
+            csv, lg = files(b, s)
+            m = common.parse_metrics(common.metrics_path(lg)) if reused(b, s) else pool.result((b, s)).metrics
             t1, fp, d1, t1o = analyse(csv)
             res[(b, s)] = (None if t1 is None else t1 - T0, fp, m.node(names.GATE).published, d1,
                            None if t1o is None else t1o - T0)

@@ -153,3 +153,36 @@ def test_read_flight_csv(tmp_path):
 def test_load_trace(tmp_path):
     p = write_json(tmp_path, {"traceEvents": [{"ph": "X", "name": "a:b", "ts": 1, "dur": 2}, {"ph": "M"}]})
     assert common.load_trace(p) == [{"ph": "X", "name": "a:b", "ts": 1, "dur": 2}]
+
+
+def test_flight_pool_runs_flights_at_once_and_returns_them_by_key():
+    import threading
+    both = threading.Barrier(2, timeout=10)  # broken (an error) unless two flights run at once
+
+    def fly(graph, sets=()):
+        both.wait()
+        return f"{graph} {' '.join(sets)}"
+
+    with common.FlightPool(2, run=fly) as pool:
+        pool.submit("b", "g2", sets=["x=2"])
+        pool.submit("a", "g1", sets=["x=1"])
+        assert pool.result("a") == "g1 x=1"
+        assert pool.result("b") == "g2 x=2"
+        with pytest.raises(KeyError):
+            pool.submit("a", "g1")
+
+
+def test_flight_pool_raises_a_flights_error_and_refuses_zero_jobs():
+    def fly(graph):
+        if graph == "bad":
+            raise RuntimeError("dfg run bad failed (1)")
+        return graph
+
+    with common.FlightPool(1, run=fly) as pool:
+        pool.submit(1, "good")
+        pool.submit(2, "bad")
+        assert pool.result(1) == "good"
+        with pytest.raises(RuntimeError, match="bad failed"):
+            pool.result(2)
+    with pytest.raises(ValueError, match="at least 1"):
+        common.FlightPool(0)
