@@ -48,10 +48,10 @@ def result(exp, suffix):
     return json.load(open(p)) if os.path.exists(p) else None
 
 
-def run(exp, suffix):
+def run(exp, suffix, jobs=1):
     tool, graph, extra, tag = EXPERIMENTS[exp]
     cmd = [sys.executable, os.path.join(os.path.dirname(os.path.abspath(__file__)), tool),
-           "--graph", names.variant(graph, suffix), "--tag", suffix + tag] + extra
+           "--graph", names.variant(graph, suffix), "--tag", suffix + tag, "--jobs", str(jobs)] + extra
     subprocess.run(cmd, cwd=common.REPO, check=True, stdout=subprocess.DEVNULL)
 
 
@@ -118,12 +118,13 @@ def main():
     ap.add_argument("--only", nargs="+", default=[v[0] for v in VARIANTS], help="variant names")
     ap.add_argument("--experiments", nargs="+", default=list(EXPERIMENTS), choices=list(EXPERIMENTS))
     ap.add_argument("--tables", action="store_true", help="only rebuild the comparison tables")
+    common.add_jobs_argument(ap)
     a = ap.parse_args()
     if not a.tables:
         for name, suffix, _ in VARIANTS:
             if name in a.only:
                 for exp in a.experiments:
-                    run(exp, suffix)
+                    run(exp, suffix, a.jobs)
     tables()
 
 
