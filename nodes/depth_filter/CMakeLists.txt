@@ -1,0 +1,15 @@
+# depth_filter: multi-frame semi-dense probabilistic depth filter (SVO / REMODE style).
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
+
+dfg_add_node(NAME depth_filter
+  SOURCES depth_filter.cpp seed.cpp epipolar_search.cpp
+  LIBS Eigen3::Eigen opencv_core opencv_imgproc
+  SYSTEM_INCLUDES ${OpenCV_INCLUDE_DIRS})
+
+# The accuracy tests render scenes with the simulator's ray caster (true depth per pixel).
+dfg_add_node_test(NAME depth_filter
+  SOURCES test/seed_test.cpp test/depth_filter_test.cpp
+  LIBS dfg::sim)
+
+dfg_add_node_bench(NAME depth_filter SOURCES bench/depth_filter_bench.cpp LIBS dfg::sim)

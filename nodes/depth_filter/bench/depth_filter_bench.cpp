@@ -1,0 +1,57 @@
+// One 640x360 frame through the depth filter: the update of every seed of its reference frames
+// (an epipolar search and the Gaussian x Beta update each) in the main graph's scene, with
+// frames rendered by the simulator at true poses. The filter is warmed up over a few frames so
+// that its references carry seeds of a realistic age (wide and narrow search intervals mixed).
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <vector>
+
+#include "depth_filter.hpp"
+#include "dfg/testing.hpp"
+#include "sim_frames.hpp"
+
+using namespace dfg;
+using namespace dfg::depth_filter::testing;
+
+namespace {
+
+sim::Rigid pose_of(int k) {
+  const double t = 0.1 * k;
+  return camera_at({0.05 * t, 0.12 * std::sin(2 * M_PI * t / 3.1),
+                    1.0 + 0.15 * std::sin(2 * M_PI * t / 2.3)});
+}
+
+void BM_FrameUpdate(benchmark::State& state) {
+  SimCamera cam(pylons_scene());
+  std::vector<msg::KeyImage> frames;
+  for (int k = 0; k < 40; ++k)
+    frames.push_back(cam.render(pose_of(k), from_seconds(0.1) * (k + 1), k + 1).frame);
+  std::size_t seeds = 0, iterations = 0;
+  for (auto _ : state) {
+    // A fresh filter every 40 frames (outside the timing), warmed up over 8 frames.
+    state.PauseTiming();
+    auto r = testing::NodeRunner::of<depth_filter::DepthFilter>();
+    for (int k = 0; k < 8; ++k) {
+      r.push("frame", frames[static_cast<std::size_t>(k)]);
+      r.step();
+    }
+    state.ResumeTiming();
+    for (std::size_t k = 8; k < frames.size(); ++k) {
+      r.push("frame", frames[k]);
+      r.step();
+    }
+    state.PauseTiming();
+    seeds += r.node_as<depth_filter::DepthFilter>().seed_count();
+    ++iterations;
+    state.ResumeTiming();
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(frames.size() - 8));
+  state.counters["seeds_left"] = static_cast<double>(seeds) / static_cast<double>(iterations);
+  state.counters["ms_per_frame"] = benchmark::Counter(
+      static_cast<double>(frames.size() - 8) * static_cast<double>(state.iterations()),
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_FrameUpdate)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace

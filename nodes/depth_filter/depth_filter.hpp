@@ -1,0 +1,90 @@
+#pragma once
+// depth_filter: a multi-frame, semi-dense, probabilistic depth filter in the family of SVO and
+// REMODE (Vogiatzis & Hernandez 2011). Seeds at pixels of strong gradient in reference frames,
+// one inverse-range Gaussian x Beta posterior each, updated by an epipolar search in every later
+// frame; a seed that converges becomes a published point, one that diverges is dropped.
+#include <cstdint>
+#include <deque>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "dfg/msg/vision.hpp"
+#include "dfg/node.hpp"
+#include "epipolar_search.hpp"
+#include "seed.hpp"
+
+namespace dfg::depth_filter {
+
+/// A camera pose in W: X_w = R * X_c + c.
+struct CameraPose {
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+};
+
+struct Seed {
+  SeedState state;
+  Eigen::Vector3d f;         ///< unit bearing in the reference camera
+  Eigen::Vector2d px;        ///< pixel in the reference image
+  Eigen::Vector2d grad_dir;  ///< unit gradient direction there
+  Patch patch;
+};
+
+struct Reference {
+  Nanos stamp = 0;
+  CameraPose pose;
+  std::vector<Seed> seeds;
+  int frames_since = 0;  ///< frames that came after it
+};
+
+struct FilterParams {
+  int max_seeds = 3000;
+  int seed_cell = 4;
+  double min_gradient = 12.0;
+  double min_patch_std = 3.0;
+  double min_range = 0.5, max_range = 20.0, initial_range = 3.0;
+  double reference_spacing = 0.1;
+  int reference_max_frames = 10;
+  int max_references = 4;
+  int min_observations = 5;
+  double max_relative_sigma = 0.02;
+  double min_inlier_probability = 0.6;
+  double drop_inlier_probability = 0.2;
+  double min_baseline = 0.005;
+  double max_frame_motion = 0.5;
+  double min_frame_std = 2.0;
+  double min_frame_mean = 10.0;
+  double search_sigmas = 3.0;
+  SearchParams search;
+};
+
+class DepthFilter final : public Node {
+ public:
+  static void declare(Contract& c);
+  explicit DepthFilter(const Params& p);
+  explicit DepthFilter(const FilterParams& p) : p_(p) {}
+  void process(Context& ctx) override;
+
+  /// The work for one frame (public for the benchmark): updates every reference's seeds,
+  /// appends the converged points to `out`, maybe makes the frame a reference.
+  void on_frame(Context& ctx, const msg::KeyImage& frame, msg::PointCloud& out);
+  std::size_t seed_count() const;
+  const std::deque<Reference>& references() const { return refs_; }
+
+ private:
+  void update_reference(Context& ctx, Reference& ref, const Pinhole& cam, const GrayView& img,
+                        const CameraPose& cur, msg::PointCloud& out);
+  void make_reference(Context& ctx, Nanos stamp, const CameraPose& pose, const Pinhole& cam,
+                      const GrayView& img);
+  void reset(Context& ctx);
+
+  FilterParams p_;
+  std::deque<Reference> refs_;
+  std::optional<CameraPose> last_pose_;
+  std::optional<Nanos> last_stamp_;
+  cv::Mat gray_;  ///< the current frame as floats, reused
+};
+
+}  // namespace dfg::depth_filter

@@ -1,0 +1,288 @@
+// The depth filter through the harness. Accuracy: frames rendered by the simulator's ray caster
+// at true poses, each published point compared with the true depth of its reference pixel.
+// Bad input: blank, dark, corrupt frames, NaN and identical poses, rotation in place, a pose
+// jump: each counted, no points, no crash.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "depth_filter.hpp"
+#include "dfg/testing.hpp"
+#include "epipolar_search.hpp"
+#include "sim_frames.hpp"
+
+using dfg::from_seconds;
+using dfg::Nanos;
+using dfg::depth_filter::DepthFilter;
+using dfg::msg::KeyImage;
+using dfg::msg::PointCloud;
+using dfg::testing::NodeRunner;
+using namespace dfg::depth_filter::testing;
+namespace sim = dfg::sim;
+
+namespace {
+
+Nanos frame_time(int k) { return from_seconds(0.1) * (k + 1); }
+
+std::size_t total_points(const NodeRunner& r) {
+  std::size_t n = 0;
+  for (const auto& c : r.outputs<PointCloud>("cloud")) n += c->points.size();
+  return n;
+}
+
+/// Every published point against the truth: its z-depth in the reference camera it was seen
+/// from (found by its origin) against the rendered depth at the pixel it projects to there.
+struct Accuracy {
+  std::size_t points = 0, in_range = 0, in_front = 0;
+  double median_rel = NAN;
+};
+
+Accuracy evaluate(const NodeRunner& r, const std::map<std::array<double, 3>, Rendered>& refs) {
+  Accuracy a;
+  std::vector<double> rel;
+  const auto cam = sim_camera();
+  for (const auto& c : r.outputs<PointCloud>("cloud"))
+    for (std::size_t i = 0; i < c->points.size(); ++i) {
+      const auto& o = c->origins[i];
+      const auto it = refs.find({o.x, o.y, o.z});
+      EXPECT_NE(it, refs.end()) << "a point's origin is the centre of a rendered frame";
+      if (it == refs.end()) continue;
+      const auto& T = it->second.frame.pose.T;
+      const Eigen::Matrix3d R = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(T.R.data());
+      const Eigen::Vector3d X(c->points[i].x, c->points[i].y, c->points[i].z);
+      const Eigen::Vector3d Xc = R.transpose() * (X - Eigen::Vector3d(T.t.x, T.t.y, T.t.z));
+      ++a.points;
+      const int u = static_cast<int>(std::lround(cam.fx * Xc.x() / Xc.z() + cam.cx));
+      const int v = static_cast<int>(std::lround(cam.fy * Xc.y() / Xc.z() + cam.cy));
+      if (u < 0 || v < 0 || u >= cam.width || v >= cam.height || Xc.z() <= 0) {
+        ++a.in_front;  // not even in its own view: a point that is not there
+        continue;
+      }
+      double truth = it->second.depth_at(u, v);
+      if (truth <= 0) truth = INFINITY;  // sky: every point there is in front of the surface
+      if (truth - Xc.z() > 0.5) ++a.in_front;
+      if (truth >= 1.0 && truth <= 5.0) {
+        ++a.in_range;
+        rel.push_back(std::abs(Xc.z() - truth) / truth);
+      }
+    }
+  if (!rel.empty()) {
+    std::nth_element(rel.begin(), rel.begin() + static_cast<std::ptrdiff_t>(rel.size() / 2),
+                     rel.end());
+    a.median_rel = rel[rel.size() / 2];
+  }
+  return a;
+}
+
+/// Flies `frames` frames of a trajectory through the filter; returns the accuracy.
+template <class Trajectory>
+Accuracy fly(NodeRunner& r, SimCamera& sim_cam, int frames, Trajectory pose_of) {
+  std::map<std::array<double, 3>, Rendered> rendered;
+  for (int k = 0; k < frames; ++k) {
+    Rendered f = sim_cam.render(pose_of(k), frame_time(k), static_cast<std::uint64_t>(k + 1));
+    r.push("frame", f.frame);
+    r.step();
+    const auto& t = f.frame.pose.T.t;
+    rendered.emplace(std::array<double, 3>{t.x, t.y, t.z}, std::move(f));
+  }
+  return evaluate(r, rendered);
+}
+
+void report(const char* what, const Accuracy& a, const NodeRunner& r) {
+  std::printf(
+      "[%s] points %zu, at 1-5 m %zu, median rel. error %.4f, >0.5 m in front %zu (%.3f %%); "
+      "seeds created %lld, diverged %lld, outliers %lld, expired %lld\n",
+      what, a.points, a.in_range, a.median_rel,
+      a.in_front, a.points ? 100.0 * static_cast<double>(a.in_front) / static_cast<double>(a.points) : 0.0,
+      static_cast<long long>(r.counter("seeds_created")),
+      static_cast<long long>(r.counter("seeds_diverged")),
+      static_cast<long long>(r.counter("seeds_outlier")),
+      static_cast<long long>(r.counter("seeds_expired")));
+}
+
+// The baseline motion of the main graph (up and down, about +-0.2 m) with some sideways sway
+// and a slow forward drift, 10 fps.
+sim::Rigid wobble(int k) {
+  const double t = 0.1 * k;
+  return camera_at({0.05 * t, 0.12 * std::sin(2 * M_PI * t / 3.1), 1.0 + 0.15 * std::sin(2 * M_PI * t / 2.3)});
+}
+
+}  // namespace
+
+TEST(DepthFilter, PylonsAtTruePosesAreAccurate) {
+  SimCamera sim_cam(pylons_scene());
+  auto r = NodeRunner::of<DepthFilter>();
+  const Accuracy a = fly(r, sim_cam, 60, wobble);
+  report("pylons", a, r);
+  ASSERT_GT(a.in_range, 300u) << "converged points at 1-5 m";
+  EXPECT_LE(a.median_rel, 0.03);
+  EXPECT_LE(static_cast<double>(a.in_front), 0.005 * static_cast<double>(a.points));
+}
+
+TEST(DepthFilter, ThinPoleInFrontOfAWall) {
+  // a pole of 5 cm diameter 3 m ahead of a printed wall 7 m ahead; the camera sways sideways
+  SimCamera sim_cam(R"(
+drone: {position: [0, 0, 1]}
+objects:
+  - {name: wall, type: wall, position: [7, 0, -10], yaw_deg: 90, size: [40, 40],
+     texture: {kind: rich}}
+  - {name: pole, type: cylinder, position: [3, 0, -1], radius: 0.025, height: 5,
+     texture: {kind: noise, color: [60, 60, 60], contrast: 0.2, scale: 0.1}}
+)");
+  auto r = NodeRunner::of<DepthFilter>();
+  fly(r, sim_cam, 40, [](int k) {
+    const double t = 0.1 * k;
+    return camera_at({0.0, 0.2 * std::sin(2 * M_PI * t / 2.0), 1.0 + 0.05 * std::sin(2 * M_PI * t / 1.7)});
+  });
+  std::size_t on_pole = 0, total = 0;
+  for (const auto& c : r.outputs<PointCloud>("cloud"))
+    for (const auto& p : c->points) {
+      ++total;
+      // the pole's axis is x = 3, y = 0 in S (= W here)
+      if (std::hypot(p.x - 3.0, p.y) < 0.15) ++on_pole;
+    }
+  std::printf("[pole] points %zu, within 0.15 m of the pole's axis %zu\n", total, on_pole);
+  EXPECT_GE(on_pole, 10u) << "a 5 cm pole 3 m ahead is two edges against the wall";
+}
+
+TEST(DepthFilter, BlankAndDarkFramesGiveNoPointsAndAreCounted) {
+  auto r = NodeRunner::of<DepthFilter>();
+  for (int k = 0; k < 10; ++k) {
+    KeyImage f;
+    f.stamp = f.image.stamp = frame_time(k);
+    f.image.width = 640, f.image.height = 360, f.image.step = 640;
+    f.image.camera = sim_camera();
+    // even frames blank (uniform grey), odd frames dark (noise at levels 0-7)
+    f.image.data.assign(640 * 360, 128);
+    if (k % 2)
+      for (std::size_t i = 0; i < f.image.data.size(); ++i)
+        f.image.data[i] = static_cast<std::uint8_t>((i * 2654435761u >> 13) & 7);
+    f.pose.T.t = {0.02 * k, 0, 0};
+    r.push("frame", f);
+    r.step();
+  }
+  EXPECT_EQ(r.counter("dropped_blank_frame"), 5);
+  EXPECT_EQ(r.counter("dropped_dark_frame"), 5);
+  EXPECT_EQ(r.counter("seeds_created"), 0);
+  EXPECT_EQ(total_points(r), 0u);
+}
+
+TEST(DepthFilter, CorruptImagesAndNaNPosesAreCountedAndSkipped) {
+  SimCamera sim_cam(pylons_scene());
+  auto r = NodeRunner::of<DepthFilter>();
+  for (int k = 0; k < 8; ++k) {
+    Rendered f = sim_cam.render(wobble(k), frame_time(k), 1);
+    if (k % 2) f.frame.pose.T.t.x = NAN;
+    else f.frame.image.data.resize(100);  // shorter than its size says
+    r.push("frame", f.frame);
+    r.step();
+  }
+  EXPECT_EQ(r.counter("dropped_bad_pose"), 4);
+  EXPECT_EQ(r.counter("dropped_bad_image"), 4);
+  EXPECT_EQ(r.counter("seeds_created"), 0);
+  EXPECT_EQ(total_points(r), 0u);
+}
+
+TEST(DepthFilter, IdenticalPosesGiveNoPoints) {
+  SimCamera sim_cam(pylons_scene());
+  auto r = NodeRunner::of<DepthFilter>();
+  for (int k = 0; k < 15; ++k) {
+    // a stalled pose source while the camera really moves
+    Rendered f = sim_cam.render(wobble(k), frame_time(k), static_cast<std::uint64_t>(k + 1));
+    f.frame.pose.T = sim::to_msg(wobble(0));
+    r.push("frame", f.frame);
+    r.step();
+  }
+  EXPECT_EQ(r.counter("skipped_identical_pose"), 14);
+  EXPECT_EQ(total_points(r), 0u);
+}
+
+TEST(DepthFilter, RotationWithoutTranslationGivesNoPoints) {
+  SimCamera sim_cam(pylons_scene());
+  auto r = NodeRunner::of<DepthFilter>();
+  for (int k = 0; k < 25; ++k) {
+    Rendered f = sim_cam.render(camera_at({0, 0, 1}, 0.01 * k), frame_time(k),
+                                static_cast<std::uint64_t>(k + 1));
+    r.push("frame", f.frame);
+    r.step();
+  }
+  EXPECT_EQ(r.counter("skipped_no_translation"), 24);
+  EXPECT_EQ(r.counter("search_found"), 0);
+  EXPECT_EQ(total_points(r), 0u);
+}
+
+TEST(DepthFilter, APoseJumpResetsTheSeeds) {
+  SimCamera sim_cam(pylons_scene());
+  auto r = NodeRunner::of<DepthFilter>();
+  const int jump_at = 12;
+  std::size_t points_before = 0;
+  for (int k = 0; k < jump_at + 4; ++k) {
+    Rendered f = sim_cam.render(wobble(k), frame_time(k), static_cast<std::uint64_t>(k + 1));
+    if (k >= jump_at) f.frame.pose.T.t.y += 1.5;  // the pose estimate jumps sideways
+    if (k == jump_at) points_before = total_points(r);
+    r.push("frame", f.frame);
+    r.step();
+  }
+  EXPECT_EQ(r.counter("pose_jumps"), 1);
+  EXPECT_GT(r.counter("seeds_reset"), 0);
+  EXPECT_EQ(total_points(r), points_before)
+      << "no seed survives the jump, and new ones need more frames than came after it";
+}
+
+TEST(DepthFilter, SeedsPerReferenceAreCapped) {
+  SimCamera sim_cam(pylons_scene());
+  auto r = NodeRunner::of<DepthFilter>({{"max_seeds", 500}});
+  Rendered f = sim_cam.render(wobble(0), frame_time(0), 1);
+  r.push("frame", f.frame);
+  r.step();
+  EXPECT_EQ(r.counter("seeds_created"), 500);
+  EXPECT_GT(r.counter("seeds_capped"), 0);
+  EXPECT_EQ(r.node_as<DepthFilter>().seed_count(), 500u);
+}
+
+TEST(EpipolarSearch, FindsTheTrueDepthOfATexturedWall) {
+  // a wall 4 m ahead, camera moved 0.1 m to the right: every matched seed at 4 m
+  SimCamera sim_cam(R"(
+drone: {position: [0, 0, 1]}
+objects:
+  - {name: w, type: wall, position: [4, 0, -10], yaw_deg: 90, size: [40, 40], texture: {kind: rich}}
+)", 0.0);
+  Rendered a = sim_cam.render(camera_at({0, 0, 1}), frame_time(0), 1);
+  Rendered b = sim_cam.render(camera_at({0, -0.1, 1}), frame_time(1), 2);
+  using namespace dfg::depth_filter;
+  cv::Mat ga, gb;
+  cv::Mat(360, 640, CV_8UC1, a.frame.image.data.data()).convertTo(ga, CV_32F);
+  cv::Mat(360, 640, CV_8UC1, b.frame.image.data.data()).convertTo(gb, CV_32F);
+  GrayView va{ga.ptr<float>(), 640, 360, 640}, vb{gb.ptr<float>(), 640, 360, 640};
+  Pinhole cam;
+  cam.fx = cam.fy = 565, cam.cx = 319.5, cam.cy = 179.5, cam.width = 640, cam.height = 360;
+  RelativePose T;  // camera b is 0.1 m to the right (x of C) of a
+  T.t = {-0.1, 0, 0};
+  int found = 0, within = 0;
+  for (int v = 40; v < 320; v += 20)
+    for (int u = 40; u < 600; u += 20) {
+      Patch patch;
+      if (!extract_patch(va, u, v, 3.0f, patch)) continue;
+      SearchRequest req;
+      req.f_ref = cam.bearing(u, v);
+      req.px_ref = {u, v};
+      req.grad_dir = {1, 0};
+      req.rho_mu = 1.0 / 3.0;
+      req.rho_lo = 1.0 / 20, req.rho_hi = 2.0;
+      req.patch = &patch;
+      const SearchResult s = search_epipolar(cam, vb, T, req, SearchParams{});
+      if (s.status != SearchResult::Status::kFound) continue;
+      ++found;
+      const double z = req.f_ref.z() / s.rho;
+      within += std::abs(z - 4.0) < 0.1;
+      EXPECT_GT(s.tau2, 0);
+    }
+  EXPECT_GT(found, 100);
+  EXPECT_GE(within, found * 95 / 100);
+}
