@@ -119,7 +119,8 @@ void DepthFilter::declare(Contract& c) {
         "skipped_no_translation", "pose_jumps", "references_created", "reference_no_texture",
         "seeds_created", "seeds_capped", "seeds_diverged", "seeds_outlier", "seeds_expired",
         "seeds_reset", "points_published", "search_found", "search_behind", "search_out_of_view",
-        "search_edge_parallel", "search_warp_degenerate", "search_no_match", "search_ambiguous"})
+        "search_edge_parallel", "search_warp_degenerate", "search_no_match", "search_ambiguous",
+        "search_candidates"})
     c.counter(name);
 }
 
@@ -265,7 +266,7 @@ void DepthFilter::update_reference(Context& ctx, Reference& ref, const Pinhole& 
   const RelativePose T = relative(cur, ref.pose);
   const double rho_min = 1.0 / p_.max_range, rho_max = 1.0 / p_.min_range;
   std::int64_t by_status[7] = {0, 0, 0, 0, 0, 0, 0};
-  std::int64_t diverged = 0, outliers = 0, published = 0;
+  std::int64_t diverged = 0, outliers = 0, published = 0, candidates = 0;
   std::size_t keep = 0;
   for (std::size_t i = 0; i < ref.seeds.size(); ++i) {
     Seed& s = ref.seeds[i];
@@ -285,6 +286,7 @@ void DepthFilter::update_reference(Context& ctx, Reference& ref, const Pinhole& 
     } else {
       const SearchResult r = search_epipolar(cam, img, T, req, p_.search);
       ++by_status[static_cast<int>(r.status)];
+      candidates += r.candidates;
       if (r.status == SearchResult::Status::kFound) {
         if (!update(s.state, r.rho, r.tau2)) {
           drop = true;
@@ -322,6 +324,7 @@ void DepthFilter::update_reference(Context& ctx, Reference& ref, const Pinhole& 
   for (int k = 0; k < 7; ++k)
     if (by_status[k] > 0)
       ctx.count(status_counter(static_cast<SearchResult::Status>(k)), by_status[k]);
+  if (candidates) ctx.count("search_candidates", candidates);
   if (diverged) ctx.count("seeds_diverged", diverged);
   if (outliers) ctx.count("seeds_outlier", outliers);
   if (published) ctx.count("points_published", published);

@@ -98,6 +98,35 @@ float zncc_at(const GrayView& cur, const Patch& ref, const Eigen::Vector2d& p,
   return dot / std::sqrt(sq);
 }
 
+/// The same where the warp is a pure translation (all offsets integer): one set of bilinear
+/// weights for the whole patch, rows read straight from memory.
+float zncc_translated(const GrayView& cur, const Patch& ref, const Eigen::Vector2d& p) {
+  const double fx = std::floor(p.x()), fy = std::floor(p.y());
+  const int x0 = static_cast<int>(fx) - kPatchHalf, y0 = static_cast<int>(fy) - kPatchHalf;
+  const float ax = static_cast<float>(p.x() - fx), ay = static_cast<float>(p.y() - fy);
+  const float w00 = (1 - ax) * (1 - ay), w01 = ax * (1 - ay), w10 = (1 - ax) * ay, w11 = ax * ay;
+  std::array<float, kPatchArea> c;
+  float sum = 0;
+  for (int dy = 0; dy < kPatchSide; ++dy) {
+    const float* r0 = cur.data + static_cast<std::ptrdiff_t>(y0 + dy) * cur.stride + x0;
+    const float* r1 = r0 + cur.stride;
+    for (int dx = 0; dx < kPatchSide; ++dx) {
+      const float v = w00 * r0[dx] + w01 * r0[dx + 1] + w10 * r1[dx] + w11 * r1[dx + 1];
+      c[static_cast<std::size_t>(dy * kPatchSide + dx)] = v;
+      sum += v;
+    }
+  }
+  const float mean = sum / kPatchArea;
+  float dot = 0, sq = 0;
+  for (int i = 0; i < kPatchArea; ++i) {
+    const float x = c[static_cast<std::size_t>(i)] - mean;
+    dot += x * ref[static_cast<std::size_t>(i)];
+    sq += x * x;
+  }
+  if (sq < 1e-3f) return 0;
+  return dot / std::sqrt(sq);
+}
+
 }  // namespace
 
 SearchResult search_epipolar(const Pinhole& cam, const GrayView& cur, const RelativePose& T,
@@ -150,6 +179,9 @@ SearchResult search_epipolar(const Pinhole& cam, const GrayView& cur, const Rela
     out.status = Status::kWarpDegenerate;
     return out;
   }
+  // Near the identity (every patch offset within 0.1 px of an integer one, as for most frames
+  // a few centimetres from their reference) the warp is dropped: a faster sampling loop.
+  const bool translated = (A - Eigen::Matrix2d::Identity()).cwiseAbs().maxCoeff() * kPatchHalf * 2 < 0.1;
   std::array<Eigen::Vector2d, kPatchArea> offsets;
   double reach = 0;
   {
@@ -192,10 +224,12 @@ SearchResult search_epipolar(const Pinhole& cam, const GrayView& cur, const Rela
   int best = -1;
   float best_score = -2;
   for (int i = 0; i < n; ++i) {
-    const float sc = zncc_at(cur, *req.patch, p_far + (s0 + i * step) * dir, offsets);
+    const Eigen::Vector2d q = p_far + (s0 + i * step) * dir;
+    const float sc = translated ? zncc_translated(cur, *req.patch, q) : zncc_at(cur, *req.patch, q, offsets);
     scores[static_cast<std::size_t>(i)] = sc;
     if (sc > best_score) best_score = sc, best = i;
   }
+  out.candidates = n;
   out.score = best_score;
   if (best < 0 || best_score < p.min_zncc) {
     out.status = Status::kNoMatch;

@@ -80,6 +80,7 @@ struct SearchResult {
   double rho = 0;   ///< measured inverse range
   double tau2 = 0;  ///< its variance (inverse range squared)
   double score = 0;
+  int candidates = 0;  ///< positions scored
   Eigen::Vector2d px_cur = Eigen::Vector2d::Zero();
 };
 

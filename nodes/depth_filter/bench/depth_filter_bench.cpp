@@ -9,7 +9,7 @@
 
 #include "depth_filter.hpp"
 #include "dfg/testing.hpp"
-#include "sim_frames.hpp"
+#include "test/sim_frames.hpp"
 
 using namespace dfg;
 using namespace dfg::depth_filter::testing;
@@ -55,3 +55,4 @@ void BM_FrameUpdate(benchmark::State& state) {
 BENCHMARK(BM_FrameUpdate)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
+BENCHMARK_MAIN();
