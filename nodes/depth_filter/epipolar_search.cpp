@@ -77,25 +77,36 @@ double inverse_range_variance(const Eigen::Vector3d& f_ref, double d, const Eige
 
 namespace {
 
+// ZNCC in one pass: the reference patch has zero mean and unit norm, so
+//   zncc = sum(c_i r_i) / sqrt(sum c_i^2 - n mean(c)^2)
+// needs neither the candidate's mean first nor a second loop. Per-column partial sums (one
+// lane per patch column) keep the inner loop free of a serial dependency.
+float zncc_from_sums(const std::array<float, kPatchSide>& s1, const std::array<float, kPatchSide>& s2,
+                     const std::array<float, kPatchSide>& d) {
+  float sum = 0, sq = 0, dot = 0;
+  for (int i = 0; i < kPatchSide; ++i) {
+    sum += s1[static_cast<std::size_t>(i)];
+    sq += s2[static_cast<std::size_t>(i)];
+    dot += d[static_cast<std::size_t>(i)];
+  }
+  const float var = sq - sum * sum / kPatchArea;
+  if (var < 1e-3f) return 0;  // a flat candidate correlates with nothing
+  return dot / std::sqrt(var);
+}
+
 /// ZNCC of the reference patch with the current image sampled at p + A * offset.
 float zncc_at(const GrayView& cur, const Patch& ref, const Eigen::Vector2d& p,
               const std::array<Eigen::Vector2d, kPatchArea>& offsets) {
-  std::array<float, kPatchArea> c;
-  float sum = 0;
+  std::array<float, kPatchSide> s1{}, s2{}, d{};
   for (int i = 0; i < kPatchArea; ++i) {
     const Eigen::Vector2d q = p + offsets[static_cast<std::size_t>(i)];
-    c[static_cast<std::size_t>(i)] = cur.bilinear(q.x(), q.y());
-    sum += c[static_cast<std::size_t>(i)];
+    const float c = cur.bilinear(q.x(), q.y());
+    const auto lane = static_cast<std::size_t>(i % kPatchSide);
+    s1[lane] += c;
+    s2[lane] += c * c;
+    d[lane] += c * ref[static_cast<std::size_t>(i)];
   }
-  const float mean = sum / kPatchArea;
-  float dot = 0, sq = 0;
-  for (int i = 0; i < kPatchArea; ++i) {
-    const float x = c[static_cast<std::size_t>(i)] - mean;
-    dot += x * ref[static_cast<std::size_t>(i)];
-    sq += x * x;
-  }
-  if (sq < 1e-3f) return 0;  // a flat candidate correlates with nothing
-  return dot / std::sqrt(sq);
+  return zncc_from_sums(s1, s2, d);
 }
 
 /// The same where the warp is a pure translation (all offsets integer): one set of bilinear
@@ -105,26 +116,20 @@ float zncc_translated(const GrayView& cur, const Patch& ref, const Eigen::Vector
   const int x0 = static_cast<int>(fx) - kPatchHalf, y0 = static_cast<int>(fy) - kPatchHalf;
   const float ax = static_cast<float>(p.x() - fx), ay = static_cast<float>(p.y() - fy);
   const float w00 = (1 - ax) * (1 - ay), w01 = ax * (1 - ay), w10 = (1 - ax) * ay, w11 = ax * ay;
-  std::array<float, kPatchArea> c;
-  float sum = 0;
+  std::array<float, kPatchSide> s1{}, s2{}, d{};
   for (int dy = 0; dy < kPatchSide; ++dy) {
     const float* r0 = cur.data + static_cast<std::ptrdiff_t>(y0 + dy) * cur.stride + x0;
     const float* r1 = r0 + cur.stride;
+    const float* rr = ref.data() + dy * kPatchSide;
     for (int dx = 0; dx < kPatchSide; ++dx) {
-      const float v = w00 * r0[dx] + w01 * r0[dx + 1] + w10 * r1[dx] + w11 * r1[dx + 1];
-      c[static_cast<std::size_t>(dy * kPatchSide + dx)] = v;
-      sum += v;
+      const float c = w00 * r0[dx] + w01 * r0[dx + 1] + w10 * r1[dx] + w11 * r1[dx + 1];
+      const auto lane = static_cast<std::size_t>(dx);
+      s1[lane] += c;
+      s2[lane] += c * c;
+      d[lane] += c * rr[dx];
     }
   }
-  const float mean = sum / kPatchArea;
-  float dot = 0, sq = 0;
-  for (int i = 0; i < kPatchArea; ++i) {
-    const float x = c[static_cast<std::size_t>(i)] - mean;
-    dot += x * ref[static_cast<std::size_t>(i)];
-    sq += x * x;
-  }
-  if (sq < 1e-3f) return 0;
-  return dot / std::sqrt(sq);
+  return zncc_from_sums(s1, s2, d);
 }
 
 }  // namespace

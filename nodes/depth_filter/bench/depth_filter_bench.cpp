@@ -28,6 +28,7 @@ void BM_FrameUpdate(benchmark::State& state) {
   for (int k = 0; k < 40; ++k)
     frames.push_back(cam.render(pose_of(k), from_seconds(0.1) * (k + 1), k + 1).frame);
   std::size_t seeds = 0, iterations = 0;
+  double candidates = 0, searches = 0;
   for (auto _ : state) {
     // A fresh filter every 40 frames (outside the timing), warmed up over 8 frames.
     state.PauseTiming();
@@ -43,11 +44,17 @@ void BM_FrameUpdate(benchmark::State& state) {
     }
     state.PauseTiming();
     seeds += r.node_as<depth_filter::DepthFilter>().seed_count();
+    candidates += static_cast<double>(r.counter("search_candidates"));
+    for (const char* c : {"search_found", "search_behind", "search_out_of_view", "search_edge_parallel",
+                          "search_warp_degenerate", "search_no_match", "search_ambiguous"})
+      searches += static_cast<double>(r.counter(c));
     ++iterations;
     state.ResumeTiming();
   }
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(frames.size() - 8));
   state.counters["seeds_left"] = static_cast<double>(seeds) / static_cast<double>(iterations);
+  state.counters["candidates_per_search"] = candidates / searches;
+  state.counters["searches_per_frame"] = searches / static_cast<double>(iterations * frames.size());
   state.counters["ms_per_frame"] = benchmark::Counter(
       static_cast<double>(frames.size() - 8) * static_cast<double>(state.iterations()),
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);

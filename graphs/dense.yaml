@@ -1,0 +1,45 @@
+# The main job's flight (graphs/collision_avoidance.yaml: the simulated AR.Drone 2 m in front of
+# two textured pylons, the autonomous controller, the flight log) with the depth-filter pipeline
+# (graphs/pipeline/dense.yaml: every frame with its IMU pose into nodes/depth_filter, converged
+# points into the OctoMap) in place of the thesis' two-view chain.
+#
+#   dfg run graphs/dense.yaml
+#   dfg run graphs/dense.yaml --set pipeline.depth.max_seeds=1500
+graph: dense
+description: depth-filter pipeline, autonomous forward flight past two pylons, simulated
+clock: deterministic
+on_error: drop
+nodes:
+  source:
+    type: drone_source
+    # altitude_hold_tau: the AR.Drone holds its altitude on its ultrasonic sensors (thesis 3.2);
+    # without it the simulated gusts add up to tens of centimetres of altitude drift in a
+    # flight of a minute of baseline motions (it put the drone on the floor)
+    # 60 s: about 14 decisions of the controller (baseline motion, then a step), enough to pass
+    # the pylons (docs/evaluation.md, experiment 4)
+    params: {backend: sim, seed: 1, fps: 10, duration: 60, altitude_hold_tau: 1.0}
+    inputs:
+      cmd: controller/cmd
+  pipeline:
+    include: pipeline/dense.yaml
+    inputs:
+      imu: {from: source/imu, queue: 64}
+      image: {from: source/image, queue: 4, policy: drop_oldest}
+      map_reset: controller/map_reset
+  controller:
+    type: controller
+    # baseline_amplitude: the commanded +-0.4 m becomes about +-0.2 m of motion through the
+    # simulated drone's velocity lag, enough to exceed B_min = 0.2 m once per half cycle.
+    params: {mode: autonomous, hr_max: 0.1, d_crit: 2.0, baseline_amplitude: 0.4}
+    inputs:
+      # no pose for 0.2 s (IMU at 170 Hz): the controller hovers (Context::input_late)
+      pose: {from: pipeline/pose, queue: 4, policy: drop_oldest, deadline: 0.2}
+    clients: {map: pipeline/collision_check}
+  log:
+    type: flight_log
+    inputs:
+      truth: source/ground_truth
+      estimate: pipeline/pose
+      truth_state: source/truth_state
+      cmd: controller/cmd
+      state: controller/state

@@ -1,0 +1,50 @@
+# The collision-avoidance pipeline with the multi-frame depth filter (nodes/depth_filter) in
+# place of the thesis' two-view chain (SIFT, matching, five-point, triangulation, BPA): as a
+# subgraph with the same exported ports as pipeline/collision_avoidance.yaml, so that a graph
+# can include either one with the id `pipeline`.
+#
+# IMU poses (pose_integrator) are paired with every camera frame by a key_image_gate whose
+# B_min is a tenth of a millimetre (so every frame that moved at all passes, undistorted, with
+# its interpolated pose); depth_filter picks its own reference frames among them, updates its
+# seeds with each frame and sends converged points to the OctoMap (map), whose collision checks
+# query_server answers. Map parameters are the thesis' (table 6.2).
+#
+# Deterministic clock: `latency` is each node's fixed cost in simulated time; depth_filter's
+# 0.05 s is about its measured cost per 640x360 frame on one core of the 2-core VM
+# (nodes/depth_filter/README.md).
+graph: dense_pipeline
+description: IMU poses, every frame with its pose, depth filter, OctoMap, collision checks
+inputs:
+  imu: pose/imu
+  image: frames/image
+  map_reset: map/reset
+outputs:
+  pose: pose/pose
+  map: map/map
+  collision_check: query/collision_check
+nodes:
+  pose:
+    type: pose_integrator
+  frames:
+    type: key_image_gate
+    inputs:
+      pose: {from: pose/pose, queue: 256}
+    params: {min_baseline: 0.0001}
+    latency: 0.004
+  depth:
+    type: depth_filter
+    inputs:
+      frame: {from: frames/key_image, queue: 2, policy: drop_oldest}
+    latency: 0.05
+  map:
+    type: map
+    inputs:
+      cloud: depth/cloud
+      pose: {from: pose/pose, queue: 4, policy: drop_oldest}
+    params: {resolution: 0.1, max_range: 5.0, voi_size: [5, 5, 5]}
+    latency: 0.020
+  query:
+    type: query_server
+    inputs:
+      map: {from: map/map, queue: 1, policy: drop_oldest}
+      pose: {from: pose/pose, queue: 4, policy: drop_oldest}
