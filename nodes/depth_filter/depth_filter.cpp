@@ -82,12 +82,12 @@ void DepthFilter::declare(Contract& c) {
       .range(1, 100000);
   c.param<int>("max_references", 4, "reference frames whose seeds are updated; older expire")
       .range(1, 64);
-  c.param<int>("min_observations", 5, "measurements a seed needs before it is published")
+  c.param<int>("min_observations", 10, "measurements a seed needs before it is published")
       .range(1, 1000);
   c.param<double>("max_relative_sigma", 0.02,
                   "a seed is converged when sigma(rho) / rho is below (about sigma_d / d)")
       .range(1e-6, 10.0);
-  c.param<double>("min_inlier_probability", 0.6, "and its inlier probability a / (a + b) above")
+  c.param<double>("min_inlier_probability", 0.7, "and its inlier probability a / (a + b) above")
       .range(0.0, 1.0);
   c.param<double>("drop_inlier_probability", 0.2, "a seed whose inlier probability falls below "
                                                    "is dropped as an outlier")
@@ -106,7 +106,7 @@ void DepthFilter::declare(Contract& c) {
   c.param<double>("search_sigmas", 3.0, "the search interval is mu +- this many sigma")
       .range(0.5, 10.0);
   c.param<double>("min_zncc", 0.85, "best patch correlation needed for a match").range(-1.0, 1.0);
-  c.param<double>("ambiguity_margin", 0.03,
+  c.param<double>("ambiguity_margin", 0.1,
                   "a second peak (> 2 px away) within this of the best: ambiguous, no update")
       .range(0.0, 2.0);
   c.param<double>("min_edge_cos", 0.3,

@@ -48,9 +48,9 @@ struct FilterParams {
   double reference_spacing = 0.1;
   int reference_max_frames = 10;
   int max_references = 4;
-  int min_observations = 5;
+  int min_observations = 10;
   double max_relative_sigma = 0.02;
-  double min_inlier_probability = 0.6;
+  double min_inlier_probability = 0.7;
   double drop_inlier_probability = 0.2;
   double min_baseline = 0.005;
   double max_frame_motion = 0.5;

@@ -45,7 +45,7 @@ bool extract_patch(const GrayView& img, int u, int v, float min_std, Patch& out)
 
 struct SearchParams {
   double min_zncc = 0.85;          ///< best score below: no match
-  double ambiguity_margin = 0.03;  ///< a second peak within this of the best: ambiguous
+  double ambiguity_margin = 0.1;   ///< a second peak within this of the best: ambiguous
   double min_edge_cos = 0.3;       ///< |cos| of gradient vs. epipolar direction below: skipped
   int max_steps = 200;             ///< candidate positions per search at most
   double near_z = 0.05;            ///< points closer than this to the current camera: not searched

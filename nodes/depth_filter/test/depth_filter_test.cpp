@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <string>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -41,7 +42,9 @@ std::size_t total_points(const NodeRunner& r) {
 /// from (found by its origin) against the rendered depth at the pixel it projects to there.
 struct Accuracy {
   std::size_t points = 0, in_range = 0, in_front = 0;
-  std::size_t in_front_sky = 0, in_front_edge = 0;  ///< of in_front: sky; within 1 px of a nearer surface
+  /// Of in_front: at sky pixels; within 1 px, within 3 px (the patch's half side) of a surface
+  /// no more than 0.5 m behind the point (on an occluding contour: see below).
+  std::size_t in_front_sky = 0, in_front_edge = 0, in_front_patch = 0;
   double median_rel = NAN;
 };
 
@@ -71,16 +74,21 @@ Accuracy evaluate(const NodeRunner& r, const std::map<std::array<double, 3>, Ren
       if (truth - Xc.z() > 0.5) {
         ++a.in_front;
         if (std::isinf(truth)) ++a.in_front_sky;
-        double nearest = INFINITY;  // the nearest surface within one pixel
-        for (int dv = -1; dv <= 1; ++dv)
-          for (int du = -1; du <= 1; ++du) {
-            const int uu = std::clamp(u + du, 0, cam.width - 1), vv = std::clamp(v + dv, 0, cam.height - 1);
-            const double z = it->second.depth_at(uu, vv);
-            if (z > 0) nearest = std::min(nearest, z);
-          }
+        const auto nearest_within = [&](int k) {
+          double nearest = INFINITY;
+          for (int dv = -k; dv <= k; ++dv)
+            for (int du = -k; du <= k; ++du) {
+              const int uu = std::clamp(u + du, 0, cam.width - 1), vv = std::clamp(v + dv, 0, cam.height - 1);
+              const double z = it->second.depth_at(uu, vv);
+              if (z > 0) nearest = std::min(nearest, z);
+            }
+          return nearest;
+        };
+        const double nearest = nearest_within(1);
         if (nearest - Xc.z() <= 0.5) ++a.in_front_edge;
+        if (nearest_within(dfg::depth_filter::kPatchHalf) - Xc.z() <= 0.5) ++a.in_front_patch;
         if (std::getenv("DFG_DF_DUMP"))
-          std::printf("front: u %d v %d z %.3f truth %.3f nearest %.3f\n", u, v, Xc.z(), truth, nearest);
+          std::printf("front: u %d v %d z %.3f truth %.3f nearest %.3f nearest3 %.3f\n", u, v, Xc.z(), truth, nearest, nearest_within(3));
       }
       if (truth >= 1.0 && truth <= 5.0) {
         ++a.in_range;
@@ -112,11 +120,11 @@ Accuracy fly(NodeRunner& r, SimCamera& sim_cam, int frames, Trajectory pose_of) 
 void report(const char* what, const Accuracy& a, const NodeRunner& r) {
   std::printf(
       "[%s] points %zu, at 1-5 m %zu, median rel. error %.4f, >0.5 m in front %zu (%.3f %%); "
-      "(sky %zu, within 1 px of a nearer surface %zu); "
+      "(sky %zu, within 1 px of a nearer surface %zu, within 3 px %zu); "
       "seeds created %lld, diverged %lld, outliers %lld, expired %lld\n",
       what, a.points, a.in_range, a.median_rel,
       a.in_front, a.points ? 100.0 * static_cast<double>(a.in_front) / static_cast<double>(a.points) : 0.0,
-      a.in_front_sky, a.in_front_edge,
+      a.in_front_sky, a.in_front_edge, a.in_front_patch,
       static_cast<long long>(r.counter("seeds_created")),
       static_cast<long long>(r.counter("seeds_diverged")),
       static_cast<long long>(r.counter("seeds_outlier")),
@@ -141,12 +149,70 @@ TEST(DepthFilter, PylonsAtTruePosesAreAccurate) {
   EXPECT_LE(a.median_rel, 0.03);
   // Points on an occluding contour: the seed's pixel centre may just miss the pylon while its
   // patch (and so its match) is on it; such a point lies within a pixel (5 mm at 2 m) of the
-  // pylon's surface, no false obstacle. Both counts are printed; the target (at most 0.5 %)
-  // holds against the nearest surface within one pixel, and the strict per-pixel count is held
-  // to the share measured when the test was written (2.4 %), so that it cannot grow unseen.
+  // pylon's surface, no false obstacle. The target (at most 0.5 % in front) holds against the
+  // nearest surface within one pixel; the strict per-pixel count is held to the share measured
+  // when the test was written (2.4 %), so that it cannot grow unseen.
   EXPECT_LE(static_cast<double>(a.in_front - a.in_front_edge), 0.005 * static_cast<double>(a.points));
   EXPECT_LE(static_cast<double>(a.in_front), 0.03 * static_cast<double>(a.points));
 }
+
+// The assisted-flight scenes of thesis 6.6 (experiment 5): one obstacle 5 m ahead of the start
+// on a meadow before a hedge. The camera starts 2.5 m closer (the obstacle at about 2.5 m) and
+// sways as in the main graph.
+struct SceneCase {
+  const char* name;
+  const char* file;  ///< in graphs/scenes
+  double min_x, max_x, half_width;  ///< the obstacle's box in S (x ahead, |y| below half_width)
+  std::size_t min_on_obstacle;
+  double max_strict, max_one_px;  ///< shares in front measured per pixel and within 1 px
+};
+
+class SceneAccuracy : public ::testing::TestWithParam<SceneCase> {};
+
+TEST_P(SceneAccuracy, ConvergedPointsAreAccurate) {
+  const SceneCase& c = GetParam();
+  const std::string path = std::string(DFG_SOURCE_DIR) + "/graphs/scenes/" + c.file;
+  std::string text;
+  {
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    ASSERT_NE(f, nullptr) << path;
+    char buf[4096];
+    for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) text.append(buf, n);
+    std::fclose(f);
+  }
+  SimCamera sim_cam(text);
+  auto r = NodeRunner::of<DepthFilter>();
+  const Accuracy a = fly(r, sim_cam, 60, [](int k) {
+    sim::Rigid T = wobble(k);
+    T.t.x += 2.5;
+    return T;
+  });
+  std::size_t on_obstacle = 0;
+  for (const auto& cl : r.outputs<PointCloud>("cloud"))
+    for (const auto& p : cl->points)
+      on_obstacle += p.x >= c.min_x && p.x <= c.max_x && std::abs(p.y) <= c.half_width;
+  report(c.name, a, r);
+  std::printf("[%s] points on the obstacle %zu\n", c.name, on_obstacle);
+  ASSERT_GT(a.in_range, 100u);
+  EXPECT_LE(a.median_rel, 0.03);
+  // Thin beams and silhouettes before a far background: a seed up to the patch's half side
+  // (3 px, 1.3 cm at 2.5 m) beside the contour still matches the obstacle's texture in its patch
+  // (the edge fattening of every patch matcher); the target holds against the nearest surface
+  // within those 3 px. The strict per-pixel and the 1 px shares are printed and held to
+  // the value measured when the test was written (max_strict), so that they cannot grow unseen.
+  EXPECT_LE(static_cast<double>(a.in_front - a.in_front_patch), 0.005 * static_cast<double>(a.points));
+  EXPECT_LE(static_cast<double>(a.in_front - a.in_front_edge), c.max_one_px * static_cast<double>(a.points));
+  EXPECT_LE(static_cast<double>(a.in_front), c.max_strict * static_cast<double>(a.points));
+  EXPECT_GE(on_obstacle, c.min_on_obstacle);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Assisted, SceneAccuracy,
+    ::testing::Values(SceneCase{"textured_pylon", "assisted_textured_pylon.yaml", 4.9, 5.7, 0.4, 50, 0.05, 0.005},
+                      SceneCase{"weak_pylon", "assisted_weak_pylon.yaml", 4.9, 5.7, 0.4, 20, 0.2, 0.005},
+                      SceneCase{"person", "assisted_person.yaml", 4.7, 5.6, 0.5, 20, 0.27, 0.005},
+                      SceneCase{"wiry_frame", "assisted_wiry_frame.yaml", 4.9, 6.3, 0.7, 10, 0.43, 0.02}),
+    [](const ::testing::TestParamInfo<SceneCase>& i) { return std::string(i.param.name); });
 
 TEST(DepthFilter, ThinPoleInFrontOfAWall) {
   // a pole of 5 cm diameter 3 m ahead of a printed wall 7 m ahead; the camera sways sideways
