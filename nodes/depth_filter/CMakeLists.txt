@@ -13,3 +13,9 @@ dfg_add_node_test(NAME depth_filter
   LIBS dfg::sim)
 
 dfg_add_node_bench(NAME depth_filter SOURCES bench/depth_filter_bench.cpp LIBS dfg::sim)
+
+# graphs/dense.yaml (the main flight with this node's pipeline) must validate against the nodes
+# as built (nodes/CMakeLists.txt defines the function; it registers nothing where one is missing).
+dfg_validate_graphs(GRAPHS dense
+  NEEDS controller depth_filter drone_source flight_log key_image_gate map pose_integrator
+        query_server)

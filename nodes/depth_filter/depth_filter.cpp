@@ -4,9 +4,9 @@
 #include <cmath>
 #include <utility>
 
+#include <spdlog/logger.h>
 #include <Eigen/Dense>
 #include <opencv2/imgproc.hpp>
-#include <spdlog/logger.h>
 
 namespace dfg::depth_filter {
 
@@ -24,9 +24,9 @@ bool to_pose(const msg::Pose& p, CameraPose& out) {
 
 bool camera_usable(const msg::Image& img) {
   const auto& c = img.camera;
-  return std::isfinite(c.fx) && std::isfinite(c.fy) && std::isfinite(c.cx) &&
-         std::isfinite(c.cy) && c.fx > 0 && c.fy > 0 && !c.distorted() &&
-         (c.width == 0 || c.width == img.width) && (c.height == 0 || c.height == img.height);
+  return std::isfinite(c.fx) && std::isfinite(c.fy) && std::isfinite(c.cx) && std::isfinite(c.cy) &&
+         c.fx > 0 && c.fy > 0 && !c.distorted() && (c.width == 0 || c.width == img.width) &&
+         (c.height == 0 || c.height == img.height);
 }
 
 /// X_cur = R X_ref + t for two camera poses in W.
@@ -39,13 +39,20 @@ RelativePose relative(const CameraPose& cur, const CameraPose& ref) {
 
 const char* status_counter(SearchResult::Status s) {
   switch (s) {
-    case SearchResult::Status::kFound: return "search_found";
-    case SearchResult::Status::kBehind: return "search_behind";
-    case SearchResult::Status::kOutOfView: return "search_out_of_view";
-    case SearchResult::Status::kEdgeParallel: return "search_edge_parallel";
-    case SearchResult::Status::kWarpDegenerate: return "search_warp_degenerate";
-    case SearchResult::Status::kNoMatch: return "search_no_match";
-    case SearchResult::Status::kAmbiguous: return "search_ambiguous";
+    case SearchResult::Status::kFound:
+      return "search_found";
+    case SearchResult::Status::kBehind:
+      return "search_behind";
+    case SearchResult::Status::kOutOfView:
+      return "search_out_of_view";
+    case SearchResult::Status::kEdgeParallel:
+      return "search_edge_parallel";
+    case SearchResult::Status::kWarpDegenerate:
+      return "search_warp_degenerate";
+    case SearchResult::Status::kNoMatch:
+      return "search_no_match";
+    case SearchResult::Status::kAmbiguous:
+      return "search_ambiguous";
   }
   return "search_no_match";
 }
@@ -89,8 +96,9 @@ void DepthFilter::declare(Contract& c) {
       .range(1e-6, 10.0);
   c.param<double>("min_inlier_probability", 0.7, "and its inlier probability a / (a + b) above")
       .range(0.0, 1.0);
-  c.param<double>("drop_inlier_probability", 0.2, "a seed whose inlier probability falls below "
-                                                   "is dropped as an outlier")
+  c.param<double>("drop_inlier_probability", 0.2,
+                  "a seed whose inlier probability falls below "
+                  "is dropped as an outlier")
       .range(0.0, 1.0);
   c.param<double>("min_baseline", 0.005,
                   "a frame nearer (m) to a reference does not update its seeds (no parallax)")
@@ -101,8 +109,7 @@ void DepthFilter::declare(Contract& c) {
       .range(1e-3, 1000.0);
   c.param<double>("min_frame_std", 2.0, "a frame with less grey-level contrast is blank: skipped")
       .range(0.0, 255.0);
-  c.param<double>("min_frame_mean", 10.0, "a frame darker on average is skipped")
-      .range(0.0, 255.0);
+  c.param<double>("min_frame_mean", 10.0, "a frame darker on average is skipped").range(0.0, 255.0);
   c.param<double>("search_sigmas", 3.0, "the search interval is mu +- this many sigma")
       .range(0.5, 10.0);
   c.param<double>("min_zncc", 0.85, "best patch correlation needed for a match").range(-1.0, 1.0);
@@ -113,14 +120,32 @@ void DepthFilter::declare(Contract& c) {
                   "|cos| between the seed's gradient and the epipolar line below: no update")
       .range(0.0, 1.0);
   c.param<int>("max_search_steps", 200, "candidates per epipolar search at most").range(3, 100000);
-  for (const char* name :
-       {"frames", "dropped_bad_image", "dropped_bad_pose", "dropped_out_of_order",
-        "dropped_blank_frame", "dropped_dark_frame", "skipped_identical_pose",
-        "skipped_no_translation", "pose_jumps", "references_created", "reference_no_texture",
-        "seeds_created", "seeds_capped", "seeds_diverged", "seeds_outlier", "seeds_expired",
-        "seeds_reset", "points_published", "search_found", "search_behind", "search_out_of_view",
-        "search_edge_parallel", "search_warp_degenerate", "search_no_match", "search_ambiguous",
-        "search_candidates"})
+  for (const char* name : {"frames",
+                           "dropped_bad_image",
+                           "dropped_bad_pose",
+                           "dropped_out_of_order",
+                           "dropped_blank_frame",
+                           "dropped_dark_frame",
+                           "skipped_identical_pose",
+                           "skipped_no_translation",
+                           "pose_jumps",
+                           "references_created",
+                           "reference_no_texture",
+                           "seeds_created",
+                           "seeds_capped",
+                           "seeds_diverged",
+                           "seeds_outlier",
+                           "seeds_expired",
+                           "seeds_reset",
+                           "points_published",
+                           "search_found",
+                           "search_behind",
+                           "search_out_of_view",
+                           "search_edge_parallel",
+                           "search_warp_degenerate",
+                           "search_no_match",
+                           "search_ambiguous",
+                           "search_candidates"})
     c.counter(name);
 }
 
@@ -157,8 +182,8 @@ void DepthFilter::process(Context& ctx) {
   if (!frame) return;
   msg::PointCloud out;
   out.stamp = frame->stamp;
-  on_frame(ctx, *frame, out);
-  if (!out.points.empty()) ctx.publish("cloud", std::move(out));
+  // Only clouds with points: the map counts and logs an empty one as a drop.
+  if (on_frame(ctx, *frame, out) && !out.points.empty()) ctx.publish("cloud", std::move(out));
 }
 
 std::size_t DepthFilter::seed_count() const {
@@ -173,25 +198,25 @@ void DepthFilter::reset(Context& ctx) {
   refs_.clear();
 }
 
-void DepthFilter::on_frame(Context& ctx, const msg::KeyImage& frame, msg::PointCloud& out) {
+bool DepthFilter::on_frame(Context& ctx, const msg::KeyImage& frame, msg::PointCloud& out) {
   const msg::Image& img = frame.image;
   ctx.count("frames");
-  if (!img.consistent() || img.encoding == msg::Image::Encoding::kDepth32F ||
-      !camera_usable(img) || img.width < 2 * kPatchSide || img.height < 2 * kPatchSide) {
+  if (!img.consistent() || img.encoding == msg::Image::Encoding::kDepth32F || !camera_usable(img) ||
+      img.width < 2 * kPatchSide || img.height < 2 * kPatchSide) {
     ctx.count("dropped_bad_image");
     ctx.log().warn("frame at {}: corrupt image, depth encoding or unusable camera: skipped",
                    frame.stamp);
-    return;
+    return false;
   }
   CameraPose pose;
   if (!to_pose(frame.pose, pose)) {
     ctx.count("dropped_bad_pose");
     ctx.log().warn("frame at {}: pose holds NaN/Inf or no rotation: skipped", frame.stamp);
-    return;
+    return false;
   }
   if (last_stamp_ && frame.stamp <= *last_stamp_) {
     ctx.count("dropped_out_of_order");
-    return;
+    return false;
   }
   last_stamp_ = frame.stamp;
   // The frame as floats (grey), without a copy of the message's buffer beyond this one.
@@ -211,18 +236,18 @@ void DepthFilter::on_frame(Context& ctx, const msg::KeyImage& frame, msg::PointC
   // (driving good seeds out as outliers): they are skipped, not measured.
   if (stddev[0] < p_.min_frame_std) {
     ctx.count("dropped_blank_frame");
-    return;
+    return false;
   }
   if (mean[0] < p_.min_frame_mean) {
     ctx.count("dropped_dark_frame");
-    return;
+    return false;
   }
   if (last_pose_) {
     if (pose.R == last_pose_->R && pose.c == last_pose_->c) {
       // A stalled pose source: the frame carries no new geometry, and made a reference it
       // would bring seeds whose later searches all run at a false baseline.
       ctx.count("skipped_identical_pose");
-      return;
+      return false;
     }
     if ((pose.c - last_pose_->c).norm() > p_.max_frame_motion) {
       // Seeds of earlier references were measured in a frame the pose no longer agrees with.
@@ -237,8 +262,7 @@ void DepthFilter::on_frame(Context& ctx, const msg::KeyImage& frame, msg::PointC
   Pinhole cam;
   cam.fx = img.camera.fx, cam.fy = img.camera.fy, cam.cx = img.camera.cx, cam.cy = img.camera.cy;
   cam.width = img.width, cam.height = img.height;
-  GrayView view{gray_.ptr<float>(), gray_.cols, gray_.rows,
-                static_cast<int>(gray_.step1())};
+  GrayView view{gray_.ptr<float>(), gray_.cols, gray_.rows, static_cast<int>(gray_.step1())};
 
   bool any_baseline = refs_.empty();
   for (auto& ref : refs_) {
@@ -258,6 +282,7 @@ void DepthFilter::on_frame(Context& ctx, const msg::KeyImage& frame, msg::PointC
       ctx.count("seeds_expired", static_cast<std::int64_t>(refs_.front().seeds.size()));
     refs_.pop_front();
   }
+  return true;
 }
 
 void DepthFilter::update_reference(Context& ctx, Reference& ref, const Pinhole& cam,
@@ -308,8 +333,8 @@ void DepthFilter::update_reference(Context& ctx, Reference& ref, const Pinhole& 
                  s.state.relative_sigma() < p_.max_relative_sigma &&
                  pi > p_.min_inlier_probability) {
         const Eigen::Vector3d X = ref.pose.R * (s.f / s.state.mu) + ref.pose.c;
-        out.points.push_back({static_cast<float>(X.x()), static_cast<float>(X.y()),
-                              static_cast<float>(X.z())});
+        out.points.push_back(
+            {static_cast<float>(X.x()), static_cast<float>(X.y()), static_cast<float>(X.z())});
         out.origins.push_back({ref.pose.c.x(), ref.pose.c.y(), ref.pose.c.z()});
         drop = true;  // converged: the point is out, the seed's work is done
         ++published;

@@ -68,8 +68,9 @@ class DepthFilter final : public Node {
   void process(Context& ctx) override;
 
   /// The work for one frame (public for the benchmark): updates every reference's seeds,
-  /// appends the converged points to `out`, maybe makes the frame a reference.
-  void on_frame(Context& ctx, const msg::KeyImage& frame, msg::PointCloud& out);
+  /// appends the converged points to `out`, maybe makes the frame a reference. False when the
+  /// frame was skipped (bad or blank image, bad or stalled pose).
+  bool on_frame(Context& ctx, const msg::KeyImage& frame, msg::PointCloud& out);
   std::size_t seed_count() const;
   const std::deque<Reference>& references() const { return refs_; }
 

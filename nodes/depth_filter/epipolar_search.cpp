@@ -81,7 +81,8 @@ namespace {
 //   zncc = sum(c_i r_i) / sqrt(sum c_i^2 - n mean(c)^2)
 // needs neither the candidate's mean first nor a second loop. Per-column partial sums (one
 // lane per patch column) keep the inner loop free of a serial dependency.
-float zncc_from_sums(const std::array<float, kPatchSide>& s1, const std::array<float, kPatchSide>& s2,
+float zncc_from_sums(const std::array<float, kPatchSide>& s1,
+                     const std::array<float, kPatchSide>& s2,
                      const std::array<float, kPatchSide>& d) {
   float sum = 0, sq = 0, dot = 0;
   for (int i = 0; i < kPatchSide; ++i) {
@@ -186,7 +187,8 @@ SearchResult search_epipolar(const Pinhole& cam, const GrayView& cur, const Rela
   }
   // Near the identity (every patch offset within 0.1 px of an integer one, as for most frames
   // a few centimetres from their reference) the warp is dropped: a faster sampling loop.
-  const bool translated = (A - Eigen::Matrix2d::Identity()).cwiseAbs().maxCoeff() * kPatchHalf * 2 < 0.1;
+  const bool translated =
+      (A - Eigen::Matrix2d::Identity()).cwiseAbs().maxCoeff() * kPatchHalf * 2 < 0.1;
   std::array<Eigen::Vector2d, kPatchArea> offsets;
   double reach = 0;
   {
@@ -230,7 +232,8 @@ SearchResult search_epipolar(const Pinhole& cam, const GrayView& cur, const Rela
   float best_score = -2;
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector2d q = p_far + (s0 + i * step) * dir;
-    const float sc = translated ? zncc_translated(cur, *req.patch, q) : zncc_at(cur, *req.patch, q, offsets);
+    const float sc =
+        translated ? zncc_translated(cur, *req.patch, q) : zncc_at(cur, *req.patch, q, offsets);
     scores[static_cast<std::size_t>(i)] = sc;
     if (sc > best_score) best_score = sc, best = i;
   }

@@ -44,18 +44,18 @@ using Patch = std::array<float, kPatchArea>;
 bool extract_patch(const GrayView& img, int u, int v, float min_std, Patch& out);
 
 struct SearchParams {
-  double min_zncc = 0.85;          ///< best score below: no match
-  double ambiguity_margin = 0.1;   ///< a second peak within this of the best: ambiguous
-  double min_edge_cos = 0.3;       ///< |cos| of gradient vs. epipolar direction below: skipped
-  int max_steps = 200;             ///< candidate positions per search at most
-  double near_z = 0.05;            ///< points closer than this to the current camera: not searched
+  double min_zncc = 0.85;         ///< best score below: no match
+  double ambiguity_margin = 0.1;  ///< a second peak within this of the best: ambiguous
+  double min_edge_cos = 0.3;      ///< |cos| of gradient vs. epipolar direction below: skipped
+  int max_steps = 200;            ///< candidate positions per search at most
+  double near_z = 0.05;           ///< points closer than this to the current camera: not searched
 };
 
 struct SearchRequest {
-  Eigen::Vector3d f_ref;     ///< unit bearing of the seed in the reference camera
-  Eigen::Vector2d px_ref;    ///< its pixel
-  Eigen::Vector2d grad_dir;  ///< unit image gradient at the seed (reference image)
-  double rho_mu = 0;         ///< current mean inverse range (for the patch warp)
+  Eigen::Vector3d f_ref;          ///< unit bearing of the seed in the reference camera
+  Eigen::Vector2d px_ref;         ///< its pixel
+  Eigen::Vector2d grad_dir;       ///< unit image gradient at the seed (reference image)
+  double rho_mu = 0;              ///< current mean inverse range (for the patch warp)
   double rho_lo = 0, rho_hi = 0;  ///< the inverse-range interval searched, 0 < rho_lo < rho_hi
   const Patch* patch = nullptr;
 };

@@ -17,8 +17,7 @@ double SeedState::sigma() const { return std::sqrt(sigma2); }
 double SeedState::relative_sigma() const { return mu > 0 ? sigma() / mu : INFINITY; }
 
 bool update(SeedState& s, double x, double tau2) {
-  if (!std::isfinite(x) || !std::isfinite(tau2) || tau2 <= 0 || s.sigma2 <= 0 ||
-      s.rho_range <= 0)
+  if (!std::isfinite(x) || !std::isfinite(tau2) || tau2 <= 0 || s.sigma2 <= 0 || s.rho_range <= 0)
     return false;
   // Likelihood of x under the inlier case, with rho integrated out: N(x | mu, sigma2 + tau2).
   const double var = s.sigma2 + tau2;
@@ -44,8 +43,8 @@ bool update(SeedState& s, double x, double tau2) {
   const double sigma2_new = c1 * (s2 + m * m) + c2 * (s.sigma2 + s.mu * s.mu) - mu_new * mu_new;
   const double a_new = (e - f) / (f - e / f);
   const double b_new = a_new * (1.0 - f) / f;
-  if (!std::isfinite(mu_new) || !(sigma2_new > 0) || !std::isfinite(sigma2_new) ||
-      !(a_new > 0) || !(b_new > 0) || !std::isfinite(a_new) || !std::isfinite(b_new))
+  if (!std::isfinite(mu_new) || !(sigma2_new > 0) || !std::isfinite(sigma2_new) || !(a_new > 0) ||
+      !(b_new > 0) || !std::isfinite(a_new) || !std::isfinite(b_new))
     return false;
   s.mu = mu_new;
   s.sigma2 = sigma2_new;

@@ -15,12 +15,12 @@
 namespace dfg::depth_filter {
 
 struct SeedState {
-  double mu = 0;         ///< mean inverse range (1/m)
-  double sigma2 = 0;     ///< variance of the inverse range
-  double a = 10, b = 10; ///< Beta parameters: a / (a + b) is the expected inlier probability
-  double rho_range = 0;  ///< width of the outlier model's uniform density (1/m): 1 / min range
-  int observations = 0;  ///< measurements folded in by update()
-  int misses = 0;        ///< searches that found no match (record_miss)
+  double mu = 0;          ///< mean inverse range (1/m)
+  double sigma2 = 0;      ///< variance of the inverse range
+  double a = 10, b = 10;  ///< Beta parameters: a / (a + b) is the expected inlier probability
+  double rho_range = 0;   ///< width of the outlier model's uniform density (1/m): 1 / min range
+  int observations = 0;   ///< measurements folded in by update()
+  int misses = 0;         ///< searches that found no match (record_miss)
 
   /// A seed whose prior spans [0, rho_range] (mean `mu0`, sigma = rho_range / 6, as SVO).
   static SeedState prior(double mu0, double rho_range);

@@ -18,8 +18,8 @@ namespace {
 
 sim::Rigid pose_of(int k) {
   const double t = 0.1 * k;
-  return camera_at({0.05 * t, 0.12 * std::sin(2 * M_PI * t / 3.1),
-                    1.0 + 0.15 * std::sin(2 * M_PI * t / 2.3)});
+  return camera_at(
+      {0.05 * t, 0.12 * std::sin(2 * M_PI * t / 3.1), 1.0 + 0.15 * std::sin(2 * M_PI * t / 2.3)});
 }
 
 void BM_FrameUpdate(benchmark::State& state) {
@@ -45,8 +45,9 @@ void BM_FrameUpdate(benchmark::State& state) {
     state.PauseTiming();
     seeds += r.node_as<depth_filter::DepthFilter>().seed_count();
     candidates += static_cast<double>(r.counter("search_candidates"));
-    for (const char* c : {"search_found", "search_behind", "search_out_of_view", "search_edge_parallel",
-                          "search_warp_degenerate", "search_no_match", "search_ambiguous"})
+    for (const char* c :
+         {"search_found", "search_behind", "search_out_of_view", "search_edge_parallel",
+          "search_warp_degenerate", "search_no_match", "search_ambiguous"})
       searches += static_cast<double>(r.counter(c));
     ++iterations;
     state.ResumeTiming();

@@ -59,7 +59,8 @@ Accuracy evaluate(const NodeRunner& r, const std::map<std::array<double, 3>, Ren
       EXPECT_NE(it, refs.end()) << "a point's origin is the centre of a rendered frame";
       if (it == refs.end()) continue;
       const auto& T = it->second.frame.pose.T;
-      const Eigen::Matrix3d R = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(T.R.data());
+      const Eigen::Matrix3d R =
+          Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(T.R.data());
       const Eigen::Vector3d X(c->points[i].x, c->points[i].y, c->points[i].z);
       const Eigen::Vector3d Xc = R.transpose() * (X - Eigen::Vector3d(T.t.x, T.t.y, T.t.z));
       ++a.points;
@@ -78,7 +79,8 @@ Accuracy evaluate(const NodeRunner& r, const std::map<std::array<double, 3>, Ren
           double nearest = INFINITY;
           for (int dv = -k; dv <= k; ++dv)
             for (int du = -k; du <= k; ++du) {
-              const int uu = std::clamp(u + du, 0, cam.width - 1), vv = std::clamp(v + dv, 0, cam.height - 1);
+              const int uu = std::clamp(u + du, 0, cam.width - 1),
+                        vv = std::clamp(v + dv, 0, cam.height - 1);
               const double z = it->second.depth_at(uu, vv);
               if (z > 0) nearest = std::min(nearest, z);
             }
@@ -88,7 +90,8 @@ Accuracy evaluate(const NodeRunner& r, const std::map<std::array<double, 3>, Ren
         if (nearest - Xc.z() <= 0.5) ++a.in_front_edge;
         if (nearest_within(dfg::depth_filter::kPatchHalf) - Xc.z() <= 0.5) ++a.in_front_patch;
         if (std::getenv("DFG_DF_DUMP"))
-          std::printf("front: u %d v %d z %.3f truth %.3f nearest %.3f nearest3 %.3f\n", u, v, Xc.z(), truth, nearest, nearest_within(3));
+          std::printf("front: u %d v %d z %.3f truth %.3f nearest %.3f nearest3 %.3f\n", u, v,
+                      Xc.z(), truth, nearest, nearest_within(3));
       }
       if (truth >= 1.0 && truth <= 5.0) {
         ++a.in_range;
@@ -122,8 +125,8 @@ void report(const char* what, const Accuracy& a, const NodeRunner& r) {
       "[%s] points %zu, at 1-5 m %zu, median rel. error %.4f, >0.5 m in front %zu (%.3f %%); "
       "(sky %zu, within 1 px of a nearer surface %zu, within 3 px %zu); "
       "seeds created %lld, diverged %lld, outliers %lld, expired %lld\n",
-      what, a.points, a.in_range, a.median_rel,
-      a.in_front, a.points ? 100.0 * static_cast<double>(a.in_front) / static_cast<double>(a.points) : 0.0,
+      what, a.points, a.in_range, a.median_rel, a.in_front,
+      a.points ? 100.0 * static_cast<double>(a.in_front) / static_cast<double>(a.points) : 0.0,
       a.in_front_sky, a.in_front_edge, a.in_front_patch,
       static_cast<long long>(r.counter("seeds_created")),
       static_cast<long long>(r.counter("seeds_diverged")),
@@ -135,7 +138,8 @@ void report(const char* what, const Accuracy& a, const NodeRunner& r) {
 // and a slow forward drift, 10 fps.
 sim::Rigid wobble(int k) {
   const double t = 0.1 * k;
-  return camera_at({0.05 * t, 0.12 * std::sin(2 * M_PI * t / 3.1), 1.0 + 0.15 * std::sin(2 * M_PI * t / 2.3)});
+  return camera_at(
+      {0.05 * t, 0.12 * std::sin(2 * M_PI * t / 3.1), 1.0 + 0.15 * std::sin(2 * M_PI * t / 2.3)});
 }
 
 }  // namespace
@@ -152,7 +156,8 @@ TEST(DepthFilter, PylonsAtTruePosesAreAccurate) {
   // pylon's surface, no false obstacle. The target (at most 0.5 % in front) holds against the
   // nearest surface within one pixel; the strict per-pixel count is held to the share measured
   // when the test was written (2.4 %), so that it cannot grow unseen.
-  EXPECT_LE(static_cast<double>(a.in_front - a.in_front_edge), 0.005 * static_cast<double>(a.points));
+  EXPECT_LE(static_cast<double>(a.in_front - a.in_front_edge),
+            0.005 * static_cast<double>(a.points));
   EXPECT_LE(static_cast<double>(a.in_front), 0.03 * static_cast<double>(a.points));
 }
 
@@ -161,7 +166,7 @@ TEST(DepthFilter, PylonsAtTruePosesAreAccurate) {
 // sways as in the main graph.
 struct SceneCase {
   const char* name;
-  const char* file;  ///< in graphs/scenes
+  const char* file;                 ///< in graphs/scenes
   double min_x, max_x, half_width;  ///< the obstacle's box in S (x ahead, |y| below half_width)
   std::size_t min_on_obstacle;
   double max_strict, max_one_px;  ///< shares in front measured per pixel and within 1 px
@@ -200,18 +205,21 @@ TEST_P(SceneAccuracy, ConvergedPointsAreAccurate) {
   // (the edge fattening of every patch matcher); the target holds against the nearest surface
   // within those 3 px. The strict per-pixel and the 1 px shares are printed and held to
   // the value measured when the test was written (max_strict), so that they cannot grow unseen.
-  EXPECT_LE(static_cast<double>(a.in_front - a.in_front_patch), 0.005 * static_cast<double>(a.points));
-  EXPECT_LE(static_cast<double>(a.in_front - a.in_front_edge), c.max_one_px * static_cast<double>(a.points));
+  EXPECT_LE(static_cast<double>(a.in_front - a.in_front_patch),
+            0.005 * static_cast<double>(a.points));
+  EXPECT_LE(static_cast<double>(a.in_front - a.in_front_edge),
+            c.max_one_px * static_cast<double>(a.points));
   EXPECT_LE(static_cast<double>(a.in_front), c.max_strict * static_cast<double>(a.points));
   EXPECT_GE(on_obstacle, c.min_on_obstacle);
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Assisted, SceneAccuracy,
-    ::testing::Values(SceneCase{"textured_pylon", "assisted_textured_pylon.yaml", 4.9, 5.7, 0.4, 50, 0.05, 0.005},
-                      SceneCase{"weak_pylon", "assisted_weak_pylon.yaml", 4.9, 5.7, 0.4, 20, 0.2, 0.005},
-                      SceneCase{"person", "assisted_person.yaml", 4.7, 5.6, 0.5, 20, 0.27, 0.005},
-                      SceneCase{"wiry_frame", "assisted_wiry_frame.yaml", 4.9, 6.3, 0.7, 10, 0.43, 0.02}),
+    ::testing::Values(
+        SceneCase{"textured_pylon", "assisted_textured_pylon.yaml", 4.9, 5.7, 0.4, 50, 0.05, 0.005},
+        SceneCase{"weak_pylon", "assisted_weak_pylon.yaml", 4.9, 5.7, 0.4, 20, 0.2, 0.005},
+        SceneCase{"person", "assisted_person.yaml", 4.7, 5.6, 0.5, 20, 0.27, 0.005},
+        SceneCase{"wiry_frame", "assisted_wiry_frame.yaml", 4.9, 6.3, 0.7, 10, 0.43, 0.02}),
     [](const ::testing::TestParamInfo<SceneCase>& i) { return std::string(i.param.name); });
 
 TEST(DepthFilter, ThinPoleInFrontOfAWall) {
@@ -227,7 +235,8 @@ objects:
   auto r = NodeRunner::of<DepthFilter>();
   fly(r, sim_cam, 40, [](int k) {
     const double t = 0.1 * k;
-    return camera_at({0.0, 0.2 * std::sin(2 * M_PI * t / 2.0), 1.0 + 0.05 * std::sin(2 * M_PI * t / 1.7)});
+    return camera_at(
+        {0.0, 0.2 * std::sin(2 * M_PI * t / 2.0), 1.0 + 0.05 * std::sin(2 * M_PI * t / 1.7)});
   });
   std::size_t on_pole = 0, total = 0;
   for (const auto& c : r.outputs<PointCloud>("cloud"))
@@ -267,8 +276,10 @@ TEST(DepthFilter, CorruptImagesAndNaNPosesAreCountedAndSkipped) {
   auto r = NodeRunner::of<DepthFilter>();
   for (int k = 0; k < 8; ++k) {
     Rendered f = sim_cam.render(wobble(k), frame_time(k), 1);
-    if (k % 2) f.frame.pose.T.t.x = NAN;
-    else f.frame.image.data.resize(100);  // shorter than its size says
+    if (k % 2)
+      f.frame.pose.T.t.x = NAN;
+    else
+      f.frame.image.data.resize(100);  // shorter than its size says
     r.push("frame", f.frame);
     r.step();
   }
@@ -341,7 +352,8 @@ TEST(EpipolarSearch, FindsTheTrueDepthOfATexturedWall) {
 drone: {position: [0, 0, 1]}
 objects:
   - {name: w, type: wall, position: [4, 0, -10], yaw_deg: 90, size: [40, 40], texture: {kind: rich}}
-)", 0.0);
+)",
+                    0.0);
   Rendered a = sim_cam.render(camera_at({0, 0, 1}), frame_time(0), 1);
   Rendered b = sim_cam.render(camera_at({0, -0.1, 1}), frame_time(1), 2);
   using namespace dfg::depth_filter;

@@ -31,7 +31,8 @@ struct Rendered {
   msg::Image depth;     ///< true z-depth (kDepth32F, 0 where nothing is hit)
   float depth_at(int u, int v) const {
     float z;
-    std::memcpy(&z, depth.data.data() + static_cast<std::size_t>(v) * depth.step + u * sizeof(float),
+    std::memcpy(&z,
+                depth.data.data() + static_cast<std::size_t>(v) * depth.step + u * sizeof(float),
                 sizeof z);
     return z;
   }
