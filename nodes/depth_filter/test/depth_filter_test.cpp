@@ -15,6 +15,7 @@
 #include <Eigen/Dense>
 
 #include "depth_filter.hpp"
+#include "dfg/plugin.hpp"
 #include "dfg/testing.hpp"
 #include "epipolar_search.hpp"
 #include "sim_frames.hpp"
@@ -386,4 +387,28 @@ objects:
     }
   EXPECT_GT(found, 100);
   EXPECT_GE(within, found * 95 / 100);
+}
+
+// The plugin as the executor loads it: an unresolved symbol (a missing Eigen instantiation once)
+// shows here and not in the tests above, which link the node's objects directly.
+TEST(Plugin, LoadsThroughTheCatalogAndRuns) {
+  const char* dir = std::getenv("DFG_PLUGIN_PATH");
+  if (!dir || !*dir) GTEST_SKIP() << "DFG_PLUGIN_PATH not set (ctest sets it)";
+  const std::string path = std::string(dir) + "/libdfg_depth_filter.so";
+  if (std::FILE* f = std::fopen(path.c_str(), "rb"))
+    std::fclose(f);
+  else
+    GTEST_SKIP() << path << " not built";
+  dfg::Catalog catalog;
+  ASSERT_TRUE(catalog.load_plugin(path))
+      << (catalog.failures().empty() ? "" : catalog.failures()[0].reason);
+  const dfg::NodeType* t = catalog.find("depth_filter");
+  ASSERT_NE(t, nullptr);
+  EXPECT_TRUE(t->contract.self_check().empty());
+  auto r = NodeRunner::create(catalog, "depth_filter", {{"max_seeds", 100}});
+  SimCamera sim_cam(pylons_scene());
+  r.push("frame", sim_cam.render(wobble(0), frame_time(0), 1).frame);
+  r.step();
+  EXPECT_EQ(r.counter("frames"), 1);
+  EXPECT_EQ(r.counter("seeds_created"), 100);
 }
