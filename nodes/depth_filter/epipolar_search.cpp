@@ -110,27 +110,46 @@ float zncc_at(const GrayView& cur, const Patch& ref, const Eigen::Vector2d& p,
   return zncc_from_sums(s1, s2, d);
 }
 
+/// The reference patch in rows of 8 floats, the 8th zero: the translated score then runs on
+/// whole 8-wide rows, which the compiler vectorizes.
+constexpr int kLanes = 8;
+static_assert(kPatchSide < kLanes, "one padding column per row");
+using PaddedPatch = std::array<float, kPatchSide * kLanes>;
+
+void pad(const Patch& ref, PaddedPatch& out) {
+  for (int dy = 0; dy < kPatchSide; ++dy)
+    for (int dx = 0; dx < kLanes; ++dx)
+      out[static_cast<std::size_t>(dy * kLanes + dx)] =
+          dx < kPatchSide ? ref[static_cast<std::size_t>(dy * kPatchSide + dx)] : 0.0f;
+}
+
 /// The same where the warp is a pure translation (all offsets integer): one set of bilinear
-/// weights for the whole patch, rows read straight from memory.
-float zncc_translated(const GrayView& cur, const Patch& ref, const Eigen::Vector2d& p) {
+/// weights for the whole patch, rows read straight from memory (8 values each; the 8th,
+/// outside the patch, is masked out of the sums and meets a zero in the reference).
+float zncc_translated(const GrayView& cur, const PaddedPatch& ref, const Eigen::Vector2d& p) {
   const double fx = std::floor(p.x()), fy = std::floor(p.y());
   const int x0 = static_cast<int>(fx) - kPatchHalf, y0 = static_cast<int>(fy) - kPatchHalf;
   const float ax = static_cast<float>(p.x() - fx), ay = static_cast<float>(p.y() - fy);
   const float w00 = (1 - ax) * (1 - ay), w01 = ax * (1 - ay), w10 = (1 - ax) * ay, w11 = ax * ay;
-  std::array<float, kPatchSide> s1{}, s2{}, d{};
+  static constexpr float kMask[kLanes] = {1, 1, 1, 1, 1, 1, 1, 0};
+  float s1[kLanes] = {}, s2[kLanes] = {}, d[kLanes] = {};
   for (int dy = 0; dy < kPatchSide; ++dy) {
     const float* r0 = cur.data + static_cast<std::ptrdiff_t>(y0 + dy) * cur.stride + x0;
     const float* r1 = r0 + cur.stride;
-    const float* rr = ref.data() + dy * kPatchSide;
-    for (int dx = 0; dx < kPatchSide; ++dx) {
+    const float* rr = ref.data() + dy * kLanes;
+    for (int dx = 0; dx < kLanes; ++dx) {
       const float c = w00 * r0[dx] + w01 * r0[dx + 1] + w10 * r1[dx] + w11 * r1[dx + 1];
-      const auto lane = static_cast<std::size_t>(dx);
-      s1[lane] += c;
-      s2[lane] += c * c;
-      d[lane] += c * rr[dx];
+      const float cm = c * kMask[dx];
+      s1[dx] += cm;
+      s2[dx] += cm * c;
+      d[dx] += c * rr[dx];
     }
   }
-  return zncc_from_sums(s1, s2, d);
+  float sum = 0, sq = 0, dot = 0;
+  for (int i = 0; i < kLanes; ++i) sum += s1[i], sq += s2[i], dot += d[i];
+  const float var = sq - sum * sum / kPatchArea;
+  if (var < 1e-3f) return 0;
+  return dot / std::sqrt(var);
 }
 
 }  // namespace
@@ -206,7 +225,8 @@ SearchResult search_epipolar(const Pinhole& cam, const GrayView& cur, const Rela
     const double mid = 0.5 * (s0 + s1);
     s0 = mid - 2, s1 = mid + 2;
   }
-  const double lo_x = reach + 1, hi_x = cur.width - 2 - reach;
+  // (x: one column more, which the 8-wide rows of the translated score read)
+  const double lo_x = reach + 1, hi_x = cur.width - 3 - reach;
   const double lo_y = reach + 1, hi_y = cur.height - 2 - reach;
   const auto cut = [&](double origin, double step, double lo, double hi) {
     if (std::abs(step) < 1e-12) {
@@ -226,6 +246,8 @@ SearchResult search_epipolar(const Pinhole& cam, const GrayView& cur, const Rela
   }
   const int n = std::min(p.max_steps, static_cast<int>(std::floor(s1 - s0)) + 1);
   const double step = n > 1 ? (s1 - s0) / (n - 1) : 0.0;
+  PaddedPatch padded;
+  if (translated) pad(*req.patch, padded);
   thread_local std::vector<float> scores;
   scores.resize(static_cast<std::size_t>(n));
   int best = -1;
@@ -233,7 +255,7 @@ SearchResult search_epipolar(const Pinhole& cam, const GrayView& cur, const Rela
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector2d q = p_far + (s0 + i * step) * dir;
     const float sc =
-        translated ? zncc_translated(cur, *req.patch, q) : zncc_at(cur, *req.patch, q, offsets);
+        translated ? zncc_translated(cur, padded, q) : zncc_at(cur, *req.patch, q, offsets);
     scores[static_cast<std::size_t>(i)] = sc;
     if (sc > best_score) best_score = sc, best = i;
   }
