@@ -38,7 +38,7 @@ nodes:
     # Publication thresholds looser than the node's defaults (those are 10 observations, inlier
     # probability 0.7, ambiguity margin 0.1): with the defaults the flights on IMU poses
     # got 2529 and 436 points in 60 s (seeds 1 and 2), the map went stale (hover fail-safe) and
-    # the second flight hit a pylon; with these, 22072 and 19564 points and no collision. On
+    # the second flight hit a pylon; with these, 22053 and 19543 points and no collision. On
     # true poses these thresholds keep the median error at 0.13 % but put 1.2 % of the wiry
     # frame's points more than 0.5 m before every surface (nodes/depth_filter/README.md).
     params: {min_observations: 5, min_inlier_probability: 0.6, ambiguity_margin: 0.03}
