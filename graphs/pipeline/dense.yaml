@@ -10,8 +10,9 @@
 # query_server answers. Map parameters are the thesis' (table 6.2).
 #
 # Deterministic clock: `latency` is each node's fixed cost in simulated time; depth_filter's
-# 0.05 s is about its measured cost per 640x360 frame on one core of the 2-core VM
-# (nodes/depth_filter/README.md).
+# 0.05 s is about its mean cost per frame in this flight on the 2-core VM (47 ms; its benchmark
+# gives 13 ms per frame of a sway before the pylons; near them the flight scores about twice
+# the candidates per frame: docs/dense.md).
 graph: dense_pipeline
 description: IMU poses, every frame with its pose, depth filter, OctoMap, collision checks
 inputs:
@@ -49,7 +50,7 @@ nodes:
       cloud: depth/cloud
       pose: {from: pose/pose, queue: 4, policy: drop_oldest}
     params: {resolution: 0.1, max_range: 5.0, voi_size: [5, 5, 5]}
-    latency: 0.020
+    latency: 0.050
   query:
     type: query_server
     inputs:

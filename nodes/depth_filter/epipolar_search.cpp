@@ -204,10 +204,12 @@ SearchResult search_epipolar(const Pinhole& cam, const GrayView& cur, const Rela
     out.status = Status::kWarpDegenerate;
     return out;
   }
-  // Near the identity (every patch offset within 0.1 px of an integer one, as for most frames
-  // a few centimetres from their reference) the warp is dropped: a faster sampling loop.
+  // Near the identity (every patch offset within 0.3 px of an integer one, as for most frames
+  // up to a few tens of centimetres from their reference) the warp is dropped: a sampling loop
+  // 3x faster over the whole frame; at 0.1 px most searches took the warped loop (bench 32 ms
+  // against 13 ms per frame), and the accuracy tests differ by a few points between the two.
   const bool translated =
-      (A - Eigen::Matrix2d::Identity()).cwiseAbs().maxCoeff() * kPatchHalf * 2 < 0.1;
+      (A - Eigen::Matrix2d::Identity()).cwiseAbs().maxCoeff() * kPatchHalf * 2 < 0.3;
   std::array<Eigen::Vector2d, kPatchArea> offsets;
   double reach = 0;
   {
