@@ -250,25 +250,50 @@ SearchResult search_epipolar(const Pinhole& cam, const GrayView& cur, const Rela
   const double step = n > 1 ? (s1 - s0) / (n - 1) : 0.0;
   PaddedPatch padded;
   if (translated) pad(*req.patch, padded);
+  // Coarse to fine on long segments: every second position first, then the neighbours of the
+  // two best distinct coarse peaks, then those of the winner. A ZNCC peak of a 7x7 patch is
+  // wider than a pixel, so a coarse sample lies within one pixel of every peak. Positions not
+  // scored hold -2 (below any score: the ambiguity test below passes over them).
+  constexpr float kUnscored = -2.0f;
   thread_local std::vector<float> scores;
-  scores.resize(static_cast<std::size_t>(n));
-  int best = -1;
-  float best_score = -2;
-  for (int i = 0; i < n; ++i) {
+  scores.assign(static_cast<std::size_t>(n), kUnscored);
+  int scored = 0;
+  const auto score_at = [&](int i) {
+    if (i < 0 || i >= n || scores[static_cast<std::size_t>(i)] != kUnscored) return;
     const Eigen::Vector2d q = p_far + (s0 + i * step) * dir;
-    const float sc =
+    scores[static_cast<std::size_t>(i)] =
         translated ? zncc_translated(cur, padded, q) : zncc_at(cur, *req.patch, q, offsets);
-    scores[static_cast<std::size_t>(i)] = sc;
-    if (sc > best_score) best_score = sc, best = i;
+    ++scored;
+  };
+  const int stride = n > 24 ? 2 : 1;
+  for (int i = 0; i < n; i += stride) score_at(i);
+  score_at(n - 1);
+  const int excl = step > 0 ? static_cast<int>(std::ceil(2.0 / step)) : n;
+  const auto argmax = [&](int skip_near) {
+    int b = -1;
+    for (int i = 0; i < n; ++i) {
+      if (skip_near >= 0 && std::abs(i - skip_near) <= excl) continue;
+      if (b < 0 || scores[static_cast<std::size_t>(i)] > scores[static_cast<std::size_t>(b)]) b = i;
+    }
+    return b;
+  };
+  if (stride > 1) {
+    const int c1 = argmax(-1), c2 = argmax(c1);
+    for (int c : {c1, c2}) score_at(c - 1), score_at(c + 1);
   }
-  out.candidates = n;
+  // (a neighbour scored here that beats the winner only moves the parabola's vertex, by at
+  // most half a step)
+  const int best = argmax(-1);
+  score_at(best - 1);
+  score_at(best + 1);
+  const float best_score = best >= 0 ? scores[static_cast<std::size_t>(best)] : kUnscored;
+  out.candidates = scored;
   out.score = best_score;
   if (best < 0 || best_score < p.min_zncc) {
     out.status = Status::kNoMatch;
     return out;
   }
   // A distinct second peak (more than 2 px away) nearly as good: repeated texture.
-  const int excl = step > 0 ? static_cast<int>(std::ceil(2.0 / step)) : n;
   for (int i = 0; i < n; ++i) {
     if (std::abs(i - best) <= excl) continue;
     if (scores[static_cast<std::size_t>(i)] > best_score - p.ambiguity_margin) {

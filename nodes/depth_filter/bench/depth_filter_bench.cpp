@@ -1,7 +1,8 @@
 // One 640x360 frame through the depth filter: the update of every seed of its reference frames
 // (an epipolar search and the Gaussian x Beta update each) in the main graph's scene, with
-// frames rendered by the simulator at true poses. The filter is warmed up over a few frames so
-// that its references carry seeds of a realistic age (wide and narrow search intervals mixed).
+// frames rendered by the simulator at true poses, 2 m and 1 m before the pylons. The filter is
+// warmed up over a few frames so that its references carry seeds of a realistic age (wide and
+// narrow search intervals mixed).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -16,17 +17,20 @@ using namespace dfg::depth_filter::testing;
 
 namespace {
 
-sim::Rigid pose_of(int k) {
+// The sway of the tests, starting `ahead` m forward of the scene's start (the pylons are 2 m
+// ahead of it; the benchmark's argument is in cm).
+sim::Rigid pose_of(int k, double ahead) {
   const double t = 0.1 * k;
-  return camera_at(
-      {0.05 * t, 0.12 * std::sin(2 * M_PI * t / 3.1), 1.0 + 0.15 * std::sin(2 * M_PI * t / 2.3)});
+  return camera_at({ahead + 0.05 * t, 0.12 * std::sin(2 * M_PI * t / 3.1),
+                    1.0 + 0.15 * std::sin(2 * M_PI * t / 2.3)});
 }
 
 void BM_FrameUpdate(benchmark::State& state) {
   SimCamera cam(pylons_scene());
+  const double ahead = static_cast<double>(state.range(0)) / 100.0;
   std::vector<msg::KeyImage> frames;
   for (int k = 0; k < 40; ++k)
-    frames.push_back(cam.render(pose_of(k), from_seconds(0.1) * (k + 1), k + 1).frame);
+    frames.push_back(cam.render(pose_of(k, ahead), from_seconds(0.1) * (k + 1), k + 1).frame);
   std::size_t seeds = 0, iterations = 0;
   double candidates = 0, searches = 0;
   for (auto _ : state) {
@@ -60,7 +64,8 @@ void BM_FrameUpdate(benchmark::State& state) {
       static_cast<double>(frames.size() - 8) * static_cast<double>(state.iterations()),
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_FrameUpdate)->Unit(benchmark::kMillisecond)->UseRealTime();
+// 2 m and 1 m before the pylons (the flight's costly frames are the near ones: long segments)
+BENCHMARK(BM_FrameUpdate)->Arg(0)->Arg(100)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 BENCHMARK_MAIN();
