@@ -10,9 +10,8 @@
 # query_server answers. Map parameters are the thesis' (table 6.2).
 #
 # Deterministic clock: `latency` is each node's fixed cost in simulated time; depth_filter's
-# 0.05 s is about its mean cost per frame in this flight on the 2-core VM (47 ms; its benchmark
-# gives 13 ms per frame of a sway before the pylons; near them the flight scores about twice
-# the candidates per frame: docs/dense.md).
+# 0.05 s is above its mean cost per frame in this flight on the 2-core VM (31-37 ms, p90
+# 59-71 ms; its benchmark: 12 ms per frame 2 m and 23 ms 1 m before the pylons; docs/dense.md).
 graph: dense_pipeline
 description: IMU poses, every frame with its pose, depth filter, OctoMap, collision checks
 inputs:
@@ -39,7 +38,7 @@ nodes:
     # Publication thresholds looser than the node's defaults (those are 10 observations, inlier
     # probability 0.7, ambiguity margin 0.1): with the defaults the flights on IMU poses
     # got 2529 and 436 points in 60 s (seeds 1 and 2), the map went stale (hover fail-safe) and
-    # the second flight hit a pylon; with these, 22053 and 19543 points and no collision. On
+    # the second flight hit a pylon; with these, 22004 and 19493 points and no collision. On
     # true poses these thresholds keep the median error at 0.13 % but put 1.2 % of the wiry
     # frame's points more than 0.5 m before every surface (nodes/depth_filter/README.md).
     params: {min_observations: 5, min_inlier_probability: 0.6, ambiguity_margin: 0.03}
