@@ -290,6 +290,30 @@ TEST(DepthFilter, CorruptImagesAndNaNPosesAreCountedAndSkipped) {
   EXPECT_EQ(total_points(r), 0u);
 }
 
+TEST(DepthFilter, OldStampsDepthImagesAndDistortedCamerasAreSkipped) {
+  SimCamera sim_cam(pylons_scene());
+  auto r = NodeRunner::of<DepthFilter>();
+  r.push("frame", sim_cam.render(wobble(0), frame_time(5), 1).frame);
+  r.step();
+  Rendered older = sim_cam.render(wobble(1), frame_time(3), 2);  // older than the first
+  r.push("frame", older.frame);
+  r.step();
+  EXPECT_EQ(r.counter("dropped_out_of_order"), 1);
+  Rendered depth = sim_cam.render(wobble(2), frame_time(6), 3);
+  depth.frame.image = depth.depth;  // a depth image on the frame port
+  depth.frame.image.camera = sim_camera();
+  r.push("frame", depth.frame);
+  r.step();
+  Rendered distorted = sim_cam.render(wobble(3), frame_time(7), 4);
+  distorted.frame.image.camera.k1 = -0.25;  // not undistorted: the epipolar lines are curves
+  r.push("frame", distorted.frame);
+  r.step();
+  EXPECT_EQ(r.counter("dropped_bad_image"), 2);
+  EXPECT_EQ(r.counter("search_found") + r.counter("search_no_match"), 0)
+      << "only the first frame was taken, as a reference";
+  EXPECT_EQ(total_points(r), 0u);
+}
+
 TEST(DepthFilter, IdenticalPosesGiveNoPoints) {
   SimCamera sim_cam(pylons_scene());
   auto r = NodeRunner::of<DepthFilter>();
