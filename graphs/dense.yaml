@@ -1,7 +1,8 @@
 # The main job's flight (graphs/collision_avoidance.yaml: the simulated AR.Drone 2 m in front of
 # two textured pylons, the autonomous controller, the flight log) with the depth-filter pipeline
 # (graphs/pipeline/dense.yaml: every frame with its IMU pose into nodes/depth_filter, converged
-# points into the OctoMap) in place of the thesis' two-view chain.
+# points into the OctoMap) in place of the thesis' two-view chain. Measured flights: docs/dense.md
+# (seeds 1 and 2: the drone stops for the pylons at the first decision, passes them, no collision).
 #
 #   dfg run graphs/dense.yaml
 #   dfg run graphs/dense.yaml --set pipeline.depth.max_seeds=1500

@@ -64,7 +64,6 @@ class DepthFilter final : public Node {
  public:
   static void declare(Contract& c);
   explicit DepthFilter(const Params& p);
-  explicit DepthFilter(const FilterParams& p) : p_(p) {}
   void process(Context& ctx) override;
 
   /// The work for one frame (public for the benchmark): updates every reference's seeds,
