@@ -16,7 +16,7 @@ graph: dense_pipeline
 description: IMU poses, every frame with its pose, depth filter, OctoMap, collision checks
 inputs:
   imu: pose/imu
-  image: frames/image
+  image: gate/image
   map_reset: map/reset
 outputs:
   pose: pose/pose
@@ -25,7 +25,8 @@ outputs:
 nodes:
   pose:
     type: pose_integrator
-  frames:
+  # `gate`, as in the thesis pipeline, so that a tool's pipeline.gate.min_baseline reaches it
+  gate:
     type: key_image_gate
     inputs:
       pose: {from: pose/pose, queue: 256}
@@ -34,7 +35,7 @@ nodes:
   depth:
     type: depth_filter
     inputs:
-      frame: {from: frames/key_image, queue: 2, policy: drop_oldest}
+      frame: {from: gate/key_image, queue: 2, policy: drop_oldest}
     # Publication thresholds looser than the node's defaults (those are 10 observations, inlier
     # probability 0.7, ambiguity margin 0.1): with the defaults the flights on IMU poses
     # got 2529 and 436 points in 60 s (seeds 1 and 2), the map went stale (hover fail-safe) and
