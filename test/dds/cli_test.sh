@@ -4,11 +4,8 @@
 # list|echo|hz` on a running split graph, and the ROS 2 mirror topics of a ros2_compatible host.
 set -u
 dfg=$1
-work=$(mktemp -d /tmp/dfg_cli_dds_XXXXXX)
-pids=()
-cleanup() { for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null; done; [ "${keep:-0}" = 1 ] || rm -rf "$work"; }
-trap cleanup EXIT
-fail() { keep=1; echo "FAIL: $*"; echo "(files in $work)"; exit 1; }
+. "$(dirname "$0")/test_lib.sh"
+test_work dfg_cli_dds
 
 cat >"$work/split.yaml" <<YAML
 graph: split

@@ -4,15 +4,8 @@
 # output that is on no topic gets a "no writer" message that says which outputs are on DDS.
 set -u
 dfg=$1
-work=$(mktemp -d /tmp/dfg_expose_XXXXXX)
-pids=()
-cleanup() { for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null; done; [ "${keep:-0}" = 1 ] || rm -rf "$work"; }
-trap cleanup EXIT
-fail() { keep=1; echo "FAIL: $*"; echo "(files in $work)"; exit 1; }
-wait_for() {  # wait_for FILE PATTERN: up to 15 s
-  for i in $(seq 150); do grep -q "$2" "$1" && return 0; sleep 0.1; done
-  cat "$1"; fail "no '$2' in $1"
-}
+. "$(dirname "$0")/test_lib.sh"
+test_work dfg_expose
 
 echo "== --expose on a graph without hosts (the default DDS domain)"
 cat >"$work/local.yaml" <<YAML

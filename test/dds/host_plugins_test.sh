@@ -5,11 +5,8 @@
 set -u
 dfg=$1
 demo_plugin=$2
-work=$(mktemp -d /tmp/dfg_host_plugins_XXXXXX)
-pids=()
-cleanup() { for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null; done; [ "${keep:-0}" = 1 ] || rm -rf "$work"; }
-trap cleanup EXIT
-fail() { keep=1; echo "FAIL: $*"; echo "(files in $work)"; exit 1; }
+. "$(dirname "$0")/test_lib.sh"
+test_work dfg_host_plugins
 
 # The ground's plugin folder: the demo plugin under the name of the one type the ground runs.
 mkdir "$work/plugins"
