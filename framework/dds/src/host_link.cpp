@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstring>
 #include <filesystem>
 #include <mutex>
 #include <set>
@@ -129,6 +130,19 @@ struct HostLink::Impl {
   void add_services(Executor& ex, DdsStepClock* clock);
   void wait_for_peers();
   void log_endpoints() const;
+
+  // The other end's type, learned over DDS: a host checks only its own end of a crossing edge
+  // (LoadOptions::host), and a reader and a writer of different types never match, which
+  // alone would look like a host that is not there. The builtin publication and subscription
+  // topics say which type the other hosts use on each of this host's topics.
+  struct Mismatch {
+    std::string topic, ours, theirs, peer;
+  };
+  std::vector<Mismatch> type_mismatches();
+  std::string describe(const Mismatch& m) const;
+  dds_entity_t builtin_writers = 0,
+               builtin_readers = 0;         // readers of DCPSPublication/-Subscription
+  std::set<std::string> mismatch_reported;  // topics already logged
 };
 
 namespace {
@@ -166,6 +180,7 @@ class LinkNode final : public Node {
   }
   void process(Context& ctx) override {
     report(ctx);
+    if (++polls_ % 10 == 0) check_types(ctx);
     if (!ctx.finished() && impl_->remote_done()) {
       // Let the last samples through before ending.
       if (done_polls_ < 3 && ++done_polls_ == 3) {
@@ -196,10 +211,20 @@ class LinkNode final : public Node {
       last = v;
     }
   }
+  // Once a second: a remote end of another type (it never matches) is an error, logged once
+  // per topic and counted, and the link goes on (the other topics may be fine).
+  void check_types(Context& ctx) {
+    for (const auto& m : impl_->type_mismatches()) {
+      if (!impl_->mismatch_reported.insert(m.topic).second) continue;
+      ctx.log().error("{}", impl_->describe(m));
+      ctx.count("dds_type_mismatch/" + m.topic);
+    }
+  }
   bool poll_, lockstep_;
   std::shared_ptr<HostLink::Impl> impl_;
   std::map<std::string, std::int64_t> last_;
   int done_polls_ = 0;
+  int polls_ = 0;
 };
 
 }  // namespace
@@ -360,6 +385,10 @@ void HostLink::attach(Executor& ex) {
   if (I.attached) throw std::logic_error("HostLink::attach() twice");
   I.attached = true;
   I.participant = std::make_unique<Participant>(I.settings, "dfg:" + I.graph->name + ":" + I.host);
+  I.builtin_writers = dds_create_reader(I.participant->handle(), DDS_BUILTIN_TOPIC_DCPSPUBLICATION,
+                                        nullptr, nullptr);
+  I.builtin_readers = dds_create_reader(I.participant->handle(), DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION,
+                                        nullptr, nullptr);
   DdsStepClock* clock = I.lockstep ? I.make_step_clock() : nullptr;
   const Impl::CrossEdges cross = I.cross_edges();
   std::map<int, const Subscriber*> clock_readers;  // the step clock's topic index -> reader
@@ -368,6 +397,13 @@ void HostLink::attach(Executor& ex) {
   if (I.settings.ros2_compatible) I.add_ros2_mirrors(ex);
   I.add_services(ex, clock);
   I.wait_for_peers();
+  // A peer that is there with another type: the graph's two ends disagree; nothing would flow.
+  const auto mismatches = I.type_mismatches();
+  if (!mismatches.empty()) {
+    std::string all;
+    for (const auto& m : mismatches) all += (all.empty() ? "" : "; ") + I.describe(m);
+    throw std::runtime_error(all);
+  }
   if (clock) {
     clock->attach(ex, clock_readers);
     I.log->info("step clock: waiting for every host of the graph");
@@ -574,6 +610,62 @@ void HostLink::Impl::wait_for_peers() {
   }
 }
 
+std::vector<HostLink::Impl::Mismatch> HostLink::Impl::type_mismatches() {
+  std::vector<Mismatch> out;
+  if (builtin_writers <= 0 || builtin_readers <= 0) return out;
+  // This host's unmatched endpoints by topic, with their wire type (matched ones agree).
+  std::map<std::string, std::string> our_readers, our_writers;
+  for (const auto& r : readers)
+    if (r->matched() == 0) our_readers[r->topic()] = r->codec().descriptor()->m_typename;
+  for (const auto& w : writers)
+    if (w->matched() == 0 && !w->codec().ros2())
+      our_writers[w->topic()] = w->codec().descriptor()->m_typename;
+  if (our_readers.empty() && our_writers.empty()) return out;
+  dds_guid_t self;
+  dds_get_guid(participant->handle(), &self);
+  constexpr int kMax = 256;
+  void* samples[kMax];
+  dds_sample_info_t infos[kMax];
+  for (int pass = 0; pass < 2; ++pass) {
+    // remote writers against our readers, remote readers against our writers
+    const dds_entity_t rd = pass == 0 ? builtin_writers : builtin_readers;
+    const auto& ours = pass == 0 ? our_readers : our_writers;
+    if (ours.empty()) continue;
+    std::fill(std::begin(samples), std::end(samples), nullptr);
+    const int n = dds_read(rd, samples, infos, kMax, kMax);
+    for (int i = 0; i < n; ++i) {
+      if (!infos[i].valid_data || infos[i].instance_state != DDS_IST_ALIVE) continue;
+      const auto* e = static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);
+      if (std::memcmp(e->participant_key.v, self.v, sizeof self.v) == 0 || !e->topic_name ||
+          !e->type_name)
+        continue;
+      auto it = ours.find(e->topic_name);
+      if (it == ours.end() || it->second == e->type_name) continue;
+      out.push_back({it->first, it->second, e->type_name, pass == 0 ? "writer" : "reader"});
+    }
+    if (n > 0) dds_return_loan(rd, samples, n);
+  }
+  return out;
+}
+
+std::string HostLink::Impl::describe(const Mismatch& m) const {
+  auto dfg_type = [](const std::string& wire) {
+    const Codec* c = find_codec_by_wire_type(wire);
+    return c ? std::string(c->type_name()) : wire;
+  };
+  // The edges of this host on that topic, by name, so that the message points at the graph.
+  std::string edges;
+  for (const auto& e : graph->edges)
+    if (topic_name(e.from_node, e.from_port) == m.topic && (local(e.from_node) || local(e.to_node)))
+      edges += (edges.empty() ? "" : ", ") + e.from_node + "/" + e.from_port + " -> " + e.to_node +
+               "/" + e.to_port;
+  return "edge " + edges + " (topic " + m.topic + "): this host (" + host + ") " +
+         (m.peer == "writer" ? "reads " : "writes ") + dfg_type(m.ours) + ", but a " + m.peer +
+         " on another host " + (m.peer == "writer" ? "writes " : "reads ") + dfg_type(m.theirs) +
+         ": the two ends of the edge disagree (check each host with `dfg validate GRAPH --host H`, "
+         "the whole graph on a machine with every node with `dfg validate GRAPH`)";
+}
+
 void HostLink::Impl::log_endpoints() const {
   static const char* kKind[] = {"writes", "reads", "mirrors", "calls", "serves"};
   for (const auto& e : endpoints)
@@ -616,6 +708,9 @@ void HostLink::Impl::close() {
   readers.clear();
   writers.clear();
   clock.real.reset();
+  if (builtin_writers > 0) dds_delete(builtin_writers);
+  if (builtin_readers > 0) dds_delete(builtin_readers);
+  builtin_writers = builtin_readers = 0;
   participant.reset();  // deletes the participant (and the domain with the last one)
 }
 

@@ -94,6 +94,7 @@ class Subscriber {
   /// clock compares with the writer's count. Counted after the callback returned.
   std::int64_t taken() const { return taken_.load(); }
   const std::string& topic() const { return topic_; }
+  const Codec& codec() const { return *codec_; }
   dds_entity_t handle() const { return reader_; }
   /// Takes and delivers what is waiting (also called by the listener).
   void drain();
