@@ -62,7 +62,7 @@ echo "== the two ends of a crossing edge disagree: each host checks its own, DDS
 cat >"$work/mismatch.yaml" <<YAML
 graph: mismatch
 hosts:
-  drone: {domain: 186, wait_for_peers: 4}
+  drone: {domain: 186, wait_for_peers: 20}
   ground: {domain: 186}
 nodes:
   counter: {type: counter, host: drone, params: {count: 0, rate_hz: 20}}
@@ -70,11 +70,15 @@ nodes:
 YAML
 "$dfg" validate "$work/mismatch.yaml" >"$work/mm_check.out" 2>&1 && fail "validate passed a Scalar output into a Pose input"
 grep -q "takes dfg.msg.Pose, but 'counter/out' emits dfg.msg.Scalar" "$work/mm_check.out" || { cat "$work/mm_check.out"; fail "validate did not name both types"; }
-"$dfg" run "$work/mismatch.yaml" --host ground --duration 10 >"$work/mm_ground.out" 2>&1 &
+# The ground first, and the drone once the ground's reader is up; each ends on its own
+# (--duration), so a late discovery fails the test instead of hanging it.
+"$dfg" run "$work/mismatch.yaml" --host ground --duration 40 >"$work/mm_ground.out" 2>&1 &
 gp=$!; pids+=($gp)
-"$dfg" run "$work/mismatch.yaml" --host drone >"$work/mm_drone.out" 2>&1 && { cat "$work/mm_drone.out"; fail "the drone ran with a reader of another type"; }
+wait_for "$work/mm_ground.out" "host 'ground' on DDS domain"
+"$dfg" run "$work/mismatch.yaml" --host drone --duration 30 >"$work/mm_drone.out" 2>&1 && { cat "$work/mm_drone.out"; fail "the drone ran with a reader of another type"; }
 grep -q "edge counter/out -> sink/pose (topic dfg/counter/out): this host (drone) writes dfg.msg.Scalar, but a reader on another host reads dfg.msg.Pose" "$work/mm_drone.out" || { cat "$work/mm_drone.out"; fail "the drone did not name the other end's type"; }
-wait $gp
-grep -q "edge counter/out -> sink/pose (topic dfg/counter/out): this host (ground) reads dfg.msg.Pose, but a writer on another host writes dfg.msg.Scalar" "$work/mm_ground.out" || { cat "$work/mm_ground.out"; fail "the ground did not name the other end's type"; }
+wait_for "$work/mm_ground.out" "this host (ground) reads dfg.msg.Pose, but a writer on another host writes dfg.msg.Scalar"
+grep -q "edge counter/out -> sink/pose (topic dfg/counter/out): this host (ground) reads dfg.msg.Pose" "$work/mm_ground.out" || { cat "$work/mm_ground.out"; fail "the ground did not name the edge"; }
+kill -INT $gp; wait $gp
 grep -q "dds_type_mismatch/dfg/counter/out" "$work/mm_ground.out" || { cat "$work/mm_ground.out"; fail "the ground did not count the mismatch"; }
 echo PASS

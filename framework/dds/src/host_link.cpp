@@ -595,8 +595,20 @@ void HostLink::Impl::wait_for_peers() {
         if (c->servers() == 0) return false;
       return true;
     };
-    while (!all_there() && !interrupted.load() && std::chrono::steady_clock::now() < end)
+    // A peer of another type never matches: the caller reports it as soon as it is seen
+    // rather than after the whole wait (checked every 100 ms; it reads the builtin topics).
+    int polls = 0;
+    auto disagreeing_peer = [&] { return ++polls % 10 == 0 && !type_mismatches().empty(); };
+    while (!all_there() && !interrupted.load() && std::chrono::steady_clock::now() < end &&
+           !disagreeing_peer())
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    if (!type_mismatches().empty()) {
+      // The other host checks once a second: stay long enough for it to see this end too.
+      const auto grace = std::chrono::steady_clock::now() + std::chrono::milliseconds(1500);
+      while (!interrupted.load() && std::chrono::steady_clock::now() < grace)
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      return;
+    }
     if (interrupted.load())
       log->info("interrupted while waiting for peers");
     else if (!all_there())
