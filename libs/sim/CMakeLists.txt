@@ -12,9 +12,11 @@ configure_file(src/default_scene.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_scen
 
 dfg_add_library(NAME sim
   SOURCES src/scene.cpp src/scene_loader.cpp src/texture.cpp src/renderer.cpp src/camera_model.cpp
-          src/dynamics.cpp src/imu_model.cpp ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp
+          src/dynamics.cpp src/imu_model.cpp src/altitude_sensor.cpp
+          ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp
   LIBS dfg::framework dfg::geometry opencv_core
   PRIVATE_LIBS yaml-cpp opencv_imgproc opencv_imgcodecs
   SYSTEM_INCLUDES ${OpenCV_INCLUDE_DIRS})
-dfg_add_library_test(NAME sim SOURCES test/scene_loader_test.cpp test/renderer_test.cpp)
+dfg_add_library_test(NAME sim SOURCES test/scene_loader_test.cpp test/renderer_test.cpp
+                               test/altitude_sensor_test.cpp)
 dfg_add_library_bench(NAME sim SOURCES bench/sim_bench.cpp)

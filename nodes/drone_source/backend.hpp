@@ -5,6 +5,7 @@
 #include "dfg_datasets/euroc.hpp"
 #include "dfg_datasets/recording.hpp"
 #include "dfg_datasets/tum.hpp"
+#include "dfg_sim/altitude_sensor.hpp"
 #include "dfg_sim/dynamics.hpp"
 #include "dfg_sim/frames.hpp"
 #include "dfg_sim/imu_model.hpp"
@@ -29,6 +30,8 @@ using geometry::rot_y;
 using geometry::rot_z;
 using geometry::to_matrix;
 using geometry::Vec3;
+using sim::AltitudeSensor;
+using sim::AltitudeSensorSettings;
 using sim::CameraModel;
 using sim::default_scene_text;
 using sim::DroneCommand;

@@ -5,6 +5,7 @@
 #include "dfg/msg/image.hpp"
 #include "dfg/msg/imu.hpp"
 #include "dfg/msg/pose.hpp"
+#include "dfg/msg/scalar.hpp"
 #include "sim_backend.hpp"
 
 namespace dfg::drone_source {
@@ -27,6 +28,10 @@ void DroneSource::declare(Contract& c) {
   c.output<msg::Imu>("imu",
                      "navdata (rot_x/y/z, v_x/y/z in Q; for EuRoC derived from the ground truth) "
                      "or raw gyro/accel");
+  c.output<msg::Scalar>("height",
+                        "sim only: altitude (m) above whatever is below the drone (floor or an "
+                        "object), from the simulated ultrasonic altimeter at sonar_rate_hz; a "
+                        "missing reading is not published (as ar_drone2's and tello's height)");
   c.output<msg::Pose>("ground_truth", "true camera pose in W (the camera frame at start-up)");
   c.output<msg::GroundTruthState>(
       "truth_state", "sim only: collision flag + obstacle name, clearance to the nearest obstacle");
@@ -83,6 +88,16 @@ void DroneSource::declare(Contract& c) {
   c.param<double>("noise_std", 2.0, "sim: image sensor noise (grey levels, std)").range(0, 100);
   c.param<bool>("publish_depth", false, "sim: also publish the depth image");
   c.param<double>("imu_rate_hz", 170.0, "sim: IMU message rate").range(1, 10000);
+  c.param<double>("sonar_rate_hz", 25.0, "sim: altimeter readings per second (0: none)")
+      .range(0, 1000);
+  c.param<double>("sonar_noise", 0.01, "sim: altimeter white noise (m, std)").range(0, 10);
+  c.param<double>("sonar_min_range", 0.25, "sim: altimeter's nearest echo (m)").range(0, 100);
+  c.param<double>("sonar_max_range", 6.0, "sim: altimeter's farthest echo (m)").range(0.01, 100);
+  c.param<double>("sonar_dropout", 0.02, "sim: probability that a reading in range is missing")
+      .range(0, 1);
+  c.param<double>("sonar_beam_half_angle_deg", 11.5,
+                  "sim: half-angle of the altimeter's beam; the nearest echo in it wins (0: a ray)")
+      .range(0, 60);
   c.param<double>("velocity_tau", 0.4,
                   "sim: time constant of the velocity response to commands (s)")
       .range(0, 10);
@@ -147,9 +162,9 @@ void DroneSource::declare(Contract& c) {
   // The counters it raises with ctx.count (the README explains them): declared, so that a
   // test may read one that was not raised (yet) as 0, and a misspelt one fails.
   for (const char* name : {"cmd_ignored_direct_operator", "collisions", "dropped_nan_command",
-                           "dropped_out_of_order_rows", "dropped_unreadable_image",
-                           "image_size_differs_from_calibration", "missing_images",
-                           "navdata_outside_ground_truth", "unsupported_action"})
+                           "height_missing", "dropped_out_of_order_rows",
+                           "dropped_unreadable_image", "image_size_differs_from_calibration",
+                           "missing_images", "navdata_outside_ground_truth", "unsupported_action"})
     c.counter(name);
 }
 

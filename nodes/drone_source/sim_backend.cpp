@@ -9,6 +9,7 @@
 
 #include "dfg/msg/control.hpp"
 #include "dfg/msg/pose.hpp"
+#include "dfg/msg/scalar.hpp"
 #include "dfg_sim/frames.hpp"
 #include "dfg_sim/scene_loader.hpp"
 #include "paths.hpp"
@@ -35,11 +36,13 @@ Vec3 log_so3(const Mat3& R) {
 
 SimBackend::SimBackend(std::shared_ptr<const Scene> scene, const msg::CameraModel& camera,
                        const RenderSettings& render, const DynamicsParams& dyn,
-                       const NavdataNoise& nav, const RawNoise& raw, const SimSettings& s)
+                       const NavdataNoise& nav, const RawNoise& raw, const SimSettings& s,
+                       const AltitudeSensorSettings& sonar)
     : scene_(std::move(scene)),
       s_(s),
       dyn_(dyn, scene_->start_position, scene_->start_yaw, mix_seed(s.seed, 1)),
-      imu_(nav, raw, mix_seed(s.seed, 2)) {
+      imu_(nav, raw, mix_seed(s.seed, 2)),
+      sonar_(sonar, mix_seed(s.seed, 3)) {
   if (s_.fps > 0) renderer_ = std::make_unique<Renderer>(scene_, camera, render);
   const OperatorScript& op = scene_->op;
   switch (s_.operator_mode) {
@@ -72,6 +75,8 @@ void SimBackend::start(Context& ctx) {
   ctx.at("first", t0_);
   ctx.every("imu", std::max<Nanos>(1, from_seconds(1.0 / s_.imu_rate_hz)));
   if (renderer_) ctx.every("camera", std::max<Nanos>(1, from_seconds(1.0 / s_.fps)));
+  if (s_.sonar_rate_hz > 0)
+    ctx.every("sonar", std::max<Nanos>(1, from_seconds(1.0 / s_.sonar_rate_hz)));
   if (operator_on_)
     ctx.every("operator", std::max<Nanos>(1, from_seconds(1.0 / scene_->op.rate_hz)));
   double duration = s_.duration > 0 ? s_.duration : scene_->duration;
@@ -106,6 +111,10 @@ void SimBackend::process(Context& ctx) {
     on_operator(ctx);
     return;
   }
+  if (trig == "sonar") {  // the truth is published at the IMU's and camera's stamps only
+    publish_height(ctx, dyn_.state_at(t));
+    return;
+  }
   DroneState st = dyn_.state_at(t);
   publish_truth(ctx, st);
   if (s_.stop_on_collision && in_contact_ && !dyn_.frozen()) {
@@ -114,6 +123,21 @@ void SimBackend::process(Context& ctx) {
   }
   if (trig == "imu" || trig == "first") publish_imu(ctx, st);
   if ((trig == "camera" || trig == "first") && renderer_) publish_image(ctx, st);
+  if (trig == "first" && s_.sonar_rate_hz > 0) publish_height(ctx, st);
+}
+
+// A reading that is missing (out of range, no echo) is not published, as a real altimeter's
+// driver would leave it out; it is counted.
+void SimBackend::publish_height(Context& ctx, const DroneState& st) {
+  const auto h = sonar_.measure(*scene_, st.p, st.R_SQ(), st.t);
+  if (!h) {
+    ctx.count("height_missing");
+    return;
+  }
+  msg::Scalar m;
+  m.stamp = ctx.now();
+  m.value = *h;
+  ctx.publish("height", m);
 }
 
 void SimBackend::on_cmd(Context& ctx) {
@@ -305,6 +329,7 @@ std::unique_ptr<SimBackend> SimBackend::from_params(const Params& p, const std::
   SimSettings s;
   s.fps = p.get<double>("fps");
   s.imu_rate_hz = p.get<double>("imu_rate_hz");
+  s.sonar_rate_hz = p.get<double>("sonar_rate_hz");
   s.raw_imu = p.get<std::string>("imu_kind") == "raw";
   s.publish_depth = p.get<bool>("publish_depth");
   s.cmd_timeout = p.get<double>("cmd_timeout");
@@ -317,7 +342,13 @@ std::unique_ptr<SimBackend> SimBackend::from_params(const Params& p, const std::
                                      : SimSettings::OperatorMode::kScene;
   s.stop_on_collision = p.get<std::string>("on_collision") == "stop";
   s.seed = static_cast<std::uint64_t>(p.get<std::int64_t>("seed"));
-  return std::make_unique<SimBackend>(scene, cam, rs, dp, nav, raw, s);
+  AltitudeSensorSettings sonar;
+  sonar.noise = p.get<double>("sonar_noise");
+  sonar.min_range = p.get<double>("sonar_min_range");
+  sonar.max_range = p.get<double>("sonar_max_range");
+  sonar.dropout = p.get<double>("sonar_dropout");
+  sonar.beam_half_angle = deg2rad(p.get<double>("sonar_beam_half_angle_deg"));
+  return std::make_unique<SimBackend>(scene, cam, rs, dp, nav, raw, s, sonar);
 }
 
 }  // namespace dfg::drone_source

@@ -1,7 +1,8 @@
 #pragma once
 // The closed-loop flight simulator behind drone_source's `backend: sim`: scene, renderer,
-// dynamics and IMU model driven by the node's timers (camera at fps, IMU at imu_rate_hz, the
-// scripted operator at its rate), with velocity commands from the `cmd` input.
+// dynamics, IMU model and altimeter driven by the node's timers (camera at fps, IMU at
+// imu_rate_hz, altimeter at sonar_rate_hz, the scripted operator at its rate), with velocity
+// commands from the `cmd` input.
 #include <memory>
 #include <string>
 #include <vector>
@@ -18,6 +19,7 @@ namespace dfg::drone_source {
 struct SimSettings {
   double fps = 10;
   double imu_rate_hz = 170;
+  double sonar_rate_hz = 25;  ///< the altimeter's readings on `height`; 0: none
   bool raw_imu = false;
   bool publish_depth = false;
   double cmd_timeout = 0.5;
@@ -32,7 +34,7 @@ class SimBackend final : public Backend {
  public:
   SimBackend(std::shared_ptr<const Scene> scene, const msg::CameraModel& camera,
              const RenderSettings& render, const DynamicsParams& dyn, const NavdataNoise& nav,
-             const RawNoise& raw, const SimSettings& s);
+             const RawNoise& raw, const SimSettings& s, const AltitudeSensorSettings& sonar = {});
   /// From the node's parameters (resolves and loads the scene file; throws on errors).
   /// `graph_dir`: the graph file's folder (NodeEnv), where a relative scene file is looked up
   /// after `base_dir`.
@@ -51,6 +53,7 @@ class SimBackend final : public Backend {
   void publish_imu(Context& ctx, const DroneState& st);
   void publish_truth(Context& ctx, const DroneState& st);
   void publish_image(Context& ctx, const DroneState& st);
+  void publish_height(Context& ctx, const DroneState& st);
   void on_cmd(Context& ctx);
   void on_operator(Context& ctx);
 
@@ -59,6 +62,7 @@ class SimBackend final : public Backend {
   SimSettings s_;
   Dynamics dyn_;
   ImuModel imu_;
+  AltitudeSensor sonar_;
   bool direct_ = false, operator_on_ = false;
   Nanos t0_ = 0;
   Rigid T_WS_;  // S -> W

@@ -5,6 +5,7 @@
 
 #include "dfg/msg/control.hpp"
 #include "dfg/msg/image.hpp"
+#include "dfg/msg/scalar.hpp"
 #include "dfg/testing.hpp"
 #include "drone_source.hpp"
 #include "test_util.hpp"
@@ -135,4 +136,59 @@ TEST(Node, AssistedFlightWithoutAStopHitsThePylonAfterTheApproach) {
   idle.advance_to(dfg::from_seconds(6.0));
   EXPECT_NEAR(idle.last<dfg::msg::Pose>("ground_truth")->T.t.z, 0.0, 1e-9);
   EXPECT_EQ(idle.outputs<VelocityCommand>("operator_cmd").size(), 60u);
+}
+
+TEST(Node, TheAltimeterMeasuresTheFloorThenTheBoxTheDroneFliesOver) {
+  // 1 m up, flown forward at 0.5 m/s over a 0.4 m high box from x = 2 to 3 (S)
+  const std::string scene = write_temp("over_box.yaml", R"(
+scene: over_box
+drone: {position: [0, 0, 1.0]}
+objects:
+  - {name: floor, type: ground, texture: {kind: noise}}
+  - {name: box, type: box, position: [2.5, 0, 0], size: [1.0, 1.0, 0.4], texture: {kind: noise}}
+operator:
+  mode: direct
+  start: 0.5
+  commands:
+    - {t: 0.0, vx: 0.5}
+)");
+  auto run = [&](double rate) {
+    auto r = NodeRunner::of<dfg::drone_source::DroneSource>({{"scene", scene},
+                                                             {"fps", 0.0},
+                                                             {"sonar_rate_hz", rate},
+                                                             {"sonar_beam_half_angle_deg", 0.0}});
+    r.advance_to(dfg::from_seconds(9.0));
+    return r;
+  };
+  auto r = run(25.0);
+  auto h = r.outputs<dfg::msg::Scalar>("height");
+  const auto missing = r.counter("height_missing");
+  EXPECT_EQ(static_cast<std::int64_t>(h.size()) + missing, 9 * 25 + 1);  // t = 0 and 25 Hz
+  EXPECT_GT(missing, 0);                                                 // 2 % dropouts
+  EXPECT_LT(missing, 20);
+  // the truth's x at each height stamp (W: the start camera, z forward = S's x)
+  auto truth = r.outputs<dfg::msg::Pose>("ground_truth");
+  int over_floor = 0, over_box = 0;
+  for (const auto& m : h) {
+    const dfg::msg::Pose* at = nullptr;
+    for (const auto& g : truth)
+      if (g->stamp <= m->stamp) at = g.get();
+    ASSERT_NE(at, nullptr);
+    // W is the start camera (level): z forward = S's x, y down = -S's z
+    const double x = at->T.t.z, altitude = 1.0 - at->T.t.y;
+    const bool box = x > 2.05 && x < 2.95;
+    if (!box && !(x < 1.95 || x > 3.05)) continue;  // at an edge
+    const double want = altitude - (box ? 0.4 : 0.0);
+    EXPECT_NEAR(m->value, want, 0.05) << "at x = " << x;
+    (box ? over_box : over_floor)++;
+  }
+  EXPECT_GT(over_box, 30);
+  EXPECT_GT(over_floor, 80);
+  // the altimeter draws from a stream of its own: the other outputs do not change with it
+  auto off = run(0.0);
+  EXPECT_TRUE(off.outputs<dfg::msg::Scalar>("height").empty());
+  auto a = r.outputs<Imu>("imu"), b = off.outputs<Imu>("imu");
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i]->v_x, b[i]->v_x);
+  ASSERT_EQ(truth.size(), off.outputs<dfg::msg::Pose>("ground_truth").size());
 }
