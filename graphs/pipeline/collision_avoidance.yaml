@@ -32,6 +32,7 @@ params:
   refinement: five_point
 inputs:
   imu: pose/imu
+  height: pose/height
   image: gate/image
   map_reset: map/reset
 outputs:

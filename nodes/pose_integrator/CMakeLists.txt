@@ -2,13 +2,14 @@
 find_package(Eigen3 REQUIRED NO_MODULE)
 
 dfg_add_node(NAME pose_integrator
-  SOURCES pose_integrator.cpp navdata_integrator.cpp strapdown_integrator.cpp
+  SOURCES pose_integrator.cpp navdata_integrator.cpp strapdown_integrator.cpp altitude_filter.cpp
   LIBS Eigen3::Eigen)
 
 # Synthetic motions with exact poses, the first seconds of the EuRoC flight, and the whole
 # 145 s EuRoC IMU log against ground truth (all of it runs in under a second, so no "slow" label).
 dfg_add_node_test(NAME pose_integrator
-  SOURCES test/pose_integrator_test.cpp test/euroc_full_test.cpp test/euroc_eval.cpp
+  SOURCES test/pose_integrator_test.cpp test/altitude_test.cpp test/euroc_full_test.cpp
+          test/euroc_eval.cpp
   LIBS dfg::datasets)
 
 # The evaluation printed as the README's tables.

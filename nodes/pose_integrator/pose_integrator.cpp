@@ -38,6 +38,15 @@ bool imu_plausible(const msg::Imu& m) {
          within3(m.imu_to_camera.t, kMaxLeverArm);
 }
 
+Eigen::Vector3d up_in_first_camera(double rot_x, double rot_y) {
+  // up in Q: R_SQ^T z_S = Rx^T Ry^T z_S (yaw leaves z alone); to C with eq. 3.1's axes
+  // (x_C = -y_Q, y_C = -z_Q, z_C = x_Q)
+  const double sr = std::sin(rot_x), cr = std::cos(rot_x), sp = std::sin(rot_y),
+               cp = std::cos(rot_y);
+  const Eigen::Vector3d up_q(-sp, sr * cp, cr * cp);
+  return {-up_q.y(), -up_q.z(), up_q.x()};
+}
+
 bool imu_finite(const msg::Imu& m) {
   if (m.kind == msg::Imu::Kind::kNavdata)
     return std::isfinite(m.rot_x) && std::isfinite(m.rot_y) && std::isfinite(m.rot_z) &&
@@ -53,6 +62,11 @@ void PoseIntegrator::declare(Contract& c) {
       "pose in the world frame W = camera frame at start-up (thesis 3.2)");
   c.input<msg::Imu>("imu", "navdata (thesis kind) or raw IMU messages, stamps strictly increasing")
       .default_queue(1024);
+  c.input<msg::Scalar>("height",
+                       "optional: altitude (m) above the surface below (ar_drone2's, tello's or "
+                       "the simulator's height), fused into the vertical position")
+      .make_optional()
+      .default_queue(64);
   c.output<msg::Pose>("pose", "camera pose in W at every accepted IMU message, stamp = IMU stamp");
   c.param("initial_offset", "angles",
           "navdata: how the start-up attitude is removed: 'angles' subtracts the initial angles "
@@ -80,12 +94,39 @@ void PoseIntegrator::declare(Contract& c) {
        "static_accel_std_max", 1.0,
        "raw: accel standard deviation (m/s^2) above which the static start is reported as moving")
       .range(0.0, 1000.0);
+  c.param<double>("height_noise", 0.02, "height: std of a reading (m)").range(1e-4, 10);
+  c.param<double>("height_velocity_noise", 0.05,
+                  "height: white noise of the integrated vertical motion (m/sqrt(s))")
+      .range(1e-6, 10);
+  c.param<double>("height_bias_walk", 0.005,
+                  "height: random walk of the vertical velocity bias (m/s/sqrt(s))")
+      .range(0, 10);
+  c.param<double>("height_initial_bias", 0.05,
+                  "height: std of the vertical velocity bias before the first reading (m/s)")
+      .range(0, 10);
+  c.param<double>("height_step", 0.1,
+                  "height: a change between two readings that the integrated vertical motion "
+                  "does not explain by more than this (m) is a new surface below (a box flown "
+                  "over), not a climb or a descent")
+      .range(0.01, 100);
+  c.param<double>("height_gate_sigma", 4.0,
+                  "height: a reading whose innovation is beyond this many std is not fused")
+      .range(1, 100);
+  c.param<int>("height_reanchor_after", 3,
+               "height: so many readings in a row beyond the gate are a new surface below")
+      .range(1, 1000);
+  c.param<double>("height_max_age_s", 0.5,
+                  "height: a reading older than this behind the last IMU message is dropped")
+      .range(0.001, 60);
   // The counters it raises with ctx.count (the README explains them): declared, so that a
   // test may read one that was not raised (yet) as 0, and a misspelt one fails.
   for (const char* name :
        {"dropped_bad_extrinsic", "dropped_duplicate_stamp", "dropped_implausible",
         "dropped_kind_mismatch", "dropped_nan", "dropped_out_of_order", "dropped_unknown_kind",
-        "extrinsic_changed", "large_gap", "static_init_samples", "static_start_moving"})
+        "extrinsic_changed", "large_gap", "static_init_samples", "static_start_moving",
+        "height_fused", "height_new_surface", "height_rejected", "height_before_pose",
+        "dropped_height_nan", "dropped_height_implausible", "dropped_height_out_of_order",
+        "dropped_height_stale"})
     c.counter(name);
 }
 
@@ -98,7 +139,78 @@ PoseIntegrator::PoseIntegrator(const Params& p)
       max_dt_(p.get<double>("max_dt_s")),
       static_gyro_std_max_(p.get<double>("static_gyro_std_max")),
       static_accel_std_max_(p.get<double>("static_accel_std_max")),
-      navdata_(offset_) {}
+      navdata_(offset_),
+      altitude_([&p] {
+        AltitudeFilterSettings a;
+        a.height_noise = p.get<double>("height_noise");
+        a.velocity_noise = p.get<double>("height_velocity_noise");
+        a.bias_walk = p.get<double>("height_bias_walk");
+        a.initial_bias = p.get<double>("height_initial_bias");
+        a.step = p.get<double>("height_step");
+        a.gate_sigma = p.get<double>("height_gate_sigma");
+        a.reanchor_after = p.get<int>("height_reanchor_after");
+        return a;
+      }()),
+      height_max_age_(p.get<double>("height_max_age_s")) {}
+
+void PoseIntegrator::on_height(Context& ctx, const msg::Scalar& h) {
+  if (!std::isfinite(h.value)) {
+    ctx.count("dropped_height_nan");
+    ctx.log().warn("height reading at {} is NaN/Inf: dropped", h.stamp);
+    return;
+  }
+  // 0 is a drone on the ground; below, or beyond any altimeter, it is corrupt
+  if (h.value < 0 || h.value > 1000) {
+    ctx.count("dropped_height_implausible");
+    ctx.log().warn("height reading at {} of {} m: dropped", h.stamp, h.value);
+    return;
+  }
+  if (have_height_ && h.stamp <= last_height_stamp_) {
+    ctx.count("dropped_height_out_of_order");
+    ctx.log().warn("height reading at {} is not newer than the last one ({}): dropped", h.stamp,
+                   last_height_stamp_);
+    return;
+  }
+  if (!have_up_) {  // before the first IMU message (or the raw static start): nothing to correct
+    ctx.count("height_before_pose");
+    return;
+  }
+  if (to_seconds(elapsed(h.stamp, last_pose_stamp_)) > height_max_age_) {
+    ctx.count("dropped_height_stale");
+    return;
+  }
+  have_height_ = true;
+  last_height_stamp_ = h.stamp;
+  const double before = altitude_.surface();
+  switch (altitude_.update(h.value)) {
+    case AltitudeFilter::Update::kFirst:
+      ctx.log().info("first height reading {:.2f} m: the surface below is {:.2f} m along up in W",
+                     h.value, altitude_.surface());
+      ctx.count("height_fused");
+      break;
+    case AltitudeFilter::Update::kFused:
+      ctx.count("height_fused");
+      break;
+    case AltitudeFilter::Update::kRejected:
+      ctx.count("height_rejected");
+      break;
+    case AltitudeFilter::Update::kNewSurface:
+      ctx.count("height_new_surface");
+      ctx.count("height_fused");
+      ctx.log().info(
+          "height reading {:.2f} m at {} jumped: the surface below moved by {:+.2f} m (an object "
+          "flown over or left); the altitude estimate is kept",
+          h.value, h.stamp, altitude_.surface() - before);
+      break;
+  }
+}
+
+void PoseIntegrator::set_up(const Eigen::Vector3d& up, const Eigen::Vector3d& t) {
+  have_up_ = true;
+  up_ = up.normalized();
+  last_t_ = t;
+  altitude_.predict(up_.dot(t), 0);  // z starts where the integrator is
+}
 
 bool PoseIntegrator::accept(Context& ctx, const msg::Imu& imu) {
   if (imu.kind != msg::Imu::Kind::kNavdata && imu.kind != msg::Imu::Kind::kRaw) {
@@ -152,6 +264,7 @@ bool PoseIntegrator::accept(Context& ctx, const msg::Imu& imu) {
 }
 
 void PoseIntegrator::process(Context& ctx) {
+  if (auto h = ctx.input<msg::Scalar>("height")) on_height(ctx, *h);
   auto in = ctx.input<msg::Imu>("imu");
   if (!in) return;
   const msg::Imu& imu = *in;
@@ -168,6 +281,7 @@ void PoseIntegrator::process(Context& ctx) {
 
   if (imu.kind == msg::Imu::Kind::kNavdata) {
     navdata_.add({imu.stamp, imu.rot_x, imu.rot_y, imu.rot_z, imu.v_x, imu.v_y, imu.v_z});
+    if (!have_up_) set_up(up_in_first_camera(imu.rot_x, imu.rot_y), navdata_.t());
     publish(ctx, imu.stamp, navdata_.R(), navdata_.t());
     return;
   }
@@ -193,6 +307,7 @@ void PoseIntegrator::process(Context& ctx) {
         "along gravity {:.4f} m/s^2, gravity in W ({:.3f} {:.3f} {:.3f})",
         st.samples, st.duration, st.gyro_bias.x(), st.gyro_bias.y(), st.gyro_bias.z(),
         st.accel_bias.norm(), st.gravity_w.x(), st.gravity_w.y(), st.gravity_w.z());
+    set_up(-st.gravity_w, strapdown_->t_wc());
     if (st.gyro_std > static_gyro_std_max_ || st.accel_std > static_accel_std_max_) {
       ctx.count("static_start_moving");
       ctx.log().warn(
@@ -206,7 +321,18 @@ void PoseIntegrator::process(Context& ctx) {
 }
 
 void PoseIntegrator::publish(Context& ctx, Nanos stamp, const Eigen::Matrix3d& R,
-                             const Eigen::Vector3d& t) {
+                             const Eigen::Vector3d& t_integrated) {
+  Eigen::Vector3d t = t_integrated;
+  if (have_up_) {
+    const double dt =
+        have_pose_stamp_ ? std::max(0.0, to_seconds(elapsed(last_pose_stamp_, stamp))) : 0.0;
+    altitude_.predict(up_.dot(t_integrated - last_t_), dt);
+    last_t_ = t_integrated;
+    // without readings the pose is the integrator's, bit for bit
+    if (altitude_.has_reading()) t += up_ * (altitude_.z() - up_.dot(t_integrated));
+  }
+  last_pose_stamp_ = stamp;
+  have_pose_stamp_ = true;
   msg::Pose out;
   out.stamp = stamp;
   Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(out.T.R.data()) = R;

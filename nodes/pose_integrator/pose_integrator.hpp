@@ -4,8 +4,10 @@
 #include <optional>
 #include <string>
 
+#include "altitude_filter.hpp"
 #include "dfg/msg/imu.hpp"
 #include "dfg/msg/pose.hpp"
+#include "dfg/msg/scalar.hpp"
 #include "dfg/node.hpp"
 #include "navdata_integrator.hpp"
 #include "strapdown_integrator.hpp"
@@ -20,6 +22,10 @@ class PoseIntegrator final : public Node {
 
  private:
   bool accept(Context& ctx, const msg::Imu& imu);
+  void on_height(Context& ctx, const msg::Scalar& h);
+  /// W's up direction, once it is known (navdata: the first message's roll and pitch; raw: the
+  /// static start's gravity); the altitude filter runs from then on.
+  void set_up(const Eigen::Vector3d& up, const Eigen::Vector3d& t);
   void publish(Context& ctx, Nanos stamp, const Eigen::Matrix3d& R, const Eigen::Vector3d& t);
 
   InitialOffset offset_;
@@ -34,7 +40,22 @@ class PoseIntegrator final : public Node {
   NavdataIntegrator navdata_;
   std::unique_ptr<StrapdownIntegrator> strapdown_;
   msg::Transform extrinsic_;
+
+  // altitude fusion (the optional `height` input)
+  AltitudeFilter altitude_;
+  double height_max_age_;
+  bool have_up_ = false;
+  Eigen::Vector3d up_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d last_t_ = Eigen::Vector3d::Zero();  // the integrator's position, last message
+  Nanos last_pose_stamp_ = 0;
+  bool have_pose_stamp_ = false;
+  bool have_height_ = false;
+  Nanos last_height_stamp_ = 0;
 };
+
+/// W's up direction from the navdata angles of the first message (Q: x front, y left, z up;
+/// R_SQ = Rz(rot_z) Ry(rot_y) Rx(rot_x)), in the camera axes of that message.
+Eigen::Vector3d up_in_first_camera(double rot_x, double rot_y);
 
 /// Checks that every number of the message's kind is finite.
 bool imu_finite(const msg::Imu& imu);

@@ -1,0 +1,114 @@
+#!/usr/bin/env python3
+"""Drift of the pose estimate (thesis table 6.1's form): IMU only, IMU + altitude.
+
+`graphs/eval_drift.yaml` flies a scene's own operator script for 60 s without a camera, with two
+pose integrators side by side on the same navdata: `imu` (the thesis: IMU only) and
+`imu_altitude` (the simulated ultrasonic altimeter's height fused, nodes/pose_integrator). Per
+seed, each estimate's whole trajectory is compared with the truth at the same stamps: RMS
+position (3-D, and split into vertical and horizontal), RMS rotation. Two scenes: the sway track
+(a floor only below the drone) and the boxes track (the same motion over crates and tables of
+0.3-0.75 m, where the altimeter's reading jumps by their height).
+
+    python3 tools/eval/drift.py                  # 10 seeds on each scene
+    python3 tools/eval/drift.py --seeds 1 2 --jobs 2
+
+Writes tools/eval/results/drift.md (+ .json).
+"""
+import argparse
+import math
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import common  # noqa: E402  (also: the path to Debian's numpy under another python3)
+import localization  # noqa: E402  (trajectory(): table 6.1's RMS against the truth)
+import mcap_lite  # noqa: E402
+import numpy as np  # noqa: E402
+
+GRAPH = "graphs/eval_drift.yaml"
+SCENES = [("sway track", "scenes/sway_track.yaml"), ("boxes track", "scenes/boxes_track.yaml")]
+ESTIMATES = [("IMU (thesis)", "imu/pose"), ("IMU + altitude", "imu_altitude/pose")]
+TRUTH = "source/ground_truth"
+TARGET_M = 0.2  # RMS position over a 60 s flight
+
+
+def split_rms(est, truth):
+    """RMS of the vertical and the horizontal position error. W is the camera at start-up and
+    every scene starts level, so W's up is -y: vertical is y, horizontal x and z."""
+    ts = sorted(truth)
+    pairs = [(e, g) for s, e in est.items() if (g := localization.nearest(ts, truth, s, 1e-6)) is not None]
+    d = np.array([e["t"] for e, _ in pairs], dtype=float) - np.array([g["t"] for _, g in pairs], dtype=float)
+    return (math.sqrt(float(np.mean(d[:, 1] ** 2))),
+            math.sqrt(float(np.mean(d[:, 0] ** 2 + d[:, 2] ** 2))))
+
+
+def analyse(path):
+    streams = {TRUTH: {}}
+    streams.update({topic: {} for _, topic in ESTIMATES})
+    for topic, _, m in mcap_lite.messages(path, topics=set(streams)):
+        streams[topic][round(m["stamp"], 6)] = m
+    out = {}
+    for name, topic in ESTIMATES:
+        r = localization.trajectory(streams[topic], streams[TRUTH], 1e-6)
+        r["rms_vertical"], r["rms_horizontal"] = split_rms(streams[topic], streams[TRUTH])
+        out[name] = r
+    return out
+
+
+def fmt(xs, digits=2):
+    xs = sorted(xs)
+    return f"{common.median(xs):.{digits}f} ({xs[0]:.{digits}f}-{xs[-1]:.{digits}f})"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--seeds", type=int, nargs="+", default=list(range(1, 11)))
+    common.add_jobs_argument(ap)
+    a = ap.parse_args()
+    edges = ",".join([TRUTH] + [t for _, t in ESTIMATES])
+    bar = common.Progress(len(SCENES) * len(a.seeds), "drift")
+    results = {}
+    with common.FlightPool(a.jobs) as pool:
+        for label, scene in SCENES:
+            for s in a.seeds:
+                rec = common.work(f"drift_{os.path.basename(scene)}_{s}.mcap")
+                if os.path.exists(rec):
+                    os.remove(rec)
+                pool.submit((scene, s), GRAPH,
+                            sets=[f"source.seed={s}", f"source.scene={scene}"],
+                            log=rec + ".log", extra=["--record", rec, "--edges", edges])
+        for label, scene in SCENES:
+            per_seed = []
+            for s in a.seeds:
+                run = pool.result((scene, s))
+                rec = common.work(f"drift_{os.path.basename(scene)}_{s}.mcap")
+                r = analyse(rec)
+                c = run.metrics.nodes["imu_altitude"].counters
+                r["new_surfaces"] = c.get("height_new_surface", 0)
+                r["fused"] = c.get("height_fused", 0)
+                per_seed.append(r)
+                bar.step(f"{label}, seed {s}")
+            results[label] = per_seed
+    lines = [f"`{GRAPH}`: 60 s flights of each scene's operator script (no camera), seeds "
+             f"{', '.join(map(str, a.seeds))}; both estimates from the same navdata of each flight. "
+             "Median (smallest-largest) over seeds.", ""]
+    lines += ["| scene | estimate | RMS position | vertical | horizontal | RMS rotation | altimeter readings fused | new surfaces |",
+              "|---|---|---|---|---|---|---|---|"]
+    for label, per_seed in results.items():
+        for name, _ in ESTIMATES:
+            rows = [r[name] for r in per_seed]
+            fused = (fmt([r["fused"] for r in per_seed], 0), fmt([r["new_surfaces"] for r in per_seed], 0)) \
+                if name != ESTIMATES[0][0] else ("-", "-")
+            lines.append(f"| {label} | {name} | {fmt([x['rms_trans'] for x in rows])} m | "
+                         f"{fmt([x['rms_vertical'] for x in rows])} m | {fmt([x['rms_horizontal'] for x in rows])} m | "
+                         f"{fmt([x['rms_rot'] for x in rows])} deg | {fused[0]} | {fused[1]} |")
+    best = max(common.median([r[ESTIMATES[-1][0]]["rms_trans"] for r in per_seed]) for per_seed in results.values())
+    lines += ["", f"Target: RMS position at most {TARGET_M} m over 60 s: "
+              + ("reached" if best <= TARGET_M else f"not reached ({best:.2f} m median on the worse scene)")
+              + ". The altimeter measures the vertical only; the horizontal drift is the navdata's velocity "
+                "bias, which only a visual correction can observe."]
+    common.write_result("drift", "\n".join(lines), results)
+
+
+if __name__ == "__main__":
+    main()
