@@ -48,7 +48,7 @@ nodes:
       cmd: controller/cmd
   pose:
     type: pose_integrator
-    inputs: {imu: {from: drone/imu, queue: 256}}
+    inputs: {imu: {from: drone/imu, queue: 256}, height: {from: drone/height, queue: 64}}
   gate:
     type: key_image_gate
     inputs:

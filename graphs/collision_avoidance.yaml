@@ -1,11 +1,14 @@
 # The main job: monocular collision avoidance (the thesis' pipeline) on a simulated flight.
 #
-# The simulated AR.Drone (10 fps camera at 640x360, 170 Hz navdata) starts 2 m in front of two
-# textured pylons (thesis 6.5). The pipeline (graphs/pipeline/collision_avoidance.yaml): IMU
+# The simulated AR.Drone (10 fps camera at 640x360, 170 Hz navdata, a 25 Hz ultrasonic altimeter)
+# starts 2 m in front of two textured pylons (thesis 6.5). The pipeline (graphs/pipeline/collision_avoidance.yaml): IMU
 # poses select key images; SIFT features of consecutive key images are matched, the relative pose
 # refined by the five-point algorithm, points triangulated, densified by ball pivoting and
 # inserted into an OctoMap. The autonomous controller queries the map and steers past the
-# pylons; its velocity commands go back to the simulator (a feedback loop).
+# pylons; its velocity commands go back to the simulator (a feedback loop). Beyond the thesis, the
+# altimeter's height is fused into the pose (pose_integrator): against graphs/thesis.yaml it
+# took the autonomous flights from 2/6 past the pylons with 3 collisions to 4/6 with none
+# (docs/evaluation.md, "Beyond the thesis").
 #
 # Deterministic clock: simulated time, faster than real time, identical on every run; the
 # pipeline's nodes carry fixed per-node costs (`latency`) so that response times stay honest.
@@ -31,6 +34,7 @@ nodes:
     include: pipeline/collision_avoidance.yaml
     inputs:
       imu: {from: source/imu, queue: 64}
+      height: {from: source/height, queue: 16}  # the altimeter, fused into the pose
       image: {from: source/image, queue: 4, policy: drop_oldest}
       map_reset: controller/map_reset
   controller:

@@ -33,7 +33,7 @@ nodes:
   pose:
     host: drone
     type: pose_integrator
-    inputs: {imu: {from: source/imu, queue: 64}}
+    inputs: {imu: {from: source/imu, queue: 64}, height: {from: source/height, queue: 16}}
   gate:
     host: drone
     type: key_image_gate

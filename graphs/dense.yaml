@@ -25,6 +25,7 @@ nodes:
     include: pipeline/dense.yaml
     inputs:
       imu: {from: source/imu, queue: 64}
+      height: {from: source/height, queue: 16}  # the altimeter, fused into the pose
       image: {from: source/image, queue: 4, policy: drop_oldest}
       map_reset: controller/map_reset
   controller:

@@ -16,9 +16,6 @@ nodes:
     inputs: {imu: {from: source/imu, queue: 64}}
   imu_altitude:
     type: pose_integrator
-    # the simulated altimeter's noise is 1 cm (drone_source sonar_noise); a jump of 5 cm between
-    # two readings is then 3.5 standard deviations of their difference
-    params: {height_noise: 0.01, height_step: 0.05}
     inputs:
       imu: {from: source/imu, queue: 64}
       height: {from: source/height, queue: 16}

@@ -45,7 +45,7 @@ nodes:
       cmd: controller/cmd
   pose:
     type: pose_integrator
-    inputs: {imu: {from: tello/imu, queue: 64}}
+    inputs: {imu: {from: tello/imu, queue: 64}, height: {from: tello/height, queue: 16}}
   # --- the vision chain, as in graphs/collision_avoidance.yaml (table 6.2 parameters) ---
   gate:
     type: key_image_gate

@@ -16,6 +16,7 @@ graph: dense_pipeline
 description: IMU poses, every frame with its pose, depth filter, OctoMap, collision checks
 inputs:
   imu: pose/imu
+  height: pose/height
   image: gate/image
   map_reset: map/reset
 outputs:

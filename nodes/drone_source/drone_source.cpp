@@ -90,7 +90,7 @@ void DroneSource::declare(Contract& c) {
   c.param<double>("imu_rate_hz", 170.0, "sim: IMU message rate").range(1, 10000);
   c.param<double>("sonar_rate_hz", 25.0, "sim: altimeter readings per second (0: none)")
       .range(0, 1000);
-  c.param<double>("sonar_noise", 0.01, "sim: altimeter white noise (m, std)").range(0, 10);
+  c.param<double>("sonar_noise", 0.02, "sim: altimeter white noise (m, std)").range(0, 10);
   c.param<double>("sonar_min_range", 0.25, "sim: altimeter's nearest echo (m)").range(0, 100);
   c.param<double>("sonar_max_range", 6.0, "sim: altimeter's farthest echo (m)").range(0.01, 100);
   c.param<double>("sonar_dropout", 0.02, "sim: probability that a reading in range is missing")

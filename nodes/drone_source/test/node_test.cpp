@@ -156,6 +156,7 @@ operator:
     auto r = NodeRunner::of<dfg::drone_source::DroneSource>({{"scene", scene},
                                                              {"fps", 0.0},
                                                              {"sonar_rate_hz", rate},
+                                                             {"sonar_noise", 0.005},
                                                              {"sonar_beam_half_angle_deg", 0.0}});
     r.advance_to(dfg::from_seconds(9.0));
     return r;

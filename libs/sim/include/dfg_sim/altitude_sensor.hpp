@@ -16,7 +16,7 @@
 namespace dfg::sim {
 
 struct AltitudeSensorSettings {
-  double noise = 0.01;           ///< m, white, on every reading
+  double noise = 0.02;           ///< m, white, on every reading
   double min_range = 0.25;       ///< m: nearer, no echo is told from the transmit pulse
   double max_range = 6.0;        ///< m: beyond, no echo comes back
   double dropout = 0.02;         ///< probability that a reading in range is missing
