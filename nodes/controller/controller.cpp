@@ -120,8 +120,9 @@ void Controller::declare(Contract& c) {
   // test may read one that was not raised (yet) as 0, and a misspelt one fails.
   for (const char* name :
        {"alerts", "dropped_nan", "dropped_nan_pose", "dropped_out_of_order", "failsafe_bad_reply",
-        "failsafe_map_age", "failsafe_map_empty", "failsafe_pose_late", "failsafe_timeout",
-        "failsafe_unavailable", "forwarded_actions", "ignored_operator_cmd", "queries", "resets"})
+        "failsafe_map_age", "failsafe_map_empty", "failsafe_map_lost", "failsafe_pose_late",
+        "failsafe_timeout", "failsafe_unavailable", "forwarded_actions", "ignored_operator_cmd",
+        "queries", "resets"})
     c.counter(name);
 }
 

@@ -71,6 +71,10 @@ CheckResult MapCheck::check(Context& ctx, double alpha, double beta) {
   r.median_distance = rep.median_distance;
 
   if (rep.map_empty) {
+    if (!emptied_)
+      return fail("map_lost",
+                  "the map lost its clouds without a reset (its server restarted?): what lies "
+                  "ahead is unknown until it holds clouds again");
     if (!empty_since_) empty_since_ = now;
     const Nanos empty_for = now - *empty_since_;
     if (empty_for > s_.max_empty)
@@ -78,6 +82,7 @@ CheckResult MapCheck::check(Context& ctx, double alpha, double beta) {
                                            to_seconds(empty_for), to_seconds(s_.max_empty)));
   } else {
     empty_since_.reset();
+    emptied_ = false;
     if (rep.map_age > s_.max_map_age || rep.map_age < 0)
       return fail("map_age", fmt::format("map is {:.2f} s old (limit {:.2f} s)",
                                          to_seconds(rep.map_age), to_seconds(s_.max_map_age)));

@@ -40,8 +40,14 @@ class MapCheck {
  public:
   explicit MapCheck(QuerySettings s) : s_(s) {}
 
-  /// The map is known to be empty from time t on (start-up, or the map was reset).
-  void map_emptied(Nanos t) { empty_since_ = t; }
+  /// The map is known to be empty from time t on (start-up, or the map was reset): it may stay
+  /// empty for max_empty. A map that empties by itself after it held clouds (its server
+  /// restarted, its data were lost) is a fail-safe at once: it has seen nothing of where the
+  /// drone is going, and that is unknown, never free.
+  void map_emptied(Nanos t) {
+    empty_since_ = t;
+    emptied_ = true;
+  }
 
   /// Queries the map in direction (alpha, beta) [rad] and judges the reply. Counts "queries"
   /// and, on a fail-safe, "failsafe_<cause>"; publishes every reply on the output "check".
@@ -55,6 +61,7 @@ class MapCheck {
  private:
   QuerySettings s_;
   std::optional<Nanos> empty_since_;  ///< set while the map has only been seen empty
+  bool emptied_ = false;  ///< the empty map is expected (start-up, reset): max_empty applies
 };
 
 }  // namespace dfg::controller

@@ -15,7 +15,8 @@
 #   segfault  graphs/collision_avoidance_split.yaml under `dfg launch --restart ground`: the
 #             ground process dies of SIGSEGV in the relay's callback, dfg launch starts it
 #             again 6 s later, the drone process keeps running and hovers while its queries
-#             fail, and the pipeline resumes with the new ground. (The autonomous controller
+#             fail, and the pipeline resumes with the new ground; the new ground's map is empty
+#             and no forward command comes until a check finds clouds in it. (The autonomous controller
 #             asks the map only at its decisions and while it moves horizontally: after a hold
 #             (1 s) and a baseline cycle (4 x 0.4 m / 0.5 m/s = 3.2 s) it asks again, so a ground
 #             down for 6 s is asked at least once; restarted at once, the ground could be back
@@ -160,7 +161,34 @@ segfault)
   [ -f rec-drone.mcap ] || fail "no drone recording"
   moving=$("$dfg" bag echo rec-drone.mcap controller/cmd | tail -60 | grep -vc hover)
   [ "$moving" -gt 5 ] || fail "the drone did not fly on after the ground came back ($moving moving commands at the end)"
-  echo "segfault: ground restarted (log line $restarted), the drone hovered, then $moving of the last 60 commands move; PASS"
+  # The restarted ground's map is empty: what lies ahead is unknown, never free. No forward
+  # command from a check that found the map emptied by itself until a check finds clouds again.
+  "$dfg" bag echo rec-drone.mcap controller/check > checks.txt
+  "$dfg" bag echo rec-drone.mcap controller/cmd > cmds.txt
+  lost=$(py - checks.txt cmds.txt <<'EOF3'
+import re, sys
+events = []
+for line in open(sys.argv[1]):
+    t = float(re.search(r"stamp ([0-9.]+) s", line).group(1))
+    events.append((t, 0, "map empty" in line))
+for line in open(sys.argv[2]):
+    t = float(re.search(r"stamp ([0-9.]+) s", line).group(1))
+    events.append((t, 1, float(re.search(r"v \(([-0-9.]+) ", line).group(1))))
+held, lost, seen_clouds = 0, False, False
+for t, kind, value in sorted(events):
+    if kind == 0:
+        if value and seen_clouds and not lost:
+            lost = True
+            held += 1
+        elif not value:
+            lost, seen_clouds = False, True
+    elif lost and value > 0:
+        print(f"forward command {value} m/s at {t:.3f} with the map emptied by the restart")
+        sys.exit(1)
+print(held)
+EOF3
+) || fail "$lost"
+  echo "segfault: ground restarted (log line $restarted), the drone hovered, $lost time(s) on the restarted ground's empty map with no forward command, then $moving of the last 60 commands move; PASS"
   ;;
 *) fail "unknown case '$case'" ;;
 esac

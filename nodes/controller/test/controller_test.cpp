@@ -453,6 +453,57 @@ TEST(Autonomous, EmptyMapIsToleratedForMaxEmptyThenHovers) {
   EXPECT_EQ(r2.counter("failsafe_map_empty"), 1);
 }
 
+TEST(Autonomous, AMapThatEmptiesByItselfIsAFailSafeAtOnce) {
+  // The ground restarts: its new map is empty, though the controller never reset it. What lies
+  // ahead is unknown: the drone hovers (and makes its baseline motion for new key images) until
+  // the map holds clouds again, never the max_empty_s grace of a start or a reset.
+  Reply empty = free_();
+  empty.empty = true;
+  auto r = autonomous();
+  ScriptedMap map;
+  map.script = {free_()};  // the first decision: a map with clouds, forward is free
+  map.fallback = empty;    // from then on, the restarted server's empty map
+  map.attach(r);
+  r.advance_to(tick(kFirstDecision));
+  EXPECT_EQ(r.last<VelocityCommand>("cmd")->vx, 0.5);
+  // the step, the next baseline motion, then the next decision meets the empty map
+  const int next_decision = kFirstDecision + kStepTicks + kBaselineTicks;
+  r.advance_to(tick(next_decision));
+  EXPECT_TRUE(r.last<VelocityCommand>("cmd")->hover);
+  EXPECT_EQ(r.counter("failsafe_map_lost"), 1);
+  EXPECT_EQ(r.counter("failsafe_map_empty"), 0);
+  auto st = r.last<ControllerState>("state");
+  EXPECT_EQ(st->state, "hover_failsafe");
+  EXPECT_NE(st->reason.find("lost its clouds"), std::string::npos) << st->reason;
+  // no forward command while the map stays empty, however long
+  const std::size_t before = r.outputs<VelocityCommand>("cmd").size();
+  r.advance_to(tick(next_decision + 200));
+  auto cmds = r.outputs<VelocityCommand>("cmd");
+  for (std::size_t i = before; i < cmds.size(); ++i)
+    ASSERT_LE(cmds[i]->vx, 0.0) << "a forward command on an empty map, tick " << i;
+  EXPECT_GT(r.counter("failsafe_map_lost"), 1);
+  // once the map holds clouds again, the drone flies on
+  map.fallback = free_();
+  r.advance_to(tick(next_decision + 260));
+  bool forward = false;
+  for (const auto& c : r.outputs<VelocityCommand>("cmd")) forward = forward || c->vx > 0;
+  EXPECT_TRUE(forward);
+  // a reset by the controller itself (the operator's) empties the map as expected: the grace
+  // of max_empty_s applies again
+  auto r2 = autonomous();
+  ScriptedMap map2;
+  map2.script = {free_()};
+  map2.fallback = empty;
+  map2.attach(r2);
+  r2.advance_to(tick(kFirstDecision));
+  dfg::msg::Trigger reset;
+  reset.stamp = r2.now();
+  r2.push("reset", reset);
+  r2.advance_to(tick(next_decision));
+  EXPECT_EQ(r2.counter("failsafe_map_lost"), 0);
+  EXPECT_EQ(r2.last<VelocityCommand>("cmd")->vx, 0.5) << "within max_empty_s of the reset";
+}
+
 TEST(Autonomous, MalformedRepliesAreFailSafes) {
   Reply stale = free_();
   stale.wrong_stamp = true;  // the reply of another query
