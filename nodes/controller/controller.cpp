@@ -27,6 +27,10 @@ QuerySettings query_settings(const Params& p) {
   s.d_crit = p.get<double>("d_crit");
   s.width = p.get<double>("rect_width");
   s.height = p.get<double>("rect_height");
+  s.mode = p.get<std::string>("check") == "corridor" ? msg::MapQuery::Mode::kCorridor
+                                                     : msg::MapQuery::Mode::kRectangle;
+  s.radius = p.get<double>("body_radius") + p.get<double>("clearance_margin");
+  s.min_observations = static_cast<int>(p.get<std::int64_t>("corridor_min_observations"));
   s.unknown_is_unsafe = p.get<bool>("unknown_is_unsafe");
   s.unknown_rate_max = p.get<double>("unknown_rate_max");
   s.timeout = from_seconds(p.get<double>("query_timeout_s"));
@@ -67,7 +71,18 @@ void Controller::declare(Contract& c) {
   c.param<double>("d_crit", 2.0, "critical distance of the query (m)").range(0.05, 100.0);
   c.param<double>("rect_width", 1.0, "collision-check rectangle width (m)").range(0.01, 100.0);
   c.param<double>("rect_height", 0.5, "collision-check rectangle height (m)").range(0.01, 100.0);
-  c.param<bool>("unknown_is_unsafe", false, "ask for unexplored rays and treat them as unsafe");
+  c.param<std::string>("check", "rectangle",
+                       "rectangle: the thesis' rays and hit rate; corridor: every map cell the "
+                       "body sweeps towards the direction, one occupied cell blocks it")
+      .one_of({"rectangle", "corridor"});
+  c.param<double>("body_radius", 0.25, "corridor: the drone's radius (m)").range(0.01, 10.0);
+  c.param<double>("clearance_margin", 0.1, "corridor: added to body_radius (m)").range(0.0, 10.0);
+  c.param<int>("corridor_min_observations", 1,
+               "corridor: an occupied cell blocks when the map's log-odds of it amounts to at "
+               "least this many hits")
+      .range(1, 1000);
+  c.param<bool>("unknown_is_unsafe", false,
+                "ask for unexplored rays (corridor: cells) and treat them as unsafe");
   c.param<double>("unknown_rate_max", 0.1,
                   "with unknown_is_unsafe: unsafe when unknown_rate >= this")
       .range(0.0, 1.0);

@@ -28,7 +28,45 @@ msg::MapQuery MapCheck::request(Nanos stamp, double alpha, double beta) const {
   q.width = s_.width;
   q.height = s_.height;
   q.unknown_is_unsafe = s_.unknown_is_unsafe;
+  q.mode = s_.mode;
+  q.radius = s_.radius;
   return q;
+}
+
+// Corridor mode: one occupied cell the map is sure enough of blocks the direction.
+CheckResult MapCheck::judge_corridor(CheckResult r, const msg::MapQueryResult& rep,
+                                     const std::string& dir) const {
+  if (rep.cells <= 0) {
+    r.verdict = Verdict::kUnsafe;
+    r.cause = "not_evaluated";
+    r.reason = fmt::format("the corridor towards {} could not be evaluated", dir);
+    return r;
+  }
+  // observations 0: the map did not say how sure it is (its binary form): the cell blocks
+  if (rep.occupied > 0 &&
+      (rep.nearest_observations == 0 || rep.nearest_observations >= s_.min_observations)) {
+    r.verdict = Verdict::kUnsafe;
+    r.cause = "obstacle";
+    r.reason = fmt::format(
+        "obstacle in the corridor towards {}: nearest occupied cell {:.2f} m ahead (p {:.2f}, "
+        "{} hits; 0: not known), {} of {} cells occupied",
+        dir, rep.nearest_distance, rep.nearest_probability, rep.nearest_observations, rep.occupied,
+        rep.cells);
+    return r;
+  }
+  if (s_.unknown_is_unsafe && rep.unknown_rate >= s_.unknown_rate_max) {
+    r.verdict = Verdict::kUnsafe;
+    r.cause = "unknown";
+    r.reason = fmt::format(
+        "unexplored corridor towards {}: {:.2f} of its cells unknown (>= {:.2f}), free to {:.2f} m",
+        dir, rep.unknown_rate, s_.unknown_rate_max, rep.free_distance);
+    return r;
+  }
+  r.verdict = Verdict::kSafe;
+  r.reason = fmt::format(
+      "free towards {}: corridor of {:.2f} m radius clear to {:.2f} m ({} cells, unknown {:.2f})",
+      dir, s_.radius, s_.d_crit, rep.cells, rep.unknown_rate);
+  return r;
 }
 
 CheckResult MapCheck::check(Context& ctx, double alpha, double beta) {
@@ -88,6 +126,7 @@ CheckResult MapCheck::check(Context& ctx, double alpha, double beta) {
                                          to_seconds(rep.map_age), to_seconds(s_.max_map_age)));
   }
 
+  if (s_.mode == msg::MapQuery::Mode::kCorridor) return judge_corridor(r, rep, dir);
   if (rep.hit_rate >= s_.hr_max) {
     r.verdict = Verdict::kUnsafe;
     r.cause = "obstacle";

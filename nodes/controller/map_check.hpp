@@ -13,9 +13,12 @@
 namespace dfg::controller {
 
 struct QuerySettings {
-  double hr_max = 0.1;                    ///< safe iff hit_rate < hr_max (thesis table 6.2)
-  double d_crit = 2.0;                    ///< m
-  double width = 1.0, height = 0.5;       ///< m, collision-check rectangle
+  double hr_max = 0.1;               ///< safe iff hit_rate < hr_max (thesis table 6.2)
+  double d_crit = 2.0;               ///< m
+  double width = 1.0, height = 0.5;  ///< m, collision-check rectangle
+  msg::MapQuery::Mode mode = msg::MapQuery::Mode::kRectangle;
+  double radius = 0.35;                   ///< m, corridor: body radius plus margin
+  int min_observations = 1;               ///< corridor: hits an occupied cell needs to block
   bool unknown_is_unsafe = false;         ///< ask the server to count unexplored rays...
   double unknown_rate_max = 0.1;          ///< ...and call it unsafe when unknown_rate >= this
   Nanos timeout = from_millis(50);        ///< call deadline
@@ -59,6 +62,9 @@ class MapCheck {
   const QuerySettings& settings() const { return s_; }
 
  private:
+  CheckResult judge_corridor(CheckResult r, const msg::MapQueryResult& rep,
+                             const std::string& dir) const;
+
   QuerySettings s_;
   std::optional<Nanos> empty_since_;  ///< set while the map has only been seen empty
   bool emptied_ = false;  ///< the empty map is expected (start-up, reset): max_empty applies

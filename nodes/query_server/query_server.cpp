@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "corridor.hpp"
 #include "dfg_map_io/octree_bytes.hpp"
 #include "ray_caster.hpp"
 
@@ -31,8 +32,9 @@ void QueryServer::declare(Contract& c) {
   c.input<msg::Pose>("pose", "the drone's camera pose in W: the rectangle goes through it");
   c.service<msg::MapQuery, msg::MapQueryResult>(
       "collision_check", &QueryServer::check,
-      "hit rate HR and median distance of the rays from the turned rectangle; rays == 0 marks a "
-      "query that could not be evaluated (then hit_rate = unknown_rate = 1)");
+      "hit rate HR and median distance of the rays from the turned rectangle, or (mode corridor) "
+      "the occupied and unknown cells the body sweeps; rays == 0 and cells == 0 mark a query "
+      "that could not be evaluated (then hit_rate = unknown_rate = 1)");
   c.param<double>("spacing", 0.0,
                   "ray spacing on the rectangle (m); 0: the map's resolution (thesis)")
       .range(0.0, 10.0);
@@ -103,6 +105,46 @@ msg::MapQueryResult QueryServer::fail_safe(Context& ctx, msg::MapQueryResult r, 
   return r;
 }
 
+// The corridor: the cells the body sweeps towards the direction (corridor.hpp).
+msg::MapQueryResult QueryServer::check_corridor_mode(Context& ctx, const msg::MapQuery& q,
+                                                     msg::MapQueryResult r) {
+  if (!pose_) return fail_safe(ctx, r, "failsafe_no_pose", "no pose yet");
+  const double spacing = tree_->getResolution();
+  const CheckRectangle look =
+      check_rectangle(*pose_, q.alpha, q.beta, spacing, spacing, spacing, frame_);
+  octomap::OcTreeKey probe;
+  if (!tree_->coordToKeyChecked(look.centre[0], look.centre[1], look.centre[2], probe))
+    return fail_safe(ctx, r, "failsafe_out_of_extent",
+                     fmt::format("drone at ({:.0f}, {:.0f}, {:.0f}) m is beyond the map's extent",
+                                 look.centre[0], look.centre[1], look.centre[2]));
+  const double box = corridor_box_cells(*tree_, look.centre, look.direction, q.d_crit, q.radius);
+  if (box > static_cast<double>(max_rays_))
+    return fail_safe(ctx, r, "failsafe_bad_request",
+                     fmt::format("a corridor of {} m x {} m visits {:.0f} cells, max_rays is {}",
+                                 q.d_crit, q.radius, box, max_rays_));
+  CorridorResult c;
+  if (r.map_empty) {
+    // nothing observed: every cell unknown, known free nowhere
+    c = check_corridor(octomap::OcTree(tree_->getResolution()), look.centre, look.direction,
+                       q.d_crit, q.radius, false);
+  } else {
+    // the map message is a binary (maximum-likelihood) tree: how sure it is of a cell is not in it
+    c = check_corridor(*tree_, look.centre, look.direction, q.d_crit, q.radius, false);
+  }
+  r.cells = c.cells;
+  r.occupied = c.occupied;
+  r.unknown = c.unknown;
+  r.nearest_distance = c.nearest_distance;
+  r.nearest_probability = c.nearest_probability;
+  r.nearest_observations = c.nearest_observations;
+  r.free_distance = c.free_distance;
+  r.hit_rate = c.cells ? static_cast<double>(c.occupied) / c.cells : 0.0;
+  r.unknown_rate = c.cells ? static_cast<double>(c.unknown) / c.cells : 1.0;
+  r.median_distance = c.nearest_distance;
+  ctx.count("queries");
+  return r;
+}
+
 msg::MapQueryResult QueryServer::check(Context& ctx, const msg::MapQuery& q) {
   msg::MapQueryResult r;
   r.stamp = q.stamp;
@@ -112,12 +154,20 @@ msg::MapQueryResult QueryServer::check(Context& ctx, const msg::MapQuery& q) {
   r.map_empty = !have_map_ || tree_->size() == 0;
 
   const double spacing = spacing_ > 0 ? spacing_ : tree_->getResolution();
-  const bool numbers_ok = std::isfinite(q.alpha) && std::isfinite(q.beta) &&
-                          std::isfinite(q.d_crit) && std::isfinite(q.width) &&
-                          std::isfinite(q.height) && q.d_crit > 0 && q.width > 0 && q.height > 0;
+  const bool corridor = q.mode == msg::MapQuery::Mode::kCorridor;
+  if (q.mode != msg::MapQuery::Mode::kRectangle && !corridor)
+    return fail_safe(ctx, r, "failsafe_bad_request",
+                     fmt::format("unknown mode {}", static_cast<int>(q.mode)));
+  const bool numbers_ok =
+      std::isfinite(q.alpha) && std::isfinite(q.beta) && std::isfinite(q.d_crit) && q.d_crit > 0 &&
+      (corridor ? std::isfinite(q.radius) && q.radius > 0
+                : std::isfinite(q.width) && std::isfinite(q.height) && q.width > 0 && q.height > 0);
   if (!numbers_ok)
     return fail_safe(ctx, r, "failsafe_bad_request",
-                     "alpha, beta, d_crit, width, height must be finite, the last three > 0");
+                     corridor ? "alpha, beta, d_crit, radius must be finite, the last two > 0"
+                              : "alpha, beta, d_crit, width, height must be finite, the last "
+                                "three > 0");
+  if (corridor) return check_corridor_mode(ctx, q, r);
   const double rays =
       std::max(1.0, std::round(q.width / spacing)) * std::max(1.0, std::round(q.height / spacing));
   if (rays > static_cast<double>(max_rays_))

@@ -25,6 +25,8 @@ class QueryServer final : public Node {
 
  private:
   void load_map(Context& ctx, const msg::OccupancyMap& map);
+  msg::MapQueryResult check_corridor_mode(Context& ctx, const msg::MapQuery& q,
+                                          msg::MapQueryResult r);
   msg::MapQueryResult fail_safe(Context& ctx, msg::MapQueryResult r, const char* counter,
                                 const std::string& why);
 

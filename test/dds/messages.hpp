@@ -218,6 +218,8 @@ inline MapQuery make_map_query(std::uint64_t i) {
   m.width = 1.0;
   m.height = 0.5;
   m.unknown_is_unsafe = i % 2 == 1;
+  m.mode = i % 3 == 1 ? MapQuery::Mode::kCorridor : MapQuery::Mode::kRectangle;
+  m.radius = 0.3 + val(i, 4) / 1000;
   return m;
 }
 
@@ -234,6 +236,12 @@ inline MapQueryResult make_map_query_result(std::uint64_t i) {
   m.map_stamp = m.stamp - 1000;
   m.map_age = m.query_stamp - m.map_stamp;
   m.map_empty = i % 7 == 0;
+  m.cells = static_cast<std::int32_t>(700 + i % 100);
+  m.occupied = static_cast<std::int32_t>(i % 13);
+  m.nearest_distance = m.occupied ? 0.5 + val(i, 2) / 1000 : 0;
+  m.nearest_probability = m.occupied ? 0.7 + (i % 3) * 0.1 : 0;
+  m.nearest_observations = static_cast<std::int32_t>(i % 5);
+  m.free_distance = 0.4 + val(i, 3) / 1000;
   return m;
 }
 
@@ -410,6 +418,8 @@ inline std::string diff(const MapQuery& a, const MapQuery& b) {
   DFG_SAME(width);
   DFG_SAME(height);
   DFG_SAME(unknown_is_unsafe);
+  DFG_SAME(mode);
+  DFG_SAME(radius);
   return "";
 }
 inline std::string diff(const MapQueryResult& a, const MapQueryResult& b) {
@@ -424,6 +434,12 @@ inline std::string diff(const MapQueryResult& a, const MapQueryResult& b) {
   DFG_SAME(map_stamp);
   DFG_SAME(map_age);
   DFG_SAME(map_empty);
+  DFG_SAME(cells);
+  DFG_SAME(occupied);
+  DFG_SAME(nearest_distance);
+  DFG_SAME(nearest_probability);
+  DFG_SAME(nearest_observations);
+  DFG_SAME(free_distance);
   return "";
 }
 inline std::string diff(const VelocityCommand& a, const VelocityCommand& b) {

@@ -52,6 +52,8 @@ def main():
     ap.add_argument("--seeds", type=int, nargs="+", default=list(range(1, 11)))
     ap.add_argument("--graph", default=names.ASSISTED)
     ap.add_argument("--tag", default="", help="suffix of the output files (a variant: common.VARIANTS)")
+    ap.add_argument("--set", action="append", default=[], metavar="NODE.PARAM=VALUE",
+                    help="a parameter for every flight (dfg run --set), e.g. controller.check=corridor")
     ap.add_argument("--reuse", action="store_true", help="analyse the flight logs of the last run again")
     common.add_jobs_argument(ap)
     a = ap.parse_args()
@@ -67,7 +69,7 @@ def run(a, pool):
             if not (a.reuse and os.path.exists(csv)):
                 pool.submit((scene, s), a.graph, sets=[names.param(names.SOURCE, "scene", scene),
                                                        names.param(names.SOURCE, "seed", s),
-                                                       names.param(names.LOG, "file", csv)],
+                                                       names.param(names.LOG, "file", csv)] + a.set,
                             log=common.work(f"{stem(scene, s)}.log"))
     bar = common.Progress(len(SCENES) * len(a.seeds), f"assisted flights {a.graph}")
     summary = {}
@@ -103,7 +105,7 @@ def run(a, pool):
                      f"{common.median(cl):.2f} m / {common.median(qds):.2f} m |")
     table = "\n".join(lines)
     common.write_result(f"assisted{a.tag}", table,
-                        dict(graph=a.graph, seeds=a.seeds, obstacles=summary))
+                        dict(graph=a.graph, sets=a.set, seeds=a.seeds, obstacles=summary))
 
 
 if __name__ == "__main__":

@@ -45,7 +45,19 @@ struct Reply {
   bool empty = false;
   double unknown_rate = 0;
   bool wrong_stamp = false;
+  // corridor mode
+  int cells = 0, occupied = 0, observations = 0;
+  double nearest = 0;
 };
+Reply corridor_reply(int occupied, int observations = 0, int cells = 1300) {
+  Reply r;
+  r.cells = cells;
+  r.occupied = occupied;
+  r.observations = observations;
+  r.nearest = occupied ? 1.2 : 0.0;
+  r.hit_rate = cells ? static_cast<double>(occupied) / cells : 1.0;
+  return r;
+}
 Reply free_() { return Reply{}; }
 Reply blocked(double hr = 0.5) {
   Reply r;
@@ -86,6 +98,10 @@ struct ScriptedMap {
           m.map_empty = s.empty;
           m.map_stamp = s.empty ? 0 : q.stamp - from_seconds(s.map_age_s);
           m.map_age = s.empty ? q.stamp : from_seconds(s.map_age_s);
+          m.cells = s.cells;
+          m.occupied = s.occupied;
+          m.nearest_observations = s.observations;
+          m.nearest_distance = s.nearest;
           return m;
         });
   }
@@ -245,6 +261,39 @@ TEST(Autonomous, BlockedForwardEvadesHalfLeftFirstOnATie) {
   auto st = r.last<ControllerState>("state");
   EXPECT_EQ(st->state, "evade_left");
   EXPECT_EQ(st->hit_rate, 0.5);
+}
+
+TEST(Autonomous, CorridorCheckBlocksOnASingleOccupiedCell) {
+  // check: corridor asks for the body's cylinder; one occupied cell of 1300 blocks forward (a
+  // hit rate of 0.001, far under HR_max, would not have)
+  auto r = autonomous({{"check", "corridor"}, {"body_radius", 0.3}, {"clearance_margin", 0.15}});
+  ScriptedMap map;
+  map.script = {corridor_reply(1), corridor_reply(0)};
+  map.attach(r);
+  r.advance_to(tick(kFirstDecision));
+  ASSERT_EQ(map.queries.size(), 2u);
+  EXPECT_EQ(map.queries[0].mode, MapQuery::Mode::kCorridor);
+  EXPECT_NEAR(map.queries[0].radius, 0.45, kEps);
+  auto st = r.last<ControllerState>("state");
+  EXPECT_EQ(st->state, "evade_left");
+  EXPECT_NE(st->reason.find("free towards alpha 45 deg"), std::string::npos) << st->reason;
+  // a corridor the server could not evaluate (0 cells) is not free; observations: a cell the
+  // map is sure of from fewer hits than corridor_min_observations does not block, one whose
+  // observations the map does not tell (0) does
+  auto r2 = autonomous({{"check", "corridor"}, {"corridor_min_observations", 3}});
+  ScriptedMap map2;
+  map2.script = {corridor_reply(0, 0, 0), corridor_reply(2, 2), corridor_reply(1, 0),
+                 corridor_reply(0)};
+  map2.attach(r2);
+  r2.advance_to(tick(kFirstDecision));
+  auto st2 = r2.last<ControllerState>("state");
+  EXPECT_EQ(st2->state, "evade_left") << "forward not evaluated, 45 left: 2 hits < 3";
+  auto r3 = autonomous({{"check", "corridor"}, {"corridor_min_observations", 3}});
+  ScriptedMap map3;
+  map3.script = {corridor_reply(1, 0), corridor_reply(1, 5), corridor_reply(0)};
+  map3.attach(r3);
+  r3.advance_to(tick(kFirstDecision));
+  EXPECT_EQ(r3.last<ControllerState>("state")->state, "evade_right");
 }
 
 TEST(Autonomous, FirstSideParameterDecidesTheTie) {

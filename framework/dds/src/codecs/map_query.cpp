@@ -19,22 +19,33 @@ class MapQueryCodec final : public TypedCodec<msg::MapQuery, dfg_msg_MapQuery> {
     c.width = m.width;
     c.height = m.height;
     c.unknown_is_unsafe = m.unknown_is_unsafe;
+    c.mode = static_cast<std::uint8_t>(m.mode);
+    c.radius = m.radius;
   }
   void from_c(const dfg_msg_MapQuery& c, msg::MapQuery& m) const override {
     get_header(c.header, m);
-    for (double v : {c.alpha, c.beta, c.d_crit, c.width, c.height}) finite(v, "map query");
+    for (double v : {c.alpha, c.beta, c.d_crit, c.width, c.height, c.radius})
+      finite(v, "map query");
+    if (c.mode > 1) throw DecodeError("bad_enum", "map query mode " + std::to_string(c.mode));
     m.alpha = c.alpha;
     m.beta = c.beta;
     m.d_crit = c.d_crit;
     m.width = c.width;
     m.height = c.height;
     m.unknown_is_unsafe = c.unknown_is_unsafe;
+    m.mode = static_cast<msg::MapQuery::Mode>(c.mode);
+    m.radius = c.radius;
   }
   std::string text(const msg::MapQuery& m) const override {
     char buf[160];
-    std::snprintf(buf, sizeof buf, "  alpha %.3f beta %.3f rad, d_crit %.2f m, %.2fx%.2f m%s",
-                  m.alpha, m.beta, m.d_crit, m.width, m.height,
-                  m.unknown_is_unsafe ? ", unknown unsafe" : "");
+    if (m.mode == msg::MapQuery::Mode::kCorridor)
+      std::snprintf(buf, sizeof buf,
+                    "  alpha %.3f beta %.3f rad, d_crit %.2f m, corridor r %.2f m%s", m.alpha,
+                    m.beta, m.d_crit, m.radius, m.unknown_is_unsafe ? ", unknown unsafe" : "");
+    else
+      std::snprintf(buf, sizeof buf, "  alpha %.3f beta %.3f rad, d_crit %.2f m, %.2fx%.2f m%s",
+                    m.alpha, m.beta, m.d_crit, m.width, m.height,
+                    m.unknown_is_unsafe ? ", unknown unsafe" : "");
     return stamp_text(m) + buf;
   }
 };

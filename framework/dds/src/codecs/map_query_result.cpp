@@ -23,13 +23,24 @@ class MapQueryResultCodec final : public TypedCodec<msg::MapQueryResult, dfg_msg
     c.map_stamp = m.map_stamp;
     c.map_age = m.map_age;
     c.map_empty = m.map_empty;
+    c.cells = m.cells;
+    c.occupied = m.occupied;
+    c.nearest_distance = m.nearest_distance;
+    c.nearest_probability = m.nearest_probability;
+    c.nearest_observations = m.nearest_observations;
+    c.free_distance = m.free_distance;
   }
   void from_c(const dfg_msg_MapQueryResult& c, msg::MapQueryResult& m) const override {
     get_header(c.header, m);
-    for (double v : {c.hit_rate, c.median_distance, c.unknown_rate}) finite(v, "map query result");
+    for (double v : {c.hit_rate, c.median_distance, c.unknown_rate, c.nearest_distance,
+                     c.nearest_probability, c.free_distance})
+      finite(v, "map query result");
     if (c.rays < 0 || c.hits < 0 || c.unknown < 0 || c.hits > c.rays)
       throw DecodeError("inconsistent",
                         std::to_string(c.hits) + " hits of " + std::to_string(c.rays) + " rays");
+    if (c.cells < 0 || c.occupied < 0 || c.occupied > c.cells || c.nearest_observations < 0)
+      throw DecodeError("inconsistent", std::to_string(c.occupied) + " occupied of " +
+                                            std::to_string(c.cells) + " corridor cells");
     m.hit_rate = c.hit_rate;
     m.median_distance = c.median_distance;
     m.unknown_rate = c.unknown_rate;
@@ -40,13 +51,28 @@ class MapQueryResultCodec final : public TypedCodec<msg::MapQueryResult, dfg_msg
     m.map_stamp = c.map_stamp;
     m.map_age = c.map_age;
     m.map_empty = c.map_empty;
+    m.cells = c.cells;
+    m.occupied = c.occupied;
+    m.nearest_distance = c.nearest_distance;
+    m.nearest_probability = c.nearest_probability;
+    m.nearest_observations = c.nearest_observations;
+    m.free_distance = c.free_distance;
   }
   std::string text(const msg::MapQueryResult& m) const override {
-    char buf[200];
-    std::snprintf(buf, sizeof buf,
-                  "  hit rate %.3f (%d of %d rays), median %.2f m, unknown %.3f, map age %.3f s%s",
-                  m.hit_rate, m.hits, m.rays, m.median_distance, m.unknown_rate,
-                  to_seconds(m.map_age), m.map_empty ? ", map empty" : "");
+    char buf[260];
+    if (m.cells > 0)
+      std::snprintf(buf, sizeof buf,
+                    "  corridor: %d occupied of %d cells, nearest %.2f m (p %.2f, %d hits), free "
+                    "to %.2f m, unknown %.3f, map age %.3f s%s",
+                    m.occupied, m.cells, m.nearest_distance, m.nearest_probability,
+                    m.nearest_observations, m.free_distance, m.unknown_rate, to_seconds(m.map_age),
+                    m.map_empty ? ", map empty" : "");
+    else
+      std::snprintf(
+          buf, sizeof buf,
+          "  hit rate %.3f (%d of %d rays), median %.2f m, unknown %.3f, map age %.3f s%s",
+          m.hit_rate, m.hits, m.rays, m.median_distance, m.unknown_rate, to_seconds(m.map_age),
+          m.map_empty ? ", map empty" : "");
     return stamp_text(m) + buf;
   }
 };

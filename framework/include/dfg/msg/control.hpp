@@ -19,6 +19,11 @@ struct MapQuery : Message {
   double width = 1.0;              ///< m
   double height = 0.5;             ///< m
   bool unknown_is_unsafe = false;  ///< also count rays entering unknown space before d_crit
+  /// rectangle: the thesis' rays from a width x height rectangle; corridor: every map cell in the
+  /// cylinder of `radius` around the line from the drone along the direction, up to d_crit
+  enum class Mode : std::uint8_t { kRectangle = 0, kCorridor = 1 };
+  Mode mode = Mode::kRectangle;
+  double radius = 0.35;  ///< m, corridor: the drone's body radius plus a margin
 };
 
 struct MapQueryResult : Message {
@@ -31,6 +36,13 @@ struct MapQueryResult : Message {
   Nanos map_stamp = 0;    ///< stamp of the newest cloud in the map (0: empty map)
   Nanos map_age = 0;      ///< query_stamp - map_stamp
   bool map_empty = true;
+  // corridor mode (0 in rectangle mode): the cells in the corridor, unknown_rate = unknown of
+  // them, hit_rate = occupied of them
+  std::int32_t cells = 0, occupied = 0;
+  double nearest_distance = 0;            ///< m along the direction to the nearest occupied cell
+  double nearest_probability = 0;         ///< its occupancy probability (0: none occupied)
+  std::int32_t nearest_observations = 0;  ///< hits its log-odds amounts to, at least
+  double free_distance = 0;               ///< m: up to here every cell is known free
 };
 
 /// Velocity command in the quad-rotor frame Q (x front, y left, z up), with a yaw rate.
