@@ -4,7 +4,9 @@
 
 #include <cmath>
 
+#include "altitude_filter.hpp"
 #include "dfg/msg/imu.hpp"
+#include "dfg/msg/scalar.hpp"
 #include "dfg/testing.hpp"
 #include "navdata_integrator.hpp"
 #include "pose_integrator.hpp"
@@ -46,6 +48,42 @@ void node_per_message(benchmark::State& st, msg::Imu::Kind kind) {
   }
 }
 void BM_NodeNavdata(benchmark::State& st) { node_per_message(st, msg::Imu::Kind::kNavdata); }
+
+// The same with altitude readings fused: one height message for every 8 IMU messages (25 Hz
+// against 200 Hz), the cost per IMU message including its share of the readings.
+void BM_NodeNavdataWithHeight(benchmark::State& st) {
+  auto r = testing::NodeRunner::of<PoseIntegrator>();
+  std::int64_t i = 0;
+  r.push("imu", make(msg::Imu::Kind::kNavdata, i++));
+  r.step();
+  for (auto _ : st) {
+    const msg::Imu m = make(msg::Imu::Kind::kNavdata, i++);
+    if (i % 8 == 0) {
+      msg::Scalar h;
+      h.stamp = m.stamp;
+      h.value = 1.0 + 0.01 * std::sin(0.1 * static_cast<double>(i));
+      r.push("height", h);
+    }
+    r.push("imu", m);
+    r.step();
+    if (i % 4096 == 0) {
+      st.PauseTiming();
+      r.clear_outputs();
+      st.ResumeTiming();
+    }
+  }
+}
+
+// The altitude filter alone: a prediction per IMU message and a reading every 8th.
+void BM_BareAltitudeFilter(benchmark::State& st) {
+  pose_integrator::AltitudeFilter f;
+  std::int64_t i = 0;
+  for (auto _ : st) {
+    f.predict(0.001, 0.005);
+    if (++i % 8 == 0) benchmark::DoNotOptimize(f.update(1.0 + 0.001 * static_cast<double>(i % 7)));
+    benchmark::DoNotOptimize(f.z());
+  }
+}
 void BM_NodeRaw(benchmark::State& st) { node_per_message(st, msg::Imu::Kind::kRaw); }
 
 void BM_BareNavdataStep(benchmark::State& st) {
@@ -75,7 +113,9 @@ void BM_BareStrapdownStep(benchmark::State& st) {
 }  // namespace
 
 BENCHMARK(BM_NodeNavdata)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_NodeNavdataWithHeight)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_NodeRaw)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_BareAltitudeFilter)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_BareNavdataStep)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_BareStrapdownStep)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK_MAIN();
