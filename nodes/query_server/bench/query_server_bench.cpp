@@ -1,5 +1,6 @@
-// query_server cost: one collision check (1.0 x 0.5 m at 0.1 m = 50 rays) and the
-// deserialization of a typical 5x5x5 m map, which the server pays once per map message.
+// query_server cost: one collision check (1.0 x 0.5 m at 0.1 m = 50 rays, or a corridor of
+// 0.35 m) and the deserialization of a typical 5x5x5 m map, which the server pays once per map
+// message.
 #include <benchmark/benchmark.h>
 #include <octomap/OcTree.h>
 
@@ -103,6 +104,35 @@ BENCHMARK(BM_CollisionCheck)
     ->Args({5, 1, 0})
     ->Args({2, 0, 1})
     ->Args({2, 1, 1})
+    ->Unit(benchmark::kMicrosecond);
+
+// The corridor mode on the same map and poses: radius 0.35 m (body 0.25 + margin 0.1), d_crit
+// in m, the drone before the wall or the pylon; beside the rectangle for the same query.
+void BM_CorridorCheck(benchmark::State& state) {
+  auto r = dfg::testing::NodeRunner::of<dfg::query_server::QueryServer>();
+  r.push("map", map_message());
+  dfg::msg::Pose p;
+  p.T.t = {state.range(1) == 0 ? 0.0 : -1.0, 0, 0.4};
+  r.push("pose", p);
+  r.step();
+  dfg::msg::MapQuery q;
+  q.mode = dfg::msg::MapQuery::Mode::kCorridor;
+  q.radius = 0.35;
+  q.d_crit = static_cast<double>(state.range(0));
+  std::int32_t cells = 0, occupied = 0;
+  for (auto _ : state) {
+    auto res = r.call<dfg::msg::MapQueryResult>("collision_check", q);
+    cells = res->cells;
+    occupied = res->occupied;
+  }
+  state.counters["cells"] = cells;
+  state.counters["occupied"] = occupied;
+}
+BENCHMARK(BM_CorridorCheck)
+    ->ArgNames({"d_crit", "pylon"})
+    ->Args({2, 0})
+    ->Args({5, 0})
+    ->Args({2, 1})
     ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
