@@ -31,6 +31,7 @@ QuerySettings query_settings(const Params& p) {
                                                      : msg::MapQuery::Mode::kRectangle;
   s.radius = p.get<double>("body_radius") + p.get<double>("clearance_margin");
   s.min_observations = static_cast<int>(p.get<std::int64_t>("corridor_min_observations"));
+  s.min_cells = static_cast<int>(p.get<std::int64_t>("corridor_min_cells"));
   s.unknown_is_unsafe = p.get<bool>("unknown_is_unsafe");
   s.unknown_rate_max = p.get<double>("unknown_rate_max");
   s.timeout = from_seconds(p.get<double>("query_timeout_s"));
@@ -81,6 +82,10 @@ void Controller::declare(Contract& c) {
                "corridor: an occupied cell blocks when the map's log-odds of it amounts to at "
                "least this many hits")
       .range(1, 1000);
+  c.param<int>("corridor_min_cells", 1,
+               "corridor: how many occupied cells block it (a pole or a cable fills several; "
+               "a lone phantom point one)")
+      .range(1, 100000);
   c.param<bool>("unknown_is_unsafe", false,
                 "ask for unexplored rays (corridor: cells) and treat them as unsafe");
   c.param<double>("unknown_rate_max", 0.1,

@@ -43,7 +43,7 @@ CheckResult MapCheck::judge_corridor(CheckResult r, const msg::MapQueryResult& r
     return r;
   }
   // observations 0: the map did not say how sure it is (its binary form): the cell blocks
-  if (rep.occupied > 0 &&
+  if (rep.occupied >= s_.min_cells &&
       (rep.nearest_observations == 0 || rep.nearest_observations >= s_.min_observations)) {
     r.verdict = Verdict::kUnsafe;
     r.cause = "obstacle";

@@ -19,6 +19,7 @@ struct QuerySettings {
   msg::MapQuery::Mode mode = msg::MapQuery::Mode::kRectangle;
   double radius = 0.35;                   ///< m, corridor: body radius plus margin
   int min_observations = 1;               ///< corridor: hits an occupied cell needs to block
+  int min_cells = 1;                      ///< corridor: occupied cells that block
   bool unknown_is_unsafe = false;         ///< ask the server to count unexplored rays...
   double unknown_rate_max = 0.1;          ///< ...and call it unsafe when unknown_rate >= this
   Nanos timeout = from_millis(50);        ///< call deadline

@@ -294,6 +294,13 @@ TEST(Autonomous, CorridorCheckBlocksOnASingleOccupiedCell) {
   map3.attach(r3);
   r3.advance_to(tick(kFirstDecision));
   EXPECT_EQ(r3.last<ControllerState>("state")->state, "evade_right");
+  // corridor_min_cells: fewer occupied cells than that do not block (a lone phantom), as many do
+  auto r4 = autonomous({{"check", "corridor"}, {"corridor_min_cells", 3}});
+  ScriptedMap map4;
+  map4.script = {corridor_reply(3), corridor_reply(2)};
+  map4.attach(r4);
+  r4.advance_to(tick(kFirstDecision));
+  EXPECT_EQ(r4.last<ControllerState>("state")->state, "evade_left") << "3 cells block, 2 do not";
 }
 
 TEST(Autonomous, FirstSideParameterDecidesTheTie) {
