@@ -10,7 +10,11 @@ struct Box {
   double lo[3], hi[3];
 };
 
-Box bounds(const Vec& start, const Vec& direction, double length, double reach) {
+// The corridor's bounding box: the axis's end points widened by radius plus half a cell's
+// diagonal, the farthest a counted cell's centre may be from the axis.
+Box bounds(const octomap::OcTree& tree, const Vec& start, const Vec& direction, double length,
+           double radius) {
+  const double reach = radius + tree.getResolution() * std::sqrt(3.0) / 2;
   Box b;
   for (int a = 0; a < 3; ++a) {
     const double end = start[a] + direction[a] * length;
@@ -25,7 +29,7 @@ Box bounds(const Vec& start, const Vec& direction, double length, double reach) 
 double corridor_box_cells(const octomap::OcTree& tree, const Vec& start, const Vec& direction,
                           double length, double radius) {
   const double res = tree.getResolution();
-  const Box b = bounds(start, direction, length, radius + res);
+  const Box b = bounds(tree, start, direction, length, radius);
   double n = 1;
   for (int a = 0; a < 3; ++a) n *= std::ceil((b.hi[a] - b.lo[a]) / res) + 1;
   return n;
@@ -36,7 +40,7 @@ CorridorResult check_corridor(const octomap::OcTree& tree, const Vec& start, con
   CorridorResult r;
   const double res = tree.getResolution();
   const double half_diag = res * std::sqrt(3.0) / 2;
-  const Box b = bounds(start, direction, length, radius + half_diag);
+  const Box b = bounds(tree, start, direction, length, radius);
   const double hit_log = tree.getProbHitLog();
   r.free_distance = length;
   double nearest = -1;
