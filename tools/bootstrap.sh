@@ -22,7 +22,7 @@ PACKAGES=(
   libopencv-dev libeigen3-dev liboctomap-dev libcgal-dev libgmp-dev libmpfr-dev
   cyclonedds-dev cyclonedds-tools libddsc0debian openssl
   libyaml-cpp-dev libvalijson-dev libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
-  libgtest-dev libgmock-dev libbenchmark-dev libzstd-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libzstd-dev libwebsocketpp-dev libasio-dev
   libavcodec-dev libavutil-dev libswscale-dev ffmpeg
   python3 python3-matplotlib python3-numpy python3-zstandard python3-pytest iproute2
 )

@@ -17,3 +17,8 @@ if(TARGET dfg::record)
   target_link_libraries(dfg_cli PRIVATE dfg::record)
   target_compile_definitions(dfg_cli PRIVATE DFG_HAVE_RECORD=1)
 endif()
+# The live view (`dfg run --view`, `--record F --profile view`), when libs/view was built.
+if(TARGET dfg::view)
+  target_link_libraries(dfg_cli PRIVATE dfg::view)
+  target_compile_definitions(dfg_cli PRIVATE DFG_HAVE_VIEW=1)
+endif()

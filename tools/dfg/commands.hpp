@@ -26,6 +26,12 @@ struct RunArgs {
   std::string metrics;              // write the metrics as JSON into this file at exit ("": none)
   double metrics_every = 2;         // and every so many seconds during the run (<= 0: only at exit)
   std::vector<std::string> expose;  // node/port outputs published on DDS for `dfg topic`
+  std::string record_profile = "dfg";  // "dfg" (dfg types, for dfg replay) or "view" (ROS 2)
+  bool view = false;                   // serve the live view (Foxglove WebSocket protocol)
+  int view_port = 8765;                // 0: any free port (printed)
+  std::string view_address = "127.0.0.1";
+  double view_wait = 0;   // seconds to wait for a view client before the graph starts
+  int jpeg_quality = 75;  // images of the view and of a view recording
 };
 
 struct LaunchArgs {
@@ -41,6 +47,7 @@ struct LaunchArgs {
   std::string clock;             // "", "wall", "deterministic": passed to every host
   bool quiet = false;
   std::string metrics;  // each host writes its metrics JSON into METRICS-<host>.json
+  int view_port = -1;   // >= 0: each host serves a live view, the k-th declared host on PORT + k
 };
 
 struct TopicArgs {

@@ -42,6 +42,7 @@ struct Child {
   std::string out_buf, err_buf;
   bool running = false;
   int restarts = 0;
+  int view_port = -1;            // its live view's port (--view), -1: none
   int status = 0;                // exit status (128 + signal when killed)
   bool done = false;             // exited and will not be restarted
   bool restart_pending = false;  // failed; started again at restart_at
@@ -107,6 +108,10 @@ bool spawn(Child& c, const std::string& exe, const LaunchArgs& a, const sigset_t
     args.push_back("--record");
     args.push_back(a.record + "-" + c.host + (c.restarts ? "." + std::to_string(c.restarts) : "") +
                    ".mcap");
+  }
+  if (c.view_port >= 0) {
+    args.push_back("--view");
+    args.push_back(std::to_string(c.view_port));
   }
   if (!a.metrics.empty()) {  // like --record: a restarted host writes a file of its own
     args.push_back("--metrics");
@@ -180,9 +185,18 @@ int cmd_launch(const LaunchArgs& a, const std::string& argv0) {
     return 1;
   }
   std::vector<Child> children;
-  for (const auto& [h, _] : g.hosts)
-    if (a.hosts.empty() || std::find(a.hosts.begin(), a.hosts.end(), h) != a.hosts.end())
+  int host_index = 0;  // the view's port follows the hosts' order (by name), launched or not
+  for (const auto& [h, _] : g.hosts) {
+    if (a.hosts.empty() || std::find(a.hosts.begin(), a.hosts.end(), h) != a.hosts.end()) {
       children.push_back({h});
+      if (a.view_port >= 0) {
+        children.back().view_port = a.view_port + host_index;
+        std::fprintf(stderr, "dfg launch: host %s: live view on ws://127.0.0.1:%d\n", h.c_str(),
+                     children.back().view_port);
+      }
+    }
+    ++host_index;
+  }
   for (const auto& h : a.hosts)
     if (!g.hosts.count(h)) {
       std::fprintf(stderr, "%s declares no host '%s'\n", a.graph.c_str(), h.c_str());

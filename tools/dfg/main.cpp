@@ -67,6 +67,26 @@ int main(int argc, char** argv) {
                    "seconds between two writes of --metrics during the run (default 2; 0: only "
                    "at exit)");
 
+  std::string view_port;
+  auto* view_opt =
+      runc->add_option("--view", view_port,
+                       "serve a live view on this port (default 8765) for Foxglove or Lichtblick "
+                       "(Foxglove WebSocket protocol; with --host: this host's nodes)")
+          ->expected(0, 1);
+  runc->add_option("--view-address", run.view_address,
+                   "address the view listens on (default 127.0.0.1: this machine only; 0.0.0.0: "
+                   "every interface)");
+  runc->add_option("--view-wait", run.view_wait,
+                   "seconds to wait for a view client before the graph starts (default 0)")
+      ->check(CLI::Range(0.0, 3600.0));
+  runc->add_option("--jpeg-quality", run.jpeg_quality,
+                   "JPEG quality of the view's images and of a view recording (default 75)")
+      ->check(CLI::Range(1, 100));
+  runc->add_option("--profile", run.record_profile,
+                   "with --record: dfg (default; the dfg types, for dfg replay) or view (ROS 2 "
+                   "types that Foxglove and Lichtblick display: JPEG images, clouds, map, poses)")
+      ->check(CLI::IsMember({"dfg", "view"}));
+
   dfg::cli::LaunchArgs launch;
   auto* launchc = app.add_subcommand(
       "launch", "run every host of a split graph as its own process on this machine");
@@ -90,6 +110,8 @@ int main(int argc, char** argv) {
                       "each host records its nodes' outputs into RECORD-<host>.mcap");
   launchc->add_option("--metrics", launch.metrics,
                       "each host writes its metrics JSON into METRICS-<host>.json at exit");
+  launchc->add_option("--view", launch.view_port,
+                      "each host serves a live view: the k-th declared host on PORT + k");
   launchc
       ->add_option("--clock", launch.clock,
                    "wall or deterministic (default: the graph file's); deterministic: the hosts "
@@ -134,7 +156,24 @@ int main(int argc, char** argv) {
   if (*nodes) return dfg::cli::cmd_nodes(type, json);
   if (*validate) return dfg::cli::cmd_validate(graph, set, validate_host);
   if (*draw) return dfg::cli::cmd_graph(graph, format, set);
-  if (*runc) return dfg::cli::cmd_run(run);
+  if (*runc) {
+    if (view_opt->count() > 0) {
+      run.view = true;
+      if (!view_port.empty()) {
+        try {
+          std::size_t used = 0;
+          run.view_port = std::stoi(view_port, &used);
+          if (used != view_port.size() || run.view_port < 0 || run.view_port > 65535)
+            throw std::out_of_range(view_port);
+        } catch (const std::exception&) {
+          std::fprintf(stderr, "error: --view: a port from 0 to 65535, not '%s'\n",
+                       view_port.c_str());
+          return 2;
+        }
+      }
+    }
+    return dfg::cli::cmd_run(run);
+  }
   if (*launchc) return dfg::cli::cmd_launch(launch, argv[0]);
   if (*stopics) return dfg::cli::cmd_security_topics(graph, set);
   if (*topicc) {

@@ -4,6 +4,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <condition_variable>
@@ -30,6 +31,11 @@
 #endif
 #ifdef DFG_HAVE_RECORD
 #include "dfg/record/record.hpp"
+#endif
+#ifdef DFG_HAVE_VIEW
+#include "dfg_view/graph_view.hpp"
+#include "dfg_view/view_recording.hpp"
+#include "dfg_view/view_server.hpp"
 #endif
 
 namespace dfg::cli {
@@ -70,8 +76,44 @@ class RunExtensions {
           "exposing outputs (--expose, the graph's expose:) needs the DDS transport, which this "
           "dfg was built without (install cyclonedds-dev and cyclonedds-tools, then rebuild)");
 #endif
+#ifdef DFG_HAVE_VIEW
+    if (args.view) {
+      view::ServerOptions so;
+      so.address = args.view_address;
+      so.port = static_cast<std::uint16_t>(args.view_port);
+      so.name = "dfg " + g.name + (args.host.empty() ? "" : " host " + args.host);
+      view_server_ = std::make_unique<view::ViewServer>(so);
+      view::GraphViewOptions vo;
+      vo.view.jpeg_quality = args.jpeg_quality;
+      vo.host = args.host;
+      live_view_ = std::make_unique<view::GraphView>(g, catalog, *view_server_, vo);
+    }
+    if (!args.record.empty() && args.record_profile == "view") {
+      if (!args.record_edges.empty())
+        throw std::runtime_error("--edges: a view recording has every viewable output");
+      record::McapWriterOptions mo;
+      mo.compression = args.record_compression == "none" ? "" : args.record_compression;
+      std::map<std::string, std::string> meta{{"clock", clock_name(o, g)},
+                                              {"graph", g.file},
+                                              {"graph_name", g.name},
+                                              {"profile", "view"}};
+      if (!args.host.empty()) meta["host"] = args.host;
+      view_recording_ = std::make_unique<view::ViewRecording>(args.record, mo, meta);
+      view::GraphViewOptions vo;
+      vo.view.jpeg_quality = args.jpeg_quality;
+      vo.host = args.host;
+      vo.asynchronous = false;  // every message, in the order of the run
+      vo.metrics_period = 0;    // wall-time figures would make two recordings differ
+      recorded_view_ = std::make_unique<view::GraphView>(g, catalog, *view_recording_, vo);
+    }
+#else
+    if (args.view || args.record_profile == "view")
+      throw std::runtime_error(
+          "the view (--view, --profile view) needs libwebsocketpp-dev and libasio-dev, which "
+          "this dfg was built without (install them, then rebuild)");
+#endif
 #ifdef DFG_HAVE_RECORD
-    if (!args.record.empty()) {
+    if (!args.record.empty() && args.record_profile != "view") {
       record::RecordOptions ro;
       ro.edges = args.record_edges;
       ro.mcap.compression = args.record_compression == "none" ? "" : args.record_compression;
@@ -94,8 +136,38 @@ class RunExtensions {
   void attach_recording(Executor& ex) {
 #ifdef DFG_HAVE_RECORD
     if (recording_) recording_->attach(ex);
+#endif
+#ifdef DFG_HAVE_VIEW
+    if (recorded_view_) recorded_view_->attach(ex);
+#endif
+    (void)ex;
+  }
+  /// The live view's taps and server; with --view-wait, waits for a client first.
+  void attach_view(Executor& ex, const RunArgs& args) {
+#ifdef DFG_HAVE_VIEW
+    if (!live_view_) return;
+    live_view_->attach(ex);
+    view_server_->start();
+    std::fprintf(stderr,
+                 "view: ws://%s:%u (%zu channels): in Foxglove or Lichtblick, open a connection, "
+                 "Foxglove WebSocket, this address; layout in tools/view/\n",
+                 args.view_address.c_str(), static_cast<unsigned>(view_server_->port()),
+                 live_view_->channels());
+    if (args.view_wait > 0) {
+      std::fprintf(stderr, "view: waiting up to %.0f s for a client\n", args.view_wait);
+      const auto until = std::chrono::steady_clock::now() +
+                         std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                             std::chrono::duration<double>(args.view_wait));
+      while (view_server_->stats().clients_connected == 0 &&
+             std::chrono::steady_clock::now() < until && !interrupted_)
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      // The client subscribes after it has read the channels: give it a moment.
+      if (view_server_->stats().clients_connected > 0)
+        std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    }
 #else
     (void)ex;
+    (void)args;
 #endif
   }
   /// The DDS entities; waits for the peers (interrupt() ends the wait).
@@ -109,6 +181,7 @@ class RunExtensions {
   }
   /// From the signal thread: a wait for peers in attach_link() ends.
   void interrupt() {
+    interrupted_ = true;
 #ifdef DFG_HAVE_DDS
     if (link_) link_->interrupt();
 #endif
@@ -119,6 +192,38 @@ class RunExtensions {
 #ifdef DFG_HAVE_DDS
     if (link_) link_->close();
     if (exposure_) exposure_->close();
+#endif
+#ifdef DFG_HAVE_VIEW
+    if (live_view_) {
+      live_view_->close();
+      view_server_->stop();
+      const auto s = view_server_->stats();
+      const auto v = live_view_->stats();
+      std::fprintf(stderr,
+                   "view: %llu clients; %llu messages sent, %llu dropped for slow clients, %llu "
+                   "behind the server, %llu in the view's queue\n",
+                   static_cast<unsigned long long>(s.clients_connected),
+                   static_cast<unsigned long long>(s.sent),
+                   static_cast<unsigned long long>(s.dropped_slow),
+                   static_cast<unsigned long long>(s.dropped_pending),
+                   static_cast<unsigned long long>(v.dropped));
+      if (v.failed)
+        std::fprintf(stderr, "view: %llu messages could not be shown (last: %s)\n",
+                     static_cast<unsigned long long>(v.failed), v.last_error.c_str());
+    }
+    if (recorded_view_) {
+      recorded_view_->close();
+      view_recording_->close();
+      const auto v = recorded_view_->stats();
+      if (!args.quiet)
+        std::fprintf(stderr, "recorded %llu view messages on %zu channels into %s (%.1f MB)\n",
+                     static_cast<unsigned long long>(view_recording_->messages()),
+                     view_recording_->channel_count(), args.record.c_str(),
+                     static_cast<double>(view_recording_->bytes()) / 1e6);
+      if (v.failed)
+        std::fprintf(stderr, "view recording: %llu messages could not be converted (last: %s)\n",
+                     static_cast<unsigned long long>(v.failed), v.last_error.c_str());
+    }
 #endif
 #ifdef DFG_HAVE_RECORD
     if (recording_) {
@@ -143,6 +248,13 @@ class RunExtensions {
 #ifdef DFG_HAVE_RECORD
   std::unique_ptr<record::Recording> recording_;
 #endif
+#ifdef DFG_HAVE_VIEW
+  std::unique_ptr<view::ViewServer> view_server_;
+  std::unique_ptr<view::GraphView> live_view_;
+  std::unique_ptr<view::ViewRecording> view_recording_;
+  std::unique_ptr<view::GraphView> recorded_view_;
+#endif
+  std::atomic<bool> interrupted_{false};
 };
 
 /// SIGINT/SIGTERM (and the internal SIGUSR1, "the run is over"), blocked in the calling thread
@@ -335,6 +447,7 @@ int cmd_run(const RunArgs& args) {
       SignalWatcher watcher(signals, ex, extensions);
       PeriodicMetrics periodic(metrics.get(), ex, labels, args.metrics_every);
       extensions.attach_link(ex);
+      extensions.attach_view(ex, args);
       r = ex.run();
       extensions.close(r, args);
     }

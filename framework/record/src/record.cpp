@@ -296,6 +296,12 @@ Replay::Replay(const std::string& path, GraphSpec& g, Catalog& catalog, ReplayOp
   S.first = static_cast<std::int64_t>(stats.message_start_time);
   S.span = static_cast<std::int64_t>(stats.message_end_time - stats.message_start_time);
   auto meta = S.reader->metadata().find("dfg");
+  if (meta != S.reader->metadata().end() && meta->second.count("profile") &&
+      meta->second.at("profile") == "view")
+    throw std::runtime_error(
+        "replay: " + path +
+        " is a view recording (--profile view: ROS 2 types for Foxglove and Lichtblick, images "
+        "as JPEG); dfg replay needs a recording of the dfg types (--record without --profile)");
   const bool recorded_deterministic = meta != S.reader->metadata().end() &&
                                       meta->second.count("clock") &&
                                       meta->second.at("clock") == "deterministic";

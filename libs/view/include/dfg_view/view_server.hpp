@@ -21,9 +21,11 @@ struct ServerOptions {
   std::string address = "127.0.0.1";  ///< only this machine unless told otherwise
   std::uint16_t port = 8765;          ///< 0: any free port (see port())
   std::string name = "dfg";
-  std::size_t max_client_buffer = 8u << 20;  ///< bytes queued on one client's socket
-  std::size_t max_pending = 256;             ///< messages waiting for the server's thread
-  std::size_t max_message_size = 1u << 20;   ///< a client's message, bytes
+  // Bytes queued on one client's socket: about 1.5 s of a flight's view, so that a client
+  // that cannot keep up drops messages rather than lagging ever further behind.
+  std::size_t max_client_buffer = 2u << 20;
+  std::size_t max_pending = 256;            ///< messages waiting for the server's thread
+  std::size_t max_message_size = 1u << 20;  ///< a client's message, bytes
 };
 
 struct ServerStats {
