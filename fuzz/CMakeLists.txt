@@ -57,3 +57,13 @@ if(TARGET dfg::record)
   set_target_properties(fuzz_dds_seeds PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/fuzz")
   dfg_set_warnings(fuzz_dds_seeds)
 endif()
+
+# What a live-view client sends (libs/view's Foxglove WebSocket protocol parser). The parser's
+# one source file is compiled in, not the view library, which needs websocketpp and OpenCV.
+find_package(nlohmann_json QUIET)
+if(TARGET nlohmann_json::nlohmann_json)
+  dfg_add_fuzzer(fuzz_view_protocol
+    SOURCES view_protocol_fuzzer.cpp ${PROJECT_SOURCE_DIR}/libs/view/src/protocol.cpp
+    LIBS nlohmann_json::nlohmann_json)
+  target_include_directories(fuzz_view_protocol PRIVATE ${PROJECT_SOURCE_DIR}/libs/view/include)
+endif()

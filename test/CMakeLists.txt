@@ -60,6 +60,7 @@ set_tests_properties(format PROPERTIES LABELS "lint" PASS_REGULAR_EXPRESSION "fo
 
 add_subdirectory(dds)  # the DDS transport's tests and benchmark (skipped without Cyclone DDS)
 add_subdirectory(record)  # MCAP record/replay (dfg record, dfg replay, dfg bag)
+add_subdirectory(view)  # the live view and view recordings, read by Foxglove's libraries
 add_subdirectory(layers)  # the configure-time layer check (cmake/dfg_layers.cmake)
 
 if(DFG_BUILD_BENCHMARKS)

@@ -5,7 +5,7 @@
 #   tools/bootstrap.sh test      install packages, build, run every test (what CI runs)
 #   tools/bootstrap.sh sanitize  build under AddressSanitizer + UBSan and run the unit tests
 #   tools/bootstrap.sh fuzz      build the libFuzzer targets (clang) and run each for a bounded time
-#   tools/bootstrap.sh tsan      build under ThreadSanitizer and run the executor and DDS tests
+#   tools/bootstrap.sh tsan      build under ThreadSanitizer and run the executor, DDS and view tests
 #   tools/bootstrap.sh build     install packages and build only
 #
 # Environment: BUILD_DIR (default build), JOBS (default: number of cores), DFG_DATA (real data,
@@ -126,7 +126,7 @@ case "$mode" in
     cmake -S . -B "${BUILD_DIR}-tsan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDFG_TSAN=ON \
       -DDFG_BUILD_BENCHMARKS=OFF -DDFG_NODES=demo "${SANITIZER_FLAGS[@]}"
     cmake --build "${BUILD_DIR}-tsan" -j "$JOBS" --target test_framework test_dds_codec \
-      test_dds_transport dfg_cli dfg_ddstest dfg_demo dfg_bad_abi dfg_not_a_plugin
+      test_dds_transport test_lib_view dfg_cli dfg_ddstest dfg_demo dfg_bad_abi dfg_not_a_plugin
     # One test at a time: the multi-process DDS tests have timing expectations that the 5-15x
     # slowdown of ThreadSanitizer plus a second test process can break (seen on a loaded VM).
     # Left out here (it runs in `test` and `sanitize`): the server-killed test, whose bounds on
@@ -134,12 +134,12 @@ case "$mode" in
     # (failed 2 of 3 runs here with no TSan report). test_dds_security (certificates made by
     # openssl, secured handshakes) is not built here and has not been run under TSan yet; it runs
     # in `test` and `sanitize`. The split-pipeline tests skip here (their nodes are not built).
-    echo "== running the executor and DDS transport tests under ThreadSanitizer"
+    echo "== running the executor, DDS transport and live view tests under ThreadSanitizer"
     supp="$(pwd)/tools/tsan.supp"
     (cd "${BUILD_DIR}-tsan" && \
        GTEST_FILTER="-Transport.AClientTimesOutCleanlyWhenTheServerProcessIsGone" \
        TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$supp" \
-       ctest --output-on-failure -L "framework|dds" -LE "slow|netns" -E "test_dds_security" --timeout 900)
+       ctest --output-on-failure -L "framework|dds|view" -LE "slow|netns" -E "test_dds_security" --timeout 900)
     ;;
   *)
     echo "usage: $0 demo|test|sanitize|fuzz|tsan|build" >&2

@@ -23,5 +23,11 @@ dfg_add_library(NAME view
 
 dfg_add_library_test(NAME view TIMEOUT 120
   SOURCES test/cdr_reader.hpp test/protocol_test.cpp test/output_view_test.cpp
-          test/view_server_test.cpp
+          test/view_server_test.cpp test/graph_view_test.cpp
   LIBS dfg::map_io opencv_imgcodecs nlohmann_json::nlohmann_json)
+
+dfg_add_library_bench(NAME view SOURCES bench/view_bench.cpp
+  LIBS opencv_imgcodecs opencv_imgproc)
+if(TARGET bench_lib_view)
+  target_include_directories(bench_lib_view PRIVATE ${PROJECT_SOURCE_DIR}/test/support)
+endif()

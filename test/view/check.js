@@ -1,10 +1,12 @@
 // Checks a summary of view_client.js or view_mcap.js: every schema parsed and every message
 // decoded by Foxglove's deserializer; the camera a 640x360 JPEG; clouds and the map with points
 // in frame world; the estimated and the true pose as transforms to world; the path, the
-// controller's log lines and (live) the metrics.    node check.js SUMMARY.json [live|recording]
+// controller's log lines and (live) the metrics. With LAYOUT: every topic that the layout's
+// panels show is one of the summary's (or the depth filter's cloud, which graphs/dense.yaml has).
+//   node check.js SUMMARY.json live|recording [LAYOUT.json]
 'use strict';
 const fs = require('fs');
-const [file, kind] = process.argv.slice(2);
+const [file, kind, layoutFile] = process.argv.slice(2);
 const s = JSON.parse(fs.readFileSync(file, 'utf8'));
 const t = s.topics;
 let failures = 0;
@@ -47,6 +49,26 @@ if (kind === 'live') {
   check(s.statuses.length === 0, `status messages: ${JSON.stringify(s.statuses)}`);
 } else {
   check(s.profile === 'ros2', `profile ${s.profile}`);
+}
+if (layoutFile) {
+  const layout = JSON.parse(fs.readFileSync(layoutFile, "utf8"));
+  const shown = [];
+  // A plot path's topic: up to the first '.' after its last '/' (topics have dots, fields too).
+  const topicOf = (path) => {
+    const slash = path.lastIndexOf("/", path.indexOf("{") >= 0 ? path.indexOf("{") : path.length);
+    const dot = path.indexOf(".", slash);
+    return dot < 0 ? path : path.slice(0, dot);
+  };
+  for (const [id, cfg] of Object.entries(layout.configById)) {
+    if (cfg.imageMode?.imageTopic) shown.push(cfg.imageMode.imageTopic);
+    if (cfg.topicToRender) shown.push(cfg.topicToRender);
+    for (const t of Object.keys(cfg.topics ?? {})) shown.push(t);
+    for (const p of cfg.paths ?? []) shown.push(topicOf(p.value));
+    if (cfg.followTf) check(frames[cfg.followTf] === "world", `${id}: followTf ${cfg.followTf} is no frame`);
+  }
+  check(shown.length > 10, `the layout shows ${shown.length} topics`);
+  for (const t of shown)
+    check(t in s.topics || t === "/pipeline.depth/cloud", `the layout shows ${t}, which the view does not have`);
 }
 if (failures) process.exit(1);
 console.log(`ok: ${Object.keys(t).length} topics`);

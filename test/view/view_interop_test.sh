@@ -3,7 +3,7 @@
 #  1. `dfg run --view` on a simulated flight (wall clock): a client made of @foxglove/ws-protocol
 #     subscribes to every channel and decodes every message with @foxglove/rosmsg2-serialization
 #     from the advertised schema; the camera is a 640x360 JPEG, clouds and the map have points,
-#     the poses chain to `world` (check.js).
+#     the poses chain to `world`, every topic of tools/view/dfg_layout.json is there (check.js).
 #  2. A client that subscribes to everything and then never reads: messages are dropped for it
 #     (counted), and the deterministic run's recording equals one without the view (dfg bag
 #     diff: every channel, stamps and contents).
@@ -51,7 +51,7 @@ url=$(url_of "$work/live.log") || { kill $pid; cat "$work/live.log"; fail "no vi
 node "$src/view_client.js" "$url" 9 "$work/live.json" || fail "client"
 wait $pid || { tail "$work/live.log"; fail "the viewed run failed"; }
 grep "^view:" "$work/live.log"
-node "$src/check.js" "$work/live.json" live || { cat "$work/live.json" | head -80; fail "live view"; }
+node "$src/check.js" "$work/live.json" live "$src/../../tools/view/dfg_layout.json" || { cat "$work/live.json" | head -80; fail "live view"; }
 
 echo "== 2. a client that never reads"
 "$dfg" run "$graph" --duration 20 --record "$work/plain.mcap" --quiet 2> "$work/plain.log" || fail "plain run"
