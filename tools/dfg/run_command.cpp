@@ -153,6 +153,11 @@ class RunExtensions {
                  "Foxglove WebSocket, this address; layout in tools/view/\n",
                  args.view_address.c_str(), static_cast<unsigned>(view_server_->port()),
                  live_view_->channels());
+    if (!live_view_->not_viewed().empty()) {
+      std::string list;
+      for (const auto& n : live_view_->not_viewed()) list += (list.empty() ? "" : ", ") + n;
+      std::fprintf(stderr, "view: not shown (no view for the type): %s\n", list.c_str());
+    }
     if (args.view_wait > 0) {
       std::fprintf(stderr, "view: waiting up to %.0f s for a client\n", args.view_wait);
       const auto until = std::chrono::steady_clock::now() +
