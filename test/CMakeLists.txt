@@ -51,6 +51,15 @@ add_test(NAME cli_run_metrics_killed COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/met
 set_tests_properties(cli_run_metrics_killed PROPERTIES LABELS "cli" TIMEOUT 60)
 add_test(NAME cli_graph_dot COMMAND ${DFG_BIN} graph ${PROJECT_SOURCE_DIR}/graphs/examples/demo.yaml --format dot)
 set_tests_properties(cli_graph_dot PROPERTIES LABELS "cli" PASS_REGULAR_EXPRESSION "\"counter\" -> \"double\" \\[label=\"out -> in.ndfg.msg.Scalar\"\\]")
+# `dfg schema` against the shipped graphs and against bad parameters and inputs (valijson).
+find_package(nlohmann_json REQUIRED)
+add_executable(test_cli_schema cli/schema_test.cpp)
+target_link_libraries(test_cli_schema PRIVATE GTest::gtest GTest::gtest_main yaml-cpp nlohmann_json::nlohmann_json)
+target_compile_definitions(test_cli_schema PRIVATE DFG_BIN="$<TARGET_FILE:dfg_cli>" DFG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_cli_schema dfg_cli)
+dfg_set_warnings(test_cli_schema)
+add_test(NAME test_cli_schema COMMAND test_cli_schema)
+set_tests_properties(test_cli_schema PROPERTIES LABELS "cli" TIMEOUT 300)
 add_test(NAME cli_sigint_drains COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/sigint_test.sh ${DFG_BIN} ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_sigint_drains PROPERTIES LABELS "cli" TIMEOUT 60)
 

@@ -147,6 +147,12 @@ std::vector<Diagnostic> sorted(std::vector<Diagnostic> d) {
   return d;
 }
 
+}  // namespace
+
+const char* graph_file_schema() { return detail::kGraphSchemaJson; }
+
+namespace {
+
 // The parsed graph schema, built once per process and only read after: it is a constant
 // compiled into the library, and parsing it took about 20 ms of every load under the
 // sanitizers (most of the time of a small graph; fuzz/graph_loader_fuzzer.cpp runs many).

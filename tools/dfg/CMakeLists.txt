@@ -1,7 +1,9 @@
-add_executable(dfg_cli main.cpp commands.cpp run_command.cpp launch.cpp topic.cpp security.cpp record_commands.cpp)
+add_executable(dfg_cli main.cpp commands.cpp run_command.cpp launch.cpp topic.cpp security.cpp record_commands.cpp
+  schema_command.cpp)
 set_target_properties(dfg_cli PROPERTIES OUTPUT_NAME dfg RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin
   INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
-target_link_libraries(dfg_cli PRIVATE dfg::framework)
+find_package(nlohmann_json REQUIRED)
+target_link_libraries(dfg_cli PRIVATE dfg::framework nlohmann_json::nlohmann_json)
 if(TARGET CLI11::CLI11)
   target_link_libraries(dfg_cli PRIVATE CLI11::CLI11)
 endif()

@@ -12,12 +12,12 @@
 
 namespace dfg::cli {
 
-namespace {
-
 void print_failures(const Catalog& catalog) {
   for (const auto& f : catalog.failures())
     std::fprintf(stderr, "warning: plugin %s: %s\n", f.path.c_str(), f.reason.c_str());
 }
+
+namespace {
 
 std::string json_str(const std::string& s) {
   std::string o = "\"";

@@ -72,6 +72,10 @@ bool load_graph_file(const std::string& path, const LoadOptions& options, const 
                      GraphSpec& out);
 
 int cmd_nodes(const std::string& type, bool json);
+/// `dfg schema`: the graph file's JSON Schema with every node type's parameters and ports.
+int cmd_schema();
+/// Warns (stderr) about each plugin the catalog could not load.
+void print_failures(const Catalog& catalog);
 /// `host` non-empty: what that host runs only (LoadOptions::host), with on-demand plugins.
 int cmd_validate(const std::string& graph, const std::vector<std::string>& set,
                  const std::string& host = "");

@@ -36,6 +36,11 @@ int main(int argc, char** argv) {
   draw->add_option("--format", format, "dot or mermaid")->check(CLI::IsMember({"dot", "mermaid"}));
   draw->add_option("--set", set, "override a parameter: node.param=value");
 
+  auto* schemac = app.add_subcommand(
+      "schema",
+      "print a JSON Schema for graph files with every node type's parameters and ports (for "
+      "editors: yaml-language-server)");
+
   auto* runc = app.add_subcommand(
       "run", "run a graph until its sources finish, --duration passes, or Ctrl-C");
   runc->add_option("graph", run.graph, "graph file")->required();
@@ -154,6 +159,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   if (int rc = dfg::cli::run_record_commands(); rc >= 0) return rc;
   if (*nodes) return dfg::cli::cmd_nodes(type, json);
+  if (*schemac) return dfg::cli::cmd_schema();
   if (*validate) return dfg::cli::cmd_validate(graph, set, validate_host);
   if (*draw) return dfg::cli::cmd_graph(graph, format, set);
   if (*runc) {

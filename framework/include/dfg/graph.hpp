@@ -140,6 +140,11 @@ GraphSpec load_graph(const std::string& path, const Catalog& catalog,
 GraphSpec load_graph_text(const std::string& text, const std::string& name, const Catalog& catalog,
                           const LoadOptions& options = {});
 
+/// The JSON Schema (draft 7) that every graph file is checked against before the contracts
+/// (schemas/graph.schema.json, compiled into the library). `dfg schema` extends it with the
+/// node types' parameters and ports.
+const char* graph_file_schema();
+
 /// The wiring as Graphviz dot or Mermaid, with message types on the edges.
 std::string to_dot(const GraphSpec& g);
 std::string to_mermaid(const GraphSpec& g);
