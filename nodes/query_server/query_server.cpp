@@ -21,6 +21,16 @@ bool finite(const msg::Transform& T) {
   return std::isfinite(T.t.x) && std::isfinite(T.t.y) && std::isfinite(T.t.z);
 }
 
+/// The checked volume's position and axes, for the reply (its size is the caller's).
+msg::MapQueryResult::Volume volume_of(const CheckRectangle& c, double length) {
+  msg::MapQueryResult::Volume v;
+  v.origin = {c.centre[0], c.centre[1], c.centre[2]};
+  v.direction = {c.direction[0], c.direction[1], c.direction[2]};
+  v.width_axis = {c.width_axis[0], c.width_axis[1], c.width_axis[2]};
+  v.length = length;
+  return v;
+}
+
 }  // namespace
 
 void QueryServer::declare(Contract& c) {
@@ -112,6 +122,9 @@ msg::MapQueryResult QueryServer::check_corridor_mode(Context& ctx, const msg::Ma
   const double spacing = tree_->getResolution();
   const CheckRectangle look =
       check_rectangle(*pose_, q.alpha, q.beta, spacing, spacing, spacing, frame_);
+  r.volume = volume_of(look, q.d_crit);
+  r.volume.radius = q.radius;
+  r.volume.corridor = true;
   octomap::OcTreeKey probe;
   if (!tree_->coordToKeyChecked(look.centre[0], look.centre[1], look.centre[2], probe))
     return fail_safe(ctx, r, "failsafe_out_of_extent",
@@ -178,6 +191,9 @@ msg::MapQueryResult QueryServer::check(Context& ctx, const msg::MapQuery& q) {
 
   const CheckRectangle rect =
       check_rectangle(*pose_, q.alpha, q.beta, q.width, q.height, spacing, frame_);
+  r.volume = volume_of(rect, q.d_crit);
+  r.volume.width = q.width;
+  r.volume.height = q.height;
   octomap::OcTreeKey probe;
   if (!tree_->coordToKeyChecked(rect.centre[0], rect.centre[1], rect.centre[2], probe))
     return fail_safe(ctx, r, "failsafe_out_of_extent",

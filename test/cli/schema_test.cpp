@@ -3,19 +3,19 @@
 // `dfg validate` would reject for a parameter or an input: a misspelt parameter, a wrong value
 // type, a value out of range, a string outside its choices, an unknown input, an unknown type.
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 #include <valijson/adapters/nlohmann_json_adapter.hpp>
 #include <valijson/schema.hpp>
 #include <valijson/schema_parser.hpp>
 #include <valijson/validator.hpp>
-#include <yaml-cpp/yaml.h>
 
-#include <cstdio>
-#include <fstream>
-#include <sstream>
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 
 namespace {
@@ -150,11 +150,11 @@ TEST_F(Schema, RejectsWhatTheContractsReject) {
   };
   // A subgraph's own parameter in place of a number.
   EXPECT_EQ(errors(with("{max_samples: 1000}", "{max_samples: \"${samples}\"}")), "");
-  EXPECT_NE(errors(with("max_samples", "max_sample")), "");         // misspelt parameter
-  EXPECT_NE(errors(with("1000}", "many}")), "");                     // not an integer
-  EXPECT_NE(errors(with("1000}", "0}")), "");                        // below its minimum
+  EXPECT_NE(errors(with("max_samples", "max_sample")), "");                // misspelt parameter
+  EXPECT_NE(errors(with("1000}", "many}")), "");                           // not an integer
+  EXPECT_NE(errors(with("1000}", "0}")), "");                              // below its minimum
   EXPECT_NE(errors(with("{cloud: tri/cloud}", "{clud: tri/cloud}")), "");  // no such input
-  EXPECT_NE(errors(with("type: bpa", "type: bpaa")), "");             // no such type
+  EXPECT_NE(errors(with("type: bpa", "type: bpaa")), "");                  // no such type
   const std::string controller = "graph: t\nnodes:\n  c:\n    type: controller\n    params:\n";
   EXPECT_EQ(errors(controller + "      mode: assisted\n"), "");
   EXPECT_NE(errors(controller + "      mode: asisted\n"), "");  // outside its choices

@@ -115,8 +115,9 @@ json node_type_schema(const NodeType& t) {
                 {"additionalProperties", false},
                 {"properties", std::move(props)}};
   };
-  return {{"properties",
-           {{"params", section(params)}, {"inputs", section(inputs)}, {"clients", section(clients)}}}};
+  return {
+      {"properties",
+       {{"params", section(params)}, {"inputs", section(inputs)}, {"clients", section(clients)}}}};
 }
 
 }  // namespace
@@ -134,8 +135,9 @@ int cmd_schema() {
   std::string list;
   for (const auto& [name, t] : catalog.types()) {
     types.push_back(name);
-    cases.push_back({{"if", {{"properties", {{"type", {{"const", name}}}}}, {"required", {"type"}}}},
-                     {"then", node_type_schema(t)}});
+    cases.push_back(
+        {{"if", {{"properties", {{"type", {{"const", name}}}}}, {"required", {"type"}}}},
+         {"then", node_type_schema(t)}});
   }
   node["properties"]["type"] = {
       {"enum", types},

@@ -259,6 +259,74 @@ class PoseView final : public OutputView {
   Nanos sent_ = -1;
 };
 
+// ---- the collision check -------------------------------------------------------------------
+
+msg::Vec3 cross(const msg::Vec3& a, const msg::Vec3& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+
+/// A rotation whose columns are the given axes (x, y, z).
+msg::Transform axes(const msg::Vec3& x, const msg::Vec3& y, const msg::Vec3& z) {
+  msg::Transform T;
+  T.R = {x.x, y.x, z.x, x.y, y.y, z.y, x.z, y.z, z.z};
+  return T;
+}
+
+/// The checked volume (a box for the rectangle, a cylinder for the corridor; red when something
+/// occupied was in it, green when not) and the nearest hit as a sphere.
+class CheckView final : public SingleChannel {
+ public:
+  CheckView(std::string topic, std::string ns, std::string world)
+      : SingleChannel(std::move(topic), ros2::marker_array_schema()),
+        ns_(std::move(ns)),
+        world_(std::move(world)) {}
+  std::vector<std::uint8_t> one(const Message& m) override {
+    const auto& q = as<msg::MapQueryResult>(m);
+    const auto& v = q.volume;
+    ros2::Marker vol, hit;
+    vol.ns = hit.ns = ns_;
+    vol.id = 0;
+    hit.id = 1;
+    if (!(v.length > 0)) {
+      vol.action = hit.action = ros2::Marker::kDelete;
+      return ros2::marker_array(m.stamp, world_, {vol, hit});
+    }
+    const msg::Vec3 d = v.direction, w = v.width_axis;
+    vol.position = {v.origin.x + d.x * v.length / 2, v.origin.y + d.y * v.length / 2,
+                    v.origin.z + d.z * v.length / 2};
+    if (v.corridor) {
+      vol.type = ros2::Marker::kCylinder;  // its axis is the marker's z
+      vol.orientation = axes(w, cross(d, w), d);
+      vol.scale = {2 * v.radius, 2 * v.radius, v.length};
+    } else {
+      vol.orientation = axes(d, w, cross(d, w));
+      vol.scale = {v.length, v.width, v.height};
+    }
+    const bool blocked = v.corridor ? q.occupied > 0 : q.hits > 0;
+    vol.r = blocked ? 1.f : 0.2f;
+    vol.g = blocked ? 0.2f : 1.f;
+    vol.b = 0.2f;
+    vol.a = blocked ? 0.35f : 0.2f;
+    const double at = v.corridor ? q.nearest_distance : q.median_distance;
+    if (blocked && at > 0) {
+      hit.type = ros2::Marker::kSphere;
+      hit.position = {v.origin.x + d.x * at, v.origin.y + d.y * at, v.origin.z + d.z * at};
+      hit.scale = {0.15, 0.15, 0.15};
+      hit.r = 1.f;
+      hit.g = 0.1f;
+      hit.b = 0.1f;
+      hit.a = 0.9f;
+    } else {
+      hit.action = ros2::Marker::kDelete;
+    }
+    return ros2::marker_array(m.stamp, world_, {vol, hit});
+  }
+
+ private:
+  std::string ns_;
+  std::string world_;
+};
+
 // ---- numbers and words ----------------------------------------------------------------------
 
 class StateView final : public SingleChannel {
@@ -329,6 +397,8 @@ std::unique_ptr<OutputView> make_output_view(std::string_view type, const std::s
   if (type == msg::VelocityCommand::kTypeName) return std::make_unique<TwistView>(topic);
   if (type == msg::Scalar::kTypeName) return std::make_unique<ScalarView>(topic);
   if (type == msg::GroundTruthState::kTypeName) return std::make_unique<TruthView>(topic);
+  if (type == msg::MapQueryResult::kTypeName)
+    return std::make_unique<CheckView>(topic, node + "/" + port, o.world_frame);
   return nullptr;
 }
 

@@ -43,6 +43,19 @@ const char* const kNodeMetrics =
     "float64 p50_ms\nfloat64 p99_ms\nfloat64 max_ms\nint64 received\nint64 dropped\n"
     "int64 published\nstring[] counter_names\nint64[] counter_values\n";
 
+// ROS 2 Foxy's Marker (without Humble's texture and mesh-file fields, which the view never
+// fills): a client reads the fields this definition names.
+const char* const kMarker =
+    "MSG: visualization_msgs/Marker\nint32 ARROW=0\nint32 CUBE=1\nint32 SPHERE=2\n"
+    "int32 CYLINDER=3\nint32 ADD=0\nint32 DELETE=2\nint32 DELETEALL=3\n"
+    "std_msgs/Header header\nstring ns\nint32 id\nint32 type\nint32 action\n"
+    "geometry_msgs/Pose pose\ngeometry_msgs/Vector3 scale\nstd_msgs/ColorRGBA color\n"
+    "builtin_interfaces/Duration lifetime\nbool frame_locked\ngeometry_msgs/Point[] points\n"
+    "std_msgs/ColorRGBA[] colors\nstring text\nstring mesh_resource\n"
+    "bool mesh_use_embedded_materials\n";
+const char* const kColor = "MSG: std_msgs/ColorRGBA\nfloat32 r\nfloat32 g\nfloat32 b\nfloat32 a\n";
+const char* const kDuration = "MSG: builtin_interfaces/Duration\nint32 sec\nuint32 nanosec\n";
+
 void header(CdrWriter& w, Nanos stamp, std::string_view frame) {
   w.time(stamp);
   w.string(frame);
@@ -269,6 +282,42 @@ std::vector<std::uint8_t> metrics(Nanos stamp, const std::vector<NodeMetrics>& n
     for (const auto& [name, v] : n.counters) w.string(name);
     w.count(n.counters.size());
     for (const auto& [name, v] : n.counters) w.i64(v);
+  }
+  return w.take();
+}
+
+const Schema& marker_array_schema() {
+  static const Schema s{
+      "visualization_msgs/msg/MarkerArray",
+      with("visualization_msgs/Marker[] markers\n",
+           {kMarker, kHeader, kTime, kPose, kPoint, kQuaternion, kVector3, kColor, kDuration})};
+  return s;
+}
+std::vector<std::uint8_t> marker_array(Nanos stamp, std::string_view frame,
+                                       const std::vector<Marker>& markers) {
+  CdrWriter w;
+  w.count(markers.size());
+  for (const auto& m : markers) {
+    header(w, stamp, frame);
+    w.string(m.ns);
+    w.i32(m.id);
+    w.i32(m.type);
+    w.i32(m.action);
+    point(w, m.position);
+    quaternion(w, m.orientation);
+    point(w, m.scale);
+    w.f32(m.r);
+    w.f32(m.g);
+    w.f32(m.b);
+    w.f32(m.a);
+    w.i32(0);  // lifetime 0: until replaced
+    w.u32(0);
+    w.boolean(false);
+    w.count(0);  // points
+    w.count(0);  // colors
+    w.string("");
+    w.string("");
+    w.boolean(false);
   }
   return w.take();
 }

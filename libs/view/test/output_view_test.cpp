@@ -235,6 +235,64 @@ TEST(OutputView, MatchesAreDrawnOnTheLaterKeyImage) {
   EXPECT_THROW(convert(*v, m), std::runtime_error);
 }
 
+TEST(OutputView, TheCheckIsItsVolumeAndItsNearestHit) {
+  auto v = make_output_view("dfg.msg.MapQueryResult", "controller", "check", {});
+  ASSERT_TRUE(v);
+  EXPECT_EQ(v->channels()[0].schema->name, "visualization_msgs/msg/MarkerArray");
+  msg::MapQueryResult q;
+  q.volume.origin = {1, 0, 0};
+  q.volume.direction = {0, 0, 1};  // looking along W's z
+  q.volume.width_axis = {1, 0, 0};
+  q.volume.length = 2;
+  q.volume.radius = 0.35;
+  q.volume.corridor = true;
+  q.occupied = 3;
+  q.nearest_distance = 1.5;
+  auto sent = convert(*v, q);
+  ASSERT_EQ(sent.size(), 1u);
+  CdrReader r(sent[0].bytes);
+  ASSERT_EQ(r.get<std::uint32_t>(), 2u);  // the volume and the hit
+  auto marker = [&](std::int32_t id, std::int32_t type, msg::Vec3 at, msg::Vec3 scale) {
+    expect_header(r, 0, "world");
+    EXPECT_EQ(r.str(), "controller/check");
+    EXPECT_EQ(r.get<std::int32_t>(), id);
+    EXPECT_EQ(r.get<std::int32_t>(), type);
+    EXPECT_EQ(r.get<std::int32_t>(), 0);  // ADD
+    for (double c : {at.x, at.y, at.z}) EXPECT_NEAR(r.get<double>(), c, 1e-12);
+    double q4[4];
+    for (double& c : q4) c = r.get<double>();
+    if (type == 3)  // the cylinder's z axis along the direction: the identity here
+      EXPECT_NEAR(q4[3], 1.0, 1e-12);
+    for (double c : {scale.x, scale.y, scale.z}) EXPECT_NEAR(r.get<double>(), c, 1e-12);
+    const float red = r.get<float>();
+    EXPECT_FLOAT_EQ(red, 1.f);  // blocked: red
+    r.get<float>();
+    r.get<float>();
+    r.get<float>();
+    r.get<std::int32_t>();
+    r.get<std::uint32_t>();
+    r.get<std::uint8_t>();
+    EXPECT_EQ(r.get<std::uint32_t>(), 0u);
+    EXPECT_EQ(r.get<std::uint32_t>(), 0u);
+    EXPECT_EQ(r.str(), "");
+    EXPECT_EQ(r.str(), "");
+    r.get<std::uint8_t>();
+  };
+  marker(0, 3, {1, 0, 1}, {0.7, 0.7, 2});
+  marker(1, 2, {1, 0, 1.5}, {0.15, 0.15, 0.15});
+  EXPECT_TRUE(r.at_end());
+  // A check without a volume (no pose yet) takes the markers away.
+  q.volume.length = 0;
+  sent = convert(*v, q);
+  CdrReader d(sent[0].bytes);
+  ASSERT_EQ(d.get<std::uint32_t>(), 2u);
+  expect_header(d, 0, "world");
+  d.str();
+  d.get<std::int32_t>();
+  d.get<std::int32_t>();
+  EXPECT_EQ(d.get<std::int32_t>(), 2);  // DELETE
+}
+
 TEST(OutputView, TypesWithoutAViewHaveNone) {
   EXPECT_FALSE(make_output_view("dfg.msg.Imu", "source", "imu", {}));
   EXPECT_FALSE(make_output_view("dfg.msg.Trigger", "c", "t", {}));

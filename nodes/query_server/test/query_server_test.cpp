@@ -183,6 +183,33 @@ TEST(QueryServer, RectangleGeometryFollowsTheDefinition) {
   }
 }
 
+TEST(QueryServer, TheReplySaysWhichVolumeWasChecked) {
+  const auto map = wall_map(1.5);
+  auto r = server(&map, pose(0.5, 0, 0));
+  auto res = ask(r, query(90, 0, 2.0));  // 90 deg left: along the camera's -x
+  EXPECT_FALSE(res.volume.corridor);
+  EXPECT_DOUBLE_EQ(res.volume.origin.x, 0.5);
+  EXPECT_NEAR(res.volume.direction.x, -1, 1e-12);
+  EXPECT_NEAR(res.volume.direction.z, 0, 1e-12);
+  EXPECT_NEAR(res.volume.width_axis.z, 1, 1e-12);  // the rectangle turned with the rays
+  EXPECT_DOUBLE_EQ(res.volume.length, 2.0);
+  EXPECT_DOUBLE_EQ(res.volume.width, 1.0);
+  EXPECT_DOUBLE_EQ(res.volume.height, 0.5);
+  MapQuery q = query(0, 0, 1.8);
+  q.mode = MapQuery::Mode::kCorridor;
+  q.radius = 0.3;
+  res = ask(r, q);
+  EXPECT_TRUE(res.volume.corridor);
+  EXPECT_NEAR(res.volume.direction.z, 1, 1e-12);
+  EXPECT_DOUBLE_EQ(res.volume.length, 1.8);
+  EXPECT_DOUBLE_EQ(res.volume.radius, 0.3);
+  // without a pose there is no volume
+  auto blind = NodeRunner::of<dfg::query_server::QueryServer>();
+  blind.push("map", map);
+  blind.step();
+  EXPECT_EQ(ask(blind, query()).volume.length, 0.0);
+}
+
 TEST(QueryServer, ThePoseTurnsTheRectangle) {
   // the camera yawed 90 degrees left in W: its z axis points along -x of W
   const std::array<double, 9> yaw_left{0, 0, -1, 0, 1, 0, 1, 0, 0};

@@ -8,6 +8,13 @@
 namespace dfg::dds::codec {
 namespace {
 
+void put3(const msg::Vec3& v, double (&a)[3]) {
+  a[0] = v.x;
+  a[1] = v.y;
+  a[2] = v.z;
+}
+msg::Vec3 get3(const double (&a)[3]) { return {a[0], a[1], a[2]}; }
+
 class MapQueryResultCodec final : public TypedCodec<msg::MapQueryResult, dfg_msg_MapQueryResult> {
  public:
   using TypedCodec::TypedCodec;
@@ -29,12 +36,26 @@ class MapQueryResultCodec final : public TypedCodec<msg::MapQueryResult, dfg_msg
     c.nearest_probability = m.nearest_probability;
     c.nearest_observations = m.nearest_observations;
     c.free_distance = m.free_distance;
+    const auto& v = m.volume;
+    put3(v.origin, c.volume_origin);
+    put3(v.direction, c.volume_direction);
+    put3(v.width_axis, c.volume_width_axis);
+    c.volume_length = v.length;
+    c.volume_width = v.width;
+    c.volume_height = v.height;
+    c.volume_radius = v.radius;
+    c.volume_corridor = v.corridor;
   }
   void from_c(const dfg_msg_MapQueryResult& c, msg::MapQueryResult& m) const override {
     get_header(c.header, m);
-    for (double v : {c.hit_rate, c.median_distance, c.unknown_rate, c.nearest_distance,
-                     c.nearest_probability, c.free_distance})
+    for (double v :
+         {c.hit_rate, c.median_distance, c.unknown_rate, c.nearest_distance, c.nearest_probability,
+          c.free_distance, c.volume_length, c.volume_width, c.volume_height, c.volume_radius})
       finite(v, "map query result");
+    for (const double* a : {c.volume_origin, c.volume_direction, c.volume_width_axis})
+      for (int k = 0; k < 3; ++k) finite(a[k], "map query result volume");
+    if (c.volume_length < 0 || c.volume_width < 0 || c.volume_height < 0 || c.volume_radius < 0)
+      throw DecodeError("inconsistent", "negative size of the checked volume");
     if (c.rays < 0 || c.hits < 0 || c.unknown < 0 || c.hits > c.rays)
       throw DecodeError("inconsistent",
                         std::to_string(c.hits) + " hits of " + std::to_string(c.rays) + " rays");
@@ -57,6 +78,15 @@ class MapQueryResultCodec final : public TypedCodec<msg::MapQueryResult, dfg_msg
     m.nearest_probability = c.nearest_probability;
     m.nearest_observations = c.nearest_observations;
     m.free_distance = c.free_distance;
+    auto& v = m.volume;
+    v.origin = get3(c.volume_origin);
+    v.direction = get3(c.volume_direction);
+    v.width_axis = get3(c.volume_width_axis);
+    v.length = c.volume_length;
+    v.width = c.volume_width;
+    v.height = c.volume_height;
+    v.radius = c.volume_radius;
+    v.corridor = c.volume_corridor;
   }
   std::string text(const msg::MapQueryResult& m) const override {
     char buf[260];

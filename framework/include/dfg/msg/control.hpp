@@ -43,6 +43,17 @@ struct MapQueryResult : Message {
   double nearest_probability = 0;         ///< its occupancy probability (0: none occupied)
   std::int32_t nearest_observations = 0;  ///< hits its log-odds amounts to, at least
   double free_distance = 0;               ///< m: up to here every cell is known free
+
+  /// The volume that was checked, in W, for display (the live view draws it): from `origin`
+  /// along the unit `direction` for `length` m; the rectangle's `width` x `height` across, its
+  /// width along the unit `width_axis`, or the corridor's cylinder of `radius`. `length` 0: no
+  /// volume (the check stopped before it had a pose).
+  struct Volume {
+    Vec3 origin, direction, width_axis;
+    double length = 0, width = 0, height = 0, radius = 0;
+    bool corridor = false;
+  };
+  Volume volume;
 };
 
 /// Velocity command in the quad-rotor frame Q (x front, y left, z up), with a yaw rate.

@@ -20,8 +20,11 @@
 //   VelocityCommand          /node/port     geometry_msgs/msg/Twist
 //   Scalar                   /node/port     std_msgs/msg/Float64
 //   GroundTruthState         /node/port     dfg_msgs/msg/GroundTruthState
+//   MapQueryResult           /node/port     visualization_msgs/msg/MarkerArray: the checked
+//                                           volume (box or cylinder, red when blocked) and the
+//                                           nearest hit (a sphere)
 //
-// Other types (Imu, Trigger, MapQueryResult, ...) have no view; make_output_view returns null.
+// Other types (Imu, Trigger, ...) have no view; make_output_view returns null.
 #include <cstdint>
 #include <functional>
 #include <memory>

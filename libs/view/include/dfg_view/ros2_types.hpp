@@ -8,7 +8,8 @@
 // Types Foxglove displays natively: sensor_msgs/msg/CompressedImage (Image panel),
 // sensor_msgs/msg/PointCloud2, geometry_msgs/msg/PoseStamped, tf2_msgs/msg/TFMessage and
 // nav_msgs/msg/Path (3D panel), rcl_interfaces/msg/Log (Log panel). Numbers for the Plot panel:
-// std_msgs/msg/Float64, geometry_msgs/msg/Twist and two dfg_msgs types.
+// std_msgs/msg/Float64, geometry_msgs/msg/Twist and two dfg_msgs types; the collision check as
+// visualization_msgs/msg/MarkerArray.
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -38,6 +39,7 @@ const Schema& float64_schema();
 const Schema& twist_schema();
 const Schema& ground_truth_schema();
 const Schema& metrics_schema();
+const Schema& marker_array_schema();
 
 /// A pose in a frame: the camera centre and its orientation (row-major rotation).
 struct StampedPose {
@@ -69,6 +71,20 @@ std::vector<std::uint8_t> float64(double value);
 std::vector<std::uint8_t> twist(const msg::VelocityCommand& cmd);
 std::vector<std::uint8_t> ground_truth(const msg::GroundTruthState& s);
 std::vector<std::uint8_t> metrics(Nanos stamp, const std::vector<NodeMetrics>& nodes);
+
+/// One visualization_msgs/msg/Marker of a MarkerArray.
+struct Marker {
+  enum Type : std::int32_t { kCube = 1, kSphere = 2, kCylinder = 3 };
+  enum Action : std::int32_t { kAdd = 0, kDelete = 2 };
+  std::string ns;
+  std::int32_t id = 0, type = kCube, action = kAdd;
+  msg::Vec3 position;
+  msg::Transform orientation;  ///< only R is used
+  msg::Vec3 scale{1, 1, 1};
+  float r = 1, g = 1, b = 1, a = 1;
+};
+std::vector<std::uint8_t> marker_array(Nanos stamp, std::string_view frame,
+                                       const std::vector<Marker>& markers);
 
 }  // namespace ros2
 }  // namespace dfg::view
