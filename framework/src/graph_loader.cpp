@@ -19,6 +19,7 @@
 #include "dfg/graph.hpp"
 #include "graph_schema.hpp"
 #include "params_resolve.hpp"
+#include "value_json.hpp"
 #include "yaml_value.hpp"
 
 namespace dfg {
@@ -112,32 +113,6 @@ struct Scope {
   std::map<std::string, PortRef> exported_outputs;
   std::map<std::string, SourceLocation> output_where;
 };
-
-nlohmann::json to_json(const Value& v) {
-  switch (v.kind()) {
-    case Value::Kind::kNull:
-      return nullptr;
-    case Value::Kind::kBool:
-      return v.as_bool();
-    case Value::Kind::kInt:
-      return v.as_int();
-    case Value::Kind::kDouble:
-      return v.as_double();
-    case Value::Kind::kString:
-      return v.as_string();
-    case Value::Kind::kList: {
-      nlohmann::json a = nlohmann::json::array();
-      for (const auto& e : v.as_list()) a.push_back(to_json(e));
-      return a;
-    }
-    case Value::Kind::kMap: {
-      nlohmann::json o = nlohmann::json::object();
-      for (const auto& [k, e] : v.as_map()) o[k] = to_json(e);
-      return o;
-    }
-  }
-  return nullptr;
-}
 
 std::vector<Diagnostic> sorted(std::vector<Diagnostic> d) {
   std::stable_sort(d.begin(), d.end(), [](const Diagnostic& a, const Diagnostic& b) {
@@ -326,7 +301,7 @@ class Loader {
     const valijson::Schema& schema = graph_schema();
     // Validated as JSON converted with YAML's own scalar typing, so that the schema's types
     // are checked strictly (valijson's yaml-cpp adapter sees every scalar as a string).
-    nlohmann::json doc = to_json(detail::yaml_to_value(root));
+    nlohmann::json doc = detail::to_json(detail::yaml_to_value(root));
     valijson::Validator validator(valijson::Validator::kStrongTypes);
     valijson::ValidationResults results;
     valijson::adapters::NlohmannJsonAdapter target(doc);

@@ -1,5 +1,7 @@
 #include "dfg/value.hpp"
 
+#include "value_json.hpp"
+
 #include <cmath>
 #include <sstream>
 
@@ -146,5 +148,7 @@ const Value& Params::value(std::string_view name) const {
   if (it == values_.end()) throw ValueError("no parameter '" + std::string(name) + "'");
   return it->second;
 }
+
+std::string Value::to_json() const { return detail::to_json(*this).dump(); }
 
 }  // namespace dfg

@@ -22,31 +22,7 @@ using nlohmann::json;
 // A parameter of a subgraph file takes its value from the including file: "${name}".
 const json kSubstitution = {{"type", "string"}, {"pattern", "^\\$\\{[A-Za-z_][A-Za-z0-9_]*\\}$"}};
 
-json value_json(const Value& v) {
-  switch (v.kind()) {
-    case Value::Kind::kNull:
-      return nullptr;
-    case Value::Kind::kBool:
-      return v.as_bool();
-    case Value::Kind::kInt:
-      return v.as_int();
-    case Value::Kind::kDouble:
-      return v.as_double();
-    case Value::Kind::kString:
-      return v.as_string();
-    case Value::Kind::kList: {
-      json a = json::array();
-      for (const auto& e : v.as_list()) a.push_back(value_json(e));
-      return a;
-    }
-    case Value::Kind::kMap: {
-      json o = json::object();
-      for (const auto& [k, e] : v.as_map()) o[k] = value_json(e);
-      return o;
-    }
-  }
-  return nullptr;
-}
+json value_json(const Value& v) { return json::parse(v.to_json()); }
 
 json number(const char* type, const ParamSpec& p) {
   json n = {{"type", type}};

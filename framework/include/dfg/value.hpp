@@ -49,6 +49,8 @@ class Value {
 
   /// Compact YAML flow form, e.g. `{a: 1, b: [x, y]}`; strings are quoted only when needed.
   std::string to_string() const;
+  /// As JSON text (null, true, 42, 0.5, "text", [...], {...}).
+  std::string to_json() const;
 
   static const char* kind_name(Kind k);
 
