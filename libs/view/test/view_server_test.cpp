@@ -61,6 +61,10 @@ class TestClient {
   bool failed() {
     return wait([this] { return failed_ || open_; }) && failed_;
   }
+  bool closed() {
+    return wait([this] { return closed_; });
+  }
+
   void send(const std::string& text) {
     websocketpp::lib::error_code ec;
     c_.send(con_, text, websocketpp::frame::opcode::text, ec);
@@ -198,6 +202,25 @@ TEST(ViewServer, BadRequestsGetAnErrorStatusAndHarmNothing) {
   server.write(ch, 1, 1, ros2::float64(1));
   EXPECT_EQ(good.binaries(1).size(), 1u);  // the other client is served as before
   EXPECT_EQ(good.text_count(), 2u);        // and heard nothing of the bad one's errors
+}
+
+TEST(ViewServer, AnOversizedMessageClosesThatClientOnly) {
+  ServerOptions o = any_port();
+  o.max_message_size = 64 << 10;
+  ViewServer server(o);
+  const auto ch = server.add_channel({"/height", &ros2::float64_schema()});
+  server.start();
+  TestClient big(server.port());
+  TestClient good(server.port());
+  ASSERT_TRUE(big.wait_open());
+  ASSERT_TRUE(good.wait_open());
+  good.send(R"({"op":"subscribe","subscriptions":[{"id":1,"channelId":0}]})");
+  big.send(std::string(128 << 10, ' '));
+  EXPECT_TRUE(big.closed());
+  for (int k = 0; k < 200 && !server.wants(ch); ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  server.write(ch, 1, 1, ros2::float64(1));
+  EXPECT_EQ(good.binaries(1).size(), 1u);
 }
 
 TEST(ViewServer, AClientWithoutTheProtocolIsRefused) {
