@@ -8,7 +8,8 @@
 #     (counted), and the deterministic run's recording equals one without the view (dfg bag
 #     diff: every channel, stamps and contents).
 #  3. `--record F --profile view`, read with @mcap/core: the same checks, and at most 1.5 MB per
-#     simulated second; `dfg bag info` reads it, `dfg replay` says why it cannot.
+#     simulated second; `dfg bag info` reads it, `dfg replay` says why it cannot replay it.
+#  4. `dfg replay RAW --record F --profile view`: a raw recording made into a view recording.
 #   view_interop_test.sh DFG_BINARY GRAPH SOURCE_DIR WORK_DIR
 # Exits 77 (ctest: skipped) when node/npm are missing or the packages cannot be installed.
 set -uo pipefail
@@ -81,4 +82,9 @@ echo "view recording: $bytes bytes for 8 simulated seconds"
 "$dfg" bag info "$work/view.mcap" > "$work/info.txt" || { cat "$work/info.txt"; fail "dfg bag info on a view recording"; }
 "$dfg" replay "$work/view.mcap" "$graph" --replace source --quiet > "$work/replay.txt" 2>&1 && fail "dfg replay took a view recording"
 grep -q "is a view recording" "$work/replay.txt" || { cat "$work/replay.txt"; fail "dfg replay's error does not say why"; }
+
+echo "== 4. a raw recording made into a view recording (dfg replay --profile view)"
+"$dfg" replay "$work/plain.mcap" "$graph" --replace source --record "$work/fromraw.mcap" --profile view --quiet 2> "$work/fromraw.log" || { tail "$work/fromraw.log"; fail "replay --profile view"; }
+node "$src/view_mcap.js" "$work/fromraw.mcap" "$work/fromraw.json" || fail "reading the replayed view recording"
+node "$src/check.js" "$work/fromraw.json" recording || fail "replayed view recording"
 echo "PASS"

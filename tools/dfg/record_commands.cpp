@@ -25,6 +25,10 @@
 #include "dfg/record/cdr.hpp"
 #include "dfg/record/mcap.hpp"
 #include "dfg/record/record.hpp"
+#ifdef DFG_HAVE_VIEW
+#include "dfg_view/graph_view.hpp"
+#include "dfg_view/view_recording.hpp"
+#endif
 #endif
 
 namespace dfg::cli {
@@ -32,7 +36,9 @@ namespace dfg::cli {
 namespace {
 
 struct Args {
-  std::string graph, file, topic, clock, compression = "zstd", speed = "max", host, out, other;
+  std::string graph, file, topic, clock, compression = "zstd", speed = "max", host, out, other,
+                                         profile = "dfg";
+  int jpeg_quality = 75;
   std::vector<std::string> set, edges, replace;
   double duration = 0;
   int count = 0;
@@ -155,6 +161,8 @@ int cmd_record() {
   r.record = args.file;
   r.record_edges = split_commas(args.edges);
   r.record_compression = args.compression;
+  r.record_profile = args.profile;
+  r.jpeg_quality = args.jpeg_quality;
   return cmd_run(r);
 }
 
@@ -195,7 +203,35 @@ int cmd_replay() {
     // --record: the replayed run's outputs (and the replayed ones) into a new file, e.g. to
     // compare with the live recording (dfg bag diff).
     std::unique_ptr<record::Recording> recording;
-    if (!args.out.empty()) {
+#ifdef DFG_HAVE_VIEW
+    // --profile view: the replayed run as Foxglove and Lichtblick show it (a raw recording made
+    // into a view recording afterwards).
+    std::unique_ptr<view::ViewRecording> view_file;
+    std::unique_ptr<view::GraphView> view_taps;
+    if (!args.out.empty() && args.profile == "view") {
+      record::McapWriterOptions mo;
+      mo.compression = args.compression == "none" ? "" : args.compression;
+      view_file = std::make_unique<view::ViewRecording>(
+          args.out, mo,
+          std::map<std::string, std::string>{
+              {"clock", *o.clock == ClockKind::kDeterministic ? "deterministic" : "wall"},
+              {"graph", g.file},
+              {"graph_name", g.name},
+              {"profile", "view"},
+              {"replayed", args.file}});
+      view::GraphViewOptions vo;
+      vo.view.jpeg_quality = args.jpeg_quality;
+      vo.asynchronous = false;
+      vo.metrics_period = 0;
+      view_taps = std::make_unique<view::GraphView>(g, catalog, *view_file, vo);
+    }
+#else
+    if (args.profile == "view")
+      throw std::runtime_error(
+          "--profile view needs libwebsocketpp-dev and libasio-dev, which this dfg was built "
+          "without (install them, then rebuild)");
+#endif
+    if (!args.out.empty() && args.profile != "view") {
       record::RecordOptions rec;
       rec.mcap.compression = args.compression == "none" ? "" : args.compression;
       rec.clock = *o.clock == ClockKind::kDeterministic ? "deterministic" : "wall";
@@ -203,6 +239,9 @@ int cmd_replay() {
     }
     Executor ex(g, catalog, o);
     if (recording) recording->attach(ex);
+#ifdef DFG_HAVE_VIEW
+    if (view_taps) view_taps->attach(ex);
+#endif
     const bool tty = isatty(STDERR_FILENO) && !args.quiet;
     const auto& p = replay.progress();
     auto bar = [&p] {
@@ -228,6 +267,15 @@ int cmd_replay() {
         std::fprintf(stderr, "recorded %" PRIu64 " messages into %s\n", recording->messages(),
                      args.out.c_str());
     }
+#ifdef DFG_HAVE_VIEW
+    if (view_taps) {
+      view_taps->close();
+      view_file->close();
+      if (!args.quiet)
+        std::fprintf(stderr, "recorded %" PRIu64 " view messages into %s\n", view_file->messages(),
+                     args.out.c_str());
+    }
+#endif
     return report(g, r, *o.clock);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
@@ -431,6 +479,10 @@ void register_record_commands(CLI::App& app) {
   record_cmd->add_option("--host", args.host,
                          "run and record only this host's nodes (as dfg run --host)");
   record_cmd->add_flag("--quiet", args.quiet, "no metrics table at exit");
+  record_cmd->add_option("--profile", args.profile, "dfg (default) or view (as dfg run --profile)")
+      ->check(CLI::IsMember({"dfg", "view"}));
+  record_cmd->add_option("--jpeg-quality", args.jpeg_quality, "with --profile view (default 75)")
+      ->check(CLI::Range(1, 100));
 
   replay_cmd =
       app.add_subcommand("replay", "feed a recording into a graph in place of some of its nodes");
@@ -449,6 +501,13 @@ void register_record_commands(CLI::App& app) {
   replay_cmd->add_option("--compression", args.compression, "with --record: zstd (default) or none")
       ->check(CLI::IsMember({"zstd", "none"}));
   replay_cmd->add_flag("--quiet", args.quiet, "no progress bar or metrics table");
+  replay_cmd
+      ->add_option("--profile", args.profile,
+                   "with --record: dfg (default) or view (ROS 2 types that Foxglove and "
+                   "Lichtblick display: a raw recording made into a view recording)")
+      ->check(CLI::IsMember({"dfg", "view"}));
+  replay_cmd->add_option("--jpeg-quality", args.jpeg_quality, "with --profile view (default 75)")
+      ->check(CLI::Range(1, 100));
 
   auto* bag = app.add_subcommand("bag", "look into MCAP recordings");
   bag->require_subcommand(1);
