@@ -261,8 +261,9 @@ TEST(OutputView, TheCheckIsItsVolumeAndItsNearestHit) {
     for (double c : {at.x, at.y, at.z}) EXPECT_NEAR(r.get<double>(), c, 1e-12);
     double q4[4];
     for (double& c : q4) c = r.get<double>();
-    if (type == 3)  // the cylinder's z axis along the direction: the identity here
+    if (type == 3) {  // the cylinder's z axis along the direction: the identity here
       EXPECT_NEAR(q4[3], 1.0, 1e-12);
+    }
     for (double c : {scale.x, scale.y, scale.z}) EXPECT_NEAR(r.get<double>(), c, 1e-12);
     const float red = r.get<float>();
     EXPECT_FLOAT_EQ(red, 1.f);  // blocked: red
