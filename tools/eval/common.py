@@ -9,6 +9,7 @@ import os
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 
 # Debian's python3-matplotlib, -numpy and -zstandard also when python3 is another interpreter
@@ -138,9 +139,16 @@ def metrics_path(log):
 
 
 def run_dfg(graph, sets=(), trace=None, clock=None, workers=None, duration=None, log=None, extra=()):
-    """Runs one graph (`extra`: more dfg run arguments) with `--metrics` next to `log` (default:
-    WORK/run.log, which is written only when `log` is given); returns a Run."""
-    met = metrics_path(log or work("run.log"))
+    """Runs one graph (`extra`: more dfg run arguments) with `--metrics` next to `log`; without a
+    `log`, into a temporary file of its own in WORK, removed after it is read (FlightPool runs
+    several at once: a shared name let one flight read, or miss, another's metrics). Returns a Run."""
+    temporary = log is None
+    if temporary:
+        os.makedirs(WORK, exist_ok=True)
+        fd, met = tempfile.mkstemp(prefix="run.", suffix=".metrics.json", dir=WORK)
+        os.close(fd)
+    else:
+        met = metrics_path(log)
     if os.path.exists(met):
         os.remove(met)
     cmd = [DFG, "run", graph, "--metrics", met] + list(extra)
@@ -160,9 +168,13 @@ def run_dfg(graph, sets=(), trace=None, clock=None, workers=None, duration=None,
     if log:
         with open(log, "w") as f:
             f.write(" ".join(cmd) + "\n" + p.stdout)
-    if p.returncode != 0:
-        raise RuntimeError(f"{' '.join(cmd)} failed ({p.returncode}):\n{p.stdout[-3000:]}")
-    return Run(text=p.stdout, wall=wall, metrics=parse_metrics(met))
+    try:
+        if p.returncode != 0:
+            raise RuntimeError(f"{' '.join(cmd)} failed ({p.returncode}):\n{p.stdout[-3000:]}")
+        return Run(text=p.stdout, wall=wall, metrics=parse_metrics(met))
+    finally:
+        if temporary and os.path.exists(met):
+            os.remove(met)
 
 
 def add_jobs_argument(ap):

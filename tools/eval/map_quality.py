@@ -26,7 +26,8 @@ import names  # noqa: E402
 
 OBSTACLES = [("textured pylon", names.TEXTURED_PYLON), ("person", names.PERSON),
              ("weakly textured pylon", names.WEAK_PYLON)]
-VARIANTS = [("thesis", "five_point"), ("imu", "none"), ("anchored", "imu_anchored")]
+# (name, five_point refinement); "dense" is the depth-filter pipeline (no five-point stage)
+VARIANTS = [("thesis", "five_point"), ("imu", "none"), ("anchored", "imu_anchored"), ("dense", None)]
 FIELDS = ["truth_occupied", "recalled", "recalled_tolerant", "map_occupied", "truly_free",
           "truly_free_tolerant", "unobserved"]
 
@@ -72,10 +73,12 @@ def evaluate(a, pool):
                                       for vname, refinement in VARIANTS for s in a.seeds]
     path = lambda scene, vname, s: common.work(f"mq_{os.path.basename(scene)}_{vname}_{s}.csv")  # noqa: E731
     for label, scene, vname, refinement, s in flights:
-        pool.submit((scene, vname, s), names.MAP_QUALITY,
-                    sets=[names.param(names.SOURCE, "scene", scene), names.param(names.SOURCE, "seed", s),
-                          names.param(names.FIVE_POINT, "refinement", refinement),
-                          names.param(names.QUALITY, "file", path(scene, vname, s))])
+        sets = [names.param(names.SOURCE, "scene", scene), names.param(names.SOURCE, "seed", s),
+                names.param(names.QUALITY, "file", path(scene, vname, s))]
+        if refinement is not None:
+            sets.append(names.param(names.FIVE_POINT, "refinement", refinement))
+        pool.submit((scene, vname, s), names.MAP_QUALITY if refinement is not None else names.MAP_QUALITY_DENSE,
+                    sets=sets)
     res = {}
     if a.plot_only:
         res = json.load(open(os.path.join(common.TABLES, "map_quality.json")))

@@ -13,6 +13,7 @@ ASSISTED = "graphs/eval_assisted.yaml"  # experiment 5
 LOCALIZATION = "graphs/eval_localization.yaml"  # experiment 6, simulator
 EUROC = "graphs/vision_euroc.yaml"  # experiment 6, EuRoC excerpt
 MAP_QUALITY = "graphs/eval_map_quality.yaml"  # experiment 7
+MAP_QUALITY_DENSE = "graphs/eval_map_quality_dense.yaml"  # experiment 7, depth-filter pipeline
 SOAK = "graphs/soak.yaml"  # tools/soak
 
 # scene files

@@ -114,6 +114,31 @@ def test_run_dfg_passes_metrics_and_returns_them(tmp_path, monkeypatch):
     assert open(log).read().startswith(common.DFG + " run graphs/g.yaml")
 
 
+def test_run_dfg_without_a_log_keeps_flights_apart(tmp_path, monkeypatch):
+    # Two flights at once without a log (FlightPool --jobs 2): each reads its own metrics, and
+    # no metrics file is left behind. With one shared file name, one of them read the other's or
+    # found none (FileNotFoundError in map_quality.py --jobs 2).
+    src = write_json(tmp_path, metrics_doc(), "src.json")
+    script = tmp_path / "dfg"
+    script.write_text(f"""#!/bin/sh
+met=""
+while [ $# -gt 0 ]; do [ "$1" = --metrics ] && met="$2"; shift; done
+sleep 0.2
+cp {src} "$met"
+sleep 0.2
+exit 0
+""")
+    script.chmod(script.stat().st_mode | stat.S_IXUSR)
+    monkeypatch.setattr(common, "DFG", str(script))
+    monkeypatch.setattr(common, "WORK", str(tmp_path / "work"))
+    with common.FlightPool(2) as pool:
+        for k in range(4):
+            pool.submit(k, "graphs/g.yaml")
+        runs = [pool.result(k) for k in range(4)]
+    assert all(r.metrics.node("sink").drops == 4 for r in runs)
+    assert not [f for f in os.listdir(common.WORK) if f.endswith(".metrics.json")]
+
+
 def test_run_dfg_raises_on_failure(tmp_path, monkeypatch):
     fake_dfg(tmp_path, monkeypatch, rc=3)
     with pytest.raises(RuntimeError, match=r"failed \(3\)"):
