@@ -116,6 +116,17 @@ class TestClient {
   std::vector<std::vector<std::uint8_t>> binaries_;
 };
 
+/// Polls `done` for up to 2 s (the server's thread applies a client's request after it arrives);
+/// true once it holds.
+template <class F>
+bool eventually(F done) {
+  for (int k = 0; k < 200; ++k) {
+    if (done()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return done();
+}
+
 ServerOptions any_port() {
   ServerOptions o;
   o.port = 0;
@@ -144,8 +155,7 @@ TEST(ViewServer, AdvertisesSubscribesAndSends) {
   EXPECT_FALSE(server.wants(a));
 
   client.send(R"({"op":"subscribe","subscriptions":[{"id":11,"channelId":1}]})");
-  for (int k = 0; k < 200 && !server.wants(b); ++k)
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  eventually([&] { return server.wants(b); });
   ASSERT_TRUE(server.wants(b));
   EXPECT_FALSE(server.wants(a));  // only what is subscribed costs anything
   server.write(b, 5, 5, ros2::float64(2.5));
@@ -156,8 +166,7 @@ TEST(ViewServer, AdvertisesSubscribesAndSends) {
   EXPECT_EQ(got[0].size(), 13u + 12u);
 
   client.send(R"({"op":"unsubscribe","subscriptionIds":[11]})");
-  for (int k = 0; k < 200 && server.wants(b); ++k)
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  eventually([&] { return !server.wants(b); });
   EXPECT_FALSE(server.wants(b));
   EXPECT_EQ(server.stats().sent, 1u);
 }
@@ -196,8 +205,7 @@ TEST(ViewServer, BadRequestsGetAnErrorStatusAndHarmNothing) {
   json st = bad.text("status", before);
   EXPECT_NE(st["message"].get<std::string>().find("already subscribed"), std::string::npos);
 
-  for (int k = 0; k < 200 && server.stats().bad_requests < 5; ++k)
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  eventually([&] { return server.stats().bad_requests >= 5; });
   EXPECT_EQ(server.stats().bad_requests, 5u);
   server.write(ch, 1, 1, ros2::float64(1));
   EXPECT_EQ(good.binaries(1).size(), 1u);  // the other client is served as before
@@ -217,8 +225,7 @@ TEST(ViewServer, AnOversizedMessageClosesThatClientOnly) {
   good.send(R"({"op":"subscribe","subscriptions":[{"id":1,"channelId":0}]})");
   big.send(std::string(128 << 10, ' '));
   EXPECT_TRUE(big.closed());
-  for (int k = 0; k < 200 && !server.wants(ch); ++k)
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  eventually([&] { return server.wants(ch); });
   server.write(ch, 1, 1, ros2::float64(1));
   EXPECT_EQ(good.binaries(1).size(), 1u);
 }
@@ -241,8 +248,7 @@ TEST(ViewServer, AClientThatNeverReadsLosesMessagesAndNeverBlocksTheWriter) {
   TestClient slow(server.port());
   ASSERT_TRUE(slow.wait_open());
   slow.send(R"({"op":"subscribe","subscriptions":[{"id":1,"channelId":0}]})");
-  for (int k = 0; k < 200 && !server.wants(ch); ++k)
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  eventually([&] { return server.wants(ch); });
   slow.pause_reading();
   std::this_thread::sleep_for(std::chrono::milliseconds(50));
   const std::vector<std::uint8_t> big(200 << 10, 7);
