@@ -78,6 +78,11 @@ struct ExecutorCore {
   // callback it is in; what is still queued then is counted at the end (InputSet::discard_left).
   std::atomic<bool> workers_stop{false};
   std::vector<std::thread> workers;
+  // Set by the monitor once the sources are done (or the drain began): only then does it wait
+  // for idleness, and only then does a worker that goes idle wake it. Before, it polls every
+  // 20 ms; a wake-up per callback would put a futex call and a third thread on the critical
+  // path of every hop (measured: one hop 8.1 us with it, test/bench/messaging_bench.cpp).
+  std::atomic<bool> watching_idle{false};
   // live: timer thread
   struct TimerEntry {
     Nanos due_steady;

@@ -58,8 +58,8 @@ void ExecutorCore::worker_loop(int tid) {
         ready.push_back(n);
       }
       ready_cv.notify_one();
-    } else {
-      state_cv.notify_all();  // the monitor may be waiting for idleness
+    } else if (watching_idle.load()) {
+      state_cv.notify_all();  // the monitor is waiting for idleness
     }
   }
 }
@@ -129,7 +129,11 @@ void ExecutorCore::run_live(RunResult& result) {
         break;
       }
       lock.unlock();
-      bool done = sources_done() && idle();
+      // watching_idle before idle(): a worker that goes idle after idle() looked at its node
+      // sees the flag and wakes the monitor (both seq_cst; the node's mutex orders the rest).
+      bool sources = sources_done();
+      if (sources) watching_idle = true;
+      bool done = sources && idle();
       lock.lock();
       if (done) {
         if (stop_reason.empty()) stop_reason = "sources finished";
@@ -140,6 +144,7 @@ void ExecutorCore::run_live(RunResult& result) {
   }
   // Drain: no new timer events; let queued messages be processed, within the drain timeout.
   draining = true;
+  watching_idle = true;
   stop_all_timers();
   auto drain_end = SteadyClock::now() + std::chrono::duration_cast<SteadyClock::duration>(
                                             std::chrono::duration<double>(options.drain_timeout));
