@@ -51,7 +51,8 @@ struct NodeRunner::Impl final : Context {
   std::map<std::string, std::function<MessagePtr(const Message&)>, std::less<>> answers;
   std::map<std::string, std::size_t, std::less<>> call_counts;
   std::map<std::string, std::int64_t, std::less<>> counters;
-  std::vector<detail::DeadlineWatch> deadlines;  // per input
+  std::map<std::string, std::vector<Nanos>, std::less<>> observed;  // every value, in order
+  std::vector<detail::DeadlineWatch> deadlines;                     // per input
 
   // --- Context
   const std::string& node_id() const override { return id; }
@@ -76,6 +77,9 @@ struct NodeRunner::Impl final : Context {
   bool finished() const override { return is_finished; }
   void count(std::string_view counter, std::int64_t n) override {
     counters[std::string(counter)] += n;
+  }
+  void observe(std::string_view name, Nanos value) override {
+    observed[std::string(name)].push_back(value);
   }
   bool input_late(std::string_view port) override {
     int i = index_of(contract.inputs(), port);
@@ -342,6 +346,11 @@ CallResult<Message> NodeRunner::call_erased(std::string_view service, std::strin
   }
   impl_->current_trigger.clear();
   return r;
+}
+
+std::vector<Nanos> NodeRunner::observed(std::string_view name) const {
+  auto it = impl_->observed.find(name);
+  return it == impl_->observed.end() ? std::vector<Nanos>{} : it->second;
 }
 
 std::int64_t NodeRunner::counter(std::string_view name) const {

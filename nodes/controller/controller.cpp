@@ -214,6 +214,11 @@ void Controller::on_tick(Context& ctx) {
 
 void Controller::emit(Context& ctx, ControlOutput out) {
   out.cmd.stamp = ctx.now();
+  // How long the drone waited for what it saw: from the capture of the newest image in the map
+  // to the first command decided on that map (on the run's clock: the wall clock in live runs,
+  // where the camera stamps its frames on it too).
+  if (auto capture = map_.take_new_capture())
+    ctx.observe("capture_to_command", out.cmd.stamp - *capture);
   ctx.publish("cmd", out.cmd);
   report(ctx, out.state);
 }

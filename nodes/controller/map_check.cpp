@@ -104,6 +104,10 @@ CheckResult MapCheck::check(Context& ctx, double alpha, double beta) {
   if (!is_rate(rep.hit_rate) || (s_.unknown_is_unsafe && !is_rate(rep.unknown_rate)))
     return fail("bad_reply", fmt::format("reply has an invalid rate (hit {}, unknown {})",
                                          rep.hit_rate, rep.unknown_rate));
+  if (!rep.map_empty && rep.map_stamp > newest_capture_) {
+    newest_capture_ = rep.map_stamp;
+    new_capture_ = rep.map_stamp;
+  }
   r.hit_rate = rep.hit_rate;
   r.unknown_rate = rep.unknown_rate;
   r.median_distance = rep.median_distance;

@@ -62,13 +62,24 @@ class MapCheck {
 
   const QuerySettings& settings() const { return s_; }
 
+  /// The capture stamp of the newest image in the map, once: after the first valid reply whose
+  /// map holds a newer cloud than any reply before (the stamp of a cloud is its image's), then
+  /// nothing until a newer one. The controller measures from it to the command that used it.
+  std::optional<Nanos> take_new_capture() {
+    auto c = new_capture_;
+    new_capture_.reset();
+    return c;
+  }
+
  private:
   CheckResult judge_corridor(CheckResult r, const msg::MapQueryResult& rep,
                              const std::string& dir) const;
 
   QuerySettings s_;
   std::optional<Nanos> empty_since_;  ///< set while the map has only been seen empty
-  bool emptied_ = false;  ///< the empty map is expected (start-up, reset): max_empty applies
+  bool emptied_ = false;      ///< the empty map is expected (start-up, reset): max_empty applies
+  Nanos newest_capture_ = 0;  ///< the newest map_stamp a reply had
+  std::optional<Nanos> new_capture_;  ///< newer than any before, not yet taken
 };
 
 }  // namespace dfg::controller

@@ -235,6 +235,9 @@ void Map::integrate(Context& ctx, const msg::PointCloud& cloud, const msg::Pose*
   cropped_ = true;
   tree_->insert_cloud(points, origins, max_range_, method_);
   ++clouds_;
+  // The pipeline's share of the drone's wait (the controller's capture_to_command is the rest):
+  // from the capture of the cloud's image to its insertion, for a cloud newer than the map.
+  if (cloud.stamp > map_stamp_) ctx.observe("capture_to_map", ctx.now() - cloud.stamp);
   map_stamp_ = std::max(map_stamp_, cloud.stamp);
   publish(ctx, map_stamp_);
 }

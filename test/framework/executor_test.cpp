@@ -102,6 +102,16 @@ class BusyTicker final : public dfg::Node {
   int ticks_ = 0;
 };
 
+// Observes the value of each Scalar it gets, in ms, as a duration: Context::observe.
+class Observer final : public dfg::Node {
+ public:
+  static void declare(dfg::Contract& c) { c.input<dfg::msg::Scalar>("in").default_queue(1000); }
+  explicit Observer(const dfg::Params&) {}
+  void process(dfg::Context& ctx) override {
+    ctx.observe("value_ms", dfg::from_millis(ctx.input<dfg::msg::Scalar>("in")->value));
+  }
+};
+
 const dfg::Catalog& catalog() {
   static const dfg::Catalog c = [] {
     dfg::Catalog cat = dfg::test::test_catalog();
@@ -109,6 +119,7 @@ const dfg::Catalog& catalog() {
     cat.add(DFG_TYPE(OverlapProbe, "overlap_probe"), "test");
     cat.add(DFG_TYPE(Poker, "poker"), "test");
     cat.add(DFG_TYPE(BusyTicker, "busy_ticker"), "test");
+    cat.add(DFG_TYPE(Observer, "observer"), "test");
     return cat;
   }();
   return c;
@@ -655,4 +666,40 @@ nodes:
   EXPECT_NE(log.str().find("still queued when the run ended (drain timeout)"), std::string::npos)
       << log.str();
   EXPECT_NE(dfg::format_metrics_json(r, {}).find("\"left_at_stop\""), std::string::npos);
+}
+
+// A node's own distributions (Context::observe): count, quantiles and max in the metrics, the
+// table `dfg run` prints and the JSON of --metrics; a node that observed nothing has none.
+TEST(Executor, ObservedDurationsAreInTheMetricsTableAndJson) {
+  auto g = graph(R"(graph: t
+nodes:
+  c: {type: counter, params: {count: 100, rate_hz: 1000, start: 1}}
+  o: {type: observer, inputs: {in: c/out}}
+)");
+  std::ostringstream log;
+  auto r = run_logged(g, log);
+  ASSERT_TRUE(r.ok) << r.error;
+  const auto& m = metrics_of(r, "o");
+  ASSERT_EQ(m.observed.count("value_ms"), 1u);
+  const auto& v = m.observed.at("value_ms");
+  EXPECT_EQ(v.count, 100);
+  // the counter sends 1..100 (ms here); quantiles are bucket lower edges (~3 %)
+  EXPECT_NEAR(dfg::to_seconds(v.p50), 0.050, 0.050 * 0.04);
+  EXPECT_NEAR(dfg::to_seconds(v.p99), 0.099, 0.099 * 0.04);
+  EXPECT_EQ(v.max, dfg::from_millis(100));
+  EXPECT_TRUE(metrics_of(r, "c").observed.empty());
+  const std::string table = dfg::format_metrics(r.metrics);
+  EXPECT_NE(table.find("value_ms"), std::string::npos) << table;
+  EXPECT_NE(table.find("n 100"), std::string::npos) << table;
+  auto j = nlohmann::json::parse(dfg::format_metrics_json(r, {}));
+  bool found = false;
+  for (const auto& n : j["nodes"])
+    if (n["id"] == "o") {
+      found = true;
+      EXPECT_EQ(n["observed"]["value_ms"]["count"], 100);
+      EXPECT_EQ(n["observed"]["value_ms"]["max_ns"], dfg::from_millis(100));
+    } else {
+      EXPECT_TRUE(n["observed"].empty()) << n.dump();
+    }
+  EXPECT_TRUE(found);
 }

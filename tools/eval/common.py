@@ -85,6 +85,7 @@ class NodeMetrics:
     counters: dict
     inputs: list  # per input: port, received, dropped, unmatched, left_at_stop, max_queued, depth, policy
     outputs: list  # per output: port, published
+    observed: dict = dataclasses.field(default_factory=dict)  # Context::observe: name -> count, p50_ns, ..., max_ns
 
 
 @dataclasses.dataclass
@@ -117,7 +118,8 @@ def parse_metrics(path):
                 published=sum(int(p["published"]) for p in outs),
                 drops=sum(int(p["dropped"]) + int(p["unmatched"]) + int(p["left_at_stop"]) for p in ins),
                 errors=int(n["errors"]), callbacks=int(n["callbacks"]),
-                counters={k: int(v) for k, v in n["counters"].items()}, inputs=ins, outputs=outs)
+                counters={k: int(v) for k, v in n["counters"].items()}, inputs=ins, outputs=outs,
+                observed={k: {q: int(x) for q, x in v.items()} for k, v in n.get("observed", {}).items()})
         return Metrics(ok=bool(d["ok"]), error=d["error"], stop_reason=d["stop_reason"],
                        wall_seconds=float(d["wall_seconds"]), end_time_ns=int(d["end_time_ns"]),
                        nodes=nodes)

@@ -8,6 +8,9 @@ file).
 
 # graph files
 THESIS = "graphs/thesis.yaml"  # experiments 1, 2, 4: the thesis' pipeline, autonomous flight
+MAIN = "graphs/collision_avoidance.yaml"  # the main job's flight (tools/eval/latency.py)
+MAIN_DENSE = "graphs/dense.yaml"  # the main job's flight with the depth-filter pipeline
+ASSISTED_DENSE = "graphs/eval_assisted_dense.yaml"  # experiment 5, depth-filter pipeline
 RESPONSE = "graphs/eval_response.yaml"  # experiment 3
 ASSISTED = "graphs/eval_assisted.yaml"  # experiment 5
 LOCALIZATION = "graphs/eval_localization.yaml"  # experiment 6, simulator

@@ -96,6 +96,11 @@ class Context {
   /// Adds n to a named counter of this node (e.g. "dropped_nan"); printed with the metrics.
   virtual void count(std::string_view counter, std::int64_t n = 1) = 0;
 
+  /// Adds a duration this node measured (e.g. a latency: "capture_to_command") to a named
+  /// distribution of this node; its count, p50, p90, p99 and max are printed with the metrics
+  /// and written by `dfg run --metrics` ("observed"). Fixed memory however long a run lasts.
+  virtual void observe(std::string_view name, Nanos value) = 0;
+
   /// This node's logger (messages carry the node id).
   virtual spdlog::logger& log() = 0;
 

@@ -73,12 +73,19 @@ struct PortMetrics {
   std::int64_t published = 0;  ///< outputs
 };
 
+/// A distribution a node recorded with Context::observe.
+struct ObservedMetrics {
+  std::int64_t count = 0;
+  Nanos p50 = 0, p90 = 0, p99 = 0, max = 0;
+};
+
 struct NodeMetrics {
   std::string id, type;
   std::vector<PortMetrics> inputs, outputs;
   std::int64_t callbacks = 0, errors = 0;
   Nanos p50 = 0, p90 = 0, p99 = 0, max = 0, total = 0;  ///< callback durations (wall time)
   std::map<std::string, std::int64_t> counters;         ///< Context::count
+  std::map<std::string, ObservedMetrics> observed;      ///< Context::observe
 };
 
 struct RunResult {
@@ -97,7 +104,8 @@ std::string format_metrics(const std::vector<NodeMetrics>& metrics);
 /// wall_seconds, end_time_ns), `labels` as extra string members (graph, host, ...) and `nodes`,
 /// one object per node (id, type, callbacks, errors, time_ns {p50, p90, p99, max, total},
 /// inputs [{port, received, dropped, unmatched, max_queued, depth, policy}], outputs [{port,
-/// published}], counters {name: value}). `dfg run --metrics FILE` writes it.
+/// published}], counters {name: value}, observed {name: {count, p50_ns, p90_ns, p99_ns,
+/// max_ns}}). `dfg run --metrics FILE` writes it.
 std::string format_metrics_json(const RunResult& result,
                                 const std::map<std::string, std::string>& labels = {});
 

@@ -122,6 +122,8 @@ class NodeRunner {
   /// declares it (Contract::counter); any other name throws std::invalid_argument naming the
   /// counters there are, so a misspelt name fails the test instead of reading 0.
   std::int64_t counter(std::string_view name) const;
+  /// Every value the node gave Context::observe under `name`, in order (empty: none yet).
+  std::vector<Nanos> observed(std::string_view name) const;
   bool finished() const;
   const Contract& contract() const;
   Node& node();

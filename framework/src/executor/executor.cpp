@@ -526,6 +526,8 @@ NodeMetrics ExecutorCore::node_metrics(NodeRt& n) {
   m.max = n.hist.max();
   m.total = n.hist.total();
   for (const auto& [k, v] : n.counters) m.counters[k] = v;
+  for (const auto& [k, h] : n.observed)
+    m.observed[k] = {h.count(), h.quantile(0.5), h.quantile(0.9), h.quantile(0.99), h.max()};
   if (const std::int64_t o = n.timer_overruns.load()) m.counters["timer_overrun"] += o;
   if (const std::int64_t w = n.watchdog_expired.load()) m.counters["watchdog_expired"] += w;
   return m;

@@ -57,6 +57,13 @@ std::string format_metrics(const std::vector<NodeMetrics>& metrics) {
       std::snprintf(line, sizeof line, "  %-40s %lld\n", k.c_str(), static_cast<long long>(v));
       os << line;
     }
+    for (const auto& [k, o] : m.observed) {
+      std::snprintf(line, sizeof line, "  %-40s n %lld  p50 %s  p90 %s  p99 %s  max %s\n",
+                    k.c_str(), static_cast<long long>(o.count), fmt_duration(o.p50).c_str(),
+                    fmt_duration(o.p90).c_str(), fmt_duration(o.p99).c_str(),
+                    fmt_duration(o.max).c_str());
+      os << line;
+    }
   }
   return os.str();
 }
@@ -93,6 +100,13 @@ std::string format_metrics_json(const RunResult& result,
     for (const auto& p : m.outputs) outs.push_back({{"port", p.port}, {"published", p.published}});
     auto& counters = n["counters"] = nlohmann::ordered_json::object();
     for (const auto& [k, v] : m.counters) counters[k] = v;
+    auto& observed = n["observed"] = nlohmann::ordered_json::object();
+    for (const auto& [k, o] : m.observed)
+      observed[k] = {{"count", o.count},
+                     {"p50_ns", o.p50},
+                     {"p90_ns", o.p90},
+                     {"p99_ns", o.p99},
+                     {"max_ns", o.max}};
     nodes.push_back(std::move(n));
   }
   // Invalid UTF-8 in a node's error text is replaced, never thrown

@@ -77,6 +77,12 @@ void NodeContext::count(std::string_view counter, std::int64_t k) {
     it->second += k;
 }
 
+void NodeContext::observe(std::string_view name, Nanos value) {
+  auto it = n_.observed.find(name);
+  if (it == n_.observed.end()) it = n_.observed.emplace(std::string(name), Histogram{}).first;
+  it->second.add(value);
+}
+
 spdlog::logger& NodeContext::log() { return *n_.logger; }
 
 MessagePtr NodeContext::input_erased(std::string_view port, std::string_view t) const {

@@ -26,6 +26,7 @@ class NodeContext final : public Context {
   bool finished() const override;
   bool input_late(std::string_view port) override;
   void count(std::string_view counter, std::int64_t k) override;
+  void observe(std::string_view name, Nanos value) override;
   spdlog::logger& log() override;
 
  protected:

@@ -87,6 +87,7 @@ struct NodeRt {
   detail::Histogram hist;
   std::int64_t errors = 0;
   std::map<std::string, std::int64_t, std::less<>> counters;
+  std::map<std::string, detail::Histogram, std::less<>> observed;  // Context::observe
   // Raised by the timer thread, which does not hold the strand (only `mu`): kept out of
   // `counters` (a race ThreadSanitizer found between a timer overrun and the node's own count()),
   // merged into them as "timer_overrun" by collect_metrics().

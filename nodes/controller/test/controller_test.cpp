@@ -45,6 +45,7 @@ struct Reply {
   bool empty = false;
   double unknown_rate = 0;
   bool wrong_stamp = false;
+  std::optional<double> capture_s;  ///< the newest cloud's stamp (s); unset: query - map_age
   // corridor mode
   int cells = 0, occupied = 0, observations = 0;
   double nearest = 0;
@@ -97,7 +98,8 @@ struct ScriptedMap {
           m.median_distance = s.hit_rate > 0 ? 1.5 : 0.0;
           m.map_empty = s.empty;
           m.map_stamp = s.empty ? 0 : q.stamp - from_seconds(s.map_age_s);
-          m.map_age = s.empty ? q.stamp : from_seconds(s.map_age_s);
+          if (s.capture_s && !s.empty) m.map_stamp = from_seconds(*s.capture_s);
+          m.map_age = s.empty ? q.stamp : q.stamp - m.map_stamp;
           m.cells = s.cells;
           m.occupied = s.occupied;
           m.nearest_observations = s.observations;
@@ -867,6 +869,35 @@ TEST(Assisted, EveryJudgedReplyIsPublishedOnCheckWithItsMapAge) {
   EXPECT_TRUE(cmd_at(cmds, 3).hover);
   EXPECT_EQ(cmd_at(cmds, 3).stamp, checks[1]->query_stamp);
   EXPECT_EQ(cmd_at(cmds, 4).vx, 0.5);
+}
+
+// capture_to_command: from the newest cloud's stamp in the map (its image's capture) to the
+// first command decided on it, once per new capture; a map that did not change, an empty map, a
+// reply that belongs to another query and an older stamp add nothing.
+TEST(Assisted, CaptureToCommandIsObservedOncePerNewCapture) {
+  auto r = assisted({{"assisted_baseline", false}});
+  ScriptedMap map;
+  auto captured = [](double s) {
+    Reply x = free_();
+    x.capture_s = s;
+    return x;
+  };
+  Reply empty = free_();
+  empty.empty = true;
+  Reply wrong = captured(0.35);
+  wrong.wrong_stamp = true;
+  map.script = {captured(0.05), captured(0.05), captured(0.22), empty,
+                wrong,          captured(0.2),  captured(0.58)};
+  map.attach(r);
+  for (int k = 1; k <= 7; ++k) {
+    r.push("operator_cmd", velocity(tick(k - 1) + 2, 0.5, 0, 0));
+    r.advance_to(tick(k));
+  }
+  ASSERT_EQ(map.queries.size(), 7u);
+  EXPECT_EQ(r.observed("capture_to_command"),
+            (std::vector<Nanos>{tick(1) - from_seconds(0.05), tick(3) - from_seconds(0.22),
+                                tick(7) - from_seconds(0.58)}));
+  EXPECT_TRUE(r.observed("no_such_distribution").empty());
 }
 
 TEST(Assisted, UnexploredDirectionHoversWithoutLatching) {

@@ -334,6 +334,23 @@ TEST(Map, ResetClearsAndPublishesAnEmptyMap) {
   EXPECT_EQ(r.last<OccupancyMap>("map")->occupied_cells, 400);
 }
 
+// capture_to_map: from a cloud's stamp (its image's capture) to its insertion, on the node's
+// clock, once for each cloud newer than the map; an older cloud is inserted but adds nothing.
+TEST(Map, CaptureToMapIsObservedForEachNewerCloud) {
+  auto r = mapper();
+  r.advance_to(dfg::from_millis(130));
+  r.push("cloud", wall_z(2.0, dfg::from_millis(100)));
+  r.step();
+  r.push("cloud", wall_z(2.0, dfg::from_millis(50)));  // older: late from another path
+  r.step();
+  r.advance_to(dfg::from_millis(200));
+  r.push("cloud", wall_z(2.0, dfg::from_millis(180)));
+  r.step();
+  EXPECT_EQ(r.last<OccupancyMap>("map")->clouds, 3u);
+  EXPECT_EQ(r.observed("capture_to_map"),
+            (std::vector<dfg::Nanos>{dfg::from_millis(30), dfg::from_millis(20)}));
+}
+
 TEST(Map, SavesBinaryOnRequestAndAtShutdown) {
   const std::string bt = temp_path("stop.bt");
   {

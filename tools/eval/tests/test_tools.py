@@ -10,6 +10,7 @@ import assisted
 import autonomous
 import common
 import drift
+import latency
 import localization
 import mcap_writer as w
 import names
@@ -195,6 +196,38 @@ def test_throughput_rows_and_table(tmp_path):
     assert "| key images processed by SIFT / s | ~2 | >6 | **4.0** | **4.0** |" in table
     assert f"| drops (node: count) | - | - | {names.SIFT} 10 | {names.SIFT} 10 |" in table
     assert "| simulator timer overruns (frames late) | - | - | 7 | 7 |" in table
+
+
+def test_latency_reads_the_observed_distributions(tmp_path):
+    def run(path, to_map, to_command):
+        node = lambda i, observed: {  # noqa: E731
+            "id": i, "type": i, "callbacks": 1, "errors": 0, "time_ns": {}, "counters": {},
+            "inputs": [], "outputs": [], "observed": observed}
+        dist = lambda n, p50, p99: {"count": n, "p50_ns": p50, "p90_ns": p50, "p99_ns": p99,  # noqa: E731
+                                    "max_ns": p99}
+        doc = {"ok": True, "error": "", "stop_reason": "duration reached", "wall_seconds": 60.0,
+               "end_time_ns": 0, "nodes": [node(names.MAP, {"capture_to_map": dist(*to_map)}),
+                                           node(names.CONTROLLER, {"capture_to_command": dist(*to_command)}),
+                                           node(names.SOURCE, {})]}
+        path.write_text(json.dumps(doc))
+        return common.Run(text="", wall=60.0, metrics=common.parse_metrics(str(path)))
+    runs = [run(tmp_path / "a.json", (40, 40e6, 66e6), (15, 790e6, 1074e6)),
+            run(tmp_path / "b.json", (50, 41e6, 70e6), (17, 990e6, 1090e6))]
+    row = latency.summarise(runs)
+    assert row["capture_to_map"]["count"] == 90 and row["capture_to_command"]["count"] == 32
+    assert row["capture_to_command"]["p99_ns"] == [1074e6, 1090e6]
+    args = type("A", (), dict(runs=2, duration=60.0, assisted_duration=30.0))
+    table = latency.table(args, [row] * len(latency.CONFIGS))
+    assert "| main job | thesis chain | autonomous | 90 | 40-41 / 66-70 | 32 | 790-990 / **1074-1090** / 1074-1090 |" in table
+    # a run whose node observed nothing says so, naming the node and what it has
+    with pytest.raises(KeyError, match="observed no 'capture_to_command'"):
+        latency.observed(runs[0].metrics, names.SOURCE, "capture_to_command")
+    # metrics from before Context::observe have no "observed": an empty one, not an error
+    old = json.loads((tmp_path / "a.json").read_text())
+    for n in old["nodes"]:
+        del n["observed"]
+    (tmp_path / "old.json").write_text(json.dumps(old))
+    assert common.parse_metrics(str(tmp_path / "old.json")).node(names.MAP).observed == {}
 
 
 def test_soak_slope_and_monitor(tmp_path):
