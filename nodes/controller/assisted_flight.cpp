@@ -30,6 +30,16 @@ void AssistedFlight::reset() {
   latest_.reset();
 }
 
+// The operator's command as the drone gets it: with the baseline motion, without its own stamp.
+msg::VelocityCommand AssistedFlight::forward(const msg::VelocityCommand& c) {
+  msg::VelocityCommand out = c;
+  out.stamp = 0;
+  out.seq = 0;
+  out.action = msg::VelocityCommand::Action::kNone;
+  out.vz += baseline_.next();
+  return out;
+}
+
 ControlOutput AssistedFlight::tick(Context& ctx, MapCheck& map) {
   ControlOutput out;
   if (hold_) {
@@ -71,7 +81,10 @@ ControlOutput AssistedFlight::tick(Context& ctx, MapCheck& map) {
     return out;
   }
 
-  const CheckResult r = map.check(ctx, alpha_of(*c), beta_of(*c));
+  const bool by_distance = s_.stop == StopRule::kDistance;
+  const double d_stop = s_.stop_distance(speed);
+  // one cannot stop for what one does not look at: the check reaches the stopping distance
+  const CheckResult r = map.check(ctx, alpha_of(*c), beta_of(*c), by_distance ? d_stop : 0.0);
   if (r.verdict == Verdict::kFailsafe) {
     out.cmd = hover_command();
     out.state = {"hover_failsafe", Level::kWarning, r.cause, r.reason, r.hit_rate};
@@ -84,19 +97,29 @@ ControlOutput AssistedFlight::tick(Context& ctx, MapCheck& map) {
     out.state = {"hover_unknown", Level::kWarning, r.cause, r.reason, r.hit_rate};
     return out;
   }
+  if (!r.safe() && by_distance && r.distance > d_stop) {
+    // seen, but farther than the drone needs to stop: fly on, checked again next tick
+    ctx.count("approaching");
+    out.cmd = forward(*c);
+    out.state = {"approach", Level::kWarning, r.cause,
+                 fmt::format("{}: stopping at {:.2f} m (at {:.2f} m/s)", r.reason, d_stop, speed),
+                 r.hit_rate};
+    return out;
+  }
   if (!r.safe()) {
     ctx.count("alerts");
-    hold_ = StateReport{"hold_obstacle", Level::kAlert, r.cause,
-                        r.reason + ": hovering until reset", r.hit_rate};
+    hold_ = StateReport{
+        "hold_obstacle", Level::kAlert, r.cause,
+        by_distance ? fmt::format("{}: within the stopping distance {:.2f} m at {:.2f} m/s: "
+                                  "hovering until reset",
+                                  r.reason, d_stop, speed)
+                    : r.reason + ": hovering until reset",
+        r.hit_rate};
     out.cmd = hover_command();
     out.state = *hold_;
     return out;
   }
-  out.cmd = *c;
-  out.cmd.stamp = 0;
-  out.cmd.seq = 0;
-  out.cmd.action = msg::VelocityCommand::Action::kNone;
-  out.cmd.vz += baseline_.next();
+  out.cmd = forward(*c);
   out.state = {"pass", Level::kInfo, "", r.reason, r.hit_rate};
   return out;
 }

@@ -4,7 +4,9 @@
 // command, checks it with a map query in its direction of motion (alpha = atan2(vy, vx),
 // beta = atan2(vz, |(vx, vy)|)) and
 //   safe   -> forwards it, with the automatic baseline motion added to vz when enabled;
-//   unsafe (obstacle) -> hover, alert, and keep hovering (the hold) until reset();
+//   unsafe (obstacle) -> hover, alert, and keep hovering (the hold) until reset(); with the
+//                        `distance` stop rule only once the obstacle is within the stopping
+//                        distance (speed, latency, braking), and flies on until then;
 //   unsafe (only unexplored, unknown_is_unsafe) -> hover for this tick, warning, not latched;
 //   no usable answer (fail-safe) -> hover for this tick and say why; not latched.
 // No fresh operator command (none yet, older than operator_timeout, or slower than
@@ -18,9 +20,26 @@
 
 namespace dfg::controller {
 
+/// When an obstacle in the commanded direction stops the drone.
+enum class StopRule {
+  kFirstHit,  ///< the thesis: at the first check that finds one within d_crit
+  kDistance,  ///< once it is within the stopping distance (AssistedSettings::stop_distance)
+};
+
 struct AssistedSettings {
   double min_speed = 0.05;                     ///< m/s, slower commands are "no motion"
   Nanos operator_timeout = from_seconds(0.5);  ///< 0: an operator command never expires
+  StopRule stop = StopRule::kFirstHit;
+  double standoff = 1.2;      ///< m, where the drone is to come to rest, camera to obstacle
+  double stop_latency = 0.2;  ///< s, from a check to the command's effect, plus one period
+  double velocity_tau = 0.4;  ///< s, the drone's velocity lag: braking from v covers v * tau
+
+  /// How far ahead (m) an obstacle at `speed` (m/s) must be stopped for: the standoff, what the
+  /// drone flies until the hover command acts, and what it flies braking (a first-order
+  /// velocity lag from v to 0 covers v * tau).
+  double stop_distance(double speed) const {
+    return standoff + speed * (stop_latency + velocity_tau);
+  }
 };
 
 class AssistedFlight {
@@ -45,6 +64,8 @@ class AssistedFlight {
   static double beta_of(const msg::VelocityCommand& c);
 
  private:
+  msg::VelocityCommand forward(const msg::VelocityCommand& c);
+
   AssistedSettings s_;
   BaselineMotion baseline_;
   struct Received {

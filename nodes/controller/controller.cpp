@@ -136,13 +136,31 @@ void Controller::declare(Contract& c) {
       .range(0.0, 600.0);
   c.param<double>("min_speed", 0.05, "assisted: commands slower than this are no motion (m/s)")
       .range(0.0, 10.0);
+  c.param<std::string>(
+       "stop", "first_hit",
+       "assisted: first_hit (the thesis: at the first check that finds an obstacle "
+       "within d_crit) or distance (once it is within the stopping distance "
+       "stop_standoff + v * (stop_latency_s + velocity_tau_s), flying on until then)")
+      .one_of({"first_hit", "distance"});
+  c.param<double>("stop_standoff", 1.2,
+                  "assisted, stop: distance: where the drone is to come to rest (m, camera to "
+                  "obstacle)")
+      .range(0.0, 50.0);
+  c.param<double>("stop_latency_s", 0.2,
+                  "assisted, stop: distance: from a check to the command's effect plus one "
+                  "control period (s)")
+      .range(0.0, 10.0);
+  c.param<double>("velocity_tau_s", 0.4,
+                  "assisted, stop: distance: the drone's velocity lag (s); braking from v covers "
+                  "v * tau")
+      .range(0.0, 10.0);
   // The counters it raises with ctx.count (the README explains them): declared, so that a
   // test may read one that was not raised (yet) as 0, and a misspelt one fails.
   for (const char* name :
-       {"alerts", "dropped_nan", "dropped_nan_pose", "dropped_out_of_order", "failsafe_bad_reply",
-        "failsafe_map_age", "failsafe_map_empty", "failsafe_map_lost", "failsafe_pose_late",
-        "failsafe_timeout", "failsafe_unavailable", "forwarded_actions", "ignored_operator_cmd",
-        "queries", "resets"})
+       {"alerts", "approaching", "dropped_nan", "dropped_nan_pose", "dropped_out_of_order",
+        "failsafe_bad_reply", "failsafe_map_age", "failsafe_map_empty", "failsafe_map_lost",
+        "failsafe_pose_late", "failsafe_timeout", "failsafe_unavailable", "forwarded_actions",
+        "ignored_operator_cmd", "queries", "resets"})
     c.counter(name);
 }
 
@@ -173,6 +191,10 @@ Controller::Controller(const Params& p)
     AssistedSettings s;
     s.min_speed = p.get<double>("min_speed");
     s.operator_timeout = from_seconds(p.get<double>("operator_timeout_s"));
+    s.stop = p.get<std::string>("stop") == "distance" ? StopRule::kDistance : StopRule::kFirstHit;
+    s.standoff = p.get<double>("stop_standoff");
+    s.stop_latency = p.get<double>("stop_latency_s");
+    s.velocity_tau = p.get<double>("velocity_tau_s");
     const bool with_baseline = p.get<bool>("assisted_baseline");
     assisted_.emplace(s, BaselineMotion(with_baseline ? amplitude : 0.0, vb, period_));
   }

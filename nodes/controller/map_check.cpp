@@ -1,5 +1,6 @@
 #include "map_check.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -19,12 +20,12 @@ CheckResult failsafe(CheckResult r, std::string cause, std::string reason) {
 bool is_rate(double v) { return std::isfinite(v) && v >= 0.0 && v <= 1.0; }
 }  // namespace
 
-msg::MapQuery MapCheck::request(Nanos stamp, double alpha, double beta) const {
+msg::MapQuery MapCheck::request(Nanos stamp, double alpha, double beta, double range) const {
   msg::MapQuery q;
   q.stamp = stamp;
   q.alpha = alpha;
   q.beta = beta;
-  q.d_crit = s_.d_crit;
+  q.d_crit = std::max(s_.d_crit, range);
   q.width = s_.width;
   q.height = s_.height;
   q.unknown_is_unsafe = s_.unknown_is_unsafe;
@@ -35,7 +36,7 @@ msg::MapQuery MapCheck::request(Nanos stamp, double alpha, double beta) const {
 
 // Corridor mode: one occupied cell the map is sure enough of blocks the direction.
 CheckResult MapCheck::judge_corridor(CheckResult r, const msg::MapQueryResult& rep,
-                                     const std::string& dir) const {
+                                     const std::string& dir, double reach) const {
   if (rep.cells <= 0) {
     r.verdict = Verdict::kUnsafe;
     r.cause = "not_evaluated";
@@ -65,11 +66,11 @@ CheckResult MapCheck::judge_corridor(CheckResult r, const msg::MapQueryResult& r
   r.verdict = Verdict::kSafe;
   r.reason = fmt::format(
       "free towards {}: corridor of {:.2f} m radius clear to {:.2f} m ({} cells, unknown {:.2f})",
-      dir, s_.radius, s_.d_crit, rep.cells, rep.unknown_rate);
+      dir, s_.radius, reach, rep.cells, rep.unknown_rate);
   return r;
 }
 
-CheckResult MapCheck::check(Context& ctx, double alpha, double beta) {
+CheckResult MapCheck::check(Context& ctx, double alpha, double beta, double range) {
   const Nanos now = ctx.now();
   CheckResult r;
   r.alpha = alpha;
@@ -77,7 +78,7 @@ CheckResult MapCheck::check(Context& ctx, double alpha, double beta) {
   const std::string dir =
       fmt::format("alpha {:.0f} deg, beta {:.0f} deg", alpha * kRadToDeg, beta * kRadToDeg);
   ctx.count("queries");
-  auto res = ctx.call<msg::MapQueryResult>("map", request(now, alpha, beta), s_.timeout);
+  auto res = ctx.call<msg::MapQueryResult>("map", request(now, alpha, beta, range), s_.timeout);
   auto fail = [&](const char* cause, std::string reason) {
     ctx.count(std::string("failsafe_") + cause);
     return failsafe(r, cause, std::move(reason));
@@ -111,6 +112,8 @@ CheckResult MapCheck::check(Context& ctx, double alpha, double beta) {
   r.hit_rate = rep.hit_rate;
   r.unknown_rate = rep.unknown_rate;
   r.median_distance = rep.median_distance;
+  r.distance =
+      s_.mode == msg::MapQuery::Mode::kCorridor ? rep.nearest_distance : rep.median_distance;
 
   if (rep.map_empty) {
     if (!emptied_)
@@ -130,7 +133,8 @@ CheckResult MapCheck::check(Context& ctx, double alpha, double beta) {
                                          to_seconds(rep.map_age), to_seconds(s_.max_map_age)));
   }
 
-  if (s_.mode == msg::MapQuery::Mode::kCorridor) return judge_corridor(r, rep, dir);
+  if (s_.mode == msg::MapQuery::Mode::kCorridor)
+    return judge_corridor(r, rep, dir, std::max(s_.d_crit, range));
   if (rep.hit_rate >= s_.hr_max) {
     r.verdict = Verdict::kUnsafe;
     r.cause = "obstacle";

@@ -33,6 +33,9 @@ struct CheckResult {
   Verdict verdict = Verdict::kFailsafe;
   double alpha = 0, beta = 0;  ///< rad, the direction that was checked
   double hit_rate = 0, unknown_rate = 0, median_distance = 0;
+  /// m, how far ahead the obstacle is: the corridor's nearest occupied cell, the rectangle's
+  /// median hit distance (0 when nothing was hit)
+  double distance = 0;
   std::string
       cause;  ///< short code: "" when safe, "obstacle", "unknown", "timeout", "map_age", ...
   std::string reason;  ///< human-readable, names the numbers
@@ -55,10 +58,11 @@ class MapCheck {
 
   /// Queries the map in direction (alpha, beta) [rad] and judges the reply. Counts "queries"
   /// and, on a fail-safe, "failsafe_<cause>"; publishes every reply on the output "check".
-  CheckResult check(Context& ctx, double alpha, double beta);
+  /// `range` (m): how far to look, when more than d_crit (a stopping distance longer than it).
+  CheckResult check(Context& ctx, double alpha, double beta, double range = 0);
 
   /// The request check() sends (exposed for the README and tests).
-  msg::MapQuery request(Nanos stamp, double alpha, double beta) const;
+  msg::MapQuery request(Nanos stamp, double alpha, double beta, double range = 0) const;
 
   const QuerySettings& settings() const { return s_; }
 
@@ -72,8 +76,8 @@ class MapCheck {
   }
 
  private:
-  CheckResult judge_corridor(CheckResult r, const msg::MapQueryResult& rep,
-                             const std::string& dir) const;
+  CheckResult judge_corridor(CheckResult r, const msg::MapQueryResult& rep, const std::string& dir,
+                             double reach) const;
 
   QuerySettings s_;
   std::optional<Nanos> empty_since_;  ///< set while the map has only been seen empty

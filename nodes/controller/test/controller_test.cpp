@@ -46,6 +46,7 @@ struct Reply {
   double unknown_rate = 0;
   bool wrong_stamp = false;
   std::optional<double> capture_s;  ///< the newest cloud's stamp (s); unset: query - map_age
+  std::optional<double> distance;   ///< median hit distance (m); unset: 1.5 when anything is hit
   // corridor mode
   int cells = 0, occupied = 0, observations = 0;
   double nearest = 0;
@@ -95,7 +96,7 @@ struct ScriptedMap {
           m.unknown_rate = s.unknown_rate;
           m.rays = 50;
           m.hits = static_cast<int>(std::lround(50 * s.hit_rate));
-          m.median_distance = s.hit_rate > 0 ? 1.5 : 0.0;
+          m.median_distance = s.distance ? *s.distance : s.hit_rate > 0 ? 1.5 : 0.0;
           m.map_empty = s.empty;
           m.map_stamp = s.empty ? 0 : q.stamp - from_seconds(s.map_age_s);
           if (s.capture_s && !s.empty) m.map_stamp = from_seconds(*s.capture_s);
@@ -898,6 +899,70 @@ TEST(Assisted, CaptureToCommandIsObservedOncePerNewCapture) {
             (std::vector<Nanos>{tick(1) - from_seconds(0.05), tick(3) - from_seconds(0.22),
                                 tick(7) - from_seconds(0.58)}));
   EXPECT_TRUE(r.observed("no_such_distribution").empty());
+}
+
+// stop: distance. At 0.5 m/s the stopping distance is 1.2 + 0.5 * (0.2 + 0.4) = 1.5 m: an
+// obstacle seen farther is approached (the command passes, state "approach", counted), one
+// within it holds as first_hit would; the hold stays.
+TEST(Assisted, DistanceRuleApproachesUntilTheStoppingDistanceThenHolds) {
+  auto r = assisted({{"assisted_baseline", false}, {"stop", "distance"}});
+  ScriptedMap map;
+  auto at = [](double d) {
+    Reply x = blocked();
+    x.distance = d;
+    return x;
+  };
+  map.script = {at(2.4), at(1.9), at(1.55), at(1.45), at(3.0)};
+  map.attach(r);
+  for (int k = 1; k <= 5; ++k) {
+    r.push("operator_cmd", velocity(tick(k - 1) + 2, 0.5, 0, 0));
+    r.advance_to(tick(k));
+  }
+  auto cmds = r.outputs<VelocityCommand>("cmd");
+  ASSERT_EQ(cmds.size(), 5u);
+  for (int k = 1; k <= 3; ++k) EXPECT_EQ(cmd_at(cmds, k).vx, 0.5) << "tick " << k;
+  EXPECT_TRUE(cmd_at(cmds, 4).hover);
+  EXPECT_TRUE(cmd_at(cmds, 5).hover) << "the hold stays, whatever the map says";
+  EXPECT_EQ(map.queries.size(), 4u) << "no query while holding";
+  EXPECT_EQ(r.counter("approaching"), 3);
+  EXPECT_EQ(r.counter("alerts"), 1);
+  auto states = state_names(r);
+  ASSERT_FALSE(states.empty());
+  EXPECT_EQ(states.front(), "approach");
+  EXPECT_EQ(states.back(), "hold_obstacle");
+  const auto& hold = *r.last<ControllerState>("state");
+  EXPECT_NE(hold.reason.find("median distance 1.45 m"), std::string::npos) << hold.reason;
+  EXPECT_NE(hold.reason.find("stopping distance 1.50 m"), std::string::npos) << hold.reason;
+  // first_hit (the thesis, the default) holds at the first of them
+  auto t = assisted({{"assisted_baseline", false}});
+  ScriptedMap tm;
+  tm.script = {at(2.4)};
+  tm.attach(t);
+  t.push("operator_cmd", velocity(1, 0.5, 0, 0));
+  t.advance_to(tick(1));
+  EXPECT_TRUE(t.last<VelocityCommand>("cmd")->hover);
+  EXPECT_EQ(t.counter("approaching"), 0);
+}
+
+// The check reaches the stopping distance when it is longer than d_crit (fast commands), and
+// the corridor's nearest occupied cell is the distance it judges.
+TEST(Assisted, DistanceRuleLooksAsFarAsItNeedsToStop) {
+  auto r = assisted({{"assisted_baseline", false}, {"stop", "distance"}, {"check", "corridor"}});
+  ScriptedMap map;
+  Reply far_cell = corridor_reply(1, 3);
+  far_cell.nearest = 2.2;
+  map.script = {far_cell, far_cell};
+  map.attach(r);
+  r.push("operator_cmd", velocity(1, 0.5, 0, 0));
+  r.advance_to(tick(1));
+  r.push("operator_cmd", velocity(tick(1) + 1, 2.0, 0, 0));
+  r.advance_to(tick(2));
+  ASSERT_EQ(map.queries.size(), 2u);
+  EXPECT_DOUBLE_EQ(map.queries[0].d_crit, 2.0) << "1.5 m stopping distance: d_crit";
+  EXPECT_DOUBLE_EQ(map.queries[1].d_crit, 1.2 + 2.0 * 0.6) << "2 m/s: 2.4 m";
+  auto cmds = r.outputs<VelocityCommand>("cmd");
+  EXPECT_EQ(cmd_at(cmds, 1).vx, 0.5) << "2.2 m > 1.5 m: approach";
+  EXPECT_TRUE(cmd_at(cmds, 2).hover) << "2.2 m < 2.4 m at 2 m/s: stop";
 }
 
 TEST(Assisted, UnexploredDirectionHoversWithoutLatching) {
