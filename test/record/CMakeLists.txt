@@ -34,3 +34,14 @@ if(DFG_BUILD_BENCHMARKS)
   set_target_properties(bench_record PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
   dfg_set_warnings(bench_record)
 endif()
+
+# The Python reader (tools/eval/omgidl.py, mcap_lite.py) against the C++ codecs: every message
+# type written as `dfg record` writes it, read back by the IDL alone (every byte accounted for,
+# re-encoded byte for byte), and the values of the sample writer's messages.
+add_executable(record_every_type_writer every_type_writer.cpp)
+target_link_libraries(record_every_type_writer PRIVATE dfg::record)
+dfg_set_warnings(record_every_type_writer)
+add_test(NAME record_python_idl COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_idl_test.py
+         $<TARGET_FILE:record_every_type_writer> $<TARGET_FILE:record_sample_writer>
+         ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/python_idl)
+set_tests_properties(record_python_idl PROPERTIES LABELS "record;unit" TIMEOUT 120)

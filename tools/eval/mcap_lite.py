@@ -1,106 +1,43 @@
-"""Reads the few message types the evaluation needs from a dfg MCAP recording.
+"""Reads dfg MCAP recordings: every message decoded by the IDL of its schema.
 
 Chunks may be uncompressed (`dfg run --record FILE --compression none`) or zstd-compressed (the
 default), decompressed with Debian's python3-zstandard; each chunk's CRC is checked.  Not the
 `mcap` Python package: Debian 12 does not ship it, and this reader needs only a few record types.
-The payloads are XCDR1 little endian, laid out as in schemas/*.idl (dfg's codecs write exactly
-those structures).  A file that is not a complete MCAP recording raises ValueError naming it.
+The payloads are XCDR1 little endian, laid out as the IDL says (omgidl.py reads them by it): the
+schema text the recording carries (dfg embeds schemas/*.idl, includes inlined), or, for a
+schema record without text, the repository's schemas/ folder.  A file that is not a complete
+MCAP recording raises ValueError naming it.
+
+messages() gives each message as omgidl decodes it, with dfg's conventions made flat for the
+evaluation tools: the Header's stamp (in seconds) and seq at the top, a Transform's R and t at
+the top (Pose), and x, y, z structs (Point3f, Vec3) as tuples.
 """
+import os
 import struct
 import zlib
 
-class Cdr:
-    """Sequential XCDR1 reader; alignment is relative to the byte after the 4-byte header."""
+import omgidl
 
-    def __init__(self, data):
-        if data[:2] not in (b"\x00\x01",):
-            raise ValueError("not little-endian CDR (encapsulation %r)" % data[:4])
-        self.b = memoryview(data)[4:]
-        self.o = 0
+SCHEMAS = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "schemas")
 
-    def _align(self, n):
-        self.o += (-self.o) % n
 
-    def _get(self, fmt, size):
-        self._align(size)
-        v = struct.unpack_from("<" + fmt, self.b, self.o)[0]
-        self.o += size
+def flat(v):
+    """dfg's conventions made flat (see the module's text), recursively."""
+    if isinstance(v, list):
+        return [flat(x) for x in v]
+    if not isinstance(v, dict):
         return v
-
-    def i64(self): return self._get("q", 8)
-    def u64(self): return self._get("Q", 8)
-    def u32(self): return self._get("I", 4)
-    def i32(self): return self._get("i", 4)
-    def f64(self): return self._get("d", 8)
-    def f32(self): return self._get("f", 4)
-
-    def bool(self):
-        v = self.b[self.o] != 0
-        self.o += 1
-        return v
-
-    def string(self):
-        n = self.u32()
-        s = bytes(self.b[self.o:self.o + n - 1]).decode()
-        self.o += n
-        return s
-
-    def f32s(self, n):
-        self._align(4)
-        v = struct.unpack_from("<%df" % n, self.b, self.o)
-        self.o += 4 * n
-        return v
-
-    def f64s(self, n):
-        self._align(8)
-        v = struct.unpack_from("<%dd" % n, self.b, self.o)
-        self.o += 8 * n
-        return v
-
-
-def header(c):
-    return {"stamp": c.i64() * 1e-9, "seq": c.u64()}
-
-
-def pose(c):
-    m = header(c)
-    m["R"] = c.f64s(9)
-    m["t"] = c.f64s(3)
-    c.bool()
-    c.f64s(36)
-    m["frame_id"] = c.string()
-    return m
-
-
-def point_cloud(c):
-    m = header(c)
-    n = c.u32()
-    xyz = c.f32s(3 * n)
-    m["points"] = [xyz[3 * i:3 * i + 3] for i in range(n)]
-    n = c.u32()
-    o = c.f64s(3 * n)
-    m["origins"] = [o[3 * i:3 * i + 3] for i in range(n)]
-    m["frame_id"] = c.string()
-    return m
-
-
-def scalar(c):
-    m = header(c)
-    m["value"] = c.f64()
-    return m
-
-
-def relative_pose(c):
-    """The pair's poses and the refinement flag (the matches are not decoded)."""
-    m = header(c)
-    m["first"], m["second"], m["second_prior"] = pose(c), pose(c), pose(c)
-    m["refined"] = c.bool()
-    m["inliers"] = c.i32()
-    return m
-
-
-DECODERS = {"dfg::msg::RelativePose": relative_pose, "dfg::msg::Pose": pose, "dfg::msg::PointCloud": point_cloud,
-            "dfg::msg::Scalar": scalar}
+    if v.keys() == {"x", "y", "z"}:
+        return (v["x"], v["y"], v["z"])
+    out = {}
+    for k, x in v.items():
+        if k == "header" and isinstance(x, dict) and x.keys() == {"stamp", "seq"}:
+            out["stamp"], out["seq"] = x["stamp"] * 1e-9, x["seq"]
+        elif k == "T" and isinstance(x, dict) and x.keys() == {"R", "t"}:
+            out["R"], out["t"] = x["R"], x["t"]
+        else:
+            out[k] = flat(x)
+    return out
 
 
 MAGIC = b"\x89MCAP0\r\n"
@@ -149,8 +86,9 @@ def _chunk_records(buf, a, b, where):
     return data, 0, len(data)
 
 
-def raw_messages(path):
-    """Yields (topic, schema name, log time ns, CDR payload bytes) of every message in file order."""
+def _walk(path):
+    """Yields ("schema", name, encoding, text) and ("message", topic, schema name, log time ns,
+    payload) in file order."""
     with open(path, "rb") as f:
         buf = f.read()
     if buf[:8] != MAGIC or buf[-8:] != MAGIC or len(buf) < 16:
@@ -161,8 +99,11 @@ def raw_messages(path):
         for op, a, b in _records(buf, start, end, path):
             if op == OP_SCHEMA:  # id u16, name, encoding, data
                 (sid,) = struct.unpack_from("<H", buf, a)
-                name, _ = _str(buf, a + 2)
+                name, o = _str(buf, a + 2)
+                encoding, o = _str(buf, o)
+                (n,) = struct.unpack_from("<I", buf, o)
                 schemas[sid] = name
+                yield "schema", name, encoding, bytes(buf[o + 4:o + 4 + n]).decode()
             elif op == OP_CHANNEL:  # id u16, schema id u16, topic, encoding, metadata
                 cid, sid = struct.unpack_from("<HH", buf, a)
                 topic, _ = _str(buf, a + 4)
@@ -172,7 +113,7 @@ def raw_messages(path):
                 if cid not in channels:
                     raise ValueError(f"{path}: message at byte {a - 9} on unknown channel {cid}")
                 topic, schema = channels[cid]
-                yield topic, schema, log_time, bytes(buf[a + 22:b])
+                yield "message", topic, schema, log_time, bytes(buf[a + 22:b])
             elif op == OP_CHUNK:
                 yield from walk(*_chunk_records(buf, a, b, path))
 
@@ -182,14 +123,43 @@ def raw_messages(path):
         raise ValueError(f"{path}: malformed record ({e})") from None
 
 
-def messages(path, topics=None):
-    """Yields (topic, log_time_s, decoded message) for the channels of `topics` (None: all with a
-    decoder) in file order."""
-    for topic, schema, log_time, data in raw_messages(path):
-        dec = DECODERS.get(schema)
-        if dec and (topics is None or topic in topics):
-            try:
-                m = dec(Cdr(data))
-            except (struct.error, UnicodeDecodeError) as e:
-                raise ValueError(f"{path}: a {schema} message on {topic} is malformed ({e})") from None
-            yield topic, log_time * 1e-9, m
+def raw_messages(path):
+    """Yields (topic, schema name, log time ns, CDR payload bytes) of every message in file order."""
+    for r in _walk(path):
+        if r[0] == "message":
+            yield r[1:]
+
+
+def schema_texts(path):
+    """{schema name: (encoding, text)} of a recording ("" text: the writer gave none)."""
+    return {r[1]: (r[2], r[3]) for r in _walk(path) if r[0] == "schema"}
+
+
+def messages(path, topics=None, schemas_dir=SCHEMAS):
+    """Yields (topic, log_time_s, decoded message, made flat) for the channels of `topics` (None:
+    all) in file order.  A message whose schema neither the file nor `schemas_dir` defines is
+    left out; one whose bytes disagree with its IDL raises ValueError naming the file."""
+    by_text, repo = {}, None
+    for r in _walk(path):
+        if r[0] == "schema":
+            _, name, encoding, text = r
+            if encoding == "omgidl" and text:
+                try:
+                    by_text[name] = omgidl.parse(text, f"{path}: schema {name}")
+                except omgidl.IdlError as e:
+                    raise ValueError(str(e)) from None
+            continue
+        _, topic, schema, log_time, data = r
+        if topics is not None and topic not in topics:
+            continue
+        idl = by_text.get(schema)
+        if idl is None:
+            repo = repo or omgidl.load(schemas_dir)
+            idl = repo
+        if schema not in idl.structs:
+            continue
+        try:
+            m = idl.decode(schema, data)
+        except ValueError as e:
+            raise ValueError(f"{path}: a {schema} message on {topic} is malformed ({e})") from None
+        yield topic, log_time * 1e-9, flat(m)

@@ -73,7 +73,7 @@ def test_localization_analyse_on_a_recording(tmp_path):
     w.pose(c, 0, 0, *truth[0])
     w.pose(c, s, 1, rot_z(12), (0.0, 0.2, 0.0))  # refined: 2 deg off
     w.pose(c, s, 1, rot_z(10), (0.0, 0.22, 0.0))  # the IMU prior: 0.02 m off
-    c.boolean(True).put("i", 42)
+    c.boolean(True).put("i", 42).put("I", 0).put("I", 0)  # refined, inliers, no mask, no matches
     recs += w.message(3, 0, s, c.bytes())
     path = tmp_path / "loc.mcap"
     path.write_bytes(w.file(w.chunk(recs, "zstd")))
