@@ -11,7 +11,7 @@ file(READ ${_default_scene} DFG_DEFAULT_SCENE)
 configure_file(src/default_scene.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp @ONLY)
 
 dfg_add_library(NAME sim
-  SOURCES src/scene.cpp src/scene_loader.cpp src/texture.cpp src/renderer.cpp src/camera_model.cpp
+  SOURCES src/scene.cpp src/scene_loader.cpp src/texture.cpp src/texture_cache.cpp src/renderer.cpp src/camera_model.cpp
           src/dynamics.cpp src/imu_model.cpp src/altitude_sensor.cpp
           ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp
   LIBS dfg::framework dfg::geometry opencv_core

@@ -275,7 +275,7 @@ std::unique_ptr<SimBackend> SimBackend::from_params(const Params& p, const std::
   if (file.empty()) {
     scene = std::make_shared<Scene>(load_scene_text(
         default_scene_text(), "(built-in default scene: graphs/scenes/pylons.yaml)",
-        repo_root() + "/graphs/scenes", sim::SceneTextures::kBuild, {data_root(), repo_root()}));
+        repo_root() + "/graphs/scenes", sim::SceneTextures::kOnDemand, {data_root(), repo_root()}));
   } else {
     std::vector<std::string> bases;
     if (!p.get<std::string>("base_dir").empty()) bases.push_back(p.get<std::string>("base_dir"));
@@ -291,7 +291,10 @@ std::unique_ptr<SimBackend> SimBackend::from_params(const Params& p, const std::
       throw std::runtime_error("drone_source: scene file '" + file +
                                "' not found; looked at:" + list);
     }
-    scene = std::make_shared<Scene>(load_scene_file(*found, {data_root(), repo_root()}));
+    // Textures on demand: a long track's hundreds of printed posts would otherwise all be built
+    // (5.6 MB each) at start; the renderer builds those in view (libs/sim texture_cache.hpp).
+    scene = std::make_shared<Scene>(
+        load_scene_file(*found, {data_root(), repo_root()}, sim::SceneTextures::kOnDemand));
   }
 
   msg::CameraModel cam;

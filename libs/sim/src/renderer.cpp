@@ -162,6 +162,7 @@ inline float hit_capsule(const Vec3f& o, const Vec3f& d, float a, float c, int& 
 Renderer::Renderer(std::shared_ptr<const Scene> scene, const msg::CameraModel& camera,
                    RenderSettings settings)
     : scene_(std::move(scene)),
+      textures_(scene_, settings.kept_textures),
       cam_(camera),
       settings_(settings),
       w_(camera.width),
@@ -250,7 +251,8 @@ void Renderer::render(const Rigid& T_SC, double t, std::uint64_t noise_seed, msg
       f.b = static_cast<float>(s.b);
       f.c = static_cast<float>(s.c);
       f.k = s.kind == ShapeKind::kCone ? static_cast<float>((s.b - s.a) / s.c) : 0.0f;
-      f.tex = s.texture >= 0 ? sc.textures[static_cast<std::size_t>(s.texture)].get() : nullptr;
+      f.tex = nullptr;
+      f.tex_index = s.texture;
       f.tex_r = s.kind == ShapeKind::kCone ? static_cast<float>((s.a + s.b) / 2)
                                            : static_cast<float>(s.a);
       f.plane_above = f.o.z > 0;
@@ -303,6 +305,16 @@ void Renderer::render(const Rigid& T_SC, double t, std::uint64_t noise_seed, msg
     }
   }
   cand_begin_[tiles_.size()] = static_cast<int>(cand_.size());
+  // textures of the shapes in view only (a scene loaded on demand builds them now)
+  ++frame_;
+  for (std::uint16_t k : cand_) {
+    FrameShape& f = fs_[k];
+    // every pixel's footprint is at least near * pixel_angle_ (its hit is no nearer than the
+    // shape's nearest point, and oblique incidence only widens it): the finest level it reads
+    if (!f.tex && f.tex_index >= 0)
+      f.tex = textures_.get(f.tex_index, frame_, f.near * pixel_angle_);
+  }
+  textures_.trim(frame_);
 
   // --- per pixel
   const Vec3f sky_row{static_cast<float>(T_SC.R(2, 0)), static_cast<float>(T_SC.R(2, 1)),

@@ -197,7 +197,9 @@ struct Builder {
   int texture(TextureSpec s, float default_scale, float default_scale_v = 0) {
     if (s.scale <= 0) s.scale = default_scale;
     if (s.scale_v <= 0) s.scale_v = default_scale_v > 0 && s.kind != "photo" ? default_scale_v : 0;
-    if (textures == SceneTextures::kSkip) {
+    scene.texture_specs.push_back(s);
+    if (textures == SceneTextures::kSkip ||
+        (textures == SceneTextures::kOnDemand && s.kind != "photo")) {
       scene.textures.push_back(nullptr);
       return static_cast<int>(scene.textures.size()) - 1;
     }
@@ -523,13 +525,14 @@ Scene load_scene_text(const std::string& text, const std::string& origin, const 
   return scene;
 }
 
-Scene load_scene_file(const std::string& path, const std::vector<std::string>& photo_folders) {
+Scene load_scene_file(const std::string& path, const std::vector<std::string>& photo_folders,
+                      SceneTextures textures) {
   std::ifstream in(path);
   if (!in) throw SceneError(path + ": cannot read the scene file");
   std::stringstream ss;
   ss << in.rdbuf();
   return load_scene_text(ss.str(), path, std::filesystem::path(path).parent_path().string(),
-                         SceneTextures::kBuild, photo_folders);
+                         textures, photo_folders);
 }
 
 }  // namespace dfg::sim

@@ -408,8 +408,28 @@ Texture::Texture(const Canvas& c, float size_u, float size_v) : size_u_(size_u),
   }
 }
 
+void Texture::drop_levels_below(int level) {
+  level = std::min(level, static_cast<int>(levels_.size()) - 1);
+  for (int i = first_level_; i < level; ++i) {
+    auto& px = levels_[static_cast<std::size_t>(i)].rgba;
+    px.clear();
+    px.shrink_to_fit();
+  }
+  first_level_ = std::max(first_level_, level);
+}
+
+std::size_t Texture::bytes() const {
+  std::size_t n = 0;
+  for (const auto& l : levels_) n += l.rgba.size() * sizeof(std::uint32_t);
+  return n;
+}
+
 void Texture::stats(double& mean, double& stddev) const {
   const Level& L = levels_[0];
+  if (L.rgba.empty()) {
+    mean = stddev = 0;
+    return;
+  }
   double s = 0, s2 = 0;
   for (auto p : L.rgba) {
     double y = 0.299 * (p & 0xff) + 0.587 * ((p >> 8) & 0xff) + 0.114 * ((p >> 16) & 0xff);

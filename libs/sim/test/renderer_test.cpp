@@ -78,3 +78,76 @@ TEST(Renderer, NothingHitIsZeroDepthAndTheSeedOnlyChangesTheNoise) {
   for (std::size_t i = 0; i < a.data.size(); ++i) differ += a.data[i] != b.data[i];
   EXPECT_GT(differ, 0) << "a different noise seed gives different sensor noise";
 }
+
+// Textures on demand (SceneTextures::kOnDemand, TextureCache): a track of printed posts flown
+// past renders the same pixels as with every texture built at load, while only the posts in
+// view have a built texture, holding only the mip levels their distance needs; with room for one
+// texture beyond a frame's, textures dropped behind the camera are built again when seen again
+// (a flight back), and the frames are still the same.
+TEST(Renderer, TexturesOnDemandGiveTheSameFramesAndKeepOnlyThoseInView) {
+  std::string text = "drone: {position: [0, 0, 1.2]}\nobjects:\n";
+  for (int k = 0; k < 12; ++k)
+    text += "  - {name: post_" + std::to_string(k) + ", type: cylinder, position: [" +
+            std::to_string(4 + 3 * k) + ", " + (k % 2 ? "-1" : "1") +
+            ", 0], radius: 0.3, height: 2.5, texture: {kind: rich}}\n";
+  auto eager = std::make_shared<Scene>(load_scene_text(text, "posts", ""));
+  auto lazy = std::make_shared<Scene>(load_scene_text(text, "posts", "", SceneTextures::kOnDemand));
+  ASSERT_EQ(lazy->textures.size(), 12u);
+  EXPECT_TRUE(std::all_of(lazy->textures.begin(), lazy->textures.end(),
+                          [](const auto& t) { return t == nullptr; }));
+  ASSERT_EQ(lazy->texture_specs.size(), 12u);
+  RenderSettings rs{dfg::msg::Image::Encoding::kBgr8, 2.0};
+  rs.kept_textures = 1;
+  Renderer a(eager, pinhole(160, 90, 120.0), rs), b(lazy, pinhole(160, 90, 120.0), rs);
+  int frames = 0;
+  for (double x : {0.0, 9.0, 18.0, 27.0, 0.0}) {  // along the track, then back to the start
+    const Rigid T_SC{R_QC(), Vec3{x, 0, 1.2}};
+    dfg::msg::Image ia, ib;
+    a.render(T_SC, 0.0, 7, ia, nullptr);
+    b.render(T_SC, 0.0, 7, ib, nullptr);
+    ASSERT_EQ(ia.data, ib.data) << "frame at x " << x;
+    if (x == 27.0)  // the 4 posts ahead (x 28..37) and one more
+      EXPECT_LE(b.textures().kept(), 5u) << "the posts behind were dropped";
+    // a post 4 m or more ahead of this 120 px focal length needs no level finer than 32 texels
+    // per metre: far less than the full pages the eager scene holds
+    EXPECT_LT(b.textures().bytes() * 8, eager->textures.size() * eager->textures[0]->bytes())
+        << "frame at x " << x;
+    ++frames;
+  }
+  EXPECT_EQ(frames, 5);
+  EXPECT_GT(b.textures().built(), 12) << "posts seen again were built again";
+  EXPECT_EQ(a.textures().built(), 0) << "the eager scene's own textures";
+}
+
+TEST(TextureCache, BuildsOnceKeepsWhatIsInViewAndDropsTheLeastRecentlyUsed) {
+  std::string text = "objects:\n";
+  for (int k = 0; k < 4; ++k)
+    text += "  - {name: p" + std::to_string(k) + ", type: cylinder, position: [" +
+            std::to_string(4 + k) + ", 0, 0], radius: 0.3, height: 2, texture: {kind: noise}}\n";
+  auto scene = std::make_shared<Scene>(load_scene_text(text, "p", "", SceneTextures::kOnDemand));
+  TextureCache c(scene, 2);
+  const Texture* t0 = c.get(0, 1);
+  ASSERT_NE(t0, nullptr);
+  EXPECT_EQ(c.get(0, 1), t0) << "built once";
+  c.trim(1);
+  c.get(1, 2);
+  c.trim(2);
+  c.get(2, 3);
+  c.trim(3);
+  EXPECT_EQ(c.kept(), 2u) << "texture 0, unused since frame 1, dropped";
+  EXPECT_EQ(c.built(), 3);
+  // one frame that needs more than the capacity keeps them all
+  for (int k = 0; k < 4; ++k) c.get(k, 4);
+  c.trim(4);
+  EXPECT_EQ(c.kept(), 4u);
+  EXPECT_EQ(c.built(), 5);  // 0 and 3 built (again)
+  c.get(3, 5);
+  c.trim(5);
+  EXPECT_EQ(c.kept(), 2u) << "3 (in frame 5) and the most recent other one";
+  EXPECT_THROW(c.get(4, 6), std::out_of_range);
+  // a scene loaded with every texture built: the cache hands out the scene's own
+  auto built = std::make_shared<Scene>(load_scene_text(text, "p", ""));
+  TextureCache own(built, 2);
+  EXPECT_EQ(own.get(1, 1), built->textures[1].get());
+  EXPECT_EQ(own.built(), 0);
+}

@@ -14,12 +14,15 @@
 #include "dfg/msg/image.hpp"
 #include "dfg_sim/camera_model.hpp"
 #include "dfg_sim/scene.hpp"
+#include "dfg_sim/texture_cache.hpp"
 
 namespace dfg::sim {
 
 struct RenderSettings {
   msg::Image::Encoding encoding = msg::Image::Encoding::kBgr8;  ///< kGray8 or kBgr8
   double noise_std = 2.0;  ///< sensor noise, in 8-bit grey levels
+  /// On-demand textures (SceneTextures::kOnDemand) kept built beyond those in view (0: all)
+  std::size_t kept_textures = 16;
 };
 
 class Renderer {
@@ -34,6 +37,8 @@ class Renderer {
               msg::Image* depth);
 
   const CameraModel& camera() const { return cam_; }
+  /// The textures built on demand (a scene loaded with SceneTextures::kOnDemand).
+  const TextureCache& textures() const { return textures_; }
 
  private:
   struct Tile {
@@ -48,8 +53,9 @@ class Renderer {
     Vec3f o;      // camera centre in local
     Vec3f light;  // towards the light, local
     float a, b, c, k;
-    const Texture* tex;
-    float tex_r;  // radius for (angle -> metres) on cones and capsules
+    const Texture* tex;  // resolved once the shape is known to be in view (binning)
+    int tex_index;       // Scene texture index, -1: none
+    float tex_r;         // radius for (angle -> metres) on cones and capsules
     bool plane_above;
     Vec3f bound_c;  // bounding sphere centre in C (rel. to the camera centre)
     float bound_r;
@@ -58,6 +64,8 @@ class Renderer {
   };
 
   std::shared_ptr<const Scene> scene_;
+  TextureCache textures_;
+  std::uint64_t frame_ = 0;
   CameraModel cam_;
   RenderSettings settings_;
   int w_, h_;

@@ -66,7 +66,10 @@ struct Scene {
   std::string file;  ///< where it was read from ("" for text)
   std::vector<SceneObject> objects;
   std::vector<Shape> shapes;
+  /// Per texture index: the texture, or null where it is built when needed (SceneTextures::
+  /// kOnDemand: TextureCache builds it from texture_specs) or never (kSkip).
   std::vector<std::shared_ptr<const Texture>> textures;
+  std::vector<TextureSpec> texture_specs;  ///< per texture index, as resolved by the loader
   Vec3 start_position{0, 0, 1.0};
   double start_yaw = 0;                                  ///< rad, about S's z
   double duration = 0;                                   ///< s of simulated time; 0: until stopped

@@ -28,14 +28,13 @@ class SceneError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Reads and validates a scene file; throws SceneError. A relative photo texture file is looked
-/// up in the scene file's folder, then in `photo_folders`, then in the working directory.
-Scene load_scene_file(const std::string& path, const std::vector<std::string>& photo_folders = {});
-/// What load_scene_text() builds besides the checked geometry.
+/// What load_scene_text() and load_scene_file() build besides the checked geometry.
 enum class SceneTextures {
   kBuild,  ///< synthesize every texture (what rendering needs)
   kSkip,   ///< check the file only: Scene::textures holds nullptr for each texture (the
            ///< synthesis costs about 0.1 s per object; the fuzzer checks files thousands of times)
+  kOnDemand,  ///< read the photos now; leave the procedural textures to the renderer, which
+              ///< builds each when a shape using it comes into view (TextureCache)
 };
 
 /// Parses scene text; `origin` names it in error messages, `folder` (then `photo_folders`, then
@@ -43,6 +42,11 @@ enum class SceneTextures {
 Scene load_scene_text(const std::string& text, const std::string& origin, const std::string& folder,
                       SceneTextures textures = SceneTextures::kBuild,
                       const std::vector<std::string>& photo_folders = {});
+
+/// Reads and validates a scene file; throws SceneError. A relative photo texture file is looked
+/// up in the scene file's folder, then in `photo_folders`, then in the working directory.
+Scene load_scene_file(const std::string& path, const std::vector<std::string>& photo_folders = {},
+                      SceneTextures textures = SceneTextures::kBuild);
 
 /// The built-in default scene (graphs/scenes/pylons.yaml, embedded at build time).
 const char* default_scene_text();

@@ -46,13 +46,23 @@ class Texture {
   /// Colour (0..255) at surface coordinates (u, v) in metres; `footprint` is the size of a pixel
   /// on the surface in metres (chooses the mip level). Inline: the renderer calls it per pixel.
   inline __attribute__((always_inline)) Rgb sample(float u, float v, float footprint) const;
+  /// The mip level sample() reads for `footprint`; it never decreases as the footprint grows.
+  inline __attribute__((always_inline)) int level_for(float footprint) const;
+
+  /// Frees the levels finer than `level`: a shape that is far away needs none of them (the
+  /// renderer's TextureCache drops them and builds the texture again when the shape comes near).
+  /// sample() must then not be given a footprint whose level_for() is below first_level().
+  void drop_levels_below(int level);
+  int first_level() const { return first_level_; }
+  /// Bytes of texels held (the levels not dropped).
+  std::size_t bytes() const;
 
   int width() const { return levels_[0].w; }
   int height() const { return levels_[0].h; }
   float size_u() const { return size_u_; }
   float size_v() const { return size_v_; }
   /// Mean luminance and its standard deviation over the full-resolution texels (how much
-  /// detail a texture has; tests and the README use it).
+  /// detail a texture has; tests and the README use it); 0 and 0 once level 0 was dropped.
   void stats(double& mean, double& stddev) const;
 
  private:
@@ -62,6 +72,7 @@ class Texture {
     std::vector<std::uint32_t> rgba;
   };
   std::vector<Level> levels_;
+  int first_level_ = 0;
   float size_u_, size_v_;
   float texels_per_m_u_, texels_per_m_v_;
 };
@@ -93,7 +104,7 @@ inline int floor_int(float x) {
 }
 }  // namespace texture_detail
 
-inline __attribute__((always_inline)) Rgb Texture::sample(float u, float v, float footprint) const {
+inline __attribute__((always_inline)) int Texture::level_for(float footprint) const {
   // mip level: log2 of texels per pixel, rounded, from the float's exponent (no log call)
   float texels = footprint * texels_per_m_u_;
   int level = 0;
@@ -103,7 +114,11 @@ inline __attribute__((always_inline)) Rgb Texture::sample(float u, float v, floa
     level = static_cast<int>((bits >> 23) & 0xff) - 127 + ((bits & 0x7fffff) > 0x3504f3 ? 1 : 0);
     if (level >= static_cast<int>(levels_.size())) level = static_cast<int>(levels_.size()) - 1;
   }
-  const Level& L = levels_[static_cast<std::size_t>(level)];
+  return level;
+}
+
+inline __attribute__((always_inline)) Rgb Texture::sample(float u, float v, float footprint) const {
+  const Level& L = levels_[static_cast<std::size_t>(level_for(footprint))];
   const float s = u * L.texels_per_m_u - 0.5f, t = v * L.texels_per_m_v - 0.5f;
   const int xi = texture_detail::floor_int(s), yi = texture_detail::floor_int(t);
   const float ax = s - static_cast<float>(xi), ay = t - static_cast<float>(yi);
