@@ -21,6 +21,8 @@ const Texture* TextureCache::get(int index, std::uint64_t frame, float min_footp
     std::string warning;  // photos are read at load time; the procedural kinds give none
     auto t = make_texture(scene_->texture_specs[i], warning);
     if (!e.texture) ++kept_;
+    // a shape farther away may hold the old one for this frame (the same texture on two shapes)
+    if (e.texture) retired_.push_back(std::move(e.texture));
     // make_texture's result is this cache's alone: it may drop its levels
     e.texture = std::const_pointer_cast<Texture>(t);
     ++built_;
@@ -35,6 +37,7 @@ const Texture* TextureCache::get(int index, std::uint64_t frame, float min_footp
 }
 
 void TextureCache::trim(std::uint64_t frame) {
+  retired_.clear();
   while (capacity_ > 0 && kept_ > capacity_) {
     Entry* oldest = nullptr;
     for (auto& e : entries_)

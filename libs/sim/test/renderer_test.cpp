@@ -145,6 +145,16 @@ TEST(TextureCache, BuildsOnceKeepsWhatIsInViewAndDropsTheLeastRecentlyUsed) {
   c.trim(5);
   EXPECT_EQ(c.kept(), 2u) << "3 (in frame 5) and the most recent other one";
   EXPECT_THROW(c.get(4, 6), std::out_of_range);
+  // one texture on a far shape and a near one in the same frame: the near one needs finer levels,
+  // the texture is built again, and the far shape's pointer stays valid until trim()
+  const Texture* far = c.get(1, 7, 10.0f);
+  const Texture* near = c.get(1, 7, 0.0f);
+  EXPECT_NE(far, near);
+  EXPECT_EQ(near->first_level(), 0);
+  const Rgb px =
+      far->sample(0.25f, 0.5f, 10.0f);  // read after the rebuild (ASan: no use after free)
+  EXPECT_EQ(px.r, near->sample(0.25f, 0.5f, 10.0f).r);
+  c.trim(7);
   // a scene loaded with every texture built: the cache hands out the scene's own
   auto built = std::make_shared<Scene>(load_scene_text(text, "p", ""));
   TextureCache own(built, 2);

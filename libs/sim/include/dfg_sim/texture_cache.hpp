@@ -26,7 +26,8 @@ class TextureCache {
   /// holds one, else built from Scene::texture_specs (again, when the levels kept are too
   /// coarse) and kept.
   const Texture* get(int index, std::uint64_t frame, float min_footprint = 0.0f);
-  /// After a frame's get() calls: drops textures not used in `frame`, least recently used first,
+  /// After a frame's get() calls (the pointers they gave stay valid until the next trim()):
+  /// drops textures not used in `frame`, least recently used first,
   /// while more than `capacity` are kept, and in those used, the levels finer than two below the
   /// finest the frame needed (the margin saves rebuilding at every step of an approach).
   void trim(std::uint64_t frame);
@@ -44,7 +45,8 @@ class TextureCache {
   };
   std::shared_ptr<const Scene> scene_;
   std::size_t capacity_;
-  std::vector<Entry> entries_;  // per scene texture index
+  std::vector<Entry> entries_;                     // per scene texture index
+  std::vector<std::shared_ptr<Texture>> retired_;  // rebuilt during the frame, freed by trim()
   std::size_t kept_ = 0;
   std::int64_t built_ = 0;
 };
