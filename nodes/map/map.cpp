@@ -57,6 +57,11 @@ void Map::declare(Contract& c) {
                        "update), insert_point_cloud (octomap's insertPointCloud per camera centre)")
       .one_of({"grid", "batch", "insert_point_cloud"});
   c.param<bool>("publish_map", true, "publish the map after each insert");
+  c.param<std::string>("encoding", "bt",
+                       "the published map's bytes: bt (maximum-likelihood tree, 2 bits a node) "
+                       "or ot (full tree, every node's log-odds, 5 bytes a node: the query "
+                       "server then reports how sure the map is of a cell)")
+      .one_of({"bt", "ot"});
   c.param<std::string>(
       "save_path", "",
       "file (.bt: max-likelihood, .ot: with probabilities) written on 'save' and at "
@@ -82,6 +87,7 @@ Map::Map(const Params& p)
               : p.get<std::string>("insert_method") == "batch" ? InsertMethod::kBatch
                                                                : InsertMethod::kInsertPointCloud),
       publish_map_(p.get<bool>("publish_map")),
+      full_tree_(p.get<std::string>("encoding") == "ot"),
       save_path_(p.get<std::string>("save_path")) {
   const auto voi = p.get<std::vector<double>>("voi_size");
   if (voi.size() != 3)
@@ -247,7 +253,7 @@ void Map::publish(Context& ctx, Nanos stamp) {
   msg::OccupancyMap m;
   m.stamp = stamp;
   m.resolution = tree_->getResolution();
-  if (tree_->size() > 0) m.data = map_io::tree_to_bytes(*tree_);
+  if (tree_->size() > 0) m.data = map_io::tree_to_bytes(*tree_, full_tree_);
   const CellCounts counts = tree_->count_cells();
   m.occupied_cells = counts.occupied;
   m.free_cells = counts.free;

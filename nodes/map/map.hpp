@@ -34,6 +34,7 @@ class Map final : public Node {
   std::array<double, 3> voi_size_{};
   InsertMethod method_;
   bool publish_map_;
+  bool full_tree_;  // publish .ot bytes (log-odds), not .bt
   std::string save_path_;
   std::unique_ptr<LocalOcTree> tree_;
   std::optional<msg::Vec3> last_position_;

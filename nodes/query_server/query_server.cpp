@@ -53,6 +53,10 @@ void QueryServer::declare(Contract& c) {
        "camera: alpha/beta turn from the camera axes; level: from the camera's heading "
        "with W's -y as up (ignores the drone's pitch and roll)")
       .one_of({"camera", "level"});
+  c.param<double>("map_l_occ", 0.4,
+                  "the map node's l_occ: with a full-tree map (map encoding: ot) a cell's log-odds "
+                  "over it is the hits behind it (nearest_observations)")
+      .range(0.001, 10.0);
   c.param<int>("max_rays", 100000, "queries needing more rays are refused (fail-safe reply)")
       .range(1, 1e7);
   // The counters it raises with ctx.count (the README explains them): declared, so that a
@@ -67,7 +71,8 @@ QueryServer::QueryServer(const Params& p)
     : spacing_(p.get<double>("spacing")),
       frame_(p.get<std::string>("rectangle_frame") == "level" ? RectangleFrame::kLevel
                                                               : RectangleFrame::kCamera),
-      max_rays_(p.get<std::int64_t>("max_rays")) {}
+      max_rays_(p.get<std::int64_t>("max_rays")),
+      map_l_occ_(p.get<double>("map_l_occ")) {}
 
 void QueryServer::process(Context& ctx) {
   if (ctx.trigger() == "map") {
@@ -91,6 +96,9 @@ void QueryServer::load_map(Context& ctx, const msg::OccupancyMap& map) {
   } else {
     try {
       tree_ = map_io::tree_from_bytes(map.data);
+      log_odds_ = map_io::has_log_odds(map.data);
+      // a .ot file has no sensor model: the map's hit log-odds, for counting hits
+      if (log_odds_) tree_->setProbHit(1.0 / (1.0 + std::exp(-map_l_occ_)));
     } catch (const map_io::BadTreeBytes& e) {
       ctx.count("dropped_bad_map");
       ctx.log().warn("map at {:.3f} s refused: {}; the previous map stays", to_seconds(map.stamp),
@@ -141,8 +149,9 @@ msg::MapQueryResult QueryServer::check_corridor_mode(Context& ctx, const msg::Ma
     c = check_corridor(octomap::OcTree(tree_->getResolution()), look.centre, look.direction,
                        q.d_crit, q.radius, false);
   } else {
-    // the map message is a binary (maximum-likelihood) tree: how sure it is of a cell is not in it
-    c = check_corridor(*tree_, look.centre, look.direction, q.d_crit, q.radius, false);
+    // a binary (.bt, maximum-likelihood) map says nothing of how sure it is of a cell; a full
+    // tree (.ot) does
+    c = check_corridor(*tree_, look.centre, look.direction, q.d_crit, q.radius, log_odds_);
   }
   r.cells = c.cells;
   r.occupied = c.occupied;

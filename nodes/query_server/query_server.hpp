@@ -33,6 +33,8 @@ class QueryServer final : public Node {
   double spacing_;
   RectangleFrame frame_;
   std::int64_t max_rays_;
+  double map_l_occ_;
+  bool log_odds_ = false;  // the current map came as a full tree (.ot)
   std::unique_ptr<octomap::OcTree> tree_ = std::make_unique<octomap::OcTree>(0.1);
   bool have_map_ = false;
   Nanos map_stamp_ = 0;

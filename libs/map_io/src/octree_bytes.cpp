@@ -1,5 +1,6 @@
 #include "dfg_map_io/octree_bytes.hpp"
 
+#include <algorithm>
 #include <sstream>
 #include <string>
 
@@ -8,8 +9,10 @@
 namespace dfg::map_io {
 
 std::unique_ptr<octomap::OcTree> tree_from_bytes(const std::vector<std::uint8_t>& bytes) {
-  const BtCheck check = check_bt_bytes(bytes);
-  if (!check.ok) throw BadTreeBytes("not a valid OctoMap binary tree: " + check.error);
+  const BtCheck check = check_tree_bytes(bytes);
+  if (!check.ok)
+    throw BadTreeBytes(std::string("not a valid OctoMap ") +
+                       (check.log_odds ? "full tree: " : "binary tree: ") + check.error);
   auto tree = std::make_unique<octomap::OcTree>(check.resolution);
   // An empty tree has no node bytes at all, and readBinaryData() would read a root from them.
   if (check.nodes == 0) return tree;
@@ -18,6 +21,12 @@ std::unique_ptr<octomap::OcTree> tree_from_bytes(const std::vector<std::uint8_t>
   std::istringstream s(
       std::string(bytes.begin() + static_cast<std::ptrdiff_t>(check.data_offset), bytes.end()),
       std::ios::binary);
+  if (check.log_odds) {
+    tree->readData(s);
+    if (!s || tree->size() != check.nodes)
+      throw BadTreeBytes("OctoMap could not read the nodes of a checked full tree");
+    return tree;
+  }
   if (!tree->readBinaryData(s) || tree->size() != check.nodes)
     throw BadTreeBytes("OctoMap could not read the tree bits of a checked binary tree");
   return tree;
@@ -36,11 +45,31 @@ bool write_bt(const octomap::OcTree& tree, std::ostream& out) {
   return out.good();
 }
 
-std::vector<std::uint8_t> tree_to_bytes(const octomap::OcTree& tree) {
+bool write_ot(const octomap::OcTree& tree, std::ostream& out) {
+  // the header of octomap 1.9's AbstractOcTree::write (its fileHeader line, then the same lines)
+  out << "# Octomap OcTree file\n"
+      << "# (feel free to add / change comments, but leave the first line as it is!)\n#\n"
+      << "id " << tree.getTreeType() << "\n"
+      << "size " << tree.size() << "\n"
+      << "res " << tree.getResolution() << "\n"
+      << "data\n";
+  tree.writeData(out);
+  return out.good();
+}
+
+std::vector<std::uint8_t> tree_to_bytes(const octomap::OcTree& tree, bool log_odds) {
   std::ostringstream s(std::ios::binary);
-  write_bt(tree, s);
+  if (log_odds)
+    write_ot(tree, s);
+  else
+    write_bt(tree, s);
   const std::string bytes = s.str();
   return std::vector<std::uint8_t>(bytes.begin(), bytes.end());
+}
+
+bool has_log_odds(const std::vector<std::uint8_t>& bytes) {
+  static const std::string kFirst = "# Octomap OcTree file\n";
+  return bytes.size() >= kFirst.size() && std::equal(kFirst.begin(), kFirst.end(), bytes.begin());
 }
 
 }  // namespace dfg::map_io

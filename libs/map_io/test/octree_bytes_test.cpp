@@ -5,6 +5,8 @@
 
 #include <octomap/OcTree.h>
 
+#include <cstring>
+#include <limits>
 #include <random>
 #include <sstream>
 #include <string>
@@ -111,4 +113,56 @@ TEST(OctreeBytes, WritesWhatOctomapWritesWithoutItsStderrOutput) {
   EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
   EXPECT_EQ(ours.str(), octomap_out.str());
   EXPECT_EQ(std::string(bytes.begin(), bytes.end()), octomap_out.str());
+}
+
+// The full tree (.ot, tree_to_bytes(t, true)): every node's log-odds comes back exactly; the
+// bytes are what octomap's own writer gives after its header; bad ones are refused by the walk.
+TEST(OctreeBytes, AFullTreeComesBackWithItsLogOdds) {
+  const auto t = scene(0.1, 300);
+  const auto bytes = tree_to_bytes(t, true);
+  EXPECT_TRUE(dfg::map_io::has_log_odds(bytes));
+  EXPECT_FALSE(dfg::map_io::has_log_odds(tree_to_bytes(t)));
+  const auto back = tree_from_bytes(bytes);
+  ASSERT_EQ(back->size(), t.size());
+  std::size_t nodes = 0;
+  for (auto it = t.begin_tree(), end = t.end_tree(); it != end; ++it, ++nodes) {
+    // (search() takes depth 0 for the leaf level: the root is compared as the root)
+    const auto* n = it.getDepth() == 0 ? back->getRoot() : back->search(it.getKey(), it.getDepth());
+    ASSERT_NE(n, nullptr) << it.getCoordinate();
+    EXPECT_EQ(n->getLogOdds(), it->getLogOdds()) << it.getCoordinate();
+  }
+  EXPECT_EQ(nodes, t.size());
+  // octomap's writeData after the header, byte for byte
+  std::ostringstream own(std::ios::binary);
+  t.writeData(own);
+  const std::string data = own.str();
+  const std::string all(bytes.begin(), bytes.end());
+  ASSERT_GT(all.size(), data.size());
+  EXPECT_EQ(all.substr(all.size() - data.size()), data);
+  EXPECT_EQ(tree_from_bytes(tree_to_bytes(octomap::OcTree(0.05), true))->size(), 0u);
+}
+
+TEST(OctreeBytes, ABadFullTreeIsRefusedSayingWhy) {
+  const auto good = tree_to_bytes(scene(0.1, 50), true);
+  const std::size_t data = std::string(good.begin(), good.end()).find("data\n") + 5;
+  auto cut = good;
+  cut.resize(good.size() - 3);
+  EXPECT_NE(error_of(cut).find("full tree: data ends inside the tree"), std::string::npos)
+      << error_of(cut);
+  auto longer = good;
+  longer.push_back(0);
+  EXPECT_NE(error_of(longer).find("bytes left after the tree"), std::string::npos);
+  auto nan = good;
+  const float bad = std::numeric_limits<float>::quiet_NaN();
+  std::memcpy(nan.data() + data, &bad, sizeof bad);  // the root's log-odds
+  EXPECT_NE(error_of(nan).find("not finite"), std::string::npos) << error_of(nan);
+  // a chain of single children 17 levels deep: below the leaf level
+  std::string deep = "# Octomap OcTree file\nid OcTree\nsize 18\nres 0.1\ndata\n";
+  for (int d = 0; d < 18; ++d) {
+    const float v = 0.5f;
+    deep.append(reinterpret_cast<const char*>(&v), sizeof v);
+    deep.push_back(d < 17 ? '\x01' : '\x00');
+  }
+  EXPECT_NE(error_of(std::vector<std::uint8_t>(deep.begin(), deep.end())).find("leaf level"),
+            std::string::npos);
 }

@@ -379,3 +379,30 @@ TEST(QueryServer, PluginRegistersTheNodeType) {
   EXPECT_NE(t->contract.find_service("collision_check"), nullptr);
   EXPECT_TRUE(t->contract.self_check().empty());
 }
+
+// A map sent as a full tree (map node `encoding: ot`) says how sure it is of a cell: the
+// corridor's nearest occupied cell comes with its probability and the hits behind it (its
+// log-odds over the map's l_occ); the same map as a binary tree (.bt) says neither (0).
+TEST(QueryServer, AFullTreeMapTellsHowSureTheNearestCellIs) {
+  octomap::OcTree t(0.1);
+  t.setProbHit(1.0 / (1.0 + std::exp(-0.4)));  // the map node's default l_occ
+  fill(t, -1.5, 1.5, -1.0, 1.0, -0.3, 1.2, false);
+  for (int k = 0; k < 3; ++k) t.updateNode(0.05, 0.05, 1.25, true);  // 3 hits: log-odds 1.2
+  OccupancyMap full = to_msg(t, 1'000'000'000);
+  full.data = dfg::map_io::tree_to_bytes(t, true);
+  MapQuery q = query(0, 0, 2.0);
+  q.mode = MapQuery::Mode::kCorridor;
+  q.radius = 0.3;
+  auto r = server(&full, pose());
+  auto res = ask(r, q);
+  EXPECT_EQ(res.occupied, 1);
+  EXPECT_NEAR(res.nearest_distance, 1.2, 0.051);
+  EXPECT_EQ(res.nearest_observations, 3);
+  EXPECT_NEAR(res.nearest_probability, 1.0 / (1.0 + std::exp(-1.2)), 1e-6);
+  const OccupancyMap binary = to_msg(t, 1'000'000'000);
+  auto b = server(&binary, pose());
+  res = ask(b, q);
+  EXPECT_EQ(res.occupied, 1);
+  EXPECT_EQ(res.nearest_observations, 0) << "not known from a .bt";
+  EXPECT_EQ(res.nearest_probability, 0.0);
+}

@@ -1,7 +1,9 @@
 #pragma once
 // The occupancy map as bytes: the `data` of dfg.msg.OccupancyMap is an OctoMap binary tree (.bt:
-// a text header, then 2 bits per child, maximum-likelihood occupancy only). The map node writes
-// it, the query server and the map quality evaluation read it; this is the one implementation of
+// a text header, then 2 bits per child, maximum-likelihood occupancy only) or, when the map node
+// is asked for it (`encoding: ot`), a full tree (.ot: every node's log-odds, 5 bytes a node), from
+// which the query server tells how sure the map is of a cell. The map node writes them, the query
+// server, the view and the map quality evaluation read them; this is the one implementation of
 // both directions.
 #include <octomap/OcTree.h>
 
@@ -19,8 +21,8 @@ class BadTreeBytes : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Reads a tree from .bt bytes after check_bt_bytes() has walked every one of them, so that
-/// octomap never sees bad input. Throws BadTreeBytes for empty, truncated, malformed or
+/// Reads a tree from .bt or .ot bytes after check_tree_bytes() has walked every one of them, so
+/// that octomap never sees bad input. Throws BadTreeBytes for empty, truncated, malformed or
 /// over-long bytes. Prints nothing (octomap's readBinary() writes a line to stdout per tree).
 std::unique_ptr<octomap::OcTree> tree_from_bytes(const std::vector<std::uint8_t>& bytes);
 
@@ -29,7 +31,13 @@ std::unique_ptr<octomap::OcTree> tree_from_bytes(const std::vector<std::uint8_t>
 /// stderr for every tree written. Returns out.good().
 bool write_bt(const octomap::OcTree& tree, std::ostream& out);
 
-/// The bytes write_bt() writes.
-std::vector<std::uint8_t> tree_to_bytes(const octomap::OcTree& tree);
+/// The .ot form (header as octomap's AbstractOcTree::write, then OcTree::writeData).
+bool write_ot(const octomap::OcTree& tree, std::ostream& out);
+
+/// The bytes write_bt() writes, or with `log_odds` those of write_ot().
+std::vector<std::uint8_t> tree_to_bytes(const octomap::OcTree& tree, bool log_odds = false);
+
+/// Whether bytes are a full tree (.ot, with log-odds) by their first line; checks nothing else.
+bool has_log_odds(const std::vector<std::uint8_t>& bytes);
 
 }  // namespace dfg::map_io
