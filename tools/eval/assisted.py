@@ -55,15 +55,27 @@ def main():
     ap.add_argument("--set", action="append", default=[], metavar="NODE.PARAM=VALUE",
                     help="a parameter for every flight (dfg run --set), e.g. controller.check=corridor")
     ap.add_argument("--reuse", action="store_true", help="analyse the flight logs of the last run again")
+    ap.add_argument("--scenes", nargs="+", default=None, metavar="LABEL=FILE",
+                    help="fly these scenes instead of the thesis' four (scene files as the source's "
+                         "scene parameter takes them, e.g. 'lamp post=scenes/assisted_lamp_post.yaml')")
     common.add_jobs_argument(ap)
     a = ap.parse_args()
+    a.scene_list = SCENES if a.scenes is None else [parse_scene(s) for s in a.scenes]
     with common.FlightPool(a.jobs) as pool:
         run(a, pool)
 
 
+def parse_scene(arg):
+    """'label=file' -> (label, file, None): a scene of one's own has no thesis figure."""
+    label, sep, scene = arg.partition("=")
+    if not sep or not label or not scene.endswith(".yaml"):
+        raise SystemExit(f"--scenes: expected LABEL=FILE.yaml, got '{arg}'")
+    return label, scene, None
+
+
 def run(a, pool):
     stem = lambda scene, s: f"assisted{a.tag}_{os.path.basename(scene)[:-5]}_s{s}"  # noqa: E731
-    for _, scene, _ in SCENES:
+    for _, scene, _ in a.scene_list:
         for s in a.seeds:
             csv = common.work(f"{stem(scene, s)}.csv")
             if not (a.reuse and os.path.exists(csv)):
@@ -71,12 +83,12 @@ def run(a, pool):
                                                        names.param(names.SOURCE, "seed", s),
                                                        names.param(names.LOG, "file", csv)] + a.set,
                             log=common.work(f"{stem(scene, s)}.log"))
-    bar = common.Progress(len(SCENES) * len(a.seeds), f"assisted flights {a.graph}")
+    bar = common.Progress(len(a.scene_list) * len(a.seeds), f"assisted flights {a.graph}")
     summary = {}
     lines = ["| obstacle | thesis success | target | dfg success (strict: stop at <= 2.0 m) | "
              "dfg success (tolerant: <= 2.5 m) | false positives (stop farther) | misses / contacts | "
              "median clearance at the stop (true) / query's median hit distance |", "|---|---|---|---|---|---|---|---|"]
-    for label, scene, thesis in SCENES:
+    for label, scene, thesis in a.scene_list:
         strict = tol = fp = miss = 0
         cl, qds = [], []
         for s in a.seeds:
@@ -100,7 +112,9 @@ def run(a, pool):
         n = len(a.seeds)
         summary[label] = dict(n=n, strict=strict, tolerant=tol, fp=fp, miss=miss,
                               clearance=common.median(cl), hit_distance=common.median(qds))
-        lines.append(f"| {label} | {thesis}% | {TARGET[label]}% | {100 * strict / n:.0f}% ({strict}/{n}) | "
+        thesis_cell = "-" if thesis is None else f"{thesis}%"
+        target_cell = f"{TARGET[label]}%" if label in TARGET else "-"
+        lines.append(f"| {label} | {thesis_cell} | {target_cell} | {100 * strict / n:.0f}% ({strict}/{n}) | "
                      f"{100 * tol / n:.0f}% ({tol}/{n}) | {fp} | {miss} | "
                      f"{common.median(cl):.2f} m / {common.median(qds):.2f} m |")
     table = "\n".join(lines)

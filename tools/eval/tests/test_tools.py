@@ -150,6 +150,18 @@ def test_assisted_analyse(tmp_path):
     assert assisted.analyse(flight_csv(tmp_path, ["1.0,clearance,2.0,0,,,,,"])) == (None, None, False, None)
 
 
+def test_assisted_scenes_of_ones_own():
+    assert assisted.parse_scene("lamp post=scenes/assisted_lamp_post.yaml") == (
+        "lamp post", "scenes/assisted_lamp_post.yaml", None)
+    for bad in ("scenes/x.yaml", "=scenes/x.yaml", "x=", "x=scenes/x.txt"):
+        with pytest.raises(SystemExit, match="LABEL=FILE"):
+            assisted.parse_scene(bad)
+    for label, scene, _ in assisted.SCENES:  # the thesis' four exist where the source finds them
+        assert os.path.exists(os.path.join(common.REPO, "graphs", scene)), scene
+    for scene in ("scenes/assisted_lamp_post.yaml", "scenes/assisted_fence.yaml"):
+        assert os.path.exists(os.path.join(common.REPO, "graphs", scene)), scene
+
+
 def test_autonomous_flight_summary():
     text = ("[info] [log] flight: 60.0 s, 1 collision(s) (first: 'pylon 2'), smallest clearance -0.05 m, "
             "path 6.41 m, final position W (0.10, -0.20, 3.00) (x right, y down, z forward), "

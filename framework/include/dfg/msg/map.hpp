@@ -19,8 +19,9 @@ struct OccupancyMap : Message {
 
   double resolution = 0.1;  ///< m, edge of a leaf cell
   /// The bytes of an OctoMap binary tree file (.bt: text header, then the maximum-likelihood
-  /// tree, 2 bits per child: free / occupied / inner / unknown). Writing them to a file gives a
-  /// map octovis can open. Empty means an empty map.
+  /// tree, 2 bits per child: free / occupied / inner / unknown), or, when the map node is asked
+  /// for it (`encoding: ot`), of a full tree file (.ot: every node's log-odds). Writing them to a
+  /// file gives a map octovis can open. Empty means an empty map.
   std::vector<std::uint8_t> data;
   std::int64_t occupied_cells = 0;  ///< occupied leaf cells at `resolution` (pruned nodes expanded)
   std::int64_t free_cells = 0;      ///< free leaf cells at `resolution`
