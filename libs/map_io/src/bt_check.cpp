@@ -64,6 +64,21 @@ std::size_t parse_header(std::string_view all, std::string_view first, const cha
 constexpr std::string_view kBtFirstLine = "# Octomap OcTree binary file";
 constexpr std::string_view kOtFirstLine = "# Octomap OcTree file";
 
+// The checks after a walk: the data ended with the last node, which was the header's last.
+BtCheck finish(BtCheck c, bool at_end, std::uint64_t nodes, long long size) {
+  if (!at_end) {
+    c.error = "bytes left after the tree";
+    return c;
+  }
+  if (nodes != static_cast<std::uint64_t>(size)) {
+    c.error = "node count differs from the header's size";
+    return c;
+  }
+  c.nodes = nodes;
+  c.ok = true;
+  return c;
+}
+
 }  // namespace
 
 BtCheck check_bt_bytes(const std::vector<std::uint8_t>& bytes) {
@@ -121,17 +136,7 @@ BtCheck check_bt_bytes(const std::vector<std::uint8_t>& bytes) {
       if (inner > 0) stack.push_back({depth + 1, inner});
     }
   }
-  if (pos != all.size()) {
-    c.error = "bytes left after the tree";
-    return c;
-  }
-  if (nodes != static_cast<std::uint64_t>(size)) {
-    c.error = "node count differs from the header's size";
-    return c;
-  }
-  c.nodes = nodes;
-  c.ok = true;
-  return c;
+  return finish(c, pos == all.size(), nodes, size);
 }
 
 }  // namespace dfg::map_io
@@ -192,17 +197,7 @@ BtCheck check_ot_bytes(const std::vector<std::uint8_t>& bytes) {
       }
     }
   }
-  if (pos != all.size()) {
-    c.error = "bytes left after the tree";
-    return c;
-  }
-  if (nodes != static_cast<std::uint64_t>(size)) {
-    c.error = "node count differs from the header's size";
-    return c;
-  }
-  c.nodes = nodes;
-  c.ok = true;
-  return c;
+  return finish(c, pos == all.size(), nodes, size);
 }
 
 BtCheck check_tree_bytes(const std::vector<std::uint8_t>& bytes) {

@@ -32,27 +32,27 @@ std::unique_ptr<octomap::OcTree> tree_from_bytes(const std::vector<std::uint8_t>
   return tree;
 }
 
-bool write_bt(const octomap::OcTree& tree, std::ostream& out) {
-  // the header of octomap 1.9's AbstractOccupancyOcTree::writeBinaryConst, line for line (its
-  // first line is the protected AbstractOccupancyOcTree::binaryFileHeader)
-  out << "# Octomap OcTree binary file\n"
+namespace {
+// The header octomap 1.9 writes before either form, line for line, after the form's first line
+// (AbstractOccupancyOcTree::binaryFileHeader for .bt, AbstractOcTree::fileHeader for .ot).
+void write_header(const octomap::OcTree& tree, const char* first_line, std::ostream& out) {
+  out << first_line << "\n"
       << "# (feel free to add / change comments, but leave the first line as it is!)\n#\n"
       << "id " << tree.getTreeType() << "\n"
       << "size " << tree.size() << "\n"
       << "res " << tree.getResolution() << "\n"
       << "data\n";
+}
+}  // namespace
+
+bool write_bt(const octomap::OcTree& tree, std::ostream& out) {
+  write_header(tree, "# Octomap OcTree binary file", out);  // as writeBinaryConst
   tree.writeBinaryData(out);
   return out.good();
 }
 
 bool write_ot(const octomap::OcTree& tree, std::ostream& out) {
-  // the header of octomap 1.9's AbstractOcTree::write (its fileHeader line, then the same lines)
-  out << "# Octomap OcTree file\n"
-      << "# (feel free to add / change comments, but leave the first line as it is!)\n#\n"
-      << "id " << tree.getTreeType() << "\n"
-      << "size " << tree.size() << "\n"
-      << "res " << tree.getResolution() << "\n"
-      << "data\n";
+  write_header(tree, "# Octomap OcTree file", out);  // as AbstractOcTree::write
   tree.writeData(out);
   return out.good();
 }
