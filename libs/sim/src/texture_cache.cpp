@@ -28,11 +28,12 @@ const Texture* TextureCache::get(int index, std::uint64_t frame, float min_footp
     ++built_;
   }
   const int level = e.texture->level_for(min_footprint);
-  // at once, not at the frame's end: a first frame that sees a hundred posts far ahead would
-  // otherwise hold them all at full resolution for a moment (the process's peak)
-  if (e.texture->first_level() < level - 2) e.texture->drop_levels_below(level - 2);
   e.need = e.last_frame == frame ? std::min(e.need, level) : level;
   e.last_frame = frame;
+  // at once, not at the frame's end: a first frame that sees a hundred posts far ahead would
+  // otherwise hold them all at full resolution for a moment (the process's peak); never below
+  // the finest level another shape of this frame asked for
+  if (e.texture->first_level() < e.need - 2) e.texture->drop_levels_below(e.need - 2);
   return e.texture.get();
 }
 

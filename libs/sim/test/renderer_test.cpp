@@ -154,6 +154,9 @@ TEST(TextureCache, BuildsOnceKeepsWhatIsInViewAndDropsTheLeastRecentlyUsed) {
   const Rgb px =
       far->sample(0.25f, 0.5f, 10.0f);  // read after the rebuild (ASan: no use after free)
   EXPECT_EQ(px.r, near->sample(0.25f, 0.5f, 10.0f).r);
+  // and a far shape after the near one keeps the near one's levels
+  EXPECT_EQ(c.get(1, 7, 10.0f), near);
+  EXPECT_EQ(near->first_level(), 0) << "the near shape still reads level 0 in this frame";
   c.trim(7);
   // a scene loaded with every texture built: the cache hands out the scene's own
   auto built = std::make_shared<Scene>(load_scene_text(text, "p", ""));
