@@ -106,8 +106,9 @@ TEST(Renderer, TexturesOnDemandGiveTheSameFramesAndKeepOnlyThoseInView) {
     a.render(T_SC, 0.0, 7, ia, nullptr);
     b.render(T_SC, 0.0, 7, ib, nullptr);
     ASSERT_EQ(ia.data, ib.data) << "frame at x " << x;
-    if (x == 27.0)  // the 4 posts ahead (x 28..37) and one more
+    if (x == 27.0) {  // the 4 posts ahead (x 28..37) and one more
       EXPECT_LE(b.textures().kept(), 5u) << "the posts behind were dropped";
+    }
     // a post 4 m or more ahead of this 120 px focal length needs no level finer than 32 texels
     // per metre: far less than the full pages the eager scene holds
     EXPECT_LT(b.textures().bytes() * 8, eager->textures.size() * eager->textures[0]->bytes())
