@@ -159,7 +159,9 @@ TEST(Transport, AServiceCallCrossesHostsAndReturns) {
              "    type: monitor\n"
              "    host: client\n"
              "    clients: {total: total/total}\n"
-             "    params: {rate_hz: 20, count: 10, timeout_ms: 500}\n"
+             // 2 s: under ThreadSanitizer (5-15x slower) the first call across the hosts took more
+             // than 500 ms once in a full CI run (the client's own timer overran 14 times)
+             "    params: {rate_hz: 20, count: 10, timeout_ms: 2000}\n"
              "  print: {type: printer, host: client, inputs: {in: monitor/reply}, params: {file: " +
                  dir + "/replies.txt}}\n");
   Proc server = spawn({"run", dir + "/g.yaml", "--host", "server"}, dir + "/server.log");
