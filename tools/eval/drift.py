@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
-"""Drift of the pose estimate (thesis table 6.1's form): IMU only, IMU + altitude.
+"""Drift of the pose estimate (thesis table 6.1's form): IMU only, IMU + altitude, + vision.
 
-`graphs/eval_drift.yaml` flies a scene's own operator script for 60 s without a camera, with two
-pose integrators side by side on the same navdata: `imu` (the thesis: IMU only) and
-`imu_altitude` (the simulated ultrasonic altimeter's height fused, nodes/pose_integrator). Per
+`graphs/eval_drift.yaml` flies a scene's own operator script for 60 s, with three estimates
+side by side on the same navdata: `imu` (the thesis: IMU only), `imu_altitude` (the simulated
+ultrasonic altimeter's height fused, nodes/pose_integrator) and `vision` (that pose corrected by
+the camera's tracked landmarks, nodes/visual_correction). Per
 seed, each estimate's whole trajectory is compared with the truth at the same stamps: RMS
 position (3-D, and split into vertical and horizontal), RMS rotation. Two scenes: the sway track
 (a floor only below the drone) and the boxes track (the same motion over crates and tables of
@@ -27,9 +28,11 @@ import numpy as np  # noqa: E402
 
 GRAPH = "graphs/eval_drift.yaml"
 SCENES = [("sway track", "scenes/sway_track.yaml"), ("boxes track", "scenes/boxes_track.yaml")]
-ESTIMATES = [("IMU (thesis)", "imu/pose"), ("IMU + altitude", "imu_altitude/pose")]
+ESTIMATES = [("IMU (thesis)", "imu/pose"), ("IMU + altitude", "imu_altitude/pose"),
+             ("IMU + altitude + vision", "vision/pose")]
 TRUTH = "source/ground_truth"
 TARGET_M = 0.2  # RMS position over a 60 s flight
+TARGET_DEG = 0.3  # RMS rotation over a 60 s flight
 
 
 def split_rms(est, truth):
@@ -86,11 +89,13 @@ def main():
                 c = run.metrics.nodes["imu_altitude"].counters
                 r["new_surfaces"] = c.get("height_new_surface", 0)
                 r["fused"] = c.get("height_fused", 0)
+                v = run.metrics.nodes["vision"].counters
+                r["vision_fused"], r["vision_rejected"] = v.get("fused", 0), v.get("rejected", 0)
                 per_seed.append(r)
                 bar.step(f"{label}, seed {s}")
             results[label] = per_seed
-    lines = [f"`{GRAPH}`: 60 s flights of each scene's operator script (no camera), seeds "
-             f"{', '.join(map(str, a.seeds))}; both estimates from the same navdata of each flight. "
+    lines = [f"`{GRAPH}`: 60 s flights of each scene's operator script (camera at 10 fps), seeds "
+             f"{', '.join(map(str, a.seeds))}; the three estimates from the same navdata of each flight. "
              "Median (smallest-largest) over seeds.", ""]
     lines += ["| scene | estimate | RMS position | vertical | horizontal | RMS rotation | altimeter readings fused | new surfaces |",
               "|---|---|---|---|---|---|---|---|"]
@@ -102,11 +107,18 @@ def main():
             lines.append(f"| {label} | {name} | {fmt([x['rms_trans'] for x in rows])} m | "
                          f"{fmt([x['rms_vertical'] for x in rows])} m | {fmt([x['rms_horizontal'] for x in rows])} m | "
                          f"{fmt([x['rms_rot'] for x in rows])} deg | {fused[0]} | {fused[1]} |")
-    best = max(common.median([r[ESTIMATES[-1][0]]["rms_trans"] for r in per_seed]) for per_seed in results.values())
-    lines += ["", f"Target: RMS position at most {TARGET_M} m over 60 s: "
-              + ("reached" if best <= TARGET_M else f"not reached ({best:.2f} m median on the worse scene)")
-              + ". The altimeter measures the vertical only; the horizontal drift is the navdata's velocity "
-                "bias, which only a visual correction can observe."]
+    vis = ESTIMATES[-1][0]
+    lines += ["", "Visual measurements (PnP poses) per flight: "
+              + "; ".join(f"{label} {fmt([r['vision_fused'] for r in per_seed], 0)} fused, "
+                          f"{fmt([r['vision_rejected'] for r in per_seed], 0)} gated"
+                          for label, per_seed in results.items()) + " (of 600 frames)."]
+    worst = max(common.median([r[vis]["rms_trans"] for r in per_seed]) for per_seed in results.values())
+    worst_rot = max(common.median([r[vis]["rms_rot"] for r in per_seed]) for per_seed in results.values())
+    lines += ["", f"Targets (IMU + altitude + vision): RMS position at most {TARGET_M} m over 60 s: "
+              + ("reached" if worst <= TARGET_M else f"not reached ({worst:.2f} m median on the worse scene)")
+              + f"; RMS rotation at most {TARGET_DEG} deg: "
+              + ("reached" if worst_rot <= TARGET_DEG else f"not reached ({worst_rot:.2f} deg median on the worse scene)")
+              + "."]
     common.write_result("drift", "\n".join(lines), results)
 
 

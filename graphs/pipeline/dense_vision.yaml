@@ -1,0 +1,52 @@
+# pipeline/dense.yaml with the IMU pose corrected by the camera (nodes/visual_correction):
+# every frame with its IMU pose goes through visual_correction (tracked landmarks, PnP, a Kalman
+# filter of the drift) before the depth filter, and the map, the collision checks and the
+# exported pose use the corrected pose. Same exported ports as pipeline/dense.yaml.
+#
+# Deterministic clock: visual_correction has no modelled latency. A node's `latency` is charged
+# for every callback, and this node's are mostly IMU poses (170 Hz, about a microsecond each):
+# 10 ms each overloaded it (4542 of 10800 inputs dropped in a first try). Its cost per frame
+# (nodes/visual_correction/README.md, benchmark) is not in the simulated time.
+graph: dense_vision_pipeline
+description: IMU poses corrected by tracked landmarks, every frame, depth filter, OctoMap, collision checks
+inputs:
+  imu: pose/imu
+  height: pose/height
+  image: gate/image
+  map_reset: map/reset
+outputs:
+  pose: vision/pose
+  map: map/map
+  collision_check: query/collision_check
+nodes:
+  pose:
+    type: pose_integrator
+  gate:
+    type: key_image_gate
+    inputs:
+      pose: {from: pose/pose, queue: 256}
+    params: {min_baseline: 0.0001}
+    latency: 0.004
+  vision:
+    type: visual_correction
+    inputs:
+      imu_pose: {from: pose/pose, queue: 256}
+      imu_frame: {from: gate/key_image, queue: 2, policy: drop_oldest}
+  depth:
+    type: depth_filter
+    inputs:
+      frame: {from: vision/frame, queue: 2, policy: drop_oldest}
+    params: {min_observations: 5, min_inlier_probability: 0.6, ambiguity_margin: 0.03}
+    latency: 0.05
+  map:
+    type: map
+    inputs:
+      cloud: depth/cloud
+      pose: {from: vision/pose, queue: 4, policy: drop_oldest}
+    params: {resolution: 0.1, max_range: 5.0, voi_size: [5, 5, 5]}
+    latency: 0.050
+  query:
+    type: query_server
+    inputs:
+      map: {from: map/map, queue: 1, policy: drop_oldest}
+      pose: {from: vision/pose, queue: 4, policy: drop_oldest}

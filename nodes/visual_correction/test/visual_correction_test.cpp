@@ -1,0 +1,292 @@
+// The node through the harness, on frames rendered by the simulator's ray caster at true poses
+// while the IMU pose drifts: the corrected pose follows the truth; a wrong visual measurement is
+// gated; bad input is counted and never crashes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include <Eigen/Dense>
+
+#include "dfg/testing.hpp"
+#include "dfg_sim/frames.hpp"
+#include "dfg_sim/renderer.hpp"
+#include "dfg_sim/scene_loader.hpp"
+#include "visual_correction.hpp"
+
+using dfg::from_seconds;
+using dfg::Nanos;
+using dfg::msg::KeyImage;
+using dfg::msg::Pose;
+using dfg::testing::NodeRunner;
+using dfg::visual_correction::CameraPose;
+using dfg::visual_correction::to_camera_pose;
+using dfg::visual_correction::VisualCorrection;
+namespace sim = dfg::sim;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+dfg::msg::CameraModel camera() {  // the simulated AR.Drone's front camera, undistorted
+  dfg::msg::CameraModel c;
+  c.width = 640, c.height = 360;
+  c.fx = c.fy = 565.0;
+  c.cx = 319.5, c.cy = 179.5;
+  return c;
+}
+
+/// Renders the pylons room (printed walls, two pylons) from true camera poses in S (= W here).
+class Camera {
+ public:
+  Camera()
+      : scene_(std::make_shared<sim::Scene>(
+            sim::load_scene_text(sim::default_scene_text(), "inline", ""))),
+        renderer_(scene_, camera(), sim::RenderSettings{dfg::msg::Image::Encoding::kGray8, 2.0}) {}
+  dfg::msg::Image render(const sim::Rigid& T_SC, Nanos stamp, std::uint64_t seed) {
+    dfg::msg::Image img;
+    renderer_.render(T_SC, 0.0, seed, img, nullptr);
+    img.stamp = stamp;
+    return img;
+  }
+
+ private:
+  std::shared_ptr<const sim::Scene> scene_;
+  sim::Renderer renderer_;
+};
+
+/// Forward at 0.1 m/s, swaying +-0.3 m sideways (4 s) and +-0.1 m up and down (2.5 s), as the
+/// evaluation's tracks do; camera along +x of S.
+sim::Rigid true_pose(double t) {
+  const sim::Vec3 p{0.1 * t, 0.3 * std::sin(2 * kPi * t / 4.0),
+                    1.0 + 0.1 * std::sin(2 * kPi * t / 2.5)};
+  return sim::Rigid{sim::rot_z(0.0) * sim::R_QC(), p};
+}
+
+CameraPose to_pose(const sim::Rigid& T) {
+  CameraPose p;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) p.R(r, c) = T.R.m[r * 3 + c];
+  p.c = {T.t.x, T.t.y, T.t.z};
+  return p;
+}
+
+Pose to_msg(const CameraPose& p, Nanos stamp) {
+  Pose m;
+  m.stamp = stamp;
+  Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(m.T.R.data()) = p.R;
+  m.T.t = {p.c.x(), p.c.y(), p.c.z()};
+  return m;
+}
+
+/// The IMU's pose: the truth with a drift that grows linearly (a velocity bias) and a heading
+/// drift about S's z (up).
+using Drift = std::function<CameraPose(double t, const CameraPose& truth)>;
+
+CameraPose linear_drift(double t, const CameraPose& truth) {
+  const Eigen::Matrix3d Rz = Eigen::AngleAxisd(0.002 * t, Eigen::Vector3d::UnitZ()).matrix();
+  CameraPose p;
+  p.R = Rz * truth.R;
+  p.c = Rz * truth.c + Eigen::Vector3d(0.03 * t, -0.02 * t, 0.01 * t);
+  return p;
+}
+
+struct Flight {
+  double imu_error_end = 0, corrected_error_end = 0, corrected_error_max = 0;
+  double imu_yaw_error_end = 0, corrected_yaw_error_end = 0;
+};
+
+/// Flies `seconds` at 10 fps with IMU poses at 50 Hz in between; `image_pose` may render a
+/// frame from elsewhere than the truth (a wrong measurement).
+Flight fly(NodeRunner& r, Camera& cam, double seconds, const Drift& drift,
+           const std::function<sim::Rigid(int k, double t)>& image_pose = nullptr) {
+  Flight f;
+  const int frames = static_cast<int>(seconds * 10);
+  for (int k = 0; k < frames; ++k) {
+    const double t = 0.1 * k;
+    for (int j = 0; j < 5; ++j) {  // IMU poses before the frame
+      const double ti = t - 0.1 + 0.02 * (j + 1);
+      if (ti < 0) continue;
+      r.push("imu_pose", to_msg(drift(ti, to_pose(true_pose(ti))), from_seconds(ti) + 1));
+    }
+    const Nanos stamp = from_seconds(t) + 1;
+    KeyImage frame;
+    frame.stamp = stamp;
+    frame.index = static_cast<std::uint64_t>(k);
+    const sim::Rigid shown = image_pose ? image_pose(k, t) : true_pose(t);
+    frame.image = cam.render(shown, stamp, static_cast<std::uint64_t>(k + 1));
+    frame.image.camera = camera();
+    const CameraPose truth = to_pose(true_pose(t));
+    const CameraPose imu = drift(t, truth);
+    frame.pose = to_msg(imu, stamp);
+    r.push("imu_frame", frame);
+    r.step();
+    auto out = r.last<KeyImage>("frame");
+    if (!out || out->stamp != stamp) continue;
+    CameraPose corrected;
+    EXPECT_TRUE(to_camera_pose(out->pose, corrected));
+    EXPECT_TRUE(out->pose.has_covariance);
+    const double err = (corrected.c - truth.c).norm();
+    f.corrected_error_max = std::max(f.corrected_error_max, err);
+    f.corrected_error_end = err;
+    f.imu_error_end = (imu.c - truth.c).norm();
+    f.imu_yaw_error_end = Eigen::AngleAxisd(imu.R * truth.R.transpose()).angle() * 180 / kPi;
+    f.corrected_yaw_error_end =
+        Eigen::AngleAxisd(corrected.R * truth.R.transpose()).angle() * 180 / kPi;
+  }
+  return f;
+}
+
+void report(const char* what, const Flight& f, const NodeRunner& r) {
+  std::printf(
+      "[%s] IMU %.3f m %.3f deg, corrected %.3f m (max %.3f) %.3f deg; frames %lld, fused %lld, "
+      "rejected %lld, no measurement %lld, landmarks %lld, outliers %lld, resets %lld\n",
+      what, f.imu_error_end, f.imu_yaw_error_end, f.corrected_error_end, f.corrected_error_max,
+      f.corrected_yaw_error_end, static_cast<long long>(r.counter("frames")),
+      static_cast<long long>(r.counter("fused")), static_cast<long long>(r.counter("rejected")),
+      static_cast<long long>(r.counter("no_measurement")),
+      static_cast<long long>(r.counter("landmarks_created")),
+      static_cast<long long>(r.counter("landmark_outliers")),
+      static_cast<long long>(r.counter("tracker_resets")));
+}
+
+// The drift rates of the test, known to the filter (the defaults are the simulator's navdata).
+// W is S here: z up.
+dfg::Value::Map test_params() {
+  return {{"initial_velocity", 0.04},
+          {"velocity_walk", 0.005},
+          {"up", dfg::Value::List{dfg::Value(0.0), dfg::Value(0.0), dfg::Value(1.0)}}};
+}
+
+}  // namespace
+
+TEST(VisualCorrection, HoldsADriftingImuPoseToTheLandmarks) {
+  Camera cam;
+  auto r = NodeRunner::of<VisualCorrection>(test_params());
+  const Flight f = fly(r, cam, 12.0, linear_drift);
+  report("drift", f, r);
+  ASSERT_GT(r.counter("fused"), 60);
+  EXPECT_GT(f.imu_error_end, 0.4);
+  EXPECT_LT(f.corrected_error_end, 0.25 * f.imu_error_end);
+  EXPECT_LT(f.corrected_error_end, 0.08);
+  // The heading is corrected far less: landmarks made while it drifts carry its error, and
+  // only those made before hold it (1.23 against 1.36 deg when written). Less, never more.
+  EXPECT_LT(f.corrected_yaw_error_end, f.imu_yaw_error_end);
+  // The IMU poses come out corrected as well, one per input, with a covariance.
+  const auto poses = r.outputs<Pose>("pose");
+  ASSERT_GT(poses.size(), 500u);
+  EXPECT_TRUE(poses.back()->has_covariance);
+  EXPECT_GT(poses.back()->covariance[0], 0.0);
+}
+
+TEST(VisualCorrection, WithoutDriftTheCorrectionStaysSmall) {
+  Camera cam;
+  auto r = NodeRunner::of<VisualCorrection>(test_params());
+  const Flight f = fly(r, cam, 6.0, [](double, const CameraPose& p) { return p; });
+  report("no drift", f, r);
+  ASSERT_GT(r.counter("fused"), 20);
+  EXPECT_LT(f.corrected_error_max, 0.03);
+}
+
+TEST(VisualCorrection, AWrongVisualMeasurementIsGated) {
+  // At one frame the camera shows a view 0.25 m to the side of where the drone is (as a PnP on
+  // tracks that slid would say): the filter, sure of its pose to a few centimetres, rejects it.
+  Camera cam;
+  auto r = NodeRunner::of<VisualCorrection>(test_params());
+  constexpr int kWrong = 50;
+  const Flight f = fly(
+      r, cam, 7.0, [](double, const CameraPose& p) { return p; },
+      [](int k, double t) {
+        sim::Rigid T = true_pose(t);
+        if (k == kWrong) T.t.y += 0.25;
+        return T;
+      });
+  report("wrong frame", f, r);
+  EXPECT_GE(r.counter("rejected"), 1);
+  EXPECT_LT(f.corrected_error_max, 0.05) << "the wrong measurement was fused";
+}
+
+TEST(VisualCorrection, BadInputIsCountedNeverFused) {
+  Camera cam;
+  auto r = NodeRunner::of<VisualCorrection>();
+  const CameraPose truth = to_pose(true_pose(0));
+  KeyImage good;
+  good.stamp = from_seconds(0.1);
+  good.image = cam.render(true_pose(0), good.stamp, 1);
+  good.image.camera = camera();
+  good.pose = to_msg(truth, good.stamp);
+  r.push("imu_frame", good);
+  r.step();
+  EXPECT_EQ(r.outputs<KeyImage>("frame").size(), 1u);
+
+  KeyImage corrupt = good;  // a buffer shorter than its size says
+  corrupt.stamp = from_seconds(0.2);
+  corrupt.image.data.resize(100);
+  r.push("imu_frame", corrupt);
+  r.step();               // one at a time: the port's queue holds 4
+  KeyImage depth = good;  // a depth image
+  depth.stamp = from_seconds(0.3);
+  depth.image.encoding = dfg::msg::Image::Encoding::kDepth32F;
+  r.push("imu_frame", depth);
+  r.step();
+  KeyImage distorted = good;  // not undistorted
+  distorted.stamp = from_seconds(0.4);
+  distorted.image.camera.k1 = -0.3;
+  r.push("imu_frame", distorted);
+  r.step();
+  KeyImage nan_pose = good;
+  nan_pose.stamp = from_seconds(0.5);
+  nan_pose.pose.T.t.x = NAN;
+  r.push("imu_frame", nan_pose);
+  r.step();
+  KeyImage not_rotation = good;
+  not_rotation.stamp = from_seconds(0.6);
+  not_rotation.pose.T.R[0] = 2.0;
+  r.push("imu_frame", not_rotation);
+  r.step();
+  KeyImage old = good;  // not newer than the first
+  r.push("imu_frame", old);
+  r.step();
+  r.step();
+  EXPECT_EQ(r.counter("dropped_bad_image"), 3);
+  EXPECT_EQ(r.counter("dropped_bad_pose"), 2);
+  EXPECT_EQ(r.counter("dropped_out_of_order"), 1);
+  EXPECT_EQ(r.outputs<KeyImage>("frame").size(), 1u);
+
+  // A blank frame and a pose jump: published (the pose is the filter's), no measurement.
+  KeyImage blank = good;
+  blank.stamp = from_seconds(0.7);
+  std::fill(blank.image.data.begin(), blank.image.data.end(), 0);
+  r.push("imu_frame", blank);
+  r.step();
+  KeyImage jump = good;
+  jump.stamp = from_seconds(0.8);
+  jump.pose.T.t.x += 3.0;
+  r.push("imu_frame", jump);
+  r.step();
+  r.step();
+  EXPECT_EQ(r.counter("pose_jumps"), 1);
+  EXPECT_EQ(r.counter("fused"), 0);
+
+  // Poses: NaN and out of order dropped, counted; the others come out.
+  r.push("imu_pose", to_msg(truth, from_seconds(1.0)));
+  Pose bad = to_msg(truth, from_seconds(1.1));
+  bad.T.R[4] = NAN;
+  r.push("imu_pose", bad);
+  r.push("imu_pose", to_msg(truth, from_seconds(0.9)));
+  r.push("imu_pose", to_msg(truth, from_seconds(1.2)));
+  r.step();
+  EXPECT_EQ(r.counter("dropped_bad_pose"), 3);
+  EXPECT_EQ(r.counter("dropped_pose_out_of_order"), 1);
+  EXPECT_EQ(r.outputs<Pose>("pose").size(), 2u);
+}
+
+TEST(VisualCorrection, RejectsInconsistentParameters) {
+  EXPECT_THROW(NodeRunner::of<VisualCorrection>({{"min_range", 5.0}, {"max_range", 1.0}}),
+               dfg::ValueError);
+  EXPECT_THROW(NodeRunner::of<VisualCorrection>({{"min_tracks", 300}, {"max_tracks", 100}}),
+               dfg::ValueError);
+}

@@ -1,0 +1,268 @@
+#include "visual_correction.hpp"
+
+#include <cmath>
+
+#include <Eigen/Dense>
+
+#include <spdlog/logger.h>
+#include <opencv2/imgproc.hpp>
+
+namespace dfg::visual_correction {
+
+bool to_camera_pose(const msg::Pose& p, CameraPose& out) {
+  const Eigen::Matrix3d R =
+      Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(p.T.R.data());
+  const Eigen::Vector3d c(p.T.t.x, p.T.t.y, p.T.t.z);
+  if (!R.allFinite() || !c.allFinite()) return false;
+  if ((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-3 ||
+      R.determinant() <= 0)
+    return false;
+  out.R = R;
+  out.c = c;
+  return true;
+}
+
+namespace {
+void write_pose(const CameraPose& p, const Matrix6& cov, msg::Pose& out) {
+  Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(out.T.R.data()) = p.R;
+  out.T.t = {p.c.x(), p.c.y(), p.c.z()};
+  out.has_covariance = true;
+  Eigen::Map<Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(out.covariance.data()) = cov;
+}
+}  // namespace
+
+void VisualCorrection::declare(Contract& c) {
+  c.doc(
+      "Corrects the IMU pose's drift with the camera: frames tracked against fixed landmarks, "
+      "their PnP pose fused in an error-state Kalman filter of the drift (gated); the IMU poses "
+      "and the frames published again with the corrected pose and its covariance");
+  c.input<msg::Pose>("imu_pose", "IMU camera poses in W (pose_integrator), stamps increasing")
+      .default_queue(256);
+  c.input<msg::KeyImage>(
+       "imu_frame",
+       "every frame with its IMU pose (a key_image_gate with a tiny min_baseline), undistorted")
+      .default_queue(4);
+  c.output<msg::Pose>("pose", "the IMU poses corrected, with the covariance over (x y z rx ry rz)");
+  c.output<msg::KeyImage>("frame", "the frames again, with their corrected pose and covariance");
+  c.param<double>("position_walk", 0.0015, "m/sqrt(s): the drift's position random walk")
+      .range(0.0, 10.0);
+  c.param<double>("velocity_walk", 0.0025,
+                  "m/s/sqrt(s): random walk of the drift's rate (the velocity bias' walk)")
+      .range(0.0, 10.0);
+  c.param<double>("initial_velocity", 0.008, "m/s: std of the velocity bias at the start")
+      .range(0.0, 10.0);
+  c.param<double>("attitude_walk", 0.002, "rad/sqrt(s): random walk of the heading's drift")
+      .range(0.0, 10.0);
+  c.param<double>("tilt_walk", 0.0002,
+                  "rad/sqrt(s): random walk of roll and pitch (measured against gravity)")
+      .range(0.0, 10.0);
+  c.param<std::vector<double>>("up", {0.0, -1.0, 0.0},
+                               "W's up direction (the default: the camera was level at the start)");
+  c.param<double>("gate_chi2", 22.46,
+                  "a measurement whose normalised innovation squared exceeds it is not fused "
+                  "(chi-square, 6 dof: 22.46 is 0.999)")
+      .range(0.1, 1e9);
+  c.param<int>("reset_after_rejections", 10,
+               "so many measurements not fused in a row: the landmarks are dropped and made anew")
+      .range(1, 1000000);
+  c.param<int>("max_tracks", 200, "tracked corners at most").range(10, 100000);
+  c.param<int>("min_tracks", 120, "fewer: new corners are detected").range(0, 100000);
+  c.param<double>("min_corner_distance", 12.0, "px between corners").range(1.0, 1000.0);
+  c.param<double>("corner_quality", 0.01, "Shi-Tomasi quality relative to the best corner")
+      .range(1e-6, 1.0);
+  c.param<double>("max_fb_error", 1.0, "px: forward-backward tracking disagreement allowed")
+      .range(0.01, 100.0);
+  c.param<double>("min_parallax_deg", 6.0,
+                  "a track is triangulated once its first and current rays part by this angle")
+      .range(0.01, 90.0);
+  c.param<double>("max_reprojection", 2.0, "px: triangulation check and PnP inlier bound")
+      .range(0.01, 100.0);
+  c.param<double>("min_range", 0.3, "m: nearer landmarks are not made").range(0.0, 1e6);
+  c.param<double>("max_range", 30.0, "m: farther landmarks are not made").range(0.01, 1e6);
+  c.param<int>("min_landmarks", 12, "tracked landmarks needed for a PnP").range(4, 100000);
+  c.param<int>("min_inliers", 10, "PnP inliers needed for a measurement").range(4, 100000);
+  c.param<double>("pixel_sigma", 1.0, "px: std of a tracked corner").range(1e-3, 100.0);
+  c.param<double>("covariance_scale", 4.0,
+                  "inflates the PnP covariance (the landmarks' own errors are not in it)")
+      .range(1e-3, 1e6);
+  c.param<double>("max_frame_motion", 0.5,
+                  "m of IMU motion between consecutive frames taken for a pose jump: the "
+                  "landmarks are dropped")
+      .range(1e-3, 1e6);
+  for (const char* name :
+       {"frames", "dropped_bad_image", "dropped_bad_pose", "dropped_out_of_order",
+        "dropped_pose_out_of_order", "measurements", "fused", "rejected", "bad_measurements",
+        "no_measurement", "tracks_lost", "corners_added", "landmarks_created", "landmark_outliers",
+        "pose_jumps", "tracker_resets"})
+    c.counter(name);
+}
+
+VisualCorrection::VisualCorrection(const Params& p) {
+  filter_settings_.position_walk = p.get<double>("position_walk");
+  filter_settings_.velocity_walk = p.get<double>("velocity_walk");
+  filter_settings_.initial_velocity = p.get<double>("initial_velocity");
+  filter_settings_.attitude_walk = p.get<double>("attitude_walk");
+  filter_settings_.tilt_walk = p.get<double>("tilt_walk");
+  filter_settings_.gate_chi2 = p.get<double>("gate_chi2");
+  const auto up = p.get<std::vector<double>>("up");
+  if (up.size() != 3 || !Eigen::Vector3d(up[0], up[1], up[2]).allFinite() ||
+      Eigen::Vector3d(up[0], up[1], up[2]).norm() < 1e-6)
+    throw ValueError("visual_correction: up must be three finite numbers, not all zero");
+  filter_settings_.up = Eigen::Vector3d(up[0], up[1], up[2]).normalized();
+  tracker_settings_.max_tracks = p.get<int>("max_tracks");
+  tracker_settings_.min_tracks = p.get<int>("min_tracks");
+  tracker_settings_.min_corner_distance = p.get<double>("min_corner_distance");
+  tracker_settings_.corner_quality = p.get<double>("corner_quality");
+  tracker_settings_.max_fb_error = p.get<double>("max_fb_error");
+  tracker_settings_.min_parallax_deg = p.get<double>("min_parallax_deg");
+  tracker_settings_.max_reprojection = p.get<double>("max_reprojection");
+  tracker_settings_.min_range = p.get<double>("min_range");
+  tracker_settings_.max_range = p.get<double>("max_range");
+  tracker_settings_.min_landmarks = p.get<int>("min_landmarks");
+  tracker_settings_.min_inliers = p.get<int>("min_inliers");
+  tracker_settings_.pixel_sigma = p.get<double>("pixel_sigma");
+  tracker_settings_.covariance_scale = p.get<double>("covariance_scale");
+  max_frame_motion_ = p.get<double>("max_frame_motion");
+  reset_after_rejections_ = p.get<int>("reset_after_rejections");
+  if (!(tracker_settings_.min_range < tracker_settings_.max_range))
+    throw ValueError("visual_correction: min_range must be below max_range");
+  if (tracker_settings_.min_tracks > tracker_settings_.max_tracks)
+    throw ValueError("visual_correction: min_tracks must not exceed max_tracks");
+  filter_ = DriftFilter(filter_settings_);
+  tracker_ = LandmarkTracker(tracker_settings_);
+}
+
+void VisualCorrection::process(Context& ctx) {
+  if (auto pose = ctx.input<msg::Pose>("imu_pose")) on_pose(ctx, *pose);
+  if (auto frame = ctx.input<msg::KeyImage>("imu_frame")) {
+    CameraPose corrected;
+    if (!on_frame(ctx, *frame, corrected)) return;
+    msg::KeyImage out = *frame;
+    write_pose(corrected, filter_.pose_covariance(last_frame_imu_->c), out.pose);
+    ctx.publish("frame", std::move(out));
+  }
+}
+
+msg::Pose VisualCorrection::corrected_message(const msg::Pose& imu) const {
+  msg::Pose out;
+  out.stamp = imu.stamp;
+  out.frame_id = imu.frame_id;
+  CameraPose p, c;
+  to_camera_pose(imu, p);
+  filter_.correct(p.R, p.c, c.R, c.c);
+  write_pose(c, filter_.pose_covariance(p.c), out);
+  return out;
+}
+
+void VisualCorrection::on_pose(Context& ctx, const msg::Pose& pose) {
+  CameraPose p;
+  if (!to_camera_pose(pose, p)) {
+    ctx.count("dropped_bad_pose");
+    ctx.log().warn("pose at {} holds NaN/Inf or no rotation: dropped", pose.stamp);
+    return;
+  }
+  if (last_pose_stamp_ && pose.stamp <= *last_pose_stamp_) {
+    ctx.count("dropped_pose_out_of_order");
+    ctx.log().warn("pose at {} is not newer than the last one ({}): dropped", pose.stamp,
+                   *last_pose_stamp_);
+    return;
+  }
+  if (last_pose_stamp_) filter_.predict(to_seconds(elapsed(*last_pose_stamp_, pose.stamp)));
+  last_pose_stamp_ = pose.stamp;
+  ctx.publish("pose", corrected_message(pose));
+}
+
+bool VisualCorrection::on_frame(Context& ctx, const msg::KeyImage& frame, CameraPose& corrected) {
+  ctx.count("frames");
+  const msg::Image& img = frame.image;
+  const auto& cam_model = img.camera;
+  if (!img.consistent() || img.encoding == msg::Image::Encoding::kDepth32F || !(cam_model.fx > 0) ||
+      !(cam_model.fy > 0) || !std::isfinite(cam_model.cx) || !std::isfinite(cam_model.cy) ||
+      cam_model.distorted()) {
+    ctx.count("dropped_bad_image");
+    ctx.log().warn("frame at {}: corrupt image, depth encoding or unusable camera: skipped",
+                   frame.stamp);
+    return false;
+  }
+  CameraPose imu;
+  if (!to_camera_pose(frame.pose, imu)) {
+    ctx.count("dropped_bad_pose");
+    ctx.log().warn("frame at {}: pose holds NaN/Inf or no rotation: skipped", frame.stamp);
+    return false;
+  }
+  if (last_frame_stamp_ && frame.stamp <= *last_frame_stamp_) {
+    ctx.count("dropped_out_of_order");
+    ctx.log().warn("frame at {} is not newer than the last one ({}): skipped", frame.stamp,
+                   *last_frame_stamp_);
+    return false;
+  }
+  last_frame_stamp_ = frame.stamp;
+  if (last_frame_imu_ && (imu.c - last_frame_imu_->c).norm() > max_frame_motion_) {
+    // The landmarks' tracks span the jump: their triangulations would mix two poses.
+    ctx.count("pose_jumps");
+    ctx.log().warn(
+        "frame at {}: the IMU pose jumped {:.2f} m since the last frame: landmarks "
+        "dropped",
+        frame.stamp, (imu.c - last_frame_imu_->c).norm());
+    tracker_.reset();
+  }
+  last_frame_imu_ = imu;
+
+  const cv::Mat view(
+      img.height, img.width, img.encoding == msg::Image::Encoding::kBgr8 ? CV_8UC3 : CV_8UC1,
+      const_cast<std::uint8_t*>(img.data.data()), static_cast<std::size_t>(img.step));
+  if (view.channels() == 3)
+    cv::cvtColor(view, gray_, cv::COLOR_BGR2GRAY);
+  else
+    view.copyTo(gray_);
+  const Pinhole cam{cam_model.fx, cam_model.fy, cam_model.cx, cam_model.cy};
+
+  TrackerStats stats;
+  tracker_.track(gray_, stats);
+  CameraPose predicted;
+  filter_.correct(imu.R, imu.c, predicted.R, predicted.c);
+  if (auto m = tracker_.measure(cam, predicted, stats)) {
+    ctx.count("measurements");
+    switch (filter_.update(imu.R, imu.c, m->pose.R, m->pose.c, m->covariance)) {
+      case DriftFilter::Update::kFused:
+        ctx.count("fused");
+        rejected_run_ = 0;
+        break;
+      case DriftFilter::Update::kRejected:
+        ctx.count("rejected");
+        ++rejected_run_;
+        ctx.log().debug("frame at {}: PnP pose not fused (NIS {:.1f}, {} inliers)", frame.stamp,
+                        filter_.last_nis(), m->inliers);
+        break;
+      case DriftFilter::Update::kBadMeasurement:
+        ctx.count("bad_measurements");
+        ++rejected_run_;
+        break;
+    }
+    if (rejected_run_ >= reset_after_rejections_) {
+      // The landmarks disagree with the filter for good (made from a bad stretch of tracks,
+      // or the IMU pose moved under them): drop them, and make new ones from the filter's pose.
+      ctx.count("tracker_resets");
+      ctx.log().warn("frame at {}: {} visual measurements in a row not fused: landmarks dropped",
+                     frame.stamp, rejected_run_);
+      tracker_.reset();
+      rejected_run_ = 0;
+    }
+  } else {
+    ctx.count("no_measurement");
+  }
+  filter_.correct(imu.R, imu.c, corrected.R, corrected.c);
+  const double velocity_sigma =
+      std::sqrt(filter_.covariance().bottomRightCorner<3, 3>().trace() / 3);
+  tracker_.finish(gray_, cam, corrected, filter_.pose_covariance(imu.c).topLeftCorner<3, 3>(),
+                  to_seconds(frame.stamp), velocity_sigma, stats);
+  ctx.count("tracks_lost", stats.lost);
+  ctx.count("corners_added", stats.corners_added);
+  ctx.count("landmarks_created", stats.landmarks_created);
+  ctx.count("landmark_outliers", stats.landmark_outliers);
+  return true;
+}
+
+}  // namespace dfg::visual_correction
+
+DFG_NODE(dfg::visual_correction::VisualCorrection, "visual_correction")
