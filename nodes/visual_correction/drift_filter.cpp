@@ -28,7 +28,7 @@ DriftFilter::DriftFilter(const DriftFilterSettings& s) : s_(s) {
   P_.block<3, 3>(6, 6) = Eigen::Matrix3d::Identity() * s_.initial_velocity * s_.initial_velocity;
 }
 
-void DriftFilter::predict(double dt) {
+void DriftFilter::predict(double dt, const Eigen::Vector3d& c_imu) {
   if (!(dt > 0)) return;
   t_ += v_ * dt;
   Matrix9 F = Matrix9::Identity();
@@ -36,9 +36,14 @@ void DriftFilter::predict(double dt) {
   P_ = F * P_ * F.transpose();
   const double qp = s_.position_walk * s_.position_walk * dt;
   const Eigen::Matrix3d uu = s_.up.normalized() * s_.up.normalized().transpose();
-  P_.block<3, 3>(3, 3) += (s_.attitude_walk * s_.attitude_walk * uu +
-                           s_.tilt_walk * s_.tilt_walk * (Eigen::Matrix3d::Identity() - uu)) *
-                          dt;
+  const Eigen::Matrix3d Qw = (s_.attitude_walk * s_.attitude_walk * uu +
+                              s_.tilt_walk * s_.tilt_walk * (Eigen::Matrix3d::Identity() - uu)) *
+                             dt;
+  // R_c <- Exp(w) R_c with t_c <- t_c + [R_c c_imu]x w: c = R_c c_imu + t_c does not move.
+  Eigen::Matrix<double, 9, 3> G = Eigen::Matrix<double, 9, 3>::Zero();
+  G.block<3, 3>(0, 0) = skew(R_ * c_imu);
+  G.block<3, 3>(3, 0) = Eigen::Matrix3d::Identity();
+  P_ += G * Qw * G.transpose();
   const double qv = s_.velocity_walk * s_.velocity_walk * dt;
   for (int i = 0; i < 3; ++i) {
     P_(i, i) += qp;

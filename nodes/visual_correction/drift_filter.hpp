@@ -10,10 +10,10 @@
 //
 // as ROS' map -> odom transform does for odometry. Nominal state (R_c, t_c, v_c), error state
 // (dt, dphi, dv) in W, 9 numbers: t_c' = v_c (the velocity bias, integrated), v_c a random walk
-// (the bias walk), R_c a random walk (the heading drift; roll and pitch from gravity hardly
-// drift, but the filter does not assume it), t_c a random walk too (the velocity's white noise,
-// integrated). At the start C is the identity with no uncertainty in t_c and R_c (W is the
-// first IMU pose by definition); only the initial velocity bias is unknown.
+// (the bias walk), R_c a random walk about the current centre (the heading drift; roll and pitch
+// from gravity hardly drift, but the filter does not assume it), t_c a random walk too (the
+// velocity's white noise, integrated). At the start C is the identity with no uncertainty in t_c
+// and R_c (W is the first IMU pose by definition); only the initial velocity bias is unknown.
 //
 // A measurement is a camera pose in W with its 6x6 covariance over (c, phi) (the PnP of the
 // current frame against the landmarks, see landmark_tracker.hpp). One whose normalised
@@ -42,8 +42,10 @@ class DriftFilter {
  public:
   explicit DriftFilter(const DriftFilterSettings& s = {});
 
-  /// Time moved on by dt seconds (>= 0).
-  void predict(double dt);
+  /// Time moved on by dt seconds (>= 0), the IMU's camera centre at c_imu. A change of R_c is
+  /// a change of the heading from now on, not of the path flown: it turns W about the
+  /// current centre, so its noise enters t_c with the lever R_c c_imu (the centre stays put).
+  void predict(double dt, const Eigen::Vector3d& c_imu = Eigen::Vector3d::Zero());
 
   enum class Update { kFused, kRejected, kBadMeasurement };
   /// A measured camera pose (R_meas, c_meas) in W, covariance `cov` over (c, phi), taken when

@@ -196,8 +196,7 @@ std::optional<PnpMeasurement> LandmarkTracker::measure(const Pinhole& cam,
 }
 
 bool LandmarkTracker::triangulate(const Pinhole& cam, const CameraPose& pose,
-                                  const Eigen::Matrix3d& pose_cov, double baseline_sigma,
-                                  Track& t) const {
+                                  const Matrix6& pose_cov, double baseline_sigma, Track& t) const {
   const Eigen::Vector3d b1 = t.first_ray_w;
   const Eigen::Vector3d b2 = pose.R * cam.ray(t.px);
   const double cos_angle = std::clamp(b1.dot(b2), -1.0, 1.0);
@@ -218,7 +217,8 @@ bool LandmarkTracker::triangulate(const Pinhole& cam, const CameraPose& pose,
   };
   if (!seen_well(t.first_pose, t.first_px) || !seen_well(pose, t.px)) return false;
   t.X = X;
-  // Its uncertainty: where the camera was (the filter's, at this frame), the ray's direction
+  // Its uncertainty: where the camera was and how it was turned (the filter's, at this frame:
+  // X moves by dc - [X - c]x dphi), the ray's direction
   // (a pixel's noise at the landmark's distance) and, along the ray, the depth that the
   // parallax gives (d sigma_angle / sin(parallax), both rays' noise: sqrt 2) and the error of
   // the baseline it was triangulated over (d sigma_b / b).
@@ -228,17 +228,21 @@ bool LandmarkTracker::triangulate(const Pinhole& cam, const CameraPose& pose,
   const double along =
       std::hypot(std::sqrt(2.0) * lateral / std::sin(parallax), d * baseline_sigma / baseline);
   const Eigen::Matrix3d bb = b2 * b2.transpose();
-  t.X_cov = pose_cov + along * along * bb + lateral * lateral * (Eigen::Matrix3d::Identity() - bb);
+  Eigen::Matrix<double, 3, 6> J;
+  J.leftCols<3>() = Eigen::Matrix3d::Identity();
+  J.rightCols<3>() = -skew(X - c2);
+  t.X_cov = J * pose_cov * J.transpose() + along * along * bb +
+            lateral * lateral * (Eigen::Matrix3d::Identity() - bb);
   t.has_landmark = true;
   return true;
 }
 
 void LandmarkTracker::finish(const cv::Mat& gray, const Pinhole& cam, const CameraPose& pose,
-                             const Eigen::Matrix3d& centre_cov, double time, double velocity_sigma,
+                             const Matrix6& pose_cov, double time, double velocity_sigma,
                              TrackerStats& stats) {
   for (auto& t : tracks_)
     if (!t.has_landmark &&
-        triangulate(cam, pose, centre_cov, velocity_sigma * std::max(0.0, time - t.first_time), t))
+        triangulate(cam, pose, pose_cov, velocity_sigma * std::max(0.0, time - t.first_time), t))
       ++stats.landmarks_created;
   if (prev_pyramid_.empty() || prev_size_ != gray.size() || tracks_.empty())
     cv::buildOpticalFlowPyramid(gray, prev_pyramid_, cv::Size(s_.klt_window, s_.klt_window),

@@ -78,14 +78,13 @@ class LandmarkTracker {
   /// landmarks or inliers. Landmarks that are outliers of the solution are dropped.
   std::optional<PnpMeasurement> measure(const Pinhole& cam, const CameraPose& predicted,
                                         TrackerStats& stats);
-  /// With the frame's (corrected) pose and the covariance of its centre: new landmarks from
+  /// With the frame's (corrected) pose and its covariance over (c, phi): new landmarks from
   /// tracks with parallax, new corners where tracks are few; `gray` becomes the previous frame.
   /// `time` (s) and `velocity_sigma` (m/s, the filter's uncertainty of the drift's rate) bound
   /// how wrong the relative motion since a track's first frame may be: the baseline's error,
   /// which scales a landmark's depth (and is the same for every landmark of a stretch).
   void finish(const cv::Mat& gray, const Pinhole& cam, const CameraPose& pose,
-              const Eigen::Matrix3d& centre_cov, double time, double velocity_sigma,
-              TrackerStats& stats);
+              const Matrix6& pose_cov, double time, double velocity_sigma, TrackerStats& stats);
   /// Forgets every track and landmark.
   void reset();
 
@@ -103,7 +102,7 @@ class LandmarkTracker {
     Eigen::Vector3d X = Eigen::Vector3d::Zero();      ///< the landmark in W
     Eigen::Matrix3d X_cov = Eigen::Matrix3d::Zero();  ///< its covariance
   };
-  bool triangulate(const Pinhole& cam, const CameraPose& pose, const Eigen::Matrix3d& pose_cov,
+  bool triangulate(const Pinhole& cam, const CameraPose& pose, const Matrix6& pose_cov,
                    double baseline_sigma, Track& t) const;
 
   TrackerSettings s_;

@@ -167,7 +167,7 @@ void VisualCorrection::on_pose(Context& ctx, const msg::Pose& pose) {
                    *last_pose_stamp_);
     return;
   }
-  if (last_pose_stamp_) filter_.predict(to_seconds(elapsed(*last_pose_stamp_, pose.stamp)));
+  if (last_pose_stamp_) filter_.predict(to_seconds(elapsed(*last_pose_stamp_, pose.stamp)), p.c);
   last_pose_stamp_ = pose.stamp;
   ctx.publish("pose", corrected_message(pose));
 }
@@ -254,8 +254,8 @@ bool VisualCorrection::on_frame(Context& ctx, const msg::KeyImage& frame, Camera
   filter_.correct(imu.R, imu.c, corrected.R, corrected.c);
   const double velocity_sigma =
       std::sqrt(filter_.covariance().bottomRightCorner<3, 3>().trace() / 3);
-  tracker_.finish(gray_, cam, corrected, filter_.pose_covariance(imu.c).topLeftCorner<3, 3>(),
-                  to_seconds(frame.stamp), velocity_sigma, stats);
+  tracker_.finish(gray_, cam, corrected, filter_.pose_covariance(imu.c), to_seconds(frame.stamp),
+                  velocity_sigma, stats);
   ctx.count("tracks_lost", stats.lost);
   ctx.count("corners_added", stats.corners_added);
   ctx.count("landmarks_created", stats.landmarks_created);

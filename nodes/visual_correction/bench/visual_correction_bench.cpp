@@ -1,8 +1,9 @@
 // visual_correction's cost on one core: one 640x360 frame (tracking, PnP, fusion, new landmarks)
 // and one IMU pose (predict, correct, publish), through the test harness as a graph runs them.
-// Beside them, in the same run, the frame's OpenCV work done by bare calls (pyramids, forward
-// and backward Lucas-Kanade of 200 corners, a RANSAC PnP of 100 points): the floor under the
-// node's per-frame figure. Frames rendered by the simulator beforehand, in the pylons room.
+// Beside them, in the same run, the frame's OpenCV work done by bare calls as a first version
+// would (both frames' pyramids built, forward and backward Lucas-Kanade of 200 corners, a RANSAC
+// PnP of 100 points); the node keeps the last frame's pyramid. BM_Frame's time is for 50
+// frames (items_per_second: frames). Frames rendered by the simulator beforehand, pylons room.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -90,9 +91,6 @@ void BM_Frame(benchmark::State& state) {
     state.ResumeTiming();
   }
   state.SetItemsProcessed(frames_run);
-  state.counters["ms_per_frame"] =
-      benchmark::Counter(static_cast<double>(frames_run) * 1e-3,
-                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["fused_per_frame"] = fused / static_cast<double>(frames_run);
   state.counters["landmarks_at_end"] = landmarks / static_cast<double>(state.iterations());
 }

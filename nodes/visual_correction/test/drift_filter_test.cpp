@@ -23,13 +23,18 @@ Eigen::Vector3d normal3(std::mt19937& rng, double sigma) {
 struct TrueDrift {
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
   Eigen::Vector3d t = Eigen::Vector3d::Zero(), v = Eigen::Vector3d::Zero();
-  void step(std::mt19937& rng, const DriftFilterSettings& s, double dt) {
+  /// The heading turns about the current centre c_imu (the path flown so far stays).
+  void step(std::mt19937& rng, const DriftFilterSettings& s, double dt,
+            const Eigen::Vector3d& c_imu) {
     t += v * dt + normal3(rng, s.position_walk * std::sqrt(dt));
     v += normal3(rng, s.velocity_walk * std::sqrt(dt));
     const Eigen::Vector3d u = s.up.normalized();
-    const Eigen::Vector3d w = normal3(rng, s.tilt_walk * std::sqrt(dt));
+    const Eigen::Vector3d tilt = normal3(rng, s.tilt_walk * std::sqrt(dt));
     std::normal_distribution<double> n(0.0, s.attitude_walk * std::sqrt(dt));
-    R = exp_so3(w - u * u.dot(w) + u * n(rng)) * R;
+    const Eigen::Matrix3d dR = exp_so3(tilt - u * u.dot(tilt) + u * n(rng));
+    const Eigen::Vector3d c = R * c_imu + t;
+    R = dR * R;
+    t = c - R * c_imu;  // the centre at c_imu unmoved
   }
 };
 
@@ -77,11 +82,11 @@ TEST(DriftFilter, FollowsADriftAndItsErrorsAreConsistentWithItsCovariance) {
     const Matrix6 cov = measurement_cov();
     const Eigen::LLT<Matrix6> L(cov);
     for (int k = 1; k <= kSteps; ++k) {
-      truth.step(rng, s, kDt);
-      f.predict(kDt);
       Eigen::Matrix3d R_imu, R_true;
       Eigen::Vector3d c_imu, c_true;
       imu_pose(k * kDt, R_imu, c_imu);
+      truth.step(rng, s, kDt, c_imu);
+      f.predict(kDt, c_imu);
       R_true = truth.R * R_imu;
       c_true = truth.R * c_imu + truth.t;
       // The measured pose: the true one perturbed by noise of the stated covariance.
