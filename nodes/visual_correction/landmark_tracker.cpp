@@ -18,10 +18,12 @@ cv::Point2f to_cv(const Eigen::Vector2d& p) {
 }
 }  // namespace
 
-LandmarkTracker::LandmarkTracker(const TrackerSettings& s) : s_(s) {}
+LandmarkTracker::LandmarkTracker(const TrackerSettings& s)
+    : s_(s), orb_(cv::ORB::create(500, 1.2f, 1)) {}
 
 void LandmarkTracker::reset() {
   tracks_.clear();
+  map_.clear();
   prev_pyramid_.clear();
   prev_size_ = cv::Size();
 }
@@ -174,7 +176,7 @@ std::optional<PnpMeasurement> LandmarkTracker::measure(const Pinhole& cam,
   if (!m.covariance.allFinite()) return std::nullopt;
   m.covariance = 0.5 * (m.covariance + m.covariance.transpose());
   // Landmarks the solution does not explain are dropped: a track that slid, or a landmark made
-  // from one that had.
+  // from one that had (kept no longer either), or one found again in the wrong place.
   const Eigen::Matrix3d Rt = m.pose.R.transpose();
   std::vector<bool> drop(tracks_.size(), false);
   for (std::size_t i : idx) {
@@ -182,6 +184,7 @@ std::optional<PnpMeasurement> LandmarkTracker::measure(const Pinhole& cam,
     if (Xc.z() <= 0 || (cam.project(Xc) - tracks_[i].px).norm() > s_.max_reprojection) {
       drop[i] = true;
       ++stats.landmark_outliers;
+      forget(tracks_[i].map_id, stats);
     } else {
       ++m.inliers;
     }
@@ -240,10 +243,16 @@ bool LandmarkTracker::triangulate(const Pinhole& cam, const CameraPose& pose,
 void LandmarkTracker::finish(const cv::Mat& gray, const Pinhole& cam, const CameraPose& pose,
                              const Matrix6& pose_cov, double time, double velocity_sigma,
                              TrackerStats& stats) {
-  for (auto& t : tracks_)
+  std::vector<std::size_t> made;
+  for (std::size_t i = 0; i < tracks_.size(); ++i) {
+    Track& t = tracks_[i];
     if (!t.has_landmark &&
-        triangulate(cam, pose, pose_cov, velocity_sigma * std::max(0.0, time - t.first_time), t))
+        triangulate(cam, pose, pose_cov, velocity_sigma * std::max(0.0, time - t.first_time), t)) {
       ++stats.landmarks_created;
+      made.push_back(i);
+    }
+  }
+  keep(gray, made, stats);
   if (prev_pyramid_.empty() || prev_size_ != gray.size() || tracks_.empty())
     cv::buildOpticalFlowPyramid(gray, prev_pyramid_, cv::Size(s_.klt_window, s_.klt_window),
                                 s_.klt_levels, true, cv::BORDER_REFLECT_101, cv::BORDER_CONSTANT,
@@ -266,6 +275,128 @@ void LandmarkTracker::finish(const cv::Mat& gray, const Pinhole& cam, const Came
     t.first_ray_w = pose.R * cam.ray(t.px);
     tracks_.push_back(t);
     ++stats.corners_added;
+  }
+}
+
+}  // namespace dfg::visual_correction
+
+namespace dfg::visual_correction {
+
+void LandmarkTracker::forget(std::int64_t id, TrackerStats& stats) {
+  if (id < 0) return;
+  for (auto it = map_.begin(); it != map_.end(); ++it)
+    if (it->id == id) {
+      map_.erase(it);
+      ++stats.landmarks_forgotten;
+      return;
+    }
+}
+
+void LandmarkTracker::keep(const cv::Mat& gray, const std::vector<std::size_t>& made,
+                           TrackerStats& stats) {
+  if (s_.map_size <= 0 || made.empty()) return;
+  std::vector<cv::KeyPoint> kps;
+  for (std::size_t i : made) {
+    cv::KeyPoint k(to_cv(tracks_[i].px), 31.0f);
+    k.class_id = static_cast<int>(i);
+    kps.push_back(k);
+  }
+  cv::Mat desc;
+  orb_->compute(gray, kps, desc);  // drops keypoints too near the border for a descriptor
+  for (int r = 0; r < desc.rows; ++r) {
+    Track& t = tracks_[static_cast<std::size_t>(kps[static_cast<std::size_t>(r)].class_id)];
+    t.map_id = next_id_++;
+    map_.push_back(Kept{t.map_id, t.X, t.X_cov, desc.row(r).clone()});
+  }
+  while (static_cast<int>(map_.size()) > s_.map_size) {
+    // The oldest goes; a track that still follows it keeps its landmark, untied.
+    for (auto& t : tracks_)
+      if (t.map_id == map_.front().id) t.map_id = -1;
+    map_.pop_front();
+    ++stats.landmarks_forgotten;
+  }
+}
+
+void LandmarkTracker::relocalise(const cv::Mat& gray, const Pinhole& cam,
+                                 const CameraPose& predicted, TrackerStats& stats) {
+  if (s_.map_size <= 0 || map_.empty() || ++frames_since_relocalise_ < s_.relocalise_every) return;
+  frames_since_relocalise_ = 0;
+  std::vector<std::int64_t> tracked;
+  for (const auto& t : tracks_)
+    if (t.map_id >= 0) tracked.push_back(t.map_id);
+  std::sort(tracked.begin(), tracked.end());
+  // Kept landmarks not followed, in front of the camera and inside the image (with the
+  // descriptor's border) where the predicted pose puts them.
+  const Eigen::Matrix3d Rt = predicted.R.transpose();
+  constexpr double kBorder = 16;
+  std::vector<std::pair<const Kept*, Eigen::Vector2d>> wanted;
+  for (const auto& k : map_) {
+    if (std::binary_search(tracked.begin(), tracked.end(), k.id)) continue;
+    const Eigen::Vector3d Xc = Rt * (k.X - predicted.c);
+    if (Xc.z() < s_.min_range || Xc.norm() > s_.max_range) continue;
+    const Eigen::Vector2d px = cam.project(Xc);
+    if (px.x() < kBorder || px.y() < kBorder || px.x() > gray.cols - 1 - kBorder ||
+        px.y() > gray.rows - 1 - kBorder)
+      continue;
+    wanted.emplace_back(&k, px);
+  }
+  if (wanted.empty()) return;
+  std::vector<cv::Point2f> corners;
+  cv::goodFeaturesToTrack(gray, corners, 400, s_.corner_quality, 5);
+  std::vector<cv::KeyPoint> kps;
+  for (const auto& c : corners) kps.emplace_back(c, 31.0f);
+  cv::Mat desc;
+  orb_->compute(gray, kps, desc);
+  if (desc.empty()) return;
+  // Best and second best corner within the radius; a match must be clearly the best (ratio
+  // 0.8) and near enough in Hamming distance. A corner goes to one landmark at most.
+  std::vector<int> owner(kps.size(), -1);
+  std::vector<int> owner_dist(kps.size(), 1 << 30);
+  std::vector<int> match(wanted.size(), -1);
+  const double r2 = s_.relocalise_radius * s_.relocalise_radius;
+  for (std::size_t w = 0; w < wanted.size(); ++w) {
+    int best = -1, d1 = 1 << 30, d2 = 1 << 30;
+    for (std::size_t c = 0; c < kps.size(); ++c) {
+      const double dx = kps[c].pt.x - wanted[w].second.x(), dy = kps[c].pt.y - wanted[w].second.y();
+      if (dx * dx + dy * dy > r2) continue;
+      const int d = static_cast<int>(
+          cv::norm(wanted[w].first->descriptor, desc.row(static_cast<int>(c)), cv::NORM_HAMMING));
+      if (d < d1) {
+        d2 = d1;
+        d1 = d;
+        best = static_cast<int>(c);
+      } else if (d < d2) {
+        d2 = d;
+      }
+    }
+    if (best < 0 || d1 > s_.max_descriptor_distance || (d2 < (1 << 30) && d1 >= 0.8 * d2)) continue;
+    const auto b = static_cast<std::size_t>(best);
+    if (d1 < owner_dist[b]) {
+      if (owner[b] >= 0) match[static_cast<std::size_t>(owner[b])] = -1;
+      owner[b] = static_cast<int>(w);
+      owner_dist[b] = d1;
+      match[w] = best;
+    }
+  }
+  for (std::size_t w = 0; w < wanted.size(); ++w) {
+    if (match[w] < 0) continue;
+    const cv::Point2f p = kps[static_cast<std::size_t>(match[w])].pt;
+    const Eigen::Vector2d px(p.x, p.y);
+    // Not on top of a track there is (the same corner followed already).
+    bool near = false;
+    for (const auto& t : tracks_)
+      if ((t.px - px).squaredNorm() < 9.0) near = true;
+    if (near) continue;
+    Track t;
+    t.px = t.first_px = px;
+    t.first_pose = predicted;
+    t.first_ray_w = predicted.R * cam.ray(px);
+    t.has_landmark = true;
+    t.X = wanted[w].first->X;
+    t.X_cov = wanted[w].first->X_cov;
+    t.map_id = wanted[w].first->id;
+    tracks_.push_back(t);
+    ++stats.landmarks_refound;
   }
 }
 

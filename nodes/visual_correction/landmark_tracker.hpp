@@ -12,11 +12,13 @@
 // the drift from growing. (PTAM keeps its map points for the same reason; it refines them in
 // a bundle adjustment, which is beyond this node.)
 #include <cstdint>
+#include <deque>
 #include <optional>
 #include <vector>
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
+#include <opencv2/features2d.hpp>
 
 #include "drift_filter.hpp"
 
@@ -53,7 +55,11 @@ struct TrackerSettings {
   int min_landmarks = 12;                    ///< tracked landmarks needed for a PnP
   int min_inliers = 10;                      ///< PnP inliers needed for a measurement
   double pixel_sigma = 1.0;                  ///< px: std of a tracked corner's position
-  double covariance_scale = 4.0;  ///< inflates the PnP covariance (landmark errors, see README)
+  double covariance_scale = 4.0;     ///< inflates the PnP covariance (landmark errors, see README)
+  int map_size = 0;                  ///< landmarks kept after their tracks are lost (0: none)
+  int relocalise_every = 5;          ///< frames between searches for them
+  double relocalise_radius = 20;     ///< px around a kept landmark's predicted pixel
+  int max_descriptor_distance = 50;  ///< ORB Hamming distance of a match at most
 };
 
 struct PnpMeasurement {
@@ -66,6 +72,7 @@ struct PnpMeasurement {
 /// What one frame did (the node counts it).
 struct TrackerStats {
   int tracked = 0, lost = 0, corners_added = 0, landmarks_created = 0, landmark_outliers = 0;
+  int landmarks_refound = 0, landmarks_forgotten = 0;
 };
 
 class LandmarkTracker {
@@ -74,6 +81,11 @@ class LandmarkTracker {
 
   /// Tracks every feature from the previous frame into `gray` (8-bit).
   void track(const cv::Mat& gray, TrackerStats& stats);
+  /// Finds kept landmarks that no track follows (lost earlier, back in view) again: ORB
+  /// descriptors of the frame's corners near where `predicted` puts them, against each
+  /// landmark's descriptor from the frame it was made in. Every `relocalise_every` calls.
+  void relocalise(const cv::Mat& gray, const Pinhole& cam, const CameraPose& predicted,
+                  TrackerStats& stats);
   /// The camera pose from the tracked landmarks, starting from `predicted`; none with too few
   /// landmarks or inliers. Landmarks that are outliers of the solution are dropped.
   std::optional<PnpMeasurement> measure(const Pinhole& cam, const CameraPose& predicted,
@@ -85,11 +97,12 @@ class LandmarkTracker {
   /// which scales a landmark's depth (and is the same for every landmark of a stretch).
   void finish(const cv::Mat& gray, const Pinhole& cam, const CameraPose& pose,
               const Matrix6& pose_cov, double time, double velocity_sigma, TrackerStats& stats);
-  /// Forgets every track and landmark.
+  /// Forgets every track and landmark, kept ones too.
   void reset();
 
   std::size_t tracks() const { return tracks_.size(); }
-  std::size_t landmarks() const;
+  std::size_t landmarks() const;                    ///< tracked ones
+  std::size_t kept() const { return map_.size(); }  ///< kept ones, tracked or not
 
  private:
   struct Track {
@@ -101,12 +114,25 @@ class LandmarkTracker {
     bool has_landmark = false;
     Eigen::Vector3d X = Eigen::Vector3d::Zero();      ///< the landmark in W
     Eigen::Matrix3d X_cov = Eigen::Matrix3d::Zero();  ///< its covariance
+    std::int64_t map_id = -1;                         ///< its kept landmark, if any
   };
+  struct Kept {
+    std::int64_t id = 0;
+    Eigen::Vector3d X;
+    Eigen::Matrix3d X_cov;
+    cv::Mat descriptor;  ///< 1 x 32 bytes (ORB), from the frame it was made in
+  };
+  void keep(const cv::Mat& gray, const std::vector<std::size_t>& made, TrackerStats& stats);
+  void forget(std::int64_t id, TrackerStats& stats);
   bool triangulate(const Pinhole& cam, const CameraPose& pose, const Matrix6& pose_cov,
                    double baseline_sigma, Track& t) const;
 
   TrackerSettings s_;
   std::vector<Track> tracks_;
+  std::deque<Kept> map_;  ///< oldest first
+  std::int64_t next_id_ = 0;
+  int frames_since_relocalise_ = 0;
+  cv::Ptr<cv::ORB> orb_;
   std::vector<cv::Mat> prev_pyramid_;
   cv::Size prev_size_;
 };

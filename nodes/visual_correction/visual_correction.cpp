@@ -85,6 +85,16 @@ void VisualCorrection::declare(Contract& c) {
   c.param<double>("covariance_scale", 4.0,
                   "inflates the PnP covariance (the landmarks' own errors are not in it)")
       .range(1e-3, 1e6);
+  c.param<int>("map_size", 0,
+               "landmarks kept after their tracks are lost, to be found again (0: none)")
+      .range(0, 1000000);
+  c.param<int>("relocalise_every", 5, "frames between searches for kept landmarks")
+      .range(1, 1000000);
+  c.param<double>("relocalise_radius", 20.0,
+                  "px around a kept landmark's predicted pixel searched for it")
+      .range(1.0, 10000.0);
+  c.param<int>("max_descriptor_distance", 50, "ORB Hamming distance of a match at most")
+      .range(0, 256);
   c.param<double>("max_frame_motion", 0.5,
                   "m of IMU motion between consecutive frames taken for a pose jump: the "
                   "landmarks are dropped")
@@ -122,6 +132,10 @@ VisualCorrection::VisualCorrection(const Params& p) {
   tracker_settings_.min_inliers = p.get<int>("min_inliers");
   tracker_settings_.pixel_sigma = p.get<double>("pixel_sigma");
   tracker_settings_.covariance_scale = p.get<double>("covariance_scale");
+  tracker_settings_.map_size = p.get<int>("map_size");
+  tracker_settings_.relocalise_every = p.get<int>("relocalise_every");
+  tracker_settings_.relocalise_radius = p.get<double>("relocalise_radius");
+  tracker_settings_.max_descriptor_distance = p.get<int>("max_descriptor_distance");
   max_frame_motion_ = p.get<double>("max_frame_motion");
   reset_after_rejections_ = p.get<int>("reset_after_rejections");
   if (!(tracker_settings_.min_range < tracker_settings_.max_range))
@@ -221,6 +235,7 @@ bool VisualCorrection::on_frame(Context& ctx, const msg::KeyImage& frame, Camera
   tracker_.track(gray_, stats);
   CameraPose predicted;
   filter_.correct(imu.R, imu.c, predicted.R, predicted.c);
+  tracker_.relocalise(gray_, cam, predicted, stats);
   if (auto m = tracker_.measure(cam, predicted, stats)) {
     ctx.count("measurements");
     switch (filter_.update(imu.R, imu.c, m->pose.R, m->pose.c, m->covariance)) {
@@ -260,6 +275,8 @@ bool VisualCorrection::on_frame(Context& ctx, const msg::KeyImage& frame, Camera
   ctx.count("corners_added", stats.corners_added);
   ctx.count("landmarks_created", stats.landmarks_created);
   ctx.count("landmark_outliers", stats.landmark_outliers);
+  ctx.count("landmarks_refound", stats.landmarks_refound);
+  ctx.count("landmarks_forgotten", stats.landmarks_forgotten);
   return true;
 }
 

@@ -12,8 +12,9 @@ position (3-D, and split into vertical and horizontal), RMS rotation. Two scenes
 
     python3 tools/eval/drift.py                  # 10 seeds on each scene
     python3 tools/eval/drift.py --seeds 1 2 --jobs 2
+    python3 tools/eval/drift.py --set vision.map_size=1500 --tag _kept   # a variant
 
-Writes tools/eval/results/drift.md (+ .json).
+Writes tools/eval/results/drift<tag>.md (+ .json).
 """
 import argparse
 import math
@@ -52,6 +53,9 @@ def analyse(path):
         streams[topic][round(m["stamp"], 6)] = m
     out = {}
     for name, topic in ESTIMATES:
+        if not streams[topic]:
+            raise SystemExit(f"drift: {path} holds no message on {topic} (recorded with --edges "
+                             f"{','.join(streams)}?)")
         r = localization.trajectory(streams[topic], streams[TRUTH], 1e-6)
         r["rms_vertical"], r["rms_horizontal"] = split_rms(streams[topic], streams[TRUTH])
         out[name] = r
@@ -66,6 +70,9 @@ def fmt(xs, digits=2):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, nargs="+", default=list(range(1, 11)))
+    ap.add_argument("--set", action="append", default=[], metavar="NODE.PARAM=VALUE",
+                    help="a parameter override for every flight (repeatable)")
+    ap.add_argument("--tag", default="", help="suffix of the result files (a variant)")
     common.add_jobs_argument(ap)
     a = ap.parse_args()
     edges = ",".join([TRUTH] + [t for _, t in ESTIMATES])
@@ -74,17 +81,17 @@ def main():
     with common.FlightPool(a.jobs) as pool:
         for label, scene in SCENES:
             for s in a.seeds:
-                rec = common.work(f"drift_{os.path.basename(scene)}_{s}.mcap")
+                rec = common.work(f"drift{a.tag}_{os.path.basename(scene)}_{s}.mcap")
                 if os.path.exists(rec):
                     os.remove(rec)
                 pool.submit((scene, s), GRAPH,
-                            sets=[f"source.seed={s}", f"source.scene={scene}"],
+                            sets=[f"source.seed={s}", f"source.scene={scene}"] + a.set,
                             log=rec + ".log", extra=["--record", rec, "--edges", edges])
         for label, scene in SCENES:
             per_seed = []
             for s in a.seeds:
                 run = pool.result((scene, s))
-                rec = common.work(f"drift_{os.path.basename(scene)}_{s}.mcap")
+                rec = common.work(f"drift{a.tag}_{os.path.basename(scene)}_{s}.mcap")
                 r = analyse(rec)
                 c = run.metrics.nodes["imu_altitude"].counters
                 r["new_surfaces"] = c.get("height_new_surface", 0)
@@ -94,7 +101,8 @@ def main():
                 per_seed.append(r)
                 bar.step(f"{label}, seed {s}")
             results[label] = per_seed
-    lines = [f"`{GRAPH}`: 60 s flights of each scene's operator script (camera at 10 fps), seeds "
+    lines = [f"`{GRAPH}`" + "".join(f" `--set {x}`" for x in a.set)
+             + ": 60 s flights of each scene's operator script (camera at 10 fps), seeds "
              f"{', '.join(map(str, a.seeds))}; the three estimates from the same navdata of each flight. "
              "Median (smallest-largest) over seeds.", ""]
     lines += ["| scene | estimate | RMS position | vertical | horizontal | RMS rotation | altimeter readings fused | new surfaces |",
@@ -119,7 +127,7 @@ def main():
               + f"; RMS rotation at most {TARGET_DEG} deg: "
               + ("reached" if worst_rot <= TARGET_DEG else f"not reached ({worst_rot:.2f} deg median on the worse scene)")
               + "."]
-    common.write_result("drift", "\n".join(lines), results)
+    common.write_result("drift" + a.tag, "\n".join(lines), results)
 
 
 if __name__ == "__main__":

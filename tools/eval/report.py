@@ -22,7 +22,7 @@ def main():
             return f"*(not measured yet: run the command above to write tools/eval/results/{m.group(1)})*"
         return open(p).read().rstrip("\n")
 
-    text = re.sub(r"\{\{([a-z_]+\.md)\}\}", table, text)
+    text = re.sub(r"\{\{([a-z0-9_]+\.md)\}\}", table, text)
     path = common.out("evaluation.md")
     with open(path, "w") as f:
         f.write(text)

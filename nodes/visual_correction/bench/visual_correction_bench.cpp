@@ -73,7 +73,8 @@ void BM_Frame(benchmark::State& state) {
   double fused = 0, landmarks = 0;
   for (auto _ : state) {
     state.PauseTiming();
-    auto r = testing::NodeRunner::of<visual_correction::VisualCorrection>();
+    auto r = testing::NodeRunner::of<visual_correction::VisualCorrection>(
+        {{"map_size", static_cast<int>(state.range(0))}});
     for (std::size_t k = 0; k < 10; ++k) {  // warm-up: landmarks made
       r.push("imu_frame", f[k]);
       r.step();
@@ -94,7 +95,8 @@ void BM_Frame(benchmark::State& state) {
   state.counters["fused_per_frame"] = fused / static_cast<double>(frames_run);
   state.counters["landmarks_at_end"] = landmarks / static_cast<double>(state.iterations());
 }
-BENCHMARK(BM_Frame)->Unit(benchmark::kMillisecond)->UseRealTime();
+// map_size 0 (the default) and 1500 (kept landmarks, searched for every 5th frame)
+BENCHMARK(BM_Frame)->Arg(0)->Arg(1500)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_BareOpenCv(benchmark::State& state) {
   const auto& f = frames();

@@ -209,6 +209,47 @@ TEST(VisualCorrection, AWrongVisualMeasurementIsGated) {
   EXPECT_LT(f.corrected_error_max, 0.05) << "the wrong measurement was fused";
 }
 
+TEST(VisualCorrection, FindsKeptLandmarksAgainAfterEveryTrackWasLost) {
+  // Two black frames cut every track, then the drone hovers: no new landmark can be
+  // triangulated (no parallax). The landmarks are kept with their descriptors, and the next
+  // search finds them where the filter's pose puts them, so measurements resume; without the
+  // kept landmarks (map_size 0) none comes back and nothing is measured.
+  for (const int map_size : {1500, 0}) {
+    Camera cam;
+    auto params = test_params();
+    params["map_size"] = map_size;
+    auto r = NodeRunner::of<VisualCorrection>(params);
+    std::int64_t fused_before = 0;
+    for (int k = 0; k < 60; ++k) {
+      const Nanos stamp = from_seconds(0.1 * k) + 1;
+      const sim::Rigid T = true_pose(0.1 * std::min(k, 41));  // hovering from frame 41 on
+      r.push("imu_pose", to_msg(to_pose(T), stamp));
+      KeyImage frame;
+      frame.stamp = stamp;
+      frame.image = cam.render(T, stamp, static_cast<std::uint64_t>(k + 1));
+      frame.image.camera = camera();
+      if (k == 40 || k == 41) std::fill(frame.image.data.begin(), frame.image.data.end(), 0);
+      frame.pose = to_msg(to_pose(T), stamp);
+      r.push("imu_frame", frame);
+      r.step();
+      if (k == 41) fused_before = r.counter("fused");
+    }
+    const std::int64_t fused_after = r.counter("fused") - fused_before;
+    std::printf("[map_size %d] refound %lld, fused in the 18 frames after the cut %lld\n", map_size,
+                static_cast<long long>(r.counter("landmarks_refound")),
+                static_cast<long long>(fused_after));
+    if (map_size > 0) {
+      // 21 found again, 6 frames fused when written: a search every 5 frames, and a PnP needs
+      // 12 landmarks, which the second search completes.
+      EXPECT_GT(r.counter("landmarks_refound"), 12);
+      EXPECT_GE(fused_after, 4);
+    } else {
+      EXPECT_EQ(r.counter("landmarks_refound"), 0);
+      EXPECT_EQ(fused_after, 0);
+    }
+  }
+}
+
 TEST(VisualCorrection, BadInputIsCountedNeverFused) {
   Camera cam;
   auto r = NodeRunner::of<VisualCorrection>();

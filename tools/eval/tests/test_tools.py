@@ -90,14 +90,16 @@ def test_localization_analyse_on_a_recording(tmp_path):
 
 def test_drift_analyse_splits_vertical_and_horizontal(tmp_path):
     # truth at rest; the IMU estimate 0.3 m low (W's y is down) and 0.4 m to the side, the
-    # altitude estimate only 0.4 m to the side
+    # altitude estimate only 0.4 m to the side, the vision estimate 0.1 m ahead (W's z)
     s = 1_000_000_000
     recs = w.schema(1, "dfg::msg::Pose")
     recs += w.channel(1, 1, drift.TRUTH) + w.channel(2, 1, "imu/pose") + w.channel(3, 1, "imu_altitude/pose")
+    recs += w.channel(4, 1, "vision/pose")
     for k in range(3):
         recs += w.message(1, k, k * s, w.pose_payload(k * s, k, rot_z(0), (0.0, 0.0, 0.0)))
         recs += w.message(2, k, k * s, w.pose_payload(k * s, k, rot_z(0), (0.4, 0.3, 0.0)))
         recs += w.message(3, k, k * s, w.pose_payload(k * s, k, rot_z(0), (0.4, 0.0, 0.0)))
+        recs += w.message(4, k, k * s, w.pose_payload(k * s, k, rot_z(0), (0.0, 0.0, 0.1)))
     path = tmp_path / "drift.mcap"
     path.write_bytes(w.file(w.chunk(recs, "zstd")))
     r = drift.analyse(str(path))
@@ -105,6 +107,8 @@ def test_drift_analyse_splits_vertical_and_horizontal(tmp_path):
     assert imu["rms_trans"] == pytest.approx(0.5) and imu["samples"] == 3
     assert imu["rms_vertical"] == pytest.approx(0.3) and imu["rms_horizontal"] == pytest.approx(0.4)
     assert alt["rms_vertical"] == pytest.approx(0.0) and alt["rms_horizontal"] == pytest.approx(0.4)
+    vis = r["IMU + altitude + vision"]
+    assert vis["rms_vertical"] == pytest.approx(0.0) and vis["rms_horizontal"] == pytest.approx(0.1)
     assert drift.fmt([3.0, 1.0, 2.0]) == "2.00 (1.00-3.00)"
 
 
