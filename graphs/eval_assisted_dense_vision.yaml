@@ -1,0 +1,39 @@
+# graphs/eval_assisted_dense.yaml (experiment 5, depth-filter pipeline) with the IMU pose
+# corrected by the camera (graphs/pipeline/dense_vision.yaml, nodes/visual_correction).
+#
+#   dfg run graphs/eval_assisted_dense_vision.yaml --set source.scene=scenes/assisted_wiry_frame.yaml
+graph: eval_assisted_dense_vision
+description: depth-filter pipeline with the visual drift correction, assisted flight towards one obstacle (thesis 6.6)
+clock: deterministic
+on_error: drop
+nodes:
+  source:
+    type: drone_source
+    params: {backend: sim, seed: 1, fps: 10, scene: scenes/assisted_textured_pylon.yaml}
+    inputs:
+      cmd: controller/cmd
+  pipeline:
+    include: pipeline/dense_vision.yaml
+    inputs:
+      imu: {from: source/imu, queue: 64}
+      image: {from: source/image, queue: 4, policy: drop_oldest}
+      map_reset: controller/map_reset
+  controller:
+    type: controller
+    # baseline_amplitude: the commanded +-0.4 m becomes about +-0.2 m of motion through the
+    # simulated drone's velocity lag, enough to exceed B_min = 0.2 m once per half cycle.
+    params: {mode: assisted, hr_max: 0.15, d_crit: 2.0, rect_width: 1.0, rect_height: 0.5,
+             baseline_amplitude: 0.4, assisted_baseline: true}
+    inputs:
+      pose: {from: pipeline/pose, queue: 4, policy: drop_oldest}
+      operator_cmd: source/operator_cmd
+    clients: {map: pipeline/collision_check}
+  log:
+    type: flight_log
+    inputs:
+      truth: source/ground_truth
+      estimate: pipeline/pose
+      truth_state: source/truth_state
+      cmd: controller/cmd
+      state: controller/state
+    params: {file: ""}
