@@ -4,7 +4,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 
 dfg_add_node(NAME depth_filter
   SOURCES depth_filter.cpp seed.cpp epipolar_search.cpp
-  LIBS Eigen3::Eigen opencv_core opencv_imgproc
+  LIBS dfg::geometry Eigen3::Eigen opencv_core opencv_imgproc
   SYSTEM_INCLUDES ${OpenCV_INCLUDE_DIRS})
 
 # The accuracy tests render scenes with the simulator's ray caster (true depth per pixel).

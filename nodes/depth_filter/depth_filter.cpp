@@ -8,25 +8,14 @@
 #include <Eigen/Dense>
 #include <opencv2/imgproc.hpp>
 
+#include "dfg_geometry/pose_msg.hpp"
+
 namespace dfg::depth_filter {
 
 namespace {
 
 bool to_pose(const msg::Pose& p, CameraPose& out) {
-  for (double v : p.T.R)
-    if (!std::isfinite(v)) return false;
-  out.c = {p.T.t.x, p.T.t.y, p.T.t.z};
-  if (!out.c.allFinite()) return false;
-  out.R = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(p.T.R.data());
-  return (out.R.transpose() * out.R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-3 &&
-         out.R.determinant() > 0;
-}
-
-bool camera_usable(const msg::Image& img) {
-  const auto& c = img.camera;
-  return std::isfinite(c.fx) && std::isfinite(c.fy) && std::isfinite(c.cx) && std::isfinite(c.cy) &&
-         c.fx > 0 && c.fy > 0 && !c.distorted() && (c.width == 0 || c.width == img.width) &&
-         (c.height == 0 || c.height == img.height);
+  return geometry::pose_from_msg(p, out.R, out.c);
 }
 
 /// X_cur = R X_ref + t for two camera poses in W.
@@ -201,8 +190,9 @@ void DepthFilter::reset(Context& ctx) {
 bool DepthFilter::on_frame(Context& ctx, const msg::KeyImage& frame, msg::PointCloud& out) {
   const msg::Image& img = frame.image;
   ctx.count("frames");
-  if (!img.consistent() || img.encoding == msg::Image::Encoding::kDepth32F || !camera_usable(img) ||
-      img.width < 2 * kPatchSide || img.height < 2 * kPatchSide) {
+  if (!img.consistent() || img.encoding == msg::Image::Encoding::kDepth32F ||
+      !geometry::undistorted_camera_usable(img) || img.width < 2 * kPatchSide ||
+      img.height < 2 * kPatchSide) {
     ctx.count("dropped_bad_image");
     ctx.log().warn("frame at {}: corrupt image, depth encoding or unusable camera: skipped",
                    frame.stamp);

@@ -6,20 +6,14 @@
 #include <spdlog/logger.h>
 
 #include "baseline_criterion.hpp"
+#include "dfg_geometry/pose_msg.hpp"
 
 namespace dfg::key_image_gate {
 
 namespace {
 bool pose_valid(const msg::Pose& p, Eigen::Quaterniond& q, Eigen::Vector3d& t) {
-  for (double v : p.T.R)
-    if (!std::isfinite(v)) return false;
-  t = {p.T.t.x, p.T.t.y, p.T.t.z};
-  if (!t.allFinite()) return false;
-  const Eigen::Matrix3d R =
-      Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(p.T.R.data());
-  if ((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-3 ||
-      R.determinant() <= 0)
-    return false;
+  Eigen::Matrix3d R;
+  if (!geometry::pose_from_msg(p, R, t)) return false;
   q = Eigen::Quaterniond(R).normalized();
   return true;
 }

@@ -5,7 +5,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc video calib3d features2d)
 
 dfg_add_node(NAME visual_correction
   SOURCES visual_correction.cpp drift_filter.cpp landmark_tracker.cpp
-  LIBS Eigen3::Eigen opencv_core opencv_imgproc opencv_video opencv_calib3d opencv_features2d
+  LIBS dfg::geometry Eigen3::Eigen opencv_core opencv_imgproc opencv_video opencv_calib3d opencv_features2d
   SYSTEM_INCLUDES ${OpenCV_INCLUDE_DIRS})
 
 # Synthetic drift processes for the filter; frames rendered by the simulator's ray caster at true

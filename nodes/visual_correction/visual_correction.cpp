@@ -7,19 +7,12 @@
 #include <spdlog/logger.h>
 #include <opencv2/imgproc.hpp>
 
+#include "dfg_geometry/pose_msg.hpp"
+
 namespace dfg::visual_correction {
 
 bool to_camera_pose(const msg::Pose& p, CameraPose& out) {
-  const Eigen::Matrix3d R =
-      Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(p.T.R.data());
-  const Eigen::Vector3d c(p.T.t.x, p.T.t.y, p.T.t.z);
-  if (!R.allFinite() || !c.allFinite()) return false;
-  if ((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-3 ||
-      R.determinant() <= 0)
-    return false;
-  out.R = R;
-  out.c = c;
-  return true;
+  return geometry::pose_from_msg(p, out.R, out.c);
 }
 
 namespace {

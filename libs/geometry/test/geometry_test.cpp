@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "dfg_geometry/pose_msg.hpp"
 #include "dfg_geometry/quat.hpp"
 #include "dfg_geometry/vec3.hpp"
 
@@ -43,4 +44,52 @@ TEST(Rigid, InverseAndComposition) {
   const Vec3 x{0.2, 0.4, -1};
   const Vec3 y = T.inverse().apply(T.apply(x));
   EXPECT_NEAR(norm(y - x), 0.0, 1e-15);
+}
+
+TEST(PoseMsg, ReadsARotationAndRejectsWhatIsNone) {
+  dfg::msg::Pose p;
+  p.T.R = {0, -1, 0, 1, 0, 0, 0, 0, 1};  // 90 deg about z
+  p.T.t = {1, 2, 3};
+  Eigen::Matrix3d R;
+  Eigen::Vector3d c;
+  ASSERT_TRUE(dfg::geometry::pose_from_msg(p, R, c));
+  EXPECT_EQ(R(0, 1), -1.0);
+  EXPECT_EQ(c, Eigen::Vector3d(1, 2, 3));
+  dfg::msg::Pose bad = p;
+  bad.T.t.y = NAN;
+  EXPECT_FALSE(dfg::geometry::pose_from_msg(bad, R, c));
+  bad = p;
+  bad.T.R[8] = INFINITY;
+  EXPECT_FALSE(dfg::geometry::pose_from_msg(bad, R, c));
+  bad = p;
+  bad.T.R[8] = -1;  // a reflection
+  EXPECT_FALSE(dfg::geometry::pose_from_msg(bad, R, c));
+  bad = p;
+  bad.T.R[0] = 0.01;  // columns no longer orthonormal
+  EXPECT_FALSE(dfg::geometry::pose_from_msg(bad, R, c));
+  bad.T.R[0] = 0.0005;  // within the tolerance
+  EXPECT_TRUE(dfg::geometry::pose_from_msg(bad, R, c));
+}
+
+TEST(PoseMsg, AnUndistortedCameraForItsImage) {
+  dfg::msg::Image img;
+  img.width = 640, img.height = 360;
+  img.camera.width = 640, img.camera.height = 360;
+  img.camera.fx = img.camera.fy = 565, img.camera.cx = 319.5, img.camera.cy = 179.5;
+  EXPECT_TRUE(dfg::geometry::undistorted_camera_usable(img));
+  auto bad = img;
+  bad.camera.k1 = -0.2;
+  EXPECT_FALSE(dfg::geometry::undistorted_camera_usable(bad));
+  bad = img;
+  bad.camera.fx = 0;
+  EXPECT_FALSE(dfg::geometry::undistorted_camera_usable(bad));
+  bad = img;
+  bad.camera.cy = NAN;
+  EXPECT_FALSE(dfg::geometry::undistorted_camera_usable(bad));
+  bad = img;
+  bad.camera.width = 320;  // a model for another size
+  EXPECT_FALSE(dfg::geometry::undistorted_camera_usable(bad));
+  bad = img;
+  bad.camera.width = bad.camera.height = 0;  // no size given: any
+  EXPECT_TRUE(dfg::geometry::undistorted_camera_usable(bad));
 }
