@@ -28,6 +28,9 @@ ap.add_argument("--rate", type=float, default=15.0, help="navdata packets per se
 ap.add_argument("--battery", type=int, default=80)
 ap.add_argument("--video", default="", help="H.264 Annex-B file to serve (empty: no video)")
 ap.add_argument("--fps", type=float, default=10.0)
+ap.add_argument("--sway", type=float, default=0.0,
+                help="sideways velocity (mm/s) reported in the navdata, its sign flipped every "
+                     "2 s: a drone that sways, so that a key-image gate selects key images")
 a = ap.parse_args()
 
 ACK, FLY, DEMO, BOOT, WDG = 1 << 6, 1 << 0, 1 << 10, 1 << 11, 1 << 30
@@ -36,7 +39,8 @@ ACK, FLY, DEMO, BOOT, WDG = 1 << 6, 1 << 0, 1 << 10, 1 << 11, 1 << 30
 def navdata(state, seq, demo):
     p = struct.pack("<IIII", 0x55667788, state, seq, 0)
     if demo:
-        p += struct.pack("<HHII3fi3fI", 0, 148, 0x20000, a.battery, 0.0, 0.0, 0.0, 800, 0.0, 0.0, 0.0, 0)
+        vy = a.sway * (1.0 if int(seq / (2 * a.rate)) % 2 == 0 else -1.0)
+        p += struct.pack("<HHII3fi3fI", 0, 148, 0x20000, a.battery, 0.0, 0.0, 0.0, 800, 0.0, vy, 0.0, 0)
         p += struct.pack("<9f3fII9f3f", *([1, 0, 0, 0, 1, 0, 0, 0, 1] + [0] * 3 + [0, 0] + [1, 0, 0, 0, 1, 0, 0, 0, 1] + [0] * 3))
     return p + struct.pack("<HHI", 0xFFFF, 8, sum(p) & 0xFFFFFFFF)
 
