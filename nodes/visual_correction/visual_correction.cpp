@@ -88,6 +88,10 @@ void VisualCorrection::declare(Contract& c) {
       .range(1.0, 10000.0);
   c.param<int>("max_descriptor_distance", 50, "ORB Hamming distance of a match at most")
       .range(0, 256);
+  c.param<double>("smoothing_s", 0.0,
+                  "s: the published correction follows the filter's with this time constant (0: "
+                  "at once); the motion between key images then stays the IMU's")
+      .range(0.0, 1000.0);
   c.param<double>("max_frame_motion", 0.5,
                   "m of IMU motion between consecutive frames taken for a pose jump: the "
                   "landmarks are dropped")
@@ -131,6 +135,7 @@ VisualCorrection::VisualCorrection(const Params& p) {
   tracker_settings_.max_descriptor_distance = p.get<int>("max_descriptor_distance");
   max_frame_motion_ = p.get<double>("max_frame_motion");
   reset_after_rejections_ = p.get<int>("reset_after_rejections");
+  smoothing_s_ = p.get<double>("smoothing_s");
   if (!(tracker_settings_.min_range < tracker_settings_.max_range))
     throw ValueError("visual_correction: min_range must be below max_range");
   if (tracker_settings_.min_tracks > tracker_settings_.max_tracks)
@@ -145,19 +150,39 @@ void VisualCorrection::process(Context& ctx) {
     CameraPose corrected;
     if (!on_frame(ctx, *frame, corrected)) return;
     msg::KeyImage out = *frame;
-    write_pose(corrected, filter_.pose_covariance(last_frame_imu_->c), out.pose);
+    write_pose(published(*last_frame_imu_), filter_.pose_covariance(last_frame_imu_->c), out.pose);
     ctx.publish("frame", std::move(out));
   }
+}
+
+CameraPose VisualCorrection::published(const CameraPose& imu) const {
+  CameraPose c;
+  if (smoothing_s_ > 0) {
+    c.R = pub_R_ * imu.R;
+    c.c = pub_R_ * imu.c + pub_t_;
+  } else {
+    filter_.correct(imu.R, imu.c, c.R, c.c);
+  }
+  return c;
+}
+
+void VisualCorrection::follow_filter(double dt) {
+  // A first-order lag towards the filter's correction: a fused measurement moves the published
+  // pose over `smoothing_s` instead of at once, so that the motion between two key images stays
+  // the IMU's (which a two-view triangulation needs) while the drift is still taken out.
+  if (!(smoothing_s_ > 0)) return;
+  const double a = 1.0 - std::exp(-dt / smoothing_s_);
+  pub_t_ += a * (filter_.translation() - pub_t_);
+  pub_R_ = exp_so3(a * log_so3(filter_.rotation() * pub_R_.transpose())) * pub_R_;
 }
 
 msg::Pose VisualCorrection::corrected_message(const msg::Pose& imu) const {
   msg::Pose out;
   out.stamp = imu.stamp;
   out.frame_id = imu.frame_id;
-  CameraPose p, c;
+  CameraPose p;
   to_camera_pose(imu, p);
-  filter_.correct(p.R, p.c, c.R, c.c);
-  write_pose(c, filter_.pose_covariance(p.c), out);
+  write_pose(published(p), filter_.pose_covariance(p.c), out);
   return out;
 }
 
@@ -174,7 +199,11 @@ void VisualCorrection::on_pose(Context& ctx, const msg::Pose& pose) {
                    *last_pose_stamp_);
     return;
   }
-  if (last_pose_stamp_) filter_.predict(to_seconds(elapsed(*last_pose_stamp_, pose.stamp)), p.c);
+  if (last_pose_stamp_) {
+    const double dt = to_seconds(elapsed(*last_pose_stamp_, pose.stamp));
+    filter_.predict(dt, p.c);
+    follow_filter(dt);
+  }
   last_pose_stamp_ = pose.stamp;
   ctx.publish("pose", corrected_message(pose));
 }

@@ -33,6 +33,9 @@ class VisualCorrection final : public Node {
  private:
   void on_pose(Context& ctx, const msg::Pose& pose);
   msg::Pose corrected_message(const msg::Pose& imu) const;
+  /// The correction published: the filter's, or with `smoothing_s` one that follows it.
+  CameraPose published(const CameraPose& imu) const;
+  void follow_filter(double dt);
 
   DriftFilterSettings filter_settings_;
   TrackerSettings tracker_settings_;
@@ -40,6 +43,9 @@ class VisualCorrection final : public Node {
   LandmarkTracker tracker_;
   double max_frame_motion_;
   int reset_after_rejections_;
+  double smoothing_s_;
+  Eigen::Matrix3d pub_R_ = Eigen::Matrix3d::Identity();  // the published correction
+  Eigen::Vector3d pub_t_ = Eigen::Vector3d::Zero();
   int rejected_run_ = 0;
   std::optional<Nanos> last_pose_stamp_, last_frame_stamp_;
   std::optional<CameraPose> last_frame_imu_;

@@ -182,6 +182,39 @@ TEST(VisualCorrection, HoldsADriftingImuPoseToTheLandmarks) {
   EXPECT_GT(poses.back()->covariance[0], 0.0);
 }
 
+TEST(VisualCorrection, SmoothingSpreadsEachCorrectionOverTime) {
+  // The same drifting flight with the published correction at once and following the filter
+  // with a 2 s time constant: the largest change of the correction between two consecutive
+  // IMU poses shrinks, and the drift is still taken out (more slowly).
+  double largest_step[2] = {0, 0}, end_error[2] = {0, 0};
+  for (int smoothed = 0; smoothed < 2; ++smoothed) {
+    Camera cam;
+    auto params = test_params();
+    params["smoothing_s"] = smoothed ? 2.0 : 0.0;
+    auto r = NodeRunner::of<VisualCorrection>(params);
+    const Flight f = fly(r, cam, 12.0, linear_drift);
+    end_error[smoothed] = f.corrected_error_end;
+    Eigen::Vector3d last_offset = Eigen::Vector3d::Zero();
+    bool first = true;
+    for (const auto& p : r.outputs<Pose>("pose")) {
+      CameraPose out;
+      ASSERT_TRUE(to_camera_pose(*p, out));
+      const double t = dfg::to_seconds(p->stamp);
+      const Eigen::Vector3d offset = out.c - linear_drift(t, to_pose(true_pose(t))).c;
+      if (!first)
+        largest_step[smoothed] = std::max(largest_step[smoothed], (offset - last_offset).norm());
+      last_offset = offset;
+      first = false;
+    }
+  }
+  std::printf(
+      "[smoothing] largest step of the correction %.4f m at once, %.4f m smoothed; end "
+      "error %.3f / %.3f m\n",
+      largest_step[0], largest_step[1], end_error[0], end_error[1]);
+  EXPECT_LT(largest_step[1], 0.5 * largest_step[0]);
+  EXPECT_LT(end_error[1], 0.1);
+}
+
 TEST(VisualCorrection, WithoutDriftTheCorrectionStaysSmall) {
   Camera cam;
   auto r = NodeRunner::of<VisualCorrection>(test_params());
