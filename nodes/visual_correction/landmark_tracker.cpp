@@ -278,10 +278,6 @@ void LandmarkTracker::finish(const cv::Mat& gray, const Pinhole& cam, const Came
   }
 }
 
-}  // namespace dfg::visual_correction
-
-namespace dfg::visual_correction {
-
 void LandmarkTracker::forget(std::int64_t id, TrackerStats& stats) {
   if (id < 0) return;
   for (auto it = map_.begin(); it != map_.end(); ++it)

@@ -105,50 +105,51 @@ void VisualCorrection::declare(Contract& c) {
 }
 
 VisualCorrection::VisualCorrection(const Params& p) {
-  filter_settings_.position_walk = p.get<double>("position_walk");
-  filter_settings_.velocity_walk = p.get<double>("velocity_walk");
-  filter_settings_.initial_velocity = p.get<double>("initial_velocity");
-  filter_settings_.attitude_walk = p.get<double>("attitude_walk");
-  filter_settings_.tilt_walk = p.get<double>("tilt_walk");
-  filter_settings_.gate_chi2 = p.get<double>("gate_chi2");
+  DriftFilterSettings filter_settings;
+  TrackerSettings tracker_settings;
+  filter_settings.position_walk = p.get<double>("position_walk");
+  filter_settings.velocity_walk = p.get<double>("velocity_walk");
+  filter_settings.initial_velocity = p.get<double>("initial_velocity");
+  filter_settings.attitude_walk = p.get<double>("attitude_walk");
+  filter_settings.tilt_walk = p.get<double>("tilt_walk");
+  filter_settings.gate_chi2 = p.get<double>("gate_chi2");
   const auto up = p.get<std::vector<double>>("up");
   if (up.size() != 3 || !Eigen::Vector3d(up[0], up[1], up[2]).allFinite() ||
       Eigen::Vector3d(up[0], up[1], up[2]).norm() < 1e-6)
     throw ValueError("visual_correction: up must be three finite numbers, not all zero");
-  filter_settings_.up = Eigen::Vector3d(up[0], up[1], up[2]).normalized();
-  tracker_settings_.max_tracks = p.get<int>("max_tracks");
-  tracker_settings_.min_tracks = p.get<int>("min_tracks");
-  tracker_settings_.min_corner_distance = p.get<double>("min_corner_distance");
-  tracker_settings_.corner_quality = p.get<double>("corner_quality");
-  tracker_settings_.max_fb_error = p.get<double>("max_fb_error");
-  tracker_settings_.min_parallax_deg = p.get<double>("min_parallax_deg");
-  tracker_settings_.max_reprojection = p.get<double>("max_reprojection");
-  tracker_settings_.min_range = p.get<double>("min_range");
-  tracker_settings_.max_range = p.get<double>("max_range");
-  tracker_settings_.min_landmarks = p.get<int>("min_landmarks");
-  tracker_settings_.min_inliers = p.get<int>("min_inliers");
-  tracker_settings_.pixel_sigma = p.get<double>("pixel_sigma");
-  tracker_settings_.covariance_scale = p.get<double>("covariance_scale");
-  tracker_settings_.map_size = p.get<int>("map_size");
-  tracker_settings_.relocalise_every = p.get<int>("relocalise_every");
-  tracker_settings_.relocalise_radius = p.get<double>("relocalise_radius");
-  tracker_settings_.max_descriptor_distance = p.get<int>("max_descriptor_distance");
+  filter_settings.up = Eigen::Vector3d(up[0], up[1], up[2]).normalized();
+  tracker_settings.max_tracks = p.get<int>("max_tracks");
+  tracker_settings.min_tracks = p.get<int>("min_tracks");
+  tracker_settings.min_corner_distance = p.get<double>("min_corner_distance");
+  tracker_settings.corner_quality = p.get<double>("corner_quality");
+  tracker_settings.max_fb_error = p.get<double>("max_fb_error");
+  tracker_settings.min_parallax_deg = p.get<double>("min_parallax_deg");
+  tracker_settings.max_reprojection = p.get<double>("max_reprojection");
+  tracker_settings.min_range = p.get<double>("min_range");
+  tracker_settings.max_range = p.get<double>("max_range");
+  tracker_settings.min_landmarks = p.get<int>("min_landmarks");
+  tracker_settings.min_inliers = p.get<int>("min_inliers");
+  tracker_settings.pixel_sigma = p.get<double>("pixel_sigma");
+  tracker_settings.covariance_scale = p.get<double>("covariance_scale");
+  tracker_settings.map_size = p.get<int>("map_size");
+  tracker_settings.relocalise_every = p.get<int>("relocalise_every");
+  tracker_settings.relocalise_radius = p.get<double>("relocalise_radius");
+  tracker_settings.max_descriptor_distance = p.get<int>("max_descriptor_distance");
   max_frame_motion_ = p.get<double>("max_frame_motion");
   reset_after_rejections_ = p.get<int>("reset_after_rejections");
   smoothing_s_ = p.get<double>("smoothing_s");
-  if (!(tracker_settings_.min_range < tracker_settings_.max_range))
+  if (!(tracker_settings.min_range < tracker_settings.max_range))
     throw ValueError("visual_correction: min_range must be below max_range");
-  if (tracker_settings_.min_tracks > tracker_settings_.max_tracks)
+  if (tracker_settings.min_tracks > tracker_settings.max_tracks)
     throw ValueError("visual_correction: min_tracks must not exceed max_tracks");
-  filter_ = DriftFilter(filter_settings_);
-  tracker_ = LandmarkTracker(tracker_settings_);
+  filter_ = DriftFilter(filter_settings);
+  tracker_ = LandmarkTracker(tracker_settings);
 }
 
 void VisualCorrection::process(Context& ctx) {
   if (auto pose = ctx.input<msg::Pose>("imu_pose")) on_pose(ctx, *pose);
   if (auto frame = ctx.input<msg::KeyImage>("imu_frame")) {
-    CameraPose corrected;
-    if (!on_frame(ctx, *frame, corrected)) return;
+    if (!on_frame(ctx, *frame)) return;
     msg::KeyImage out = *frame;
     write_pose(published(*last_frame_imu_), filter_.pose_covariance(last_frame_imu_->c), out.pose);
     ctx.publish("frame", std::move(out));
@@ -208,7 +209,7 @@ void VisualCorrection::on_pose(Context& ctx, const msg::Pose& pose) {
   ctx.publish("pose", corrected_message(pose));
 }
 
-bool VisualCorrection::on_frame(Context& ctx, const msg::KeyImage& frame, CameraPose& corrected) {
+bool VisualCorrection::on_frame(Context& ctx, const msg::KeyImage& frame) {
   ctx.count("frames");
   const msg::Image& img = frame.image;
   const auto& cam_model = img.camera;

@@ -24,21 +24,19 @@ class VisualCorrection final : public Node {
   explicit VisualCorrection(const Params& p);
   void process(Context& ctx) override;
 
-  /// One frame's work (public for the benchmark): tracking, PnP, fusion, new landmarks.
-  /// False when the frame was skipped (bad image or pose, out of order).
-  bool on_frame(Context& ctx, const msg::KeyImage& frame, CameraPose& corrected);
   const DriftFilter& filter() const { return filter_; }
   const LandmarkTracker& tracker() const { return tracker_; }
 
  private:
+  /// One frame's work: tracking, PnP, fusion, new landmarks. False when the frame was skipped
+  /// (bad image or pose, out of order).
+  bool on_frame(Context& ctx, const msg::KeyImage& frame);
   void on_pose(Context& ctx, const msg::Pose& pose);
   msg::Pose corrected_message(const msg::Pose& imu) const;
   /// The correction published: the filter's, or with `smoothing_s` one that follows it.
   CameraPose published(const CameraPose& imu) const;
   void follow_filter(double dt);
 
-  DriftFilterSettings filter_settings_;
-  TrackerSettings tracker_settings_;
   DriftFilter filter_;
   LandmarkTracker tracker_;
   double max_frame_motion_;
