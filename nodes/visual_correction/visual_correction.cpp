@@ -289,6 +289,7 @@ bool VisualCorrection::on_frame(Context& ctx, const msg::KeyImage& frame) {
   } else {
     ctx.count("no_measurement");
   }
+  CameraPose corrected;
   filter_.correct(imu.R, imu.c, corrected.R, corrected.c);
   const double velocity_sigma =
       std::sqrt(filter_.covariance().bottomRightCorner<3, 3>().trace() / 3);
