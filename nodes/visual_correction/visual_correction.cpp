@@ -213,9 +213,8 @@ bool VisualCorrection::on_frame(Context& ctx, const msg::KeyImage& frame) {
   ctx.count("frames");
   const msg::Image& img = frame.image;
   const auto& cam_model = img.camera;
-  if (!img.consistent() || img.encoding == msg::Image::Encoding::kDepth32F || !(cam_model.fx > 0) ||
-      !(cam_model.fy > 0) || !std::isfinite(cam_model.cx) || !std::isfinite(cam_model.cy) ||
-      cam_model.distorted()) {
+  if (!img.consistent() || img.encoding == msg::Image::Encoding::kDepth32F ||
+      !geometry::undistorted_camera_usable(img)) {
     ctx.count("dropped_bad_image");
     ctx.log().warn("frame at {}: corrupt image, depth encoding or unusable camera: skipped",
                    frame.stamp);

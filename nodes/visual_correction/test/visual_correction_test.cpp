@@ -311,6 +311,11 @@ TEST(VisualCorrection, BadInputIsCountedNeverFused) {
   distorted.image.camera.k1 = -0.3;
   r.push("imu_frame", distorted);
   r.step();
+  KeyImage wrong_size = good;  // a camera model for another image size
+  wrong_size.stamp = from_seconds(0.45);
+  wrong_size.image.camera.width = 320;
+  r.push("imu_frame", wrong_size);
+  r.step();
   KeyImage nan_pose = good;
   nan_pose.stamp = from_seconds(0.5);
   nan_pose.pose.T.t.x = NAN;
@@ -325,7 +330,7 @@ TEST(VisualCorrection, BadInputIsCountedNeverFused) {
   r.push("imu_frame", old);
   r.step();
   r.step();
-  EXPECT_EQ(r.counter("dropped_bad_image"), 3);
+  EXPECT_EQ(r.counter("dropped_bad_image"), 4);
   EXPECT_EQ(r.counter("dropped_bad_pose"), 2);
   EXPECT_EQ(r.counter("dropped_out_of_order"), 1);
   EXPECT_EQ(r.outputs<KeyImage>("frame").size(), 1u);
