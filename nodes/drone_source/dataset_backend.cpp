@@ -268,7 +268,6 @@ std::unique_ptr<DatasetBackend> DatasetBackend::from_params(const Params& p,
   if (!graph_dir.empty()) bases.push_back(graph_dir);
   bases.push_back(".");
   bases.push_back(data_root());
-  bases.push_back(repo_root());
   std::vector<std::string> tried;
   auto found = resolve_path(path, bases, tried);
   if (!found || !fs::is_directory(*found)) {

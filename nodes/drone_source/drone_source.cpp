@@ -137,7 +137,7 @@ void DroneSource::declare(Contract& c) {
   // dataset
   c.param("dataset", "",
           "dataset: folder (EuRoC: contains mav0/; TUM: rgb.txt or rgb/); relative to base_dir, "
-          "the working directory, $DFG_DATA or ../shared/data");
+          "the working directory, then $DFG_DATA or the installation's share/dfg/data");
   c.param("dataset_format", "auto", "dataset: auto, euroc or tum").one_of({"auto", "euroc", "tum"});
   c.param("euroc_camera", "cam0", "dataset: EuRoC camera folder").one_of({"cam0", "cam1"});
   c.param("ground_truth_file", "",

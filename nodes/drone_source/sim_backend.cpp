@@ -273,16 +273,17 @@ std::unique_ptr<SimBackend> SimBackend::from_params(const Params& p, const std::
   std::shared_ptr<Scene> scene;
   const std::string file = p.get<std::string>("scene");
   if (file.empty()) {
-    scene = std::make_shared<Scene>(load_scene_text(
-        default_scene_text(), "(built-in default scene: graphs/scenes/pylons.yaml)",
-        repo_root() + "/graphs/scenes", sim::SceneTextures::kOnDemand, {data_root(), repo_root()}));
+    const std::string share = share_dir();
+    scene = std::make_shared<Scene>(
+        load_scene_text(default_scene_text(), "(built-in default scene: graphs/scenes/pylons.yaml)",
+                        share.empty() ? std::string() : share + "/scenes",
+                        sim::SceneTextures::kOnDemand, {data_root(), share}));
   } else {
     std::vector<std::string> bases;
     if (!p.get<std::string>("base_dir").empty()) bases.push_back(p.get<std::string>("base_dir"));
     if (!graph_dir.empty()) bases.push_back(graph_dir);
     bases.push_back(".");
-    bases.push_back(repo_root() + "/graphs");
-    bases.push_back(repo_root());
+    bases.push_back(share_dir());  // the shipped scenes: "scenes/pylons.yaml"
     std::vector<std::string> tried;
     auto found = resolve_path(file, bases, tried);
     if (!found) {
@@ -294,7 +295,7 @@ std::unique_ptr<SimBackend> SimBackend::from_params(const Params& p, const std::
     // Textures on demand: a long track's hundreds of printed posts would otherwise all be built
     // (5.6 MB each) at start; the renderer builds those in view (libs/sim texture_cache.hpp).
     scene = std::make_shared<Scene>(
-        load_scene_file(*found, {data_root(), repo_root()}, sim::SceneTextures::kOnDemand));
+        load_scene_file(*found, {data_root(), share_dir()}, sim::SceneTextures::kOnDemand));
   }
 
   msg::CameraModel cam;

@@ -48,4 +48,26 @@ cmake --install "$work/node-build" > "$work/install.txt"
 [ -f "$work/prefix/lib/dfg/plugins/libdfg_offset.so" ] || { cat "$work/install.txt"; fail "the plugin was not installed into dfg's plugin folder"; }
 "$dfg" run "$work/graph.yaml" --quiet
 [ "$(cat "$work/out.txt")" = "$expected" ] || { echo "got:"; cat "$work/out.txt"; fail "wrong output from the installed plugin"; }
+
+# the installed simulator finds the shipped scenes in <prefix>/share/dfg, not in the source tree
+# (the graph lies in a folder of its own, run from another one)
+if [ -f "$work/prefix/lib/dfg/plugins/libdfg_drone_source.so" ]; then
+  [ -f "$work/prefix/share/dfg/scenes/assisted_weak_pylon.yaml" ] || fail "the scenes were not installed"
+  mkdir -p "$work/sim" "$work/elsewhere"
+  cat > "$work/sim/graph.yaml" <<'EOG'
+graph: installed_sim
+clock: deterministic
+nodes:
+  source:
+    type: drone_source
+    params: {scene: scenes/assisted_weak_pylon.yaml, duration: 0.5, fps: 2}
+EOG
+  (cd "$work/elsewhere" && "$dfg" run "$work/sim/graph.yaml" > "$work/sim.txt" 2>&1) ||
+    { cat "$work/sim.txt"; fail "the installed drone_source did not find a shipped scene"; }
+  grep -Eq "^source +drone_source" "$work/sim.txt" || { cat "$work/sim.txt"; fail "no metrics of the simulated source"; }
+  sed 's|scenes/assisted_weak_pylon.yaml|scenes/no_such_scene.yaml|' "$work/sim/graph.yaml" > "$work/sim/bad.yaml"
+  "$dfg" run "$work/sim/bad.yaml" > "$work/bad.txt" 2>&1 && fail "ran with a missing scene"
+  grep -qF "$(realpath "$work/prefix")/share/dfg/scenes/no_such_scene.yaml" "$work/bad.txt" ||
+    { cat "$work/bad.txt"; fail "the missing scene's error does not list the installed scene folder"; }
+fi
 echo PASS
