@@ -1,22 +1,25 @@
-# The main job: monocular collision avoidance (the thesis' pipeline) on a simulated flight.
+# The main job: monocular collision avoidance on a simulated flight, in the configuration that
+# measured best (docs/evaluation.md, experiments 3-7 and "Beyond the thesis").
 #
 # The simulated AR.Drone (10 fps camera at 640x360, 170 Hz navdata, a 25 Hz ultrasonic altimeter)
-# starts 2 m in front of two textured pylons (thesis 6.5). The pipeline (graphs/pipeline/collision_avoidance.yaml): IMU
-# poses select key images; SIFT features of consecutive key images are matched, the relative pose
-# refined by the five-point algorithm, points triangulated, densified by ball pivoting and
-# inserted into an OctoMap. The autonomous controller queries the map and steers past the
-# pylons; its velocity commands go back to the simulator (a feedback loop). Beyond the thesis, the
-# altimeter's height is fused into the pose (pose_integrator): against graphs/thesis.yaml it
-# took the autonomous flights from 2/6 past the pylons with 3 collisions to 4/6 with none
-# (docs/evaluation.md, "Beyond the thesis").
+# starts 2 m in front of two textured pylons (thesis 6.5). The pipeline
+# (graphs/pipeline/dense_vision.yaml): the navdata and the altimeter give the IMU pose
+# (pose_integrator); every camera frame corrects its drift (visual_correction: corners tracked
+# into fixed landmarks, PnP, an error-state Kalman filter) and updates a semi-dense depth filter
+# (depth_filter: inverse depth per edge pixel over many frames, a point published only once
+# converged); the points go into an OctoMap that the query server checks. The autonomous
+# controller queries the map and steers past the pylons; its velocity commands go back to the
+# simulator (a feedback loop). Measured over six seeds: 6/6 past the pylons without a collision,
+# against 2/6 with 3 collisions for the thesis' own chain (graphs/thesis.yaml) and 4/6 for that
+# chain with the altimeter (graphs/thesis_altitude.yaml, the main job until this one).
 #
-# Deterministic clock: simulated time, faster than real time, identical on every run; the
-# pipeline's nodes carry fixed per-node costs (`latency`) so that response times stay honest.
+# Deterministic clock: simulated time, identical on every run; the pipeline's nodes carry fixed
+# per-node costs (`latency`) so that response times stay honest.
 #
 #   dfg run graphs/collision_avoidance.yaml
-#   dfg run graphs/collision_avoidance.yaml --set pipeline.gate.min_baseline=0.3 --trace trace.json
+#   dfg run graphs/collision_avoidance.yaml --set pipeline.depth.min_observations=8 --trace trace.json
 graph: collision_avoidance
-description: thesis pipeline, autonomous forward flight past two pylons, simulated
+description: depth filter with the visual drift correction, autonomous forward flight past two pylons, simulated
 clock: deterministic
 on_error: drop
 nodes:
@@ -31,7 +34,7 @@ nodes:
     inputs:
       cmd: controller/cmd
   pipeline:
-    include: pipeline/collision_avoidance.yaml
+    include: pipeline/dense_vision.yaml
     inputs:
       imu: {from: source/imu, queue: 64}
       height: {from: source/height, queue: 16}  # the altimeter, fused into the pose

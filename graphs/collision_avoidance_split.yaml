@@ -1,4 +1,4 @@
-# The main pipeline split across two machines: the drone and a ground station.
+# The thesis pipeline split across two machines: the drone and a ground station.
 #
 # On the drone: the camera/IMU source, the pose integrator, the key-image gate and the
 # controller. Only key images (about 1 per second, not the 10 fps stream), poses and the map

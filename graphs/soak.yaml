@@ -1,5 +1,5 @@
-# Soak test (docs/reliability.md "Soak"): the main job's pipeline (graphs/collision_avoidance.yaml,
-# the same pipeline, queues, latencies and controller) for a 30-minute simulated flight down the
+# Soak test (docs/reliability.md "Soak"): the thesis pipeline (graphs/thesis_altitude.yaml, the
+# main job until the depth filter replaced its two-view chain: the same pipeline, queues, latencies and controller) for a 30-minute simulated flight down the
 # 1 km track of graphs/scenes/soak_track.yaml, on the deterministic clock (faster than real time).
 # Added: resource_monitor (resident memory, descriptors, threads of the process every 10 s of
 # flight) and the flight log's map and check rows (map size and age, the map age behind every
@@ -8,7 +8,7 @@
 #   python3 tools/soak/soak.py                 # 30 min of flight
 #   dfg run graphs/soak.yaml --set source.duration=120 --set monitor.file=r.csv --set log.file=f.csv
 graph: soak
-description: the main pipeline for 30 minutes down a 1 km track past printed posts (soak test)
+description: the thesis pipeline for 30 minutes down a 1 km track past printed posts (soak test)
 clock: deterministic
 on_error: drop
 nodes:

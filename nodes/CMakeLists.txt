@@ -39,12 +39,12 @@ foreach(child ${children})
   endif()
 endforeach()
 
-# The pipeline's graph files (the main job, the split deployment, the evaluations and their
-# variants beyond the thesis) must validate against the nodes as built. The subgraphs of
+# The thesis pipeline's graph files (the split deployment, the evaluations and their variants
+# beyond the thesis; the main job is validated in nodes/visual_correction) must validate against the nodes as built. The subgraphs of
 # graphs/pipeline/ are validated through the graphs that include them (alone, their exported
 # inputs are unwired); the real-drone graphs are listed in nodes/ar_drone2 and nodes/tello.
 dfg_validate_graphs(
-  GRAPHS collision_avoidance collision_avoidance_split thesis thesis_imu eval_response
+  GRAPHS thesis_altitude collision_avoidance_split thesis thesis_imu eval_response
          eval_response_imu eval_assisted eval_assisted_imu
          thesis_anchored eval_response_anchored eval_assisted_anchored soak eval_localization
   NEEDS bpa controller drone_source five_point flight_log key_image_gate map matcher

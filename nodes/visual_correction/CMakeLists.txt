@@ -16,9 +16,9 @@ dfg_add_node_test(NAME visual_correction
 
 dfg_add_node_bench(NAME visual_correction SOURCES bench/visual_correction_bench.cpp LIBS dfg::sim)
 
-# graphs/dense_vision.yaml (the depth-filter flight with the correction) and eval_drift.yaml
-# (experiment 6's drift rows) must validate against the nodes as built.
-dfg_validate_graphs(GRAPHS dense_vision eval_assisted_dense_vision
+# graphs/collision_avoidance.yaml (the main job: the depth-filter flight with the correction) and
+# eval_drift.yaml (experiment 6's drift rows) must validate against the nodes as built.
+dfg_validate_graphs(GRAPHS collision_avoidance eval_assisted_dense_vision
   NEEDS controller depth_filter drone_source flight_log key_image_gate map pose_integrator
         query_server visual_correction)
 dfg_validate_graphs(GRAPHS thesis_vision

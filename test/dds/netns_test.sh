@@ -72,7 +72,7 @@ echo "lost on the link (counted by the ground host): ${lost:-0}"
 [ $((n + ${lost:-0})) -eq 400 ] || fail "$n received + ${lost:-0} counted as lost != 400 sent"
 [ "$n" -ge 200 ] || fail "only $n values arrived"
 
-# 2. The split main pipeline across the namespaces, under the distributed deterministic clock:
+# 2. The split thesis pipeline across the namespaces, under the distributed deterministic clock:
 #    the same recordings as the graph in one process (skipped when its nodes are not built).
 graphs=$(cd "$2/../../graphs" && pwd)
 if "$dfg" validate "$graphs/collision_avoidance_split.yaml" >/dev/null 2>&1 && "$dfg" bag --help >/dev/null 2>&1; then

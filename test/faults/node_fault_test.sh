@@ -3,7 +3,8 @@
 # fault_relay_map (test/plugins/fault_nodes.cpp), is spliced between the map and the query
 # server, where a fault starves the collision checks of new maps, and fails on purpose:
 #
-#   throw     graphs/collision_avoidance.yaml, deterministic clock: with on_error: drop the
+#   throw     graphs/thesis_altitude.yaml (the thesis chain: a map about once a second, so that a
+#             few lost maps make it old), deterministic clock: with on_error: drop the
 #             node's failing messages are counted and dropped, the graph runs on, and the
 #             controller hovers on its map-age fail-safe while no new map arrives; with
 #             on_error: stop on the node the run ends with an error that names it.
@@ -79,7 +80,7 @@ EOF
 
 case "$case" in
 throw)
-  faulty_graph "$repo/graphs/collision_avoidance.yaml" throw "fault: throw, after: 3, count: 8"
+  faulty_graph "$repo/graphs/thesis_altitude.yaml" throw "fault: throw, after: 3, count: 8"
   "$dfg" run throw/graph.yaml --quiet --duration 30 --metrics throw.json > throw.log 2>&1
   rc=$?
   [ $rc = 0 ] || { tail -30 throw.log; fail "on_error: drop, a throwing node: the run exited with $rc"; }
@@ -91,7 +92,7 @@ throw)
   [ "$map_age" -ge 1 ] || { tail -30 throw.log; fail "the controller never hovered on an old map while the relay failed"; }
   echo "on_error: drop: 8 errors counted on '$fault', $passed maps passed, $map_age map-age fail-safes"
   # the same fault with on_error: stop on the node: the run ends, the error names the node
-  faulty_graph "$repo/graphs/collision_avoidance.yaml" throw_stop "fault: throw, after: 3, count: 8" "" "on_error: stop"
+  faulty_graph "$repo/graphs/thesis_altitude.yaml" throw_stop "fault: throw, after: 3, count: 8" "" "on_error: stop"
   "$dfg" run throw_stop/graph.yaml --quiet --duration 30 --metrics stop.json > stop.log 2>&1
   rc=$?
   [ $rc != 0 ] || fail "on_error: stop: a throwing node did not end the run"
@@ -102,7 +103,7 @@ throw)
   echo PASS
   ;;
 hang)
-  faulty_graph "$repo/graphs/collision_avoidance.yaml" hang "fault: hang, after: 3, hang_s: 9.0"
+  faulty_graph "$repo/graphs/thesis_altitude.yaml" hang "fault: hang, after: 3, hang_s: 9.0"
   "$dfg" run hang/graph.yaml --clock wall --duration 28 --metrics hang.json > hang.log 2>&1
   rc=$?
   [ $rc = 0 ] || { tail -30 hang.log; fail "a hanging node: the run exited with $rc"; }

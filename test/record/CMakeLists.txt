@@ -11,9 +11,10 @@ set_tests_properties(test_record PROPERTIES LABELS "unit;record" TIMEOUT 120)
 add_test(NAME record_roundtrip COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/roundtrip_test.sh $<TARGET_FILE:dfg_cli>
          ${CMAKE_CURRENT_BINARY_DIR}/roundtrip)
 set_tests_properties(record_roundtrip PROPERTIES LABELS "record;cli" TIMEOUT 180)
-# The main pipeline recorded and replayed (about 30 s); skipped when its nodes are not built.
+# The thesis pipeline (every stage of the two-view chain has an output to compare) recorded and
+# replayed (about 30 s); skipped when its nodes are not built.
 add_test(NAME record_flight_roundtrip COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/flight_roundtrip_test.sh $<TARGET_FILE:dfg_cli>
-         ${PROJECT_SOURCE_DIR}/graphs/collision_avoidance.yaml ${CMAKE_CURRENT_BINARY_DIR}/flight_roundtrip)
+         ${PROJECT_SOURCE_DIR}/graphs/thesis_altitude.yaml ${CMAKE_CURRENT_BINARY_DIR}/flight_roundtrip)
 set_tests_properties(record_flight_roundtrip PROPERTIES LABELS "record;cli" TIMEOUT 300 SKIP_RETURN_CODE 77)
 # A split graph recorded on both hosts (dfg launch --record); the drone's file replayed on the
 # ground reproduces the ground's outputs (about 25 s, two processes over DDS on loopback).

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# The round trip on the main pipeline: record a simulated flight (deterministic clock),
-# replay it with the simulator replaced, and get the same key images, point clouds, meshes,
-# map and controller commands as the live run -- every channel identical, compared by
+# A round trip on the thesis pipeline (graphs/thesis_altitude.yaml): record a simulated flight
+# (deterministic clock), replay it with the simulator replaced, and get the same key images,
+# point clouds, meshes, map and controller commands as the live run -- every channel identical, compared by
 # `dfg bag diff` (stamps and serialized contents). Also: two replays are identical, and the
 # comparison does see a difference when one exists (another ball radius).
 #   flight_roundtrip_test.sh DFG_BINARY GRAPH WORK_DIR        exit 77: nodes not built
@@ -17,7 +17,7 @@ for k in 1 2; do
   "$dfg" replay "$work/live.mcap" "$graph" --replace source --record "$work/replay$k.mcap" --quiet 2> "$work/replay$k.log" ||
     { tail "$work/replay$k.log"; fail "replay $k"; }
 done
-# the main graph's pipeline nodes are those of its include `pipeline` (graphs/pipeline/)
+# the graph's pipeline nodes are those of its include `pipeline` (graphs/pipeline/)
 p=pipeline.
 topics=${p}gate/key_image,${p}matching.sift/features,${p}matching.matcher/matches,${p}five_point/relative_pose,${p}triangulator/cloud,${p}bpa/dense_cloud,${p}bpa/mesh,${p}map/map,${p}pose/pose,controller/cmd,controller/state
 "$dfg" bag diff "$work/live.mcap" "$work/replay1.mcap" --topics $topics || fail "the replay differs from the live run"

@@ -1,8 +1,10 @@
 // Checks a summary of view_client.js or view_mcap.js: every schema parsed and every message
 // decoded by Foxglove's deserializer; the camera a 640x360 JPEG; clouds and the map with points
 // in frame world; the estimated and the true pose as transforms to world; the path, the
-// controller's log lines and (live) the metrics. With LAYOUT: every topic that the layout's
-// panels show is one of the summary's (or the depth filter's cloud, which graphs/dense.yaml has).
+// controller's log lines and (live) the metrics. The points come from the pipeline the graph has:
+// the thesis chain's matches and triangulated clouds, or (where there is one) the depth filter's
+// cloud. With LAYOUT: every topic that the layout's panels show is one of the summary's, but for
+// those of the other pipeline (the layout shows both) and, in a recording, the live metrics.
 //   node check.js SUMMARY.json live|recording [LAYOUT.json]
 'use strict';
 const fs = require('fs');
@@ -28,8 +30,14 @@ check(
     cam.messages > 0 && cam.format === 'jpeg', `camera: ${cam.messages} messages (${cam.format})`);
 check(cam.width === 640 && cam.height === 360, `camera: ${cam.width}x${cam.height}, not 640x360`);
 check((t[`/${p}gate/key_image`] ?? {}).width === 640, 'key images');
-check((t[`/${p}matching.matcher/matches`] ?? {}).messages > 0, 'matches drawn');
-for (const c of [`/${p}triangulator/cloud`, `/${p}map/map`]) {
+const thesisChain = [
+  `/${p}matching.matcher/matches`, `/${p}five_point/relative_pose`, `/${p}triangulator/cloud`,
+  `/${p}bpa/dense_cloud`, `/${p}bpa/mesh`
+];
+const depthFilter = [`/${p}depth/cloud`];
+const dense = depthFilter[0] in t;
+if (!dense) check((t[`/${p}matching.matcher/matches`] ?? {}).messages > 0, 'matches drawn');
+for (const c of [dense ? depthFilter[0] : `/${p}triangulator/cloud`, `/${p}map/map`]) {
   const v = t[c] ?? {};
   check(
       v.max_points > 0 && v.frame === 'world' && v.fields === 'x,y,z',
@@ -67,8 +75,10 @@ if (layoutFile) {
     if (cfg.followTf) check(frames[cfg.followTf] === "world", `${id}: followTf ${cfg.followTf} is no frame`);
   }
   check(shown.length > 10, `the layout shows ${shown.length} topics`);
+  // the other pipeline's topics, and in a recording the live view's metrics
+  const other = (dense ? thesisChain : depthFilter).concat(kind === 'live' ? [] : ['/dfg/metrics']);
   for (const t of shown)
-    check(t in s.topics || t === "/pipeline.depth/cloud", `the layout shows ${t}, which the view does not have`);
+    check(t in s.topics || other.includes(t), `the layout shows ${t}, which the view does not have`);
 }
 if (failures) process.exit(1);
 console.log(`ok: ${Object.keys(t).length} topics`);

@@ -10,16 +10,21 @@
 #  3. `--record F --profile view`, read with @mcap/core: the same checks, and at most 1.5 MB per
 #     simulated second; `dfg bag info` reads it, `dfg replay` says why it cannot replay it.
 #  4. `dfg replay RAW --record F --profile view`: a raw recording made into a view recording.
-#   view_interop_test.sh DFG_BINARY GRAPH SOURCE_DIR WORK_DIR
+#  5. The main graph (the depth-filter pipeline) recorded with the view profile: its cloud, the
+#     map and the poses pass the same checks, and the layout's topics are there (steps 1-4 run
+#     GRAPH, the thesis chain, whose key images carry matches to draw).
+#   view_interop_test.sh DFG_BINARY GRAPH SOURCE_DIR WORK_DIR MAIN_GRAPH
 # Exits 77 (ctest: skipped) when node/npm are missing or the packages cannot be installed.
 set -uo pipefail
-dfg=$1; graph=$2; src=$3; work=$4
+dfg=$1; graph=$2; src=$3; work=$4; main=$5
 fail() { echo "FAIL: $*"; exit 1; }
 mkdir -p "$work"
 if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
   echo "SKIP: node and npm are not installed (apt-get install nodejs npm)"; exit 77
 fi
-"$dfg" validate "$graph" > "$work/validate.txt" 2>&1 || { cat "$work/validate.txt"; echo "SKIP: the pipeline's nodes are not all built"; exit 77; }
+for g in "$graph" "$main"; do
+  "$dfg" validate "$g" > "$work/validate.txt" 2>&1 || { cat "$work/validate.txt"; echo "SKIP: the pipeline's nodes are not all built"; exit 77; }
+done
 npmdir="$work/npm"
 packages=(@foxglove/ws-protocol @foxglove/rosmsg @foxglove/rosmsg2-serialization @mcap/core fzstd ws)
 missing=0
@@ -87,4 +92,10 @@ echo "== 4. a raw recording made into a view recording (dfg replay --profile vie
 "$dfg" replay "$work/plain.mcap" "$graph" --replace source --record "$work/fromraw.mcap" --profile view --quiet 2> "$work/fromraw.log" || { tail "$work/fromraw.log"; fail "replay --profile view"; }
 node "$src/view_mcap.js" "$work/fromraw.mcap" "$work/fromraw.json" || fail "reading the replayed view recording"
 node "$src/check.js" "$work/fromraw.json" recording || fail "replayed view recording"
+
+echo "== 5. the main graph's view recording"
+"$dfg" run "$main" --duration 8 --record "$work/main.mcap" --profile view --quiet 2> "$work/main.log" || { tail "$work/main.log"; fail "main graph view recording"; }
+node "$src/view_mcap.js" "$work/main.mcap" "$work/main.json" || fail "reading the main graph's view recording"
+node "$src/check.js" "$work/main.json" recording "$src/../../tools/view/dfg_layout.json" || fail "main graph view recording"
+grep -q '"/pipeline.depth/cloud"' "$work/main.json" || fail "the main graph's recording has no depth-filter cloud"
 echo "PASS"

@@ -26,8 +26,10 @@ import names  # noqa: E402
 
 # (label, path, mode, graph file, the run's length argument)
 CONFIGS = [
-    ("main job", "thesis chain", "autonomous", names.MAIN, "duration"),
-    ("main job, dense", "depth filter", "autonomous", names.MAIN_DENSE, "duration"),
+    ("main job", "depth filter, visual correction", "autonomous", names.MAIN, "duration"),
+    ("main job's flight, dense.yaml", "depth filter", "autonomous", names.MAIN_DENSE, "duration"),
+    ("main job's flight, thesis_altitude.yaml", "thesis chain", "autonomous", names.THESIS_ALTITUDE,
+     "duration"),
     ("experiment 5", "thesis chain", "assisted", names.ASSISTED, "assisted_duration"),
     ("experiment 5, dense", "depth filter", "assisted", names.ASSISTED_DENSE, "assisted_duration"),
 ]

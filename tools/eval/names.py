@@ -8,8 +8,9 @@ file).
 
 # graph files
 THESIS = "graphs/thesis.yaml"  # experiments 1, 2, 4: the thesis' pipeline, autonomous flight
-MAIN = "graphs/collision_avoidance.yaml"  # the main job's flight (tools/eval/latency.py)
-MAIN_DENSE = "graphs/dense.yaml"  # the main job's flight with the depth-filter pipeline
+MAIN = "graphs/collision_avoidance.yaml"  # the main job: depth filter + visual correction
+THESIS_ALTITUDE = "graphs/thesis_altitude.yaml"  # the thesis chain with the altimeter (main before)
+MAIN_DENSE = "graphs/dense.yaml"  # the main job's flight, depth filter without the correction
 ASSISTED_DENSE = "graphs/eval_assisted_dense.yaml"  # experiment 5, depth-filter pipeline
 RESPONSE = "graphs/eval_response.yaml"  # experiment 3
 ASSISTED = "graphs/eval_assisted.yaml"  # experiment 5

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Soak and overload runs of the main pipeline (docs/reliability.md).
+"""Soak and overload runs of the thesis pipeline (docs/reliability.md).
 
 Runs graphs/soak.yaml (the main job's nodes, queues and latencies down a 1 km corridor) with
 `dfg run --metrics`, its resource_monitor and flight log, then checks and plots what the issue

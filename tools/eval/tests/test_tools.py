@@ -234,7 +234,7 @@ def test_latency_reads_the_observed_distributions(tmp_path):
     assert row["capture_to_command"]["p99_ns"] == [1074e6, 1090e6]
     args = type("A", (), dict(runs=2, duration=60.0, assisted_duration=30.0))
     table = latency.table(args, [row] * len(latency.CONFIGS))
-    assert "| main job | thesis chain | autonomous | 90 | 40-41 / 66-70 | 32 | 790-990 / **1074-1090** / 1074-1090 |" in table
+    assert "| main job | depth filter, visual correction | autonomous | 90 | 40-41 / 66-70 | 32 | 790-990 / **1074-1090** / 1074-1090 |" in table
     # a run whose node observed nothing says so, naming the node and what it has
     with pytest.raises(KeyError, match="observed no 'capture_to_command'"):
         latency.observed(runs[0].metrics, names.SOURCE, "capture_to_command")
