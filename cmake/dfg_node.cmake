@@ -40,7 +40,7 @@ function(dfg_add_node)
   # project's default.
   set_target_properties(${obj} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   target_compile_features(${obj} PUBLIC cxx_std_17)
-  target_link_libraries(${obj} PUBLIC dfg::framework ${ARG_LIBS})
+  target_link_libraries(${obj} PUBLIC dfg::framework dfg::msg ${ARG_LIBS})
   target_include_directories(${obj} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${ARG_INCLUDES})
   if(ARG_SYSTEM_INCLUDES)
     target_include_directories(${obj} SYSTEM PUBLIC ${ARG_SYSTEM_INCLUDES})

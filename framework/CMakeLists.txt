@@ -1,5 +1,5 @@
-# libdfg: the generic framework. It knows nothing about drones; the message headers in
-# include/dfg/msg/ are plain value types that the framework core never includes.
+# libdfg: the generic framework. It knows nothing about drones: the application's messages are
+# libs/msg's.
 file(READ ${PROJECT_SOURCE_DIR}/schemas/graph.schema.json DFG_GRAPH_SCHEMA)
 configure_file(src/graph_schema.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/graph_schema.hpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/schemas/graph.schema.json)

@@ -49,10 +49,10 @@ endif()
 
 # Every DDS codec's decode, from CDR bytes as they arrive on the wire or in an MCAP file.
 if(TARGET dfg::record)
-  dfg_add_fuzzer(fuzz_dds_decode SOURCES dds_decode_fuzzer.cpp LIBS dfg::record)
+  dfg_add_fuzzer(fuzz_dds_decode SOURCES dds_decode_fuzzer.cpp LIBS dfg::record dfg::msg_dds)
   # Writes the seed corpus fuzz/corpus/dds_decode/ (one encoded sample per type and codec).
   add_executable(fuzz_dds_seeds dds_seeds.cpp)
-  target_link_libraries(fuzz_dds_seeds PRIVATE dfg::record)
+  target_link_libraries(fuzz_dds_seeds PRIVATE dfg::record dfg::msg_dds)
   target_include_directories(fuzz_dds_seeds PRIVATE ${PROJECT_SOURCE_DIR}/test/dds)
   set_target_properties(fuzz_dds_seeds PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/fuzz")
   dfg_set_warnings(fuzz_dds_seeds)

@@ -1,4 +1,4 @@
-// Fuzzes every DDS codec's decode (framework/dds/src/codecs/) from CDR bytes, the way a sample
+// Fuzzes every DDS codec's decode (libs/msg/dds/src/) from CDR bytes, the way a sample
 // arrives from the network or from an MCAP file: dfg::record::from_cdr() checks the
 // encapsulation header, normalizes the bytes with Cyclone's dds_stream_normalize_data (which
 // byte-swaps and bounds-checks every length), reads the C sample and calls the codec's decode.

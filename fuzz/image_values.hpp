@@ -6,7 +6,7 @@
 
 #include <cstdint>
 
-#include "dfg/msg/image.hpp"
+#include "dfg_msg/image.hpp"
 #include "fuzz_values.hpp"
 
 namespace dfg::fuzz {

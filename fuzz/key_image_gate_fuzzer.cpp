@@ -14,10 +14,10 @@
 #include <cstdio>
 #include <string>
 
-#include "dfg/msg/image.hpp"
-#include "dfg/msg/pose.hpp"
-#include "dfg/msg/vision.hpp"
 #include "dfg/testing.hpp"
+#include "dfg_msg/image.hpp"
+#include "dfg_msg/pose.hpp"
+#include "dfg_msg/vision.hpp"
 #include "fuzz_values.hpp"
 #include "image_values.hpp"
 #include "key_image_gate.hpp"

@@ -12,9 +12,9 @@
 #include <cstdio>
 #include <string>
 
-#include "dfg/msg/imu.hpp"
-#include "dfg/msg/pose.hpp"
 #include "dfg/testing.hpp"
+#include "dfg_msg/imu.hpp"
+#include "dfg_msg/pose.hpp"
 #include "fuzz_values.hpp"
 #include "pose_integrator.hpp"
 

@@ -13,8 +13,8 @@
 #include <memory>
 #include <string>
 
-#include "dfg/msg/vision.hpp"
 #include "dfg/testing.hpp"
+#include "dfg_msg/vision.hpp"
 #include "image_values.hpp"
 #include "sift.hpp"
 

@@ -14,7 +14,7 @@ add_executable(test_framework
   framework/harness_test.cpp
   framework/plugin_test.cpp
   framework/node_env_test.cpp)
-target_link_libraries(test_framework PRIVATE dfg::framework GTest::gtest GTest::gtest_main)
+target_link_libraries(test_framework PRIVATE dfg::framework dfg::msg GTest::gtest GTest::gtest_main)
 target_compile_definitions(test_framework PRIVATE
   DFG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   DFG_TEST_PLUGIN_DIR="${DFG_TEST_PLUGIN_DIR}"
@@ -74,7 +74,7 @@ add_subdirectory(layers)  # the configure-time layer check (cmake/dfg_layers.cma
 
 if(DFG_BUILD_BENCHMARKS)
   add_executable(bench_messaging bench/messaging_bench.cpp)
-  target_link_libraries(bench_messaging PRIVATE dfg::framework benchmark::benchmark)
+  target_link_libraries(bench_messaging PRIVATE dfg::framework dfg::msg benchmark::benchmark)
   set_target_properties(bench_messaging PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
 endif()
 
@@ -86,7 +86,7 @@ set_tests_properties(install_out_of_tree_node PROPERTIES LABELS "install" TIMEOU
 # hang or segfault on purpose, in a folder of their own, spliced into the pipeline's graphs.
 set(DFG_FAULT_PLUGIN_DIR ${CMAKE_BINARY_DIR}/fault_plugins)
 add_library(dfg_fault_nodes MODULE plugins/fault_nodes.cpp)
-target_link_libraries(dfg_fault_nodes PRIVATE dfg::framework)
+target_link_libraries(dfg_fault_nodes PRIVATE dfg::framework dfg::msg)
 set_target_properties(dfg_fault_nodes PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${DFG_FAULT_PLUGIN_DIR})
 dfg_set_warnings(dfg_fault_nodes)
 foreach(fault throw hang segfault)

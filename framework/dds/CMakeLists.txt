@@ -6,17 +6,18 @@ if(NOT CycloneDDS_FOUND)
   return()
 endif()
 
+# The framework's own wire types only: the message header and the service envelope
+# (dfg_common.idl) and the distributed step clock (dfg_clock.idl). The application's messages and
+# their codecs are libs/msg's (libdfg_msg_dds), which registers them here by name.
 set(DFG_IDL_DIR ${PROJECT_SOURCE_DIR}/schemas)
-file(GLOB DFG_IDL_FILES CONFIGURE_DEPENDS ${DFG_IDL_DIR}/dfg_*.idl ${DFG_IDL_DIR}/ros2_*.idl)
-idlc_generate(TARGET dfg_dds_types FILES ${DFG_IDL_FILES} INCLUDES ${DFG_IDL_DIR}
-              FEATURES case-sensitive DEFAULT_EXTENSIBILITY final)
+idlc_generate(TARGET dfg_dds_types FILES ${DFG_IDL_DIR}/dfg_common.idl ${DFG_IDL_DIR}/dfg_clock.idl
+              INCLUDES ${DFG_IDL_DIR} FEATURES case-sensitive DEFAULT_EXTENSIBILITY final)
 
 # The generated C sources, compiled on their own (the project's C++ warning flags are not for them).
 add_library(dfg_dds_idl OBJECT)
 target_link_libraries(dfg_dds_idl PUBLIC dfg_dds_types CycloneDDS::ddsc)
 get_target_property(DFG_DDS_GEN_DIR dfg_dds_types INTERFACE_INCLUDE_DIRECTORIES)
 
-file(GLOB DFG_DDS_CODECS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/codecs/*.cpp)
 add_library(dfg_dds SHARED
   src/codec.cpp
   src/settings.cpp
@@ -27,7 +28,6 @@ add_library(dfg_dds SHARED
   src/exposure.cpp
   src/step_clock.cpp
   src/inspect.cpp
-  ${DFG_DDS_CODECS}
   $<TARGET_OBJECTS:dfg_dds_idl>)
 add_library(dfg::dds ALIAS dfg_dds)
 set_target_properties(dfg_dds PROPERTIES OUTPUT_NAME dfg_dds VERSION ${PROJECT_VERSION} SOVERSION 0)
@@ -35,8 +35,8 @@ target_include_directories(dfg_dds PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(dfg_dds PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-# The generated headers (dfg_image.h, ros2_sensor_msgs.h, ...) are for the build tree only: tests
-# and benchmarks write raw C samples with them.
+# The generated headers (dfg_common.h, dfg_clock.h) are for the build tree only (libs/msg's
+# generated C types include dfg_common.h).
 target_include_directories(dfg_dds PUBLIC $<BUILD_INTERFACE:${DFG_DDS_GEN_DIR}>)
 add_dependencies(dfg_dds dfg_dds_types_generate)
 target_link_libraries(dfg_dds PUBLIC dfg::framework CycloneDDS::ddsc)

@@ -4,7 +4,7 @@
 find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
 dfg_add_library(NAME datasets
   SOURCES src/recording.cpp src/euroc.cpp src/tum.cpp
-  LIBS dfg::framework dfg::geometry
+  LIBS dfg::framework dfg::msg dfg::geometry
   PRIVATE_LIBS yaml-cpp opencv_core opencv_imgcodecs
   SYSTEM_INCLUDES ${OpenCV_INCLUDE_DIRS})
 dfg_add_library_test(NAME datasets SOURCES test/datasets_test.cpp LIBS opencv_core opencv_imgcodecs)

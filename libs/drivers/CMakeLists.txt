@@ -6,11 +6,11 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(DFG_FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavutil libswscale)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 
-# dfg::framework for the message types only (dfg/msg/image.hpp).
+# dfg::msg for the message types (dfg_msg/image.hpp).
 dfg_add_library(NAME drivers
   SOURCES src/h264_decoder.cpp src/camera_calibration.cpp src/camera_model.cpp
           src/image_message.cpp src/sockets.cpp src/periodic_thread.cpp src/flight_policy.cpp
-  LIBS dfg::framework opencv_core
+  LIBS dfg::framework dfg::msg opencv_core
   PRIVATE_LIBS PkgConfig::DFG_FFMPEG
   SYSTEM_INCLUDES ${OpenCV_INCLUDE_DIRS})
 

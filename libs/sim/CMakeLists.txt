@@ -14,7 +14,7 @@ dfg_add_library(NAME sim
   SOURCES src/scene.cpp src/scene_loader.cpp src/texture.cpp src/texture_cache.cpp src/renderer.cpp src/camera_model.cpp
           src/dynamics.cpp src/imu_model.cpp src/altitude_sensor.cpp
           ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp
-  LIBS dfg::framework dfg::geometry opencv_core
+  LIBS dfg::framework dfg::msg dfg::geometry opencv_core
   PRIVATE_LIBS yaml-cpp opencv_imgproc opencv_imgcodecs
   SYSTEM_INCLUDES ${OpenCV_INCLUDE_DIRS})
 dfg_add_library_test(NAME sim SOURCES test/scene_loader_test.cpp test/renderer_test.cpp

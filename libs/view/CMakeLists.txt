@@ -16,7 +16,7 @@ find_package(nlohmann_json REQUIRED)
 dfg_add_library(NAME view
   SOURCES src/cdr_writer.cpp src/ros2_types.cpp src/output_view.cpp src/protocol.cpp
           src/view_server.cpp src/graph_view.cpp src/view_recording.cpp
-  LIBS dfg::framework dfg::record
+  LIBS dfg::framework dfg::msg dfg::record
   PRIVATE_LIBS dfg::geometry dfg::map_io opencv_core opencv_imgproc opencv_imgcodecs
                nlohmann_json::nlohmann_json Threads::Threads
   SYSTEM_INCLUDES ${OpenCV_INCLUDE_DIRS} ${DFG_WEBSOCKETPP_INCLUDE} ${DFG_ASIO_INCLUDE})

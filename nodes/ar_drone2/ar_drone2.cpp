@@ -10,12 +10,12 @@
 #include <opencv2/core.hpp>
 #include <stdexcept>
 
-#include "dfg/msg/imu.hpp"
-#include "dfg/msg/scalar.hpp"
 #include "dfg_drivers/camera_calibration.hpp"
 #include "dfg_drivers/camera_model.hpp"
 #include "dfg_drivers/h264_decoder.hpp"
 #include "dfg_drivers/image_message.hpp"
+#include "dfg_msg/imu.hpp"
+#include "dfg_msg/scalar.hpp"
 
 namespace dfg::ar_drone2 {
 

@@ -12,13 +12,13 @@
 
 #include "at_commands.hpp"
 #include "config_session.hpp"
-#include "dfg/msg/control.hpp"
-#include "dfg/msg/image.hpp"
 #include "dfg/node.hpp"
 #include "dfg/node_env.hpp"
 #include "dfg_drivers/flight_policy.hpp"
 #include "dfg_drivers/periodic_thread.hpp"
 #include "dfg_drivers/sockets.hpp"
+#include "dfg_msg/control.hpp"
+#include "dfg_msg/image.hpp"
 #include "navdata.hpp"
 #include "pave.hpp"
 

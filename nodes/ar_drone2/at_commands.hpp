@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <string>
 
-#include "dfg/msg/control.hpp"
+#include "dfg_msg/control.hpp"
 
 namespace dfg::ar_drone2 {
 

@@ -1,8 +1,8 @@
 #pragma once
 #include <string>
 
-#include "dfg/msg/vision.hpp"
 #include "dfg/node.hpp"
+#include "dfg_msg/vision.hpp"
 
 namespace dfg::bpa {
 

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "dfg/msg/geometry.hpp"
+#include "dfg_msg/geometry.hpp"
 
 namespace dfg::bpa {
 

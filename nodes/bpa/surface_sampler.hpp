@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "dfg/msg/geometry.hpp"
+#include "dfg_msg/geometry.hpp"
 
 namespace dfg::bpa {
 

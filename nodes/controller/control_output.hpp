@@ -3,7 +3,7 @@
 // operator is told about.
 #include <string>
 
-#include "dfg/msg/control.hpp"
+#include "dfg_msg/control.hpp"
 
 namespace dfg::controller {
 

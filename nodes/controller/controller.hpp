@@ -8,9 +8,9 @@
 
 #include "assisted_flight.hpp"
 #include "autonomous_flight.hpp"
-#include "dfg/msg/control.hpp"
-#include "dfg/msg/pose.hpp"
 #include "dfg/node.hpp"
+#include "dfg_msg/control.hpp"
+#include "dfg_msg/pose.hpp"
 #include "map_check.hpp"
 
 namespace dfg::controller {

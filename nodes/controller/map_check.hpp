@@ -7,8 +7,8 @@
 #include <string>
 
 #include "dfg/context.hpp"
-#include "dfg/msg/control.hpp"
 #include "dfg/time.hpp"
+#include "dfg_msg/control.hpp"
 
 namespace dfg::controller {
 

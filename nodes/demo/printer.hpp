@@ -2,8 +2,8 @@
 #include <cstdio>
 #include <string>
 
-#include "dfg/msg/scalar.hpp"
 #include "dfg/node.hpp"
+#include "dfg_msg/scalar.hpp"
 
 namespace dfg::demo {
 

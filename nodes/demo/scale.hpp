@@ -1,6 +1,6 @@
 #pragma once
-#include "dfg/msg/scalar.hpp"
 #include "dfg/node.hpp"
+#include "dfg_msg/scalar.hpp"
 
 namespace dfg::demo {
 

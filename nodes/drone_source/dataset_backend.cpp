@@ -10,9 +10,9 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
-#include "dfg/msg/pose.hpp"
 #include "dfg_datasets/euroc.hpp"
 #include "dfg_datasets/tum.hpp"
+#include "dfg_msg/pose.hpp"
 #include "dfg_sim/frames.hpp"
 #include "paths.hpp"
 

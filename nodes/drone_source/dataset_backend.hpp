@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "backend.hpp"
-#include "dfg/msg/imu.hpp"
 #include "dfg/value.hpp"
 #include "dfg_datasets/recording.hpp"
+#include "dfg_msg/imu.hpp"
 #include "dfg_sim/imu_model.hpp"
 
 namespace dfg::drone_source {

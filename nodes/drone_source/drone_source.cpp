@@ -1,11 +1,11 @@
 #include "drone_source.hpp"
 
 #include "dataset_backend.hpp"
-#include "dfg/msg/control.hpp"
-#include "dfg/msg/image.hpp"
-#include "dfg/msg/imu.hpp"
-#include "dfg/msg/pose.hpp"
-#include "dfg/msg/scalar.hpp"
+#include "dfg_msg/control.hpp"
+#include "dfg_msg/image.hpp"
+#include "dfg_msg/imu.hpp"
+#include "dfg_msg/pose.hpp"
+#include "dfg_msg/scalar.hpp"
 #include "sim_backend.hpp"
 
 namespace dfg::drone_source {

@@ -7,9 +7,9 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "dfg/msg/control.hpp"
-#include "dfg/msg/pose.hpp"
-#include "dfg/msg/scalar.hpp"
+#include "dfg_msg/control.hpp"
+#include "dfg_msg/pose.hpp"
+#include "dfg_msg/scalar.hpp"
 #include "dfg_sim/frames.hpp"
 #include "dfg_sim/scene_loader.hpp"
 #include "paths.hpp"

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <vector>
 
-#include "dfg/msg/vision.hpp"
+#include "dfg_msg/vision.hpp"
 
 namespace dfg::five_point {
 

@@ -6,8 +6,8 @@
 #include <opencv2/core.hpp>
 
 #include "camera_geometry.hpp"
-#include "dfg/msg/vision.hpp"
 #include "dfg/node.hpp"
+#include "dfg_msg/vision.hpp"
 
 namespace dfg::five_point {
 

@@ -18,8 +18,8 @@
 
 #include <opencv2/core.hpp>
 
-#include "dfg/msg/vision.hpp"
 #include "dfg/node.hpp"
+#include "dfg_msg/vision.hpp"
 
 namespace dfg::flow_matcher {
 

@@ -6,10 +6,10 @@
 #include <memory>
 #include <optional>
 
-#include "dfg/msg/image.hpp"
-#include "dfg/msg/pose.hpp"
-#include "dfg/msg/vision.hpp"
 #include "dfg/node.hpp"
+#include "dfg_msg/image.hpp"
+#include "dfg_msg/pose.hpp"
+#include "dfg_msg/vision.hpp"
 #include "pose_buffer.hpp"
 #include "undistorter.hpp"
 

@@ -7,8 +7,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "dfg/msg/pose.hpp"
 #include "dfg/time.hpp"
+#include "dfg_msg/pose.hpp"
 
 namespace dfg::key_image_gate {
 

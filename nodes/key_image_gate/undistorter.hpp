@@ -6,7 +6,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "dfg/msg/image.hpp"
+#include "dfg_msg/image.hpp"
 
 namespace dfg::key_image_gate {
 

@@ -4,11 +4,11 @@
 #include <optional>
 #include <string>
 
-#include "dfg/msg/control.hpp"
-#include "dfg/msg/map.hpp"
-#include "dfg/msg/pose.hpp"
-#include "dfg/msg/vision.hpp"
 #include "dfg/node.hpp"
+#include "dfg_msg/control.hpp"
+#include "dfg_msg/map.hpp"
+#include "dfg_msg/pose.hpp"
+#include "dfg_msg/vision.hpp"
 #include "local_octree.hpp"
 
 namespace dfg::map {

@@ -17,10 +17,10 @@
 #include <memory>
 #include <string>
 
-#include "dfg/msg/image.hpp"
-#include "dfg/msg/map.hpp"
-#include "dfg/msg/pose.hpp"
 #include "dfg/node.hpp"
+#include "dfg_msg/image.hpp"
+#include "dfg_msg/map.hpp"
+#include "dfg_msg/pose.hpp"
 
 namespace octomap {
 class OcTree;

@@ -2,7 +2,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "dfg/msg/vision.hpp"
+#include "dfg_msg/vision.hpp"
 #include "match_settings.hpp"
 
 namespace dfg::matcher {

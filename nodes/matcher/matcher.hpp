@@ -3,8 +3,8 @@
 #include <memory>
 #include <string>
 
-#include "dfg/msg/vision.hpp"
 #include "dfg/node.hpp"
+#include "dfg_msg/vision.hpp"
 #include "hamming_matcher.hpp"
 #include "l2_matcher.hpp"
 #include "match_settings.hpp"

@@ -1,7 +1,7 @@
 #pragma once
 #include <vector>
 
-#include "dfg/msg/vision.hpp"
+#include "dfg_msg/vision.hpp"
 #include "match_settings.hpp"
 
 namespace dfg::matcher {

@@ -7,7 +7,7 @@
 #include <limits>
 #include <vector>
 
-#include "dfg/msg/vision.hpp"
+#include "dfg_msg/vision.hpp"
 
 namespace dfg::matcher {
 

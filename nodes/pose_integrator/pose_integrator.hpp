@@ -5,10 +5,10 @@
 #include <string>
 
 #include "altitude_filter.hpp"
-#include "dfg/msg/imu.hpp"
-#include "dfg/msg/pose.hpp"
-#include "dfg/msg/scalar.hpp"
 #include "dfg/node.hpp"
+#include "dfg_msg/imu.hpp"
+#include "dfg_msg/pose.hpp"
+#include "dfg_msg/scalar.hpp"
 #include "navdata_integrator.hpp"
 #include "strapdown_integrator.hpp"
 

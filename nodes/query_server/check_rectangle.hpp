@@ -5,7 +5,7 @@
 #include <array>
 #include <vector>
 
-#include "dfg/msg/geometry.hpp"
+#include "dfg_msg/geometry.hpp"
 
 namespace dfg::query_server {
 

@@ -5,10 +5,10 @@
 #include <optional>
 
 #include "check_rectangle.hpp"
-#include "dfg/msg/control.hpp"
-#include "dfg/msg/map.hpp"
-#include "dfg/msg/pose.hpp"
 #include "dfg/node.hpp"
+#include "dfg_msg/control.hpp"
+#include "dfg_msg/map.hpp"
+#include "dfg_msg/pose.hpp"
 
 namespace dfg::query_server {
 

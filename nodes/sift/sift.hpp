@@ -4,8 +4,8 @@
 #include <opencv2/features2d.hpp>
 #include <string>
 
-#include "dfg/msg/vision.hpp"
 #include "dfg/node.hpp"
+#include "dfg_msg/vision.hpp"
 
 namespace dfg::sift {
 

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "dfg/msg/control.hpp"
 #include "dfg/node.hpp"
+#include "dfg_msg/control.hpp"
 #include "operator_input.hpp"
 
 namespace dfg::teleop {

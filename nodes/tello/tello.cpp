@@ -9,10 +9,10 @@
 #include <stdexcept>
 #include <vector>
 
-#include "dfg/msg/image.hpp"
-#include "dfg/msg/imu.hpp"
-#include "dfg/msg/scalar.hpp"
 #include "dfg_drivers/camera_calibration.hpp"
+#include "dfg_msg/image.hpp"
+#include "dfg_msg/imu.hpp"
+#include "dfg_msg/scalar.hpp"
 
 namespace dfg::tello {
 namespace {

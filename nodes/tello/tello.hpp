@@ -3,11 +3,11 @@
 #include <memory>
 #include <string>
 
-#include "dfg/msg/control.hpp"
 #include "dfg/node.hpp"
 #include "dfg/node_env.hpp"
 #include "dfg_drivers/flight_policy.hpp"
 #include "dfg_drivers/sockets.hpp"
+#include "dfg_msg/control.hpp"
 #include "tello_protocol.hpp"
 #include "tello_video.hpp"
 

@@ -4,7 +4,7 @@
 #include <optional>
 #include <string>
 
-#include "dfg/msg/control.hpp"
+#include "dfg_msg/control.hpp"
 
 namespace dfg::tello {
 

@@ -8,11 +8,11 @@
 #include <string>
 #include <vector>
 
-#include "dfg/msg/image.hpp"
 #include "dfg/time.hpp"
 #include "dfg_drivers/camera_calibration.hpp"
 #include "dfg_drivers/h264_decoder.hpp"
 #include "dfg_drivers/sockets.hpp"
+#include "dfg_msg/image.hpp"
 
 namespace dfg::tello {
 

@@ -10,9 +10,9 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
-#include "dfg/msg/pose.hpp"
-#include "dfg/msg/vision.hpp"
 #include "dfg/node.hpp"
+#include "dfg_msg/pose.hpp"
+#include "dfg_msg/vision.hpp"
 #include "drift_filter.hpp"
 #include "landmark_tracker.hpp"
 

@@ -7,20 +7,20 @@ endif()
 # Test nodes (every message type), in a folder of their own: tests add it with DFG_PLUGIN_PATH.
 set(DFG_DDS_TEST_PLUGIN_DIR ${CMAKE_BINARY_DIR}/test_dds_plugins)
 add_library(dfg_ddstest MODULE plugin/all_types.cpp)
-target_link_libraries(dfg_ddstest PRIVATE dfg::framework)
+target_link_libraries(dfg_ddstest PRIVATE dfg::framework dfg::msg)
 set_target_properties(dfg_ddstest PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${DFG_DDS_TEST_PLUGIN_DIR})
 dfg_set_warnings(dfg_ddstest)
 
 set(DFG_DDS_TEST_ENV "DFG_PLUGIN_PATH=${DFG_DDS_TEST_PLUGIN_DIR}:${DFG_PLUGIN_BUILD_DIR}")
 
 add_executable(test_dds_codec codec_test.cpp)
-target_link_libraries(test_dds_codec PRIVATE dfg::dds GTest::gtest GTest::gtest_main)
+target_link_libraries(test_dds_codec PRIVATE dfg::dds dfg::msg_dds GTest::gtest GTest::gtest_main)
 dfg_set_warnings(test_dds_codec)
 add_test(NAME test_dds_codec COMMAND test_dds_codec)
 set_tests_properties(test_dds_codec PROPERTIES LABELS "dds;unit" TIMEOUT 120)
 
 add_executable(test_dds_transport transport_test.cpp)
-target_link_libraries(test_dds_transport PRIVATE dfg::dds GTest::gtest GTest::gtest_main)
+target_link_libraries(test_dds_transport PRIVATE dfg::dds dfg::msg_dds GTest::gtest GTest::gtest_main)
 target_compile_definitions(test_dds_transport PRIVATE
   DFG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   DFG_BIN="$<TARGET_FILE:dfg_cli>"
@@ -33,7 +33,7 @@ set_tests_properties(test_dds_transport PROPERTIES LABELS "dds" TIMEOUT 240 ENVI
 # DDS Security of the drone link (certificates made by tools/dds_security/make_security.sh;
 # skipped with the reason without openssl or the plugins) and isolation by domain and partition.
 add_executable(test_dds_security security_test.cpp)
-target_link_libraries(test_dds_security PRIVATE dfg::dds GTest::gtest GTest::gtest_main)
+target_link_libraries(test_dds_security PRIVATE dfg::dds dfg::msg_dds GTest::gtest GTest::gtest_main)
 target_compile_definitions(test_dds_security PRIVATE
   DFG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   DFG_BIN="$<TARGET_FILE:dfg_cli>"
@@ -61,7 +61,7 @@ set_tests_properties(dds_host_plugins PROPERTIES LABELS "dds;cli" TIMEOUT 120 EN
 
 if(DFG_BUILD_BENCHMARKS)
   add_executable(bench_dds bench/dds_bench.cpp)
-  target_link_libraries(bench_dds PRIVATE dfg::dds benchmark::benchmark)
+  target_link_libraries(bench_dds PRIVATE dfg::dds dfg::msg_dds benchmark::benchmark)
   set_target_properties(bench_dds PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
   # The secure cases make their certificates with tools/dds_security/make_security.sh for a
   # graph of the test and demo nodes.

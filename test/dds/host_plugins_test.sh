@@ -55,7 +55,7 @@ kill -0 $gp 2>/dev/null && { cat "$work/ground.out"; fail "the ground still runs
 wait $gp || { cat "$work/ground.out"; fail "the ground failed"; }
 grep -q "\[print\] received 100 values" "$work/ground.out" || { cat "$work/ground.out"; fail "the ground did not receive the 100 values"; }
 opened=$(cat "$work"/ld.* | grep -o "calling init: [^ ]*/libdfg_[a-z0-9_]*\.so" | awk '{print $3}' |
-         grep -v -E "/libdfg_(dds|record)\.so$" | sort -u)
+         grep -v -E "/libdfg_(dds|msg_dds|record)\.so$" | sort -u)
 echo "plugins the ground opened: $opened"
 [ "$opened" = "$work/plugins/libdfg_printer.so" ] || fail "the ground opened other plugins than its own: $opened"
 echo "== the two ends of a crossing edge disagree: each host checks its own, DDS tells the other's"

@@ -10,13 +10,13 @@
 #include <string>
 #include <vector>
 
-#include "dfg/msg/control.hpp"
-#include "dfg/msg/image.hpp"
-#include "dfg/msg/imu.hpp"
-#include "dfg/msg/map.hpp"
-#include "dfg/msg/pose.hpp"
-#include "dfg/msg/scalar.hpp"
-#include "dfg/msg/vision.hpp"
+#include "dfg_msg/control.hpp"
+#include "dfg_msg/image.hpp"
+#include "dfg_msg/imu.hpp"
+#include "dfg_msg/map.hpp"
+#include "dfg_msg/pose.hpp"
+#include "dfg_msg/scalar.hpp"
+#include "dfg_msg/vision.hpp"
 
 // Equality of the message building blocks that do not have one (found by ADL).
 namespace dfg::msg {

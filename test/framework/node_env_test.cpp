@@ -11,11 +11,11 @@
 
 #include "dfg/executor.hpp"
 #include "dfg/graph.hpp"
-#include "dfg/msg/scalar.hpp"
 #include "dfg/node.hpp"
 #include "dfg/node_env.hpp"
 #include "dfg/plugin.hpp"
 #include "dfg/testing.hpp"
+#include "dfg_msg/scalar.hpp"
 
 namespace {
 

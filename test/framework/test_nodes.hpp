@@ -3,8 +3,8 @@
 // demo plugin cannot show: another message type, large messages, ordering probes.
 #include <vector>
 
-#include "dfg/msg/scalar.hpp"
 #include "dfg/node.hpp"
+#include "dfg_msg/scalar.hpp"
 
 namespace dfg::test {
 

@@ -13,10 +13,10 @@
 
 #include <spdlog/logger.h>
 
-#include "dfg/msg/map.hpp"
-#include "dfg/msg/pose.hpp"
 #include "dfg/node.hpp"
 #include "dfg/plugin.hpp"
+#include "dfg_msg/map.hpp"
+#include "dfg_msg/pose.hpp"
 
 namespace {
 

@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
-#include "dfg/msg/image.hpp"
-#include "dfg/msg/scalar.hpp"
 #include "dfg/record/cdr.hpp"
 #include "dfg/record/mcap.hpp"
+#include "dfg_msg/image.hpp"
+#include "dfg_msg/scalar.hpp"
 
 using namespace dfg;
 using namespace dfg::record;

@@ -7,10 +7,10 @@
 #include <cstdio>
 #include <random>
 
-#include "dfg/msg/image.hpp"
-#include "dfg/msg/imu.hpp"
 #include "dfg/record/cdr.hpp"
 #include "dfg/record/mcap.hpp"
+#include "dfg_msg/image.hpp"
+#include "dfg_msg/imu.hpp"
 
 using namespace dfg;
 

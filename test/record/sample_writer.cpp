@@ -6,14 +6,14 @@
 #include <map>
 #include <string>
 
-#include "dfg/msg/control.hpp"
-#include "dfg/msg/image.hpp"
-#include "dfg/msg/imu.hpp"
-#include "dfg/msg/pose.hpp"
-#include "dfg/msg/scalar.hpp"
-#include "dfg/msg/vision.hpp"
 #include "dfg/record/cdr.hpp"
 #include "dfg/record/mcap.hpp"
+#include "dfg_msg/control.hpp"
+#include "dfg_msg/image.hpp"
+#include "dfg_msg/imu.hpp"
+#include "dfg_msg/pose.hpp"
+#include "dfg_msg/scalar.hpp"
+#include "dfg_msg/vision.hpp"
 
 using namespace dfg;
 

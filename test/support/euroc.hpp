@@ -15,8 +15,8 @@
 #include <string>
 #include <vector>
 
-#include "dfg/msg/vision.hpp"
 #include "dfg_datasets/euroc.hpp"
+#include "dfg_msg/vision.hpp"
 
 namespace euroc {
 

@@ -9,7 +9,7 @@ if(TARGET CLI11::CLI11)
 endif()
 # The DDS transport (`dfg run --host`, `dfg topic`), when Cyclone DDS was found.
 if(TARGET dfg::dds)
-  target_link_libraries(dfg_cli PRIVATE dfg::dds)
+  target_link_libraries(dfg_cli PRIVATE dfg::dds dfg::msg_dds)
   target_compile_definitions(dfg_cli PRIVATE DFG_HAVE_DDS=1)
 endif()
 dfg_set_warnings(dfg_cli)

@@ -81,7 +81,7 @@ Exposure::Exposure(const GraphSpec& graph, const std::string& host,
     const Codec* codec = find_codec(x.type);
     if (!codec)
       throw std::invalid_argument(where(x.where) + "cannot expose " + ref + ": " + x.type +
-                                  " has no DDS codec (framework/dds/src/codecs)");
+                                  " has no DDS codec (libs/msg/dds/src)");
     I.outputs.push_back({x.node, x.port, x.type, codec});
   }
 }

@@ -329,7 +329,7 @@ HostLink::HostLink(GraphSpec& graph, Catalog& catalog, const std::string& host, 
     if (!find_codec(e.type))
       throw std::invalid_argument(where(e.where) + "edge " + e.from_node + "/" + e.from_port +
                                   " -> " + e.to_node + "/" + e.to_port + " crosses hosts but " +
-                                  e.type + " has no DDS codec (framework/dds/src/codecs)");
+                                  e.type + " has no DDS codec (libs/msg/dds/src)");
   }
   for (const auto& c : graph.clients) {
     const NodeSpec* cl = graph.find(c.client_node);

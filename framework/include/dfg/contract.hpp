@@ -176,6 +176,12 @@ class Contract {
         PortSpec{std::move(name), std::string(type_name<T>()), std::move(doc), false, {}});
     return outputs_.back();
   }
+  /// An output whose type is known only at run time, by its dfg type name (a replay's recorded
+  /// channels); the node publishes on it with Context::publish_untyped.
+  PortSpec& output_untyped(std::string name, std::string type, std::string doc = {}) {
+    outputs_.push_back(PortSpec{std::move(name), std::move(type), std::move(doc), false, {}});
+    return outputs_.back();
+  }
 
   /// A service this node serves: `Reply N::fn(Context&, const Request&)`.
   template <class Request, class Reply, class N>

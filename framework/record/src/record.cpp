@@ -8,7 +8,6 @@
 #include <stdexcept>
 #include <utility>
 
-#include "dfg/msg/scalar.hpp"
 #include "dfg/node.hpp"
 #include "dfg/record/cdr.hpp"
 
@@ -178,13 +177,13 @@ namespace {
 // the recording's channels of that node as outputs and whose maker hands the node its slot.
 class ReplayNode final : public Node {
  public:
-  /// Its ports' types are known only at run time: Contract's typed helper makes each output,
-  /// whose type is then set to the recorded one (published with Context::publish_untyped).
+  /// Its ports' types are known only at run time: each output has the recorded channel's type
+  /// (published with Context::publish_untyped).
   static Contract contract(const Replay::State::Slot& slot) {
     Contract c;
     c.doc("Publishes recorded messages from an MCAP file (added by `dfg replay`)");
     c.source();
-    for (const auto& p : slot.ports) c.output<msg::Scalar>(p.name).type = p.type;
+    for (const auto& p : slot.ports) c.output_untyped(p.name, p.type);
     return c;
   }
   ReplayNode(std::shared_ptr<Replay::State> s, std::size_t slot)

@@ -2,7 +2,7 @@
 // default scene (target: at least 30 fps), per encoding and per scene, and scene loading.
 #include <benchmark/benchmark.h>
 
-#include "dfg/msg/image.hpp"
+#include "dfg_msg/image.hpp"
 #include "dfg_sim/dynamics.hpp"
 #include "dfg_sim/frames.hpp"
 #include "dfg_sim/renderer.hpp"

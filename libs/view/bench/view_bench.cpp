@@ -19,7 +19,7 @@
 #include <opencv2/imgproc.hpp>
 #include <thread>
 
-#include "dfg/msg/image.hpp"
+#include "dfg_msg/image.hpp"
 #include "dfg_view/output_view.hpp"
 #include "dfg_view/protocol.hpp"
 #include "dfg_view/view_server.hpp"

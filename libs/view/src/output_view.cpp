@@ -8,13 +8,13 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "dfg/msg/control.hpp"
-#include "dfg/msg/image.hpp"
-#include "dfg/msg/map.hpp"
-#include "dfg/msg/pose.hpp"
-#include "dfg/msg/scalar.hpp"
-#include "dfg/msg/vision.hpp"
 #include "dfg_map_io/octree_bytes.hpp"
+#include "dfg_msg/control.hpp"
+#include "dfg_msg/image.hpp"
+#include "dfg_msg/map.hpp"
+#include "dfg_msg/pose.hpp"
+#include "dfg_msg/scalar.hpp"
+#include "dfg_msg/vision.hpp"
 
 namespace dfg::view {
 

@@ -13,9 +13,9 @@
 
 #include "dfg/executor.hpp"
 #include "dfg/graph.hpp"
-#include "dfg/msg/pose.hpp"
-#include "dfg/msg/scalar.hpp"
 #include "dfg/node.hpp"
+#include "dfg_msg/pose.hpp"
+#include "dfg_msg/scalar.hpp"
 
 namespace dfg::view {
 namespace {

@@ -13,11 +13,11 @@
 #include <vector>
 
 #include "ar_drone2.hpp"
-#include "dfg/msg/imu.hpp"
-#include "dfg/msg/scalar.hpp"
 #include "dfg/testing.hpp"
 #include "dfg_drivers/camera_calibration.hpp"
 #include "dfg_drivers/camera_model.hpp"
+#include "dfg_msg/imu.hpp"
+#include "dfg_msg/scalar.hpp"
 #include "fake_drone.hpp"
 
 using dfg::from_seconds;

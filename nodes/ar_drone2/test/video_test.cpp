@@ -14,10 +14,10 @@
 #include <vector>
 
 #include "ar_drone2.hpp"
-#include "dfg/msg/image.hpp"
 #include "dfg/plugin.hpp"
 #include "dfg/testing.hpp"
 #include "dfg_drivers/camera_calibration.hpp"
+#include "dfg_msg/image.hpp"
 #include "fake_drone.hpp"
 #include "pave.hpp"
 

@@ -5,8 +5,8 @@
 #include <optional>
 
 #include "controller.hpp"
-#include "dfg/msg/control.hpp"
 #include "dfg/testing.hpp"
+#include "dfg_msg/control.hpp"
 
 using dfg::msg::MapQuery;
 using dfg::msg::MapQueryResult;

@@ -14,10 +14,10 @@
 #include <vector>
 
 #include "controller.hpp"
-#include "dfg/msg/control.hpp"
-#include "dfg/msg/pose.hpp"
 #include "dfg/plugin.hpp"
 #include "dfg/testing.hpp"
+#include "dfg_msg/control.hpp"
+#include "dfg_msg/pose.hpp"
 
 using dfg::from_seconds;
 using dfg::Nanos;

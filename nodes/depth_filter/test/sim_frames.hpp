@@ -5,7 +5,7 @@
 #include <memory>
 #include <string>
 
-#include "dfg/msg/vision.hpp"
+#include "dfg_msg/vision.hpp"
 #include "dfg_sim/frames.hpp"
 #include "dfg_sim/renderer.hpp"
 #include "dfg_sim/scene_loader.hpp"

@@ -2,8 +2,8 @@
 // truth) through the harness. The renderer's own benchmarks are libs/sim/bench (bench_lib_sim).
 #include <benchmark/benchmark.h>
 
-#include "dfg/msg/image.hpp"
 #include "dfg/testing.hpp"
+#include "dfg_msg/image.hpp"
 #include "drone_source.hpp"
 
 using namespace dfg::drone_source;

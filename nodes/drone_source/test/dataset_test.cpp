@@ -8,9 +8,9 @@
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 
-#include "dfg/msg/control.hpp"
-#include "dfg/msg/image.hpp"
 #include "dfg/testing.hpp"
+#include "dfg_msg/control.hpp"
+#include "dfg_msg/image.hpp"
 #include "drone_source.hpp"
 #include "test_util.hpp"
 

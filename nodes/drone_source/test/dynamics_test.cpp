@@ -5,9 +5,9 @@
 
 #include <cmath>
 
-#include "dfg/msg/control.hpp"
-#include "dfg/msg/image.hpp"
 #include "dfg/testing.hpp"
+#include "dfg_msg/control.hpp"
+#include "dfg_msg/image.hpp"
 #include "drone_source.hpp"
 #include "test_util.hpp"
 

@@ -3,10 +3,10 @@
 // thesis 6.6 closed through the cmd input.
 #include <gtest/gtest.h>
 
-#include "dfg/msg/control.hpp"
-#include "dfg/msg/image.hpp"
-#include "dfg/msg/scalar.hpp"
 #include "dfg/testing.hpp"
+#include "dfg_msg/control.hpp"
+#include "dfg_msg/image.hpp"
+#include "dfg_msg/scalar.hpp"
 #include "drone_source.hpp"
 #include "test_util.hpp"
 

@@ -12,8 +12,8 @@
 #include <fstream>
 #include <string>
 
-#include "dfg/msg/imu.hpp"
-#include "dfg/msg/pose.hpp"
+#include "dfg_msg/imu.hpp"
+#include "dfg_msg/pose.hpp"
 #include "temp_files.hpp"
 
 namespace dfg::drone_source::test {

@@ -13,10 +13,10 @@
 #include <Eigen/Geometry>
 #include <opencv2/imgcodecs.hpp>
 
-#include "dfg/msg/image.hpp"
-#include "dfg/msg/pose.hpp"
-#include "dfg/msg/vision.hpp"
 #include "dfg/testing.hpp"
+#include "dfg_msg/image.hpp"
+#include "dfg_msg/pose.hpp"
+#include "dfg_msg/vision.hpp"
 #include "key_image_gate.hpp"
 
 using dfg::from_seconds;

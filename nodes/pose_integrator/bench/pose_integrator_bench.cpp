@@ -5,9 +5,9 @@
 #include <cmath>
 
 #include "altitude_filter.hpp"
-#include "dfg/msg/imu.hpp"
-#include "dfg/msg/scalar.hpp"
 #include "dfg/testing.hpp"
+#include "dfg_msg/imu.hpp"
+#include "dfg_msg/scalar.hpp"
 #include "navdata_integrator.hpp"
 #include "pose_integrator.hpp"
 #include "strapdown_integrator.hpp"

@@ -11,10 +11,10 @@
 #include <Eigen/Geometry>
 
 #include "altitude_filter.hpp"
-#include "dfg/msg/imu.hpp"
-#include "dfg/msg/pose.hpp"
-#include "dfg/msg/scalar.hpp"
 #include "dfg/testing.hpp"
+#include "dfg_msg/imu.hpp"
+#include "dfg_msg/pose.hpp"
+#include "dfg_msg/scalar.hpp"
 #include "pose_integrator.hpp"
 
 using dfg::from_seconds;

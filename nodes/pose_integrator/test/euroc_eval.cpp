@@ -8,9 +8,9 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "dfg/msg/pose.hpp"
 #include "dfg/testing.hpp"
 #include "dfg_datasets/euroc.hpp"
+#include "dfg_msg/pose.hpp"
 #include "pose_integrator.hpp"
 
 namespace dfg::pose_integrator::eval {

@@ -7,9 +7,9 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "dfg/msg/imu.hpp"
 #include "dfg/time.hpp"
 #include "dfg/value.hpp"
+#include "dfg_msg/imu.hpp"
 
 namespace dfg::pose_integrator::eval {
 

@@ -11,9 +11,9 @@
 
 #include <Eigen/Geometry>
 
-#include "dfg/msg/imu.hpp"
-#include "dfg/msg/pose.hpp"
 #include "dfg/testing.hpp"
+#include "dfg_msg/imu.hpp"
+#include "dfg_msg/pose.hpp"
 #include "euroc_eval.hpp"
 #include "pose_integrator.hpp"
 

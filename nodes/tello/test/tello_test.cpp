@@ -11,9 +11,9 @@
 #include <thread>
 #include <vector>
 
-#include "dfg/msg/imu.hpp"
-#include "dfg/msg/scalar.hpp"
 #include "dfg/testing.hpp"
+#include "dfg_msg/imu.hpp"
+#include "dfg_msg/scalar.hpp"
 #include "tello.hpp"
 
 using dfg::from_seconds;

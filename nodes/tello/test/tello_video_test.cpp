@@ -20,12 +20,12 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "dfg/msg/control.hpp"
-#include "dfg/msg/image.hpp"
-#include "dfg/msg/imu.hpp"
 #include "dfg/plugin.hpp"
 #include "dfg/testing.hpp"
 #include "dfg_drivers/camera_calibration.hpp"
+#include "dfg_msg/control.hpp"
+#include "dfg_msg/image.hpp"
+#include "dfg_msg/imu.hpp"
 #include "tello.hpp"
 
 using dfg::from_seconds;

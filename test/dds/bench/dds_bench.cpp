@@ -41,10 +41,10 @@
 #include "dfg/dds/participant.hpp"
 #include "dfg/dds/service.hpp"
 #include "dfg/executor.hpp"
-#include "dfg/msg/control.hpp"
-#include "dfg/msg/image.hpp"
 #include "dfg_control.h"
 #include "dfg_image.h"
+#include "dfg_msg/control.hpp"
+#include "dfg_msg/image.hpp"
 
 using namespace dfg;
 using Clock = std::chrono::steady_clock;

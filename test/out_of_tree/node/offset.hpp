@@ -1,7 +1,7 @@
 #pragma once
 // Adds a constant to every value: the smallest useful node, built out of tree.
-#include <dfg/msg/scalar.hpp>
 #include <dfg/node.hpp>
+#include <dfg_msg/scalar.hpp>
 #include <offset_math.hpp>
 
 class Offset final : public dfg::Node {

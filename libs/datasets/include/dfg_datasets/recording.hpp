@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "dfg/msg/image.hpp"
 #include "dfg/time.hpp"
 #include "dfg_datasets/geometry.hpp"
+#include "dfg_msg/image.hpp"
 
 namespace dfg::datasets {
 

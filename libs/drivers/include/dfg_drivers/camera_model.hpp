@@ -3,8 +3,8 @@
 // Image (key_image_gate undistorts with it; five_point and triangulator use fx fy cx cy).
 #include <string>
 
-#include "dfg/msg/image.hpp"
 #include "dfg_drivers/camera_calibration.hpp"
+#include "dfg_msg/image.hpp"
 
 namespace dfg::drivers {
 

@@ -8,8 +8,8 @@
 // drone and the nodes keep only their protocol.
 #include <cstdint>
 
-#include "dfg/msg/control.hpp"
 #include "dfg/time.hpp"
+#include "dfg_msg/control.hpp"
 
 namespace dfg::drivers {
 

@@ -5,7 +5,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "dfg/msg/image.hpp"
+#include "dfg_msg/image.hpp"
 
 namespace dfg::drivers {
 

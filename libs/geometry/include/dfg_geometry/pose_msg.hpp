@@ -7,8 +7,8 @@
 #include <Eigen/Core>
 #include <Eigen/LU>
 
-#include "dfg/msg/image.hpp"
-#include "dfg/msg/pose.hpp"
+#include "dfg_msg/image.hpp"
+#include "dfg_msg/pose.hpp"
 
 namespace dfg::geometry {
 

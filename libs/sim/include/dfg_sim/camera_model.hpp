@@ -6,7 +6,7 @@
 // integer (u, v).
 #include <optional>
 
-#include "dfg/msg/image.hpp"
+#include "dfg_msg/image.hpp"
 #include "dfg_sim/geometry.hpp"
 
 namespace dfg::sim {

@@ -12,7 +12,7 @@
 // which the tests verify.
 #include <array>
 
-#include "dfg/msg/geometry.hpp"
+#include "dfg_msg/geometry.hpp"
 #include "dfg_sim/geometry.hpp"
 
 namespace dfg::sim {

@@ -14,8 +14,8 @@
 // constant random bias each.
 #include <cstdint>
 
-#include "dfg/msg/imu.hpp"
 #include "dfg/value.hpp"
+#include "dfg_msg/imu.hpp"
 #include "dfg_sim/geometry.hpp"
 #include "dfg_sim/rng.hpp"
 

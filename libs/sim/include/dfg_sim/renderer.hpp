@@ -11,7 +11,7 @@
 #include <memory>
 #include <vector>
 
-#include "dfg/msg/image.hpp"
+#include "dfg_msg/image.hpp"
 #include "dfg_sim/camera_model.hpp"
 #include "dfg_sim/scene.hpp"
 #include "dfg_sim/texture_cache.hpp"

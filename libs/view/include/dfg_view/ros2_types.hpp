@@ -16,9 +16,9 @@
 #include <vector>
 
 #include "dfg/executor.hpp"
-#include "dfg/msg/control.hpp"
-#include "dfg/msg/geometry.hpp"
 #include "dfg/time.hpp"
+#include "dfg_msg/control.hpp"
+#include "dfg_msg/geometry.hpp"
 
 namespace dfg::view {
 

@@ -3,7 +3,8 @@
 // idlc generated from schemas/*.idl, one codec per message type, found by the dfg type name.
 //
 // Adding a message type to the wire: write its IDL in schemas/ (struct T and TCall), then one
-// file in framework/dds/src/codecs/ with a TypedCodec subclass and DFG_DDS_CODEC(...).
+// file in libs/msg/dds/src/ with a TypedCodec subclass and DFG_DDS_CODEC(...). The registry is
+// here, the codecs in the library that defines the messages (libdfg_msg_dds), loaded with it.
 //
 // encode() does not copy payloads: the C sample's strings and sequences point into the C++
 // message (and into an Arena for nested samples), valid while both live; dds_write serializes

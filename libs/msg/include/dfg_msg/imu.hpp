@@ -4,7 +4,7 @@
 #include <string_view>
 
 #include "dfg/message.hpp"
-#include "dfg/msg/geometry.hpp"
+#include "dfg_msg/geometry.hpp"
 
 namespace dfg::msg {
 

@@ -2,7 +2,7 @@
 #include <cstdio>
 
 #include "codec_util.hpp"
-#include "dfg/msg/vision.hpp"
+#include "dfg_msg/vision.hpp"
 #include "dfg_vision.h"
 
 namespace dfg::dds::codec {

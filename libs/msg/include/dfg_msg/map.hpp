@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "dfg/message.hpp"
-#include "dfg/msg/geometry.hpp"
+#include "dfg_msg/geometry.hpp"
 
 namespace dfg::msg {
 

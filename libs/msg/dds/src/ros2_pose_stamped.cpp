@@ -2,7 +2,7 @@
 // The pose is the camera's in W as dfg has it (no frame change); the covariance has no slot.
 #include <cstdio>
 
-#include "dfg/msg/pose.hpp"
+#include "dfg_msg/pose.hpp"
 #include "ros2_util.hpp"
 
 namespace dfg::dds::codec {

@@ -4,7 +4,7 @@
 // or action.
 #include <cstdio>
 
-#include "dfg/msg/control.hpp"
+#include "dfg_msg/control.hpp"
 #include "ros2_util.hpp"
 
 namespace dfg::dds::codec {

@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "dfg/dds/codec.hpp"
-#include "dfg/msg/geometry.hpp"
 #include "dfg_common.h"
+#include "dfg_msg/geometry.hpp"
 
 namespace dfg::dds::codec {
 

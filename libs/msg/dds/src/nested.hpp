@@ -3,10 +3,10 @@
 // KeyImage; Matches two Features; RelativePose Poses and Matches). Each is defined in its
 // type's codec file.
 #include "codec_util.hpp"
-#include "dfg/msg/image.hpp"
-#include "dfg/msg/pose.hpp"
-#include "dfg/msg/vision.hpp"
 #include "dfg_image.h"
+#include "dfg_msg/image.hpp"
+#include "dfg_msg/pose.hpp"
+#include "dfg_msg/vision.hpp"
 #include "dfg_pose.h"
 #include "dfg_vision.h"
 

@@ -2,8 +2,8 @@
 #include <cstdio>
 
 #include "codec_util.hpp"
-#include "dfg/msg/imu.hpp"
 #include "dfg_imu.h"
+#include "dfg_msg/imu.hpp"
 
 namespace dfg::dds::codec {
 namespace {

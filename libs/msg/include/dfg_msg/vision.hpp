@@ -7,9 +7,9 @@
 #include <vector>
 
 #include "dfg/message.hpp"
-#include "dfg/msg/geometry.hpp"
-#include "dfg/msg/image.hpp"
-#include "dfg/msg/pose.hpp"
+#include "dfg_msg/geometry.hpp"
+#include "dfg_msg/image.hpp"
+#include "dfg_msg/pose.hpp"
 
 namespace dfg::msg {
 

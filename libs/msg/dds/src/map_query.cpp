@@ -2,8 +2,8 @@
 #include <cstdio>
 
 #include "codec_util.hpp"
-#include "dfg/msg/control.hpp"
 #include "dfg_control.h"
+#include "dfg_msg/control.hpp"
 
 namespace dfg::dds::codec {
 namespace {

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "dfg/msg/imu.hpp"
+#include "dfg_msg/imu.hpp"
 #include "ros2_sensor_msgs.h"
 #include "ros2_util.hpp"
 

@@ -3,8 +3,8 @@
 #include <cstdio>
 
 #include "codec_util.hpp"
-#include "dfg/msg/map.hpp"
 #include "dfg_map.h"
+#include "dfg_msg/map.hpp"
 
 namespace dfg::dds::codec {
 namespace {

@@ -1,7 +1,7 @@
 // dfg.msg.Trigger <-> dfg::msg::Trigger (schemas/dfg_control.idl)
 #include "codec_util.hpp"
-#include "dfg/msg/control.hpp"
 #include "dfg_control.h"
+#include "dfg_msg/control.hpp"
 
 namespace dfg::dds::codec {
 namespace {

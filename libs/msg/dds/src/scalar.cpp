@@ -2,7 +2,7 @@
 #include <cstdio>
 
 #include "codec_util.hpp"
-#include "dfg/msg/scalar.hpp"
+#include "dfg_msg/scalar.hpp"
 #include "dfg_scalar.h"
 
 namespace dfg::dds::codec {

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <cstring>
 
-#include "dfg/msg/vision.hpp"
+#include "dfg_msg/vision.hpp"
 #include "ros2_sensor_msgs.h"
 #include "ros2_util.hpp"
 
