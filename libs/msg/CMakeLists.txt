@@ -16,6 +16,16 @@ set_property(GLOBAL APPEND PROPERTY DFG_LIBRARIES dfg_msg)
 install(TARGETS dfg_msg EXPORT dfgTargets)
 install(DIRECTORY include/dfg_msg DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
+# The C++ structs against their IDL, member by member (names, order, encodings): the one link
+# between the two that the codecs' round trips cannot see (a member added to one side only).
+if(DFG_BUILD_TESTS)
+  add_test(NAME msg_idl_agreement
+           COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/idl_agreement_test.py
+                   ${CMAKE_CURRENT_SOURCE_DIR}/include/dfg_msg ${PROJECT_SOURCE_DIR}/schemas
+                   ${PROJECT_SOURCE_DIR}/tools/eval)
+  set_tests_properties(msg_idl_agreement PROPERTIES LABELS "unit;libs;msg" TIMEOUT 60)
+endif()
+
 if(NOT TARGET dfg::dds)
   return()
 endif()
