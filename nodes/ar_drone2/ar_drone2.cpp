@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
-#include <filesystem>
 #include <opencv2/core.hpp>
 #include <stdexcept>
 
@@ -47,22 +46,10 @@ std::vector<ConfigSession::Item> config_items(const Params& p) {
   return v;
 }
 
-// Relative: the graph file's folder first (NodeEnv::graph_dir()), then the working directory;
-// when neither has it, the graph folder's path, so that the error names where the graph expects
-// the file.
-std::string resolve(const std::string& file, const NodeEnv& env) {
-  namespace fs = std::filesystem;
-  if (file.empty() || fs::path(file).is_absolute()) return file;
-  const std::string& g = env.graph_dir();
-  if (!g.empty() && fs::exists(fs::path(g) / file)) return (fs::path(g) / file).string();
-  if (fs::exists(file) || g.empty()) return file;
-  return (fs::path(g) / file).string();
-}
-
 }  // namespace
 
-drivers::CameraCalibration load_calibration(const std::string& path) {
-  drivers::CameraCalibration cal = drivers::read_camera_calibration(path);
+drivers::CameraCalibration load_calibration(const std::string& path, const NodeEnv& env) {
+  drivers::CameraCalibration cal = drivers::read_camera_calibration(path, env);
   try {
     drivers::camera_model(cal, cal.width, cal.height);  // refused at graph start, not per frame
   } catch (const std::exception& e) {
@@ -226,8 +213,7 @@ ArDrone2::ArDrone2(const Params& p, const NodeEnv& env)
   lim_.max_speed_z = p.get<double>("max_speed_z");
   lim_.max_yaw_rate = p.get<double>("max_yaw_rate_deg") * kDeg;
   const std::string cal = p.get<std::string>("calibration");
-  if (!cal.empty())
-    calibration_ = load_calibration(resolve(cal, env));  // throws with the file named
+  if (!cal.empty()) calibration_ = load_calibration(cal, env);  // throws with the file named
   if (video_enabled_) decoder_ = std::make_unique<drivers::H264Decoder>(gray_);
   if (!record_path_.empty()) {
     record_.open(record_path_, std::ios::binary | std::ios::app);

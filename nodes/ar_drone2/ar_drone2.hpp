@@ -121,9 +121,10 @@ class ArDrone2 final : public Node {
   Nanos last_video_read_ = -1;  ///< time of the last read that brought video bytes
 };
 
-/// Reads a calibration file and checks that it fits dfg.msg.Image's camera model (throws
-/// std::runtime_error naming the file when it is unusable, has a skew, or has distortion terms
-/// beyond k1 k2 p1 p2 k3).
-drivers::CameraCalibration load_calibration(const std::string& path);
+/// Reads a calibration file (a relative path: the graph file's folder's, else the working
+/// directory's) and checks that it fits dfg.msg.Image's camera model (throws std::runtime_error
+/// naming the file, or every place looked at, when it is missing or unusable, has a skew, or
+/// has distortion terms beyond k1 k2 p1 p2 k3).
+drivers::CameraCalibration load_calibration(const std::string& path, const NodeEnv& env = {});
 
 }  // namespace dfg::ar_drone2

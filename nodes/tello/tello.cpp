@@ -5,7 +5,6 @@
 
 #include <cmath>
 #include <cstdlib>
-#include <filesystem>
 #include <stdexcept>
 #include <vector>
 
@@ -15,31 +14,6 @@
 #include "dfg_msg/scalar.hpp"
 
 namespace dfg::tello {
-namespace {
-
-// A relative calibration path is looked up next to the graph file (NodeEnv::graph_dir()), then
-// in the working directory.
-std::string find_calibration(const std::string& path, const NodeEnv& env) {
-  namespace fs = std::filesystem;
-  std::vector<std::string> tried;
-  std::vector<fs::path> candidates;
-  if (fs::path(path).is_absolute()) {
-    candidates.emplace_back(path);
-  } else {
-    if (!env.graph_dir().empty()) candidates.push_back(fs::path(env.graph_dir()) / path);
-    candidates.emplace_back(path);
-  }
-  std::error_code ec;
-  for (const auto& c : candidates) {
-    if (fs::exists(c, ec)) return c.lexically_normal().string();
-    tried.push_back(c.lexically_normal().string());
-  }
-  std::string list;
-  for (const auto& t : tried) list += "\n  " + t;
-  throw std::runtime_error("tello: calibration file '" + path + "' not found; looked at:" + list);
-}
-
-}  // namespace
 
 void Tello::declare(Contract& c) {
   c.doc(
@@ -168,7 +142,8 @@ Tello::Tello(const Params& p, const NodeEnv& env)
     v.scale = p.get<double>("image_scale");
     const std::string calibration = p.get<std::string>("calibration");
     if (!calibration.empty()) {
-      v.calibration = drivers::read_camera_calibration(find_calibration(calibration, env));
+      // relative: the graph file's folder, then the working directory (the error lists both)
+      v.calibration = drivers::read_camera_calibration(calibration, env);
     }
     video_ = std::make_unique<TelloVideo>(std::move(v));
     video_timeout_ = from_seconds(p.get<double>("video_timeout_s"));

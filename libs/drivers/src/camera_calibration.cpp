@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <ctime>
+#include <filesystem>
 #include <stdexcept>
 
 #include <opencv2/core/persistence.hpp>
@@ -96,6 +97,18 @@ CameraCalibration read_camera_calibration(const std::string& path) {
   }
   validate_camera_calibration(c, what);
   return c;
+}
+
+CameraCalibration read_camera_calibration(const std::string& path, const NodeEnv& env) {
+  namespace fs = std::filesystem;
+  const std::string resolved = env.resolve_path(path);
+  std::error_code ec;
+  if (path.empty() || fs::exists(resolved, ec)) return read_camera_calibration(resolved);
+  std::string tried;
+  if (!fs::path(path).is_absolute() && !env.graph_dir().empty())
+    tried += "\n  " + (fs::path(env.graph_dir()) / path).lexically_normal().string();
+  tried += "\n  " + fs::path(path).lexically_normal().string();
+  throw std::runtime_error("camera calibration '" + path + "' not found; looked at:" + tried);
 }
 
 void write_camera_calibration(const std::string& path, const CameraCalibration& c) {

@@ -8,6 +8,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "dfg/node_env.hpp"
+
 namespace dfg::drivers {
 
 struct CameraCalibration {
@@ -23,6 +25,11 @@ struct CameraCalibration {
 // principal point outside the image, a distortion count OpenCV does not know, a NaN).
 // avg_reprojection_error is optional (hand-written files often lack it).
 CameraCalibration read_camera_calibration(const std::string& path);
+
+// A node's `calibration` parameter: a relative path is the graph file's folder's, else the
+// working directory's (NodeEnv::resolve_path); a file in neither throws std::runtime_error
+// naming every place looked at. Then read_camera_calibration.
+CameraCalibration read_camera_calibration(const std::string& path, const NodeEnv& env);
 
 // Writes the keys above (and a calibration_time; no distortion as five zeros); throws
 // std::runtime_error if it cannot.
