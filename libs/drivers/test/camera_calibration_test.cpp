@@ -135,6 +135,26 @@ TEST_F(CameraCalibrationFile, MissingFileNamesThePath) {
   }
 }
 
+TEST_F(CameraCalibrationFile, ARelativePathIsTheGraphFoldersAndAMissingOneListsWhereItLooked) {
+  file("cal.yaml", kOpenCvSample);
+  const NodeEnv graph(dir_, "", nullptr);
+  EXPECT_DOUBLE_EQ(read_camera_calibration("cal.yaml", graph).reprojection_error, 0.32);
+  try {
+    read_camera_calibration("missing.yaml", graph);
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("camera calibration 'missing.yaml' not found; looked at:"), std::string::npos)
+        << m;
+    EXPECT_NE(m.find("\n  " + dir_ + "/missing.yaml"), std::string::npos) << m;
+    EXPECT_NE(m.find("\n  missing.yaml"), std::string::npos) << m;  // the working directory's
+  }
+  // an absolute path as it is; a file that is there but broken still says what is wrong
+  EXPECT_DOUBLE_EQ(read_camera_calibration(dir_ + "/cal.yaml", NodeEnv()).reprojection_error, 0.32);
+  file("broken.yaml", "%YAML:1.0\nimage_width: 640\n");
+  EXPECT_THROW(read_camera_calibration("broken.yaml", graph), std::runtime_error);
+}
+
 TEST_F(CameraCalibrationFile, MalformedFilesGiveClearErrors) {
   auto replaced = [](std::string text, const std::string& from, const std::string& to) {
     return text.replace(text.find(from), from.size(), to);
