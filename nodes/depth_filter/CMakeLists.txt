@@ -16,6 +16,9 @@ dfg_add_node_bench(NAME depth_filter SOURCES bench/depth_filter_bench.cpp LIBS d
 
 # graphs/dense.yaml (the main flight with this node's pipeline) must validate against the nodes
 # as built (nodes/CMakeLists.txt defines the function; it registers nothing where one is missing).
-dfg_validate_graphs(GRAPHS dense
+dfg_validate_graphs(GRAPHS dense eval_response_dense eval_assisted_dense
   NEEDS controller depth_filter drone_source flight_log key_image_gate map pose_integrator
         query_server)
+dfg_validate_graphs(GRAPHS eval_map_quality_dense
+  NEEDS controller depth_filter drone_source flight_log key_image_gate map map_quality
+        pose_integrator query_server)

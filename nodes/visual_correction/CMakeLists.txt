@@ -18,9 +18,12 @@ dfg_add_node_bench(NAME visual_correction SOURCES bench/visual_correction_bench.
 
 # graphs/collision_avoidance.yaml (the main job: the depth-filter flight with the correction) and
 # eval_drift.yaml (experiment 6's drift rows) must validate against the nodes as built.
-dfg_validate_graphs(GRAPHS collision_avoidance eval_assisted_dense_vision
+dfg_validate_graphs(GRAPHS collision_avoidance eval_assisted_dense_vision eval_response_dense_vision
   NEEDS controller depth_filter drone_source flight_log key_image_gate map pose_integrator
         query_server visual_correction)
+dfg_validate_graphs(GRAPHS eval_map_quality_dense_vision
+  NEEDS controller depth_filter drone_source flight_log key_image_gate map map_quality
+        pose_integrator query_server visual_correction)
 dfg_validate_graphs(GRAPHS thesis_vision
   NEEDS bpa controller drone_source five_point flight_log key_image_gate map matcher
         pose_integrator query_server sift triangulator visual_correction)

@@ -9,7 +9,8 @@ the share of the map's occupied cells that are truly free, each also with a one-
 Summed over every map of every flight, per obstacle and variant (the thesis configuration and
 the five_point variants of "Beyond the thesis").
 
-    python3 tools/eval/map_quality.py                   # 2 obstacles x 5 seeds x 3 variants
+    python3 tools/eval/map_quality.py                   # 3 obstacles x 5 seeds x 5 variants
+    python3 tools/eval/map_quality.py --variants dense_vision   # one variant, the others kept
 
 Writes tools/eval/results/map_quality.md (+ .json) and docs/map_quality.png; --plot-only redraws
 the plot and the table from the .json.
@@ -26,8 +27,12 @@ import names  # noqa: E402
 
 OBSTACLES = [("textured pylon", names.TEXTURED_PYLON), ("person", names.PERSON),
              ("weakly textured pylon", names.WEAK_PYLON)]
-# (name, five_point refinement); "dense" is the depth-filter pipeline (no five-point stage)
-VARIANTS = [("thesis", "five_point"), ("imu", "none"), ("anchored", "imu_anchored"), ("dense", None)]
+# (name, five_point refinement, graph): the thesis chain and its five_point variants, the
+# depth-filter pipeline ("dense", no five-point stage) and the main graph's ("dense_vision": the
+# depth filter with the IMU pose corrected by the camera)
+VARIANTS = [("thesis", "five_point", names.MAP_QUALITY), ("imu", "none", names.MAP_QUALITY),
+            ("anchored", "imu_anchored", names.MAP_QUALITY), ("dense", None, names.MAP_QUALITY_DENSE),
+            ("dense_vision", None, names.MAP_QUALITY_DENSE_VISION)]
 FIELDS = ["truth_occupied", "recalled", "recalled_tolerant", "map_occupied", "truly_free",
           "truly_free_tolerant", "unobserved"]
 
@@ -38,7 +43,7 @@ def plot(res, path):
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(1, 2, figsize=(10, 3.8))
     labels = list(res)
-    variants = [v for v, _ in VARIANTS]
+    variants = [v for v, _, _ in VARIANTS if all(v in res[lab] for lab in labels)]
     w = 0.8 / len(variants)
     for j, v in enumerate(variants):
         x = [i + (j - (len(variants) - 1) / 2) * w for i in range(len(labels))]
@@ -62,6 +67,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3, 4, 5])
     ap.add_argument("--plot-only", action="store_true")
+    ap.add_argument("--variants", nargs="+", choices=[v for v, _, _ in VARIANTS],
+                    help="fly only these; the others' rows are kept from the last results (.json)")
     common.add_jobs_argument(ap)
     a = ap.parse_args()
     with common.FlightPool(a.jobs) as pool:
@@ -69,22 +76,22 @@ def main():
 
 
 def evaluate(a, pool):
-    flights = [] if a.plot_only else [(label, scene, vname, refinement, s) for label, scene in OBSTACLES
-                                      for vname, refinement in VARIANTS for s in a.seeds]
+    chosen = [v for v in VARIANTS if not a.variants or v[0] in a.variants]
+    flights = [] if a.plot_only else [(label, scene, vname, refinement, graph, s) for label, scene in OBSTACLES
+                                      for vname, refinement, graph in chosen for s in a.seeds]
     path = lambda scene, vname, s: common.work(f"mq_{os.path.basename(scene)}_{vname}_{s}.csv")  # noqa: E731
-    for label, scene, vname, refinement, s in flights:
+    for label, scene, vname, refinement, graph, s in flights:
         sets = [names.param(names.SOURCE, "scene", scene), names.param(names.SOURCE, "seed", s),
                 names.param(names.QUALITY, "file", path(scene, vname, s))]
         if refinement is not None:
             sets.append(names.param(names.FIVE_POINT, "refinement", refinement))
-        pool.submit((scene, vname, s), names.MAP_QUALITY if refinement is not None else names.MAP_QUALITY_DENSE,
-                    sets=sets)
+        pool.submit((scene, vname, s), graph, sets=sets)
     res = {}
-    if a.plot_only:
+    if a.plot_only or a.variants:
         res = json.load(open(os.path.join(common.TABLES, "map_quality.json")))
-    bar = common.Progress(0 if a.plot_only else len(OBSTACLES) * len(a.seeds) * len(VARIANTS), "map quality")
+    bar = common.Progress(0 if a.plot_only else len(OBSTACLES) * len(a.seeds) * len(chosen), "map quality")
     for label, scene in ([] if a.plot_only else OBSTACLES):
-        for vname, refinement in VARIANTS:
+        for vname, refinement, _ in chosen:
             tot = dict.fromkeys(FIELDS, 0)
             maps = 0
             for s in a.seeds:
