@@ -3,7 +3,9 @@
 
 A variant is a set of graph files: graphs/thesis<suffix>.yaml (autonomous flight),
 graphs/eval_response<suffix>.yaml (response time) and graphs/eval_assisted<suffix>.yaml (assisted
-flights); the thesis' own configuration has the empty suffix.  This command runs experiments 3,
+flights); the thesis' own configuration has the empty suffix. The depth-filter variants fly
+their own autonomous graphs (graphs/dense.yaml, and the main graph for dense_vision) and every
+frame (B_min 0.1 mm) in the response experiment.  This command runs experiments 3,
 4 and 5 for the variants asked for (their tools write results/<experiment><suffix>.json) and then
 writes one comparison table per experiment, a column per variant, the thesis' figures first:
 results/variants_assisted.md, variants_response.md, variants_autonomous.md.
@@ -22,7 +24,9 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import common  # noqa: E402
 import names  # noqa: E402
 
-# (name, file suffix, what differs from the thesis configuration)
+# (name, file suffix, what differs from the thesis configuration[, per experiment: (graph, more
+# arguments) where the suffix rule does not give them])
+DENSE_RESPONSE = ["--bmin", "0.0001"]
 VARIANTS = [
     ("thesis", "", "table 6.2 as in the thesis: five-point refinement of the IMU prior"),
     ("imu", "_imu", "the IMU relative pose between key images, no five-point refinement "
@@ -32,6 +36,12 @@ VARIANTS = [
     ("flow", "_flow", "the imu variant with optical-flow tracks between key images (flow_matcher: "
                       "Shi-Tomasi corners, pyramidal Lucas-Kanade, forward-backward check) instead "
                       "of SIFT and ratio matching"),
+    ("dense", "_dense", "the depth filter (nodes/depth_filter, every frame with its IMU pose) in place of "
+                        "the two-view chain; the altimeter fused in the autonomous flight",
+     {"autonomous": (names.MAIN_DENSE, []), "response": (None, DENSE_RESPONSE)}),
+    ("dense_vision", "_dense_vision", "the main graph: dense with the IMU pose corrected by the camera "
+                                      "(nodes/visual_correction) in front of the depth filter",
+     {"autonomous": (names.MAIN, []), "response": (None, DENSE_RESPONSE)}),
 ]
 
 # experiment: (tool, the thesis configuration's graph, more arguments, tag of the result files)
@@ -48,10 +58,12 @@ def result(exp, suffix):
     return json.load(open(p)) if os.path.exists(p) else None
 
 
-def run(exp, suffix, jobs=1):
+def run(exp, suffix, jobs=1, own=None):
     tool, graph, extra, tag = EXPERIMENTS[exp]
+    own_graph, own_extra = (own or {}).get(exp, (None, []))
     cmd = [sys.executable, os.path.join(os.path.dirname(os.path.abspath(__file__)), tool),
-           "--graph", names.variant(graph, suffix), "--tag", suffix + tag, "--jobs", str(jobs)] + extra
+           "--graph", own_graph or names.variant(graph, suffix), "--tag", suffix + tag,
+           "--jobs", str(jobs)] + extra + own_extra
     subprocess.run(cmd, cwd=common.REPO, check=True, stdout=subprocess.DEVNULL)
 
 
@@ -78,17 +90,19 @@ def assisted_table(found):
 def response_table(found):
     from response_time import THESIS, THESIS_FP  # noqa: E402
     lines = header([n for n, _ in found])
-    for b in sorted(THESIS):
-        th = THESIS[b]
+    # the thesis' B_min rows, and those the variants measured besides (the depth filter's 0.1 mm)
+    bmins = sorted(set(THESIS) | {float(b) for _, r in found for b in r["bmin"]})
+    for b in bmins:
+        th = THESIS.get(b)
         cells = []
         for _, r in found:
-            o = r["bmin"].get(str(b))
+            o = r["bmin"].get(str(b)) or r["bmin"].get(f"{b:g}")
             cells.append("-" if not o else
                          f"median {o['median']:.2f} s, average {o['average']:.2f} s; detected "
                          f"{o['detected']}/{o['n']}; FP {o['fp']} in {o['fp_runs']} runs; "
                          f"first hit on the face: {o['face_median']:.2f} s ({o['face_runs']} runs)")
-        lines.append(f"| B_min {b} m | average {sum(th) / len(th):.2f} s; 5/5; FP {THESIS_FP[b]} | "
-                     + " | ".join(cells) + " |")
+        thesis = f"average {sum(th) / len(th):.2f} s; 5/5; FP {THESIS_FP[b]}" if th else "-"
+        lines.append(f"| B_min {b:g} m | {thesis} | " + " | ".join(cells) + " |")
     return lines + ["", "Wide up-and-down motion "
                     f"({os.path.join(os.path.dirname(names.RESPONSE), names.WIDE_RESPONSE_SCENE)}), five seeds "
                     "per B_min; target: below 1.0 s at B_min 0.2 m."]
@@ -106,25 +120,26 @@ def autonomous_table(found):
 def tables():
     for exp, make in (("assisted", assisted_table), ("response", response_table),
                       ("autonomous", autonomous_table)):
-        found = [(name, r) for name, suffix, _ in VARIANTS if (r := result(exp, suffix))]
+        found = [(v[0], r) for v in VARIANTS if (r := result(exp, v[1]))]
         lines = make(found) if found else ["*(no variant measured yet)*"]
-        lines += [""] + [f"- **{n}**: {what}" for n, _, what in VARIANTS if any(n == f for f, _ in found)]
+        lines += [""] + [f"- **{v[0]}**: {v[2]}" for v in VARIANTS if any(v[0] == f for f, _ in found)]
         with open(os.path.join(common.TABLES, f"variants_{exp}.md"), "w") as f:
             f.write("\n".join(lines) + "\n")
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--only", nargs="+", default=[v[0] for v in VARIANTS], help="variant names")
+    ap.add_argument("--only", nargs="+", default=[v[0] for v in VARIANTS], choices=[v[0] for v in VARIANTS],
+                    help="variant names")
     ap.add_argument("--experiments", nargs="+", default=list(EXPERIMENTS), choices=list(EXPERIMENTS))
     ap.add_argument("--tables", action="store_true", help="only rebuild the comparison tables")
     common.add_jobs_argument(ap)
     a = ap.parse_args()
     if not a.tables:
-        for name, suffix, _ in VARIANTS:
-            if name in a.only:
+        for v in VARIANTS:
+            if v[0] in a.only:
                 for exp in a.experiments:
-                    run(exp, suffix, a.jobs)
+                    run(exp, v[1], a.jobs, v[3] if len(v) > 3 else None)
     tables()
 
 
