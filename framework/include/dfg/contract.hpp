@@ -172,9 +172,7 @@ class Contract {
   }
   template <class T>
   PortSpec& output(std::string name, std::string doc = {}) {
-    outputs_.push_back(
-        PortSpec{std::move(name), std::string(type_name<T>()), std::move(doc), false, {}});
-    return outputs_.back();
+    return output_untyped(std::move(name), std::string(type_name<T>()), std::move(doc));
   }
   /// An output whose type is known only at run time, by its dfg type name (a replay's recorded
   /// channels); the node publishes on it with Context::publish_untyped.
