@@ -32,7 +32,10 @@ QuerySettings query_settings(const Params& p) {
   s.radius = p.get<double>("body_radius") + p.get<double>("clearance_margin");
   s.min_observations = static_cast<int>(p.get<std::int64_t>("corridor_min_observations"));
   s.min_cells = static_cast<int>(p.get<std::int64_t>("corridor_min_cells"));
-  s.unknown_is_unsafe = p.get<bool>("unknown_is_unsafe");
+  // look_first moves only into space its camera has seen: unknown space is always unsafe there
+  s.unknown_is_unsafe =
+      p.get<bool>("unknown_is_unsafe") || p.get<std::string>("mode") == "look_first";
+  s.unknown_from = p.get<double>("unknown_from");
   s.unknown_rate_max = p.get<double>("unknown_rate_max");
   s.timeout = from_seconds(p.get<double>("query_timeout_s"));
   s.max_map_age = from_seconds(p.get<double>("max_map_age_s"));
@@ -63,8 +66,10 @@ void Controller::declare(Contract& c) {
       "every collision-check reply the controller judged, as received (map_age: how old the map "
       "its decision was based on was); none for a query that got no reply");
 
-  c.param<std::string>("mode", "autonomous", "autonomous (thesis 5.2.1) or assisted (5.2.2)")
-      .one_of({"autonomous", "assisted"});
+  c.param<std::string>("mode", "autonomous",
+                       "autonomous (thesis 5.2.1), assisted (5.2.2), or look_first (autonomous: "
+                       "turns to a heading and looks before it flies there, every tick)")
+      .one_of({"autonomous", "assisted", "look_first"});
   c.param<double>("control_period_s", 0.1, "control tick period").range(0.001, 10.0);
   // map query (thesis 5.1, table 6.2)
   c.param<double>("hr_max", 0.1, "a direction is safe when its hit rate is below this")
@@ -91,6 +96,10 @@ void Controller::declare(Contract& c) {
   c.param<double>("unknown_rate_max", 0.1,
                   "with unknown_is_unsafe: unsafe when unknown_rate >= this")
       .range(0.0, 1.0);
+  c.param<double>("unknown_from", 0.9,
+                  "with unknown_is_unsafe: unexplored space nearer than this is not counted (m; "
+                  "the camera cannot see the edges of the drone's width closer by; 0: all)")
+      .range(0.0, 100.0);
   // fail-safe (beyond the thesis)
   c.param<double>("query_timeout_s", 0.05, "map query deadline; no reply in time: hover")
       .range(0.0001, 10.0);
@@ -130,6 +139,27 @@ void Controller::declare(Contract& c) {
       .range(0.0, 10.0);
   c.param<double>("goal_distance", 0.0, "autonomous: hover once this far forward (m); 0: never")
       .range(0.0, 1e6);
+  // look_first (forward_speed is its cruise speed, hold_s, first_side, goal_distance as above)
+  c.param<bool>("cruise_baseline", true,
+                "look_first: the baseline motion goes on while flying forward (else only while "
+                "hovering and turning)");
+  c.param<double>("yaw_rate_max_deg", 45.0, "look_first: fastest turn (deg/s)").range(1.0, 360.0);
+  c.param<double>("yaw_gain", 2.0, "look_first: yaw rate per heading error (1/s)").range(0.1, 20.0);
+  c.param<double>("yaw_tolerance_deg", 5.0,
+                  "look_first: facing a heading within this; no check before (deg)")
+      .range(0.1, 45.0);
+  c.param<double>("turn_step_deg", 30.0, "look_first: between candidate headings (deg)")
+      .range(1.0, 90.0);
+  c.param<double>("max_turn_deg", 90.0, "look_first: farthest candidate off the goal (deg)")
+      .range(0.0, 180.0);
+  c.param<double>("look_s", 3.0,
+                  "look_first: hover with the baseline motion at most this long while the way "
+                  "ahead is unexplored; then it counts as blocked (s)")
+      .range(0.0, 60.0);
+  c.param<double>("detour_distance", 0.75,
+                  "look_first: flown on a detour before the headings nearer the goal are tried "
+                  "again, and before blocked headings are (m)")
+      .range(0.01, 100.0);
   // assisted
   c.param<double>("operator_timeout_s", 0.5,
                   "assisted: an operator command older than this is void (s); 0: never")
@@ -165,12 +195,29 @@ void Controller::declare(Contract& c) {
 }
 
 Controller::Controller(const Params& p)
-    : autonomous_(p.get<std::string>("mode") == "autonomous"),
+    : autonomous_(p.get<std::string>("mode") != "assisted"),
       period_(from_seconds(p.get<double>("control_period_s"))),
       map_(query_settings(p)) {
   const double amplitude = p.get<double>("baseline_amplitude");
   const double vb = p.get<double>("baseline_speed");
-  if (autonomous_) {
+  constexpr double deg = kDegToRad;
+  if (p.get<std::string>("mode") == "look_first") {
+    LookFirstSettings s;
+    s.period = period_;
+    s.cruise_speed = p.get<double>("forward_speed");
+    s.cruise_baseline = p.get<bool>("cruise_baseline");
+    s.yaw_rate_max = p.get<double>("yaw_rate_max_deg") * deg;
+    s.yaw_gain = p.get<double>("yaw_gain");
+    s.yaw_tolerance = p.get<double>("yaw_tolerance_deg") * deg;
+    s.turn_step = p.get<double>("turn_step_deg") * deg;
+    s.max_turn = p.get<double>("max_turn_deg") * deg;
+    s.look = from_seconds(p.get<double>("look_s"));
+    s.detour_distance = p.get<double>("detour_distance");
+    s.first_side = p.get<std::string>("first_side") == "left" ? Side::kLeft : Side::kRight;
+    s.hold = from_seconds(p.get<double>("hold_s"));
+    s.goal_distance = p.get<double>("goal_distance");
+    look_.emplace(s, BaselineMotion(amplitude, vb, period_));
+  } else if (autonomous_) {
     AutonomousSettings s;
     s.period = period_;
     s.forward_distance = p.get<double>("forward_distance");
@@ -227,11 +274,15 @@ void Controller::on_tick(Context& ctx) {
     out.state = StateReport{"hover_failsafe", msg::ControllerState::Level::kWarning, "pose_late",
                             "no pose within the pose edge's deadline: hovering", 0.0};
     if (auto_) auto_->interrupt();
+    if (look_) look_->interrupt();
     ctx.count("failsafe_pose_late");
     emit(ctx, std::move(out));
     return;
   }
-  emit(ctx, autonomous_ ? auto_->tick(ctx, map_) : assisted_->tick(ctx, map_));
+  if (look_)
+    emit(ctx, look_->tick(ctx, map_));
+  else
+    emit(ctx, autonomous_ ? auto_->tick(ctx, map_) : assisted_->tick(ctx, map_));
 }
 
 void Controller::emit(Context& ctx, ControlOutput out) {
@@ -288,12 +339,19 @@ void Controller::on_operator(Context& ctx) {
     ctx.publish("cmd", fwd);
     ctx.count("forwarded_actions");
     const bool stop = in->action == Action::kLand || in->action == Action::kEmergency;
+    const char* why =
+        in->action == Action::kLand ? "operator landed the drone" : "operator emergency stop";
     if (auto_) {
       if (stop)
-        auto_->halt(in->action == Action::kLand ? "operator landed the drone"
-                                                : "operator emergency stop");
+        auto_->halt(why);
       else
         auto_->restart();
+    }
+    if (look_) {
+      if (stop)
+        look_->halt(why);
+      else
+        look_->restart();
     }
     if (assisted_ && stop) assisted_->forget_command();
     return;
@@ -323,11 +381,33 @@ void Controller::on_pose(Context& ctx) {
   if (!origin_) {
     origin_ = in->T.t;
     forward_axis_ = msg::Vec3{R[2], R[5], R[8]};  // the camera's z (viewing) axis in W
+    up_axis_ = msg::Vec3{-R[1], -R[4], -R[7]};    // and its -y (up) axis
   }
   const msg::Vec3 d{in->T.t.x - origin_->x, in->T.t.y - origin_->y, in->T.t.z - origin_->z};
-  if (auto_)
-    auto_->set_measured_progress(d.x * forward_axis_->x + d.y * forward_axis_->y +
-                                 d.z * forward_axis_->z);
+  const double progress = d.x * forward_axis_->x + d.y * forward_axis_->y + d.z * forward_axis_->z;
+  if (auto_) auto_->set_measured_progress(progress);
+  if (look_) {
+    look_->set_measured_progress(progress);
+    if (auto yaw = heading(*in)) look_->set_heading(*yaw);
+  }
+}
+
+// The camera's heading about the initial up axis, relative to its initial viewing direction
+// (rad, positive left); none while the camera looks straight up or down.
+std::optional<double> Controller::heading(const msg::Pose& p) const {
+  const msg::Vec3 u = *up_axis_;
+  auto level = [&](msg::Vec3 v) {  // v without its component along u
+    const double k = v.x * u.x + v.y * u.y + v.z * u.z;
+    return msg::Vec3{v.x - k * u.x, v.y - k * u.y, v.z - k * u.z};
+  };
+  const msg::Vec3 f0 = level(*forward_axis_);
+  const msg::Vec3 f = level(msg::Vec3{p.T.R[2], p.T.R[5], p.T.R[8]});
+  const double along = f0.x * f.x + f0.y * f.y + f0.z * f.z;
+  // (f0 x f) . u: positive when f lies to the left of f0 (forward x left = up)
+  const double across = (f0.y * f.z - f0.z * f.y) * u.x + (f0.z * f.x - f0.x * f.z) * u.y +
+                        (f0.x * f.y - f0.y * f.x) * u.z;
+  if (std::hypot(along, across) < 1e-6) return std::nullopt;
+  return std::atan2(across, along);
 }
 
 void Controller::on_reset(Context& ctx) {
@@ -340,6 +420,7 @@ void Controller::on_reset(Context& ctx) {
   map_.map_emptied(ctx.now());
   if (assisted_) assisted_->reset();
   if (auto_) auto_->restart();
+  if (look_) look_->restart();
   ctx.count("resets");
   ctx.log().info("reset: hold released, map reset requested");
 }

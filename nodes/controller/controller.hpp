@@ -11,6 +11,7 @@
 #include "dfg/node.hpp"
 #include "dfg_msg/control.hpp"
 #include "dfg_msg/pose.hpp"
+#include "look_first_flight.hpp"
 #include "map_check.hpp"
 
 namespace dfg::controller {
@@ -29,15 +30,17 @@ class Controller final : public Node {
   void on_reset(Context& ctx);
   void emit(Context& ctx, ControlOutput out);
   void report(Context& ctx, const StateReport& s);
+  std::optional<double> heading(const msg::Pose& p) const;
 
   bool autonomous_;
   Nanos period_;
   MapCheck map_;
   std::optional<AutonomousFlight> auto_;
+  std::optional<LookFirstFlight> look_;
   std::optional<AssistedFlight> assisted_;
   std::optional<StateReport> last_state_;
   std::optional<Nanos> last_operator_stamp_, last_pose_stamp_;
-  std::optional<msg::Vec3> origin_, forward_axis_;  ///< from the first pose
+  std::optional<msg::Vec3> origin_, forward_axis_, up_axis_;  ///< from the first pose
 };
 
 }  // namespace dfg::controller

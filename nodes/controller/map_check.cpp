@@ -31,6 +31,7 @@ msg::MapQuery MapCheck::request(Nanos stamp, double alpha, double beta, double r
   q.unknown_is_unsafe = s_.unknown_is_unsafe;
   q.mode = s_.mode;
   q.radius = s_.radius;
+  q.unknown_from = s_.unknown_from;
   return q;
 }
 

@@ -22,6 +22,7 @@ struct QuerySettings {
   int min_cells = 1;                      ///< corridor: occupied cells that block
   bool unknown_is_unsafe = false;         ///< ask the server to count unexplored rays...
   double unknown_rate_max = 0.1;          ///< ...and call it unsafe when unknown_rate >= this
+  double unknown_from = 0;                ///< m: unexplored space nearer is not counted
   Nanos timeout = from_millis(50);        ///< call deadline
   Nanos max_map_age = from_seconds(3.0);  ///< older (non-empty) map: fail-safe
   Nanos max_empty = from_seconds(5.0);    ///< map empty longer than this: fail-safe

@@ -36,7 +36,7 @@ double corridor_box_cells(const octomap::OcTree& tree, const Vec& start, const V
 }
 
 CorridorResult check_corridor(const octomap::OcTree& tree, const Vec& start, const Vec& direction,
-                              double length, double radius, bool log_odds) {
+                              double length, double radius, bool log_odds, double unknown_from) {
   CorridorResult r;
   const double res = tree.getResolution();
   const double half_diag = res * std::sqrt(3.0) / 2;
@@ -59,11 +59,13 @@ CorridorResult check_corridor(const octomap::OcTree& tree, const Vec& start, con
         if (ex * ex + ey * ey + ez * ez > (radius + half_diag) * (radius + half_diag)) continue;
         ++r.cells;
         const double near_side = std::max(0.0, s - res / 2);
+        const bool far = unknown_from <= 0 || s + res / 2 > unknown_from;
+        if (far) ++r.far_cells;
         octomap::OcTreeKey key;
         const octomap::OcTreeNode* node =
             tree.coordToKeyChecked(x, y, z, key) ? tree.search(key) : nullptr;
         if (!node) {
-          ++r.unknown;
+          if (far) ++r.unknown;
           r.free_distance = std::min(r.free_distance, near_side);
           continue;
         }

@@ -22,7 +22,8 @@ namespace dfg::query_server {
 struct CorridorResult {
   std::int32_t cells = 0;          ///< cells that count
   std::int32_t occupied = 0;       ///< of them occupied (the map's threshold)
-  std::int32_t unknown = 0;        ///< of them never observed
+  std::int32_t unknown = 0;        ///< of them never observed, from `unknown_from` on
+  std::int32_t far_cells = 0;      ///< cells from `unknown_from` on (all when it is 0)
   double nearest_distance = 0;     ///< m along the axis to the near side of the nearest occupied
   double nearest_probability = 0;  ///< its occupancy probability (0: not known)
   std::int32_t nearest_observations = 0;  ///< hits its log-odds amounts to, at least (0: not known)
@@ -34,9 +35,11 @@ struct CorridorResult {
 /// the box outside the tree's extent count as unknown. `log_odds`: the tree holds the map's
 /// log-odds (then the nearest cell's probability and observations are reported); a tree read
 /// from a binary (.bt) map, as the map message carries it, holds maximum-likelihood cells only
-/// (occupied at the clamping maximum), and both stay 0: not known.
+/// (occupied at the clamping maximum), and both stay 0: not known. Unknown cells whose far side
+/// along the axis is nearer than `unknown_from` (m) are not counted as unknown (space close by
+/// that the camera cannot see); they still end the free distance.
 CorridorResult check_corridor(const octomap::OcTree& tree, const Vec& start, const Vec& direction,
-                              double length, double radius, bool log_odds);
+                              double length, double radius, bool log_odds, double unknown_from = 0);
 
 /// How many cells check_corridor visits (the bounding box's), to refuse a query before it runs.
 double corridor_box_cells(const octomap::OcTree& tree, const Vec& start, const Vec& direction,

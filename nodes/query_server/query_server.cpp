@@ -147,11 +147,12 @@ msg::MapQueryResult QueryServer::check_corridor_mode(Context& ctx, const msg::Ma
   if (r.map_empty) {
     // nothing observed: every cell unknown, known free nowhere
     c = check_corridor(octomap::OcTree(tree_->getResolution()), look.centre, look.direction,
-                       q.d_crit, q.radius, false);
+                       q.d_crit, q.radius, false, q.unknown_from);
   } else {
     // a binary (.bt, maximum-likelihood) map says nothing of how sure it is of a cell; a full
     // tree (.ot) does
-    c = check_corridor(*tree_, look.centre, look.direction, q.d_crit, q.radius, log_odds_);
+    c = check_corridor(*tree_, look.centre, look.direction, q.d_crit, q.radius, log_odds_,
+                       q.unknown_from);
   }
   r.cells = c.cells;
   r.occupied = c.occupied;
@@ -161,7 +162,9 @@ msg::MapQueryResult QueryServer::check_corridor_mode(Context& ctx, const msg::Ma
   r.nearest_observations = c.nearest_observations;
   r.free_distance = c.free_distance;
   r.hit_rate = c.cells ? static_cast<double>(c.occupied) / c.cells : 0.0;
-  r.unknown_rate = c.cells ? static_cast<double>(c.unknown) / c.cells : 1.0;
+  // of the cells from unknown_from on; none there (a corridor shorter than it): nothing unknown
+  r.unknown_rate =
+      c.cells ? (c.far_cells ? static_cast<double>(c.unknown) / c.far_cells : 0.0) : 1.0;
   r.median_distance = c.nearest_distance;
   ctx.count("queries");
   return r;
@@ -182,13 +185,15 @@ msg::MapQueryResult QueryServer::check(Context& ctx, const msg::MapQuery& q) {
                      fmt::format("unknown mode {}", static_cast<int>(q.mode)));
   const bool numbers_ok =
       std::isfinite(q.alpha) && std::isfinite(q.beta) && std::isfinite(q.d_crit) && q.d_crit > 0 &&
+      std::isfinite(q.unknown_from) && q.unknown_from >= 0 &&
       (corridor ? std::isfinite(q.radius) && q.radius > 0
                 : std::isfinite(q.width) && std::isfinite(q.height) && q.width > 0 && q.height > 0);
   if (!numbers_ok)
     return fail_safe(ctx, r, "failsafe_bad_request",
-                     corridor ? "alpha, beta, d_crit, radius must be finite, the last two > 0"
+                     corridor ? "alpha, beta, d_crit, radius must be finite, the last two > 0, "
+                                "unknown_from >= 0"
                               : "alpha, beta, d_crit, width, height must be finite, the last "
-                                "three > 0");
+                                "three > 0, unknown_from >= 0");
   if (corridor) return check_corridor_mode(ctx, q, r);
   const double rays =
       std::max(1.0, std::round(q.width / spacing)) * std::max(1.0, std::round(q.height / spacing));
@@ -232,7 +237,7 @@ msg::MapQueryResult QueryServer::check(Context& ctx, const msg::MapQuery& q) {
     if (r.map_empty) {
       ray.unknown = true;
     } else if (tree_->coordToKeyChecked(start[0], start[1], start[2], probe)) {
-      ray = cast_ray(*tree_, start, rect.direction, q.d_crit);
+      ray = cast_ray(*tree_, start, rect.direction, q.d_crit, q.unknown_from);
     } else {
       ray.unknown = true;  // a start beyond the extent (the drone at its very edge)
     }

@@ -6,7 +6,7 @@
 namespace dfg::query_server {
 
 RayResult cast_ray(const octomap::OcTree& tree, const Vec& origin, const Vec& direction,
-                   double limit) {
+                   double limit, double unknown_from) {
   RayResult r;
   octomap::OcTreeKey key;
   if (!tree.coordToKeyChecked(origin[0], origin[1], origin[2], key)) {
@@ -35,17 +35,18 @@ RayResult cast_ray(const octomap::OcTree& tree, const Vec& origin, const Vec& di
   double entry = 0;  // where the ray entered the current cell
   for (;;) {
     const octomap::OcTreeNode* node = tree.search(key);
+    const int a =
+        t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
     if (node) {
       if (tree.isNodeOccupied(node)) {
         r.hit = true;
         r.hit_distance = entry;
         return r;
       }
-    } else if (!r.unknown) {
+    } else if (!r.unknown && t_max[a] > unknown_from) {  // t_max[a]: where the ray leaves it
       r.unknown = true;
       r.unknown_distance = entry;
     }
-    int a = t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
     entry = t_max[a];
     if (!(entry < limit)) return r;
     if ((step[a] < 0 && key[a] == 0) || (step[a] > 0 && key[a] == top)) {  // leaves the tree

@@ -220,6 +220,7 @@ inline MapQuery make_map_query(std::uint64_t i) {
   m.unknown_is_unsafe = i % 2 == 1;
   m.mode = i % 3 == 1 ? MapQuery::Mode::kCorridor : MapQuery::Mode::kRectangle;
   m.radius = 0.3 + val(i, 4) / 1000;
+  m.unknown_from = val(i, 5) / 100;
   return m;
 }
 
@@ -428,6 +429,7 @@ inline std::string diff(const MapQuery& a, const MapQuery& b) {
   DFG_SAME(unknown_is_unsafe);
   DFG_SAME(mode);
   DFG_SAME(radius);
+  DFG_SAME(unknown_from);
   return "";
 }
 inline std::string diff(const MapQueryResult& a, const MapQueryResult& b) {

@@ -10,6 +10,7 @@
 #include <deque>
 #include <limits>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -1240,6 +1241,330 @@ TEST(ClosedLoop, WideWallIsFollowedSidewaysNeverCrossed) {
   const auto right = std::count(f.states.begin(), f.states.end(), "sidestep_right");
   EXPECT_GE(left, 10);  // once the evasion counts are even, the tie side (left) every time
   EXPECT_LE(right, 1);
+}
+
+// ---------------------------------------------------------------- look_first
+
+namespace {
+/// The camera's pose in W (x right, y down, z forward at the start) for a drone at (x forward,
+/// y left) of the start, heading `psi` (rad, left) off the start's.
+Pose heading_pose(Nanos stamp, double x, double y, double psi) {
+  Pose p;
+  p.stamp = stamp;
+  const double c = std::cos(psi), s = std::sin(psi);
+  p.T.R = {c, 0, -s, 0, 1, 0, s, 0, c};
+  p.T.t = {-y, 0, x};
+  return p;
+}
+
+NodeRunner look_first(dfg::Value::Map extra = {}) {
+  dfg::Value::Map p{{"mode", "look_first"}};
+  for (auto& [k, v] : extra) p[k] = v;
+  return NodeRunner::of<dfg::controller::Controller>(p);
+}
+
+/// A corridor-mode query server over a flat world that knows only what a camera of +-29.5 deg
+/// and 5 m range has had in view: cells of 0.1 m are "seen" once their centre was in the view
+/// at a tick (without occlusion); a corridor cell is occupied when it is seen and inside a
+/// pylon, unknown when not seen (from unknown_from on).
+struct SeeingWorld {
+  struct Pylon {
+    double x, y, r;
+  };
+  std::vector<Pylon> pylons;
+  double px = 0, py = 0, psi = 0;
+  std::set<std::pair<long, long>> seen;
+
+  static long cell(double v) { return static_cast<long>(std::floor(v / 0.1)); }
+  void look() {
+    for (long i = cell(px - 5); i <= cell(px + 5); ++i)
+      for (long j = cell(py - 5); j <= cell(py + 5); ++j) {
+        const double cx = (i + 0.5) * 0.1 - px, cy = (j + 0.5) * 0.1 - py;
+        const double range = std::hypot(cx, cy);
+        const double bearing = std::remainder(std::atan2(cy, cx) - psi, 2 * M_PI);
+        if (range < 5.0 && std::abs(bearing) < 29.5 * kDeg) seen.insert({i, j});
+      }
+  }
+  bool inside(double x, double y) const {
+    for (const Pylon& p : pylons)
+      if (std::hypot(x - p.x, y - p.y) < p.r) return true;
+    return false;
+  }
+  MapQueryResult answer(const MapQuery& q) const {
+    MapQueryResult m;
+    m.stamp = m.query_stamp = q.stamp;
+    m.map_empty = false;
+    m.map_age = from_seconds(0.3);
+    m.map_stamp = q.stamp - m.map_age;
+    const double dx = std::cos(psi + q.alpha), dy = std::sin(psi + q.alpha);
+    double nearest = -1;
+    int far = 0;
+    for (long i = cell(px - 3); i <= cell(px + 3); ++i)
+      for (long j = cell(py - 3); j <= cell(py + 3); ++j) {
+        const double x = (i + 0.5) * 0.1, y = (j + 0.5) * 0.1;
+        const double s = (x - px) * dx + (y - py) * dy;
+        const double e = std::abs(-(x - px) * dy + (y - py) * dx);
+        if (s < -0.07 || s > q.d_crit + 0.07 || e > q.radius + 0.07) continue;
+        ++m.cells;
+        const bool known = seen.count({i, j}) > 0;
+        if (s + 0.05 > q.unknown_from) ++far;
+        if (!known) {
+          if (s + 0.05 > q.unknown_from) ++m.unknown;
+          continue;
+        }
+        if (inside(x, y)) {
+          ++m.occupied;
+          if (nearest < 0 || s < nearest) nearest = std::max(0.0, s - 0.05);
+        }
+      }
+    m.nearest_distance = std::max(0.0, nearest);
+    m.hit_rate = m.cells ? static_cast<double>(m.occupied) / m.cells : 1.0;
+    m.unknown_rate = far ? static_cast<double>(m.unknown) / far : 0.0;
+    return m;
+  }
+  double clearance() const {
+    double d = 1e9;
+    for (const Pylon& p : pylons) d = std::min(d, std::hypot(px - p.x, py - p.y) - p.r);
+    return d;
+  }
+};
+
+struct LookFlight {
+  double min_clearance = 1e9, final_x = 0, final_y = 0;
+  std::optional<double> cross_y;  ///< where it first got 2.25 m forward
+  int moved_blind = 0;            ///< ticks that moved the drone towards cells never seen
+  int sideways = 0;               ///< ticks with a sideways or backward velocity
+  std::vector<std::string> states;
+};
+
+LookFlight fly_look_first(SeeingWorld world, double seconds, dfg::Value::Map extra = {}) {
+  dfg::Value::Map p{{"mode", "look_first"}, {"check", "corridor"}};
+  for (auto& [k, v] : extra) p[k] = v;
+  auto r = NodeRunner::of<dfg::controller::Controller>(p);
+  r.answer<MapQuery, MapQueryResult>(
+      "map",
+      [&world](const MapQuery& q) -> std::optional<MapQueryResult> { return world.answer(q); });
+  LookFlight f;
+  const int n = static_cast<int>(std::lround(seconds / 0.1));
+  for (int k = 1; k <= n; ++k) {
+    world.look();
+    r.push("pose", heading_pose(tick(k) - 1, world.px, world.py, world.psi));
+    r.advance_to(tick(k));
+    auto c = r.last<VelocityCommand>("cmd");
+    if (c->vy != 0 || c->vx < 0) ++f.sideways;
+    const double dx = std::cos(world.psi), dy = std::sin(world.psi);
+    if (c->vx > 0) {
+      // the cell 0.5 m ahead of the body's centre line must have been seen
+      const double ax = world.px + 0.5 * dx, ay = world.py + 0.5 * dy;
+      if (!world.seen.count({SeeingWorld::cell(ax), SeeingWorld::cell(ay)})) ++f.moved_blind;
+    }
+    world.px += c->vx * dx * 0.1;  // flown exactly as commanded
+    world.py += c->vx * dy * 0.1;
+    world.psi += c->yaw_rate * 0.1;
+    f.min_clearance = std::min(f.min_clearance, world.clearance());
+    if (!f.cross_y && world.px >= 2.25) f.cross_y = world.py;
+  }
+  f.final_x = world.px;
+  f.final_y = world.py;
+  f.states = state_names(r);
+  return f;
+}
+}  // namespace
+
+TEST(LookFirst, FreeAheadFliesForwardWithTheBaselineMotionAndAsksWhatItSees) {
+  auto r = look_first();
+  ScriptedMap map;
+  map.attach(r);
+  r.push("pose", heading_pose(0, 0, 0, 0));
+  r.advance_to(tick(3));
+  ASSERT_EQ(map.queries.size(), 3u) << "one check every tick, no baseline-then-step cycle";
+  EXPECT_TRUE(map.queries[0].unknown_is_unsafe) << "unknown space is unsafe in look_first";
+  EXPECT_DOUBLE_EQ(map.queries[0].unknown_from, 0.9);
+  EXPECT_EQ(map.alphas_deg(), (std::vector<double>{0, 0, 0}));
+  auto cmds = r.outputs<VelocityCommand>("cmd");
+  EXPECT_DOUBLE_EQ(cmd_at(cmds, 1).vx, 0.5);
+  EXPECT_DOUBLE_EQ(cmd_at(cmds, 1).vy, 0.0);
+  EXPECT_DOUBLE_EQ(cmd_at(cmds, 1).vz, 0.5) << "the baseline motion's first quarter";
+  EXPECT_DOUBLE_EQ(cmd_at(cmds, 1).yaw_rate, 0.0);
+  EXPECT_EQ(r.last<ControllerState>("state")->state, "forward");
+  // without cruise_baseline the altitude holds while flying
+  auto flat = look_first({{"cruise_baseline", false}});
+  ScriptedMap m2;
+  m2.attach(flat);
+  flat.push("pose", heading_pose(0, 0, 0, 0));
+  flat.advance_to(tick(1));
+  EXPECT_DOUBLE_EQ(flat.last<VelocityCommand>("cmd")->vz, 0.0);
+}
+
+TEST(LookFirst, NoPoseNoHeadingHovers) {
+  auto r = look_first();
+  ScriptedMap map;
+  map.attach(r);
+  r.advance_to(tick(5));
+  EXPECT_TRUE(map.queries.empty());
+  EXPECT_TRUE(r.last<VelocityCommand>("cmd")->hover);
+  EXPECT_EQ(r.last<ControllerState>("state")->state, "waiting_for_pose");
+}
+
+TEST(LookFirst, AnObstacleAheadTurnsTowardsTheNextHeadingWithoutMovingThere) {
+  auto r = look_first({{"check", "corridor"}});
+  ScriptedMap map;
+  Reply unknown_there = corridor_reply(0);
+  unknown_there.unknown_rate = 0.8;
+  map.script = {corridor_reply(5), unknown_there};  // ahead: obstacle; +30: not seen yet
+  map.fallback = corridor_reply(0);
+  map.attach(r);
+  r.push("pose", heading_pose(0, 0, 0, 0));
+  r.advance_to(tick(1));
+  EXPECT_EQ(map.alphas_deg(), (std::vector<double>{0, 30})) << "screened, the tie side first";
+  auto c = r.last<VelocityCommand>("cmd");
+  EXPECT_DOUBLE_EQ(c->vx, 0.0);
+  EXPECT_DOUBLE_EQ(c->vy, 0.0);
+  EXPECT_NEAR(c->yaw_rate, 45 * kDeg, 1e-9) << "2/s x 30 deg, capped at 45 deg/s";
+  EXPECT_EQ(r.last<ControllerState>("state")->state, "turning");
+  // turning: no check until it faces the heading (the camera has not looked there yet)
+  r.push("pose", heading_pose(tick(1), 0, 0, 10 * kDeg));
+  r.advance_to(tick(2));
+  EXPECT_EQ(map.queries.size(), 2u);
+  EXPECT_NEAR(r.last<VelocityCommand>("cmd")->yaw_rate, 40 * kDeg, 1e-9);
+  // facing it: checked straight ahead (alpha = what is left of the turn), free: flies there
+  r.push("pose", heading_pose(tick(2), 0, 0, 28 * kDeg));
+  r.advance_to(tick(3));
+  ASSERT_EQ(map.queries.size(), 3u);
+  EXPECT_NEAR(map.queries[2].alpha, 2 * kDeg, 1e-9);
+  EXPECT_DOUBLE_EQ(r.last<VelocityCommand>("cmd")->vx, 0.5);
+  EXPECT_EQ(r.last<ControllerState>("state")->state, "detour_left");
+  EXPECT_NE(r.outputs<ControllerState>("state")[0]->reason.find("obstacle"), std::string::npos);
+}
+
+TEST(LookFirst, UnexploredAheadIsLookedAtThenCountsAsBlocked) {
+  auto r = look_first({{"look_s", 1.0}});
+  ScriptedMap map;
+  Reply unknown = free_();
+  unknown.unknown_rate = 0.5;
+  map.fallback = unknown;
+  map.attach(r);
+  r.push("pose", heading_pose(0, 0, 0, 0));
+  r.advance_to(tick(10));
+  auto cmds = r.outputs<VelocityCommand>("cmd");
+  for (int k = 1; k <= 10; ++k) {
+    EXPECT_DOUBLE_EQ(cmd_at(cmds, k).vx, 0.0) << k;
+    EXPECT_DOUBLE_EQ(cmd_at(cmds, k).yaw_rate, 0.0) << k;
+  }
+  EXPECT_DOUBLE_EQ(cmd_at(cmds, 1).vz, 0.5) << "looking: the baseline motion gives parallax";
+  EXPECT_EQ(r.last<ControllerState>("state")->state, "looking");
+  r.advance_to(tick(11));  // 1 s of looking is over: the way ahead counts as blocked
+  EXPECT_EQ(r.last<ControllerState>("state")->state, "turning");
+  EXPECT_GT(r.last<VelocityCommand>("cmd")->yaw_rate, 0.0);
+  EXPECT_EQ(map.alphas_deg().back(), 30);
+}
+
+TEST(LookFirst, HeadingsTheMapKnowsBlockedAreSkippedAndNoneLeftIsTrapped) {
+  auto r = look_first({{"hold_s", 0.5}, {"max_turn_deg", 60.0}});
+  ScriptedMap map;
+  map.fallback = blocked(0.5);
+  map.attach(r);
+  r.push("pose", heading_pose(0, 0, 0, 0));
+  r.advance_to(tick(1));
+  // ahead, then screened +30, -30, +60, -60: all known blocked
+  EXPECT_EQ(map.alphas_deg(), (std::vector<double>{0, 30, -30, 60, -60}));
+  EXPECT_TRUE(r.last<VelocityCommand>("cmd")->hover || r.last<VelocityCommand>("cmd")->vx == 0);
+  EXPECT_EQ(r.last<ControllerState>("state")->state, "trapped");
+  EXPECT_EQ(r.last<ControllerState>("state")->level, Level::kAlert);
+  r.advance_to(tick(5));
+  EXPECT_EQ(map.queries.size(), 5u) << "hovering for hold_s";
+  r.advance_to(tick(6));
+  EXPECT_EQ(map.queries.size(), 10u) << "then all over again";
+}
+
+TEST(LookFirst, FailSafesHoverAndOnlyAStaleOrLostMapGetsTheBaselineMotion) {
+  auto r = look_first();
+  ScriptedMap map;
+  map.script = {no_reply()};
+  map.attach(r);
+  r.push("pose", heading_pose(0, 0, 0, 0));
+  r.advance_to(tick(5));
+  auto cmds = r.outputs<VelocityCommand>("cmd");
+  for (int k = 1; k <= 5; ++k) EXPECT_TRUE(cmd_at(cmds, k).hover) << k;
+  EXPECT_EQ(r.last<ControllerState>("state")->state, "hover_failsafe");
+  EXPECT_EQ(map.queries.size(), 1u) << "asks again after hold_s";
+  // a map that lost its clouds (its ground process restarted): hover, baseline motion for the
+  // key images of the new map, no forward motion until it has seen the way
+  auto lost = look_first();
+  ScriptedMap m2;
+  Reply empty;
+  empty.empty = true;
+  m2.script = {free_(), empty};
+  m2.fallback = empty;
+  m2.attach(lost);
+  lost.push("pose", heading_pose(0, 0, 0, 0));
+  lost.advance_to(tick(1));
+  EXPECT_DOUBLE_EQ(lost.last<VelocityCommand>("cmd")->vx, 0.5);
+  lost.advance_to(tick(30));
+  auto c2 = lost.outputs<VelocityCommand>("cmd");
+  for (int k = 2; k <= 30; ++k) EXPECT_DOUBLE_EQ(cmd_at(c2, k).vx, 0.0) << k;
+  EXPECT_NE(cmd_at(c2, 2).vz, 0.0) << "the baseline motion";
+  EXPECT_EQ(lost.counter("failsafe_map_lost"), 3) << "asked once per hold_s";
+}
+
+TEST(LookFirst, OperatorLandHaltsAndTakeOffResumes) {
+  auto r = look_first();
+  ScriptedMap map;
+  map.attach(r);
+  r.push("pose", heading_pose(0, 0, 0, 0));
+  r.advance_to(tick(2));
+  VelocityCommand land;
+  land.stamp = tick(2);
+  land.action = VelocityCommand::Action::kLand;
+  r.push("operator_cmd", land);
+  r.advance_to(tick(4));
+  EXPECT_TRUE(r.last<VelocityCommand>("cmd")->hover);
+  EXPECT_EQ(r.last<ControllerState>("state")->state, "halted");
+  VelocityCommand up = land;
+  up.stamp = tick(4);
+  up.action = VelocityCommand::Action::kTakeOff;
+  r.push("operator_cmd", up);
+  r.advance_to(tick(5));
+  EXPECT_DOUBLE_EQ(r.last<VelocityCommand>("cmd")->vx, 0.5);
+}
+
+TEST(LookFirstClosedLoop, PassesAPylonOnlyEverFlyingWhereItHasLooked) {
+  SeeingWorld w;
+  w.pylons = {{2.3, 0.0, 0.3}};
+  const LookFlight f = fly_look_first(w, 40.0);
+  EXPECT_GT(f.final_x, 3.0) << "got past the pylon";
+  EXPECT_EQ(f.moved_blind, 0);
+  EXPECT_EQ(f.sideways, 0) << "only forward, along the camera";
+  // the corridor's radius 0.35 m keeps the body's centre that far from what it has seen
+  EXPECT_GT(f.min_clearance, 0.3);
+  EXPECT_NE(std::find(f.states.begin(), f.states.end(), "turning"), f.states.end());
+  EXPECT_NE(std::find(f.states.begin(), f.states.end(), "forward"), f.states.end())
+      << "back on the goal heading after the detour";
+}
+
+TEST(LookFirstClosedLoop, FliesThroughAGapItFitsThroughAndRoundAWallItDoesNot) {
+  // a wall 2.25 m ahead of 0.1 m pylons side by side, on the cells' centres, with a 1 m gap
+  // (between the pylons' surfaces) in front of the drone
+  auto wall = [](double half_gap) {
+    SeeingWorld w;
+    for (int k = -40; k < 40; ++k) {
+      const double y = (k + 0.5) * 0.1;
+      if (std::abs(y) > half_gap) w.pylons.push_back({2.25, y, 0.05});
+    }
+    return w;
+  };
+  const SeeingWorld gap = wall(0.5);
+  const LookFlight through = fly_look_first(gap, 20.0);
+  EXPECT_GT(through.final_x, 3.0);
+  EXPECT_LT(std::abs(through.final_y), 0.3) << "straight through";
+  EXPECT_GT(through.min_clearance, 0.25);
+  // a 0.6 m gap, too narrow for the corridor (0.7 m across): it goes round the 8 m wall's end
+  // (or stays in front of it), never touching it
+  const SeeingWorld narrow = wall(0.3);
+  const LookFlight stuck = fly_look_first(narrow, 30.0);
+  if (stuck.cross_y) EXPECT_GT(std::abs(*stuck.cross_y), 4.0) << "round the end, not through";
+  EXPECT_GT(stuck.min_clearance, 0.25);
+  EXPECT_EQ(stuck.moved_blind, 0);
 }
 
 // ---------------------------------------------------------------- deadlines (issue: DDS QoS)

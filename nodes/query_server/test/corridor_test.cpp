@@ -157,6 +157,47 @@ TEST(Corridor, TheDirectionTurnsIt) {
   EXPECT_NEAR(left.nearest_distance, 1.5, 0.08);
 }
 
+TEST(Corridor, UnexploredSpaceNearerThanUnknownFromIsNotCounted) {
+  // what a camera with a +-29.5 x +-17.6 deg field of view has seen from the origin: the cells
+  // inside its frustum, up to 3 m (tan: 0.57, 0.32), but for a hole of 2 x 2 cells 1.8 m ahead
+  // on the axis
+  octomap::OcTree t(0.1);
+  for (double x = -1.95; x < 2.0; x += 0.1)
+    for (double y = -1.95; y < 2.0; y += 0.1)
+      for (double z = 0.05; z < 3.0; z += 0.1)
+        if (std::abs(x) <= 0.57 * z && std::abs(y) <= 0.32 * z &&
+            !(std::abs(x) < 0.1 && std::abs(y) < 0.1 && std::abs(z - 1.85) < 0.01))
+          t.updateNode(x, y, z, false);
+  // the rectangle (1 x 0.5 m): its outer rays start outside the view and enter it 0.8 m ahead;
+  // the middle rays find the hole
+  MapQuery q = rectangle();
+  q.unknown_is_unsafe = true;
+  const MapQueryResult all = ask(t, q);
+  EXPECT_GT(all.unknown_rate, 0.5);
+  q.unknown_from = 0.9;
+  const MapQueryResult far = ask(t, q);
+  EXPECT_EQ(far.unknown, 4) << "only the rays through the hole at 1.8 m";
+  q.unknown_from = 1.95;  // the hole lies wholly before it
+  EXPECT_EQ(ask(t, q).unknown, 0);
+  // the corridor (radius 0.35 m): its cells beside the camera are unseen until 1.4 m ahead
+  MapQuery c = corridor();
+  c.unknown_is_unsafe = true;
+  const MapQueryResult call = ask(t, c);
+  c.unknown_from = 1.5;
+  const MapQueryResult cfar = ask(t, c);
+  EXPECT_EQ(cfar.cells, call.cells) << "occupied space is looked for in all of it";
+  EXPECT_LT(cfar.unknown, call.unknown);
+  EXPECT_EQ(cfar.unknown, 4) << "the hole";
+  EXPECT_GT(cfar.unknown_rate, 0.0);
+  EXPECT_LT(cfar.unknown_rate, 0.01);
+  EXPECT_DOUBLE_EQ(cfar.free_distance, 0.0) << "unknown close by still ends the known free way";
+  // a negative or non-finite unknown_from is a bad request
+  c.unknown_from = -1;
+  EXPECT_DOUBLE_EQ(ask(t, c).unknown_rate, 1.0);
+  c.unknown_from = std::nan("");
+  EXPECT_DOUBLE_EQ(ask(t, c).hit_rate, 1.0);
+}
+
 TEST(Corridor, AnEmptyMapIsAllUnknownAndFreeNowhere) {
   auto r = NodeRunner::of<dfg::query_server::QueryServer>();
   OccupancyMap empty;

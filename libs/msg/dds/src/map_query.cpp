@@ -21,10 +21,11 @@ class MapQueryCodec final : public TypedCodec<msg::MapQuery, dfg_msg_MapQuery> {
     c.unknown_is_unsafe = m.unknown_is_unsafe;
     c.mode = static_cast<std::uint8_t>(m.mode);
     c.radius = m.radius;
+    c.unknown_from = m.unknown_from;
   }
   void from_c(const dfg_msg_MapQuery& c, msg::MapQuery& m) const override {
     get_header(c.header, m);
-    for (double v : {c.alpha, c.beta, c.d_crit, c.width, c.height, c.radius})
+    for (double v : {c.alpha, c.beta, c.d_crit, c.width, c.height, c.radius, c.unknown_from})
       finite(v, "map query");
     if (c.mode > 1) throw DecodeError("bad_enum", "map query mode " + std::to_string(c.mode));
     m.alpha = c.alpha;
@@ -35,6 +36,7 @@ class MapQueryCodec final : public TypedCodec<msg::MapQuery, dfg_msg_MapQuery> {
     m.unknown_is_unsafe = c.unknown_is_unsafe;
     m.mode = static_cast<msg::MapQuery::Mode>(c.mode);
     m.radius = c.radius;
+    m.unknown_from = c.unknown_from;
   }
   std::string text(const msg::MapQuery& m) const override {
     char buf[160];

@@ -24,6 +24,10 @@ struct MapQuery : Message {
   enum class Mode : std::uint8_t { kRectangle = 0, kCorridor = 1 };
   Mode mode = Mode::kRectangle;
   double radius = 0.35;  ///< m, corridor: the drone's body radius plus a margin
+  /// m along the direction: with unknown_is_unsafe, unexplored space nearer than this is not
+  /// counted (a forward camera cannot see the edges of the drone's own width close by: with a
+  /// +-29.5 deg field of view, a 1 m wide rectangle's edges come into view 0.9 m ahead)
+  double unknown_from = 0;
 };
 
 struct MapQueryResult : Message {
