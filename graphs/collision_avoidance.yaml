@@ -7,11 +7,14 @@
 # (pose_integrator); every camera frame corrects its drift (visual_correction: corners tracked
 # into fixed landmarks, PnP, an error-state Kalman filter) and updates a semi-dense depth filter
 # (depth_filter: inverse depth per edge pixel over many frames, a point published only once
-# converged); the points go into an OctoMap that the query server checks. The autonomous
-# controller queries the map and steers past the pylons; its velocity commands go back to the
-# simulator (a feedback loop). Measured over six seeds: 6/6 past the pylons without a collision,
-# against 2/6 with 3 collisions for the thesis' own chain (graphs/thesis.yaml) and 4/6 for that
-# chain with the altimeter (graphs/thesis_altitude.yaml, the main job until this one).
+# converged); the points go into an OctoMap that the query server checks. The controller
+# (mode look_first) flies only where its camera has looked: every 0.1 s it checks the corridor
+# its body sweeps straight ahead, flies on when it is known free, hovers and looks while it is
+# unexplored, and turns to the next heading when it is blocked; its velocity commands go back to
+# the simulator (a feedback loop). Measured over six seeds in each of three rooms (the pylons,
+# a column beside a box, a gap between two boxes): 6/6 past the obstacles without a collision,
+# median 18-20 s to pass, at least 0.35 m from every obstacle, against 2/6 with 3 collisions
+# for the thesis' own chain and controller (graphs/thesis.yaml) on the pylons.
 #
 # Deterministic clock: simulated time, identical on every run; the pipeline's nodes carry fixed
 # per-node costs (`latency`) so that response times stay honest.
@@ -43,8 +46,19 @@ nodes:
   controller:
     type: controller
     # baseline_amplitude: the commanded +-0.4 m becomes about +-0.2 m of motion through the
-    # simulated drone's velocity lag, enough to exceed B_min = 0.2 m once per half cycle.
-    params: {mode: autonomous, hr_max: 0.1, d_crit: 2.0, baseline_amplitude: 0.4}
+    # simulated drone's velocity lag: the parallax the depth filter needs, while it flies too.
+    # check corridor: the body's radius 0.25 m plus a margin of 0.35 m, 3 occupied cells block
+    # (a lone phantom point does not). unknown_rate_max 0.5: the semi-dense map leaves a quarter
+    # to a third of a corridor it has looked at unknown (space between the rays it carved), a
+    # way it never looked at is 0.9-1.0 unknown (docs/evaluation.md, experiment 4).
+    params:
+      mode: look_first
+      d_crit: 2.0
+      baseline_amplitude: 0.4
+      check: corridor
+      clearance_margin: 0.35
+      corridor_min_cells: 3
+      unknown_rate_max: 0.5
     inputs:
       # no pose for 0.2 s (IMU at 170 Hz): the controller hovers (Context::input_late)
       pose: {from: pipeline/pose, queue: 4, policy: drop_oldest, deadline: 0.2}

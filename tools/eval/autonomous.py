@@ -65,6 +65,8 @@ def fly(a, pool):
         m = flight_summary(run.text)
         rows = common.read_flight_csv(csv)
         truth = [r[2][:3] for r in rows if r[1] == "truth"]
+        # the first time the true camera centre is beyond the obstacles (None: never)
+        passed_at = next((r[0] for r in rows if r[1] == "truth" and r[2][2] > PAST_Z), None)
         est = [r[2][:3] for r in rows if r[1] == "estimate"]
         coll = m["collisions"] if m else -1
         zmax_end = truth[-1][2] if truth else float("nan")
@@ -72,21 +74,31 @@ def fly(a, pool):
         nan = float("nan")
         runs.append(dict(seed=s, truth=truth, est=est, coll=coll, what=(m["what"] if m else ""),
                          clear=m["clearance"] if m else nan, path=m["path"] if m else nan,
-                         rms=m["rms"] if m else nan, final=truth[-1] if truth else None, ok=ok))
+                         rms=m["rms"] if m else nan, final=truth[-1] if truth else None, ok=ok,
+                         passed_at=passed_at))
         bar.step(f"seed {s}: {'success' if ok else 'fail'}")
-    lines = ["| seed | success | collisions | smallest clearance | final position W (x, y, z) | path | IMU RMS error |",
-             "|---|---|---|---|---|---|---|"]
+    lines = ["| seed | success | collisions | smallest clearance | time to pass | final position W (x, y, z) | path | IMU RMS error |",
+             "|---|---|---|---|---|---|---|---|"]
     for r in runs:
         f = r["final"]
+        tp = f"{r['passed_at']:.1f} s" if r["passed_at"] is not None else "never"
         lines.append(f"| {r['seed']} | {'yes' if r['ok'] else 'no'} | {r['coll']}{r['what']} | {r['clear']:.2f} m | "
-                     f"({f[0]:.2f}, {f[1]:.2f}, {f[2]:.2f}) m | {r['path']:.1f} m | {r['rms']:.2f} m |")
+                     f"{tp} | ({f[0]:.2f}, {f[1]:.2f}, {f[2]:.2f}) m | {r['path']:.1f} m | {r['rms']:.2f} m |")
     n = sum(r["ok"] for r in runs)
+    # time to pass over all flights, a flight that never passed counting as longer than any
+    times = sorted(r["passed_at"] if r["passed_at"] is not None else float("inf") for r in runs)
+    median_pass = times[len(times) // 2] if len(times) % 2 else 0.5 * (times[len(times) // 2 - 1] + times[len(times) // 2])
     lines.append("")
-    lines.append(f"Success: **{n}/{len(runs)}** (thesis 6.5: the pylons were passed in its flights).")
+    lines.append(f"Success: **{n}/{len(runs)}** (thesis 6.5: the pylons were passed in its flights); "
+                 f"median time to pass {'never' if median_pass == float('inf') else f'{median_pass:.1f} s'} "
+                 f"(beyond z = {PAST_Z} m; a flight that never passed counts as the longest), smallest clearance "
+                 f"{min(r['clear'] for r in runs):.2f} m (from the body's surface).")
     table = "\n".join(lines)
     common.write_result(f"autonomous{a.tag}", table,
                         dict(graph=a.graph, sets=a.set, seeds=a.seeds, duration=a.duration, success=n,
                              n=len(runs), collided=sum(r["coll"] > 0 for r in runs),
+                             median_pass_s=None if median_pass == float("inf") else median_pass,
+                             min_clearance=min(r["clear"] for r in runs),
                              rms=common.median([r["rms"] for r in runs])))
 
     import matplotlib

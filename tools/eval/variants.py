@@ -39,9 +39,11 @@ VARIANTS = [
     ("dense", "_dense", "the depth filter (nodes/depth_filter, every frame with its IMU pose) in place of "
                         "the two-view chain; the altimeter fused in the autonomous flight",
      {"autonomous": (names.MAIN_DENSE, []), "response": (None, DENSE_RESPONSE)}),
-    ("dense_vision", "_dense_vision", "the main graph: dense with the IMU pose corrected by the camera "
-                                      "(nodes/visual_correction) in front of the depth filter",
-     {"autonomous": (names.MAIN, []), "response": (None, DENSE_RESPONSE)}),
+    ("dense_vision", "_dense_vision", "the main graph's pipeline: dense with the IMU pose corrected by the "
+                                      "camera (nodes/visual_correction) in front of the depth filter; in "
+                                      "experiment 4 with the thesis' controller (the main graph's is look_first)",
+     {"autonomous": (names.MAIN, ["--set", "controller.mode=autonomous", "--set", "controller.check=rectangle"]),
+      "response": (None, DENSE_RESPONSE)}),
 ]
 
 # experiment: (tool, the thesis configuration's graph, more arguments, tag of the result files)
