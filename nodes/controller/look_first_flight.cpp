@@ -103,6 +103,13 @@ ControlOutput LookFirstFlight::fly(double error, const CheckResult& r) {
   return out;
 }
 
+ControlOutput LookFirstFlight::failsafe_hold(const CheckResult& r) {
+  hold_ticks_ = ticks(s_.hold) - 1;  // this tick is the first of the hold
+  hold_baseline_ = !link_cause(r.cause);
+  hold_state_ = report("hover_failsafe", Level::kWarning, r.cause, r.reason, r.hit_rate);
+  return hover(hold_state_, hold_baseline_);
+}
+
 ControlOutput LookFirstFlight::replan(Context& ctx, MapCheck& map, const CheckResult& why) {
   if (!is_blocked(target_)) blocked_.push_back(target_);
   travelled_at_block_ = travelled_;
@@ -111,12 +118,7 @@ ControlOutput LookFirstFlight::replan(Context& ctx, MapCheck& map, const CheckRe
     if (is_blocked(c)) continue;
     // Known blocked (the map holds an occupied cell there): no need to turn and look.
     const CheckResult r = map.check(ctx, wrap_pi(c - heading), 0.0);
-    if (r.verdict == Verdict::kFailsafe) {
-      hold_ticks_ = ticks(s_.hold) - 1;
-      hold_baseline_ = !link_cause(r.cause);
-      hold_state_ = report("hover_failsafe", Level::kWarning, r.cause, r.reason, r.hit_rate);
-      return hover(hold_state_, hold_baseline_);
-    }
+    if (r.verdict == Verdict::kFailsafe) return failsafe_hold(r);
     if (r.cause == "obstacle") {
       blocked_.push_back(c);
       continue;
@@ -161,10 +163,17 @@ ControlOutput LookFirstFlight::tick(Context& ctx, MapCheck& map) {
   if (!blocked_.empty() && travelled_ - travelled_at_block_ >= s_.detour_distance) blocked_.clear();
 
   const double error = wrap_pi(target_ - *heading_);
-  if (std::abs(error) > s_.yaw_tolerance)
+  if (std::abs(error) > s_.yaw_tolerance) {
+    // While it turns, the heading it turns to is checked every tick too: the map may learn
+    // there is an obstacle before the camera faces it (then the next heading at once), and a
+    // map that cannot answer stops the turn.
+    const CheckResult r = map.check(ctx, error, 0.0);
+    if (r.verdict == Verdict::kFailsafe) return failsafe_hold(r);
+    if (r.cause == "obstacle") return replan(ctx, map, r);
     return turn(error, report("turning", Level::kInfo, "",
                               fmt::format("turning to {:.0f} deg off the goal heading (at {:.0f})",
                                           target_ * kRadToDeg, *heading_ * kRadToDeg)));
+  }
 
   // On a detour, once far enough along it: the headings nearer the goal first, if the map does
   // not already know them blocked. (The check is the same as replan's screening.)
@@ -186,12 +195,7 @@ ControlOutput LookFirstFlight::tick(Context& ctx, MapCheck& map) {
   }
 
   const CheckResult r = map.check(ctx, error, 0.0);
-  if (r.verdict == Verdict::kFailsafe) {
-    hold_ticks_ = ticks(s_.hold) - 1;  // this tick is the first of the hold
-    hold_baseline_ = !link_cause(r.cause);
-    hold_state_ = report("hover_failsafe", Level::kWarning, r.cause, r.reason, r.hit_rate);
-    return hover(hold_state_, hold_baseline_);
-  }
+  if (r.verdict == Verdict::kFailsafe) return failsafe_hold(r);
   if (r.safe()) {
     look_ticks_ = 0;
     return fly(error, r);

@@ -6,7 +6,8 @@
 // Every control tick it decides anew from one check of the map:
 //
 //   facing the heading it wants (within yaw_tolerance)?
-//     no  -> turn towards it (yaw only, no translation), baseline motion on
+//     no  -> turn towards it (yaw only, no translation), baseline motion on; the heading is
+//            checked on the way, and one the map finds blocked is given up at once
 //     yes -> check straight ahead (unknown space counts as unsafe):
 //              free     -> fly forward (baseline motion on while flying, if cruise_baseline)
 //              unknown  -> hover with the baseline motion ("looking") until the map has seen
@@ -81,6 +82,9 @@ class LookFirstFlight {
   ControlOutput hover(StateReport state, bool baseline);
   ControlOutput turn(double error, StateReport state);
   ControlOutput fly(double error, const CheckResult& r);
+  /// A check without a usable answer: hover for hold_s (baseline motion unless the map could
+  /// not be asked at all).
+  ControlOutput failsafe_hold(const CheckResult& r);
   /// The forward check found the heading blocked: the next one, or trapped.
   ControlOutput replan(Context& ctx, MapCheck& map, const CheckResult& why);
   /// The candidate headings, nearest the goal first.

@@ -82,3 +82,11 @@ set_tests_properties(dds_split_deterministic PROPERTIES LABELS "dds" TIMEOUT 300
 add_test(NAME dds_split_ground_lost COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/split_fault_test.sh $<TARGET_FILE:dfg_cli>
          ${PROJECT_SOURCE_DIR}/graphs/collision_avoidance_split.yaml ${CMAKE_CURRENT_BINARY_DIR}/split_fault)
 set_tests_properties(dds_split_ground_lost PROPERTIES LABELS "dds" TIMEOUT 300 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+# The same for the main job's pipeline split (every frame over DDS to the ground's depth filter).
+add_test(NAME dds_split_dense_deterministic COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/split_deterministic_test.sh $<TARGET_FILE:dfg_cli>
+         ${PROJECT_SOURCE_DIR}/graphs/dense_vision_split.yaml ${CMAKE_CURRENT_BINARY_DIR}/split_dense_deterministic
+         "vision/frame controller/cmd" "depth/cloud map/map" 8)
+set_tests_properties(dds_split_dense_deterministic PROPERTIES LABELS "dds" TIMEOUT 300 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+add_test(NAME dds_split_dense_ground_lost COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/split_fault_test.sh $<TARGET_FILE:dfg_cli>
+         ${PROJECT_SOURCE_DIR}/graphs/dense_vision_split.yaml ${CMAKE_CURRENT_BINARY_DIR}/split_dense_fault depth)
+set_tests_properties(dds_split_dense_ground_lost PROPERTIES LABELS "dds" TIMEOUT 300 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)

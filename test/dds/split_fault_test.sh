@@ -4,9 +4,11 @@
 # while the ground is gone; a new ground process is started and the pipeline resumes without
 # restarting the drone side (key images reach the new ground, the controller flies again).
 # Wall clock, two processes over DDS on loopback.
-#   split_fault_test.sh DFG_BINARY GRAPH WORK_DIR       exit 77: nodes or recording missing
+#   split_fault_test.sh DFG_BINARY GRAPH WORK_DIR [GROUND_NODE]  exit 77: nodes or recording missing
+# GROUND_NODE: the first ground node of the pipeline, which must have had input on the new
+# ground (default sift, the thesis chain's).
 set -uo pipefail
-dfg=$1; graph=$2; work=$3
+dfg=$1; graph=$2; work=$3; first_ground=${4:-sift}
 rm -rf "$work"; mkdir -p "$work"; cd "$work"
 fail() { echo "FAIL: $*"; kill -9 ${ground:-} ${ground2:-} ${drone:-} 2>/dev/null; exit 1; }
 "$dfg" validate "$graph" > validate.txt 2>&1 || { cat validate.txt; echo "SKIP: the pipeline's nodes are not all built"; exit 77; }
@@ -39,6 +41,6 @@ echo "fail-safe $(echo "$failsafe - $killed" | bc) s after the kill"
   t > r + 3 { back++; if ($0 !~ /hover/) back_moving++ }
   END { printf "ground gone: %d of %d commands hover; ground back: %d of %d commands move\n", gone_hover, gone, back_moving, back
         exit !(gone >= 5 && gone_hover == gone && back_moving > 5) }' || fail "no hover while the ground was gone, or no flight once it was back"
-n=$(awk '$1 == "sift" {print $3}' ground2.log)
-[ "${n:-0}" -gt 0 ] || { tail -20 ground2.log; fail "no key image reached the new ground"; }
-echo "new ground: $n key images; PASS"
+n=$(awk -v node="$first_ground" '$1 == node {print $3}' ground2.log)
+[ "${n:-0}" -gt 0 ] || { tail -20 ground2.log; fail "no image reached $first_ground on the new ground"; }
+echo "new ground: $n images into $first_ground; PASS"

@@ -37,6 +37,21 @@ def flight_summary(text):
                 clearance=float(m.group(4)), path=float(m.group(5)), rms=float(m.group(6)))
 
 
+def time_to_pass(rows, past_z=PAST_Z):
+    """The first stamp (s) at which the true camera centre is beyond past_z in W z; None: never."""
+    return next((r[0] for r in rows if r[1] == "truth" and len(r[2]) > 2 and r[2][2] > past_z), None)
+
+
+def median_time(times):
+    """Median of times to pass, a flight that never passed (None) counting as longer than any;
+    None when that median is a flight that never passed."""
+    t = sorted(float("inf") if x is None else x for x in times)
+    if not t:
+        return None
+    m = t[len(t) // 2] if len(t) % 2 else 0.5 * (t[len(t) // 2 - 1] + t[len(t) // 2])
+    return None if m == float("inf") else m
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3, 4, 5, 6])
@@ -65,8 +80,7 @@ def fly(a, pool):
         m = flight_summary(run.text)
         rows = common.read_flight_csv(csv)
         truth = [r[2][:3] for r in rows if r[1] == "truth"]
-        # the first time the true camera centre is beyond the obstacles (None: never)
-        passed_at = next((r[0] for r in rows if r[1] == "truth" and r[2][2] > PAST_Z), None)
+        passed_at = time_to_pass(rows)
         est = [r[2][:3] for r in rows if r[1] == "estimate"]
         coll = m["collisions"] if m else -1
         zmax_end = truth[-1][2] if truth else float("nan")
@@ -85,19 +99,17 @@ def fly(a, pool):
         lines.append(f"| {r['seed']} | {'yes' if r['ok'] else 'no'} | {r['coll']}{r['what']} | {r['clear']:.2f} m | "
                      f"{tp} | ({f[0]:.2f}, {f[1]:.2f}, {f[2]:.2f}) m | {r['path']:.1f} m | {r['rms']:.2f} m |")
     n = sum(r["ok"] for r in runs)
-    # time to pass over all flights, a flight that never passed counting as longer than any
-    times = sorted(r["passed_at"] if r["passed_at"] is not None else float("inf") for r in runs)
-    median_pass = times[len(times) // 2] if len(times) % 2 else 0.5 * (times[len(times) // 2 - 1] + times[len(times) // 2])
+    median_pass = median_time([r["passed_at"] for r in runs])
     lines.append("")
     lines.append(f"Success: **{n}/{len(runs)}** (thesis 6.5: the pylons were passed in its flights); "
-                 f"median time to pass {'never' if median_pass == float('inf') else f'{median_pass:.1f} s'} "
+                 f"median time to pass {'never' if median_pass is None else f'{median_pass:.1f} s'} "
                  f"(beyond z = {PAST_Z} m; a flight that never passed counts as the longest), smallest clearance "
                  f"{min(r['clear'] for r in runs):.2f} m (from the body's surface).")
     table = "\n".join(lines)
     common.write_result(f"autonomous{a.tag}", table,
                         dict(graph=a.graph, sets=a.set, seeds=a.seeds, duration=a.duration, success=n,
                              n=len(runs), collided=sum(r["coll"] > 0 for r in runs),
-                             median_pass_s=None if median_pass == float("inf") else median_pass,
+                             median_pass_s=median_pass,
                              min_clearance=min(r["clear"] for r in runs),
                              rms=common.median([r["rms"] for r in runs])))
 

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """End-to-end latency: how long the drone waits for what it saw, on the wall clock.
 
-Runs the main job's flight (autonomous) and experiment 5's assisted flight, each with the
+Runs the main job's flight (look_first), its flight with the other pipelines (the thesis'
+autonomous controller) and experiment 5's assisted flight, each with the
 thesis' two-view chain and with the depth-filter pipeline, live (`--clock wall`, the simulator in
 the same process, the default workers), one run after the other (never in parallel: the runs
 would compete for the cores they measure), and reads two distributions from each run's metrics
@@ -26,7 +27,7 @@ import names  # noqa: E402
 
 # (label, path, mode, graph file, the run's length argument)
 CONFIGS = [
-    ("main job", "depth filter, visual correction", "autonomous", names.MAIN, "duration"),
+    ("main job", "depth filter, visual correction", "look_first", names.MAIN, "duration"),
     ("main job's flight, dense.yaml", "depth filter", "autonomous", names.MAIN_DENSE, "duration"),
     ("main job's flight, thesis_altitude.yaml", "thesis chain", "autonomous", names.THESIS_ALTITUDE,
      "duration"),

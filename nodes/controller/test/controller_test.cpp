@@ -1422,19 +1422,40 @@ TEST(LookFirst, AnObstacleAheadTurnsTowardsTheNextHeadingWithoutMovingThere) {
   EXPECT_DOUBLE_EQ(c->vy, 0.0);
   EXPECT_NEAR(c->yaw_rate, 45 * kDeg, 1e-9) << "2/s x 30 deg, capped at 45 deg/s";
   EXPECT_EQ(r.last<ControllerState>("state")->state, "turning");
-  // turning: no check until it faces the heading (the camera has not looked there yet)
+  // turning: the heading it turns to is checked on the way (unknown there: it turns on)
   r.push("pose", heading_pose(tick(1), 0, 0, 10 * kDeg));
   r.advance_to(tick(2));
-  EXPECT_EQ(map.queries.size(), 2u);
+  ASSERT_EQ(map.queries.size(), 3u);
+  EXPECT_NEAR(map.queries[2].alpha, 20 * kDeg, 1e-9);
   EXPECT_NEAR(r.last<VelocityCommand>("cmd")->yaw_rate, 40 * kDeg, 1e-9);
+  EXPECT_DOUBLE_EQ(r.last<VelocityCommand>("cmd")->vx, 0.0);
   // facing it: checked straight ahead (alpha = what is left of the turn), free: flies there
   r.push("pose", heading_pose(tick(2), 0, 0, 28 * kDeg));
   r.advance_to(tick(3));
-  ASSERT_EQ(map.queries.size(), 3u);
-  EXPECT_NEAR(map.queries[2].alpha, 2 * kDeg, 1e-9);
+  ASSERT_EQ(map.queries.size(), 4u);
+  EXPECT_NEAR(map.queries[3].alpha, 2 * kDeg, 1e-9);
   EXPECT_DOUBLE_EQ(r.last<VelocityCommand>("cmd")->vx, 0.5);
   EXPECT_EQ(r.last<ControllerState>("state")->state, "detour_left");
   EXPECT_NE(r.outputs<ControllerState>("state")[0]->reason.find("obstacle"), std::string::npos);
+}
+
+TEST(LookFirst, AHeadingFoundBlockedDuringTheTurnIsGivenUpAtOnce) {
+  auto r = look_first({{"check", "corridor"}});
+  ScriptedMap map;
+  Reply unknown_there = corridor_reply(0);
+  unknown_there.unknown_rate = 0.8;
+  // ahead blocked; +30 unknown (turn there); on the way +30 turns out blocked; -30 unknown
+  map.script = {corridor_reply(5), unknown_there, corridor_reply(5), unknown_there};
+  map.fallback = unknown_there;
+  map.attach(r);
+  r.push("pose", heading_pose(0, 0, 0, 0));
+  r.advance_to(tick(1));
+  EXPECT_GT(r.last<VelocityCommand>("cmd")->yaw_rate, 0.0);
+  r.push("pose", heading_pose(tick(1), 0, 0, 10 * kDeg));
+  r.advance_to(tick(2));
+  EXPECT_EQ(map.alphas_deg(), (std::vector<double>{0, 30, 20, -40})) << "-30 off the goal";
+  EXPECT_LT(r.last<VelocityCommand>("cmd")->yaw_rate, 0.0) << "turning the other way now";
+  EXPECT_DOUBLE_EQ(r.last<VelocityCommand>("cmd")->vx, 0.0);
 }
 
 TEST(LookFirst, UnexploredAheadIsLookedAtThenCountsAsBlocked) {

@@ -175,6 +175,17 @@ def test_autonomous_flight_summary():
     assert autonomous.flight_summary("no summary") is None
 
 
+def test_autonomous_time_to_pass():
+    rows = [(0.0, "truth", [0.0, 0.0, 0.0], ""), (1.0, "estimate", [0.0, 0.0, 3.0], ""),
+            (2.0, "truth", [0.1, 0.0, 2.6], ""), (3.0, "truth", [0.1, 0.0, 2.7], "")]
+    assert autonomous.time_to_pass(rows) == 3.0  # the estimate does not count, 2.6 is not beyond
+    assert autonomous.time_to_pass(rows[:3]) is None
+    assert autonomous.median_time([20.0, None, 18.0]) == 20.0
+    assert autonomous.median_time([20.0, None, None, 18.0]) is None
+    assert autonomous.median_time([18.0, 20.0]) == 19.0
+    assert autonomous.median_time([]) is None
+
+
 def test_stage_durations(tmp_path):
     ev = lambda name, ts, dur: {"ph": "X", "name": name, "ts": ts, "dur": dur}  # noqa: E731
     gate, sift, mp = names.GATE, names.SIFT, names.MAP
@@ -234,7 +245,7 @@ def test_latency_reads_the_observed_distributions(tmp_path):
     assert row["capture_to_command"]["p99_ns"] == [1074e6, 1090e6]
     args = type("A", (), dict(runs=2, duration=60.0, assisted_duration=30.0))
     table = latency.table(args, [row] * len(latency.CONFIGS))
-    assert "| main job | depth filter, visual correction | autonomous | 90 | 40-41 / 66-70 | 32 | 790-990 / **1074-1090** / 1074-1090 |" in table
+    assert "| main job | depth filter, visual correction | look_first | 90 | 40-41 / 66-70 | 32 | 790-990 / **1074-1090** / 1074-1090 |" in table
     # a run whose node observed nothing says so, naming the node and what it has
     with pytest.raises(KeyError, match="observed no 'capture_to_command'"):
         latency.observed(runs[0].metrics, names.SOURCE, "capture_to_command")
