@@ -12,6 +12,11 @@
 //   query plain and secure: a service call (dfg.msg.MapQuery -> dfg.msg.MapQueryResult, the
 //         controller's map query) through ServiceClient::call and the echo's ServiceServer.
 //
+//   ddsperf: Cyclone's own ddsperf, ping and pong in two processes started by this benchmark,
+//         on the same configuration (the XML dfg generates for these settings), waitset mode,
+//         the same payload sizes: the floor dfg's transport is measured against
+//         (`dfg_over_ddsperf`: dfg's p50 round trip over ddsperf's, measured just before it).
+//
 // One iteration is a round trip; the hop latency is half of it. Payloads: a 64 B message
 // (dfg.msg.Trigger, 64 bytes serialized), a 640x360 gray image and a 1 MiB image. Counters:
 // p50_us / p90_us of the round trip over all iterations. The secure cases are skipped with the
@@ -51,7 +56,7 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-constexpr int kDomain = 199, kSecureDomain = 198;
+constexpr int kDomain = 199, kSecureDomain = 198, kDdsperfDomain = 197;
 
 dds::HostSettings settings() {
   dds::HostSettings s = dds::parse_host_settings("bench", Value());
@@ -480,7 +485,92 @@ void run_dfg(benchmark::State& state, Link* link, const char* label) {
   report(state, rt);
 }
 
-void BM_Dfg(benchmark::State& state) { run_dfg(state, g_side->plain.get(), ""); }
+// dfg's last p50 round trip per payload (s), for the ratio to ddsperf's in the next case
+double g_dfg_p50[3] = {0, 0, 0};
+
+void BM_Dfg(benchmark::State& state) {
+  run_dfg(state, g_side->plain.get(), "");
+  const int k = static_cast<int>(state.range(0));
+  if (state.counters.count("p50_us")) g_dfg_p50[k] = state.counters["p50_us"] / 1e6;
+}
+
+/// ddsperf's round trips for `bytes` of payload over `seconds`: the median of its per-second
+/// p50 and p90 lines (the first second, with discovery, left out), in us; empty with the reason
+/// when it could not run.
+struct DdsperfRun {
+  double p50_us = 0, p90_us = 0;
+  long round_trips = 0;
+  std::string error;
+};
+DdsperfRun run_ddsperf(int bytes, int seconds) {
+  DdsperfRun r;
+  if (std::system("command -v ddsperf >/dev/null 2>&1") != 0) {
+    r.error = "ddsperf is not installed (Debian: cyclonedds-tools)";
+    return r;
+  }
+  // The configuration dfg's participants get, on a domain of its own; the XML has no single
+  // quotes, so it travels in a single-quoted shell word.
+  const std::string env = "CYCLONEDDS_URI='" + dds::cyclone_config(settings()) + "' ";
+  const std::string domain = std::to_string(kDdsperfDomain);
+  const std::string pong = env + "ddsperf -i " + domain + " -D " + std::to_string(seconds + 4) +
+                           " pong waitset >/dev/null 2>&1 &";
+  if (std::system(pong.c_str()) != 0) {
+    r.error = "could not start ddsperf pong";
+    return r;
+  }
+  const std::string ping = env + "ddsperf -i " + domain + " -D " + std::to_string(seconds + 1) +
+                           " ping size " + std::to_string(bytes) + " waitset 2>&1";
+  FILE* out = popen(ping.c_str(), "r");
+  if (!out) {
+    r.error = "could not start ddsperf ping";
+    return r;
+  }
+  std::vector<double> p50, p90;
+  char line[1024];
+  int lines = 0;
+  while (std::fgets(line, sizeof line, out)) {
+    // "[pid] 2.000  host:pid size 64 mean 14.2us min 4.7us 50% 12.6us 90% 13.0us ... cnt 34722"
+    const char* a = std::strstr(line, " 50% ");
+    const char* b = std::strstr(line, " 90% ");
+    const char* c = std::strstr(line, " cnt ");
+    if (!a || !b || !c) continue;
+    if (++lines == 1) continue;  // the first second holds the discovery
+    p50.push_back(std::atof(a + 5));
+    p90.push_back(std::atof(b + 5));
+    r.round_trips += std::atol(c + 5);
+  }
+  pclose(out);
+  if (p50.empty()) {
+    r.error = "ddsperf printed no round trips (did ping and pong find each other?)";
+    return r;
+  }
+  std::sort(p50.begin(), p50.end());
+  std::sort(p90.begin(), p90.end());
+  r.p50_us = p50[p50.size() / 2];
+  r.p90_us = p90[p90.size() / 2];
+  return r;
+}
+
+void BM_Ddsperf(benchmark::State& state) {
+  const int k = static_cast<int>(state.range(0));
+  // the size of dfg's serialized sample: 64 B, or an image's pixels and about 64 B around them
+  const int bytes = k == 0 ? 64 : (k == 1 ? 640 * 360 : 1024 * 1024) + 64;
+  DdsperfRun r;
+  for (auto _ : state) {
+    r = run_ddsperf(bytes, 4);
+    if (!r.error.empty()) {
+      state.SkipWithError(r.error.c_str());
+      return;
+    }
+    state.SetIterationTime(r.p50_us / 1e6);
+  }
+  state.counters["p50_us"] = r.p50_us;
+  state.counters["p90_us"] = r.p90_us;
+  state.counters["round_trips"] = static_cast<double>(r.round_trips);
+  if (g_dfg_p50[k] > 0) state.counters["dfg_over_ddsperf"] = g_dfg_p50[k] * 1e6 / r.p50_us;
+  state.SetLabel(std::string(kPayloads[k].name) + " ddsperf, waitset, " + std::to_string(bytes) +
+                 " B");
+}
 void BM_DfgSecure(benchmark::State& state) { run_dfg(state, g_side->secure.get(), " secure"); }
 
 /// The map query round trip, plain and secure calls alternating in one loop (the query's
@@ -526,12 +616,15 @@ void BM_QueryPlainAndSecure(benchmark::State& state) {
 BENCHMARK(BM_Bare)->Arg(0)->UseManualTime()->Iterations(3000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Dfg)->Arg(0)->UseManualTime()->Iterations(3000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_DfgSecure)->Arg(0)->UseManualTime()->Iterations(3000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Ddsperf)->Arg(0)->UseManualTime()->Iterations(1)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Bare)->Arg(1)->UseManualTime()->Iterations(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Dfg)->Arg(1)->UseManualTime()->Iterations(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_DfgSecure)->Arg(1)->UseManualTime()->Iterations(1000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Ddsperf)->Arg(1)->UseManualTime()->Iterations(1)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Bare)->Arg(2)->UseManualTime()->Iterations(500)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Dfg)->Arg(2)->UseManualTime()->Iterations(500)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_DfgSecure)->Arg(2)->UseManualTime()->Iterations(500)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Ddsperf)->Arg(2)->UseManualTime()->Iterations(1)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_QueryPlainAndSecure)->UseManualTime()->Iterations(2000)->Unit(benchmark::kMicrosecond);
 
 int main(int argc, char** argv) {
