@@ -50,7 +50,7 @@ nodes:
     # check corridor: the body's radius 0.25 m plus a margin of 0.35 m, 3 occupied cells block
     # (a lone phantom point does not). unknown_rate_max 0.5: the semi-dense map leaves a quarter
     # to a third of a corridor it has looked at unknown (space between the rays it carved), a
-    # way it never looked at is 0.9-1.0 unknown (docs/evaluation.md, experiment 4).
+    # heading it has just turned to is 0.99-1.0 unknown (docs/evaluation.md, experiment 4).
     params:
       mode: look_first
       d_crit: 2.0
