@@ -1,5 +1,5 @@
 # controller: the reactive controllers of thesis 5.2 (autonomous forward flight, assisted
-# flight) with a fail-safe towards hovering.
+# flight) and look_first (autonomous, looks before it moves), with a fail-safe towards hovering.
 find_package(fmt REQUIRED)
 dfg_add_node(NAME controller
   SOURCES controller.cpp autonomous_flight.cpp look_first_flight.cpp assisted_flight.cpp map_check.cpp

@@ -1,8 +1,9 @@
 #pragma once
 // The reactive controller node (thesis 5.2): closes the loop from the map to the drone.
 // mode "autonomous": forward flight with obstacle evasion (5.2.1, figure 5.10);
-// mode "assisted": gates the operator's velocity commands with map queries (5.2.2).
-// Both fail towards hovering when the map cannot vouch for the motion.
+// mode "assisted": gates the operator's velocity commands with map queries (5.2.2);
+// mode "look_first": autonomous flight that turns and looks before it moves (beyond the thesis).
+// All fail towards hovering when the map cannot vouch for the motion.
 #include <optional>
 #include <string>
 
