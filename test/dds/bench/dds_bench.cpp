@@ -12,6 +12,7 @@
 //   query plain and secure: a service call (dfg.msg.MapQuery -> dfg.msg.MapQueryResult, the
 //         controller's map query) through ServiceClient::call and the echo's ServiceServer.
 //
+//   bare waitset: the bare path with this side waiting in a waitset (the echo unchanged).
 //   ddsperf: Cyclone's own ddsperf, ping and pong in two processes started by this benchmark,
 //         on the same configuration (the XML dfg generates for these settings), waitset mode,
 //         the same payload sizes: the floor dfg's transport is measured against
@@ -456,6 +457,49 @@ void BM_Bare(benchmark::State& state) {
   report(state, rt);
 }
 
+/// The bare C path with this side waiting in a waitset instead of a listener and a condition
+/// variable (the echo still answers from its listener): how much of the gap to ddsperf is this
+/// side's wake-up. The listener is off while it runs and restored after.
+void BM_BareWaitset(benchmark::State& state) {
+  int k = static_cast<int>(state.range(0));
+  Side& s = *g_side;
+  const dds_entity_t rd = s.bare_reader[k];
+  dds_set_listener(rd, nullptr);
+  const dds_entity_t ws = dds_create_waitset(DDS_CYCLONEDDS_HANDLE);
+  const dds_entity_t cond = dds_create_readcondition(rd, DDS_ANY_STATE);
+  dds_waitset_attach(ws, cond, 0);
+  std::vector<double> rt;
+  for (auto _ : state) {
+    auto t0 = Clock::now();
+    dds_write(s.bare_writer[k], s.bare_c[k]);
+    int valid = 0;
+    while (valid == 0) {
+      if (dds_waitset_wait(ws, nullptr, 0, DDS_SECS(2)) <= 0) break;
+      void* smp[4] = {};
+      dds_sample_info_t info[4];
+      const int got = dds_take(rd, smp, info, 4, 4);
+      for (int i = 0; i < got; ++i) valid += info[i].valid_data ? 1 : 0;
+      if (got > 0) dds_return_loan(rd, smp, got);
+    }
+    if (valid == 0) {
+      state.SkipWithError("no reply");
+      break;
+    }
+    double dt = std::chrono::duration<double>(Clock::now() - t0).count();
+    rt.push_back(dt);
+    state.SetIterationTime(dt);
+  }
+  dds_waitset_detach(ws, cond);
+  dds_delete(cond);
+  dds_delete(ws);
+  dds_listener_t* l = dds_create_listener(&s.bare_wait[k]);
+  dds_lset_data_available(l, on_bare_pong);
+  dds_set_listener(rd, l);
+  dds_delete_listener(l);
+  state.SetLabel(std::string(kPayloads[k].name) + " waitset");
+  report(state, rt);
+}
+
 void run_dfg(benchmark::State& state, Link* link, const char* label) {
   int k = static_cast<int>(state.range(0));
   if (!link) {
@@ -616,10 +660,12 @@ void BM_QueryPlainAndSecure(benchmark::State& state) {
 BENCHMARK(BM_Bare)->Arg(0)->UseManualTime()->Iterations(3000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Dfg)->Arg(0)->UseManualTime()->Iterations(3000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_DfgSecure)->Arg(0)->UseManualTime()->Iterations(3000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_BareWaitset)->Arg(0)->UseManualTime()->Iterations(3000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Ddsperf)->Arg(0)->UseManualTime()->Iterations(1)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Bare)->Arg(1)->UseManualTime()->Iterations(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Dfg)->Arg(1)->UseManualTime()->Iterations(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_DfgSecure)->Arg(1)->UseManualTime()->Iterations(1000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_BareWaitset)->Arg(1)->UseManualTime()->Iterations(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Ddsperf)->Arg(1)->UseManualTime()->Iterations(1)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Bare)->Arg(2)->UseManualTime()->Iterations(500)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Dfg)->Arg(2)->UseManualTime()->Iterations(500)->Unit(benchmark::kMicrosecond);
