@@ -74,10 +74,6 @@ class LookFirstFlight {
   /// Hover from the next tick on until restart() (the operator landed or stopped the drone).
   void halt(std::string why);
 
-  /// The heading it wants (rad, relative to the goal heading), for tests.
-  double target() const { return target_; }
-  const EvasionBalance& balance() const { return balance_; }
-
  private:
   ControlOutput hover(StateReport state, bool baseline);
   ControlOutput turn(double error, StateReport state);
