@@ -36,7 +36,7 @@ msg::VelocityCommand AssistedFlight::forward(const msg::VelocityCommand& c) {
   out.stamp = 0;
   out.seq = 0;
   out.action = msg::VelocityCommand::Action::kNone;
-  out.vz += baseline_.next();
+  baseline_.add_next_to(out);
   return out;
 }
 
@@ -67,8 +67,8 @@ ControlOutput AssistedFlight::tick(Context& ctx, MapCheck& map) {
   if (!c || speed < s_.min_speed) {
     // nothing to check: hold position, keep the baseline motion going
     out.cmd.yaw_rate = c ? c->yaw_rate : 0.0;
-    out.cmd.vz = baseline_.next();
-    out.cmd.hover = out.cmd.vz == 0.0 && out.cmd.yaw_rate == 0.0;
+    baseline_.add_next_to(out.cmd);
+    out.cmd.hover = out.cmd.vy == 0.0 && out.cmd.vz == 0.0 && out.cmd.yaw_rate == 0.0;
     if (!latest_)
       out.state = {"idle", Level::kInfo, "no_command", "no operator command", 0};
     else if (!fresh)

@@ -163,7 +163,7 @@ ControlOutput AutonomousFlight::tick(Context& ctx, MapCheck& map) {
 
   switch (seg_.kind) {
     case K::kBaseline:
-      out.cmd.vz = baseline_.next();
+      baseline_.add_next_to(out.cmd);
       break;
     case K::kMotion:
       out.cmd.vx = seg_.vx;

@@ -112,10 +112,15 @@ void Controller::declare(Contract& c) {
       .range(0.0, 600.0);
   // baseline motion (thesis 5.2.1, 5.2.2; 6.6: +-0.2 m at about 0.5 m/s)
   c.param<double>("baseline_amplitude", 0.2,
-                  "altitude deviation of the baseline motion, +- (m); 0: off")
+                  "deviation of the baseline motion along its axis, +- (m); 0: off")
       .range(0.0, 10.0);
-  c.param<double>("baseline_speed", 0.5, "vertical speed of the baseline motion (m/s)")
+  c.param<double>("baseline_speed", 0.5, "speed of the baseline motion along its axis (m/s)")
       .range(0.01, 10.0);
+  c.param<double>("baseline_axis_deg", 0.0,
+                  "axis of the baseline motion from the vertical towards the drone's left "
+                  "(deg): 0 up and down (thesis), 90 side to side; tilted, edges of every "
+                  "orientation get parallax")
+      .range(-90.0, 90.0);
   c.param<bool>("assisted_baseline", true,
                 "assisted: add the baseline motion to the operator's commands");
   // autonomous motion steps (open loop: fixed speed for distance/speed seconds)
@@ -200,6 +205,7 @@ Controller::Controller(const Params& p)
       map_(query_settings(p)) {
   const double amplitude = p.get<double>("baseline_amplitude");
   const double vb = p.get<double>("baseline_speed");
+  const double axis = p.get<double>("baseline_axis_deg");
   constexpr double deg = kDegToRad;
   if (p.get<std::string>("mode") == "look_first") {
     LookFirstSettings s;
@@ -216,7 +222,7 @@ Controller::Controller(const Params& p)
     s.first_side = p.get<std::string>("first_side") == "left" ? Side::kLeft : Side::kRight;
     s.hold = from_seconds(p.get<double>("hold_s"));
     s.goal_distance = p.get<double>("goal_distance");
-    look_.emplace(s, BaselineMotion(amplitude, vb, period_));
+    look_.emplace(s, BaselineMotion(amplitude, vb, period_, axis));
   } else if (autonomous_) {
     AutonomousSettings s;
     s.period = period_;
@@ -233,7 +239,7 @@ Controller::Controller(const Params& p)
     s.hold = from_seconds(p.get<double>("hold_s"));
     s.settle = from_seconds(p.get<double>("settle_s"));
     s.goal_distance = p.get<double>("goal_distance");
-    auto_.emplace(s, BaselineMotion(amplitude, vb, period_));
+    auto_.emplace(s, BaselineMotion(amplitude, vb, period_, axis));
   } else {
     AssistedSettings s;
     s.min_speed = p.get<double>("min_speed");
@@ -243,7 +249,7 @@ Controller::Controller(const Params& p)
     s.stop_latency = p.get<double>("stop_latency_s");
     s.velocity_tau = p.get<double>("velocity_tau_s");
     const bool with_baseline = p.get<bool>("assisted_baseline");
-    assisted_.emplace(s, BaselineMotion(with_baseline ? amplitude : 0.0, vb, period_));
+    assisted_.emplace(s, BaselineMotion(with_baseline ? amplitude : 0.0, vb, period_, axis));
   }
 }
 

@@ -73,9 +73,9 @@ ControlOutput LookFirstFlight::hover(StateReport state, bool baseline) {
   ControlOutput out;
   out.cmd = hover_command();
   if (baseline && baseline_.enabled()) {
-    // hover horizontally, move vertically: the depth estimate needs the parallax
+    // hold position but for the baseline motion: the depth estimate needs the parallax
     out.cmd.hover = false;
-    out.cmd.vz = baseline_.next();
+    baseline_.add_next_to(out.cmd);
   }
   out.state = std::move(state);
   return out;
@@ -91,7 +91,7 @@ ControlOutput LookFirstFlight::turn(double error, StateReport state) {
 ControlOutput LookFirstFlight::fly(double error, const CheckResult& r) {
   ControlOutput out;
   out.cmd.vx = s_.cruise_speed;
-  if (s_.cruise_baseline) out.cmd.vz = baseline_.next();
+  if (s_.cruise_baseline) baseline_.add_next_to(out.cmd);
   out.cmd.yaw_rate = std::clamp(s_.yaw_gain * error, -s_.yaw_rate_max, s_.yaw_rate_max);
   const double dt = to_seconds(s_.period);
   travelled_ += s_.cruise_speed * dt;

@@ -28,6 +28,9 @@ SCENES = [("textured pylon", names.TEXTURED_PYLON, 100),
 TARGET = {"textured pylon": 95, "weakly textured pylon": 80, "person": 95, "wiry frame": 70}
 D_CRIT = 2.0
 TOL = 0.5
+# The stop the collision-check work aims at: between 1.2 m (room to brake and to turn away) and
+# d_crit; the strict rule above counts any stop nearer than d_crit without contact.
+BAND = (1.2, 2.0)
 
 
 def analyse(csv):
@@ -45,6 +48,29 @@ def analyse(csv):
             if collided:
                 break
     return stop_t, clearance, collided, qd
+
+
+def tally(flights):
+    """One obstacle's flights, each analyse()'s (stop time, clearance, contact, hit distance):
+    the counts of each rule and the clearances at the stops."""
+    strict = tol = fp = miss = band = 0
+    cl, qds = [], []
+    for t, c, coll, q in flights:
+        if q is not None and not coll and t is not None:
+            qds.append(q)
+        if t is None or coll:
+            miss += 1
+            continue
+        cl.append(c)
+        strict += c <= D_CRIT
+        band += BAND[0] <= c <= BAND[1]
+        if c <= D_CRIT + TOL:
+            tol += 1
+        else:
+            fp += 1
+    return dict(n=len(flights), strict=strict, tolerant=tol, fp=fp, miss=miss, band=band,
+                clearance=common.median(cl), hit_distance=common.median(qds),
+                clearance_min=min(cl) if cl else None, clearance_max=max(cl) if cl else None)
 
 
 def main():
@@ -87,36 +113,27 @@ def run(a, pool):
     summary = {}
     lines = ["| obstacle | thesis success | target | dfg success (strict: stop at <= 2.0 m) | "
              "dfg success (tolerant: <= 2.5 m) | false positives (stop farther) | misses / contacts | "
-             "median clearance at the stop (true) / query's median hit distance |", "|---|---|---|---|---|---|---|---|"]
+             "median clearance at the stop (true) / query's median hit distance | "
+             "stops in 1.2-2.0 m (nearest-farthest) |", "|---|---|---|---|---|---|---|---|---|"]
     for label, scene, thesis in a.scene_list:
-        strict = tol = fp = miss = 0
-        cl, qds = [], []
+        flights = []
         for s in a.seeds:
             csv = common.work(f"{stem(scene, s)}.csv")
             if not (a.reuse and os.path.exists(csv)):
                 pool.result((scene, s))
-            t, c, coll, q = analyse(csv)
-            if q is not None and not coll and t is not None:
-                qds.append(q)
-            if t is None or coll:
-                miss += 1
-            else:
-                cl.append(c)
-                if c <= D_CRIT:
-                    strict += 1
-                if c <= D_CRIT + TOL:
-                    tol += 1
-                else:
-                    fp += 1
+            flights.append(analyse(csv))
             bar.step(f"{label}, seed {s}")
-        n = len(a.seeds)
-        summary[label] = dict(n=n, strict=strict, tolerant=tol, fp=fp, miss=miss,
-                              clearance=common.median(cl), hit_distance=common.median(qds))
+        r = tally(flights)
+        summary[label] = r
+        n, strict, tol, band = r["n"], r["strict"], r["tolerant"], r["band"]
         thesis_cell = "-" if thesis is None else f"{thesis}%"
         target_cell = f"{TARGET[label]}%" if label in TARGET else "-"
+        spread = (f" ({r['clearance_min']:.2f}-{r['clearance_max']:.2f} m)"
+                  if r["clearance_min"] is not None else "")
         lines.append(f"| {label} | {thesis_cell} | {target_cell} | {100 * strict / n:.0f}% ({strict}/{n}) | "
-                     f"{100 * tol / n:.0f}% ({tol}/{n}) | {fp} | {miss} | "
-                     f"{common.median(cl):.2f} m / {common.median(qds):.2f} m |")
+                     f"{100 * tol / n:.0f}% ({tol}/{n}) | {r['fp']} | {r['miss']} | "
+                     f"{r['clearance']:.2f} m / {r['hit_distance']:.2f} m | "
+                     f"{100 * band / n:.0f}% ({band}/{n}){spread} |")
     table = "\n".join(lines)
     common.write_result(f"assisted{a.tag}", table,
                         dict(graph=a.graph, sets=a.set, seeds=a.seeds, obstacles=summary))

@@ -758,6 +758,46 @@ TEST(Assisted, SafeCommandPassesWithTheBaselineMotionAdded) {
   EXPECT_EQ(r.last<ControllerState>("state")->state, "pass");
 }
 
+// baseline_axis_deg tilts the baseline motion into the drone's y-z plane (a vertical edge
+// straight ahead gets no parallax from an up-and-down motion): the operator's command passes
+// unchanged but for the baseline's two components, which keep their ratio, deviate by the
+// amplitude along the axis and come back; the query still asks the operator's direction.
+TEST(Assisted, TiltedBaselineAxisAddsASidewaysPartAndComesBack) {
+  auto r = assisted({{"baseline_axis_deg", 30.0}});
+  ScriptedMap map;
+  map.attach(r);
+  double y = 0, z = 0, y_max = 0, z_max = 0;
+  for (int k = 1; k <= 16; ++k) {
+    r.push("operator_cmd", velocity(tick(k - 1) + 2, 0.4, 0.1, 0.0));
+    r.advance_to(tick(k));
+    auto out = r.last<VelocityCommand>("cmd");
+    ASSERT_TRUE(out);
+    EXPECT_EQ(out->vx, 0.4);
+    const double by = out->vy - 0.1;
+    EXPECT_NEAR(std::hypot(by, out->vz), 0.5, kEps) << k;  // the speed along the axis
+    EXPECT_NEAR(by, std::tan(30.0 * M_PI / 180.0) * out->vz, kEps) << k;
+    y += by * 0.1;
+    z += out->vz * 0.1;
+    y_max = std::max(y_max, y);
+    z_max = std::max(z_max, z);
+  }
+  EXPECT_NEAR(std::hypot(y_max, z_max), 0.2, kEps);  // +-amplitude along the axis
+  EXPECT_NEAR(y, 0.0, kEps);
+  EXPECT_NEAR(z, 0.0, kEps);
+  for (const auto& q : map.queries) {
+    EXPECT_EQ(q.beta, 0.0) << "the baseline is not part of the direction";
+    EXPECT_NEAR(q.alpha, std::atan2(0.1, 0.4), kEps);
+  }
+  // side to side: no vertical part at all
+  auto side = assisted({{"baseline_axis_deg", 90.0}});
+  ScriptedMap map2;
+  map2.attach(side);
+  side.push("operator_cmd", velocity(1, 0.4, 0.0, 0.0));
+  side.advance_to(tick(1));
+  EXPECT_NEAR(side.last<VelocityCommand>("cmd")->vz, 0.0, kEps);
+  EXPECT_NEAR(side.last<VelocityCommand>("cmd")->vy, 0.5, kEps);
+}
+
 TEST(Assisted, UnsafeCommandHoversAlertsAndHoldsUntilReset) {
   auto r = assisted();
   ScriptedMap map;
@@ -1583,7 +1623,9 @@ TEST(LookFirstClosedLoop, FliesThroughAGapItFitsThroughAndRoundAWallItDoesNot) {
   // (or stays in front of it), never touching it
   const SeeingWorld narrow = wall(0.3);
   const LookFlight stuck = fly_look_first(narrow, 30.0);
-  if (stuck.cross_y) EXPECT_GT(std::abs(*stuck.cross_y), 4.0) << "round the end, not through";
+  if (stuck.cross_y) {
+    EXPECT_GT(std::abs(*stuck.cross_y), 4.0) << "round the end, not through";
+  }
   EXPECT_GT(stuck.min_clearance, 0.25);
   EXPECT_EQ(stuck.moved_blind, 0);
 }

@@ -154,6 +154,20 @@ def test_assisted_analyse(tmp_path):
     assert assisted.analyse(flight_csv(tmp_path, ["1.0,clearance,2.0,0,,,,,"])) == (None, None, False, None)
 
 
+def test_assisted_tally_counts_each_rule():
+    flights = [(5.0, 1.5, False, 1.6),   # in the band
+               (5.0, 0.4, False, 0.5),   # strict, not in the band
+               (5.0, 2.3, False, 2.4),   # tolerant only
+               (5.0, 3.0, False, 3.1),   # false positive
+               (5.0, 1.3, True, 1.4),    # stopped, but touched: a miss
+               (None, None, False, None)]  # never stopped
+    r = assisted.tally(flights)
+    assert (r["n"], r["strict"], r["tolerant"], r["fp"], r["miss"], r["band"]) == (6, 2, 3, 1, 2, 1)
+    assert (r["clearance_min"], r["clearance_max"]) == (0.4, 3.0)
+    assert r["hit_distance"] == assisted.common.median([1.6, 0.5, 2.4, 3.1])
+    assert assisted.tally([(None, None, False, None)])["clearance_min"] is None
+
+
 def test_assisted_scenes_of_ones_own():
     assert assisted.parse_scene("lamp post=scenes/assisted_lamp_post.yaml") == (
         "lamp post", "scenes/assisted_lamp_post.yaml", None)
