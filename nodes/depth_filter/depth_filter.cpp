@@ -92,6 +92,11 @@ void DepthFilter::declare(Contract& c) {
   c.param<double>("min_baseline", 0.005,
                   "a frame nearer (m) to a reference does not update its seeds (no parallax)")
       .range(0.0, 100.0);
+  c.param<double>("min_update_spacing", 0.0,
+                  "a frame nearer (m) to the last frame that updated a reference does not "
+                  "update it again: measurements from one viewpoint are not independent "
+                  "(the same aliasing on repeated texture); 0: every frame")
+      .range(0.0, 100.0);
   c.param<double>("max_frame_motion", 0.5,
                   "camera motion (m) between consecutive frames above which the pose is taken "
                   "for a jump: every seed is dropped")
@@ -117,6 +122,7 @@ void DepthFilter::declare(Contract& c) {
                            "dropped_dark_frame",
                            "skipped_identical_pose",
                            "skipped_no_translation",
+                           "skipped_same_view",
                            "pose_jumps",
                            "references_created",
                            "reference_no_texture",
@@ -154,6 +160,7 @@ DepthFilter::DepthFilter(const Params& p) {
   p_.min_inlier_probability = p.get<double>("min_inlier_probability");
   p_.drop_inlier_probability = p.get<double>("drop_inlier_probability");
   p_.min_baseline = p.get<double>("min_baseline");
+  p_.min_update_spacing = p.get<double>("min_update_spacing");
   p_.max_frame_motion = p.get<double>("max_frame_motion");
   p_.min_frame_std = p.get<double>("min_frame_std");
   p_.min_frame_mean = p.get<double>("min_frame_mean");
@@ -255,13 +262,23 @@ bool DepthFilter::on_frame(Context& ctx, const msg::KeyImage& frame, msg::PointC
   GrayView view{gray_.ptr<float>(), gray_.cols, gray_.rows, static_cast<int>(gray_.step1())};
 
   bool any_baseline = refs_.empty();
+  std::int64_t same_view = 0;
   for (auto& ref : refs_) {
     ++ref.frames_since;
     if ((pose.c - ref.pose.c).norm() < p_.min_baseline) continue;
     any_baseline = true;
+    // A hovering camera sees a static scene from one viewpoint frame after frame: the same
+    // match (right or aliased on repeated texture) again, which the filter would take for
+    // independent evidence and converge on.
+    if (ref.last_update_c && (pose.c - *ref.last_update_c).norm() < p_.min_update_spacing) {
+      ++same_view;
+      continue;
+    }
+    ref.last_update_c = pose.c;
     update_reference(ctx, ref, cam, view, pose, out);
   }
   if (!any_baseline) ctx.count("skipped_no_translation");
+  if (same_view) ctx.count("skipped_same_view", same_view);
 
   const bool need_ref = refs_.empty() ||
                         (pose.c - refs_.back().pose.c).norm() > p_.reference_spacing ||

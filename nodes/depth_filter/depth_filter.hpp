@@ -37,6 +37,8 @@ struct Reference {
   CameraPose pose;
   std::vector<Seed> seeds;
   int frames_since = 0;  ///< frames that came after it
+  /// The camera centre of the last frame that updated its seeds (none yet: empty).
+  std::optional<Eigen::Vector3d> last_update_c;
 };
 
 struct FilterParams {
@@ -53,6 +55,7 @@ struct FilterParams {
   double min_inlier_probability = 0.7;
   double drop_inlier_probability = 0.2;
   double min_baseline = 0.005;
+  double min_update_spacing = 0.0;
   double max_frame_motion = 0.5;
   double min_frame_std = 2.0;
   double min_frame_mean = 10.0;

@@ -250,6 +250,43 @@ objects:
   EXPECT_GE(on_pole, 10u) << "a 5 cm pole 3 m ahead is two edges against the wall";
 }
 
+// A fence of 4 cm bars 12 cm apart 5 m ahead, seen by a camera that steps 7 cm sideways and
+// then hovers (1 mm of jitter per frame): every frame then sees the bars from one viewpoint,
+// where a bar's neighbour can match as well as the bar itself. Counting each such frame as new
+// evidence converges on the alias, points about 3 m in front of the fence (the loose
+// thresholds of graphs/pipeline/dense.yaml); with min_update_spacing the hovering frames do
+// not update the seeds again, and no such point appears.
+TEST(DepthFilter, AHoveringCameraDoesNotConvergeOnRepeatedTexture) {
+  std::string scene = R"(
+drone: {position: [0, 0, 1]}
+objects:
+  - {name: hedge, type: wall, position: [20, 0, -10], yaw_deg: 90, size: [40, 40],
+     texture: {kind: noise, color: [60, 90, 50], contrast: 0.3, scale: 0.5}}
+)";
+  for (int i = 0; i < 25; ++i)
+    scene += "  - {name: bar_" + std::to_string(i) + ", type: cylinder, position: [5.02, " +
+             std::to_string(-1.44 + 0.12 * i) +
+             ", 0], radius: 0.02, height: 1.8, texture: {kind: bare, color: [40, 44, 46]}}\n";
+  SimCamera sim_cam(scene);
+  const auto hover = [](int k) {
+    const double jitter = (k % 2 ? 0.001 : -0.001);
+    return camera_at({0.0, k == 0 ? 0.0 : 0.07 + jitter, 1.0 + 0.5 * jitter});
+  };
+  const dfg::Value::Map loose{
+      {"min_observations", 5}, {"min_inlier_probability", 0.6}, {"ambiguity_margin", 0.03}};
+  auto unguarded = NodeRunner::of<DepthFilter>(loose);
+  const Accuracy u = fly(unguarded, sim_cam, 30, hover);
+  report("fence, hovering, every frame", u, unguarded);
+  dfg::Value::Map spaced = loose;
+  spaced["min_update_spacing"] = 0.02;
+  auto guarded = NodeRunner::of<DepthFilter>(spaced);
+  const Accuracy g = fly(guarded, sim_cam, 30, hover);
+  report("fence, hovering, min_update_spacing 0.02", g, guarded);
+  EXPECT_GT(u.in_front, 0u) << "the failure this guards against, reproduced";
+  EXPECT_GT(guarded.counter("skipped_same_view"), 20);
+  EXPECT_EQ(g.in_front, 0u);
+}
+
 TEST(DepthFilter, BlankAndDarkFramesGiveNoPointsAndAreCounted) {
   auto r = NodeRunner::of<DepthFilter>();
   for (int k = 0; k < 10; ++k) {
