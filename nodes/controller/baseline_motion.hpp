@@ -11,8 +11,8 @@
 // makes those lines vertical in the middle of the image, exactly along the edges of a pole, a
 // post or a fence bar straight ahead, which then never get a depth (the depth filter counts
 // such updates as search_edge_parallel). A tilted axis gives every edge orientation some
-// parallax; the lateral part is at most the amplitude, inside the body margin the collision
-// check keeps.
+// parallax; the lateral part is at most the amplitude, inside the body margin an assisted
+// flight's corridor check keeps (README "Baseline axis": what it costs in look-first flight).
 #include <cstdint>
 
 #include "dfg/time.hpp"
