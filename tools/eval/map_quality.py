@@ -11,9 +11,10 @@ the five_point variants of "Beyond the thesis").
 
     python3 tools/eval/map_quality.py                   # 3 obstacles x 5 seeds x 5 variants
     python3 tools/eval/map_quality.py --variants dense_vision   # one variant, the others kept
+    python3 tools/eval/map_quality.py --variants dense_vision --set pipeline.depth.ambiguity_margin=0.1 --tag _amb01
 
-Writes tools/eval/results/map_quality.md (+ .json) and docs/map_quality.png; --plot-only redraws
-the plot and the table from the .json.
+Writes tools/eval/results/map_quality<tag>.md (+ .json) and docs/map_quality<tag>.png; --plot-only
+redraws the plot and the table from the .json.
 """
 import argparse
 import csv
@@ -67,6 +68,9 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3, 4, 5])
     ap.add_argument("--plot-only", action="store_true")
+    ap.add_argument("--tag", default="", help="suffix of the output files (a configuration of one's own)")
+    ap.add_argument("--set", action="append", default=[], metavar="NODE.PARAM=VALUE",
+                    help="a parameter for every flight (dfg run --set), e.g. controller.baseline_axis_deg=90")
     ap.add_argument("--variants", nargs="+", choices=[v for v, _, _ in VARIANTS],
                     help="fly only these; the others' rows are kept from the last results (.json)")
     common.add_jobs_argument(ap)
@@ -79,16 +83,16 @@ def evaluate(a, pool):
     chosen = [v for v in VARIANTS if not a.variants or v[0] in a.variants]
     flights = [] if a.plot_only else [(label, scene, vname, refinement, graph, s) for label, scene in OBSTACLES
                                       for vname, refinement, graph in chosen for s in a.seeds]
-    path = lambda scene, vname, s: common.work(f"mq_{os.path.basename(scene)}_{vname}_{s}.csv")  # noqa: E731
+    path = lambda scene, vname, s: common.work(f"mq{a.tag}_{os.path.basename(scene)}_{vname}_{s}.csv")  # noqa: E731
     for label, scene, vname, refinement, graph, s in flights:
         sets = [names.param(names.SOURCE, "scene", scene), names.param(names.SOURCE, "seed", s),
                 names.param(names.QUALITY, "file", path(scene, vname, s))]
         if refinement is not None:
             sets.append(names.param(names.FIVE_POINT, "refinement", refinement))
-        pool.submit((scene, vname, s), graph, sets=sets)
+        pool.submit((scene, vname, s), graph, sets=sets + a.set)
     res = {}
-    if a.plot_only or a.variants:
-        res = json.load(open(os.path.join(common.TABLES, "map_quality.json")))
+    if a.plot_only or (a.variants and not a.tag):
+        res = json.load(open(os.path.join(common.TABLES, f"map_quality{a.tag}.json")))
     bar = common.Progress(0 if a.plot_only else len(OBSTACLES) * len(a.seeds) * len(chosen), "map quality")
     for label, scene in ([] if a.plot_only else OBSTACLES):
         for vname, refinement, _ in chosen:
@@ -116,8 +120,10 @@ def evaluate(a, pool):
     lines += ["", f"Seeds {', '.join(map(str, a.seeds))}; every map of each assisted flight, inside its 5 m volume of "
               "interest (centred on the drone), the ground left out; cells of 0.1 m. Truth: the simulator's depth "
               "at the true poses, every 5th frame, every 8th pixel, up to 5 m (the map's max ray)."]
-    plot(res, common.out("map_quality.png"))
-    common.write_result("map_quality", "\n".join(lines), res)
+    if a.set:
+        lines.append(f"Parameters for every flight: {' '.join('--set ' + x for x in a.set)}.")
+    plot(res, common.out(f"map_quality{a.tag}.png"))
+    common.write_result(f"map_quality{a.tag}", "\n".join(lines), res)
 
 
 if __name__ == "__main__":
