@@ -9,6 +9,12 @@
 # (nodes/visual_correction/README.md, benchmark) is not in the simulated time.
 graph: dense_vision_pipeline
 description: IMU poses corrected by tracked landmarks, every frame, depth filter, OctoMap, collision checks
+params:
+  # The depth filter's match ambiguity margin and its update spacing (nodes/depth_filter/README.md,
+  # "Repeated views"): the main graph's 0.03 and 0 (every frame) fly look-first fastest;
+  # graphs/assisted.yaml sets 0.1 and 0.02 m, fewer phantom points (docs/evaluation.md, 5 and 7).
+  ambiguity_margin: 0.03
+  min_update_spacing: 0.0
 inputs:
   imu: pose/imu
   height: pose/height
@@ -36,7 +42,8 @@ nodes:
     type: depth_filter
     inputs:
       frame: {from: vision/frame, queue: 2, policy: drop_oldest}
-    params: {min_observations: 5, min_inlier_probability: 0.6, ambiguity_margin: 0.03}
+    params: {min_observations: 5, min_inlier_probability: 0.6,
+             ambiguity_margin: "${ambiguity_margin}", min_update_spacing: "${min_update_spacing}"}
     latency: 0.05
   map:
     type: map

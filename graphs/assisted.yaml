@@ -1,0 +1,51 @@
+# Assisted flight in the simulator, the best configuration measured (docs/evaluation.md,
+# experiment 5, "Baseline axis, repeated texture and repeated views"): the main graph's pipeline
+# (depth filter with the camera's drift correction) with a stricter match ambiguity and the
+# update spacing, and a controller that checks the body's corridor, stops at the distance its
+# speed needs and makes its baseline motion side to side. The scripted operator flies at the
+# obstacle; the drone stops and hovers until reset.
+#
+#   dfg run graphs/assisted.yaml --set source.scene=scenes/assisted_lamp_post.yaml
+#   python3 tools/eval/assisted.py --graph graphs/assisted.yaml --tag _assisted --jobs 2
+#
+# Why each setting, and what it costs elsewhere: the sideways baseline lets the depth filter
+# measure vertical edges (a post, a bar) straight ahead, but lowers look-first flights'
+# clearance; the margin and spacing drop aliased points on repeated texture, but slow look-first
+# flights (nodes/controller/README.md "Baseline axis", nodes/depth_filter/README.md).
+graph: assisted
+description: assisted flight towards one obstacle, main pipeline, corridor check, stopping distance, sideways baseline
+clock: deterministic
+on_error: drop
+nodes:
+  source:
+    type: drone_source
+    params: {backend: sim, seed: 1, fps: 10, scene: scenes/assisted_textured_pylon.yaml}
+    inputs:
+      cmd: controller/cmd
+  pipeline:
+    include: pipeline/dense_vision.yaml
+    params: {ambiguity_margin: 0.1, min_update_spacing: 0.02}
+    inputs:
+      imu: {from: source/imu, queue: 64}
+      image: {from: source/image, queue: 4, policy: drop_oldest}
+      map_reset: controller/map_reset
+  controller:
+    type: controller
+    # baseline_amplitude: the commanded +-0.4 m becomes about +-0.2 m of motion through the
+    # simulated drone's velocity lag. d_stop = 1.2 m + v * (0.2 + 0.4) s: 1.5 m at 0.5 m/s.
+    params: {mode: assisted, d_crit: 2.0, check: corridor, corridor_min_cells: 3,
+             stop: distance, baseline_amplitude: 0.4, baseline_axis_deg: 90,
+             assisted_baseline: true}
+    inputs:
+      pose: {from: pipeline/pose, queue: 4, policy: drop_oldest}
+      operator_cmd: source/operator_cmd
+    clients: {map: pipeline/collision_check}
+  log:
+    type: flight_log
+    inputs:
+      truth: source/ground_truth
+      estimate: pipeline/pose
+      truth_state: source/truth_state
+      cmd: controller/cmd
+      state: controller/state
+    params: {file: ""}
