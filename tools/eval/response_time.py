@@ -59,6 +59,8 @@ def main():
     ap.add_argument("--scene", default="", help=f"scene file instead of the graph's (e.g. {names.WIDE_RESPONSE_SCENE})")
     ap.add_argument("--tag", default="", help="suffix of the output files")
     ap.add_argument("--reuse", action="store_true", help="analyse the flight logs of the last run again")
+    ap.add_argument("--set", action="append", default=[], metavar="NODE.PARAM=VALUE",
+                    help="a parameter for every flight (dfg run --set), e.g. pipeline.depth.ambiguity_margin=0.1")
     common.add_jobs_argument(ap)
     a = ap.parse_args()
     with common.FlightPool(a.jobs) as pool:
@@ -78,7 +80,7 @@ def measure(a, pool):
                         names.param(names.LOG, "file", csv)]
                 if a.scene:
                     sets.append(names.param(names.SOURCE, "scene", a.scene))
-                pool.submit((b, s), a.graph, sets=sets, log=lg)
+                pool.submit((b, s), a.graph, sets=sets + a.set, log=lg)
     res = {}
     bar = common.Progress(len(a.seeds) * len(a.bmin), "response time")
     for b in a.bmin:
