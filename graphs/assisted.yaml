@@ -2,18 +2,19 @@
 # experiment 5, "Baseline axis, repeated texture and repeated views"): the main graph's pipeline
 # (depth filter with the camera's drift correction) with a stricter match ambiguity and the
 # update spacing, and a controller that checks the body's corridor, stops at the distance its
-# speed needs and makes its baseline motion side to side. The scripted operator flies at the
-# obstacle; the drone stops and hovers until reset.
+# speed needs and makes its baseline motion along a diagonal (45 deg between up and down and side
+# to side). The scripted operator flies at the obstacle; the drone stops and hovers until reset.
 #
 #   dfg run graphs/assisted.yaml --set source.scene=scenes/assisted_lamp_post.yaml
 #   python3 tools/eval/assisted.py --graph graphs/assisted.yaml --tag _assisted --jobs 2
 #
-# Why each setting, and what it costs elsewhere: the sideways baseline lets the depth filter
-# measure vertical edges (a post, a bar) straight ahead, but lowers look-first flights'
-# clearance; the margin and spacing drop aliased points on repeated texture, but slow look-first
+# Why each setting, and what it costs elsewhere: the diagonal baseline lets the depth filter
+# measure vertical edges (a post, a bar) and horizontal ones (a cable) straight ahead, which up
+# and down, or side to side, leave along the epipolar lines; sideways motion lowers look-first
+# flights' clearance; the margin and spacing drop aliased points on repeated texture, but slow look-first
 # flights (nodes/controller/README.md "Baseline axis", nodes/depth_filter/README.md).
 graph: assisted
-description: assisted flight towards one obstacle, main pipeline, corridor check, stopping distance, sideways baseline
+description: assisted flight towards one obstacle, main pipeline, corridor check, stopping distance, diagonal baseline
 clock: deterministic
 on_error: drop
 nodes:
@@ -34,7 +35,7 @@ nodes:
     # baseline_amplitude: the commanded +-0.4 m becomes about +-0.2 m of motion through the
     # simulated drone's velocity lag. d_stop = 1.2 m + v * (0.2 + 0.4) s: 1.5 m at 0.5 m/s.
     params: {mode: assisted, d_crit: 2.0, check: corridor, corridor_min_cells: 3,
-             stop: distance, baseline_amplitude: 0.4, baseline_axis_deg: 90,
+             stop: distance, baseline_amplitude: 0.4, baseline_axis_deg: 45,
              assisted_baseline: true}
     inputs:
       pose: {from: pipeline/pose, queue: 4, policy: drop_oldest}

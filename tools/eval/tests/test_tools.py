@@ -176,7 +176,7 @@ def test_assisted_scenes_of_ones_own():
             assisted.parse_scene(bad)
     for label, scene, _ in assisted.SCENES:  # the thesis' four exist where the source finds them
         assert os.path.exists(os.path.join(common.REPO, "graphs", scene)), scene
-    for scene in ("scenes/assisted_lamp_post.yaml", "scenes/assisted_fence.yaml"):
+    for scene in ("scenes/assisted_lamp_post.yaml", "scenes/assisted_fence.yaml", "scenes/assisted_cable.yaml"):
         assert os.path.exists(os.path.join(common.REPO, "graphs", scene)), scene
 
 
