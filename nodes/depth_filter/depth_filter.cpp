@@ -342,7 +342,15 @@ void DepthFilter::update_reference(Context& ctx, Reference& ref, const Pinhole& 
         const Eigen::Vector3d X = ref.pose.R * (s.f / s.state.mu) + ref.pose.c;
         out.points.push_back(
             {static_cast<float>(X.x()), static_cast<float>(X.y()), static_cast<float>(X.z())});
-        out.origins.push_back({ref.pose.c.x(), ref.pose.c.y(), ref.pose.c.z()});
+        // One origin per reference (the points of a reference come one after the other), each
+        // point naming its own: the map casts its one ray from there.
+        const msg::Vec3 o{ref.pose.c.x(), ref.pose.c.y(), ref.pose.c.z()};
+        if (out.origins.empty() || out.origins.back().x != o.x || out.origins.back().y != o.y ||
+            out.origins.back().z != o.z)
+          out.origins.push_back(o);
+        out.origin_index.push_back(static_cast<std::uint32_t>(out.origins.size() - 1));
+        // range d = 1 / rho, so sigma_d = sigma_rho / rho^2 to first order
+        out.range_sigmas.push_back(static_cast<float>(s.state.sigma() / (s.state.mu * s.state.mu)));
         drop = true;  // converged: the point is out, the seed's work is done
         ++published;
       }

@@ -112,24 +112,37 @@ std::size_t LocalOcTree::crop(const octomap::point3d& lo, const octomap::point3d
 void LocalOcTree::insert_cloud(const octomap::Pointcloud& points,
                                const std::vector<octomap::point3d>& origins, double max_range,
                                InsertMethod method) {
-  if (method == InsertMethod::kInsertPointCloud) {
-    for (const auto& o : origins) insertPointCloud(points, o, max_range, /*lazy_eval=*/false);
-    return;
+  for (const auto& o : origins) insert_from(points, o, max_range, method);
+  finish_insert(method);
+}
+
+void LocalOcTree::insert_bundles(const std::vector<RayBundle>& bundles, double max_range,
+                                 InsertMethod method) {
+  for (const auto& b : bundles) insert_from(b.points, b.origin, max_range, method);
+  finish_insert(method);
+}
+
+void LocalOcTree::insert_from(const octomap::Pointcloud& points, const octomap::point3d& origin,
+                              double max_range, InsertMethod method) {
+  switch (method) {
+    case InsertMethod::kInsertPointCloud:
+      insertPointCloud(points, origin, max_range, /*lazy_eval=*/false);
+      return;
+    case InsertMethod::kGrid:
+      insert_grid(points, origin, max_range);
+      return;
+    case InsertMethod::kBatch: {
+      octomap::KeySet free_cells, occupied_cells;
+      computeUpdate(points, origin, free_cells, occupied_cells, max_range);
+      for (const auto& k : free_cells) updateNode(k, false, /*lazy_eval=*/true);
+      for (const auto& k : occupied_cells) updateNode(k, true, /*lazy_eval=*/true);
+      return;
+    }
   }
-  if (method == InsertMethod::kGrid) {
-    for (const auto& o : origins) insert_grid(points, o, max_range);
-    updateInnerOccupancy();
-    return;
-  }
-  octomap::KeySet free_cells, occupied_cells;
-  for (const auto& o : origins) {
-    free_cells.clear();
-    occupied_cells.clear();
-    computeUpdate(points, o, free_cells, occupied_cells, max_range);
-    for (const auto& k : free_cells) updateNode(k, false, /*lazy_eval=*/true);
-    for (const auto& k : occupied_cells) updateNode(k, true, /*lazy_eval=*/true);
-  }
-  updateInnerOccupancy();
+}
+
+void LocalOcTree::finish_insert(InsertMethod method) {
+  if (method != InsertMethod::kInsertPointCloud) updateInnerOccupancy();
 }
 
 // One descent from the root to the leaf of `key`, creating nodes on the way and splitting pruned

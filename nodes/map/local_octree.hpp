@@ -39,12 +39,24 @@ class LocalOcTree : public octomap::OcTree {
   void insert_cloud(const octomap::Pointcloud& points, const std::vector<octomap::point3d>& origins,
                     double max_range, InsertMethod method);
 
+  /// Points seen from one camera centre each (the depth filter's clouds): the same model, one
+  /// ray per point from its own centre, the bundles applied one after the other.
+  struct RayBundle {
+    octomap::point3d origin;
+    octomap::Pointcloud points;
+  };
+  void insert_bundles(const std::vector<RayBundle>& bundles, double max_range, InsertMethod method);
+
   CellCounts count_cells() const;
 
  private:
   std::size_t crop_node(octomap::OcTreeNode* node, unsigned depth, const unsigned lo[3],
                         const unsigned kmin[3], const unsigned kmax[3], bool& now_empty);
   std::size_t destroy(octomap::OcTreeNode* node);
+  /// One centre's rays, inner nodes left to finish_insert (but for kInsertPointCloud).
+  void insert_from(const octomap::Pointcloud& points, const octomap::point3d& origin,
+                   double max_range, InsertMethod method);
+  void finish_insert(InsertMethod method);
   void insert_grid(const octomap::Pointcloud& points, const octomap::point3d& origin,
                    double max_range);
   void update_leaf_lazy(const octomap::OcTreeKey& key, float log_odds_update);

@@ -24,8 +24,11 @@ bool ends_with(const std::string& s, const std::string& suffix) {
 void Map::declare(Contract& c) {
   c.doc(
       "Occupancy map (thesis 5.1, OctoMap): crop to the volume of interest around the drone, "
-      "then insert every point as one ray from each camera centre; publishes the serialized tree");
-  c.input<msg::PointCloud>("cloud", "semi-dense points in W and the camera centres that saw them");
+      "then insert every point as one ray from each camera centre that saw it; publishes the "
+      "serialized tree");
+  c.input<msg::PointCloud>("cloud",
+                           "semi-dense points in W and the camera centres that saw them (all of "
+                           "them, or one per point by origin_index)");
   c.input<msg::Pose>("pose",
                      "the drone's camera pose in W; the latest one centres the volume of interest");
   c.input<msg::Trigger>("reset", "clears the map (every cell unknown)").make_optional();
@@ -56,6 +59,10 @@ void Map::declare(Contract& c) {
                        "updates; fastest), batch (octomap computeUpdate + lazy updates + one inner "
                        "update), insert_point_cloud (octomap's insertPointCloud per camera centre)")
       .one_of({"grid", "batch", "insert_point_cloud"});
+  c.param<double>("max_range_sigma", 0.0,
+                  "points whose range sigma (m, when the cloud carries one) exceeds this are "
+                  "left out, counted; 0: every point goes in")
+      .range(0.0, 100.0);
   c.param<bool>("publish_map", true, "publish the map after each insert");
   c.param<std::string>("encoding", "bt",
                        "the published map's bytes: bt (maximum-likelihood tree, 2 bits a node) "
@@ -70,8 +77,9 @@ void Map::declare(Contract& c) {
   // test may read one that was not raised (yet) as 0, and a misspelt one fails.
   for (const char* name :
        {"dropped_bad_origins", "dropped_bad_pose", "dropped_empty", "dropped_far_from_pose",
-        "dropped_nan_points", "dropped_no_origins", "dropped_out_of_extent_points", "resets",
-        "save_failed", "saved", "voi_from_cloud"})
+        "dropped_inconsistent", "dropped_nan_points", "dropped_no_origins", "dropped_orphan_points",
+        "dropped_out_of_extent_points", "resets", "save_failed", "saved",
+        "skipped_uncertain_points", "voi_from_cloud"})
     c.counter(name);
 }
 
@@ -83,6 +91,7 @@ Map::Map(const Params& p)
       l_min_(p.get<double>("l_min")),
       l_max_(p.get<double>("l_max")),
       occupancy_threshold_(p.get<double>("occupancy_threshold")),
+      max_range_sigma_(p.get<double>("max_range_sigma")),
       method_(p.get<std::string>("insert_method") == "grid"    ? InsertMethod::kGrid
               : p.get<std::string>("insert_method") == "batch" ? InsertMethod::kBatch
                                                                : InsertMethod::kInsertPointCloud),
@@ -158,21 +167,33 @@ void Map::integrate(Context& ctx, const msg::PointCloud& cloud, const msg::Pose*
   auto in_extent = [extent](double x, double y, double z) {
     return std::abs(x) < extent && std::abs(y) < extent && std::abs(z) < extent;
   };
-  std::vector<octomap::point3d> origins;
+  if (const char* why = cloud.inconsistency()) {
+    ctx.count("dropped_inconsistent");
+    ctx.log().warn("cloud at {:.3f} s: {}: not inserted", stamp_s, why);
+    return;
+  }
+  // The usable centres, each with its points: every point under every centre (the
+  // triangulator's two views), or each under the one its origin_index names (the depth filter).
+  std::vector<LocalOcTree::RayBundle> bundles;
+  std::vector<int> bundle_of(cloud.origins.size(), -1);  // origin -> bundle, -1: unusable
   msg::Vec3 mean{0, 0, 0};
   std::int64_t bad_origins = 0;
-  for (const auto& o : cloud.origins) {
+  for (std::size_t k = 0; k < cloud.origins.size(); ++k) {
+    const auto& o = cloud.origins[k];
     if (!finite(o) || !in_extent(o.x, o.y, o.z)) {
       ++bad_origins;
       continue;
     }
-    origins.emplace_back(static_cast<float>(o.x), static_cast<float>(o.y), static_cast<float>(o.z));
+    bundle_of[k] = static_cast<int>(bundles.size());
+    bundles.push_back({octomap::point3d(static_cast<float>(o.x), static_cast<float>(o.y),
+                                        static_cast<float>(o.z)),
+                       {}});
     mean.x += o.x;
     mean.y += o.y;
     mean.z += o.z;
   }
   if (bad_origins > 0) ctx.count("dropped_bad_origins", bad_origins);
-  if (origins.empty()) {
+  if (bundles.empty()) {
     ctx.count("dropped_no_origins");
     ctx.log().warn(
         "cloud at {:.3f} s has no usable camera centre (non-finite or beyond the map's "
@@ -180,16 +201,27 @@ void Map::integrate(Context& ctx, const msg::PointCloud& cloud, const msg::Pose*
         stamp_s, extent);
     return;
   }
-  octomap::Pointcloud points;
-  points.reserve(cloud.points.size());
-  std::int64_t bad = 0, beyond = 0;
-  for (const auto& p : cloud.points) {
-    if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)))
+  const bool per_point = !cloud.origin_index.empty();
+  const bool sigmas = !cloud.range_sigmas.empty();
+  std::int64_t bad = 0, beyond = 0, orphans = 0, uncertain = 0;
+  std::size_t inserted = 0;
+  for (std::size_t i = 0; i < cloud.points.size(); ++i) {
+    const auto& p = cloud.points[i];
+    if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))) {
       ++bad;
-    else if (!in_extent(p.x, p.y, p.z))
+    } else if (!in_extent(p.x, p.y, p.z)) {
       ++beyond;
-    else
-      points.push_back(p.x, p.y, p.z);
+    } else if (sigmas && max_range_sigma_ > 0 && cloud.range_sigmas[i] > max_range_sigma_) {
+      ++uncertain;
+    } else if (!per_point) {
+      for (auto& b : bundles) b.points.push_back(p.x, p.y, p.z);
+      ++inserted;
+    } else if (const int b = bundle_of[cloud.origin_index[i]]; b < 0) {
+      ++orphans;  // its one centre was unusable: no ray to cast
+    } else {
+      bundles[static_cast<std::size_t>(b)].points.push_back(p.x, p.y, p.z);
+      ++inserted;
+    }
   }
   if (bad > 0) {
     ctx.count("dropped_nan_points", bad);
@@ -201,7 +233,9 @@ void Map::integrate(Context& ctx, const msg::PointCloud& cloud, const msg::Pose*
     ctx.log().warn("cloud at {:.3f} s: left out {} points beyond the map's +-{:.0f} m", stamp_s,
                    beyond, extent);
   }
-  if (points.size() == 0) {
+  if (orphans > 0) ctx.count("dropped_orphan_points", orphans);
+  if (uncertain > 0) ctx.count("skipped_uncertain_points", uncertain);
+  if (inserted == 0) {
     ctx.count("dropped_empty");
     ctx.log().warn("cloud at {:.3f} s has no usable point", stamp_s);
     return;
@@ -213,7 +247,7 @@ void Map::integrate(Context& ctx, const msg::PointCloud& cloud, const msg::Pose*
   if (last_position_) {
     centre = *last_position_;
   } else {
-    const double n = static_cast<double>(origins.size());
+    const double n = static_cast<double>(bundles.size());
     centre = {mean.x / n, mean.y / n, mean.z / n};
     ctx.count("voi_from_cloud");
   }
@@ -224,22 +258,25 @@ void Map::integrate(Context& ctx, const msg::PointCloud& cloud, const msg::Pose*
                             static_cast<float>(centre.y + voi_size_[1] / 2),
                             static_cast<float>(centre.z + voi_size_[2] / 2));
   bool seen_from_voi = false;
-  for (const auto& o : origins)
+  for (const auto& b : bundles) {
+    const auto& o = b.origin;
     seen_from_voi = seen_from_voi || (o.x() >= lo.x() && o.x() <= hi.x() && o.y() >= lo.y() &&
                                       o.y() <= hi.y() && o.z() >= lo.z() && o.z() <= hi.z());
+  }
   if (!seen_from_voi) {
     ctx.count("dropped_far_from_pose");
     ctx.log().warn(
         "cloud at {:.3f} s was seen from ({:.2f}, {:.2f}, {:.2f}), outside the volume of "
         "interest around the drone at ({:.2f}, {:.2f}, {:.2f}): not inserted",
-        stamp_s, origins[0].x(), origins[0].y(), origins[0].z(), centre.x, centre.y, centre.z);
+        stamp_s, bundles[0].origin.x(), bundles[0].origin.y(), bundles[0].origin.z(), centre.x,
+        centre.y, centre.z);
     return;
   }
 
   tree_->crop(lo, hi);  // crop before insert (thesis 5.1)
   voi_center_ = centre;
   cropped_ = true;
-  tree_->insert_cloud(points, origins, max_range_, method_);
+  tree_->insert_bundles(bundles, max_range_, method_);
   ++clouds_;
   // The pipeline's share of the drone's wait (the controller's capture_to_command is the rest):
   // from the capture of the cloud's image to its insertion, for a cloud newer than the map.

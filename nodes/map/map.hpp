@@ -31,6 +31,7 @@ class Map final : public Node {
   std::unique_ptr<LocalOcTree> make_tree() const;
 
   double resolution_, max_range_, l_occ_, l_free_, l_min_, l_max_, occupancy_threshold_;
+  double max_range_sigma_;  // 0: off
   std::array<double, 3> voi_size_{};
   InsertMethod method_;
   bool publish_map_;

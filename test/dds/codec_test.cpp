@@ -119,7 +119,7 @@ TEST(Codec, TheMessageStructsAreTheSizeTheCodecsWereWrittenFor) {
   EXPECT_EQ(sizeof(msg::Features), 112u);
   EXPECT_EQ(sizeof(msg::Matches), 72u);
   EXPECT_EQ(sizeof(msg::RelativePose), 1384u);
-  EXPECT_EQ(sizeof(msg::PointCloud), 96u);
+  EXPECT_EQ(sizeof(msg::PointCloud), 144u);
   EXPECT_EQ(sizeof(msg::Mesh), 88u);
   EXPECT_EQ(sizeof(msg::MapQuery), 80u);
   EXPECT_EQ(sizeof(msg::MapQueryResult), 240u);
@@ -224,6 +224,30 @@ TEST(Codec, InconsistentVisionSamplesAreRejected) {
   m.matches = {1, 1, &mt, false};
   m.second = {1, 1, &f2, false};
   EXPECT_EQ(decode_reason("dfg.msg.Matches", m), "bad_index");
+
+  // per-point origins and sigmas: one per point, indices within the origins, sigmas >= 0
+  dfg_msg_Point3f cp[2] = {{1, 2, 3}, {4, 5, 6}};
+  dfg_msg_Vec3 co[1] = {{0, 0, 0}};
+  uint32_t idx[2] = {0, 0};
+  float sig[2] = {0.1f, 0.2f};
+  dfg_msg_PointCloud pc{};
+  pc.points = {2, 2, cp, false};
+  pc.origins = {1, 1, co, false};
+  pc.origin_index = {2, 2, idx, false};
+  pc.range_sigmas = {2, 2, sig, false};
+  EXPECT_EQ(decode_reason("dfg.msg.PointCloud", pc), "accepted");
+  idx[1] = 1;  // origin 1 of 1
+  EXPECT_EQ(decode_reason("dfg.msg.PointCloud", pc), "inconsistent");
+  idx[1] = 0;
+  pc.origin_index._length = 1;  // one index for two points
+  EXPECT_EQ(decode_reason("dfg.msg.PointCloud", pc), "inconsistent");
+  pc.origin_index._length = 2;
+  sig[0] = -0.1f;
+  EXPECT_EQ(decode_reason("dfg.msg.PointCloud", pc), "inconsistent");
+  sig[0] = std::nanf("");
+  EXPECT_EQ(decode_reason("dfg.msg.PointCloud", pc), "inconsistent");
+  pc.range_sigmas._length = 0;  // not known: fine
+  EXPECT_EQ(decode_reason("dfg.msg.PointCloud", pc), "accepted");
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -193,6 +193,12 @@ inline PointCloud make_point_cloud(std::uint64_t i, bool big) {
     m.points.push_back({static_cast<float>(val(i, 3 * k)), static_cast<float>(val(i, 3 * k + 1)),
                         static_cast<float>(val(i, 3 * k + 2))});
   if (n) m.origins = {vec(i, 1), vec(i, 4)};
+  if (n && i % 2) {  // the depth filter's form: one centre per point and its range sigma
+    for (std::size_t k = 0; k < n; ++k) {
+      m.origin_index.push_back(static_cast<std::uint32_t>(k % 2));
+      m.range_sigmas.push_back(static_cast<float>(0.01 * static_cast<double>(k % 7)));
+    }
+  }
   m.frame_id = "world";
   return m;
 }
@@ -409,6 +415,8 @@ inline std::string diff(const PointCloud& a, const PointCloud& b) {
   if (auto d = diff_header(a, b); !d.empty()) return d;
   DFG_SAME(points);
   DFG_SAME(origins);
+  DFG_SAME(origin_index);
+  DFG_SAME(range_sigmas);
   DFG_SAME(frame_id);
   return "";
 }

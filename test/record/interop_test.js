@@ -51,7 +51,9 @@ function checkFields(topic, m, e) {
   if (topic === "src/cloud") {
     check(m.points.length === e.points.length, `${w}: ${m.points.length} points`);
     e.points.forEach((p, i) => check(near(m.points[i].x, p[0]) && near(m.points[i].y, p[1]) && near(m.points[i].z, p[2]), `${w}: point ${i}`));
-    check(m.origins.length === 1 && near(m.origins[0].z, e.origins[0][2]), `${w}: origins`);
+    check(m.origins.length === e.origins.length && e.origins.every((o, i) => near(m.origins[i].z, o[2])), `${w}: origins`);
+    check(m.origin_index.length === e.origin_index.length && e.origin_index.every((k, i) => m.origin_index[i] === k), `${w}: origin_index`);
+    check(m.range_sigmas.length === e.range_sigmas.length && e.range_sigmas.every((s, i) => near(m.range_sigmas[i], s)), `${w}: range_sigmas`);
   }
   if (topic === "src/imu") {
     check(["x", "y", "z"].every((k, i) => near(m.gyro[k], e.gyro[i])), `${w}: gyro`);

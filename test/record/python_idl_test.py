@@ -100,7 +100,9 @@ for topic, t in expected.items():
                                1e-9) and m["hover"] == w["hover"] and m["action"] == w["action"], f"{where}: command")
         elif topic == "src/cloud":
             check(omgidl.close([list(p) for p in m["points"]], w["points"], 1e-9) and
-                  omgidl.close([list(p) for p in m["origins"]], w["origins"]), f"{where}: points")
+                  omgidl.close([list(p) for p in m["origins"]], w["origins"]) and
+                  list(m["origin_index"]) == w["origin_index"] and
+                  omgidl.close(list(m["range_sigmas"]), w["range_sigmas"]), f"{where}: points")
         elif topic == "src/imu":
             check(omgidl.close(list(m["gyro"]), w["gyro"], 1e-9) and omgidl.close(list(m["accel"]), w["accel"]),
                   f"{where}: gyro, accel")

@@ -124,10 +124,14 @@ int main(int argc, char** argv) {
     pc.stamp = k * 1'000'000'000LL + 4;
     pc.seq = k;
     pc.points = {{1.0f, 2.0f, 3.0f}, {-1.5f, 0.25f, 8.0f * k}, {0.0f, 0.0f, 1.0f}};
-    pc.origins = {{0.5, 0.5, -0.5}};
+    pc.origins = {{0.5, 0.5, -0.5}, {0.0, 1.0, 0.0}};
+    pc.origin_index = {0, 1, static_cast<std::uint32_t>(k - 1)};
+    pc.range_sigmas = {0.25f, 0.5f, 0.125f * static_cast<float>(k)};
     add("src/cloud", pc, msg::PointCloud::kTypeName,
         ", \"points\": [[1,2,3],[-1.5,0.25," + std::to_string(8 * k) +
-            "],[0,0,1]], \"origins\": [[0.5,0.5,-0.5]]",
+            "],[0,0,1]], \"origins\": [[0.5,0.5,-0.5],[0,1,0]], \"origin_index\": [0,1," +
+            std::to_string(k - 1) + "], \"range_sigmas\": [0.25,0.5," + std::to_string(0.125 * k) +
+            "]",
         pc.stamp);
   }
   close_topic();

@@ -47,15 +47,24 @@ struct Accuracy {
   /// no more than 0.5 m behind the point (on an occluding contour: see below).
   std::size_t in_front_sky = 0, in_front_edge = 0, in_front_patch = 0;
   double median_rel = NAN;
+  /// Of in_range: the relative error within 3 of the point's own relative range sigma (the
+  /// published uncertainty means what it says when most are).
+  std::size_t within_3_sigma = 0;
 };
 
 Accuracy evaluate(const NodeRunner& r, const std::map<std::array<double, 3>, Rendered>& refs) {
   Accuracy a;
   std::vector<double> rel;
   const auto cam = sim_camera();
-  for (const auto& c : r.outputs<PointCloud>("cloud"))
+  for (const auto& c : r.outputs<PointCloud>("cloud")) {
+    EXPECT_EQ(c->inconsistency(), nullptr);
+    EXPECT_EQ(c->origin_index.size(), c->points.size()) << "one origin named per point";
+    EXPECT_EQ(c->range_sigmas.size(), c->points.size()) << "one range sigma per point";
+    if (c->inconsistency() || c->origin_index.size() != c->points.size() ||
+        c->range_sigmas.size() != c->points.size())
+      continue;
     for (std::size_t i = 0; i < c->points.size(); ++i) {
-      const auto& o = c->origins[i];
+      const auto& o = c->origins[c->origin_index[i]];
       const auto it = refs.find({o.x, o.y, o.z});
       EXPECT_NE(it, refs.end()) << "a point's origin is the centre of a rendered frame";
       if (it == refs.end()) continue;
@@ -97,8 +106,12 @@ Accuracy evaluate(const NodeRunner& r, const std::map<std::array<double, 3>, Ren
       if (truth >= 1.0 && truth <= 5.0) {
         ++a.in_range;
         rel.push_back(std::abs(Xc.z() - truth) / truth);
+        // |dz| / z = |dd| / d along the bearing: the range sigma relative to the range
+        const double rel_sigma = c->range_sigmas[i] / (X - Eigen::Vector3d(o.x, o.y, o.z)).norm();
+        if (rel.back() <= 3.0 * rel_sigma) ++a.within_3_sigma;
       }
     }
+  }
   if (!rel.empty()) {
     std::nth_element(rel.begin(), rel.begin() + static_cast<std::ptrdiff_t>(rel.size() / 2),
                      rel.end());
@@ -123,10 +136,11 @@ Accuracy fly(NodeRunner& r, SimCamera& sim_cam, int frames, Trajectory pose_of) 
 
 void report(const char* what, const Accuracy& a, const NodeRunner& r) {
   std::printf(
-      "[%s] points %zu, at 1-5 m %zu, median rel. error %.4f, >0.5 m in front %zu (%.3f %%); "
+      "[%s] points %zu, at 1-5 m %zu (error within 3 sigma %zu), median rel. error %.4f, "
+      ">0.5 m in front %zu (%.3f %%); "
       "(sky %zu, within 1 px of a nearer surface %zu, within 3 px %zu); "
       "seeds created %lld, diverged %lld, outliers %lld, expired %lld\n",
-      what, a.points, a.in_range, a.median_rel, a.in_front,
+      what, a.points, a.in_range, a.within_3_sigma, a.median_rel, a.in_front,
       a.points ? 100.0 * static_cast<double>(a.in_front) / static_cast<double>(a.points) : 0.0,
       a.in_front_sky, a.in_front_edge, a.in_front_patch,
       static_cast<long long>(r.counter("seeds_created")),
@@ -152,6 +166,8 @@ TEST(DepthFilter, PylonsAtTruePosesAreAccurate) {
   report("pylons", a, r);
   ASSERT_GT(a.in_range, 300u) << "converged points at 1-5 m";
   EXPECT_LE(a.median_rel, 0.03);
+  // The published range sigma means what it says: 98.6 % of the errors within 3 sigma.
+  EXPECT_GE(static_cast<double>(a.within_3_sigma), 0.95 * static_cast<double>(a.in_range));
   // Points on an occluding contour: the seed's pixel centre may just miss the pylon while its
   // patch (and so its match) is on it; such a point lies within a pixel (5 mm at 2 m) of the
   // pylon's surface, no false obstacle. The target (at most 0.5 % in front) holds against the
@@ -201,6 +217,9 @@ TEST_P(SceneAccuracy, ConvergedPointsAreAccurate) {
   std::printf("[%s] points on the obstacle %zu\n", c.name, on_obstacle);
   ASSERT_GT(a.in_range, 100u);
   EXPECT_LE(a.median_rel, 0.03);
+  // The published range sigma is an honest one: at 3 sigma a Gaussian holds 99.7 %; measured
+  // 88-99.7 % on these scenes (the wiry frame and the person least), held at 85 %.
+  EXPECT_GE(static_cast<double>(a.within_3_sigma), 0.85 * static_cast<double>(a.in_range));
   // Thin beams and silhouettes before a far background: a seed up to the patch's half side
   // (3 px, 1.3 cm at 2.5 m) beside the contour still matches the obstacle's texture in its patch
   // (the edge fattening of every patch matcher); the target holds against the nearest surface

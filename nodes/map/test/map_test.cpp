@@ -312,6 +312,77 @@ TEST(Map, TheThreeInsertMethodsGiveTheSameMap) {
   EXPECT_EQ(a.getRoot()->getLogOdds(), g.getRoot()->getLogOdds());
 }
 
+// The depth filter's form: each point names the one centre it was seen from. A ray is cast from
+// that centre only, and a centre named by many points is still one view (one update per cell).
+TEST(Map, PointsWithTheirOwnOriginAreCastFromItAlone) {
+  PointCloud c;
+  c.stamp = 10;
+  c.origins = {{-1.0, 0, 0}, {1.0, 0, 0}};
+  // a wall z = 2 in two halves: x < 0 seen from the left centre, x > 0 from the right one
+  for (int i = 0; i < 40; ++i)
+    for (int k = 0; k < 40; ++k) {
+      const float x = static_cast<float>(-0.975 + 0.05 * i);
+      c.points.push_back({x, static_cast<float>(-0.975 + 0.05 * k), 2.0f});
+      c.origin_index.push_back(x < 0 ? 0u : 1u);
+    }
+  auto r = mapper();
+  r.push("cloud", c);
+  r.step();
+  ASSERT_TRUE(r.last<OccupancyMap>("map"));
+  EXPECT_EQ(r.last<OccupancyMap>("map")->occupied_cells, 400);
+  auto ot = saved_tree(r, temp_path("own_origin.ot"));
+  ASSERT_TRUE(ot);
+  // 1600 points from each centre's 800: one hit, not 800 (nor the 1600 that casting every point
+  // from every named centre, once per entry, would give: saturation at once)
+  EXPECT_NEAR(log_odds(*ot, -0.45, 0.05, 2.05), 0.4, 1e-5);
+  EXPECT_NEAR(log_odds(*ot, 0.45, 0.05, 2.05), 0.4, 1e-5);
+  // halfway from the left centre to the left half: free; halfway from the left centre to the
+  // right half (a ray that was never cast): unknown
+  EXPECT_NEAR(log_odds(*ot, -0.75, 0.05, 1.05), -0.4, 1e-5);
+  EXPECT_TRUE(std::isnan(log_odds(*ot, -0.25, 0.05, 1.05)))
+      << "no ray from the left centre to the right half";
+  EXPECT_TRUE(std::isnan(log_odds(*ot, 0.25, 0.05, 1.05)))
+      << "no ray from the right centre to the left half";
+
+  // the same points with origin_index all 0 give the map of the same points under that one
+  // centre in the all-points form
+  PointCloud one = c, all = c;
+  std::fill(one.origin_index.begin(), one.origin_index.end(), 0u);
+  all.origin_index.clear();
+  all.origins = {c.origins[0]};
+  auto a = mapper(), b = mapper();
+  a.push("cloud", one);
+  b.push("cloud", all);
+  a.step();
+  b.step();
+  auto ta = saved_tree(a, temp_path("one.ot")), tb = saved_tree(b, temp_path("all.ot"));
+  ASSERT_TRUE(ta && tb);
+  EXPECT_TRUE(same_cells(*ta, *tb, {-2, -2, -1}, {2, 2, 3}, 0.0f));
+}
+
+TEST(Map, PointsMoreUncertainThanMaxRangeSigmaAreLeftOut) {
+  PointCloud c = wall_z(2.0, 10);
+  c.range_sigmas.assign(c.points.size(), 0.02f);
+  for (std::size_t i = 0; i < c.points.size(); ++i)
+    if (c.points[i].x > 0) c.range_sigmas[i] = 0.3f;  // the right half: +-0.3 m
+  auto keep = mapper();
+  keep.push("cloud", c);
+  keep.step();
+  EXPECT_EQ(keep.last<OccupancyMap>("map")->occupied_cells, 400) << "0: every point goes in";
+  EXPECT_EQ(keep.counter("skipped_uncertain_points"), 0);
+  auto r = mapper({{"max_range_sigma", dfg::Value(0.1)}});
+  r.push("cloud", c);
+  r.step();
+  EXPECT_EQ(r.last<OccupancyMap>("map")->occupied_cells, 200);
+  EXPECT_EQ(r.counter("skipped_uncertain_points"), 800);
+  // all of them too uncertain: nothing to insert, counted as an empty cloud
+  std::fill(c.range_sigmas.begin(), c.range_sigmas.end(), 0.5f);
+  r.push("cloud", c);
+  r.step();
+  EXPECT_EQ(r.counter("dropped_empty"), 1);
+  EXPECT_EQ(r.outputs<OccupancyMap>("map").size(), 1u);
+}
+
 TEST(Map, ResetClearsAndPublishesAnEmptyMap) {
   auto r = mapper();
   r.push("cloud", wall_z(2.0, 1));
@@ -431,6 +502,30 @@ TEST(Map, BadInputIsCountedNeverACrash) {
   EXPECT_EQ(r.counter("dropped_out_of_extent_points"), 1);
   EXPECT_EQ(r.outputs<OccupancyMap>("map").size(), 2u);
   EXPECT_GT(r.last<OccupancyMap>("map")->occupied_cells, 350);
+  // per-point fields that disagree with the points: the whole cloud is dropped, counted
+  auto short_index = wall_z(2.0, 8);
+  short_index.origin_index = {0, 1};
+  auto far_index = wall_z(2.0, 8);
+  far_index.origin_index.assign(far_index.points.size(), 2u);  // two origins
+  auto nan_sigma = wall_z(2.0, 8);
+  nan_sigma.range_sigmas.assign(nan_sigma.points.size(), NAN);
+  r.push("pose", pose_at(0, 0, 0, 8));
+  for (const auto& bad_cloud : {short_index, far_index, nan_sigma}) {
+    r.push("cloud", bad_cloud);
+    r.step();
+  }
+  EXPECT_EQ(r.counter("dropped_inconsistent"), 3);
+  EXPECT_EQ(r.outputs<OccupancyMap>("map").size(), 2u);
+  // points whose one centre is unusable have no ray: left out, counted
+  auto orphans = wall_z(2.0, 8);
+  orphans.origins[1] = {NAN, 0, 0};
+  orphans.origin_index.assign(orphans.points.size(), 0u);
+  for (std::size_t i = 0; i < 10; ++i) orphans.origin_index[i] = 1u;
+  r.push("cloud", orphans);
+  r.step();
+  EXPECT_EQ(r.counter("dropped_orphan_points"), 10);
+  EXPECT_EQ(r.counter("dropped_bad_origins"), 4);
+  EXPECT_EQ(r.outputs<OccupancyMap>("map").size(), 3u);
   // back home, it maps again
   r.push("pose", pose_at(0, 0, 0, 8));
   r.push("cloud", wall_z(2.0, 8));

@@ -21,6 +21,8 @@ class PointCloudCodec final : public TypedCodec<msg::PointCloud, dfg_msg_PointCl
     put_header(m, c.header);
     view(c.points, m.points);
     view(c.origins, m.origins);
+    view(c.origin_index, m.origin_index);
+    view(c.range_sigmas, m.range_sigmas);
     c.frame_id = cstr(m.frame_id);
   }
   void from_c(const dfg_msg_PointCloud& c, msg::PointCloud& m) const override {
@@ -35,12 +37,16 @@ class PointCloudCodec final : public TypedCodec<msg::PointCloud, dfg_msg_PointCl
       finite(o.y, "origin");
       finite(o.z, "origin");
     }
+    copy_out(c.origin_index, m.origin_index, "origin_index");
+    copy_out(c.range_sigmas, m.range_sigmas, "range_sigmas");
+    if (const char* why = m.inconsistency()) throw DecodeError("inconsistent", why);
     m.frame_id = str(c.frame_id, "cloud frame_id");
   }
   std::string text(const msg::PointCloud& m) const override {
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "  %zu points from %zu origins in '%s'", m.points.size(),
-                  m.origins.size(), m.frame_id.c_str());
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "  %zu points from %zu origins%s%s in '%s'", m.points.size(),
+                  m.origins.size(), m.origin_index.empty() ? "" : " (one per point)",
+                  m.range_sigmas.empty() ? "" : " with range sigmas", m.frame_id.c_str());
     return stamp_text(m) + buf;
   }
 };

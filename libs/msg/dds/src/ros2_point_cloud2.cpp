@@ -1,6 +1,7 @@
 // ROS 2 mirror: dfg.msg.PointCloud <-> sensor_msgs/msg/PointCloud2 (schemas/ros2_sensor_msgs.idl).
 // An unordered cloud (height 1) of FLOAT32 x, y, z at offsets 0, 4, 8, point_step 12: the bytes
-// of the dfg points as they are (no copy on encode). The origins have no slot.
+// of the dfg points as they are (no copy on encode). The origins, the per-point origin indices
+// and range sigmas have no slot (decoded: every point seen from no known centre, sigma unknown).
 #include <cstdio>
 #include <cstring>
 

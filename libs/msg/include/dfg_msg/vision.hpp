@@ -1,6 +1,7 @@
 #pragma once
 // Messages of the vision chain (thesis chapter 4): key images, features, matches, the refined
 // relative pose and the triangulated point cloud.
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <string_view>
@@ -70,11 +71,34 @@ struct RelativePose : Message {
 };
 
 /// 3D points in the world frame and the camera centres they were seen from (thesis 4.2.3, 5.1).
+///
+/// Two ways to say which centre saw which point: with `origin_index` empty every point was seen
+/// from every centre (the triangulator's two views: the map casts a ray from each); otherwise
+/// `origin_index[i]` names the one centre point i was seen from (the depth filter: a point is
+/// measured in the reference frame its seed was born in; the map casts one ray). `range_sigmas`,
+/// when not empty, holds per point the standard deviation (m) of its distance along that ray.
 struct PointCloud : Message {
   static constexpr std::string_view kTypeName = "dfg.msg.PointCloud";
   std::vector<Point3f> points;
   std::vector<Vec3> origins;
+  std::vector<std::uint32_t> origin_index;  ///< empty, or one per point: an index into origins
+  std::vector<float> range_sigmas;          ///< empty (not known), or one per point (m)
   std::string frame_id = "world";
+
+  /// Why the per-point fields disagree with the points, or nullptr when they agree: sizes (0 or
+  /// one per point), indices within `origins`, sigmas finite and not negative. Kept here so that
+  /// the codec and every consumer apply the same rule.
+  const char* inconsistency() const {
+    if (!origin_index.empty() && origin_index.size() != points.size())
+      return "origin_index has not one entry per point";
+    for (const std::uint32_t k : origin_index)
+      if (k >= origins.size()) return "an origin_index is beyond the origins";
+    if (!range_sigmas.empty() && range_sigmas.size() != points.size())
+      return "range_sigmas has not one entry per point";
+    for (const float s : range_sigmas)
+      if (!std::isfinite(s) || s < 0.0f) return "a range sigma is negative or not finite";
+    return nullptr;
+  }
 };
 
 /// A triangle mesh in the world frame (ball pivoting, thesis 4.2.3).
