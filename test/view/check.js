@@ -37,10 +37,13 @@ const thesisChain = [
 const depthFilter = [`/${p}depth/cloud`];
 const dense = depthFilter[0] in t;
 if (!dense) check((t[`/${p}matching.matcher/matches`] ?? {}).messages > 0, 'matches drawn');
-for (const c of [dense ? depthFilter[0] : `/${p}triangulator/cloud`, `/${p}map/map`]) {
+// the depth filter's cloud carries each point's range sigma as a fourth field
+const cloudFields = dense ? 'x,y,z,range_sigma' : 'x,y,z';
+for (const [c, fields] of [[dense ? depthFilter[0] : `/${p}triangulator/cloud`, cloudFields],
+                           [`/${p}map/map`, 'x,y,z']]) {
   const v = t[c] ?? {};
   check(
-      v.max_points > 0 && v.frame === 'world' && v.fields === 'x,y,z',
+      v.max_points > 0 && v.frame === 'world' && v.fields === fields,
       `${c}: ${JSON.stringify(v)}`);
 }
 const frames = (t['/tf'] ?? {}).frames ?? {};

@@ -173,6 +173,20 @@ class CloudView final : public SingleChannel {
     const std::vector<msg::Point3f>& p =
         mesh_ ? as<msg::Mesh>(m).vertices : as<msg::PointCloud>(m).points;
     const std::string& frame = mesh_ ? world_ : as<msg::PointCloud>(m).frame_id;
+    if (!mesh_) {
+      // The depth filter's range sigma as a fourth field: Foxglove and Lichtblick colour a
+      // cloud by any of its fields, so the user sees which points are sure.
+      const auto& sig = as<msg::PointCloud>(m).range_sigmas;
+      if (!sig.empty() && sig.size() == p.size()) {
+        static const std::vector<std::string> names{"x", "y", "z", "range_sigma"};
+        std::vector<float> v;
+        v.reserve(4 * p.size());
+        for (std::size_t i = 0; i < p.size(); ++i)
+          v.insert(v.end(), {p[i].x, p[i].y, p[i].z, sig[i]});
+        return ros2::point_cloud2(m.stamp, frame.empty() ? world_ : frame, names, v.data(),
+                                  p.size());
+      }
+    }
     return ros2::point_cloud2(m.stamp, frame.empty() ? world_ : frame, xyz(),
                               p.empty() ? nullptr : &p[0].x, p.size());
   }

@@ -125,6 +125,42 @@ TEST(OutputView, CloudIsPointCloud2WithXyz) {
   EXPECT_TRUE(r.at_end());
 }
 
+TEST(OutputView, ACloudWithRangeSigmasCarriesThemAsAFourthField) {
+  auto v = make_output_view("dfg.msg.PointCloud", "depth", "cloud", {});
+  ASSERT_TRUE(v);
+  msg::PointCloud c;
+  c.stamp = 1;
+  c.points = {{1, 2, 3}, {4, 5, 6}};
+  c.origins = {{0, 0, 0}};
+  c.origin_index = {0, 0};
+  c.range_sigmas = {0.01f, 0.25f};
+  auto sent = convert(*v, c);
+  ASSERT_EQ(sent.size(), 1u);
+  CdrReader r(sent[0].bytes);
+  expect_header(r, 1, "world");
+  EXPECT_EQ(r.get<std::uint32_t>(), 1u);  // height
+  EXPECT_EQ(r.get<std::uint32_t>(), 2u);  // width
+  ASSERT_EQ(r.get<std::uint32_t>(), 4u);  // fields
+  std::uint32_t offset = 0;
+  for (const char* name : {"x", "y", "z", "range_sigma"}) {
+    EXPECT_EQ(r.str(), name);
+    EXPECT_EQ(r.get<std::uint32_t>(), offset);
+    offset += 4;
+    EXPECT_EQ(r.get<std::uint8_t>(), 7);  // FLOAT32
+    EXPECT_EQ(r.get<std::uint32_t>(), 1u);
+  }
+  EXPECT_EQ(r.get<std::uint8_t>(), 0);     // is_bigendian
+  EXPECT_EQ(r.get<std::uint32_t>(), 16u);  // point_step
+  EXPECT_EQ(r.get<std::uint32_t>(), 32u);  // row_step
+  auto data = r.bytes();
+  ASSERT_EQ(data.size(), 32u);
+  float f[8];
+  std::memcpy(f, data.data(), 32);
+  EXPECT_EQ(f[3], 0.01f);
+  EXPECT_EQ(f[4], 4.f);
+  EXPECT_EQ(f[7], 0.25f);
+}
+
 TEST(OutputView, MapSendsOneCentrePerOccupiedCell) {
   octomap::OcTree tree(0.1);
   tree.updateNode(octomap::point3d(1.05f, 0.05f, 0.05f), true);
