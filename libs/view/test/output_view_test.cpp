@@ -44,6 +44,27 @@ void expect_header(CdrReader& r, Nanos stamp, const std::string& frame) {
   EXPECT_EQ(r.str(), frame);
 }
 
+// A PointCloud2 up to its data: header, one row of `width` points of FLOAT32 fields `names`
+// packed in that order (point_step 4 per field).
+void expect_cloud_layout(CdrReader& r, Nanos stamp, std::uint32_t width,
+                         const std::vector<std::string>& names) {
+  expect_header(r, stamp, "world");
+  EXPECT_EQ(r.get<std::uint32_t>(), 1u);  // height
+  EXPECT_EQ(r.get<std::uint32_t>(), width);
+  ASSERT_EQ(r.get<std::uint32_t>(), names.size());  // fields
+  std::uint32_t offset = 0;
+  for (const auto& name : names) {
+    EXPECT_EQ(r.str(), name);
+    EXPECT_EQ(r.get<std::uint32_t>(), offset);
+    offset += 4;
+    EXPECT_EQ(r.get<std::uint8_t>(), 7);  // FLOAT32
+    EXPECT_EQ(r.get<std::uint32_t>(), 1u);
+  }
+  EXPECT_EQ(r.get<std::uint8_t>(), 0);                // is_bigendian
+  EXPECT_EQ(r.get<std::uint32_t>(), offset);          // point_step
+  EXPECT_EQ(r.get<std::uint32_t>(), offset * width);  // row_step
+}
+
 msg::Image gradient(int w, int h, msg::Image::Encoding e) {
   msg::Image img;
   img.width = w;
@@ -103,19 +124,7 @@ TEST(OutputView, CloudIsPointCloud2WithXyz) {
   auto sent = convert(*v, c);
   ASSERT_EQ(sent.size(), 1u);
   CdrReader r(sent[0].bytes);
-  expect_header(r, 1, "world");
-  EXPECT_EQ(r.get<std::uint32_t>(), 1u);  // height
-  EXPECT_EQ(r.get<std::uint32_t>(), 2u);  // width
-  ASSERT_EQ(r.get<std::uint32_t>(), 3u);  // fields
-  for (const char* name : {"x", "y", "z"}) {
-    EXPECT_EQ(r.str(), name);
-    r.get<std::uint32_t>();
-    EXPECT_EQ(r.get<std::uint8_t>(), 7);  // FLOAT32
-    EXPECT_EQ(r.get<std::uint32_t>(), 1u);
-  }
-  EXPECT_EQ(r.get<std::uint8_t>(), 0);  // is_bigendian
-  EXPECT_EQ(r.get<std::uint32_t>(), 12u);
-  EXPECT_EQ(r.get<std::uint32_t>(), 24u);
+  expect_cloud_layout(r, 1, 2, {"x", "y", "z"});
   auto data = r.bytes();
   ASSERT_EQ(data.size(), 24u);
   float f[6];
@@ -137,21 +146,7 @@ TEST(OutputView, ACloudWithRangeSigmasCarriesThemAsAFourthField) {
   auto sent = convert(*v, c);
   ASSERT_EQ(sent.size(), 1u);
   CdrReader r(sent[0].bytes);
-  expect_header(r, 1, "world");
-  EXPECT_EQ(r.get<std::uint32_t>(), 1u);  // height
-  EXPECT_EQ(r.get<std::uint32_t>(), 2u);  // width
-  ASSERT_EQ(r.get<std::uint32_t>(), 4u);  // fields
-  std::uint32_t offset = 0;
-  for (const char* name : {"x", "y", "z", "range_sigma"}) {
-    EXPECT_EQ(r.str(), name);
-    EXPECT_EQ(r.get<std::uint32_t>(), offset);
-    offset += 4;
-    EXPECT_EQ(r.get<std::uint8_t>(), 7);  // FLOAT32
-    EXPECT_EQ(r.get<std::uint32_t>(), 1u);
-  }
-  EXPECT_EQ(r.get<std::uint8_t>(), 0);     // is_bigendian
-  EXPECT_EQ(r.get<std::uint32_t>(), 16u);  // point_step
-  EXPECT_EQ(r.get<std::uint32_t>(), 32u);  // row_step
+  expect_cloud_layout(r, 1, 2, {"x", "y", "z", "range_sigma"});
   auto data = r.bytes();
   ASSERT_EQ(data.size(), 32u);
   float f[8];
