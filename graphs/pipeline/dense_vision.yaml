@@ -50,7 +50,11 @@ nodes:
     inputs:
       cloud: depth/cloud
       pose: {from: vision/pose, queue: 4, policy: drop_oldest}
-    params: {resolution: 0.1, max_range: 5.0, voi_size: [5, 5, 5]}
+    # l_min -0.8 (table 6.2: -1.4): a cell seen free turns occupied after two hits, not four.
+    # Each converged point is one hit, so the thesis' bound made the emerging obstacle of
+    # experiment 3 wait for four (median 2.35 s; 2.15 s with -0.8); -0.4 (one hit) brought back
+    # single phantom points as stops (docs/evaluation.md, "One ray per point").
+    params: {resolution: 0.1, max_range: 5.0, voi_size: [5, 5, 5], l_min: -0.8}
     latency: 0.050
   query:
     type: query_server
