@@ -32,6 +32,7 @@ msg::MapQuery MapCheck::request(Nanos stamp, double alpha, double beta, double r
   q.mode = s_.mode;
   q.radius = s_.radius;
   q.unknown_from = s_.unknown_from;
+  q.min_cells = s_.min_cells;
   return q;
 }
 
@@ -51,9 +52,9 @@ CheckResult MapCheck::judge_corridor(CheckResult r, const msg::MapQueryResult& r
     r.cause = "obstacle";
     r.reason = fmt::format(
         "obstacle in the corridor towards {}: nearest occupied cell {:.2f} m ahead (p {:.2f}, "
-        "{} hits; 0: not known), {} of {} cells occupied",
+        "{} hits; 0: not known), {} of {} cells occupied, the {}th nearest {:.2f} m ahead",
         dir, rep.nearest_distance, rep.nearest_probability, rep.nearest_observations, rep.occupied,
-        rep.cells);
+        rep.cells, s_.min_cells, rep.block_distance);
     return r;
   }
   if (s_.unknown_is_unsafe && rep.unknown_rate >= s_.unknown_rate_max) {
@@ -113,8 +114,9 @@ CheckResult MapCheck::check(Context& ctx, double alpha, double beta, double rang
   r.hit_rate = rep.hit_rate;
   r.unknown_rate = rep.unknown_rate;
   r.median_distance = rep.median_distance;
-  r.distance =
-      s_.mode == msg::MapQuery::Mode::kCorridor ? rep.nearest_distance : rep.median_distance;
+  // corridor: the obstacle is as far as the min_cells-th nearest occupied cell, the count that
+  // blocks; a lone nearer cell (one phantom point) does not set the stopping distance
+  r.distance = s_.mode == msg::MapQuery::Mode::kCorridor ? rep.block_distance : rep.median_distance;
 
   if (rep.map_empty) {
     if (!emptied_)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace dfg::query_server {
 namespace {
@@ -36,8 +37,10 @@ double corridor_box_cells(const octomap::OcTree& tree, const Vec& start, const V
 }
 
 CorridorResult check_corridor(const octomap::OcTree& tree, const Vec& start, const Vec& direction,
-                              double length, double radius, bool log_odds, double unknown_from) {
+                              double length, double radius, bool log_odds, double unknown_from,
+                              int min_cells) {
   CorridorResult r;
+  std::vector<double> near_sides;  // of the occupied cells, for block_distance
   const double res = tree.getResolution();
   const double half_diag = res * std::sqrt(3.0) / 2;
   const Box b = bounds(tree, start, direction, length, radius);
@@ -71,6 +74,7 @@ CorridorResult check_corridor(const octomap::OcTree& tree, const Vec& start, con
         }
         if (!tree.isNodeOccupied(node)) continue;
         ++r.occupied;
+        near_sides.push_back(near_side);
         r.free_distance = std::min(r.free_distance, near_side);
         if (nearest < 0 || near_side < nearest) {
           nearest = near_side;
@@ -83,6 +87,12 @@ CorridorResult check_corridor(const octomap::OcTree& tree, const Vec& start, con
         }
       }
   r.nearest_distance = std::max(0.0, nearest);
+  const auto k = static_cast<std::size_t>(std::max(1, min_cells));
+  if (near_sides.size() >= k) {
+    std::nth_element(near_sides.begin(), near_sides.begin() + static_cast<std::ptrdiff_t>(k - 1),
+                     near_sides.end());
+    r.block_distance = near_sides[k - 1];
+  }
   return r;
 }
 

@@ -29,6 +29,8 @@ struct CorridorResult {
   std::int32_t nearest_observations = 0;  ///< hits its log-odds amounts to, at least (0: not known)
   double free_distance =
       0;  ///< m: the near side of the nearest unknown or occupied cell, or d_crit
+  /// m: the near side of the min_cells-th nearest occupied cell (0: fewer are occupied)
+  double block_distance = 0;
 };
 
 /// The corridor from `start` along the unit `direction`, `length` long, of `radius`. Cells of
@@ -37,9 +39,13 @@ struct CorridorResult {
 /// from a binary (.bt) map, as the map message carries it, holds maximum-likelihood cells only
 /// (occupied at the clamping maximum), and both stay 0: not known. Unknown cells whose far side
 /// along the axis is nearer than `unknown_from` (m) are not counted as unknown (space close by
-/// that the camera cannot see); they still end the free distance.
+/// that the camera cannot see); they still end the free distance. `min_cells`: which occupied
+/// cell, counted from the nearest, sets `block_distance` (a controller that needs that many
+/// cells to call the corridor blocked takes the obstacle to be that far, not at a lone nearer
+/// cell).
 CorridorResult check_corridor(const octomap::OcTree& tree, const Vec& start, const Vec& direction,
-                              double length, double radius, bool log_odds, double unknown_from = 0);
+                              double length, double radius, bool log_odds, double unknown_from = 0,
+                              int min_cells = 1);
 
 /// How many cells check_corridor visits (the bounding box's), to refuse a query before it runs.
 double corridor_box_cells(const octomap::OcTree& tree, const Vec& start, const Vec& direction,

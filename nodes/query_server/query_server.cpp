@@ -147,12 +147,12 @@ msg::MapQueryResult QueryServer::check_corridor_mode(Context& ctx, const msg::Ma
   if (r.map_empty) {
     // nothing observed: every cell unknown, known free nowhere
     c = check_corridor(octomap::OcTree(tree_->getResolution()), look.centre, look.direction,
-                       q.d_crit, q.radius, false, q.unknown_from);
+                       q.d_crit, q.radius, false, q.unknown_from, q.min_cells);
   } else {
     // a binary (.bt, maximum-likelihood) map says nothing of how sure it is of a cell; a full
     // tree (.ot) does
     c = check_corridor(*tree_, look.centre, look.direction, q.d_crit, q.radius, log_odds_,
-                       q.unknown_from);
+                       q.unknown_from, q.min_cells);
   }
   r.cells = c.cells;
   r.occupied = c.occupied;
@@ -161,6 +161,7 @@ msg::MapQueryResult QueryServer::check_corridor_mode(Context& ctx, const msg::Ma
   r.nearest_probability = c.nearest_probability;
   r.nearest_observations = c.nearest_observations;
   r.free_distance = c.free_distance;
+  r.block_distance = c.block_distance;
   r.hit_rate = c.cells ? static_cast<double>(c.occupied) / c.cells : 0.0;
   // of the cells from unknown_from on; none there (a corridor shorter than it): nothing unknown
   r.unknown_rate =

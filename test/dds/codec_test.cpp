@@ -121,8 +121,8 @@ TEST(Codec, TheMessageStructsAreTheSizeTheCodecsWereWrittenFor) {
   EXPECT_EQ(sizeof(msg::RelativePose), 1384u);
   EXPECT_EQ(sizeof(msg::PointCloud), 144u);
   EXPECT_EQ(sizeof(msg::Mesh), 88u);
-  EXPECT_EQ(sizeof(msg::MapQuery), 80u);
-  EXPECT_EQ(sizeof(msg::MapQueryResult), 240u);
+  EXPECT_EQ(sizeof(msg::MapQuery), 88u);
+  EXPECT_EQ(sizeof(msg::MapQueryResult), 248u);
   EXPECT_EQ(sizeof(msg::VelocityCommand), 56u);
   EXPECT_EQ(sizeof(msg::ControllerState), 96u);
   EXPECT_EQ(sizeof(msg::Trigger), 48u);

@@ -227,6 +227,7 @@ inline MapQuery make_map_query(std::uint64_t i) {
   m.mode = i % 3 == 1 ? MapQuery::Mode::kCorridor : MapQuery::Mode::kRectangle;
   m.radius = 0.3 + val(i, 4) / 1000;
   m.unknown_from = val(i, 5) / 100;
+  m.min_cells = static_cast<std::int32_t>(1 + i % 4);
   return m;
 }
 
@@ -257,6 +258,7 @@ inline MapQueryResult make_map_query_result(std::uint64_t i) {
   m.nearest_probability = m.occupied ? 0.7 + (i % 3) * 0.1 : 0;
   m.nearest_observations = static_cast<std::int32_t>(i % 5);
   m.free_distance = 0.4 + val(i, 3) / 1000;
+  m.block_distance = m.occupied > 2 ? m.nearest_distance + val(i, 4) / 1000 : 0;
   return m;
 }
 
@@ -438,6 +440,7 @@ inline std::string diff(const MapQuery& a, const MapQuery& b) {
   DFG_SAME(mode);
   DFG_SAME(radius);
   DFG_SAME(unknown_from);
+  DFG_SAME(min_cells);
   return "";
 }
 inline std::string diff(const MapQueryResult& a, const MapQueryResult& b) {
@@ -466,6 +469,7 @@ inline std::string diff(const MapQueryResult& a, const MapQueryResult& b) {
   DFG_SAME(volume.corridor);
   DFG_SAME(nearest_observations);
   DFG_SAME(free_distance);
+  DFG_SAME(block_distance);
   return "";
 }
 inline std::string diff(const VelocityCommand& a, const VelocityCommand& b) {

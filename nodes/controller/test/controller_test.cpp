@@ -51,6 +51,7 @@ struct Reply {
   // corridor mode
   int cells = 0, occupied = 0, observations = 0;
   double nearest = 0;
+  std::optional<double> block;  ///< the min_cells-th nearest occupied cell (m); unset: nearest
 };
 Reply corridor_reply(int occupied, int observations = 0, int cells = 1300) {
   Reply r;
@@ -106,6 +107,7 @@ struct ScriptedMap {
           m.occupied = s.occupied;
           m.nearest_observations = s.observations;
           m.nearest_distance = s.nearest;
+          m.block_distance = s.block ? *s.block : s.nearest;
           return m;
         });
   }
@@ -1006,6 +1008,34 @@ TEST(Assisted, DistanceRuleLooksAsFarAsItNeedsToStop) {
   EXPECT_TRUE(cmd_at(cmds, 2).hover) << "2.2 m < 2.4 m at 2 m/s: stop";
 }
 
+// A lone occupied cell nearer than the obstacle (one phantom point) does not set how far the
+// obstacle is: with corridor_min_cells 3 the query asks for the third nearest cell's distance,
+// and the stopping rule judges that one (found in an assisted flight towards a lamp post that
+// stopped 2.0 m short: one cell 0.5 m ahead, sixteen on the post at 2.2 m).
+TEST(Assisted, ALoneNearCellDoesNotSetTheStoppingDistance) {
+  auto r = assisted({{"assisted_baseline", false},
+                     {"stop", "distance"},
+                     {"check", "corridor"},
+                     {"corridor_min_cells", 3}});
+  ScriptedMap map;
+  Reply post = corridor_reply(17, 1);
+  post.nearest = 0.52;
+  post.block = 2.2;
+  Reply closer = post;
+  closer.block = 1.4;
+  map.script = {post, closer};
+  map.attach(r);
+  r.push("operator_cmd", velocity(1, 0.5, 0, 0));
+  r.advance_to(tick(1));
+  r.push("operator_cmd", velocity(tick(1) + 1, 0.5, 0, 0));
+  r.advance_to(tick(2));
+  ASSERT_EQ(map.queries.size(), 2u);
+  EXPECT_EQ(map.queries[0].min_cells, 3);
+  auto cmds = r.outputs<VelocityCommand>("cmd");
+  EXPECT_EQ(cmd_at(cmds, 1).vx, 0.5) << "the third nearest cell 2.2 m ahead, beyond 1.5 m";
+  EXPECT_TRUE(cmd_at(cmds, 2).hover) << "1.4 m: within the stopping distance";
+}
+
 TEST(Assisted, UnexploredDirectionHoversWithoutLatching) {
   auto r = assisted({{"unknown_is_unsafe", true}, {"unknown_rate_max", 0.5}});
   ScriptedMap map;
@@ -1338,6 +1368,7 @@ struct SeeingWorld {
     m.map_stamp = q.stamp - m.map_age;
     const double dx = std::cos(psi + q.alpha), dy = std::sin(psi + q.alpha);
     double nearest = -1;
+    std::vector<double> near_sides;
     int far = 0;
     for (long i = cell(px - 3); i <= cell(px + 3); ++i)
       for (long j = cell(py - 3); j <= cell(py + 3); ++j) {
@@ -1355,9 +1386,13 @@ struct SeeingWorld {
         if (inside(x, y)) {
           ++m.occupied;
           if (nearest < 0 || s < nearest) nearest = std::max(0.0, s - 0.05);
+          near_sides.push_back(std::max(0.0, s - 0.05));
         }
       }
     m.nearest_distance = std::max(0.0, nearest);
+    std::sort(near_sides.begin(), near_sides.end());
+    const auto k = static_cast<std::size_t>(std::max(1, q.min_cells));
+    if (near_sides.size() >= k) m.block_distance = near_sides[k - 1];
     m.hit_rate = m.cells ? static_cast<double>(m.occupied) / m.cells : 1.0;
     m.unknown_rate = far ? static_cast<double>(m.unknown) / far : 0.0;
     return m;

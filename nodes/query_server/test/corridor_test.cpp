@@ -113,6 +113,23 @@ TEST(Corridor, ASingleOccupiedCellAt1_5MIsFound) {
   EXPECT_EQ(check_corridor(once, o, z, 2.0, 0.35, true).nearest_observations, 1);
 }
 
+// A lone cell 0.5 m ahead and a post of three cells at 1.5 m: the nearest is the lone cell, the
+// third nearest (the query's min_cells 3) the post's near side.
+TEST(Corridor, BlockDistanceIsThatOfTheMinCellsThNearestCell) {
+  octomap::OcTree t = free_room();
+  occupy(t, 0.05, 0.05, 0.55);
+  for (double y : {-0.05, 0.05, 0.15}) occupy(t, 0.05, y, 1.55);
+  MapQuery q = corridor();
+  EXPECT_NEAR(ask(t, q).block_distance, 0.5, 1e-9) << "min_cells 1: the nearest";
+  q.min_cells = 3;
+  MapQueryResult r = ask(t, q);
+  EXPECT_EQ(r.occupied, 4);
+  EXPECT_NEAR(r.nearest_distance, 0.5, 1e-9);
+  EXPECT_NEAR(r.block_distance, 1.5, 1e-9);
+  q.min_cells = 5;  // more than are occupied: no block distance
+  EXPECT_EQ(ask(t, q).block_distance, 0.0);
+}
+
 TEST(Corridor, ACellJustOutsideRadiusPlusMarginIsNot) {
   // radius 0.35: a cell whose centre is 0.35 + 0.1 + half a diagonal away is outside; one whose
   // near side touches 0.35 is in

@@ -22,12 +22,15 @@ class MapQueryCodec final : public TypedCodec<msg::MapQuery, dfg_msg_MapQuery> {
     c.mode = static_cast<std::uint8_t>(m.mode);
     c.radius = m.radius;
     c.unknown_from = m.unknown_from;
+    c.min_cells = m.min_cells;
   }
   void from_c(const dfg_msg_MapQuery& c, msg::MapQuery& m) const override {
     get_header(c.header, m);
     for (double v : {c.alpha, c.beta, c.d_crit, c.width, c.height, c.radius, c.unknown_from})
       finite(v, "map query");
     if (c.mode > 1) throw DecodeError("bad_enum", "map query mode " + std::to_string(c.mode));
+    if (c.min_cells < 1)
+      throw DecodeError("inconsistent", "map query min_cells " + std::to_string(c.min_cells));
     m.alpha = c.alpha;
     m.beta = c.beta;
     m.d_crit = c.d_crit;
@@ -37,6 +40,7 @@ class MapQueryCodec final : public TypedCodec<msg::MapQuery, dfg_msg_MapQuery> {
     m.mode = static_cast<msg::MapQuery::Mode>(c.mode);
     m.radius = c.radius;
     m.unknown_from = c.unknown_from;
+    m.min_cells = c.min_cells;
   }
   std::string text(const msg::MapQuery& m) const override {
     char buf[160];

@@ -36,6 +36,7 @@ class MapQueryResultCodec final : public TypedCodec<msg::MapQueryResult, dfg_msg
     c.nearest_probability = m.nearest_probability;
     c.nearest_observations = m.nearest_observations;
     c.free_distance = m.free_distance;
+    c.block_distance = m.block_distance;
     const auto& v = m.volume;
     put3(v.origin, c.volume_origin);
     put3(v.direction, c.volume_direction);
@@ -48,9 +49,9 @@ class MapQueryResultCodec final : public TypedCodec<msg::MapQueryResult, dfg_msg
   }
   void from_c(const dfg_msg_MapQueryResult& c, msg::MapQueryResult& m) const override {
     get_header(c.header, m);
-    for (double v :
-         {c.hit_rate, c.median_distance, c.unknown_rate, c.nearest_distance, c.nearest_probability,
-          c.free_distance, c.volume_length, c.volume_width, c.volume_height, c.volume_radius})
+    for (double v : {c.hit_rate, c.median_distance, c.unknown_rate, c.nearest_distance,
+                     c.nearest_probability, c.free_distance, c.block_distance, c.volume_length,
+                     c.volume_width, c.volume_height, c.volume_radius})
       finite(v, "map query result");
     for (const double* a : {c.volume_origin, c.volume_direction, c.volume_width_axis})
       for (int k = 0; k < 3; ++k) finite(a[k], "map query result volume");
@@ -78,6 +79,7 @@ class MapQueryResultCodec final : public TypedCodec<msg::MapQueryResult, dfg_msg
     m.nearest_probability = c.nearest_probability;
     m.nearest_observations = c.nearest_observations;
     m.free_distance = c.free_distance;
+    m.block_distance = c.block_distance;
     auto& v = m.volume;
     v.origin = get3(c.volume_origin);
     v.direction = get3(c.volume_direction);

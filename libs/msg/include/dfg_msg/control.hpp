@@ -28,6 +28,9 @@ struct MapQuery : Message {
   /// counted (a forward camera cannot see the edges of the drone's own width close by: with a
   /// +-29.5 deg field of view, a 1 m wide rectangle's edges come into view 0.9 m ahead)
   double unknown_from = 0;
+  /// corridor: the reply's block_distance is that of the min_cells-th nearest occupied cell, so
+  /// that a lone cell nearer than the obstacle does not set how far the obstacle is
+  std::int32_t min_cells = 1;
 };
 
 struct MapQueryResult : Message {
@@ -47,6 +50,8 @@ struct MapQueryResult : Message {
   double nearest_probability = 0;         ///< its occupancy probability (0: none occupied)
   std::int32_t nearest_observations = 0;  ///< hits its log-odds amounts to, at least
   double free_distance = 0;               ///< m: up to here every cell is known free
+  /// m along the direction to the query's min_cells-th nearest occupied cell (0: fewer occupied)
+  double block_distance = 0;
 
   /// The volume that was checked, in W, for display (the live view draws it): from `origin`
   /// along the unit `direction` for `length` m; the rectangle's `width` x `height` across, its
