@@ -34,8 +34,11 @@ nodes:
     type: controller
     # baseline_amplitude: the commanded +-0.4 m becomes about +-0.2 m of motion through the
     # simulated drone's velocity lag. d_stop = 1.2 m + v * (0.2 + 0.4) s: 1.5 m at 0.5 m/s.
+    # stop_standoff 1.35 (default 1.2, from the camera): the band the drone is to stop in is
+    # 1.2-2.0 m from its body's surface; set on the thesis' four obstacles (40 of 40 in the band
+    # against 37), checked on the lamp post, the fence and the cable (29 of 30 against 29).
     params: {mode: assisted, d_crit: 2.0, check: corridor, corridor_min_cells: 3,
-             stop: distance, baseline_amplitude: 0.4, baseline_axis_deg: 45,
+             stop: distance, stop_standoff: 1.35, baseline_amplitude: 0.4, baseline_axis_deg: 45,
              assisted_baseline: true}
     inputs:
       pose: {from: pipeline/pose, queue: 4, policy: drop_oldest}
