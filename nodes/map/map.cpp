@@ -172,8 +172,9 @@ void Map::integrate(Context& ctx, const msg::PointCloud& cloud, const msg::Pose*
     ctx.log().warn("cloud at {:.3f} s: {}: not inserted", stamp_s, why);
     return;
   }
-  // The usable centres, each with its points: every point under every centre (the
-  // triangulator's two views), or each under the one its origin_index names (the depth filter).
+  // The usable centres, each with its points: each point under the one centre its origin_index
+  // names (the depth filter), or, without origin_index (the triangulator's two views), all of
+  // them stored once under the first and cast from every centre.
   std::vector<LocalOcTree::RayBundle> bundles;
   std::vector<int> bundle_of(cloud.origins.size(), -1);  // origin -> bundle, -1: unusable
   msg::Vec3 mean{0, 0, 0};
@@ -214,7 +215,7 @@ void Map::integrate(Context& ctx, const msg::PointCloud& cloud, const msg::Pose*
     } else if (sigmas && max_range_sigma_ > 0 && cloud.range_sigmas[i] > max_range_sigma_) {
       ++uncertain;
     } else if (!per_point) {
-      for (auto& b : bundles) b.points.push_back(p.x, p.y, p.z);
+      bundles[0].points.push_back(p.x, p.y, p.z);  // cast from every centre, stored once
       ++inserted;
     } else if (const int b = bundle_of[cloud.origin_index[i]]; b < 0) {
       ++orphans;  // its one centre was unusable: no ray to cast
@@ -276,7 +277,14 @@ void Map::integrate(Context& ctx, const msg::PointCloud& cloud, const msg::Pose*
   tree_->crop(lo, hi);  // crop before insert (thesis 5.1)
   voi_center_ = centre;
   cropped_ = true;
-  tree_->insert_bundles(bundles, max_range_, method_);
+  if (per_point) {
+    tree_->insert_bundles(bundles, max_range_, method_);
+  } else {
+    std::vector<octomap::point3d> origins;
+    origins.reserve(bundles.size());
+    for (const auto& b : bundles) origins.push_back(b.origin);
+    tree_->insert_cloud(bundles[0].points, origins, max_range_, method_);
+  }
   ++clouds_;
   // The pipeline's share of the drone's wait (the controller's capture_to_command is the rest):
   // from the capture of the cloud's image to its insertion, for a cloud newer than the map.
