@@ -63,7 +63,9 @@ nodes:
       cloud: depth/cloud
       pose: {from: vision/pose, queue: 4, policy: drop_oldest}
       reset: controller/map_reset
-    params: {resolution: 0.1, max_range: 5.0, voi_size: [5, 5, 5]}
+    # l_min as in graphs/pipeline/dense_vision.yaml (a cell seen free turns occupied after two
+    # depth-filter points)
+    params: {resolution: 0.1, max_range: 5.0, voi_size: [5, 5, 5], l_min: -0.8}
     latency: 0.050
   query:
     host: ground
