@@ -52,7 +52,7 @@ CheckResult MapCheck::judge_corridor(CheckResult r, const msg::MapQueryResult& r
     r.cause = "obstacle";
     r.reason = fmt::format(
         "obstacle in the corridor towards {}: nearest occupied cell {:.2f} m ahead (p {:.2f}, "
-        "{} hits; 0: not known), {} of {} cells occupied, the {}th nearest {:.2f} m ahead",
+        "{} hits; 0: not known), {} of {} cells occupied, {} of them within {:.2f} m",
         dir, rep.nearest_distance, rep.nearest_probability, rep.nearest_observations, rep.occupied,
         rep.cells, s_.min_cells, rep.block_distance);
     return r;
