@@ -1,6 +1,8 @@
 #include "assisted_flight.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 
 #include <fmt/format.h>
 
@@ -28,6 +30,17 @@ void AssistedFlight::bad_command() {
 void AssistedFlight::reset() {
   hold_.reset();
   latest_.reset();
+  seen_.reset();
+}
+
+void AssistedFlight::age_memory(Nanos now, double alpha, double beta, double radius) {
+  if (!seen_) return;
+  const double ahead = std::max(seen_->ahead(), 0.1);
+  // the angle between the two directions, on the unit sphere
+  const double cos_angle = std::cos(beta) * std::cos(seen_->beta) * std::cos(alpha - seen_->alpha) +
+                           std::sin(beta) * std::sin(seen_->beta);
+  const double angle = std::acos(std::clamp(cos_angle, -1.0, 1.0));
+  if (now - seen_->at > s_.obstacle_memory || angle > std::atan2(radius, ahead)) seen_.reset();
 }
 
 // The operator's command as the drone gets it: with the baseline motion, without its own stamp.
@@ -47,13 +60,17 @@ ControlOutput AssistedFlight::tick(Context& ctx, MapCheck& map) {
     out.state = *hold_;
     return out;
   }
+  const Nanos now = ctx.now();
+  // what the last tick commanded was flown until now; this tick sets it again when it forwards
+  if (seen_) seen_->travelled += last_speed_ * to_seconds(now - last_tick_);
+  last_tick_ = now;
+  last_speed_ = 0;
   if (bad_) {
     out.cmd = hover_command();
     out.state = {"hover_bad_input", Level::kWarning, "bad_input",
                  "invalid operator command: hovering until a valid one", 0};
     return out;
   }
-  const Nanos now = ctx.now();
   const bool fresh =
       latest_ && (s_.operator_timeout <= 0 || now - latest_->at <= s_.operator_timeout);
   if (fresh && latest_->cmd.hover) {
@@ -83,8 +100,13 @@ ControlOutput AssistedFlight::tick(Context& ctx, MapCheck& map) {
 
   const bool by_distance = s_.stop == StopRule::kDistance;
   const double d_stop = s_.stop_distance(speed);
+  const double alpha = alpha_of(*c), beta = beta_of(*c);
+  if (by_distance) {
+    const QuerySettings& q = map.settings();
+    age_memory(now, alpha, beta, q.mode == msg::MapQuery::Mode::kCorridor ? q.radius : q.width / 2);
+  }
   // one cannot stop for what one does not look at: the check reaches the stopping distance
-  const CheckResult r = map.check(ctx, alpha_of(*c), beta_of(*c), by_distance ? d_stop : 0.0);
+  const CheckResult r = map.check(ctx, alpha, beta, by_distance ? d_stop : 0.0);
   if (r.verdict == Verdict::kFailsafe) {
     out.cmd = hover_command();
     out.state = {"hover_failsafe", Level::kWarning, r.cause, r.reason, r.hit_rate};
@@ -97,29 +119,53 @@ ControlOutput AssistedFlight::tick(Context& ctx, MapCheck& map) {
     out.state = {"hover_unknown", Level::kWarning, r.cause, r.reason, r.hit_rate};
     return out;
   }
-  if (!r.safe() && by_distance && r.distance > d_stop) {
-    // seen, but farther than the drone needs to stop: fly on, checked again next tick
-    ctx.count("approaching");
-    out.cmd = forward(*c);
-    out.state = {"approach", Level::kWarning, r.cause,
-                 fmt::format("{}: stopping at {:.2f} m (at {:.2f} m/s)", r.reason, d_stop, speed),
-                 r.hit_rate};
-    return out;
-  }
-  if (!r.safe()) {
+  if (by_distance) {
+    const bool found = !r.safe();
+    // what a check finds replaces the memory, nearer or farther: a depth seen from nearer is
+    // the better one, and a phantom cell seen once must not outweigh it. The memory stands in
+    // only for checks that find nothing.
+    if (found && s_.obstacle_memory > 0) seen_ = Seen{r.distance, 0.0, alpha, beta, now};
+    const bool remembered = seen_ && !found;
+    if (found || remembered) {
+      const double ahead = remembered ? seen_->ahead() : r.distance;
+      const std::string why =
+          remembered ? fmt::format(
+                           "obstacle seen {:.2f} m ahead {:.1f} s ago, {:.2f} m ahead by "
+                           "the commanded motion since (this check found none: {})",
+                           seen_->distance, to_seconds(now - seen_->at), ahead, r.reason)
+                     : r.reason;
+      const std::string cause = remembered ? "obstacle_remembered" : r.cause;
+      if (ahead > d_stop) {
+        // seen, but farther than the drone needs to stop: fly on, checked again next tick
+        ctx.count("approaching");
+        out.cmd = forward(*c);
+        last_speed_ = speed;
+        out.state = {"approach", Level::kWarning, cause,
+                     fmt::format("{}: stopping at {:.2f} m (at {:.2f} m/s)", why, d_stop, speed),
+                     r.hit_rate};
+        return out;
+      }
+      ctx.count("alerts");
+      if (remembered) ctx.count("remembered_stops");
+      hold_ = StateReport{"hold_obstacle", Level::kAlert, cause,
+                          fmt::format("{}: within the stopping distance {:.2f} m at {:.2f} m/s: "
+                                      "hovering until reset",
+                                      why, d_stop, speed),
+                          r.hit_rate};
+      out.cmd = hover_command();
+      out.state = *hold_;
+      return out;
+    }
+  } else if (!r.safe()) {
     ctx.count("alerts");
-    hold_ = StateReport{
-        "hold_obstacle", Level::kAlert, r.cause,
-        by_distance ? fmt::format("{}: within the stopping distance {:.2f} m at {:.2f} m/s: "
-                                  "hovering until reset",
-                                  r.reason, d_stop, speed)
-                    : r.reason + ": hovering until reset",
-        r.hit_rate};
+    hold_ = StateReport{"hold_obstacle", Level::kAlert, r.cause,
+                        r.reason + ": hovering until reset", r.hit_rate};
     out.cmd = hover_command();
     out.state = *hold_;
     return out;
   }
   out.cmd = forward(*c);
+  last_speed_ = speed;
   out.state = {"pass", Level::kInfo, "", r.reason, r.hit_rate};
   return out;
 }

@@ -7,6 +7,8 @@
 //   unsafe (obstacle) -> hover, alert, and keep hovering (the hold) until reset(); with the
 //                        `distance` stop rule only once the obstacle is within the stopping
 //                        distance (speed, latency, braking), and flies on until then;
+//                        with `obstacle_memory` an obstacle a check found is kept for a while,
+//                        brought nearer by the commanded motion, when later checks lose it;
 //   unsafe (only unexplored, unknown_is_unsafe) -> hover for this tick, warning, not latched;
 //   no usable answer (fail-safe) -> hover for this tick and say why; not latched.
 // No fresh operator command (none yet, older than operator_timeout, or slower than
@@ -33,6 +35,12 @@ struct AssistedSettings {
   double standoff = 1.2;      ///< m, where the drone is to come to rest, camera to obstacle
   double stop_latency = 0.2;  ///< s, from a check to the command's effect, plus one period
   double velocity_tau = 0.4;  ///< s, the drone's velocity lag: braking from v covers v * tau
+  /// `stop: distance`: how long an obstacle a check found is kept when later checks in the
+  /// same direction no longer find it (its distance brought nearer by the commanded motion);
+  /// 0: every check stands alone. Why: a thin obstacle's cell is crossed by the rays to what
+  /// lies behind it far more often than it is hit, so the map can lose it while the drone
+  /// flies on towards it.
+  Nanos obstacle_memory = 0;
 
   /// How far ahead (m) an obstacle at `speed` (m/s) must be stopped for: the standoff, what the
   /// drone flies until the hover command acts, and what it flies braking (a first-order
@@ -65,6 +73,19 @@ class AssistedFlight {
 
  private:
   msg::VelocityCommand forward(const msg::VelocityCommand& c);
+  /// The remembered obstacle, flown towards since it was seen: forgotten once older than
+  /// obstacle_memory or when the command's direction left it (more than the angle the check's
+  /// radius subtends at its distance).
+  void age_memory(Nanos now, double alpha, double beta, double radius);
+
+  /// An obstacle a check found, for obstacle_memory.
+  struct Seen {
+    double distance = 0;   ///< m ahead when it was seen
+    double travelled = 0;  ///< m flown towards it since (the commanded speed over the ticks)
+    double alpha = 0, beta = 0;
+    Nanos at = 0;  ///< when it was seen
+    double ahead() const { return distance - travelled; }
+  };
 
   AssistedSettings s_;
   BaselineMotion baseline_;
@@ -74,6 +95,9 @@ class AssistedFlight {
   };
   std::optional<Received> latest_;
   std::optional<StateReport> hold_;  ///< the alert that started the hold
+  std::optional<Seen> seen_;
+  Nanos last_tick_ = 0;
+  double last_speed_ = 0;  ///< m/s the last tick commanded (0 when it hovered)
   bool bad_ = false;
 };
 

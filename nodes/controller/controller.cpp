@@ -189,13 +189,18 @@ void Controller::declare(Contract& c) {
                   "assisted, stop: distance: the drone's velocity lag (s); braking from v covers "
                   "v * tau")
       .range(0.0, 10.0);
+  c.param<double>("obstacle_memory_s", 0.0,
+                  "assisted, stop: distance: how long an obstacle a check found is kept, brought "
+                  "nearer by the commanded motion, when later checks in its direction lose it "
+                  "(s); 0: every check stands alone")
+      .range(0.0, 60.0);
   // The counters it raises with ctx.count (the README explains them): declared, so that a
   // test may read one that was not raised (yet) as 0, and a misspelt one fails.
   for (const char* name :
        {"alerts", "approaching", "dropped_nan", "dropped_nan_pose", "dropped_out_of_order",
         "failsafe_bad_reply", "failsafe_map_age", "failsafe_map_empty", "failsafe_map_lost",
         "failsafe_pose_late", "failsafe_timeout", "failsafe_unavailable", "forwarded_actions",
-        "ignored_operator_cmd", "queries", "resets"})
+        "ignored_operator_cmd", "queries", "remembered_stops", "resets"})
     c.counter(name);
 }
 
@@ -248,6 +253,7 @@ Controller::Controller(const Params& p)
     s.standoff = p.get<double>("stop_standoff");
     s.stop_latency = p.get<double>("stop_latency_s");
     s.velocity_tau = p.get<double>("velocity_tau_s");
+    s.obstacle_memory = from_seconds(p.get<double>("obstacle_memory_s"));
     const bool with_baseline = p.get<bool>("assisted_baseline");
     assisted_.emplace(s, BaselineMotion(with_baseline ? amplitude : 0.0, vb, period_, axis));
   }

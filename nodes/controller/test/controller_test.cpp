@@ -12,6 +12,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "controller.hpp"
@@ -1034,6 +1035,104 @@ TEST(Assisted, ALoneNearCellDoesNotSetTheStoppingDistance) {
   auto cmds = r.outputs<VelocityCommand>("cmd");
   EXPECT_EQ(cmd_at(cmds, 1).vx, 0.5) << "the third nearest cell 2.2 m ahead, beyond 1.5 m";
   EXPECT_TRUE(cmd_at(cmds, 2).hover) << "1.4 m: within the stopping distance";
+}
+
+// obstacle_memory_s: an obstacle a check found is kept and brought nearer by the commanded
+// motion (0.05 m a tick at 0.5 m/s) while later checks find nothing, as a 2 cm cable was lost
+// in an assisted flight (found 1.76 m ahead, then for 1.4 s nothing nearer than 2 m, found
+// again 1.14 m ahead); an obstacle a check finds replaces the memory, farther too.
+TEST(Assisted, ARememberedObstacleStopsTheDroneWhenTheMapLosesIt) {
+  auto at = [](double d) {
+    Reply x = blocked();
+    x.distance = d;
+    return x;
+  };
+  auto fly = [&](NodeRunner& r, ScriptedMap& map, std::deque<Reply> script) {
+    map.script = std::move(script);
+    map.attach(r);
+    for (int k = 1; k <= 8; ++k) {
+      r.push("operator_cmd", velocity(tick(k - 1) + 2, 0.5, 0, 0));
+      r.advance_to(tick(k));
+    }
+    return r.outputs<VelocityCommand>("cmd");
+  };
+  const dfg::Value::Map with_memory = {
+      {"assisted_baseline", false}, {"stop", "distance"}, {"obstacle_memory_s", 1.0}};
+  const std::deque<Reply> lost = {at(1.78), free_(), free_(), free_(),
+                                  free_(),  free_(), free_(), free_()};
+  auto r = assisted(with_memory);
+  ScriptedMap map;
+  auto cmds = fly(r, map, lost);
+  ASSERT_EQ(cmds.size(), 8u);
+  // ahead: 1.78, 1.73, 1.68, 1.63, 1.58, 1.53 > 1.5: approach; 1.48: hold
+  for (int k = 1; k <= 6; ++k) EXPECT_EQ(cmd_at(cmds, k).vx, 0.5) << "tick " << k;
+  EXPECT_TRUE(cmd_at(cmds, 7).hover);
+  EXPECT_TRUE(cmd_at(cmds, 8).hover) << "the hold stays";
+  EXPECT_EQ(r.counter("approaching"), 6);
+  EXPECT_EQ(r.counter("remembered_stops"), 1);
+  const auto& hold = *r.last<ControllerState>("state");
+  EXPECT_EQ(hold.state, "hold_obstacle");
+  EXPECT_NE(hold.reason.find("obstacle seen 1.78 m ahead 0.6 s ago, 1.48 m ahead"),
+            std::string::npos)
+      << hold.reason;
+  // a farther obstacle found replaces it: 1.95, then 1.90 ... 1.65 by the motion, all > 1.5
+  auto f = assisted(with_memory);
+  ScriptedMap fm;
+  std::deque<Reply> farther = lost;
+  farther[1] = at(1.95);
+  auto fcmds = fly(f, fm, farther);
+  for (int k = 1; k <= 8; ++k) EXPECT_EQ(cmd_at(fcmds, k).vx, 0.5) << "tick " << k;
+  EXPECT_EQ(f.counter("alerts"), 0);
+  // without it each check stands alone: the free map lets the drone fly on
+  auto t = assisted({{"assisted_baseline", false}, {"stop", "distance"}});
+  ScriptedMap tm;
+  auto tcmds = fly(t, tm, lost);
+  for (int k = 1; k <= 8; ++k) EXPECT_EQ(cmd_at(tcmds, k).vx, 0.5) << "tick " << k;
+  EXPECT_EQ(t.counter("alerts"), 0);
+  EXPECT_EQ(t.counter("remembered_stops"), 0);
+}
+
+// The memory ends after obstacle_memory_s, and when the command turns away from the obstacle
+// (by more than the corridor's radius subtends at its distance); a turn back finds it gone.
+TEST(Assisted, ObstacleMemoryEndsWithItsTimeAndWithTheDirection) {
+  auto at = [](double d) {
+    Reply x = blocked();
+    x.distance = d;
+    return x;
+  };
+  auto r =
+      assisted({{"assisted_baseline", false}, {"stop", "distance"}, {"obstacle_memory_s", 0.3}});
+  ScriptedMap map;
+  map.script = {at(1.9), free_(), free_(), free_(), free_()};
+  map.attach(r);
+  for (int k = 1; k <= 5; ++k) {
+    r.push("operator_cmd", velocity(tick(k - 1) + 2, 0.5, 0, 0));
+    r.advance_to(tick(k));
+  }
+  auto states = state_names(r);
+  // 1.9, then remembered 1.85, 1.80, 1.75 (0.3 s old), then forgotten
+  EXPECT_EQ(r.counter("approaching"), 4);
+  ASSERT_FALSE(states.empty());
+  EXPECT_EQ(states.back(), "pass");
+  EXPECT_EQ(r.counter("alerts"), 0);
+
+  auto turn =
+      assisted({{"assisted_baseline", false}, {"stop", "distance"}, {"obstacle_memory_s", 5.0}});
+  ScriptedMap tm;
+  tm.script = {at(1.7), free_(), free_()};
+  tm.attach(turn);
+  turn.push("operator_cmd", velocity(1, 0.5, 0, 0));
+  turn.advance_to(tick(1));
+  turn.push("operator_cmd", velocity(tick(1) + 1, 0, 0.5, 0));  // to the left
+  turn.advance_to(tick(2));
+  turn.push("operator_cmd", velocity(tick(2) + 1, 0.5, 0, 0));  // ahead again
+  turn.advance_to(tick(3));
+  auto cmds = turn.outputs<VelocityCommand>("cmd");
+  ASSERT_EQ(cmds.size(), 3u);
+  EXPECT_EQ(cmd_at(cmds, 2).vy, 0.5);
+  EXPECT_EQ(cmd_at(cmds, 3).vx, 0.5) << "forgotten when the command turned away";
+  EXPECT_EQ(turn.counter("approaching"), 1);
+  EXPECT_EQ(turn.counter("alerts"), 0);
 }
 
 TEST(Assisted, UnexploredDirectionHoversWithoutLatching) {
