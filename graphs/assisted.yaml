@@ -2,8 +2,9 @@
 # experiment 5, "Baseline axis, repeated texture and repeated views"): the main graph's pipeline
 # (depth filter with the camera's drift correction) with a stricter match ambiguity and the
 # update spacing, and a controller that checks the body's corridor, stops at the distance its
-# speed needs and makes its baseline motion along a diagonal (45 deg between up and down and side
-# to side). The scripted operator flies at the obstacle; the drone stops and hovers until reset.
+# speed needs, remembers an obstacle the map loses and makes its baseline motion along a
+# diagonal (45 deg between up and down and side to side). The scripted operator flies at the
+# obstacle; the drone stops and hovers until reset.
 #
 #   dfg run graphs/assisted.yaml --set source.scene=scenes/assisted_lamp_post.yaml
 #   python3 tools/eval/assisted.py --graph graphs/assisted.yaml --tag _assisted --jobs 2
@@ -37,9 +38,13 @@ nodes:
     # stop_standoff 1.35 (default 1.2, from the camera): the band the drone is to stop in is
     # 1.2-2.0 m from its body's surface; set on the thesis' four obstacles (40 of 40 in the band
     # against 37), checked on the lamp post, the fence and the cable (29 of 30 against 29).
+    # obstacle_memory_s 1.0: an obstacle found is kept while later checks lose it (a thin one's
+    # cell is crossed by rays to what lies behind it); 1 s covers (d_crit - d_stop) / v = 0.7 s.
+    # Seeds 1-20 on the seven obstacles: the nearest stop 1.30 m instead of 1.13 m, 138 of 140
+    # in the band either way (docs/evaluation.md, "Obstacle memory").
     params: {mode: assisted, d_crit: 2.0, check: corridor, corridor_min_cells: 3,
-             stop: distance, stop_standoff: 1.35, baseline_amplitude: 0.4, baseline_axis_deg: 45,
-             assisted_baseline: true}
+             stop: distance, stop_standoff: 1.35, obstacle_memory_s: 1.0, baseline_amplitude: 0.4,
+             baseline_axis_deg: 45, assisted_baseline: true}
     inputs:
       pose: {from: pipeline/pose, queue: 4, policy: drop_oldest}
       operator_cmd: source/operator_cmd
