@@ -2,7 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <system_error>
+#include <thread>
 #include <utility>
+#include <vector>
 
 #include <spdlog/logger.h>
 #include <Eigen/Dense>
@@ -114,6 +118,10 @@ void DepthFilter::declare(Contract& c) {
                   "|cos| between the seed's gradient and the epipolar line below: no update")
       .range(0.0, 1.0);
   c.param<int>("max_search_steps", 200, "candidates per epipolar search at most").range(3, 100000);
+  c.param<int>("threads", 0,
+               "threads that update a reference's seeds (0: one per core, at most 8); the "
+               "cloud and the counters are the same for any number")
+      .range(0, 64);
   for (const char* name : {"frames",
                            "dropped_bad_image",
                            "dropped_bad_pose",
@@ -171,6 +179,9 @@ DepthFilter::DepthFilter(const Params& p) {
   p_.search.max_steps = p.get<int>("max_search_steps");
   if (!(p_.min_range < p_.max_range))
     throw ValueError("depth_filter: min_range must be below max_range");
+  const int t = p.get<int>("threads");
+  threads_ = t > 0 ? t : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  threads_ = std::min(threads_, kMaxThreads);
 }
 
 void DepthFilter::process(Context& ctx) {
@@ -292,53 +303,112 @@ bool DepthFilter::on_frame(Context& ctx, const msg::KeyImage& frame, msg::PointC
   return true;
 }
 
+namespace {
+
+// What one seed's update came to; the serial pass after the parallel one acts on it in seed
+// order, so the cloud and the seeds left are the same for any number of threads.
+enum class Outcome : std::uint8_t { kKeep, kDiverged, kOutlier, kPublished };
+
+// Counts of one block of seeds, summed after the parallel pass.
+struct Tally {
+  std::int64_t by_status[7] = {0, 0, 0, 0, 0, 0, 0};
+  std::int64_t candidates = 0;
+};
+
+}  // namespace
+
 void DepthFilter::update_reference(Context& ctx, Reference& ref, const Pinhole& cam,
                                    const GrayView& img, const CameraPose& cur,
                                    msg::PointCloud& out) {
   const RelativePose T = relative(cur, ref.pose);
   const double rho_min = 1.0 / p_.max_range, rho_max = 1.0 / p_.min_range;
-  std::int64_t by_status[7] = {0, 0, 0, 0, 0, 0, 0};
-  std::int64_t diverged = 0, outliers = 0, published = 0, candidates = 0;
-  std::size_t keep = 0;
-  for (std::size_t i = 0; i < ref.seeds.size(); ++i) {
-    Seed& s = ref.seeds[i];
-    SearchRequest req;
-    req.f_ref = s.f;
-    req.px_ref = s.px;
-    req.grad_dir = s.grad_dir;
-    req.rho_mu = std::clamp(s.state.mu, rho_min, rho_max);
-    const double span = p_.search_sigmas * s.state.sigma();
-    req.rho_lo = std::max(rho_min, s.state.mu - span);
-    req.rho_hi = std::min(rho_max, s.state.mu + span);
-    req.patch = &s.patch;
-    bool drop = false;
-    if (!(req.rho_lo < req.rho_hi)) {
-      drop = true;  // the interval left [1/max_range, 1/min_range]
-      ++diverged;
-    } else {
-      const SearchResult r = search_epipolar(cam, img, T, req, p_.search);
-      ++by_status[static_cast<int>(r.status)];
-      candidates += r.candidates;
-      if (r.status == SearchResult::Status::kFound) {
-        if (!update(s.state, r.rho, r.tau2)) {
-          drop = true;
-          ++diverged;
+  const std::size_t n = ref.seeds.size();
+  outcome_.assign(n, 0);
+
+  // Each seed's search and update reads the frame and writes only its own seed: blocks of
+  // seeds run on the node's threads.
+  auto update_seeds = [&](std::size_t begin, std::size_t end, Tally& tally) {
+    for (std::size_t i = begin; i < end; ++i) {
+      Seed& s = ref.seeds[i];
+      SearchRequest req;
+      req.f_ref = s.f;
+      req.px_ref = s.px;
+      req.grad_dir = s.grad_dir;
+      req.rho_mu = std::clamp(s.state.mu, rho_min, rho_max);
+      const double span = p_.search_sigmas * s.state.sigma();
+      req.rho_lo = std::max(rho_min, s.state.mu - span);
+      req.rho_hi = std::min(rho_max, s.state.mu + span);
+      req.patch = &s.patch;
+      Outcome o = Outcome::kKeep;
+      if (!(req.rho_lo < req.rho_hi)) {
+        o = Outcome::kDiverged;  // the interval left [1/max_range, 1/min_range]
+      } else {
+        const SearchResult r = search_epipolar(cam, img, T, req, p_.search);
+        ++tally.by_status[static_cast<int>(r.status)];
+        tally.candidates += r.candidates;
+        if (r.status == SearchResult::Status::kFound) {
+          if (!update(s.state, r.rho, r.tau2)) o = Outcome::kDiverged;
+        } else if (r.status == SearchResult::Status::kNoMatch) {
+          record_miss(s.state);
         }
-      } else if (r.status == SearchResult::Status::kNoMatch) {
-        record_miss(s.state);
       }
+      if (o == Outcome::kKeep) {
+        const double pi = s.state.inlier_probability();
+        if (pi < p_.drop_inlier_probability)
+          o = Outcome::kOutlier;
+        else if (!(s.state.mu > 0.5 * rho_min && s.state.mu < 2.0 * rho_max))
+          o = Outcome::kDiverged;
+        else if (s.state.observations >= p_.min_observations &&
+                 s.state.relative_sigma() < p_.max_relative_sigma && pi > p_.min_inlier_probability)
+          o = Outcome::kPublished;  // converged: the point goes out, the seed's work is done
+      }
+      outcome_[i] = static_cast<std::uint8_t>(o);
     }
-    if (!drop) {
-      const double pi = s.state.inlier_probability();
-      if (pi < p_.drop_inlier_probability) {
-        drop = true;
-        ++outliers;
-      } else if (!(s.state.mu > 0.5 * rho_min && s.state.mu < 2.0 * rho_max)) {
-        drop = true;
+  };
+  Tally total;
+  const int workers = n >= kMinSeedsPerThread * 2 ? threads_ : 1;
+  if (workers <= 1) {
+    update_seeds(0, n, total);
+  } else {
+    std::vector<Tally> tallies(static_cast<std::size_t>(workers));
+    std::vector<std::thread> helpers;
+    helpers.reserve(static_cast<std::size_t>(workers - 1));
+    const std::size_t block =
+        (n + static_cast<std::size_t>(workers) - 1) / static_cast<std::size_t>(workers);
+    int started = 1;
+    try {
+      for (int k = 1; k < workers; ++k, ++started) {
+        const std::size_t b = block * static_cast<std::size_t>(k), e = std::min(n, b + block);
+        helpers.emplace_back(update_seeds, b, e, std::ref(tallies[static_cast<std::size_t>(k)]));
+      }
+    } catch (const std::system_error&) {
+      // fewer threads than asked: this one takes the blocks that got none
+    }
+    update_seeds(0, std::min(n, block), tallies[0]);
+    for (int k = started; k < workers; ++k) {
+      const std::size_t b = block * static_cast<std::size_t>(k);
+      if (b < n) update_seeds(b, std::min(n, b + block), tallies[static_cast<std::size_t>(k)]);
+    }
+    for (auto& h : helpers) h.join();
+    for (const Tally& t : tallies) {
+      for (int k = 0; k < 7; ++k) total.by_status[k] += t.by_status[k];
+      total.candidates += t.candidates;
+    }
+  }
+
+  // In seed order: the converged points into the cloud, the others kept or dropped.
+  std::int64_t diverged = 0, outliers = 0, published = 0;
+  std::size_t keep = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    Seed& s = ref.seeds[i];
+    switch (static_cast<Outcome>(outcome_[i])) {
+      case Outcome::kDiverged:
         ++diverged;
-      } else if (s.state.observations >= p_.min_observations &&
-                 s.state.relative_sigma() < p_.max_relative_sigma &&
-                 pi > p_.min_inlier_probability) {
+        continue;
+      case Outcome::kOutlier:
+        ++outliers;
+        continue;
+      case Outcome::kPublished: {
         const Eigen::Vector3d X = ref.pose.R * (s.f / s.state.mu) + ref.pose.c;
         out.points.push_back(
             {static_cast<float>(X.x()), static_cast<float>(X.y()), static_cast<float>(X.z())});
@@ -351,20 +421,20 @@ void DepthFilter::update_reference(Context& ctx, Reference& ref, const Pinhole& 
         out.origin_index.push_back(static_cast<std::uint32_t>(out.origins.size() - 1));
         // range d = 1 / rho, so sigma_d = sigma_rho / rho^2 to first order
         out.range_sigmas.push_back(static_cast<float>(s.state.sigma() / (s.state.mu * s.state.mu)));
-        drop = true;  // converged: the point is out, the seed's work is done
         ++published;
+        continue;
       }
+      case Outcome::kKeep:
+        break;
     }
-    if (!drop) {
-      if (keep != i) ref.seeds[keep] = std::move(s);
-      ++keep;
-    }
+    if (keep != i) ref.seeds[keep] = std::move(s);
+    ++keep;
   }
   ref.seeds.resize(keep);
   for (int k = 0; k < 7; ++k)
-    if (by_status[k] > 0)
-      ctx.count(status_counter(static_cast<SearchResult::Status>(k)), by_status[k]);
-  if (candidates) ctx.count("search_candidates", candidates);
+    if (total.by_status[k] > 0)
+      ctx.count(status_counter(static_cast<SearchResult::Status>(k)), total.by_status[k]);
+  if (total.candidates) ctx.count("search_candidates", total.candidates);
   if (diverged) ctx.count("seeds_diverged", diverged);
   if (outliers) ctx.count("seeds_outlier", outliers);
   if (published) ctx.count("points_published", published);

@@ -88,6 +88,15 @@ class DepthFilter final : public Node {
   std::optional<CameraPose> last_pose_;
   std::optional<Nanos> last_stamp_;
   cv::Mat gray_;  ///< the current frame as floats, reused
+  /// Threads for a reference's seeds (param `threads`). Why threads of the node's own: the
+  /// seeds' searches are most of the main job's time, independent of each other, and the
+  /// deterministic executor runs one node at a time.
+  int threads_ = 1;
+  static constexpr int kMaxThreads = 8;
+  /// A reference with fewer seeds per thread than this is updated on one (a thread's start
+  /// costs about as much as a few dozen searches).
+  static constexpr std::size_t kMinSeedsPerThread = 128;
+  std::vector<std::uint8_t> outcome_;  ///< per seed, the update's outcome (scratch, reused)
 };
 
 }  // namespace dfg::depth_filter

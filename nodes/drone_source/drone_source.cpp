@@ -87,6 +87,10 @@ void DroneSource::declare(Contract& c) {
   c.param<double>("k3", 0.0, "sim: radial distortion k3").range(-10, 10);
   c.param<double>("noise_std", 2.0, "sim: image sensor noise (grey levels, std)").range(0, 100);
   c.param<bool>("publish_depth", false, "sim: also publish the depth image");
+  c.param<int>("render_threads", 0,
+               "sim: threads that render a frame (0: one per core, at most 8; the frame is the "
+               "same for any number)")
+      .range(0, 64);
   c.param<double>("imu_rate_hz", 170.0, "sim: IMU message rate").range(1, 10000);
   c.param<double>("sonar_rate_hz", 25.0, "sim: altimeter readings per second (0: none)")
       .range(0, 1000);

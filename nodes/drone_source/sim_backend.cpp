@@ -315,6 +315,7 @@ std::unique_ptr<SimBackend> SimBackend::from_params(const Params& p, const std::
   rs.encoding = p.get<std::string>("encoding") == "gray" ? msg::Image::Encoding::kGray8
                                                          : msg::Image::Encoding::kBgr8;
   rs.noise_std = p.get<double>("noise_std");
+  rs.threads = p.get<int>("render_threads");
 
   DynamicsParams dp;
   dp.velocity_tau = p.get<double>("velocity_tau");

@@ -1,5 +1,6 @@
 // The simulator's benchmarks (libs/sim, no node): the renderer at 640x360 on one core for the
-// default scene (target: at least 30 fps), per encoding and per scene, and scene loading.
+// default scene (target: at least 30 fps), per encoding and per scene, on 1 and 2 threads, and
+// scene loading.
 #include <benchmark/benchmark.h>
 
 #include "dfg_msg/image.hpp"
@@ -29,10 +30,11 @@ std::shared_ptr<const Scene> scene_named(const std::string& name) {
 // Renders from the start pose, moving 1 cm and turning slightly per frame (no caching between
 // frames).
 void render_loop(benchmark::State& state, const std::string& scene_name,
-                 dfg::msg::Image::Encoding enc) {
+                 dfg::msg::Image::Encoding enc, int threads = 1) {
   auto scene = scene_named(scene_name);
   RenderSettings rs;
   rs.encoding = enc;
+  rs.threads = threads;
   Renderer r(scene, default_camera(), rs);
   dfg::msg::Image img;
   std::uint64_t k = 0;
@@ -53,6 +55,10 @@ void render_loop(benchmark::State& state, const std::string& scene_name,
 static void BM_RenderDefaultScene_Bgr(benchmark::State& s) {
   render_loop(s, "default", dfg::msg::Image::Encoding::kBgr8);
 }
+// The pixel pass on state.range(0) threads (1: the rows above); wall time is what counts here.
+static void BM_RenderDefaultScene_Bgr_Threads(benchmark::State& s) {
+  render_loop(s, "default", dfg::msg::Image::Encoding::kBgr8, static_cast<int>(s.range(0)));
+}
 static void BM_RenderDefaultScene_Gray(benchmark::State& s) {
   render_loop(s, "default", dfg::msg::Image::Encoding::kGray8);
 }
@@ -66,6 +72,11 @@ static void BM_RenderWiryFrame_Bgr(benchmark::State& s) {
   render_loop(s, "assisted_wiry_frame", dfg::msg::Image::Encoding::kBgr8);
 }
 BENCHMARK(BM_RenderDefaultScene_Bgr)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RenderDefaultScene_Bgr_Threads)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(BM_RenderDefaultScene_Gray)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RenderEmergingObstacle_Bgr)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RenderPerson_Bgr)->Unit(benchmark::kMillisecond);

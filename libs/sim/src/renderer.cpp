@@ -1,9 +1,12 @@
 #include "dfg_sim/renderer.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <system_error>
+#include <thread>
 
 namespace dfg::sim {
 
@@ -12,6 +15,15 @@ namespace {
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr float kEps = 1e-4f;
 constexpr int kTile = 16;
+constexpr int kMaxThreads = 8;
+
+// One step of the noise's xorshift32 (Marsaglia's 13, 17, 5), linear over GF(2).
+inline std::uint32_t xorshift(std::uint32_t x) {
+  x ^= x << 13;
+  x ^= x >> 17;
+  x ^= x << 5;
+  return x;
+}
 
 inline float fast_atan2(float y, float x) {
   float ax = std::abs(x), ay = std::abs(y);
@@ -210,7 +222,58 @@ Renderer::Renderer(std::shared_ptr<const Scene> scene, const msg::CameraModel& c
       tiles_.push_back(t);
     }
   pixel_angle_ = static_cast<float>(1.0 / std::max(camera.fx, camera.fy));
+
+  threads_ = settings_.threads > 0
+                 ? settings_.threads
+                 : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  threads_ = std::clamp(threads_, 1, std::min(kMaxThreads, static_cast<int>(tiles_.size())));
+  if (threads_ > 1 && settings_.noise_std > 0) {
+    // Where each tile's noise starts: the serial pass draws once per valid pixel and channel,
+    // tile after tile. pow[k] = A^(2^k) for the step matrix A; jump(t+1) = A^n(t) jump(t).
+    const int draws_per_pixel = settings_.encoding == msg::Image::Encoding::kGray8 ? 1 : 3;
+    std::vector<BitMatrix> pow(1);
+    for (int j = 0; j < 32; ++j) pow[0].col[j] = xorshift(1u << j);
+    auto advance = [&](std::uint32_t x, std::size_t steps) {
+      for (std::size_t k = 0; steps != 0; ++k, steps >>= 1) {
+        while (pow.size() <= k) {
+          BitMatrix sq;
+          for (int j = 0; j < 32; ++j) sq.col[j] = pow.back().apply(pow.back().col[j]);
+          pow.push_back(sq);
+        }
+        if (steps & 1u) x = pow[k].apply(x);
+      }
+      return x;
+    };
+    BitMatrix jump;
+    for (int j = 0; j < 32; ++j) jump.col[j] = 1u << j;
+    noise_jump_.reserve(tiles_.size());
+    for (const Tile& t : tiles_) {
+      noise_jump_.push_back(jump);
+      std::size_t draws = 0;
+      for (int y = t.y0; y < t.y1; ++y)
+        for (int x = t.x0; x < t.x1; ++x) draws += valid_[static_cast<std::size_t>(y) * w_ + x];
+      draws *= static_cast<std::size_t>(draws_per_pixel);
+      for (auto& c : jump.col) c = advance(c, draws);
+    }
+  }
 }
+
+std::uint32_t Renderer::BitMatrix::apply(std::uint32_t x) const {
+  std::uint32_t y = 0;
+  for (int j = 0; x != 0; ++j, x >>= 1)
+    if (x & 1u) y ^= col[j];
+  return y;
+}
+
+// What the pixel pass of one frame reads, shared by the threads (read only).
+struct Renderer::PixelPass {
+  Vec3f sky_row;
+  Rgb zen, hor;
+  float ambient, diffuse, noise_k;
+  bool noisy, gray;
+  std::uint8_t* out;
+  float* dep;
+};
 
 void Renderer::render(const Rigid& T_SC, double t, std::uint64_t noise_seed, msg::Image& image,
                       msg::Image* depth) {
@@ -317,146 +380,183 @@ void Renderer::render(const Rigid& T_SC, double t, std::uint64_t noise_seed, msg
   textures_.trim(frame_);
 
   // --- per pixel
-  const Vec3f sky_row{static_cast<float>(T_SC.R(2, 0)), static_cast<float>(T_SC.R(2, 1)),
-                      static_cast<float>(T_SC.R(2, 2))};
-  const Rgb zen = sc.sky_zenith, hor = sc.sky_horizon;
-  const float ambient = static_cast<float>(sc.ambient), diffuse = 1.0f - ambient;
+  PixelPass pass;
+  pass.sky_row = {static_cast<float>(T_SC.R(2, 0)), static_cast<float>(T_SC.R(2, 1)),
+                  static_cast<float>(T_SC.R(2, 2))};
+  pass.zen = sc.sky_zenith;
+  pass.hor = sc.sky_horizon;
+  pass.ambient = static_cast<float>(sc.ambient);
+  pass.diffuse = 1.0f - pass.ambient;
   // noise: the sum of the 4 bytes of a 32-bit xorshift draw (Irwin-Hall, std 147.8 per unit)
-  const float noise_k = static_cast<float>(settings_.noise_std / 147.8005);
-  const bool noisy = settings_.noise_std > 0;
-  std::uint32_t rs = static_cast<std::uint32_t>(noise_seed ^ (noise_seed >> 32)) | 1u;
+  pass.noise_k = static_cast<float>(settings_.noise_std / 147.8005);
+  pass.noisy = settings_.noise_std > 0;
+  pass.gray = gray;
+  pass.out = image.data.data();
+  pass.dep = dep;
+  const std::uint32_t rs0 = static_cast<std::uint32_t>(noise_seed ^ (noise_seed >> 32)) | 1u;
+
+  if (threads_ == 1) {
+    std::uint32_t rs = rs0;  // one sequence through the tiles in order
+    for (std::size_t ti = 0; ti < tiles_.size(); ++ti)
+      if (tiles_[ti].any) render_tile(pass, ti, rs);
+    return;
+  }
+  // Tiles handed out one at a time (their costs differ: sky against shapes); each starts its
+  // noise where the serial pass would have it.
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (;;) {
+      const std::size_t ti = next.fetch_add(1, std::memory_order_relaxed);
+      if (ti >= tiles_.size()) return;
+      if (!tiles_[ti].any) continue;
+      std::uint32_t rs = pass.noisy ? noise_jump_[ti].apply(rs0) : rs0;
+      render_tile(pass, ti, rs);
+    }
+  };
+  std::vector<std::thread> helpers;
+  helpers.reserve(static_cast<std::size_t>(threads_ - 1));
+  try {
+    for (int k = 1; k < threads_; ++k) helpers.emplace_back(work);
+  } catch (const std::system_error&) {
+    // no thread to be had: the caller's thread takes the tiles the helpers did not
+  }
+  work();
+  for (auto& helper : helpers) helper.join();
+}
+
+void Renderer::render_tile(const PixelPass& pass, std::size_t ti, std::uint32_t& rs) const {
+  const Tile& tl = tiles_[ti];
+  const std::uint16_t* cb = cand_.data() + cand_begin_[ti];
+  const int nc = cand_begin_[ti + 1] - cand_begin_[ti];
+  const Vec3f sky_row = pass.sky_row;
+  const Rgb zen = pass.zen, hor = pass.hor;
+  const float ambient = pass.ambient, diffuse = pass.diffuse, noise_k = pass.noise_k;
+  const bool noisy = pass.noisy, gray = pass.gray;
+  std::uint8_t* out = pass.out;
+  float* dep = pass.dep;
   auto noise = [&]() {
-    rs ^= rs << 13;
-    rs ^= rs >> 17;
-    rs ^= rs << 5;
+    rs = xorshift(rs);
     int s = static_cast<int>(rs & 0xff) + static_cast<int>((rs >> 8) & 0xff) +
             static_cast<int>((rs >> 16) & 0xff) + static_cast<int>(rs >> 24) - 510;
     return static_cast<float>(s) * noise_k;
   };
   auto q8 = [](float v) {
     v = v < 0 ? 0 : v > 255 ? 255 : v;
-    return static_cast<std::uint8_t>(v + 0.5f);
+    // v is clamped to [0, 255] first, so adding a half rounds to nearest
+    return static_cast<std::uint8_t>(v + 0.5f);  // NOLINT(bugprone-incorrect-roundings)
   };
-  std::uint8_t* out = image.data.data();
-
-  for (std::size_t ti = 0; ti < tiles_.size(); ++ti) {
-    const Tile& tl = tiles_[ti];
-    if (!tl.any) continue;
-    const std::uint16_t* cb = cand_.data() + cand_begin_[ti];
-    const int nc = cand_begin_[ti + 1] - cand_begin_[ti];
-    for (int y = tl.y0; y < tl.y1; ++y) {
-      for (int x = tl.x0; x < tl.x1; ++x) {
-        const std::size_t i = static_cast<std::size_t>(y) * w_ + x;
-        if (!valid_[i]) continue;
-        const Vec3f d{rx_[i], ry_[i], rz_[i]};
-        float best = kInf;
-        int bk = -1, bpart = 0;
-        Vec3f bd;
-        for (int c = 0; c < nc; ++c) {
-          const FrameShape& f = fs_[cb[c]];
-          if (f.near >= best) break;
-          const Vec3f dl = f.M * d;
-          int part = 0;
-          float th;
-          switch (f.kind) {
-            case ShapeKind::kPlane:
-              th = hit_plane(f.o, dl);
-              break;
-            case ShapeKind::kRect:
-              th = hit_rect(f.o, dl, f.a, f.b);
-              break;
-            case ShapeKind::kBox:
-              th = hit_box(f.o, dl, f.a, f.b, f.c);
-              break;
-            case ShapeKind::kCone:
-              th = hit_cone(f.o, dl, f.a, f.b, f.c, f.k, part);
-              break;
-            default:
-              th = hit_capsule(f.o, dl, f.a, f.c, part);
-              break;
-          }
-          if (th < best) {
-            best = th;
-            bk = cb[c];
-            bpart = part;
-            bd = dl;
-          }
+  for (int y = tl.y0; y < tl.y1; ++y) {
+    for (int x = tl.x0; x < tl.x1; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * w_ + x;
+      if (!valid_[i]) continue;
+      const Vec3f d{rx_[i], ry_[i], rz_[i]};
+      float best = kInf;
+      int bk = -1, bpart = 0;
+      Vec3f bd;
+      for (int c = 0; c < nc; ++c) {
+        const FrameShape& f = fs_[cb[c]];
+        if (f.near >= best) break;
+        const Vec3f dl = f.M * d;
+        int part = 0;
+        float th;
+        switch (f.kind) {
+          case ShapeKind::kPlane:
+            th = hit_plane(f.o, dl);
+            break;
+          case ShapeKind::kRect:
+            th = hit_rect(f.o, dl, f.a, f.b);
+            break;
+          case ShapeKind::kBox:
+            th = hit_box(f.o, dl, f.a, f.b, f.c);
+            break;
+          case ShapeKind::kCone:
+            th = hit_cone(f.o, dl, f.a, f.b, f.c, f.k, part);
+            break;
+          default:
+            th = hit_capsule(f.o, dl, f.a, f.c, part);
+            break;
         }
-        Rgb col;
-        if (bk < 0) {
-          float up = dot(sky_row, d);
-          float s = up > 0 ? std::sqrt(up) : 0.0f;
-          float dim = up < 0 ? 0.85f : 1.0f;
-          col = {(hor.r + (zen.r - hor.r) * s) * dim, (hor.g + (zen.g - hor.g) * s) * dim,
-                 (hor.b + (zen.b - hor.b) * s) * dim};
-        } else {
-          const FrameShape& f = fs_[static_cast<std::size_t>(bk)];
-          const Vec3f p = f.o + bd * best;
-          Vec3f n{0, 0, 1};
-          float u = 0, v = 0;
-          switch (f.kind) {
-            case ShapeKind::kPlane:
-              u = p.x, v = p.y;
-              break;
-            case ShapeKind::kRect:
+        if (th < best) {
+          best = th;
+          bk = cb[c];
+          bpart = part;
+          bd = dl;
+        }
+      }
+      Rgb col;
+      if (bk < 0) {
+        float up = dot(sky_row, d);
+        float s = up > 0 ? std::sqrt(up) : 0.0f;
+        float dim = up < 0 ? 0.85f : 1.0f;
+        col = {(hor.r + (zen.r - hor.r) * s) * dim, (hor.g + (zen.g - hor.g) * s) * dim,
+               (hor.b + (zen.b - hor.b) * s) * dim};
+      } else {
+        const FrameShape& f = fs_[static_cast<std::size_t>(bk)];
+        const Vec3f p = f.o + bd * best;
+        Vec3f n{0, 0, 1};
+        float u = 0, v = 0;
+        switch (f.kind) {
+          case ShapeKind::kPlane:
+            u = p.x, v = p.y;
+            break;
+          case ShapeKind::kRect:
+            u = p.x + f.a, v = p.y + f.b;
+            break;
+          case ShapeKind::kBox: {
+            float qx = std::abs(p.x) / f.a, qy = std::abs(p.y) / f.b, qz = std::abs(p.z) / f.c;
+            // u runs to the right as seen from outside each side face, v upward
+            if (qx >= qy && qx >= qz) {
+              n = {p.x > 0 ? 1.0f : -1.0f, 0, 0};
+              u = p.x > 0 ? p.y + f.b : f.b - p.y, v = p.z + f.c;
+            } else if (qy >= qz) {
+              n = {0, p.y > 0 ? 1.0f : -1.0f, 0};
+              u = p.y > 0 ? f.a - p.x : p.x + f.a, v = p.z + f.c;
+            } else {
+              n = {0, 0, p.z > 0 ? 1.0f : -1.0f};
               u = p.x + f.a, v = p.y + f.b;
-              break;
-            case ShapeKind::kBox: {
-              float qx = std::abs(p.x) / f.a, qy = std::abs(p.y) / f.b, qz = std::abs(p.z) / f.c;
-              // u runs to the right as seen from outside each side face, v upward
-              if (qx >= qy && qx >= qz) {
-                n = {p.x > 0 ? 1.0f : -1.0f, 0, 0};
-                u = p.x > 0 ? p.y + f.b : f.b - p.y, v = p.z + f.c;
-              } else if (qy >= qz) {
-                n = {0, p.y > 0 ? 1.0f : -1.0f, 0};
-                u = p.y > 0 ? f.a - p.x : p.x + f.a, v = p.z + f.c;
-              } else {
-                n = {0, 0, p.z > 0 ? 1.0f : -1.0f};
-                u = p.x + f.a, v = p.y + f.b;
-              }
-              break;
             }
-            case ShapeKind::kCone:
-              if (bpart == 0) {
-                n = fast_normalized(Vec3f{p.x, p.y, -f.k * (f.a + f.k * p.z)});
-                u = fast_atan2(p.y, p.x) * f.tex_r, v = p.z;
-              } else {
-                n = {0, 0, bpart == 1 ? -1.0f : 1.0f};
-                u = p.x, v = p.y;
-              }
-              break;
-            default:  // capsule
-              if (bpart == 0)
-                n = fast_normalized(Vec3f{p.x, p.y, 0});
-              else
-                n = fast_normalized(Vec3f{p.x, p.y, bpart == 1 ? p.z : p.z - f.c});
-              u = fast_atan2(p.y, p.x) * f.tex_r, v = p.z + f.a;
-              break;
+            break;
           }
-          float nd = dot(n, bd);
-          if (nd > 0) n = -n, nd = -nd;
-          float lambert = std::max(0.0f, dot(n, f.light));
-          float shade = ambient + diffuse * lambert;
-          float footprint = best * pixel_angle_ / std::max(0.15f, -nd);
-          Rgb tc = f.tex ? f.tex->sample(u, v, footprint) : Rgb{200, 200, 200};
-          col = {tc.r * shade, tc.g * shade, tc.b * shade};
-          if (dep) dep[i] = best * d.z;
+          case ShapeKind::kCone:
+            if (bpart == 0) {
+              n = fast_normalized(Vec3f{p.x, p.y, -f.k * (f.a + f.k * p.z)});
+              u = fast_atan2(p.y, p.x) * f.tex_r, v = p.z;
+            } else {
+              n = {0, 0, bpart == 1 ? -1.0f : 1.0f};
+              u = p.x, v = p.y;
+            }
+            break;
+          default:  // capsule
+            if (bpart == 0)
+              n = fast_normalized(Vec3f{p.x, p.y, 0});
+            else
+              n = fast_normalized(Vec3f{p.x, p.y, bpart == 1 ? p.z : p.z - f.c});
+            u = fast_atan2(p.y, p.x) * f.tex_r, v = p.z + f.a;
+            break;
         }
-        if (gray) {
-          float yv = 0.299f * col.r + 0.587f * col.g + 0.114f * col.b;
-          if (noisy) yv += noise();
-          out[i] = q8(yv);
+        float nd = dot(n, bd);
+        if (nd > 0) n = -n, nd = -nd;
+        float lambert = std::max(0.0f, dot(n, f.light));
+        float shade = ambient + diffuse * lambert;
+        float footprint = best * pixel_angle_ / std::max(0.15f, -nd);
+        Rgb tc = f.tex ? f.tex->sample(u, v, footprint) : Rgb{200, 200, 200};
+        col = {tc.r * shade, tc.g * shade, tc.b * shade};
+        if (dep) dep[i] = best * d.z;
+      }
+      if (gray) {
+        float yv = 0.299f * col.r + 0.587f * col.g + 0.114f * col.b;
+        if (noisy) yv += noise();
+        out[i] = q8(yv);
+      } else {
+        std::uint8_t* o3 = out + i * 3;
+        if (noisy) {
+          o3[0] = q8(col.b + noise());
+          o3[1] = q8(col.g + noise());
+          o3[2] = q8(col.r + noise());
         } else {
-          std::uint8_t* o3 = out + i * 3;
-          if (noisy) {
-            o3[0] = q8(col.b + noise());
-            o3[1] = q8(col.g + noise());
-            o3[2] = q8(col.r + noise());
-          } else {
-            o3[0] = q8(col.b);
-            o3[1] = q8(col.g);
-            o3[2] = q8(col.r);
-          }
+          o3[0] = q8(col.b);
+          o3[1] = q8(col.g);
+          o3[2] = q8(col.r);
         }
       }
     }

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <memory>
+#include <string>
 
 #include "dfg_sim/frames.hpp"
 #include "dfg_sim/renderer.hpp"
@@ -118,6 +119,55 @@ TEST(Renderer, TexturesOnDemandGiveTheSameFramesAndKeepOnlyThoseInView) {
   EXPECT_EQ(frames, 5);
   EXPECT_GT(b.textures().built(), 12) << "posts seen again were built again";
   EXPECT_EQ(a.textures().built(), 0) << "the eager scene's own textures";
+}
+
+// The pixel pass on several threads gives the same bytes as on one: image (noise included),
+// depth, gray and BGR, with a camera whose strong distortion leaves pixels without a ray (no
+// noise drawn for them), and for several frames and seeds in a row.
+TEST(Renderer, AnyNumberOfThreadsRendersTheSameFrame) {
+  std::string text = "drone: {position: [0, 0, 1.2]}\nobjects:\n";
+  for (int k = 0; k < 6; ++k)
+    text += "  - {name: post_" + std::to_string(k) + ", type: cylinder, position: [" +
+            std::to_string(3 + 2 * k) + ", " + (k % 2 ? "-1" : "1") +
+            ", 0], radius: 0.3, height: 2.5, texture: {kind: rich}}\n";
+  auto scene = std::make_shared<Scene>(load_scene_text(text, "posts", ""));
+  dfg::msg::CameraModel cam = pinhole(200, 120, 90.0);
+  cam.k1 = -0.45;  // folds over near the corners: those rays are invalid
+  cam.p1 = 0.001;
+  for (auto enc : {dfg::msg::Image::Encoding::kBgr8, dfg::msg::Image::Encoding::kGray8}) {
+    RenderSettings one{enc, 2.0};
+    one.threads = 1;
+    Renderer serial(scene, cam, one);
+    ASSERT_EQ(serial.threads(), 1);
+    for (int n : {2, 3, 8, 0}) {
+      RenderSettings many = one;
+      many.threads = n;
+      Renderer parallel(scene, cam, many);
+      if (n > 0) {
+        EXPECT_EQ(parallel.threads(), n);
+      }
+      EXPECT_GE(parallel.threads(), 1);
+      for (int f = 0; f < 3; ++f) {
+        const Rigid T_SC{R_QC(), Vec3{0.4 * f, 0.1 * f, 1.2}};
+        dfg::msg::Image a, b, da, db;
+        serial.render(T_SC, 0.0, 1000 + f, a, &da);
+        parallel.render(T_SC, 0.0, 1000 + f, b, &db);
+        ASSERT_EQ(a.data, b.data) << n << " threads, frame " << f;
+        ASSERT_EQ(da.data, db.data) << n << " threads, frame " << f;
+        EXPECT_GT(std::count_if(a.data.begin(), a.data.end(), [](auto v) { return v != 0; }), 0)
+            << "something was drawn";
+      }
+    }
+  }
+  // without noise as well (no jump tables then)
+  RenderSettings quiet{dfg::msg::Image::Encoding::kBgr8, 0.0};
+  RenderSettings quiet2 = quiet;
+  quiet2.threads = 2;
+  Renderer q1(scene, cam, quiet), q2(scene, cam, quiet2);
+  dfg::msg::Image a, b;
+  q1.render(Rigid{R_QC(), Vec3{0, 0, 1.2}}, 0.0, 5, a, nullptr);
+  q2.render(Rigid{R_QC(), Vec3{0, 0, 1.2}}, 0.0, 5, b, nullptr);
+  EXPECT_EQ(a.data, b.data);
 }
 
 TEST(TextureCache, BuildsOnceKeepsWhatIsInViewAndDropsTheLeastRecentlyUsed) {

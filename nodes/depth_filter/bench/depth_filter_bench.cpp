@@ -36,7 +36,8 @@ void BM_FrameUpdate(benchmark::State& state) {
   for (auto _ : state) {
     // A fresh filter every 40 frames (outside the timing), warmed up over 8 frames.
     state.PauseTiming();
-    auto r = testing::NodeRunner::of<depth_filter::DepthFilter>();
+    auto r = testing::NodeRunner::of<depth_filter::DepthFilter>(
+        {{"threads", static_cast<int>(state.range(1))}});
     for (int k = 0; k < 8; ++k) {
       r.push("frame", frames[static_cast<std::size_t>(k)]);
       r.step();
@@ -64,8 +65,15 @@ void BM_FrameUpdate(benchmark::State& state) {
       static_cast<double>(frames.size() - 8) * static_cast<double>(state.iterations()),
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
-// 2 m and 1 m before the pylons (the flight's costly frames are the near ones: long segments)
-BENCHMARK(BM_FrameUpdate)->Arg(0)->Arg(100)->Unit(benchmark::kMillisecond)->UseRealTime();
+// 2 m and 1 m before the pylons (the flight's costly frames are the near ones: long segments),
+// on one thread and on two (the node's `threads`; the same points either way)
+BENCHMARK(BM_FrameUpdate)
+    ->Args({0, 1})
+    ->Args({100, 1})
+    ->Args({0, 2})
+    ->Args({100, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 BENCHMARK_MAIN();

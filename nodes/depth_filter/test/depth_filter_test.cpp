@@ -178,6 +178,40 @@ TEST(DepthFilter, PylonsAtTruePosesAreAccurate) {
   EXPECT_LE(static_cast<double>(a.in_front), 0.03 * static_cast<double>(a.points));
 }
 
+// The seeds' updates on several threads give the same clouds, byte for byte, and the same
+// counters as on one (the outcomes are applied in seed order after the parallel pass).
+TEST(DepthFilter, AnyNumberOfThreadsGivesTheSameClouds) {
+  SimCamera sim_cam(pylons_scene());
+  std::vector<Rendered> frames;
+  for (int k = 0; k < 30; ++k)
+    frames.push_back(sim_cam.render(wobble(k), frame_time(k), static_cast<std::uint64_t>(k + 1)));
+  auto run = [&](int threads) {
+    auto r = NodeRunner::of<DepthFilter>({{"threads", threads}});
+    for (const auto& f : frames) {
+      r.push("frame", f.frame);
+      r.step();
+    }
+    return r;
+  };
+  auto one = run(1);
+  const auto clouds = one.outputs<PointCloud>("cloud");
+  ASSERT_GT(total_points(one), 100u);
+  for (int threads : {2, 3, 8}) {
+    auto many = run(threads);
+    const auto other = many.outputs<PointCloud>("cloud");
+    ASSERT_EQ(other.size(), clouds.size()) << threads << " threads";
+    for (std::size_t i = 0; i < clouds.size(); ++i) {
+      EXPECT_EQ(other[i]->points, clouds[i]->points) << threads << " threads, cloud " << i;
+      EXPECT_EQ(other[i]->origins, clouds[i]->origins) << threads << " threads, cloud " << i;
+      EXPECT_EQ(other[i]->origin_index, clouds[i]->origin_index) << threads << " threads";
+      EXPECT_EQ(other[i]->range_sigmas, clouds[i]->range_sigmas) << threads << " threads";
+    }
+    for (const char* c : {"search_found", "search_candidates", "seeds_diverged", "seeds_outlier",
+                          "points_published", "search_no_match", "search_ambiguous"})
+      EXPECT_EQ(many.counter(c), one.counter(c)) << c << ", " << threads << " threads";
+  }
+}
+
 // The assisted-flight scenes of thesis 6.6 (experiment 5): one obstacle 5 m ahead of the start
 // on a meadow before a hedge. The camera starts 2.5 m closer (the obstacle at about 2.5 m) and
 // sways as in the main graph.

@@ -7,6 +7,12 @@
 // shapes whose bounding spheres meet each tile's cone, then per pixel the nearest hit, its
 // texture (mip level by footprint, bilinear), Lambert shading with ambient light, a sky gradient
 // where nothing is hit, and Gaussian-like sensor noise (seeded). No allocation per pixel.
+//
+// The pixel pass may run on several threads (RenderSettings::threads), tile by tile, and gives
+// the same bytes as one thread: the noise is one xorshift sequence over the pixels in tile
+// order, and each tile's place in it is reached by a jump matrix (xorshift is linear over
+// GF(2), so n steps are one 32x32 bit matrix), computed once per tile at construction.
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -23,6 +29,9 @@ struct RenderSettings {
   double noise_std = 2.0;  ///< sensor noise, in 8-bit grey levels
   /// On-demand textures (SceneTextures::kOnDemand) kept built beyond those in view (0: all)
   std::size_t kept_textures = 16;
+  /// Threads for the pixel pass: 1 renders on the caller's thread, 0 one per core (at most 8).
+  /// The image is the same for any number.
+  int threads = 1;
 };
 
 class Renderer {
@@ -39,6 +48,8 @@ class Renderer {
   const CameraModel& camera() const { return cam_; }
   /// The textures built on demand (a scene loaded with SceneTextures::kOnDemand).
   const TextureCache& textures() const { return textures_; }
+  /// Threads the pixel pass uses (RenderSettings::threads resolved).
+  int threads() const { return threads_; }
 
  private:
   struct Tile {
@@ -46,6 +57,11 @@ class Renderer {
     Vec3f axis;
     float cos_t, sin_t;
     bool any;
+  };
+  /// A 32x32 matrix over GF(2) by its columns: x -> XOR of col[j] over the bits j set in x.
+  struct BitMatrix {
+    std::uint32_t col[32];
+    std::uint32_t apply(std::uint32_t x) const;
   };
   struct FrameShape {
     ShapeKind kind;
@@ -72,11 +88,16 @@ class Renderer {
   std::vector<float> rx_, ry_, rz_;
   std::vector<std::uint8_t> valid_;
   std::vector<Tile> tiles_;
+  std::vector<BitMatrix> noise_jump_;  ///< per tile: the noise draws of the tiles before it
+  int threads_ = 1;
   float pixel_angle_;
   // per-frame scratch, reused
   std::vector<FrameShape> fs_;
   std::vector<std::uint16_t> cand_;
   std::vector<int> cand_begin_;
+
+  struct PixelPass;
+  void render_tile(const PixelPass& pass, std::size_t ti, std::uint32_t& rs) const;
 };
 
 }  // namespace dfg::sim
