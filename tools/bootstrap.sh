@@ -6,6 +6,7 @@
 #   tools/bootstrap.sh sanitize  build under AddressSanitizer + UBSan and run the unit tests
 #   tools/bootstrap.sh fuzz      build the libFuzzer targets (clang) and run each for a bounded time
 #   tools/bootstrap.sh tsan      build under ThreadSanitizer and run the executor, DDS and view tests
+#                                and the renderer's and the depth filter's thread tests
 #   tools/bootstrap.sh build     install packages and build only
 #
 # Environment: BUILD_DIR (default build), JOBS (default: number of cores), DFG_DATA (real data,
@@ -122,11 +123,13 @@ case "$mode" in
     ;;
   tsan)
     install_packages
-    # The framework (executor), the DDS transport, the demo nodes and their tests only.
+    # The framework (executor), the DDS transport, the demo nodes and their tests, and the two
+    # pieces of drone code that run threads of their own (the renderer, the depth filter).
     cmake -S . -B "${BUILD_DIR}-tsan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDFG_TSAN=ON \
-      -DDFG_BUILD_BENCHMARKS=OFF -DDFG_NODES=demo "${SANITIZER_FLAGS[@]}"
+      -DDFG_BUILD_BENCHMARKS=OFF "-DDFG_NODES=demo;depth_filter" "${SANITIZER_FLAGS[@]}"
     cmake --build "${BUILD_DIR}-tsan" -j "$JOBS" --target test_framework test_dds_codec \
-      test_dds_transport test_lib_view dfg_cli dfg_ddstest dfg_demo dfg_bad_abi dfg_not_a_plugin
+      test_dds_transport test_lib_view dfg_cli dfg_ddstest dfg_demo dfg_bad_abi dfg_not_a_plugin \
+      test_lib_sim test_depth_filter
     # One test at a time: the multi-process DDS tests have timing expectations that the 5-15x
     # slowdown of ThreadSanitizer plus a second test process can break (seen on a loaded VM).
     # Left out here (it runs in `test` and `sanitize`): the server-killed test, whose bounds on
@@ -140,6 +143,11 @@ case "$mode" in
        GTEST_FILTER="-Transport.AClientTimesOutCleanlyWhenTheServerProcessIsGone" \
        TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$supp" \
        ctest --output-on-failure -L "framework|dds|view" -LE "slow|netns" -E "test_dds_security" --timeout 900)
+    echo "== the renderer's and the depth filter's threads under ThreadSanitizer"
+    (cd "${BUILD_DIR}-tsan" && \
+       export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$supp" && \
+       libs/sim/test_lib_sim --gtest_filter='Renderer.AnyNumberOfThreads*' && \
+       nodes/depth_filter/test_depth_filter --gtest_filter='DepthFilter.AnyNumberOfThreads*')
     ;;
   *)
     echo "usage: $0 demo|test|sanitize|fuzz|tsan|build" >&2
