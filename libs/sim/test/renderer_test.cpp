@@ -43,6 +43,17 @@ float depth_at(const dfg::msg::Image& d, int u, int v) {
   return z;
 }
 
+// A scene file's text: `n` textured posts (r 0.3 m, 2.5 m high) along x from `first_x`, every
+// `spacing` m, alternately 1 m to the left and to the right; the drone at 1.2 m.
+std::string posts_text(int n, int first_x, int spacing) {
+  std::string text = "drone: {position: [0, 0, 1.2]}\nobjects:\n";
+  for (int k = 0; k < n; ++k)
+    text += "  - {name: post_" + std::to_string(k) + ", type: cylinder, position: [" +
+            std::to_string(first_x + spacing * k) + ", " + (k % 2 ? "-1" : "1") +
+            ", 0], radius: 0.3, height: 2.5, texture: {kind: rich}}\n";
+  return text;
+}
+
 }  // namespace
 
 TEST(Renderer, DepthIsTheTrueDistanceAlongTheOpticalAxis) {
@@ -86,11 +97,7 @@ TEST(Renderer, NothingHitIsZeroDepthAndTheSeedOnlyChangesTheNoise) {
 // texture beyond a frame's, textures dropped behind the camera are built again when seen again
 // (a flight back), and the frames are still the same.
 TEST(Renderer, TexturesOnDemandGiveTheSameFramesAndKeepOnlyThoseInView) {
-  std::string text = "drone: {position: [0, 0, 1.2]}\nobjects:\n";
-  for (int k = 0; k < 12; ++k)
-    text += "  - {name: post_" + std::to_string(k) + ", type: cylinder, position: [" +
-            std::to_string(4 + 3 * k) + ", " + (k % 2 ? "-1" : "1") +
-            ", 0], radius: 0.3, height: 2.5, texture: {kind: rich}}\n";
+  const std::string text = posts_text(12, 4, 3);
   auto eager = std::make_shared<Scene>(load_scene_text(text, "posts", ""));
   auto lazy = std::make_shared<Scene>(load_scene_text(text, "posts", "", SceneTextures::kOnDemand));
   ASSERT_EQ(lazy->textures.size(), 12u);
@@ -125,11 +132,7 @@ TEST(Renderer, TexturesOnDemandGiveTheSameFramesAndKeepOnlyThoseInView) {
 // depth, gray and BGR, with a camera whose strong distortion leaves pixels without a ray (no
 // noise drawn for them), and for several frames and seeds in a row.
 TEST(Renderer, AnyNumberOfThreadsRendersTheSameFrame) {
-  std::string text = "drone: {position: [0, 0, 1.2]}\nobjects:\n";
-  for (int k = 0; k < 6; ++k)
-    text += "  - {name: post_" + std::to_string(k) + ", type: cylinder, position: [" +
-            std::to_string(3 + 2 * k) + ", " + (k % 2 ? "-1" : "1") +
-            ", 0], radius: 0.3, height: 2.5, texture: {kind: rich}}\n";
+  const std::string text = posts_text(6, 3, 2);
   auto scene = std::make_shared<Scene>(load_scene_text(text, "posts", ""));
   dfg::msg::CameraModel cam = pinhole(200, 120, 90.0);
   cam.k1 = -0.45;  // folds over near the corners: those rays are invalid
