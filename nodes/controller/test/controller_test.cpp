@@ -69,6 +69,12 @@ Reply blocked(double hr = 0.5) {
   r.hit_rate = hr;
   return r;
 }
+// Blocked, the obstacle `d` m ahead (the rectangle's median hit distance).
+Reply at(double d) {
+  Reply r = blocked();
+  r.distance = d;
+  return r;
+}
 Reply no_reply() {
   Reply r;
   r.answer = false;
@@ -951,11 +957,6 @@ TEST(Assisted, CaptureToCommandIsObservedOncePerNewCapture) {
 TEST(Assisted, DistanceRuleApproachesUntilTheStoppingDistanceThenHolds) {
   auto r = assisted({{"assisted_baseline", false}, {"stop", "distance"}});
   ScriptedMap map;
-  auto at = [](double d) {
-    Reply x = blocked();
-    x.distance = d;
-    return x;
-  };
   map.script = {at(2.4), at(1.9), at(1.55), at(1.45), at(3.0)};
   map.attach(r);
   for (int k = 1; k <= 5; ++k) {
@@ -1042,11 +1043,6 @@ TEST(Assisted, ALoneNearCellDoesNotSetTheStoppingDistance) {
 // in an assisted flight (found 1.76 m ahead, then for 1.4 s nothing nearer than 2 m, found
 // again 1.14 m ahead); an obstacle a check finds replaces the memory, farther too.
 TEST(Assisted, ARememberedObstacleStopsTheDroneWhenTheMapLosesIt) {
-  auto at = [](double d) {
-    Reply x = blocked();
-    x.distance = d;
-    return x;
-  };
   auto fly = [&](NodeRunner& r, ScriptedMap& map, std::deque<Reply> script) {
     map.script = std::move(script);
     map.attach(r);
@@ -1095,11 +1091,6 @@ TEST(Assisted, ARememberedObstacleStopsTheDroneWhenTheMapLosesIt) {
 // The memory ends after obstacle_memory_s, and when the command turns away from the obstacle
 // (by more than the corridor's radius subtends at its distance); a turn back finds it gone.
 TEST(Assisted, ObstacleMemoryEndsWithItsTimeAndWithTheDirection) {
-  auto at = [](double d) {
-    Reply x = blocked();
-    x.distance = d;
-    return x;
-  };
   auto r =
       assisted({{"assisted_baseline", false}, {"stop", "distance"}, {"obstacle_memory_s", 0.3}});
   ScriptedMap map;
