@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <deque>
+#include <initializer_list>
 #include <limits>
 #include <optional>
 #include <set>
@@ -132,6 +133,17 @@ VelocityCommand velocity(Nanos stamp, double vx, double vy, double vz) {
   c.vy = vy;
   c.vz = vz;
   return c;
+}
+
+// One forward operator command per control tick (tick k gets speeds[k - 1], m/s, along x),
+// each advanced to its tick.
+void forward_ticks(NodeRunner& r, std::initializer_list<double> speeds) {
+  int k = 1;
+  for (double v : speeds) {
+    r.push("operator_cmd", velocity(tick(k - 1) + 1, v, 0, 0));
+    r.advance_to(tick(k));
+    ++k;
+  }
 }
 
 Pose pose_at(Nanos stamp, double x, double y, double z) {
@@ -998,10 +1010,7 @@ TEST(Assisted, DistanceRuleLooksAsFarAsItNeedsToStop) {
   far_cell.nearest = 2.2;
   map.script = {far_cell, far_cell};
   map.attach(r);
-  r.push("operator_cmd", velocity(1, 0.5, 0, 0));
-  r.advance_to(tick(1));
-  r.push("operator_cmd", velocity(tick(1) + 1, 2.0, 0, 0));
-  r.advance_to(tick(2));
+  forward_ticks(r, {0.5, 2.0});
   ASSERT_EQ(map.queries.size(), 2u);
   EXPECT_DOUBLE_EQ(map.queries[0].d_crit, 2.0) << "1.5 m stopping distance: d_crit";
   EXPECT_DOUBLE_EQ(map.queries[1].d_crit, 1.2 + 2.0 * 0.6) << "2 m/s: 2.4 m";
@@ -1027,10 +1036,7 @@ TEST(Assisted, ALoneNearCellDoesNotSetTheStoppingDistance) {
   closer.block = 1.4;
   map.script = {post, closer};
   map.attach(r);
-  r.push("operator_cmd", velocity(1, 0.5, 0, 0));
-  r.advance_to(tick(1));
-  r.push("operator_cmd", velocity(tick(1) + 1, 0.5, 0, 0));
-  r.advance_to(tick(2));
+  forward_ticks(r, {0.5, 0.5});
   ASSERT_EQ(map.queries.size(), 2u);
   EXPECT_EQ(map.queries[0].min_cells, 3);
   auto cmds = r.outputs<VelocityCommand>("cmd");
