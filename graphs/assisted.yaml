@@ -13,7 +13,10 @@
 # measure vertical edges (a post, a bar) and horizontal ones (a cable) straight ahead, which up
 # and down, or side to side, leave along the epipolar lines; sideways motion lowers look-first
 # flights' clearance; the margin and spacing drop aliased points on repeated texture, but slow look-first
-# flights (nodes/controller/README.md "Baseline axis", nodes/depth_filter/README.md).
+# flights (nodes/controller/README.md "Baseline axis", nodes/depth_filter/README.md); a
+# reference every other frame seeds what comes into view at once (an obstacle that appears is
+# found in about 1 s instead of 2), but its seeds expire before far points converge, which
+# leaves look-first flights' corridors unknown (docs/evaluation.md, "References every other frame").
 graph: assisted
 description: assisted flight towards one obstacle, main pipeline, corridor check, stopping distance, diagonal baseline
 clock: deterministic
@@ -26,7 +29,7 @@ nodes:
       cmd: controller/cmd
   pipeline:
     include: pipeline/dense_vision.yaml
-    params: {ambiguity_margin: 0.1, min_update_spacing: 0.02}
+    params: {ambiguity_margin: 0.1, min_update_spacing: 0.02, reference_max_frames: 2}
     inputs:
       imu: {from: source/imu, queue: 64}
       image: {from: source/image, queue: 4, policy: drop_oldest}

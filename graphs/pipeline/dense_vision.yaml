@@ -15,6 +15,13 @@ params:
   # graphs/assisted.yaml sets 0.1 and 0.02 m, fewer phantom points (docs/evaluation.md, 5 and 7).
   ambiguity_margin: 0.03
   min_update_spacing: 0.0
+  # The depth filter's newest reference at most this many frames old (nodes/depth_filter/README.md,
+  # "References"): 10 here, for the long-lived seeds whose far points tell the look-first
+  # controller a corridor is free (2: 2-4 of 6 flights passed in 60 s instead of 6 of 6);
+  # graphs/assisted.yaml sets 2, so that what comes into view is seeded within 0.2 s (the
+  # emerging obstacle of experiment 3 found in 1.05 s instead of 1.95 s; docs/evaluation.md,
+  # "References every other frame").
+  reference_max_frames: 10
 inputs:
   imu: pose/imu
   height: pose/height
@@ -43,7 +50,8 @@ nodes:
     inputs:
       frame: {from: vision/frame, queue: 2, policy: drop_oldest}
     params: {min_observations: 5, min_inlier_probability: 0.6,
-             ambiguity_margin: "${ambiguity_margin}", min_update_spacing: "${min_update_spacing}"}
+             ambiguity_margin: "${ambiguity_margin}", min_update_spacing: "${min_update_spacing}",
+             reference_max_frames: "${reference_max_frames}"}
     latency: 0.05
   map:
     type: map
