@@ -16,7 +16,9 @@
 # flights (nodes/controller/README.md "Baseline axis", nodes/depth_filter/README.md); a
 # reference every other frame seeds what comes into view at once (an obstacle that appears is
 # found in about 1 s instead of 2), but its seeds expire before far points converge, which
-# leaves look-first flights' corridors unknown (docs/evaluation.md, "References every other frame").
+# leaves look-first flights' corridors unknown (docs/evaluation.md, "References every other frame");
+# so the main pipeline's fill references are off here (fill_frames 0: with a reference every
+# other frame there is nothing for them to add, and this is the configuration measured).
 graph: assisted
 description: assisted flight towards one obstacle, main pipeline, corridor check, stopping distance, diagonal baseline
 clock: deterministic
@@ -29,7 +31,7 @@ nodes:
       cmd: controller/cmd
   pipeline:
     include: pipeline/dense_vision.yaml
-    params: {ambiguity_margin: 0.1, min_update_spacing: 0.02, reference_max_frames: 2}
+    params: {ambiguity_margin: 0.1, min_update_spacing: 0.02, reference_max_frames: 2, fill_frames: 0}
     inputs:
       imu: {from: source/imu, queue: 64}
       image: {from: source/image, queue: 4, policy: drop_oldest}

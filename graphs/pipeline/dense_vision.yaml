@@ -22,6 +22,12 @@ params:
   # emerging obstacle of experiment 3 found in 1.05 s instead of 1.95 s; docs/evaluation.md,
   # "References every other frame").
   reference_max_frames: 10
+  # Every other frame a fill reference seeds what no seed of the regular references matched (an
+  # obstacle that came into view, what a turn reveals; nodes/depth_filter/README.md, "Fill
+  # references"): the emerging obstacle found in 1.25 s instead of 1.65 s, look-first flights
+  # past in 15-17 s instead of 19-20 s; it costs the depth filter about 1.6x its time per frame
+  # (docs/evaluation.md, "Fill references"). graphs/assisted.yaml keeps it off (0).
+  fill_frames: 2
 inputs:
   imu: pose/imu
   height: pose/height
@@ -51,7 +57,7 @@ nodes:
       frame: {from: vision/frame, queue: 2, policy: drop_oldest}
     params: {min_observations: 5, min_inlier_probability: 0.6,
              ambiguity_margin: "${ambiguity_margin}", min_update_spacing: "${min_update_spacing}",
-             reference_max_frames: "${reference_max_frames}"}
+             reference_max_frames: "${reference_max_frames}", fill_frames: "${fill_frames}"}
     latency: 0.05
   map:
     type: map

@@ -82,6 +82,15 @@ void DepthFilter::declare(Contract& c) {
       .range(1, 100000);
   c.param<int>("max_references", 4, "reference frames whose seeds are updated; older expire")
       .range(1, 64);
+  c.param<int>("fill_frames", 0,
+               "every this many frames without a reference, a fill reference seeds the cells "
+               "where no seed of the others matched (what came into view); 0: none")
+      .range(0, 100000);
+  c.param<int>(
+       "fill_max_seeds", 3000,
+       "seeds per fill reference at most; a fill with fewer than a tenth of this is not made")
+      .range(1, 1000000);
+  c.param<int>("max_fill_references", 4, "fill references kept; older expire").range(1, 64);
   c.param<int>("min_observations", 10, "measurements a seed needs before it is published")
       .range(1, 1000);
   c.param<double>("max_relative_sigma", 0.02,
@@ -133,6 +142,7 @@ void DepthFilter::declare(Contract& c) {
                            "skipped_same_view",
                            "pose_jumps",
                            "references_created",
+                           "fill_references_created",
                            "reference_no_texture",
                            "seeds_created",
                            "seeds_capped",
@@ -163,6 +173,9 @@ DepthFilter::DepthFilter(const Params& p) {
   p_.reference_spacing = p.get<double>("reference_spacing");
   p_.reference_max_frames = p.get<int>("reference_max_frames");
   p_.max_references = p.get<int>("max_references");
+  p_.fill_frames = p.get<int>("fill_frames");
+  p_.fill_max_seeds = p.get<int>("fill_max_seeds");
+  p_.max_fill_references = p.get<int>("max_fill_references");
   p_.min_observations = p.get<int>("min_observations");
   p_.max_relative_sigma = p.get<double>("max_relative_sigma");
   p_.min_inlier_probability = p.get<double>("min_inlier_probability");
@@ -272,17 +285,31 @@ bool DepthFilter::on_frame(Context& ctx, const msg::KeyImage& frame, msg::PointC
   cam.width = img.width, cam.height = img.height;
   GrayView view{gray_.ptr<float>(), gray_.cols, gray_.rows, static_cast<int>(gray_.step1())};
 
+  if (p_.fill_frames > 0) {
+    cover_cols_ = (cam.width + kCoverCell - 1) / kCoverCell;
+    cover_rows_ = (cam.height + kCoverCell - 1) / kCoverCell;
+    covered_.assign(static_cast<std::size_t>(cover_cols_) * static_cast<std::size_t>(cover_rows_),
+                    0);
+  }
   bool any_baseline = refs_.empty();
   std::int64_t same_view = 0;
   for (auto& ref : refs_) {
     ++ref.frames_since;
-    if ((pose.c - ref.pose.c).norm() < p_.min_baseline) continue;
-    any_baseline = true;
-    // A hovering camera sees a static scene from one viewpoint frame after frame: the same
-    // match (right or aliased on repeated texture) again, which the filter would take for
-    // independent evidence and converge on.
-    if (ref.last_update_c && (pose.c - *ref.last_update_c).norm() < p_.min_update_spacing) {
-      ++same_view;
+    bool skip = (pose.c - ref.pose.c).norm() < p_.min_baseline;
+    if (!skip) {
+      any_baseline = true;
+      // A hovering camera sees a static scene from one viewpoint frame after frame: the same
+      // match (right or aliased on repeated texture) again, which the filter would take for
+      // independent evidence and converge on.
+      if (ref.last_update_c && (pose.c - *ref.last_update_c).norm() < p_.min_update_spacing) {
+        ++same_view;
+        skip = true;
+      }
+    }
+    if (skip) {
+      // Not searched in this frame: its seeds cover what they cover, as far as anyone knows.
+      if (p_.fill_frames > 0)
+        for (const Seed& s : ref.seeds) cover(ref, s, pose, cam);
       continue;
     }
     ref.last_update_c = pose.c;
@@ -291,16 +318,52 @@ bool DepthFilter::on_frame(Context& ctx, const msg::KeyImage& frame, msg::PointC
   if (!any_baseline) ctx.count("skipped_no_translation");
   if (same_view) ctx.count("skipped_same_view", same_view);
 
-  const bool need_ref = refs_.empty() ||
-                        (pose.c - refs_.back().pose.c).norm() > p_.reference_spacing ||
-                        refs_.back().frames_since >= p_.reference_max_frames;
-  if (need_ref) make_reference(ctx, frame.stamp, pose, cam, view);
-  while (refs_.size() > static_cast<std::size_t>(p_.max_references)) {
-    if (!refs_.front().seeds.empty())
-      ctx.count("seeds_expired", static_cast<std::int64_t>(refs_.front().seeds.size()));
-    refs_.pop_front();
+  // The newest regular reference (refs_ is in the order they were made).
+  const Reference* newest = nullptr;
+  for (const Reference& r : refs_)
+    if (!r.fill) newest = &r;
+  const bool need_ref = !newest || (pose.c - newest->pose.c).norm() > p_.reference_spacing ||
+                        newest->frames_since >= p_.reference_max_frames;
+  if (need_ref) {
+    make_reference(ctx, frame.stamp, pose, cam, view, false);
+  } else if (p_.fill_frames > 0 && refs_.back().frames_since >= p_.fill_frames) {
+    // Whatever no regular reference's seed matched in this frame (an obstacle that came into
+    // view, what a turn reveals) would otherwise wait for the next regular reference, which a
+    // camera that moves back and forth near the newest one makes only every
+    // reference_max_frames.
+    make_reference(ctx, frame.stamp, pose, cam, view, true);
+  }
+  // Expiry, the oldest first, each kind against its own bound.
+  int regulars = 0, fills = 0;
+  for (const Reference& r : refs_) (r.fill ? fills : regulars) += 1;
+  for (auto it = refs_.begin(); it != refs_.end();) {
+    int& n = it->fill ? fills : regulars;
+    const int cap = it->fill ? p_.max_fill_references : p_.max_references;
+    if (n > cap) {
+      if (!it->seeds.empty())
+        ctx.count("seeds_expired", static_cast<std::int64_t>(it->seeds.size()));
+      it = refs_.erase(it);
+      --n;
+    } else {
+      ++it;
+    }
   }
   return true;
+}
+
+void DepthFilter::cover(const Reference& ref, const Seed& s, const CameraPose& cur,
+                        const Pinhole& cam) {
+  // Only regular references cover: what came into view is seeded again by every fill until a
+  // regular reference holds it, and seeds from several views converge on it sooner (the
+  // emerging obstacle of docs/evaluation.md's experiment 3: 1.25 s median against 1.55 s when
+  // fills covered too).
+  if (ref.fill || !(s.state.mu > 0)) return;
+  const Eigen::Vector3d X = ref.pose.R * (s.f / s.state.mu) + ref.pose.c;
+  const Eigen::Vector3d Xc = cur.R.transpose() * (X - cur.c);
+  if (!(Xc.z() > 1e-6)) return;
+  const Eigen::Vector2d px = cam.project(Xc);
+  if (!(px.x() >= 0 && px.y() >= 0 && px.x() < cam.width && px.y() < cam.height)) return;
+  covered_[cover_index(static_cast<int>(px.x()), static_cast<int>(px.y()))] = 1;
 }
 
 namespace {
@@ -324,6 +387,7 @@ void DepthFilter::update_reference(Context& ctx, Reference& ref, const Pinhole& 
   const double rho_min = 1.0 / p_.max_range, rho_max = 1.0 / p_.min_range;
   const std::size_t n = ref.seeds.size();
   outcome_.assign(n, 0);
+  status_.assign(n, static_cast<std::uint8_t>(SearchResult::Status::kNoMatch));
 
   // Each seed's search and update reads the frame and writes only its own seed: blocks of
   // seeds run on the node's threads.
@@ -344,6 +408,7 @@ void DepthFilter::update_reference(Context& ctx, Reference& ref, const Pinhole& 
         o = Outcome::kDiverged;  // the interval left [1/max_range, 1/min_range]
       } else {
         const SearchResult r = search_epipolar(cam, img, T, req, p_.search);
+        status_[i] = static_cast<std::uint8_t>(r.status);
         ++tally.by_status[static_cast<int>(r.status)];
         tally.candidates += r.candidates;
         if (r.status == SearchResult::Status::kFound) {
@@ -409,6 +474,7 @@ void DepthFilter::update_reference(Context& ctx, Reference& ref, const Pinhole& 
         ++outliers;
         continue;
       case Outcome::kPublished: {
+        if (p_.fill_frames > 0) cover(ref, s, cur, cam);
         const Eigen::Vector3d X = ref.pose.R * (s.f / s.state.mu) + ref.pose.c;
         out.points.push_back(
             {static_cast<float>(X.x()), static_cast<float>(X.y()), static_cast<float>(X.z())});
@@ -427,6 +493,15 @@ void DepthFilter::update_reference(Context& ctx, Reference& ref, const Pinhole& 
       case Outcome::kKeep:
         break;
     }
+    if (p_.fill_frames > 0) {
+      // A seed that matched, or was not searched for a reason other than a change of what the
+      // camera sees there, covers its cell; one that found no match (something in front of
+      // it now, or never a good seed) does not.
+      const auto st = static_cast<SearchResult::Status>(status_[i]);
+      if (st != SearchResult::Status::kNoMatch && st != SearchResult::Status::kOutOfView &&
+          st != SearchResult::Status::kBehind)
+        cover(ref, s, cur, cam);
+    }
     if (keep != i) ref.seeds[keep] = std::move(s);
     ++keep;
   }
@@ -441,7 +516,7 @@ void DepthFilter::update_reference(Context& ctx, Reference& ref, const Pinhole& 
 }
 
 void DepthFilter::make_reference(Context& ctx, Nanos stamp, const CameraPose& pose,
-                                 const Pinhole& cam, const GrayView& img) {
+                                 const Pinhole& cam, const GrayView& img, bool fill) {
   struct Candidate {
     float mag;
     int u, v;
@@ -454,6 +529,7 @@ void DepthFilter::make_reference(Context& ctx, Nanos stamp, const CameraPose& po
   // One candidate per cell: seeds spread over every edge instead of piling up on the strongest.
   for (int y0 = border; y0 < img.height - border; y0 += cell)
     for (int x0 = border; x0 < img.width - border; x0 += cell) {
+      if (fill && covered_[cover_index(x0 + cell / 2, y0 + cell / 2)]) continue;
       Candidate best{0, -1, -1, 0, 0};
       for (int y = y0; y < std::min(y0 + cell, img.height - border); ++y)
         for (int x = x0; x < std::min(x0 + cell, img.width - border); ++x) {
@@ -464,7 +540,9 @@ void DepthFilter::make_reference(Context& ctx, Nanos stamp, const CameraPose& po
         }
       if (best.u >= 0 && best.mag >= min_mag2 && best.mag > 0) cands.push_back(best);
     }
-  const auto cap = static_cast<std::size_t>(p_.max_seeds);
+  if (fill && cands.size() < static_cast<std::size_t>(std::max(1, p_.fill_max_seeds / 10)))
+    return;  // little new in view: not worth a reference
+  const auto cap = static_cast<std::size_t>(fill ? p_.fill_max_seeds : p_.max_seeds);
   if (cands.size() > cap) {
     std::nth_element(cands.begin(), cands.begin() + static_cast<std::ptrdiff_t>(cap), cands.end(),
                      [](const Candidate& a, const Candidate& b) { return a.mag > b.mag; });
@@ -472,6 +550,7 @@ void DepthFilter::make_reference(Context& ctx, Nanos stamp, const CameraPose& po
     cands.resize(cap);
   }
   Reference ref;
+  ref.fill = fill;
   ref.stamp = stamp;
   ref.pose = pose;
   ref.seeds.reserve(cands.size());
@@ -486,7 +565,7 @@ void DepthFilter::make_reference(Context& ctx, Nanos stamp, const CameraPose& po
     s.state = SeedState::prior(mu0, rho_range);
     ref.seeds.push_back(s);
   }
-  ctx.count("references_created");
+  ctx.count(fill ? "fill_references_created" : "references_created");
   if (ref.seeds.empty()) {
     ctx.count("reference_no_texture");
     return;  // nothing to track; the next frame tries again

@@ -39,6 +39,8 @@ struct Reference {
   int frames_since = 0;  ///< frames that came after it
   /// The camera centre of the last frame that updated its seeds (none yet: empty).
   std::optional<Eigen::Vector3d> last_update_c;
+  /// A fill reference: seeded only where no seed of the others matched (param fill_frames).
+  bool fill = false;
 };
 
 struct FilterParams {
@@ -50,6 +52,9 @@ struct FilterParams {
   double reference_spacing = 0.1;
   int reference_max_frames = 10;
   int max_references = 4;
+  int fill_frames = 0;
+  int fill_max_seeds = 3000;
+  int max_fill_references = 4;
   int min_observations = 10;
   double max_relative_sigma = 0.02;
   double min_inlier_probability = 0.7;
@@ -80,7 +85,9 @@ class DepthFilter final : public Node {
   void update_reference(Context& ctx, Reference& ref, const Pinhole& cam, const GrayView& img,
                         const CameraPose& cur, msg::PointCloud& out);
   void make_reference(Context& ctx, Nanos stamp, const CameraPose& pose, const Pinhole& cam,
-                      const GrayView& img);
+                      const GrayView& img, bool fill);
+  /// Marks the coverage cell the seed's current estimate projects to in the current frame.
+  void cover(const Reference& ref, const Seed& s, const CameraPose& cur, const Pinhole& cam);
   void reset(Context& ctx);
 
   FilterParams p_;
@@ -97,6 +104,18 @@ class DepthFilter final : public Node {
   /// costs about as much as a few dozen searches).
   static constexpr std::size_t kMinSeedsPerThread = 128;
   std::vector<std::uint8_t> outcome_;  ///< per seed, the update's outcome (scratch, reused)
+  std::vector<std::uint8_t> status_;   ///< per seed, its search's status (scratch, reused)
+  /// Coverage of the current frame, one flag per kCoverCell x kCoverCell px: a seed of a
+  /// regular reference matched there (or could not be searched for a reason that is not a
+  /// change of the scene). Fill references seed only the cells left uncovered.
+  std::vector<std::uint8_t> covered_;
+  int cover_cols_ = 0, cover_rows_ = 0;
+  static constexpr int kCoverCell = 16;
+  /// The coverage cell of pixel (u, v) of the current frame (inside it).
+  std::size_t cover_index(int u, int v) const {
+    return static_cast<std::size_t>(v / kCoverCell) * static_cast<std::size_t>(cover_cols_) +
+           static_cast<std::size_t>(u / kCoverCell);
+  }
 };
 
 }  // namespace dfg::depth_filter

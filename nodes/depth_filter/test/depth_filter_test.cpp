@@ -185,30 +185,37 @@ TEST(DepthFilter, AnyNumberOfThreadsGivesTheSameClouds) {
   std::vector<Rendered> frames;
   for (int k = 0; k < 30; ++k)
     frames.push_back(sim_cam.render(wobble(k), frame_time(k), static_cast<std::uint64_t>(k + 1)));
-  auto run = [&](int threads) {
-    auto r = NodeRunner::of<DepthFilter>({{"threads", threads}});
+  auto run = [&](int threads, int fill_frames) {
+    auto r = NodeRunner::of<DepthFilter>({{"threads", threads}, {"fill_frames", fill_frames}});
     for (const auto& f : frames) {
       r.push("frame", f.frame);
       r.step();
     }
     return r;
   };
-  auto one = run(1);
-  const auto clouds = one.outputs<PointCloud>("cloud");
-  ASSERT_GT(total_points(one), 100u);
-  for (int threads : {2, 3, 8}) {
-    auto many = run(threads);
-    const auto other = many.outputs<PointCloud>("cloud");
-    ASSERT_EQ(other.size(), clouds.size()) << threads << " threads";
-    for (std::size_t i = 0; i < clouds.size(); ++i) {
-      EXPECT_EQ(other[i]->points, clouds[i]->points) << threads << " threads, cloud " << i;
-      EXPECT_EQ(other[i]->origins, clouds[i]->origins) << threads << " threads, cloud " << i;
-      EXPECT_EQ(other[i]->origin_index, clouds[i]->origin_index) << threads << " threads";
-      EXPECT_EQ(other[i]->range_sigmas, clouds[i]->range_sigmas) << threads << " threads";
+  // without and with fill references (their coverage is gathered in the serial pass)
+  for (int fill_frames : {0, 2}) {
+    auto one = run(1, fill_frames);
+    const auto clouds = one.outputs<PointCloud>("cloud");
+    ASSERT_GT(total_points(one), 100u);
+    if (fill_frames) {
+      EXPECT_GT(one.counter("fill_references_created"), 0) << "the case is exercised";
     }
-    for (const char* c : {"search_found", "search_candidates", "seeds_diverged", "seeds_outlier",
-                          "points_published", "search_no_match", "search_ambiguous"})
-      EXPECT_EQ(many.counter(c), one.counter(c)) << c << ", " << threads << " threads";
+    for (int threads : {2, 3, 8}) {
+      auto many = run(threads, fill_frames);
+      const auto other = many.outputs<PointCloud>("cloud");
+      ASSERT_EQ(other.size(), clouds.size()) << threads << " threads";
+      for (std::size_t i = 0; i < clouds.size(); ++i) {
+        EXPECT_EQ(other[i]->points, clouds[i]->points) << threads << " threads, cloud " << i;
+        EXPECT_EQ(other[i]->origins, clouds[i]->origins) << threads << " threads, cloud " << i;
+        EXPECT_EQ(other[i]->origin_index, clouds[i]->origin_index) << threads << " threads";
+        EXPECT_EQ(other[i]->range_sigmas, clouds[i]->range_sigmas) << threads << " threads";
+      }
+      for (const char* c : {"search_found", "search_candidates", "seeds_diverged", "seeds_outlier",
+                            "points_published", "search_no_match", "search_ambiguous",
+                            "fill_references_created", "seeds_created"})
+        EXPECT_EQ(many.counter(c), one.counter(c)) << c << ", " << threads << " threads";
+    }
   }
 }
 
@@ -338,6 +345,63 @@ objects:
   EXPECT_GT(u.in_front, 0u) << "the failure this guards against, reproduced";
   EXPECT_GT(guarded.counter("skipped_same_view"), 20);
   EXPECT_EQ(g.in_front, 0u);
+}
+
+// A textured box appears 1.2 m ahead, in front of a printed wall, at frame 11, while the camera
+// circles (radius 0.15 m) about where it started; with reference_spacing beyond the circle no
+// reference is due by distance, the next one only by reference_max_frames (at frame 20), as for
+// a camera that moves back and forth near its newest reference. A fill reference every other
+// frame seeds the cells where no seed matched (the box) at once; without it the box has no seed
+// before frame 20, whose seeds cannot have min_observations (5) by frame 24. Points on the box
+// by then, and the bound on the seeds kept.
+TEST(DepthFilter, AFillReferenceSeedsWhatComesIntoView) {
+  SimCamera sim_cam(R"(
+drone: {position: [0, 0, 1]}
+objects:
+  - {name: wall, type: wall, position: [7, 0, -10], yaw_deg: 90, size: [40, 40],
+     texture: {kind: rich}}
+  - {name: box, type: box, position: [1.45, 0, 0.4], size: [0.5, 0.6, 1.2],
+     texture: {kind: rich, scale: 0.9}, appear_at: 1.05}
+)");
+  const auto circle = [](int k) {
+    const double a = 2 * M_PI * 0.1 * k / 1.2;
+    return camera_at({0.0, 0.15 * std::sin(a), 1.0 + 0.15 * std::cos(a)});
+  };
+  const dfg::Value::Map regular{{"min_observations", 5},
+                                {"min_inlier_probability", 0.6},
+                                {"reference_spacing", 1.0},
+                                {"reference_max_frames", 20}};
+  dfg::Value::Map filled = regular;
+  filled["fill_frames"] = 2;
+  const int frames = 25;  // frames 0 and 20 are references (the 20-frame rule)
+  std::size_t on_box[2] = {0, 0};
+  std::size_t max_seeds_kept = 0;
+  for (int variant = 0; variant < 2; ++variant) {
+    auto r = NodeRunner::of<DepthFilter>(variant ? filled : regular);
+    for (int k = 0; k < frames; ++k) {
+      Rendered f =
+          sim_cam.render(circle(k), frame_time(k), static_cast<std::uint64_t>(k + 1), 0.1 * k);
+      r.push("frame", f.frame);
+      r.step();
+      max_seeds_kept = std::max(max_seeds_kept, r.node_as<DepthFilter>().seed_count());
+    }
+    EXPECT_EQ(r.counter("references_created"), 2) << "frames 0 and 20 only";
+    // the box's front face: x = 1.2 m (S = W here), 0.6 m wide, 0.4-1.6 m high
+    for (const auto& c : r.outputs<PointCloud>("cloud"))
+      for (const auto& p : c->points)
+        if (std::abs(p.x - 1.2) < 0.15 && std::abs(p.y) < 0.35 && p.z > 0.3 && p.z < 1.7)
+          ++on_box[variant];
+    std::printf("[appearing box] fill_frames %d: points on the box %zu, fill references %lld\n",
+                variant ? 2 : 0, on_box[variant],
+                static_cast<long long>(r.counter("fill_references_created")));
+    if (variant) {
+      EXPECT_GE(r.counter("fill_references_created"), 1);
+    }
+  }
+  // (a seed of the wall's that the box hid can converge on it by chance: a few)
+  EXPECT_LE(on_box[0], 5u) << "without fills no seed on the box has converged by frame 24";
+  EXPECT_GE(on_box[1], 50u) << "with them, seeds from frame 12 on converge";
+  EXPECT_LE(max_seeds_kept, 4u * 3000u + 4u * 3000u) << "max_references and max_fill_references";
 }
 
 TEST(DepthFilter, BlankAndDarkFramesGiveNoPointsAndAreCounted) {

@@ -44,9 +44,10 @@ class SimCamera {
       : scene_(std::make_shared<sim::Scene>(sim::load_scene_text(scene_text, "inline", ""))),
         renderer_(scene_, sim_camera(),
                   sim::RenderSettings{msg::Image::Encoding::kGray8, noise_std}) {}
-  Rendered render(const sim::Rigid& T_SC, Nanos stamp, std::uint64_t seed) {
+  /// `t`: the scene's time (s), for objects that appear (`appear_at`).
+  Rendered render(const sim::Rigid& T_SC, Nanos stamp, std::uint64_t seed, double t = 0.0) {
     Rendered r;
-    renderer_.render(T_SC, 0.0, seed, r.frame.image, &r.depth);
+    renderer_.render(T_SC, t, seed, r.frame.image, &r.depth);
     r.frame.stamp = r.frame.image.stamp = stamp;
     r.frame.index = seed;
     r.frame.pose.stamp = stamp;
