@@ -7,13 +7,13 @@
 # (pose_integrator); every camera frame corrects its drift (visual_correction: corners tracked
 # into fixed landmarks, PnP, an error-state Kalman filter) and updates a semi-dense depth filter
 # (depth_filter: inverse depth per edge pixel over many frames, a point published only once
-# converged); the points go into an OctoMap that the query server checks. The controller
-# (mode look_first) flies only where its camera has looked: every 0.1 s it checks the corridor
-# its body sweeps straight ahead, flies on when it is known free, hovers and looks while it is
-# unexplored, and turns to the next heading when it is blocked; its velocity commands go back to
-# the simulator (a feedback loop). Measured over six seeds in each of three rooms (the pylons,
+# converged; what comes into view is seeded at once by its fill references); the points go into
+# an OctoMap that the query server checks. The controller (mode look_first) flies only where
+# its camera has looked: every 0.1 s it checks the corridor its body sweeps straight ahead,
+# flies on when it is known free, hovers and looks while it is unexplored, and turns to the next
+# heading when it is blocked; its velocity commands go back to the simulator (a feedback loop). Measured over six seeds in each of three rooms (the pylons,
 # a column beside a box, a gap between two boxes): 6/6 past the obstacles without a collision,
-# median 18-19 s to pass, at least 0.35 m from every obstacle, against 2/6 with 3 collisions
+# median 15-17 s to pass, at least 0.46 m from every obstacle, against 2/6 with 3 collisions
 # for the thesis' own chain and controller (graphs/thesis.yaml) on the pylons.
 #
 # Deterministic clock: simulated time, identical on every run; the pipeline's nodes carry fixed
