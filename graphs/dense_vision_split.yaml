@@ -54,7 +54,9 @@ nodes:
     type: depth_filter
     inputs:
       frame: {from: vision/frame, queue: 2, policy: drop_oldest}
-    params: {min_observations: 5, min_inlier_probability: 0.6, ambiguity_margin: 0.03}
+    # as in graphs/pipeline/dense_vision.yaml, the fill references included
+    params: {min_observations: 5, min_inlier_probability: 0.6, ambiguity_margin: 0.03,
+             fill_frames: 2}
     latency: 0.05
   map:
     host: ground
