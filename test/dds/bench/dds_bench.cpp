@@ -15,8 +15,11 @@
 //   bare waitset: the bare path with this side waiting in a waitset (the echo unchanged).
 //   ddsperf: Cyclone's own ddsperf, ping and pong in two processes started by this benchmark,
 //         on the same configuration (the XML dfg generates for these settings), waitset mode,
-//         the same payload sizes: the floor dfg's transport is measured against
+//         the same payload sizes: the reference dfg's target is stated against
 //         (`dfg_over_ddsperf`: dfg's p50 round trip over ddsperf's, measured just before it).
+//         ddsperf prints half round trips; they are doubled (run_ddsperf). In waitset mode
+//         each of its sides hands a sample from Cyclone's receive thread to a thread of its
+//         own, where dfg's echo answers in the listener, so dfg can be the faster.
 //
 // One iteration is a round trip; the hop latency is half of it. Payloads: a 64 B message
 // (dfg.msg.Trigger, 64 bytes serialized), a 640x360 gray image and a 1 MiB image. Counters:
@@ -24,6 +27,8 @@
 // reason where openssl or Cyclone's security plugins are missing. DFG_BENCH_SECURITY_DIR=DIR
 // uses the files in DIR instead (made by make_security.sh for kSecureGraph, then edited: e.g.
 // another governance document), to measure what a choice of protection costs.
+// DFG_BENCH_DDS_XML=XML appends XML inside the configuration's <Domain>, as a host's `config:`
+// does (e.g. Cyclone's shared memory, with iceoryx's RouDi running: README "Measured").
 #include <benchmark/benchmark.h>
 #include <signal.h>
 #include <sys/prctl.h>
@@ -62,6 +67,9 @@ constexpr int kDomain = 199, kSecureDomain = 198, kDdsperfDomain = 197;
 dds::HostSettings settings() {
   dds::HostSettings s = dds::parse_host_settings("bench", Value());
   s.domain = kDomain;
+  // e.g. "<SharedMemory><Enable>true</Enable></SharedMemory>" (a host's `config:`), for every
+  // case, ddsperf's included
+  if (const char* xml = std::getenv("DFG_BENCH_DDS_XML"); xml && *xml) s.config = xml;
   return s;
 }
 
@@ -541,8 +549,16 @@ void BM_Dfg(benchmark::State& state) {
 /// ddsperf's round trips for `bytes` of payload over `seconds`: the median of its per-second
 /// p50 and p90 lines (the first second, with discovery, left out), in us; empty with the reason
 /// when it could not run.
+///
+/// ddsperf's ping prints half of each round trip: it records (now - the ping's source
+/// timestamp) / 2 when the pong comes back (process_pong in Cyclone's src/tools/ddsperf/
+/// ddsperf.c), its one-way latency. Its figures are doubled here to compare with the round
+/// trips measured above. A check that does not rely on reading its source: without a rate,
+/// ping sends the next ping when the pong arrives, so a second holds 1 s / (mean round trip)
+/// pings: `rtt_from_count_us` (the seconds over the pings counted) must agree with twice its
+/// mean (`mean_us`), and does (it is a little longer: the time between pong and next ping).
 struct DdsperfRun {
-  double p50_us = 0, p90_us = 0;
+  double p50_us = 0, p90_us = 0, mean_us = 0, rtt_from_count_us = 0;
   long round_trips = 0;
   std::string error;
 };
@@ -569,18 +585,21 @@ DdsperfRun run_ddsperf(int bytes, int seconds) {
     r.error = "could not start ddsperf ping";
     return r;
   }
-  std::vector<double> p50, p90;
+  std::vector<double> p50, p90, mean;
   char line[1024];
   int lines = 0;
   while (std::fgets(line, sizeof line, out)) {
     // "[pid] 2.000  host:pid size 64 mean 14.2us min 4.7us 50% 12.6us 90% 13.0us ... cnt 34722"
+    // (half round trips, above)
+    const char* m = std::strstr(line, " mean ");
     const char* a = std::strstr(line, " 50% ");
     const char* b = std::strstr(line, " 90% ");
     const char* c = std::strstr(line, " cnt ");
-    if (!a || !b || !c) continue;
+    if (!m || !a || !b || !c) continue;
     if (++lines == 1) continue;  // the first second holds the discovery
-    p50.push_back(std::atof(a + 5));
-    p90.push_back(std::atof(b + 5));
+    mean.push_back(2 * std::atof(m + 6));
+    p50.push_back(2 * std::atof(a + 5));
+    p90.push_back(2 * std::atof(b + 5));
     r.round_trips += std::atol(c + 5);
   }
   pclose(out);
@@ -590,8 +609,13 @@ DdsperfRun run_ddsperf(int bytes, int seconds) {
   }
   std::sort(p50.begin(), p50.end());
   std::sort(p90.begin(), p90.end());
+  std::sort(mean.begin(), mean.end());
   r.p50_us = p50[p50.size() / 2];
   r.p90_us = p90[p90.size() / 2];
+  r.mean_us = mean[mean.size() / 2];
+  // one line per second
+  if (r.round_trips > 0)
+    r.rtt_from_count_us = 1e6 * static_cast<double>(p50.size()) / r.round_trips;
   return r;
 }
 
@@ -610,6 +634,8 @@ void BM_Ddsperf(benchmark::State& state) {
   }
   state.counters["p50_us"] = r.p50_us;
   state.counters["p90_us"] = r.p90_us;
+  state.counters["mean_us"] = r.mean_us;
+  state.counters["rtt_from_count_us"] = r.rtt_from_count_us;
   state.counters["round_trips"] = static_cast<double>(r.round_trips);
   if (g_dfg_p50[k] > 0) state.counters["dfg_over_ddsperf"] = g_dfg_p50[k] * 1e6 / r.p50_us;
   state.SetLabel(std::string(kPayloads[k].name) + " ddsperf, waitset, " + std::to_string(bytes) +
