@@ -63,6 +63,9 @@ if (kind === 'live') {
 }
 if (layoutFile) {
   const layout = JSON.parse(fs.readFileSync(layoutFile, "utf8"));
+  // Lichtblick's panels stop on a recording without it when the layout is the app's default
+  // (tools/view/README.md, "Checked in Lichtblick")
+  check(typeof layout.playbackConfig?.speed === "number", "the layout has no playbackConfig.speed");
   const shown = [];
   // A plot path's topic: up to the first '.' after its last '/' (topics have dots, fields too).
   const topicOf = (path) => {

@@ -46,6 +46,7 @@ struct ViewServer::Impl {
       dropped_pending{0}, bad{0};
   std::atomic<std::size_t> pending{0};
   std::atomic<bool> any_client{false};
+  std::atomic<Nanos> latest_time{-1};  // the last tick()'s, for a client that connects after it
 
   Client* client(const Handle& h) {
     auto it = clients.find(h.lock().get());
@@ -71,6 +72,12 @@ struct ViewServer::Impl {
     any_client = true;
     send_text(h, ws::server_info(o.name, session_id, {"time"}));
     send_text(h, ws::advertise(channels));
+    // The time at once: a client that has to wait for the next tick starts its timeline at 0.
+    if (const Nanos t = latest_time; t >= 0) {
+      const auto frame = ws::time_message(static_cast<std::uint64_t>(t));
+      websocketpp::lib::error_code ec;
+      server.send(h, frame.data(), frame.size(), websocketpp::frame::opcode::binary, ec);
+    }
   }
 
   void on_close(const Handle& h) {
@@ -221,8 +228,13 @@ bool ViewServer::wants(std::uint32_t channel) const {
   return d.started && !d.stopped && channel < d.channels.size() && d.subscribers[channel] > 0;
 }
 
-void ViewServer::write(std::uint32_t channel, Nanos stamp, Nanos /*log_time*/,
+// The message data's timestamp is its receive time (the protocol's words), from the same clock
+// as the time messages (tick): the run's clock when the graph published it, not the message's
+// own stamp (an image's is its capture, earlier), so that the client's timeline and its
+// messages agree.
+void ViewServer::write(std::uint32_t channel, Nanos /*stamp*/, Nanos log_time,
                        std::vector<std::uint8_t> bytes) {
+  const Nanos stamp = log_time;
   auto& d = *impl_;
   if (!d.started || d.stopped) return;
   if (d.pending.fetch_add(1) >= d.o.max_pending) {
@@ -239,6 +251,7 @@ void ViewServer::write(std::uint32_t channel, Nanos stamp, Nanos /*log_time*/,
 
 void ViewServer::tick(Nanos now) {
   auto& d = *impl_;
+  d.latest_time = std::max<Nanos>(now, 0);
   if (!d.started || d.stopped || !d.any_client) return;
   asio::post(d.server.get_io_service(), [p = impl_.get(), now] {
     const auto frame = ws::time_message(static_cast<std::uint64_t>(std::max<Nanos>(now, 0)));

@@ -171,6 +171,42 @@ TEST(ViewServer, AdvertisesSubscribesAndSends) {
   EXPECT_EQ(server.stats().sent, 1u);
 }
 
+std::uint64_t le64(const std::vector<std::uint8_t>& b, std::size_t at) {
+  return le32(b, at) | static_cast<std::uint64_t>(le32(b, at + 4)) << 32;
+}
+
+// The protocol: a message's timestamp is its receive time, from the same source as the time
+// messages. A client that connects gets the time at once: Lichtblick takes the time it has when
+// it learns of the server as the start of its timeline, and without it plots on the wall clock
+// ran from 0 (1970) to now.
+TEST(ViewServer, TellsTheTimeOnConnectAndStampsMessagesWithTheRunsClock) {
+  ViewServer server(any_port());
+  const auto ch = server.add_channel({"/height", &ros2::float64_schema()});
+  server.start();
+  const Nanos start = 1'798'000'000'000'000'000;  // a wall clock's epoch nanoseconds
+  server.tick(start);                             // before any client
+  TestClient client(server.port());
+  ASSERT_TRUE(client.wait_open());
+  client.text("advertise");
+  auto got = client.binaries(1);
+  ASSERT_GE(got.size(), 1u);
+  ASSERT_EQ(got[0].size(), 9u);
+  EXPECT_EQ(got[0][0], 0x02);  // time
+  EXPECT_EQ(le64(got[0], 1), static_cast<std::uint64_t>(start));
+
+  client.send(R"({"op":"subscribe","subscriptions":[{"id":3,"channelId":0}]})");
+  ASSERT_TRUE(eventually([&] { return server.wants(ch); }));
+  // stamped 0 (a message's own stamp can be anything), published at start + 1 s
+  server.write(ch, 0, start + 1'000'000'000, ros2::float64(1.0));
+  std::vector<std::uint8_t> data;
+  ASSERT_TRUE(eventually([&] {
+    for (const auto& b : client.binaries(2))
+      if (b[0] == 0x01) data = b;
+    return !data.empty();
+  }));
+  EXPECT_EQ(le64(data, 5), static_cast<std::uint64_t>(start + 1'000'000'000));
+}
+
 TEST(ViewServer, BadRequestsGetAnErrorStatusAndHarmNothing) {
   ViewServer server(any_port());
   const auto ch = server.add_channel({"/height", &ros2::float64_schema()});
