@@ -26,7 +26,10 @@ params:
   # obstacle that came into view, what a turn reveals; nodes/depth_filter/README.md, "Fill
   # references"): the emerging obstacle found in 1.25 s instead of 1.65 s, look-first flights
   # past in 15-17 s instead of 19-20 s; it costs the depth filter about 1.6x its time per frame
-  # (docs/evaluation.md, "Fill references"). graphs/assisted.yaml keeps it off (0).
+  # (docs/evaluation.md, "Fill references"). graphs/assisted.yaml keeps it off (0). A frame that
+  # reaches the depth filter more than a camera period (0.1 s) after its capture updates and
+  # makes no fill (fill_shed_after_s below): on a machine that cannot keep up live, the fills go
+  # first; under the deterministic clock no frame is that late (the flights are unchanged).
   fill_frames: 2
 inputs:
   imu: pose/imu
@@ -57,7 +60,8 @@ nodes:
       frame: {from: vision/frame, queue: 2, policy: drop_oldest}
     params: {min_observations: 5, min_inlier_probability: 0.6,
              ambiguity_margin: "${ambiguity_margin}", min_update_spacing: "${min_update_spacing}",
-             reference_max_frames: "${reference_max_frames}", fill_frames: "${fill_frames}"}
+             reference_max_frames: "${reference_max_frames}", fill_frames: "${fill_frames}",
+             fill_shed_after_s: 0.1}
     latency: 0.05
   map:
     type: map

@@ -91,6 +91,11 @@ void DepthFilter::declare(Contract& c) {
        "seeds per fill reference at most; a fill with fewer than a tenth of this is not made")
       .range(1, 1000000);
   c.param<int>("max_fill_references", 4, "fill references kept; older expire").range(1, 64);
+  c.param<double>("fill_shed_after_s", 0.0,
+                  "a frame older than this when it arrives (capture to now) updates no fill "
+                  "reference and makes none: a filter that has fallen behind the camera drops "
+                  "its optional work first; 0: never")
+      .range(0.0, 10.0);
   c.param<int>("min_observations", 10, "measurements a seed needs before it is published")
       .range(1, 1000);
   c.param<double>("max_relative_sigma", 0.02,
@@ -143,6 +148,7 @@ void DepthFilter::declare(Contract& c) {
                            "pose_jumps",
                            "references_created",
                            "fill_references_created",
+                           "fills_shed",
                            "reference_no_texture",
                            "seeds_created",
                            "seeds_capped",
@@ -176,6 +182,7 @@ DepthFilter::DepthFilter(const Params& p) {
   p_.fill_frames = p.get<int>("fill_frames");
   p_.fill_max_seeds = p.get<int>("fill_max_seeds");
   p_.max_fill_references = p.get<int>("max_fill_references");
+  p_.fill_shed_after = from_seconds(p.get<double>("fill_shed_after_s"));
   p_.min_observations = p.get<int>("min_observations");
   p_.max_relative_sigma = p.get<double>("max_relative_sigma");
   p_.min_inlier_probability = p.get<double>("min_inlier_probability");
@@ -291,10 +298,19 @@ bool DepthFilter::on_frame(Context& ctx, const msg::KeyImage& frame, msg::PointC
     covered_.assign(static_cast<std::size_t>(cover_cols_) * static_cast<std::size_t>(cover_rows_),
                     0);
   }
+  // Behind the camera (a live run on a slower machine): the fills are what can wait. Under the
+  // deterministic clock a frame arrives after the modelled latencies of the nodes before it
+  // (a few milliseconds in the shipped graphs), so a bound of a camera period never sheds there.
+  // The frame's stamp is its capture on the camera's clock: across machines, only with clocks
+  // that agree.
+  const bool shed =
+      p_.fill_frames > 0 && p_.fill_shed_after > 0 && ctx.now() - frame.stamp > p_.fill_shed_after;
+  if (shed) ctx.count("fills_shed");
   bool any_baseline = refs_.empty();
   std::int64_t same_view = 0;
   for (auto& ref : refs_) {
     ++ref.frames_since;
+    if (shed && ref.fill) continue;
     bool skip = (pose.c - ref.pose.c).norm() < p_.min_baseline;
     if (!skip) {
       any_baseline = true;
@@ -326,7 +342,7 @@ bool DepthFilter::on_frame(Context& ctx, const msg::KeyImage& frame, msg::PointC
                         newest->frames_since >= p_.reference_max_frames;
   if (need_ref) {
     make_reference(ctx, frame.stamp, pose, cam, view, false);
-  } else if (p_.fill_frames > 0 && refs_.back().frames_since >= p_.fill_frames) {
+  } else if (p_.fill_frames > 0 && !shed && refs_.back().frames_since >= p_.fill_frames) {
     // Whatever no regular reference's seed matched in this frame (an obstacle that came into
     // view, what a turn reveals) would otherwise wait for the next regular reference, which a
     // camera that moves back and forth near the newest one makes only every

@@ -55,6 +55,7 @@ struct FilterParams {
   int fill_frames = 0;
   int fill_max_seeds = 3000;
   int max_fill_references = 4;
+  Nanos fill_shed_after = 0;  ///< fill_shed_after_s; 0: never
   int min_observations = 10;
   double max_relative_sigma = 0.02;
   double min_inlier_probability = 0.7;

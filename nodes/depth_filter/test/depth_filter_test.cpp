@@ -404,6 +404,41 @@ objects:
   EXPECT_LE(max_seeds_kept, 4u * 3000u + 4u * 3000u) << "max_references and max_fill_references";
 }
 
+// A frame that arrives late (a live run on a machine slower than the camera) neither updates
+// the fill references nor makes one; on time, fills go on. Frames 0-13 arrive 50 ms after their
+// capture, 14-24 300 ms after it (fill_shed_after_s 0.1).
+TEST(DepthFilter, LateFramesShedTheFillsOnly) {
+  SimCamera sim_cam(R"(
+drone: {position: [0, 0, 1]}
+objects:
+  - {name: wall, type: wall, position: [7, 0, -10], yaw_deg: 90, size: [40, 40],
+     texture: {kind: rich}}
+)");
+  const auto circle = [](int k) {
+    const double a = 2 * M_PI * 0.1 * k / 1.2;
+    return camera_at({0.0, 0.15 * std::sin(a), 1.0 + 0.15 * std::cos(a)});
+  };
+  auto r = NodeRunner::of<DepthFilter>({{"min_observations", 5},
+                                        {"min_inlier_probability", 0.6},
+                                        {"reference_spacing", 1.0},
+                                        {"reference_max_frames", 20},
+                                        {"fill_frames", 2},
+                                        {"fill_shed_after_s", 0.1}});
+  std::int64_t fills_on_time = 0;
+  for (int k = 0; k < 25; ++k) {
+    Rendered f =
+        sim_cam.render(circle(k), frame_time(k), static_cast<std::uint64_t>(k + 1), 0.1 * k);
+    r.advance_to(f.frame.stamp + dfg::from_seconds(k < 14 ? 0.05 : 0.3));
+    r.push("frame", f.frame);
+    r.step();
+    if (k == 13) fills_on_time = r.counter("fill_references_created");
+  }
+  EXPECT_GE(fills_on_time, 1) << "on time, the wall's uncovered cells get fills";
+  EXPECT_EQ(r.counter("fill_references_created"), fills_on_time) << "none from a late frame";
+  EXPECT_EQ(r.counter("fills_shed"), 11);
+  EXPECT_EQ(r.counter("references_created"), 2) << "regular references are not shed";
+}
+
 TEST(DepthFilter, BlankAndDarkFramesGiveNoPointsAndAreCounted) {
   auto r = NodeRunner::of<DepthFilter>();
   for (int k = 0; k < 10; ++k) {
