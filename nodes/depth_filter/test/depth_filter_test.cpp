@@ -354,6 +354,13 @@ objects:
 // frame seeds the cells where no seed matched (the box) at once; without it the box has no seed
 // before frame 20, whose seeds cannot have min_observations (5) by frame 24. Points on the box
 // by then, and the bound on the seeds kept.
+// The camera of the fill tests: a circle of 0.15 m radius (sideways and up and down) in 1.2 s,
+// near its first reference the whole time.
+static sim::Rigid circling(int k) {
+  const double a = 2 * M_PI * 0.1 * k / 1.2;
+  return camera_at({0.0, 0.15 * std::sin(a), 1.0 + 0.15 * std::cos(a)});
+}
+
 TEST(DepthFilter, AFillReferenceSeedsWhatComesIntoView) {
   SimCamera sim_cam(R"(
 drone: {position: [0, 0, 1]}
@@ -363,10 +370,6 @@ objects:
   - {name: box, type: box, position: [1.45, 0, 0.4], size: [0.5, 0.6, 1.2],
      texture: {kind: rich, scale: 0.9}, appear_at: 1.05}
 )");
-  const auto circle = [](int k) {
-    const double a = 2 * M_PI * 0.1 * k / 1.2;
-    return camera_at({0.0, 0.15 * std::sin(a), 1.0 + 0.15 * std::cos(a)});
-  };
   const dfg::Value::Map regular{{"min_observations", 5},
                                 {"min_inlier_probability", 0.6},
                                 {"reference_spacing", 1.0},
@@ -380,7 +383,7 @@ objects:
     auto r = NodeRunner::of<DepthFilter>(variant ? filled : regular);
     for (int k = 0; k < frames; ++k) {
       Rendered f =
-          sim_cam.render(circle(k), frame_time(k), static_cast<std::uint64_t>(k + 1), 0.1 * k);
+          sim_cam.render(circling(k), frame_time(k), static_cast<std::uint64_t>(k + 1), 0.1 * k);
       r.push("frame", f.frame);
       r.step();
       max_seeds_kept = std::max(max_seeds_kept, r.node_as<DepthFilter>().seed_count());
@@ -414,10 +417,6 @@ objects:
   - {name: wall, type: wall, position: [7, 0, -10], yaw_deg: 90, size: [40, 40],
      texture: {kind: rich}}
 )");
-  const auto circle = [](int k) {
-    const double a = 2 * M_PI * 0.1 * k / 1.2;
-    return camera_at({0.0, 0.15 * std::sin(a), 1.0 + 0.15 * std::cos(a)});
-  };
   auto r = NodeRunner::of<DepthFilter>({{"min_observations", 5},
                                         {"min_inlier_probability", 0.6},
                                         {"reference_spacing", 1.0},
@@ -427,7 +426,7 @@ objects:
   std::int64_t fills_on_time = 0;
   for (int k = 0; k < 25; ++k) {
     Rendered f =
-        sim_cam.render(circle(k), frame_time(k), static_cast<std::uint64_t>(k + 1), 0.1 * k);
+        sim_cam.render(circling(k), frame_time(k), static_cast<std::uint64_t>(k + 1), 0.1 * k);
     r.advance_to(f.frame.stamp + dfg::from_seconds(k < 14 ? 0.05 : 0.3));
     r.push("frame", f.frame);
     r.step();
