@@ -347,13 +347,6 @@ objects:
   EXPECT_EQ(g.in_front, 0u);
 }
 
-// A textured box appears 1.2 m ahead, in front of a printed wall, at frame 11, while the camera
-// circles (radius 0.15 m) about where it started; with reference_spacing beyond the circle no
-// reference is due by distance, the next one only by reference_max_frames (at frame 20), as for
-// a camera that moves back and forth near its newest reference. A fill reference every other
-// frame seeds the cells where no seed matched (the box) at once; without it the box has no seed
-// before frame 20, whose seeds cannot have min_observations (5) by frame 24. Points on the box
-// by then, and the bound on the seeds kept.
 // The camera of the fill tests: a circle of 0.15 m radius (sideways and up and down) in 1.2 s,
 // near its first reference the whole time.
 static sim::Rigid circling(int k) {
@@ -361,6 +354,13 @@ static sim::Rigid circling(int k) {
   return camera_at({0.0, 0.15 * std::sin(a), 1.0 + 0.15 * std::cos(a)});
 }
 
+// A textured box appears 1.2 m ahead, in front of a printed wall, at frame 11, while the camera
+// circles (radius 0.15 m) about where it started; with reference_spacing beyond the circle no
+// reference is due by distance, the next one only by reference_max_frames (at frame 20), as for
+// a camera that moves back and forth near its newest reference. A fill reference every other
+// frame seeds the cells where no seed matched (the box) at once; without it the box has no seed
+// before frame 20, whose seeds cannot have min_observations (5) by frame 24. Points on the box
+// by then, and the bound on the seeds kept.
 TEST(DepthFilter, AFillReferenceSeedsWhatComesIntoView) {
   SimCamera sim_cam(R"(
 drone: {position: [0, 0, 1]}
