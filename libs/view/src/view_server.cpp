@@ -234,7 +234,6 @@ bool ViewServer::wants(std::uint32_t channel) const {
 // messages agree.
 void ViewServer::write(std::uint32_t channel, Nanos /*stamp*/, Nanos log_time,
                        std::vector<std::uint8_t> bytes) {
-  const Nanos stamp = log_time;
   auto& d = *impl_;
   if (!d.started || d.stopped) return;
   if (d.pending.fetch_add(1) >= d.o.max_pending) {
@@ -243,9 +242,9 @@ void ViewServer::write(std::uint32_t channel, Nanos /*stamp*/, Nanos log_time,
     return;
   }
   auto shared = std::make_shared<std::vector<std::uint8_t>>(std::move(bytes));
-  asio::post(d.server.get_io_service(), [p = impl_.get(), channel, stamp, shared] {
+  asio::post(d.server.get_io_service(), [p = impl_.get(), channel, log_time, shared] {
     --p->pending;
-    p->deliver(channel, stamp, *shared);
+    p->deliver(channel, log_time, *shared);
   });
 }
 
