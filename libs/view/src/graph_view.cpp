@@ -43,9 +43,6 @@ struct GraphView::State {
   // The run's clock as last seen by a tap (the view's thread must not read the executor's
   // simulated clock, which only the scheduler's thread may).
   std::atomic<Nanos> last_now{0};
-  // Until attach() has read the clock, last_now is no time of the run: on the wall clock a
-  // time message or a metrics sample stamped 0 would make a viewer's timeline start in 1970.
-  std::atomic<bool> clock_seen{false};
   std::atomic<std::uint64_t> converted{0}, dropped{0}, failed{0};
   std::mutex error_mu;
   std::string last_error;
@@ -92,10 +89,6 @@ struct GraphView::State {
       if (now < next_tick) continue;
       next_tick = now + std::chrono::milliseconds(100);
       lock.unlock();
-      if (!clock_seen) {
-        lock.lock();
-        continue;
-      }
       sink->tick(last_now);
       if (metrics_id >= 0 && now >= next_metrics) {
         next_metrics = now + std::chrono::nanoseconds(o.metrics_period);
@@ -156,7 +149,6 @@ void GraphView::attach(Executor& ex) {
   // timeline starts at the run's start and not at 0 (Lichtblick takes the time it has when it
   // learns of the server as the start of its plots).
   s.last_now = ex.now();
-  s.clock_seen = true;
   s.sink->tick(s.last_now);
   for (std::size_t k = 0; k < s.outputs.size(); ++k) {
     const auto& out = s.outputs[k];
@@ -170,13 +162,11 @@ void GraphView::attach(Executor& ex) {
         std::lock_guard<std::mutex> lock(st->mu);
         const Nanos now = ex.now();
         st->last_now = now;
-        st->clock_seen = true;
         if (!st->stopping) st->convert(o, *m, now);
         return;
       }
       const Nanos now = ex.now();
       st->last_now = now;
-      st->clock_seen = true;
       if (!o.always && !st->wanted(o)) return;  // unwatched: costs a few atomic loads
       {
         std::lock_guard<std::mutex> lock(st->mu);
