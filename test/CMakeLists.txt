@@ -93,8 +93,10 @@ foreach(fault throw hang segfault)
   add_test(NAME node_fault_${fault} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/faults/node_fault_test.sh
            $<TARGET_FILE:dfg_cli> ${DFG_FAULT_PLUGIN_DIR} ${PROJECT_SOURCE_DIR}
            ${CMAKE_CURRENT_BINARY_DIR}/node_fault_${fault} ${fault})
-  # hang and segfault run on the wall clock (two processes over DDS for segfault): alone
   set_tests_properties(node_fault_${fault} PROPERTIES LABELS "faults" TIMEOUT 300
-    SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+    SKIP_RETURN_CODE 77)
 endforeach()
+# hang and segfault run on the wall clock (two processes over DDS for segfault): alone; throw
+# runs on the deterministic clock, which no load changes
+set_tests_properties(node_fault_hang node_fault_segfault PROPERTIES RUN_SERIAL TRUE)
 set_tests_properties(node_fault_segfault PROPERTIES LABELS "faults;dds")

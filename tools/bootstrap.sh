@@ -46,8 +46,10 @@ install_packages() {  # install_packages [extra packages...]
 
 # The sanitizer and fuzz builds are CI's, not a user's: line tables only (-g1) keep the stack
 # traces' function names and lines and halve their compile time (an ASan compile of the ball
-# pivoting mesher: 81 s with -g, 42 s with -g1, on the project's 2-core VM).
-SANITIZER_FLAGS=(-DCMAKE_C_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG")
+# pivoting mesher: 81 s with -g, 42 s with -g1, on the project's 2-core VM), and -O1, the level
+# the sanitizers' documentation asks for at least, compiles in 0.6x the time of -O2 (the ASan
+# build: 14:07 against 22:37 on 2 cores; its tests 657 s against 587 s, 2026-12-25).
+SANITIZER_FLAGS=(-DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG")
 
 build() {  # build <dir> [cmake args...]
   local dir=$1; shift
@@ -87,7 +89,7 @@ case "$mode" in
   sanitize)
     install_packages
     # Benchmarks are not needed under the sanitizers; plugins and tests are built with them.
-    # Optimized (-O2) so the vision tests on real images stay fast enough for CI.
+    # Optimized (-O1, SANITIZER_FLAGS) so the vision tests on real images stay fast enough.
     build "${BUILD_DIR}-asan" -DDFG_SANITIZE=ON -DDFG_BUILD_BENCHMARKS=OFF "${SANITIZER_FLAGS[@]}"
     echo "== running the unit and framework tests under AddressSanitizer + UBSan"
     # LeakSanitizer's own tracer (the helper that stops the world at exit to scan for leaks)

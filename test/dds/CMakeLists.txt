@@ -78,7 +78,10 @@ endif()
 # (identical recordings), and the loss of the ground station mid-flight (controller hover).
 add_test(NAME dds_split_deterministic COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/split_deterministic_test.sh $<TARGET_FILE:dfg_cli>
          ${PROJECT_SOURCE_DIR}/graphs/collision_avoidance_split.yaml ${CMAKE_CURRENT_BINARY_DIR}/split_deterministic)
-set_tests_properties(dds_split_deterministic PROPERTIES LABELS "dds" TIMEOUT 300 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+# The deterministic-clock tests give the same recordings however loaded the machine is: they run
+# beside other tests, on a DDS domain of their own; the wall-clock ones (ground lost) run alone.
+set_tests_properties(dds_split_deterministic PROPERTIES LABELS "dds" TIMEOUT 300 SKIP_RETURN_CODE 77
+  ENVIRONMENT DFG_DDS_DOMAIN=190)
 add_test(NAME dds_split_ground_lost COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/split_fault_test.sh $<TARGET_FILE:dfg_cli>
          ${PROJECT_SOURCE_DIR}/graphs/collision_avoidance_split.yaml ${CMAKE_CURRENT_BINARY_DIR}/split_fault)
 set_tests_properties(dds_split_ground_lost PROPERTIES LABELS "dds" TIMEOUT 300 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
@@ -86,7 +89,8 @@ set_tests_properties(dds_split_ground_lost PROPERTIES LABELS "dds" TIMEOUT 300 S
 add_test(NAME dds_split_dense_deterministic COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/split_deterministic_test.sh $<TARGET_FILE:dfg_cli>
          ${PROJECT_SOURCE_DIR}/graphs/dense_vision_split.yaml ${CMAKE_CURRENT_BINARY_DIR}/split_dense_deterministic
          "vision/frame controller/cmd" "depth/cloud map/map" 8)
-set_tests_properties(dds_split_dense_deterministic PROPERTIES LABELS "dds" TIMEOUT 300 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+set_tests_properties(dds_split_dense_deterministic PROPERTIES LABELS "dds" TIMEOUT 300
+  SKIP_RETURN_CODE 77 ENVIRONMENT DFG_DDS_DOMAIN=191)
 add_test(NAME dds_split_dense_ground_lost COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/split_fault_test.sh $<TARGET_FILE:dfg_cli>
          ${PROJECT_SOURCE_DIR}/graphs/dense_vision_split.yaml ${CMAKE_CURRENT_BINARY_DIR}/split_dense_fault depth)
 set_tests_properties(dds_split_dense_ground_lost PROPERTIES LABELS "dds" TIMEOUT 300 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)

@@ -3,6 +3,8 @@
 // developer guide (ch. 7: navdata_t header, navdata_demo_t option, navdata_cks_t), the drone's
 // AT command socket, and a TCP video server. Ports are ephemeral.
 #include <arpa/inet.h>
+#include <dirent.h>
+#include <linux/sock_diag.h>
 #include <netinet/in.h>
 #include <poll.h>
 #include <sys/socket.h>
@@ -10,6 +12,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <thread>
@@ -129,9 +132,23 @@ class FakeDrone {
     }
     return k;
   }
+  /// Sends a navdata packet to the node and returns once it lies in the node's socket, so that
+  /// the next step of the manual clock reads it. A fixed sleep was not enough: on a loaded
+  /// machine loopback delivery can wait for the kernel's softirq thread (a packet still missing
+  /// after 2 ms failed a test under a parallel ctest). The node runs in this process, so its
+  /// socket is found by the address its wake-ups came from, and its receive queue's memory
+  /// (SO_MEMINFO) grows when the packet arrives; at most 2 s, then the test goes on as before.
   void send_navdata(const std::vector<std::uint8_t>& d) {
+    const int node = node_socket();
+    const std::uint32_t queued = receive_queue_bytes(node);
     sendto(nav_fd_, d.data(), d.size(), 0, reinterpret_cast<sockaddr*>(&client_), sizeof client_);
-    settle();
+    if (node < 0) {
+      settle();
+      return;
+    }
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+    while (receive_queue_bytes(node) <= queued && std::chrono::steady_clock::now() < until)
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
   }
   /// Every AT datagram that arrives within `wait_ms` of the last one, split into command lines.
   std::vector<std::string> at_lines(int wait_ms = 50) {
@@ -160,6 +177,37 @@ class FakeDrone {
   }
 
  private:
+  /// The descriptor of this process's UDP socket bound to the wake-ups' source address (the
+  /// node's navdata socket), or -1.
+  int node_socket() const {
+    if (client_.sin_port == 0) return -1;
+    DIR* dir = opendir("/proc/self/fd");
+    if (dir == nullptr) return -1;
+    int found = -1;
+    while (dirent* e = readdir(dir)) {
+      const int fd = std::atoi(e->d_name);
+      if (fd <= 2 || fd == nav_fd_ || fd == at_fd_ || fd == dirfd(dir)) continue;
+      sockaddr_in a{};
+      socklen_t n = sizeof a;
+      int type = 0;
+      socklen_t tn = sizeof type;
+      if (getsockname(fd, reinterpret_cast<sockaddr*>(&a), &n) == 0 && a.sin_family == AF_INET &&
+          a.sin_port == client_.sin_port && getsockopt(fd, SOL_SOCKET, SO_TYPE, &type, &tn) == 0 &&
+          type == SOCK_DGRAM) {
+        found = fd;
+        break;
+      }
+    }
+    closedir(dir);
+    return found;
+  }
+  static std::uint32_t receive_queue_bytes(int fd) {
+    std::uint32_t info[SK_MEMINFO_VARS] = {};
+    socklen_t n = sizeof info;
+    if (fd < 0 || getsockopt(fd, SOL_SOCKET, SO_MEMINFO, info, &n) != 0) return 0;
+    return info[SK_MEMINFO_RMEM_ALLOC];
+  }
+
   int nav_fd_ = -1, at_fd_ = -1, nav_port_ = 0, at_port_ = 0;
   sockaddr_in client_{};
 };
