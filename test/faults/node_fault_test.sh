@@ -117,7 +117,10 @@ hang)
   held=$(py - hang.log <<'EOF2'
 import re, sys
 def t(line):
-    m = re.match(r"\[(\d+):(\d+):(\d+\.\d+)\]", line)
+    # the log line's stamp, not necessarily at its start: another library's unterminated output
+    # may precede it (Debian's liboctomap prints "Writing N nodes to output stream..." on
+    # stderr when its own copy of the binary writer runs: seen in the -O1 sanitizer build)
+    m = re.search(r"\[(\d+):(\d+):(\d+\.\d+)\] \[", line)
     return int(m[1]) * 3600 + int(m[2]) * 60 + float(m[3]) if m else None
 lines = open(sys.argv[1]).read().splitlines()
 end = next(((t(l), float(re.search(r"returned after ([0-9.]+) s", l)[1])) for l in lines
