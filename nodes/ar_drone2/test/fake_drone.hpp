@@ -136,9 +136,9 @@ class FakeDrone {
   /// the next step of the manual clock reads it. A fixed sleep was not enough: on a loaded
   /// machine loopback delivery can take longer (a packet not read after a 2 ms sleep failed a
   /// test under a parallel ctest; Linux may defer it to its softirq thread). The node runs in
-  /// this process, so its
-  /// socket is found by the address its wake-ups came from, and its receive queue's memory
-  /// (SO_MEMINFO) grows when the packet arrives; at most 2 s, then the test goes on as before.
+  /// this process, so its socket is found by the address its wake-ups came from, and its
+  /// receive queue's memory (SO_MEMINFO) grows when the packet arrives; at most 2 s, then the
+  /// test goes on as before.
   void send_navdata(const std::vector<std::uint8_t>& d) {
     const int node = node_socket();
     const std::uint32_t queued = receive_queue_bytes(node);
