@@ -1,5 +1,6 @@
 #include "navdata_integrator.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Geometry>
@@ -39,16 +40,36 @@ Eigen::Matrix3d camera_rotation_from_q_angles(double rot_x_q, double rot_y_q, do
   return rot_y(cy) * rot_x(cx) * rot_z(cz);
 }
 
+void NavdataIntegrator::start(const NavdataSample& s) {
+  if (still_n_ == 0) first_ = s;
+  // Differences to the first sample, wrapped, so that a yaw near +-pi averages right.
+  const Eigen::Vector3d d(wrap_angle(s.rot_x - first_.rot_x), wrap_angle(s.rot_y - first_.rot_y),
+                          wrap_angle(s.rot_z - first_.rot_z));
+  ++still_n_;
+  still_sum_ += d;
+  still_sum_sq_ += d.cwiseProduct(d);
+  R_.setIdentity();
+  x_.setZero();
+  last_stamp_ = s.stamp;
+  if (elapsed(first_.stamp, s.stamp) < still_window_) return;
+  initialized_ = true;
+  const Eigen::Vector3d mean = still_sum_ / still_n_;
+  rx0_ = wrap_angle(first_.rot_x + mean.x());
+  ry0_ = wrap_angle(first_.rot_y + mean.y());
+  rz0_ = wrap_angle(first_.rot_z + mean.z());
+  R0t_ = camera_rotation_from_q_angles(rx0_, ry0_, rz0_).transpose();
+}
+
+double NavdataIntegrator::still_angle_std() const {
+  if (still_n_ == 0) return 0;
+  const Eigen::Vector3d mean = still_sum_ / still_n_;
+  const Eigen::Vector3d var = still_sum_sq_ / still_n_ - mean.cwiseProduct(mean);
+  return std::sqrt(std::max(0.0, var.maxCoeff()));
+}
+
 void NavdataIntegrator::add(const NavdataSample& s) {
   if (!initialized_) {
-    initialized_ = true;
-    rx0_ = s.rot_x;
-    ry0_ = s.rot_y;
-    rz0_ = s.rot_z;
-    R0t_ = camera_rotation_from_q_angles(s.rot_x, s.rot_y, s.rot_z).transpose();
-    R_.setIdentity();
-    x_.setZero();
-    last_stamp_ = s.stamp;
+    start(s);
     return;
   }
   if (offset_ == InitialOffset::kAngles) {

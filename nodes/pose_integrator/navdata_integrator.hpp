@@ -39,19 +39,39 @@ inline Eigen::Vector3d camera_velocity_from_q(double v_x, double v_y, double v_z
 
 class NavdataIntegrator {
  public:
-  explicit NavdataIntegrator(InitialOffset offset = InitialOffset::kAngles) : offset_(offset) {}
+  /// `still_window` > 0: the drone is still for that long from the first sample (on the ground
+  /// before take-off, or hovering), and W's attitude is the mean of the angles over it rather
+  /// than the first sample's alone, whose white noise would otherwise stay in every pose as an
+  /// offset (0.002 rad per axis for the simulated navdata). Until the window ends the pose is
+  /// the identity (the drone by assumption at W's origin), as the raw kind's static start.
+  explicit NavdataIntegrator(InitialOffset offset = InitialOffset::kAngles, Nanos still_window = 0)
+      : offset_(offset), still_window_(still_window) {}
 
   /// Integrates one sample (stamps strictly increasing: the caller checks). The first sample
-  /// defines W and the angle offset; its pose is the identity.
+  /// (or the still window's mean) defines W and the angle offset; its pose is the identity.
   void add(const NavdataSample& s);
 
   bool initialized() const { return initialized_; }
+  /// The still window: samples averaged, and the largest standard deviation of an angle over
+  /// them (rad): a drone that moved in the window shows it here. Valid once initialized().
+  int still_samples() const { return still_n_; }
+  double still_angle_std() const;
+  /// The angles that define W (the first sample's, or the still window's mean).
+  double rot_x0() const { return rx0_; }
+  double rot_y0() const { return ry0_; }
   const Eigen::Matrix3d& R() const { return R_; }  ///< R_WC
   const Eigen::Vector3d& t() const { return x_; }  ///< camera centre in W
 
  private:
+  void start(const NavdataSample& s);
+
   InitialOffset offset_;
+  Nanos still_window_ = 0;
   bool initialized_ = false;
+  // still window: the first sample, and sums of the other samples' angles less its own
+  NavdataSample first_;
+  int still_n_ = 0;
+  Eigen::Vector3d still_sum_ = Eigen::Vector3d::Zero(), still_sum_sq_ = Eigen::Vector3d::Zero();
   Nanos last_stamp_ = 0;
   double rx0_ = 0, ry0_ = 0, rz0_ = 0;
   Eigen::Matrix3d R0t_ = Eigen::Matrix3d::Identity();  // kRotation: R(angles_0)^T

@@ -72,6 +72,15 @@ void PoseIntegrator::declare(Contract& c) {
           "navdata: how the start-up attitude is removed: 'angles' subtracts the initial angles "
           "(the thesis), 'rotation' uses R0^T*R (exact for a tilted start)")
       .one_of({"angles", "rotation"});
+  c.param<double>("still_start_s", 0.0,
+                  "navdata: the first seconds the drone is still (on the ground, or hovering): "
+                  "W's attitude is the mean of their angles, and the pose the identity until "
+                  "they end; 0: the first message's angles (the thesis)")
+      .range(0.0, 600.0);
+  c.param<double>("still_angle_std_max", 0.01,
+                  "navdata: an angle's standard deviation (rad) over the still start above "
+                  "which it is reported as moving")
+      .range(0.0, 10.0);
   c.param<double>("static_duration_s", 2.0,
                   "raw: the first seconds the IMU is assumed still (gyro bias, gravity direction)")
       .range(0.01, 600.0);
@@ -128,6 +137,7 @@ void PoseIntegrator::declare(Contract& c) {
         "dropped_height_nan", "dropped_height_implausible", "dropped_height_out_of_order",
         "dropped_height_stale"})
     c.counter(name);
+  c.counter("still_start_moving");
 }
 
 PoseIntegrator::PoseIntegrator(const Params& p)
@@ -139,7 +149,8 @@ PoseIntegrator::PoseIntegrator(const Params& p)
       max_dt_(p.get<double>("max_dt_s")),
       static_gyro_std_max_(p.get<double>("static_gyro_std_max")),
       static_accel_std_max_(p.get<double>("static_accel_std_max")),
-      navdata_(offset_),
+      still_angle_std_max_(p.get<double>("still_angle_std_max")),
+      navdata_(offset_, from_seconds(p.get<double>("still_start_s"))),
       altitude_([&p] {
         AltitudeFilterSettings a;
         a.height_noise = p.get<double>("height_noise");
@@ -281,7 +292,20 @@ void PoseIntegrator::process(Context& ctx) {
 
   if (imu.kind == msg::Imu::Kind::kNavdata) {
     navdata_.add({imu.stamp, imu.rot_x, imu.rot_y, imu.rot_z, imu.v_x, imu.v_y, imu.v_z});
-    if (!have_up_) set_up(up_in_first_camera(imu.rot_x, imu.rot_y), navdata_.t());
+    if (!have_up_ && navdata_.initialized()) {
+      set_up(up_in_first_camera(navdata_.rot_x0(), navdata_.rot_y0()), navdata_.t());
+      if (navdata_.still_samples() > 1) {
+        ctx.log().info("still start: {} samples, W's attitude their mean (angle std {:.5f} rad)",
+                       navdata_.still_samples(), navdata_.still_angle_std());
+        if (navdata_.still_angle_std() > still_angle_std_max_) {
+          ctx.count("still_start_moving");
+          ctx.log().warn(
+              "the still start was not still (angle std {:.4f} rad): W's attitude is off by "
+              "about as much",
+              navdata_.still_angle_std());
+        }
+      }
+    }
     publish(ctx, imu.stamp, navdata_.R(), navdata_.t());
     return;
   }

@@ -23,7 +23,7 @@ class PoseIntegrator final : public Node {
  private:
   bool accept(Context& ctx, const msg::Imu& imu);
   void on_height(Context& ctx, const msg::Scalar& h);
-  /// W's up direction, once it is known (navdata: the first message's roll and pitch; raw: the
+  /// W's up direction, once it is known (navdata: the roll and pitch that define W; raw: the
   /// static start's gravity); the altitude filter runs from then on.
   void set_up(const Eigen::Vector3d& up, const Eigen::Vector3d& t);
   void publish(Context& ctx, Nanos stamp, const Eigen::Matrix3d& R, const Eigen::Vector3d& t);
@@ -33,6 +33,7 @@ class PoseIntegrator final : public Node {
   bool estimate_bias_;
   double max_dt_;
   double static_gyro_std_max_, static_accel_std_max_;
+  double still_angle_std_max_;
 
   bool have_last_ = false;
   Nanos last_stamp_ = 0;
@@ -53,7 +54,7 @@ class PoseIntegrator final : public Node {
   Nanos last_height_stamp_ = 0;
 };
 
-/// W's up direction from the navdata angles of the first message (Q: x front, y left, z up;
+/// W's up direction from the navdata angles that define W (Q: x front, y left, z up;
 /// R_SQ = Rz(rot_z) Ry(rot_y) Rx(rot_x)), in the camera axes of that message.
 Eigen::Vector3d up_in_first_camera(double rot_x, double rot_y);
 

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <functional>
 #include <limits>
+#include <random>
 
 #include <Eigen/Geometry>
 
@@ -208,6 +209,62 @@ TEST(Navdata, InitialOffsetAnglesVersusRotationOnATiltedStart) {
                  expected_R_wc(r0, p0, y0).transpose() * expected_R_wc(r0, p0, y0 + dy), kExact,
                  mode);
   }
+}
+
+// The drone still at a tilted attitude, its angles with the simulated navdata's white noise
+// (0.002 rad): with the thesis' first message the first sample's noise stays in every pose as
+// an offset; with a still start of 0.6 s (103 samples) W's attitude is their mean.
+TEST(Navdata, StillStartAveragesTheNoiseOutOfWsAttitude) {
+  const double r0 = 0.05, p0 = -0.03, y0 = 3.1, sigma = 0.002;
+  const Nanos dt = from_seconds(1.0 / 170);
+  for (const double still : {0.0, 0.6}) {
+    auto r = NodeRunner::of<PoseIntegrator>({{"still_start_s", still}});
+    std::mt19937 rng(7);
+    std::normal_distribution<double> noise(0.0, sigma);
+    double first_error = 0;  // the first sample's noise on roll
+    for (int i = 0; i < 340; ++i) {
+      const double n = noise(rng);
+      if (i == 0) first_error = n;
+      // yaw near pi: the noise wraps it through +-pi, which the mean must survive
+      r.push("imu", navdata(i * dt, r0 + n, p0 + noise(rng),
+                            dfg::pose_integrator::wrap_angle(y0 + 0.05 + noise(rng))));
+    }
+    r.step();
+    auto out = r.outputs<Pose>("pose");
+    ASSERT_EQ(out.size(), 340u);
+    // The attitude error of the poses after the window, averaged over them (their own white
+    // noise averages out): what is left is W's offset.
+    Eigen::Vector3d mean_error = Eigen::Vector3d::Zero();
+    int n_after = 0;
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      if (dfg::to_seconds(out[i]->stamp) <= still) {
+        expect_mat(R_of(*out[i]), Eigen::Matrix3d::Identity(), kExact, "inside the window");
+        continue;
+      }
+      const Eigen::AngleAxisd e(R_of(*out[i]));
+      mean_error += e.angle() * e.axis();
+      ++n_after;
+    }
+    ASSERT_GT(n_after, 100);
+    mean_error /= n_after;
+    if (still == 0.0) {
+      // the first sample's roll noise, about the camera's optical axis (z_C = x_Q)
+      EXPECT_NEAR(std::abs(mean_error.z()), std::abs(first_error), 0.4 * sigma);
+      EXPECT_GT(mean_error.norm(), 0.5 * sigma);
+    } else {
+      EXPECT_LT(mean_error.norm(), 4 * sigma / std::sqrt(0.6 * 170)) << mean_error.transpose();
+    }
+    EXPECT_EQ(r.counter("still_start_moving"), 0);
+  }
+}
+
+TEST(Navdata, MovingDuringTheStillStartIsReported) {
+  auto r = NodeRunner::of<PoseIntegrator>({{"still_start_s", 0.5}});
+  for (int i = 0; i <= 100; ++i)  // yawing at 1 rad/s
+    r.push("imu", navdata(from_seconds(i * 0.01), 0, 0, i * 0.01));
+  r.step();
+  EXPECT_EQ(r.counter("still_start_moving"), 1);
+  EXPECT_EQ(r.outputs<Pose>("pose").size(), 101u);
 }
 
 // ---------------------------------------------------------------------------------------------
