@@ -55,8 +55,8 @@ nodes:
     inputs:
       frame: {from: vision/frame, queue: 2, policy: drop_oldest}
     # as in graphs/pipeline/dense_vision.yaml, the fill references included
-    params: {min_observations: 5, min_inlier_probability: 0.6, ambiguity_margin: 0.03,
-             fill_frames: 2}
+    params: {min_observations: 5, min_inlier_probability: 0.6, drop_inlier_probability: 0.4,
+             ambiguity_margin: 0.03, fill_frames: 2}
     latency: 0.05
   map:
     host: ground

@@ -58,7 +58,11 @@ nodes:
     type: depth_filter
     inputs:
       frame: {from: vision/frame, queue: 2, policy: drop_oldest}
-    params: {min_observations: 5, min_inlier_probability: 0.6,
+    # drop_inlier_probability 0.4 (the node's default 0.2): a seed whose searches keep finding
+    # nothing goes after about 6 misses instead of 30; two of three searches had found no match,
+    # and the filter's time per frame fell by about 40 % with the same flights
+    # (docs/evaluation.md, "Seeds that keep missing")
+    params: {min_observations: 5, min_inlier_probability: 0.6, drop_inlier_probability: 0.4,
              ambiguity_margin: "${ambiguity_margin}", min_update_spacing: "${min_update_spacing}",
              reference_max_frames: "${reference_max_frames}", fill_frames: "${fill_frames}",
              fill_shed_after_s: 0.1}
