@@ -13,8 +13,8 @@
 # flies on when it is known free, hovers and looks while it is unexplored, and turns to the next
 # heading when it is blocked; its velocity commands go back to the simulator (a feedback loop).
 # Measured over six seeds in each of three rooms (the pylons, a column beside a box, a gap
-# between two boxes): 6/6 past the obstacles without a collision, median 15-17 s to pass, at
-# least 0.44 m from every obstacle, against 2/6 with 3 collisions for the thesis' own chain and
+# between two boxes): 6/6 past the obstacles without a collision, median 15-16 s to pass, at
+# least 0.38 m from every obstacle, against 2/6 with 3 collisions for the thesis' own chain and
 # controller (graphs/thesis.yaml) on the pylons.
 #
 # Deterministic clock: simulated time, identical on every run; the pipeline's nodes carry fixed

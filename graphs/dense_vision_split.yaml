@@ -68,7 +68,8 @@ nodes:
     # l_min as in graphs/pipeline/dense_vision.yaml (a cell seen free turns occupied after two
     # depth-filter points)
     params: {resolution: 0.1, max_range: 5.0, voi_size: [5, 5, 5], l_min: -0.8}
-    latency: 0.050
+    # as in graphs/pipeline/dense_vision.yaml (its measured cost per cloud)
+    latency: 0.005
   query:
     host: ground
     type: query_server

@@ -77,7 +77,13 @@ nodes:
     # experiment 3 wait for four (median 2.35 s; 2.15 s with -0.8); -0.4 (one hit) brought back
     # single phantom points as stops (docs/evaluation.md, "One ray per point").
     params: {resolution: 0.1, max_range: 5.0, voi_size: [5, 5, 5], l_min: -0.8}
-    latency: 0.050
+    # 5 ms per cloud: measured in the main job's flight (--trace, 2-core VM, 2026-12-25) the
+    # map's cloud callback took p99 1.5 ms (max 1.9 ms) and the query server's update from the
+    # map p99 2.1 ms (max 3.3 ms; it has no latency of its own). The 50 ms charged before (the
+    # thesis chain's mesh insertion) made every cloud miss the controller's next check: the
+    # simulated drone decided 197 ms after a capture, the live one 92 ms (docs/evaluation.md,
+    # "The map's cost in simulated time")
+    latency: 0.005
   query:
     type: query_server
     inputs:
