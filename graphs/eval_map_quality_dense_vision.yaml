@@ -46,4 +46,6 @@ nodes:
       map: {from: pipeline/map, queue: 16}
       depth: {from: source/depth, queue: 8}
       truth: {from: source/ground_truth, queue: 256}
+      # for frame: drone (the map as it stands around the drone); the default, world, ignores it
+      estimate: {from: pipeline/pose, queue: 256}
     params: {file: "", ground_y: 1.0, score_every: 1}

@@ -22,3 +22,6 @@ dfg_validate_graphs(GRAPHS dense eval_response_dense eval_assisted_dense
 dfg_validate_graphs(GRAPHS eval_map_quality_dense
   NEEDS controller depth_filter drone_source flight_log key_image_gate map map_quality
         pose_integrator query_server)
+dfg_validate_graphs(GRAPHS eval_map_quality_true_poses
+  NEEDS controller depth_filter drone_source flight_log key_image_gate map map_quality
+        query_server)

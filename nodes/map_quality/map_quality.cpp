@@ -6,6 +6,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -37,6 +38,49 @@ bool occupied_near(const octomap::OcTree& t, const octomap::point3d& p, double r
 
 }  // namespace
 
+FrameError FrameError::between(const msg::Pose& est, const msg::Pose& truth) {
+  // x_true = R_t R_e^T (x_est - t_e) + t_t
+  const auto& Re = est.T.R;
+  const auto& Rt = truth.T.R;
+  FrameError e;
+  for (std::size_t r = 0; r < 3; ++r)
+    for (std::size_t c = 0; c < 3; ++c) {
+      double v = 0;
+      for (std::size_t k = 0; k < 3; ++k) v += Rt[3 * r + k] * Re[3 * c + k];
+      e.R[3 * r + c] = v;
+    }
+  const std::array<double, 3> te{est.T.t.x, est.T.t.y, est.T.t.z};
+  const std::array<double, 3> tt{truth.T.t.x, truth.T.t.y, truth.T.t.z};
+  for (std::size_t r = 0; r < 3; ++r) {
+    double v = tt[r];
+    for (std::size_t k = 0; k < 3; ++k) v -= e.R[3 * r + k] * te[k];
+    e.t[r] = v;
+  }
+  return e;
+}
+
+octomap::point3d FrameError::apply(const octomap::point3d& p) const {
+  const std::array<double, 3> x{p.x(), p.y(), p.z()};
+  std::array<float, 3> y{};
+  for (std::size_t r = 0; r < 3; ++r) {
+    double v = t[r];
+    for (std::size_t k = 0; k < 3; ++k) v += R[3 * r + k] * x[k];
+    y[r] = static_cast<float>(v);
+  }
+  return {y[0], y[1], y[2]};
+}
+
+octomap::point3d FrameError::inverse(const octomap::point3d& p) const {
+  const std::array<double, 3> d{p.x() - t[0], p.y() - t[1], p.z() - t[2]};
+  std::array<float, 3> y{};
+  for (std::size_t c = 0; c < 3; ++c) {
+    double v = 0;
+    for (std::size_t k = 0; k < 3; ++k) v += R[3 * k + c] * d[k];
+    y[c] = static_cast<float>(v);
+  }
+  return {y[0], y[1], y[2]};
+}
+
 void MapQuality::declare(Contract& c) {
   c.doc(
       "Evaluation: the map against an OctoMap of the simulator's true depth images at the true "
@@ -45,6 +89,11 @@ void MapQuality::declare(Contract& c) {
   c.input<msg::Image>("depth", "true depth images (drone_source/depth, publish_depth: true)")
       .default_queue(8);
   c.input<msg::Pose>("truth", "true camera poses (drone_source/ground_truth)").default_queue(256);
+  c.input<msg::Pose>("estimate",
+                     "the pipeline's camera poses (its `pose` output): with frame: drone, each "
+                     "map is moved onto the truth by the pose's error at its stamp")
+      .default_queue(256)
+      .make_optional();
   // Paired by stamp here, not by an exact-stamp sync group: the truth also comes at every IMU
   // stamp (170 Hz), which a group would count as thousands of unmatched drops.
   c.param<double>("resolution", 0.1, "cell edge (m): the map's").range(0.01, 10.0);
@@ -59,6 +108,11 @@ void MapQuality::declare(Contract& c) {
   c.param<int>("score_every", 5,
                "every n-th map is scored (scoring walks every cell of the volume)")
       .range(1, 1000);
+  c.param<std::string>("frame", "world",
+                       "world: the map and the truth cell by cell (the drift since the start "
+                       "counts); drone: the map moved onto the truth by the pose's error at "
+                       "its stamp (as the controller, asking along the estimated pose, sees it)")
+      .one_of({"world", "drone"});
   c.param<std::string>(
       "file", "",
       "CSV, one row per map: stamp_s, truth_occupied, recalled, recalled_tolerant, "
@@ -76,6 +130,7 @@ MapQuality::MapQuality(const Params& p)
       stride_(p.get<int>("stride")),
       every_(p.get<int>("every")),
       score_every_(p.get<int>("score_every")),
+      drone_frame_(p.get<std::string>("frame") == "drone"),
       path_(p.get<std::string>("file")),
       truth_(std::make_unique<octomap::OcTree>(p.get<double>("resolution"))) {}
 
@@ -120,7 +175,7 @@ void MapQuality::insert_truth(const msg::Image& d, const msg::Pose& pose) {
     const double zi = z[i] > 0 && std::isfinite(z[i]) ? z[i] : 1e3;
     const double c[3] = {n[i].x * zi, n[i].y * zi, zi};
     double w[3];
-    for (int r = 0; r < 3; ++r)
+    for (std::size_t r = 0; r < 3; ++r)
       w[r] = R[3 * r] * c[0] + R[3 * r + 1] * c[1] + R[3 * r + 2] * c[2] + tw[r];
     hits.push_back(static_cast<float>(w[0]), static_cast<float>(w[1]), static_cast<float>(w[2]));
   }
@@ -128,7 +183,25 @@ void MapQuality::insert_truth(const msg::Image& d, const msg::Pose& pose) {
   truth_->insertPointCloud(hits, origin, max_range_, /*lazy_eval=*/false, /*discretize=*/true);
 }
 
-bool MapQuality::score(const msg::OccupancyMap& m, Score& s, std::string& error) const {
+bool MapQuality::error_at(Nanos stamp, FrameError& e, std::string& why) const {
+  auto est = estimates_.upper_bound(stamp);
+  if (est == estimates_.begin()) {
+    why = estimates_.empty() ? "no estimated pose (frame: drone needs the `estimate` input)"
+                             : "no estimated pose at or before the map's stamp";
+    return false;
+  }
+  --est;
+  const auto truth = truths_.find(est->first);
+  if (truth == truths_.end()) {
+    why = "no true pose at the estimate's stamp";
+    return false;
+  }
+  e = FrameError::between(*est->second, *truth->second);
+  return true;
+}
+
+bool MapQuality::score(const msg::OccupancyMap& m, Score& s, std::string& error,
+                       const FrameError* fe) const {
   s = Score{};
   const double r = truth_->getResolution();
   std::unique_ptr<octomap::OcTree> read;
@@ -157,9 +230,25 @@ bool MapQuality::score(const msg::OccupancyMap& m, Score& s, std::string& error)
     error = "the map has no volume of interest yet";
     return false;
   }
-  // Leaves are expanded to the finest level so that every count is in cells of `r`.
-  auto each_cell = [&](const octomap::OcTree& t, auto&& f) {
-    for (auto it = t.begin_leafs_bbx(lo, hi), end = t.end_leafs_bbx(); it != end; ++it) {
+  // Leaves are expanded to the finest level so that every count is in cells of `r`. The truth's
+  // cells are walked over the map's volume as it lies in the true frame, moved by the pose's
+  // error: the axis-aligned box around its eight corners (a degree of heading error makes it a
+  // few cells larger; with no error it is the volume itself, and the score the world frame's).
+  octomap::point3d tlo = lo, thi = hi;
+  if (fe) {
+    for (int i = 0; i < 8; ++i) {
+      const octomap::point3d c = fe->apply(octomap::point3d(
+          (i & 1) ? hi.x() : lo.x(), (i & 2) ? hi.y() : lo.y(), (i & 4) ? hi.z() : lo.z()));
+      if (i == 0) tlo = thi = c;
+      for (unsigned a = 0; a < 3; ++a) {
+        tlo(a) = std::min(tlo(a), c(a));
+        thi(a) = std::max(thi(a), c(a));
+      }
+    }
+  }
+  auto each_cell = [&](const octomap::OcTree& t, const octomap::point3d& blo,
+                       const octomap::point3d& bhi, auto&& f) {
+    for (auto it = t.begin_leafs_bbx(blo, bhi), end = t.end_leafs_bbx(); it != end; ++it) {
       if (!t.isNodeOccupied(*it)) continue;
       const int n = 1 << (t.getTreeDepth() - it.getDepth());  // cells per edge
       const double size = it.getSize();
@@ -174,32 +263,47 @@ bool MapQuality::score(const msg::OccupancyMap& m, Score& s, std::string& error)
                                     static_cast<float>(k * r)));
     }
   };
+  // (the ground plane is the true one: a map cell is tested where it lies in the true frame)
   auto ground = [&](const octomap::point3d& p) { return std::abs(p.y() - ground_y_) <= r; };
-  each_cell(*truth_, [&](const octomap::point3d& p) {
+  each_cell(*truth_, tlo, thi, [&](const octomap::point3d& p) {
     if (ground(p)) return;
+    const octomap::point3d q = fe ? fe->inverse(p) : p;  // where the map has it
     ++s.truth_occupied;
-    if (state(map, p) == 1) ++s.recalled;
-    if (occupied_near(map, p, r)) ++s.recalled_tolerant;
+    if (state(map, q) == 1) ++s.recalled;
+    if (occupied_near(map, q, r)) ++s.recalled_tolerant;
   });
-  each_cell(map, [&](const octomap::point3d& p) {
-    if (ground(p)) return;
+  each_cell(map, lo, hi, [&](const octomap::point3d& p) {
+    const octomap::point3d q = fe ? fe->apply(p) : p;  // where it is in the true frame
+    if (ground(q)) return;
     ++s.map_occupied;
-    const int st = state(*truth_, p);
+    const int st = state(*truth_, q);
     if (st < 0) ++s.unobserved;
     if (st == 0) {
       ++s.truly_free;
-      if (!occupied_near(*truth_, p, r)) ++s.truly_free_tolerant;
+      if (!occupied_near(*truth_, q, r)) ++s.truly_free_tolerant;
     }
   });
   return true;
 }
 
 void MapQuality::process(Context& ctx) {
+  // Poses first: a map is scored with the error at its stamp, whose poses may come in the same
+  // step.
+  if (auto p = ctx.input<msg::Pose>("truth")) {
+    truths_[p->stamp] = p;
+    while (truths_.size() > 512) truths_.erase(truths_.begin());
+  }
+  if (auto p = ctx.input<msg::Pose>("estimate")) {
+    estimates_[p->stamp] = p;
+    while (estimates_.size() > 512) estimates_.erase(estimates_.begin());
+  }
   if (auto m = ctx.input<msg::OccupancyMap>("map")) {
     if (maps_seen_++ % score_every_ != 0) return;
     Score s;
     std::string error;
-    if (!score(*m, s, error)) {
+    FrameError fe;
+    if ((drone_frame_ && !error_at(m->stamp, fe, error)) ||
+        !score(*m, s, error, drone_frame_ ? &fe : nullptr)) {
       ctx.count("unscored_maps");
       ctx.log().debug("map at {:.3f} s not scored: {}", to_seconds(m->stamp), error);
       return;
@@ -228,10 +332,6 @@ void MapQuality::process(Context& ctx) {
         ctx.count("dropped_depth_without_truth");
       }
     }
-  }
-  if (auto p = ctx.input<msg::Pose>("truth")) {
-    truths_[p->stamp] = p;
-    while (truths_.size() > 512) truths_.erase(truths_.begin());
   }
   for (auto it = pending_.begin(); it != pending_.end();) {
     auto t = truths_.find((*it)->stamp);

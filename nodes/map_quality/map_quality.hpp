@@ -9,13 +9,20 @@
 //   false share  share of the map's occupied cells that are truly free (observed free by the
 //                true depth rays); cells the truth never observed are counted apart
 // each also with a one-cell tolerance (a neighbour within +-1 cell counts). The map lives in the
-// IMU-estimated frame and the truth in the true one, compared cell by cell: the IMU drift is part
-// of the measured quality, as it is of what the controller sees.
+// estimated frame and the truth in the true one. `frame: world` compares them cell by cell, so
+// the pose's whole drift since the start is part of the score. `frame: drone` first moves the map
+// by the pose's error at the map's stamp (the estimated pose, input `estimate`, onto the true
+// one): the map as it stands around the drone, which is what the controller's checks see, since
+// it asks along the estimated pose; drift that the map and the pose share drops out, what the
+// pose drifted between a cell's insertion and now stays in.
+#include <array>
 #include <cstdio>
 #include <deque>
 #include <map>
 #include <memory>
 #include <string>
+
+#include <octomap/octomap_types.h>
 
 #include "dfg/node.hpp"
 #include "dfg_msg/image.hpp"
@@ -27,6 +34,16 @@ class OcTree;
 }
 
 namespace dfg::map_quality {
+
+/// x -> R x + t (R row-major): the estimated frame onto the true one at a map's stamp.
+struct FrameError {
+  std::array<double, 9> R{1, 0, 0, 0, 1, 0, 0, 0, 1};
+  std::array<double, 3> t{0, 0, 0};
+  /// From the estimated and the true camera pose at the same instant (X_w = R X_c + t each).
+  static FrameError between(const msg::Pose& estimate, const msg::Pose& truth);
+  octomap::point3d apply(const octomap::point3d& p) const;
+  octomap::point3d inverse(const octomap::point3d& p) const;
+};
 
 struct Score {
   long long truth_occupied = 0, recalled = 0, recalled_tolerant = 0;
@@ -44,20 +61,27 @@ class MapQuality final : public Node {
 
   /// Inserts one true depth image (kDepth32F, z-depth in m, 0 = nothing) seen from `pose`.
   void insert_truth(const msg::Image& depth, const msg::Pose& pose);
-  /// Scores a map against the truth inserted so far; false when its bytes cannot be read.
-  bool score(const msg::OccupancyMap& map, Score& s, std::string& error) const;
+  /// Scores a map against the truth inserted so far; false when its bytes cannot be read. With
+  /// `error_at_map`, the map is first moved onto the truth by it (`frame: drone`).
+  bool score(const msg::OccupancyMap& map, Score& s, std::string& error,
+             const FrameError* error_at_map = nullptr) const;
 
  private:
   double max_range_, ground_y_;
   int stride_;
   int every_, score_every_;
+  bool drone_frame_;
   std::string path_;
   std::FILE* file_ = nullptr;
   std::unique_ptr<octomap::OcTree> truth_;
   long long depth_frames_ = 0, maps_ = 0, maps_seen_ = 0;
   Score sum_;
-  std::deque<std::shared_ptr<const msg::Image>> pending_;     ///< depth waiting for its truth
-  std::map<Nanos, std::shared_ptr<const msg::Pose>> truths_;  ///< the latest true poses by stamp
+  std::deque<std::shared_ptr<const msg::Image>> pending_;        ///< depth waiting for its truth
+  std::map<Nanos, std::shared_ptr<const msg::Pose>> truths_;     ///< the latest true poses by stamp
+  std::map<Nanos, std::shared_ptr<const msg::Pose>> estimates_;  ///< the latest estimated poses
+  /// The pose error at a map's stamp (the newest estimate at or before it, the truth at the
+  /// estimate's stamp); false when either is missing.
+  bool error_at(Nanos stamp, FrameError& e, std::string& why) const;
 };
 
 }  // namespace dfg::map_quality

@@ -30,10 +30,12 @@ OBSTACLES = [("textured pylon", names.TEXTURED_PYLON), ("person", names.PERSON),
              ("weakly textured pylon", names.WEAK_PYLON)]
 # (name, five_point refinement, graph): the thesis chain and its five_point variants, the
 # depth-filter pipeline ("dense", no five-point stage) and the main graph's ("dense_vision": the
-# depth filter with the IMU pose corrected by the camera)
+# depth filter with the IMU pose corrected by the camera) and, as a diagnostic, the main graph's
+# depth filter and map on the simulator's true poses ("true_poses": the phantoms without drift)
 VARIANTS = [("thesis", "five_point", names.MAP_QUALITY), ("imu", "none", names.MAP_QUALITY),
             ("anchored", "imu_anchored", names.MAP_QUALITY), ("dense", None, names.MAP_QUALITY_DENSE),
-            ("dense_vision", None, names.MAP_QUALITY_DENSE_VISION)]
+            ("dense_vision", None, names.MAP_QUALITY_DENSE_VISION),
+            ("true_poses", None, names.MAP_QUALITY_TRUE_POSES)]
 FIELDS = ["truth_occupied", "recalled", "recalled_tolerant", "map_occupied", "truly_free",
           "truly_free_tolerant", "unobserved"]
 

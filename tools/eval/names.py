@@ -19,6 +19,7 @@ EUROC = "graphs/vision_euroc.yaml"  # experiment 6, EuRoC excerpt
 MAP_QUALITY = "graphs/eval_map_quality.yaml"  # experiment 7
 MAP_QUALITY_DENSE = "graphs/eval_map_quality_dense.yaml"  # experiment 7, depth-filter pipeline
 MAP_QUALITY_DENSE_VISION = "graphs/eval_map_quality_dense_vision.yaml"  # experiment 7, the main graph's
+MAP_QUALITY_TRUE_POSES = "graphs/eval_map_quality_true_poses.yaml"  # experiment 7, diagnostic: true poses
 SOAK = "graphs/soak.yaml"  # tools/soak
 
 # scene files

@@ -28,7 +28,8 @@ dfg::msg::Image wall_depth(float z) {
   d.encoding = dfg::msg::Image::Encoding::kDepth32F;
   d.step = d.width * 4;
   d.data.resize(static_cast<std::size_t>(d.step) * d.height);
-  for (int i = 0; i < d.width * d.height; ++i) std::memcpy(d.data.data() + 4 * i, &z, 4);
+  const auto cells = static_cast<std::size_t>(d.width) * static_cast<std::size_t>(d.height);
+  for (std::size_t i = 0; i < cells; ++i) std::memcpy(d.data.data() + 4 * i, &z, 4);
   return d;
 }
 
@@ -156,4 +157,68 @@ TEST(MapQuality, ScoresEveryMapThroughTheGraphInputs) {
   EXPECT_EQ(r.counter("scored_maps"), 1);
   EXPECT_EQ(r.counter("unscored_maps"), 1);
   std::remove(path.c_str());
+}
+
+// frame: drone. The estimate puts the camera 0.5 m behind where it truly is, so the map holds
+// the wall at 2.5 m in its frame: cell by cell (world) that is free space before the true wall;
+// moved by the pose's error at the map's stamp (drone) it is the wall again.
+TEST(MapQuality, DroneFrameMovesTheMapByThePoseError) {
+  auto r = dfg::testing::NodeRunner::of<MapQuality>({{"stride", 1}});
+  auto& node = r.node_as<MapQuality>();
+  node.insert_truth(wall_depth(3.0f), identity());
+  auto estimate = identity();
+  estimate.T.t = {0, 0, -0.5};
+  const auto fe = dfg::map_quality::FrameError::between(estimate, identity());
+  Score world, drone;
+  std::string error;
+  ASSERT_TRUE(node.score(map_at(2.5f), world, error)) << error;
+  ASSERT_TRUE(node.score(map_at(2.5f), drone, error, &fe)) << error;
+  EXPECT_GT(world.truly_free_tolerant, world.map_occupied / 2);
+  EXPECT_EQ(world.recalled_tolerant, 0);
+  ASSERT_GT(drone.map_occupied, 500);
+  EXPECT_EQ(drone.truly_free_tolerant, 0);
+  EXPECT_GT(drone.recalled_tolerant, 0.2 * drone.truth_occupied);
+  // a rotation too: the estimate turned 10 deg about y, the map's wall turned with it
+  auto turned = identity();
+  const double a = 10.0 * M_PI / 180.0;
+  turned.T.R = {std::cos(a), 0, std::sin(a), 0, 1, 0, -std::sin(a), 0, std::cos(a)};
+  const auto back = dfg::map_quality::FrameError::between(turned, identity());
+  const octomap::point3d p(0.3f, -0.2f, 3.0f);
+  const octomap::point3d q = back.inverse(back.apply(p));
+  EXPECT_NEAR(q.x(), p.x(), 1e-5);
+  EXPECT_NEAR(q.z(), p.z(), 1e-5);
+  // the camera's own axis in the turned frame lands on the true one
+  const octomap::point3d ahead = back.apply(octomap::point3d(static_cast<float>(3 * std::sin(a)), 0,
+                                                             static_cast<float>(3 * std::cos(a))));
+  EXPECT_NEAR(ahead.x(), 0.0, 1e-5);
+  EXPECT_NEAR(ahead.z(), 3.0, 1e-5);
+}
+
+TEST(MapQuality, DroneFrameNeedsTheEstimateAtTheMapsStamp) {
+  auto r = dfg::testing::NodeRunner::of<MapQuality>(
+      {{"every", 1}, {"score_every", 1}, {"frame", std::string("drone")}});
+  auto d = wall_depth(3.0f);
+  auto truth = identity();
+  d.stamp = truth.stamp = dfg::from_seconds(0.1);
+  r.push("depth", d);
+  r.push("truth", truth);
+  r.step();
+  auto m = map_at(2.5f);
+  m.stamp = dfg::from_seconds(0.1);
+  r.push("map", m);  // no estimate yet: not scored
+  r.step();
+  EXPECT_EQ(r.counter("unscored_maps"), 1);
+  auto estimate = identity();
+  estimate.T.t = {0, 0, -0.5};
+  estimate.stamp = truth.stamp;
+  r.push("estimate", estimate);
+  r.step();
+  r.push("map", m);
+  r.step();
+  EXPECT_EQ(r.counter("scored_maps"), 1);
+  auto early = m;  // before any estimate
+  early.stamp = dfg::from_seconds(0.05);
+  r.push("map", early);
+  r.step();
+  EXPECT_EQ(r.counter("unscored_maps"), 2);
 }

@@ -1,0 +1,52 @@
+# Experiment 7 of the evaluation (map quality), a diagnostic: graphs/eval_map_quality_dense_vision.yaml
+# (the main pipeline's assisted flights) with the depth filter, the map and the controller on the
+# simulator's true camera poses (graphs/pipeline/dense_true_poses.yaml) instead of the corrected
+# IMU pose, so that what is left of the phantom cells is the depth filter's own.
+# tools/eval/map_quality.py runs it per obstacle and seed as the variant "true_poses".
+#
+#   dfg run graphs/eval_map_quality_true_poses.yaml --set quality.file=q.csv
+graph: eval_map_quality_true_poses
+description: assisted flight (the main pipeline's depth filter and map on true poses) with every map scored against the true depth (map quality, diagnostic)
+clock: deterministic
+on_error: drop
+nodes:
+  source:
+    type: drone_source
+    params: {backend: sim, seed: 1, fps: 10, scene: scenes/assisted_textured_pylon.yaml,
+             publish_depth: true}
+    inputs:
+      cmd: controller/cmd
+  pipeline:
+    include: pipeline/dense_true_poses.yaml
+    inputs:
+      truth: {from: source/ground_truth, queue: 256}
+      image: {from: source/image, queue: 4, policy: drop_oldest}
+      map_reset: controller/map_reset
+  controller:
+    type: controller
+    # baseline_amplitude: the commanded +-0.4 m becomes about +-0.2 m of motion through the
+    # simulated drone's velocity lag, enough to exceed B_min = 0.2 m once per half cycle.
+    params: {mode: assisted, hr_max: 0.15, d_crit: 2.0, rect_width: 1.0, rect_height: 0.5,
+             baseline_amplitude: 0.4, assisted_baseline: true}
+    inputs:
+      pose: {from: source/ground_truth, queue: 4, policy: drop_oldest}
+      operator_cmd: source/operator_cmd
+    clients: {map: pipeline/collision_check}
+  log:
+    type: flight_log
+    inputs:
+      truth: source/ground_truth
+      estimate: source/ground_truth
+      truth_state: source/truth_state
+      cmd: controller/cmd
+      state: controller/state
+    params: {file: ""}
+  quality:
+    type: map_quality
+    inputs:
+      map: {from: pipeline/map, queue: 16}
+      depth: {from: source/depth, queue: 8}
+      truth: {from: source/ground_truth, queue: 256}
+      # the pose the map was made with is the true one: frame: drone scores as world does
+      estimate: {from: source/ground_truth, queue: 256}
+    params: {file: "", ground_y: 1.0, score_every: 1}
