@@ -197,6 +197,14 @@ bool MapQuality::error_at(Nanos stamp, FrameError& e, std::string& why) const {
     return false;
   }
   e = FrameError::between(*est->second, *truth->second);
+  // a NaN in either pose would reach OctoMap's key arithmetic (a float-to-int cast of NaN)
+  const bool finite =
+      std::all_of(e.R.begin(), e.R.end(), [](double v) { return std::isfinite(v); }) &&
+      std::all_of(e.t.begin(), e.t.end(), [](double v) { return std::isfinite(v); });
+  if (!finite) {
+    why = "the estimated or the true pose at the map's stamp is not finite";
+    return false;
+  }
   return true;
 }
 

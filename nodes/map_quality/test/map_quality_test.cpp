@@ -6,6 +6,7 @@
 
 #include <octomap/OcTree.h>
 
+#include <cmath>
 #include <cstring>
 #include <string>
 
@@ -221,4 +222,13 @@ TEST(MapQuality, DroneFrameNeedsTheEstimateAtTheMapsStamp) {
   r.push("map", early);
   r.step();
   EXPECT_EQ(r.counter("unscored_maps"), 2);
+  auto broken = estimate;  // a NaN in the estimate: not scored, never handed to OctoMap
+  broken.T.t.x = std::nan("");
+  broken.stamp = truth.stamp;
+  r.push("estimate", broken);
+  r.step();
+  r.push("map", m);
+  r.step();
+  EXPECT_EQ(r.counter("unscored_maps"), 3);
+  EXPECT_EQ(r.counter("scored_maps"), 1);
 }
