@@ -54,6 +54,18 @@ dfg::msg::OccupancyMap map_at(float z, double res = 0.1) {
   return m;
 }
 
+/// The wall's true depth image and its true pose (the identity) through the graph inputs, at
+/// `stamp`; returns the pose.
+dfg::msg::Pose feed_wall(dfg::testing::NodeRunner& r, dfg::Nanos stamp) {
+  auto d = wall_depth(3.0f);
+  auto p = identity();
+  d.stamp = p.stamp = stamp;
+  r.push("depth", d);
+  r.push("truth", p);
+  r.step();
+  return p;
+}
+
 }  // namespace
 
 TEST(MapQuality, TheTrueWallIsRecalledAndCellsBeforeItAreTrulyFree) {
@@ -141,12 +153,7 @@ TEST(MapQuality, ScoresEveryMapThroughTheGraphInputs) {
   const std::string path = testing::TempDir() + "/map_quality_test.csv";
   auto r =
       dfg::testing::NodeRunner::of<MapQuality>({{"file", path}, {"every", 1}, {"score_every", 1}});
-  auto d = wall_depth(3.0f);
-  auto p = identity();
-  d.stamp = p.stamp = dfg::from_seconds(0.1);
-  r.push("depth", d);
-  r.push("truth", p);
-  r.step();
+  feed_wall(r, dfg::from_seconds(0.1));
   EXPECT_EQ(r.counter("depth_inserted"), 1);
   r.push("map", map_at(3.0f));
   r.step();
@@ -198,24 +205,22 @@ TEST(MapQuality, DroneFrameMovesTheMapByThePoseError) {
 TEST(MapQuality, DroneFrameNeedsTheEstimateAtTheMapsStamp) {
   auto r = dfg::testing::NodeRunner::of<MapQuality>(
       {{"every", 1}, {"score_every", 1}, {"frame", std::string("drone")}});
-  auto d = wall_depth(3.0f);
-  auto truth = identity();
-  d.stamp = truth.stamp = dfg::from_seconds(0.1);
-  r.push("depth", d);
-  r.push("truth", truth);
-  r.step();
+  const auto truth = feed_wall(r, dfg::from_seconds(0.1));
   auto m = map_at(2.5f);
   m.stamp = dfg::from_seconds(0.1);
   r.push("map", m);  // no estimate yet: not scored
   r.step();
   EXPECT_EQ(r.counter("unscored_maps"), 1);
+  const auto map_after = [&](const dfg::msg::Pose& estimate) {
+    r.push("estimate", estimate);
+    r.step();
+    r.push("map", m);
+    r.step();
+  };
   auto estimate = identity();
   estimate.T.t = {0, 0, -0.5};
   estimate.stamp = truth.stamp;
-  r.push("estimate", estimate);
-  r.step();
-  r.push("map", m);
-  r.step();
+  map_after(estimate);
   EXPECT_EQ(r.counter("scored_maps"), 1);
   auto early = m;  // before any estimate
   early.stamp = dfg::from_seconds(0.05);
@@ -224,11 +229,7 @@ TEST(MapQuality, DroneFrameNeedsTheEstimateAtTheMapsStamp) {
   EXPECT_EQ(r.counter("unscored_maps"), 2);
   auto broken = estimate;  // a NaN in the estimate: not scored, never handed to OctoMap
   broken.T.t.x = std::nan("");
-  broken.stamp = truth.stamp;
-  r.push("estimate", broken);
-  r.step();
-  r.push("map", m);
-  r.step();
+  map_after(broken);
   EXPECT_EQ(r.counter("unscored_maps"), 3);
   EXPECT_EQ(r.counter("scored_maps"), 1);
 }
