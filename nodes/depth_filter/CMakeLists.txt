@@ -25,3 +25,5 @@ dfg_validate_graphs(GRAPHS eval_map_quality_dense
 dfg_validate_graphs(GRAPHS eval_map_quality_true_poses
   NEEDS controller depth_filter drone_source flight_log key_image_gate map map_quality
         query_server)
+dfg_validate_graphs(GRAPHS eval_response_true_poses
+  NEEDS controller depth_filter drone_source flight_log key_image_gate map query_server)
