@@ -51,7 +51,9 @@ nodes:
       cloud: depth/cloud
       pose: {from: pose/pose, queue: 4, policy: drop_oldest}
     params: {resolution: 0.1, max_range: 5.0, voi_size: [5, 5, 5]}
-    latency: 0.050
+    # its measured cost per cloud, as in graphs/pipeline/dense_vision.yaml (p99 1.5 ms, and the
+    # query server's update 2.1 ms; 50 ms before, the thesis chain's mesh insertion)
+    latency: 0.005
   query:
     type: query_server
     inputs:
