@@ -6,7 +6,6 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 
-#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -38,47 +37,31 @@ bool occupied_near(const octomap::OcTree& t, const octomap::point3d& p, double r
 
 }  // namespace
 
+namespace {
+Eigen::Matrix3d rotation(const msg::Pose& p) {
+  return Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(p.T.R.data());
+}
+Eigen::Vector3d centre(const msg::Pose& p) { return {p.T.t.x, p.T.t.y, p.T.t.z}; }
+Eigen::Vector3d vec(const octomap::point3d& p) { return {p.x(), p.y(), p.z()}; }
+octomap::point3d point(const Eigen::Vector3d& v) {
+  return {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
+}
+}  // namespace
+
 FrameError FrameError::between(const msg::Pose& est, const msg::Pose& truth) {
-  // x_true = R_t R_e^T (x_est - t_e) + t_t
-  const auto& Re = est.T.R;
-  const auto& Rt = truth.T.R;
+  // x_true = R_t R_e^T (x_est - c_e) + c_t
   FrameError e;
-  for (std::size_t r = 0; r < 3; ++r)
-    for (std::size_t c = 0; c < 3; ++c) {
-      double v = 0;
-      for (std::size_t k = 0; k < 3; ++k) v += Rt[3 * r + k] * Re[3 * c + k];
-      e.R[3 * r + c] = v;
-    }
-  const std::array<double, 3> te{est.T.t.x, est.T.t.y, est.T.t.z};
-  const std::array<double, 3> tt{truth.T.t.x, truth.T.t.y, truth.T.t.z};
-  for (std::size_t r = 0; r < 3; ++r) {
-    double v = tt[r];
-    for (std::size_t k = 0; k < 3; ++k) v -= e.R[3 * r + k] * te[k];
-    e.t[r] = v;
-  }
+  e.R = rotation(truth) * rotation(est).transpose();
+  e.t = centre(truth) - e.R * centre(est);
   return e;
 }
 
 octomap::point3d FrameError::apply(const octomap::point3d& p) const {
-  const std::array<double, 3> x{p.x(), p.y(), p.z()};
-  std::array<float, 3> y{};
-  for (std::size_t r = 0; r < 3; ++r) {
-    double v = t[r];
-    for (std::size_t k = 0; k < 3; ++k) v += R[3 * r + k] * x[k];
-    y[r] = static_cast<float>(v);
-  }
-  return {y[0], y[1], y[2]};
+  return point(R * vec(p) + t);
 }
 
 octomap::point3d FrameError::inverse(const octomap::point3d& p) const {
-  const std::array<double, 3> d{p.x() - t[0], p.y() - t[1], p.z() - t[2]};
-  std::array<float, 3> y{};
-  for (std::size_t c = 0; c < 3; ++c) {
-    double v = 0;
-    for (std::size_t k = 0; k < 3; ++k) v += R[3 * k + c] * d[k];
-    y[c] = static_cast<float>(v);
-  }
-  return {y[0], y[1], y[2]};
+  return point(R.transpose() * (vec(p) - t));
 }
 
 void MapQuality::declare(Contract& c) {
@@ -198,10 +181,7 @@ bool MapQuality::error_at(Nanos stamp, FrameError& e, std::string& why) const {
   }
   e = FrameError::between(*est->second, *truth->second);
   // a NaN in either pose would reach OctoMap's key arithmetic (a float-to-int cast of NaN)
-  const bool finite =
-      std::all_of(e.R.begin(), e.R.end(), [](double v) { return std::isfinite(v); }) &&
-      std::all_of(e.t.begin(), e.t.end(), [](double v) { return std::isfinite(v); });
-  if (!finite) {
+  if (!e.R.allFinite() || !e.t.allFinite()) {
     why = "the estimated or the true pose at the map's stamp is not finite";
     return false;
   }

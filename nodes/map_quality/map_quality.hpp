@@ -15,7 +15,6 @@
 // one): the map as it stands around the drone, which is what the controller's checks see, since
 // it asks along the estimated pose; drift that the map and the pose share drops out, what the
 // pose drifted between a cell's insertion and now stays in.
-#include <array>
 #include <cstdio>
 #include <deque>
 #include <map>
@@ -23,6 +22,7 @@
 #include <string>
 
 #include <octomap/octomap_types.h>
+#include <Eigen/Core>
 
 #include "dfg/node.hpp"
 #include "dfg_msg/image.hpp"
@@ -35,10 +35,10 @@ class OcTree;
 
 namespace dfg::map_quality {
 
-/// x -> R x + t (R row-major): the estimated frame onto the true one at a map's stamp.
+/// x -> R x + t: the estimated frame onto the true one at a map's stamp.
 struct FrameError {
-  std::array<double, 9> R{1, 0, 0, 0, 1, 0, 0, 0, 1};
-  std::array<double, 3> t{0, 0, 0};
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
   /// From the estimated and the true camera pose at the same instant (X_w = R X_c + t each).
   static FrameError between(const msg::Pose& estimate, const msg::Pose& truth);
   octomap::point3d apply(const octomap::point3d& p) const;
