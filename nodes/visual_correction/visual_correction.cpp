@@ -92,6 +92,10 @@ void VisualCorrection::declare(Contract& c) {
                   "s: the published correction follows the filter's with this time constant (0: "
                   "at once); the motion between key images then stays the IMU's")
       .range(0.0, 1000.0);
+  c.param<double>("frame_period_s", 0.0,
+                  "s: a frame newer than the last tracked one by less than this is published "
+                  "with the current correction but not tracked (0: every frame is tracked)")
+      .range(0.0, 1000.0);
   c.param<double>("max_frame_motion", 0.5,
                   "m of IMU motion between consecutive frames taken for a pose jump: the "
                   "landmarks are dropped")
@@ -99,8 +103,8 @@ void VisualCorrection::declare(Contract& c) {
   for (const char* name :
        {"frames", "dropped_bad_image", "dropped_bad_pose", "dropped_out_of_order",
         "dropped_pose_out_of_order", "measurements", "fused", "rejected", "bad_measurements",
-        "no_measurement", "tracks_lost", "corners_added", "landmarks_created", "landmark_outliers",
-        "pose_jumps", "tracker_resets"})
+        "no_measurement", "not_tracked", "tracks_lost", "corners_added", "landmarks_created",
+        "landmark_outliers", "pose_jumps", "tracker_resets"})
     c.counter(name);
 }
 
@@ -138,6 +142,7 @@ VisualCorrection::VisualCorrection(const Params& p) {
   max_frame_motion_ = p.get<double>("max_frame_motion");
   reset_after_rejections_ = p.get<int>("reset_after_rejections");
   smoothing_s_ = p.get<double>("smoothing_s");
+  frame_period_s_ = p.get<double>("frame_period_s");
   if (!(tracker_settings.min_range < tracker_settings.max_range))
     throw ValueError("visual_correction: min_range must be below max_range");
   if (tracker_settings.min_tracks > tracker_settings.max_tracks)
@@ -243,6 +248,15 @@ bool VisualCorrection::on_frame(Context& ctx, const msg::KeyImage& frame) {
     tracker_.reset();
   }
   last_frame_imu_ = imu;
+  // A camera faster than the correction needs (a depth filter downstream gains from every
+  // frame): the frames in between pass with the current correction. Tracking them too was
+  // measured worse, not better (nodes/visual_correction/README.md, "Faster cameras").
+  if (last_tracked_stamp_ &&
+      to_seconds(elapsed(*last_tracked_stamp_, frame.stamp)) < frame_period_s_) {
+    ctx.count("not_tracked");
+    return true;
+  }
+  last_tracked_stamp_ = frame.stamp;
 
   const cv::Mat view(
       img.height, img.width, img.encoding == msg::Image::Encoding::kBgr8 ? CV_8UC3 : CV_8UC1,

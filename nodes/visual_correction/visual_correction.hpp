@@ -28,8 +28,9 @@ class VisualCorrection final : public Node {
   const LandmarkTracker& tracker() const { return tracker_; }
 
  private:
-  /// One frame's work: tracking, PnP, fusion, new landmarks. False when the frame was skipped
-  /// (bad image or pose, out of order).
+  /// One frame's work: tracking, PnP, fusion, new landmarks (or none within `frame_period_s`
+  /// of the last tracked frame). False when the frame was skipped (bad image or pose, out of
+  /// order): it is not published.
   bool on_frame(Context& ctx, const msg::KeyImage& frame);
   void on_pose(Context& ctx, const msg::Pose& pose);
   msg::Pose corrected_message(const msg::Pose& imu) const;
@@ -42,10 +43,11 @@ class VisualCorrection final : public Node {
   double max_frame_motion_;
   int reset_after_rejections_;
   double smoothing_s_;
+  double frame_period_s_;
   Eigen::Matrix3d pub_R_ = Eigen::Matrix3d::Identity();  // the published correction
   Eigen::Vector3d pub_t_ = Eigen::Vector3d::Zero();
   int rejected_run_ = 0;
-  std::optional<Nanos> last_pose_stamp_, last_frame_stamp_;
+  std::optional<Nanos> last_pose_stamp_, last_frame_stamp_, last_tracked_stamp_;
   std::optional<CameraPose> last_frame_imu_;
   cv::Mat gray_;
 };

@@ -99,16 +99,19 @@ struct Flight {
   double imu_yaw_error_end = 0, corrected_yaw_error_end = 0;
 };
 
-/// Flies `seconds` at 10 fps with IMU poses at 50 Hz in between; `image_pose` may render a
-/// frame from elsewhere than the truth (a wrong measurement).
+/// Flies `seconds` at `fps` (10 unless told) with IMU poses at about 50 Hz in between;
+/// `image_pose` may render a frame from elsewhere than the truth (a wrong measurement).
 Flight fly(NodeRunner& r, Camera& cam, double seconds, const Drift& drift,
-           const std::function<sim::Rigid(int k, double t)>& image_pose = nullptr) {
+           const std::function<sim::Rigid(int k, double t)>& image_pose = nullptr,
+           double fps = 10.0) {
   Flight f;
-  const int frames = static_cast<int>(seconds * 10);
+  const int frames = static_cast<int>(std::lround(seconds * fps));
+  const double period = 1.0 / fps;
+  const int poses_per_frame = std::max(1, static_cast<int>(std::lround(period / 0.02)));
   for (int k = 0; k < frames; ++k) {
-    const double t = 0.1 * k;
-    for (int j = 0; j < 5; ++j) {  // IMU poses before the frame
-      const double ti = t - 0.1 + 0.02 * (j + 1);
+    const double t = period * k;
+    for (int j = 0; j < poses_per_frame; ++j) {  // IMU poses before the frame
+      const double ti = t - period + period * (j + 1) / poses_per_frame;
       if (ti < 0) continue;
       r.push("imu_pose", to_msg(drift(ti, to_pose(true_pose(ti))), from_seconds(ti) + 1));
     }
@@ -222,6 +225,43 @@ TEST(VisualCorrection, WithoutDriftTheCorrectionStaysSmall) {
   report("no drift", f, r);
   ASSERT_GT(r.counter("fused"), 20);
   EXPECT_LT(f.corrected_error_max, 0.03);
+}
+
+TEST(VisualCorrection, AFasterCameraIsTrackedAtTheFramePeriod) {
+  // A 20 fps camera with frame_period_s 0.07: every frame comes out again, corrected, but only
+  // every other one is tracked and measured (the correction's own rate, as at 10 fps), and the
+  // drift is held as well as at 10 fps.
+  Camera cam;
+  auto params = test_params();
+  params["frame_period_s"] = 0.07;
+  auto r = NodeRunner::of<VisualCorrection>(params);
+  const Flight f = fly(r, cam, 12.0, linear_drift, nullptr, 20.0);
+  report("20 fps, tracked at 10", f, r);
+  EXPECT_EQ(r.counter("frames"), 240);
+  EXPECT_EQ(r.counter("not_tracked"), 120);
+  EXPECT_EQ(r.outputs<KeyImage>("frame").size(), 240u);
+  ASSERT_GT(r.counter("fused"), 60);
+  EXPECT_LE(r.counter("measurements"), 120);
+  EXPECT_GT(f.imu_error_end, 0.4);
+  EXPECT_LT(f.corrected_error_end, 0.08);
+  // A frame in between carries the filter's correction of its own time: no measurement was
+  // fused since the tracked frame before it, so its correction (corrected centre minus IMU
+  // centre) is that frame's but for the drift's rate over 50 ms (0.037 m/s here: 1.9 mm),
+  // where a frame that kept the last tracked frame's pose would be off by the drone's motion
+  // in between (6-27 mm on this path).
+  const auto frames = r.outputs<KeyImage>("frame");
+  const auto offset = [&](std::size_t i) {
+    CameraPose out;
+    EXPECT_TRUE(to_camera_pose(frames[i]->pose, out));
+    const double t = dfg::to_seconds(frames[i]->stamp);
+    return Eigen::Vector3d(out.c - linear_drift(t, to_pose(true_pose(t))).c);
+  };
+  double largest = 0;
+  for (std::size_t i = 1; i < frames.size(); i += 2)
+    largest = std::max(largest, (offset(i) - offset(i - 1)).norm());
+  std::printf("[20 fps] largest change of the correction into a frame in between: %.5f m\n",
+              largest);
+  EXPECT_LT(largest, 0.004);
 }
 
 TEST(VisualCorrection, AWrongVisualMeasurementIsGated) {
