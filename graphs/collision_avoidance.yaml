@@ -1,7 +1,7 @@
 # The main job: monocular collision avoidance on a simulated flight, in the configuration that
 # measured best (docs/evaluation.md, experiments 3-7 and "Beyond the thesis").
 #
-# The simulated AR.Drone (10 fps camera at 640x360, 170 Hz navdata, a 25 Hz ultrasonic altimeter)
+# The simulated AR.Drone (20 fps camera at 640x360, 170 Hz navdata, a 25 Hz ultrasonic altimeter)
 # starts 2 m in front of two textured pylons (thesis 6.5). The pipeline
 # (graphs/pipeline/dense_vision.yaml): the navdata and the altimeter give the IMU pose
 # (pose_integrator); every camera frame corrects its drift (visual_correction: corners tracked
@@ -13,9 +13,19 @@
 # flies on when it is known free, hovers and looks while it is unexplored, and turns to the next
 # heading when it is blocked; its velocity commands go back to the simulator (a feedback loop).
 # Measured over six seeds in each of three rooms (the pylons, a column beside a box, a gap
-# between two boxes): 6/6 past the obstacles without a collision, median 15-16 s to pass, at
-# least 0.38 m from every obstacle, against 2/6 with 3 collisions for the thesis' own chain and
+# between two boxes): 6/6 past the obstacles without a collision, median 13-15 s to pass, at
+# least 0.39 m from every obstacle, against 2/6 with 3 collisions for the thesis' own chain and
 # controller (graphs/thesis.yaml) on the pylons.
+#
+# 20 fps, where the thesis streamed 10 (to spare its Wi-Fi link; the AR.Drone 2.0 streams up to
+# 30): the depth filter gets twice the measurements a second, and an obstacle that appears
+# 1.75 m ahead is found in 0.75 / 0.92 s instead of 1.20 / 1.25 s (experiment 3's two motions);
+# the drone decides 44 ms after a capture instead of 94 (p50, live). It costs map quality: more
+# of the map's cells are phantoms (consecutive frames see nearly the same view, and their
+# matches, right or wrong, repeat), which the corridor's three-cell rule absorbs here; the
+# assisted graph (graphs/assisted.yaml), which stops for them, stays at 10 fps
+# (docs/evaluation.md, "A 20 fps camera"). The depth filter's frame-counted parameters keep
+# their times: a reference at most 20 frames (1 s) old, a fill reference every 4th frame.
 #
 # Deterministic clock: simulated time, identical on every run; the pipeline's nodes carry fixed
 # per-node costs (`latency`) so that response times stay honest.
@@ -34,11 +44,12 @@ nodes:
     # flight of a minute of baseline motions (it put the drone on the floor)
     # 60 s: about 14 decisions of the controller (baseline motion, then a step), enough to pass
     # the pylons (docs/evaluation.md, experiment 4)
-    params: {backend: sim, seed: 1, fps: 10, duration: 60, altitude_hold_tau: 1.0}
+    params: {backend: sim, seed: 1, fps: 20, duration: 60, altitude_hold_tau: 1.0}
     inputs:
       cmd: controller/cmd
   pipeline:
     include: pipeline/dense_vision.yaml
+    params: {reference_max_frames: 20, fill_frames: 4}
     inputs:
       imu: {from: source/imu, queue: 64}
       height: {from: source/height, queue: 16}  # the altimeter, fused into the pose

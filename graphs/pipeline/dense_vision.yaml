@@ -54,6 +54,11 @@ nodes:
     inputs:
       imu_pose: {from: pose/pose, queue: 256}
       imu_frame: {from: gate/key_image, queue: 2, policy: drop_oldest}
+    # frame_period_s 0.07: a camera faster than 10 fps is tracked at about 10 Hz, the frames in
+    # between pass with the current correction (a 20 fps camera tracked at 20 Hz held the drift
+    # worse: nodes/visual_correction/README.md, "Faster cameras"); every frame of a 10 fps camera
+    # is tracked (the flights are the same byte for byte)
+    params: {frame_period_s: 0.07}
   depth:
     type: depth_filter
     inputs:

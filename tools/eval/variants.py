@@ -27,6 +27,8 @@ import names  # noqa: E402
 # (name, file suffix, what differs from the thesis configuration[, per experiment: (graph, more
 # arguments) where the suffix rule does not give them])
 DENSE_RESPONSE = ["--bmin", "0.0001"]
+MAIN_AT_10_FPS = ["--set", "source.fps=10", "--set", "pipeline.depth.reference_max_frames=10",
+                  "--set", "pipeline.depth.fill_frames=2"]
 VARIANTS = [
     ("thesis", "", "table 6.2 as in the thesis: five-point refinement of the IMU prior"),
     ("imu", "_imu", "the IMU relative pose between key images, no five-point refinement "
@@ -41,8 +43,12 @@ VARIANTS = [
      {"autonomous": (names.MAIN_DENSE, []), "response": (None, DENSE_RESPONSE)}),
     ("dense_vision", "_dense_vision", "the main graph's pipeline: dense with the IMU pose corrected by the "
                                       "camera (nodes/visual_correction) in front of the depth filter; in "
-                                      "experiment 4 with the thesis' controller (the main graph's is look_first)",
-     {"autonomous": (names.MAIN, ["--set", "controller.mode=autonomous", "--set", "controller.check=rectangle"]),
+                                      "experiment 4 with the thesis' controller (the main graph's is look_first) "
+                                      "and, as every column here, the thesis' 10 fps camera (the main graph's "
+                                      "is 20 fps; its frame-counted depth-filter parameters back at their "
+                                      "10 fps values)",
+     {"autonomous": (names.MAIN, ["--set", "controller.mode=autonomous", "--set", "controller.check=rectangle"]
+                     + MAIN_AT_10_FPS),
       "response": (None, DENSE_RESPONSE)}),
 ]
 
