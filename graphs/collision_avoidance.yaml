@@ -42,8 +42,9 @@ nodes:
     # altitude_hold_tau: the AR.Drone holds its altitude on its ultrasonic sensors (thesis 3.2);
     # without it the simulated gusts add up to tens of centimetres of altitude drift in a
     # flight of a minute of baseline motions (it put the drone on the floor)
-    # 60 s: about 14 decisions of the controller (baseline motion, then a step), enough to pass
-    # the pylons (docs/evaluation.md, experiment 4)
+    # 60 s: the thesis' controller needed about 14 decisions (baseline motion, then a step) to
+    # pass the pylons; look_first passes them in 13-15 s and flies on (docs/evaluation.md,
+    # experiment 4)
     params: {backend: sim, seed: 1, fps: 20, duration: 60, altitude_hold_tau: 1.0}
     inputs:
       cmd: controller/cmd
